@@ -1,0 +1,129 @@
+//! The command line: argument parsing, dispatch, and the exit-status contract
+//! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason).
+
+mod output;
+mod walk_cmd;
+
+use crate::scalar::Decimal;
+use clap::{Args, Parser, Subcommand};
+use std::ffi::OsString;
+use std::fmt;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// The certified numerical reference for the impactless walk of Blajer & Schiehlen (1992).
+#[derive(Parser, Debug)]
+#[command(name = "impactless", version, about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// The nominal impactless walk: y, ẏ, ÿ, τ_n (Eq. 9) and ground reactions (Eqs. 6, 19) as CSV.
+    Walk(WalkArgs),
+}
+
+/// Arithmetic of a run: f64 or MPFR with a number of bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Precision {
+    F64,
+    Bits(u32),
+}
+
+impl std::str::FromStr for Precision {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        use crate::reference::{MAX_PRECISION, MIN_PRECISION};
+        if s == "f64" {
+            return Ok(Precision::F64);
+        }
+        match s.parse::<u32>() {
+            Ok(b) if (MIN_PRECISION..=MAX_PRECISION).contains(&b) => Ok(Precision::Bits(b)),
+            _ => Err(format!("expected `f64` or a number of bits from {MIN_PRECISION} to {MAX_PRECISION}, got `{s}`")),
+        }
+    }
+}
+
+/// Options shared by every command that computes a walk.
+#[derive(Args, Debug, Clone)]
+pub struct WalkOptions {
+    /// Number of steps K (SS phases), at least 2 [default: 6].
+    #[arg(long, value_name = "K")]
+    pub steps: Option<u32>,
+    /// Sampling interval in seconds (an exact decimal) [default: 0.01].
+    #[arg(long, value_name = "SECONDS")]
+    pub dt: Option<Decimal>,
+    /// Arithmetic: `f64` or MPFR bits (e.g. 256).
+    #[arg(long, value_name = "f64|BITS", default_value = "f64")]
+    pub precision: Precision,
+}
+
+/// `impactless walk`.
+#[derive(Args, Debug)]
+pub struct WalkArgs {
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Write the CSV to FILE (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print the per-phase summary table instead of the CSV.
+    #[arg(long)]
+    pub summary: bool,
+}
+
+/// An error the user can act on: printed on one line, exit status 2.
+#[derive(Debug)]
+pub struct UsageError(pub String);
+
+impl fmt::Display for UsageError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl<E: std::error::Error> From<E> for UsageError {
+    fn from(e: E) -> Self {
+        UsageError(e.to_string())
+    }
+}
+
+/// Parses `args` and runs the command; returns the process exit status.
+pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(
+                e.kind(),
+                ErrorKind::DisplayHelp
+                    | ErrorKind::DisplayVersion
+                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+            ) {
+                let _ = e.print();
+                return ExitCode::SUCCESS;
+            }
+            // clap's message spans several lines (usage, hints); the contract is one line.
+            let text = e.to_string();
+            let first = text
+                .lines()
+                .next()
+                .unwrap_or("invalid arguments")
+                .trim_start_matches("error: ");
+            eprintln!("impactless: error: {first}");
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Walk(args) => walk_cmd::run(&args),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("impactless: error: {}", e.0.replace('\n', "; "));
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,31 @@
+//! # impactless
+//!
+//! The numerical reference for the impactless walk of Blajer & Schiehlen, *Walking Without
+//! Impacts as a Motion/Force Control Problem* (ASME J. Dyn. Sys. Meas. Control, 1992): the
+//! seven-link planar biped of Fig. 1, its program of motion (Eqs. 14–19), the nominal control
+//! τ_n (Eq. 9) and ground reactions (Eqs. 6, 19), written once over a scalar type and run in
+//! f64 and in MPFR arbitrary precision.
+//!
+//! The mathematics is in `spec/`; every function cites the equation it implements.
+//!
+//! | concept | module |
+//! |---|---|
+//! | scalar abstraction, exact decimals | [`scalar`] |
+//! | M(y), h(ẏ, y), B, kinematics (Eq. 1, Appendix) | [`model`] |
+//! | constraints, program of motion, nominal motion (Eqs. 2, 8, 14–18) | [`program`] |
+//! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19) | [`inverse_dynamics`] |
+//! | the whole walk | [`walk`] |
+//! | MPFR reference scalar | [`reference`] |
+//! | output | [`report`] |
+
+pub mod cli;
+pub mod inverse_dynamics;
+pub mod linalg;
+pub mod model;
+pub mod program;
+pub mod reference;
+pub mod report;
+pub mod scalar;
+pub mod walk;
+
+pub use scalar::{Decimal, Real};

@@ -1,0 +1,161 @@
+//! Small dense linear algebra shared by both scalars: LU with partial pivoting on fixed-size
+//! matrices (spec/04-numerics.md §2). nalgebra's decompositions would need the full
+//! `ComplexField` trait for the MPFR type; a 9×9 LU here is a few dozen lines, allocates
+//! nothing for f64, and was measured faster at 256 bits (issue 3).
+
+use crate::scalar::Real;
+use nalgebra::SMatrix;
+use std::fmt;
+
+/// A matrix that cannot be factored: a pivot was exactly zero.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Singular {
+    /// Column at which elimination found no non-zero pivot.
+    pub column: usize,
+}
+
+impl fmt::Display for Singular {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "matrix is singular (no pivot in column {})", self.column)
+    }
+}
+
+impl std::error::Error for Singular {}
+
+/// PA = LU of an N×N matrix, L unit lower and U upper stored in one matrix.
+#[derive(Clone, Debug)]
+pub struct Lu<S: Real, const N: usize> {
+    lu: SMatrix<S, N, N>,
+    perm: [usize; N],
+}
+
+impl<S: Real, const N: usize> Lu<S, N> {
+    /// Factors `a` with partial (row) pivoting.
+    pub fn new(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
+        let mut perm = [0usize; N];
+        for (i, p) in perm.iter_mut().enumerate() {
+            *p = i;
+        }
+        for k in 0..N {
+            let mut pivot = k;
+            let mut best = a[(k, k)].abs();
+            for i in k + 1..N {
+                let v = a[(i, k)].abs();
+                if v > best {
+                    best = v;
+                    pivot = i;
+                }
+            }
+            if best.is_zero() {
+                return Err(Singular { column: k });
+            }
+            if pivot != k {
+                a.swap_rows(k, pivot);
+                perm.swap(k, pivot);
+            }
+            let inv = S::one() / a[(k, k)].clone();
+            for i in k + 1..N {
+                let f = a[(i, k)].clone() * inv.clone();
+                if f.is_zero() {
+                    continue;
+                }
+                for j in k + 1..N {
+                    let d = f.clone() * a[(k, j)].clone();
+                    a[(i, j)] -= d;
+                }
+                a[(i, k)] = f;
+            }
+        }
+        Ok(Lu { lu: a, perm })
+    }
+
+    /// Solves A X = B for X.
+    pub fn solve<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
+        let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
+        for c in 0..K {
+            for i in 0..N {
+                for k in 0..i {
+                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
+                    x[(i, c)] -= d;
+                }
+            }
+            for i in (0..N).rev() {
+                for k in i + 1..N {
+                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
+                    x[(i, c)] -= d;
+                }
+                x[(i, c)] = x[(i, c)].clone() / self.lu[(i, i)].clone();
+            }
+        }
+        x
+    }
+
+    /// A⁻¹.
+    pub fn inverse(&self) -> SMatrix<S, N, N> {
+        self.solve(&SMatrix::<S, N, N>::identity())
+    }
+}
+
+/// Solves A X = B (LU with partial pivoting).
+pub fn solve<S: Real, const N: usize, const K: usize>(
+    a: SMatrix<S, N, N>,
+    b: &SMatrix<S, N, K>,
+) -> Result<SMatrix<S, N, K>, Singular> {
+    Ok(Lu::new(a)?.solve(b))
+}
+
+/// Induced 1-norm (max column sum of |a_ij|).
+pub fn norm1<S: Real, const R: usize, const C: usize>(a: &SMatrix<S, R, C>) -> S {
+    let mut best = S::zero();
+    for j in 0..C {
+        let mut sum = S::zero();
+        for i in 0..R {
+            sum += a[(i, j)].abs();
+        }
+        if sum > best {
+            best = sum;
+        }
+    }
+    best
+}
+
+/// Condition number κ₁(A) = ‖A‖₁ ‖A⁻¹‖₁; `None` when A is singular.
+pub fn condition1<S: Real, const N: usize>(a: &SMatrix<S, N, N>) -> Option<S> {
+    let lu = Lu::new(a.clone()).ok()?;
+    Some(norm1(a) * norm1(&lu.inverse()))
+}
+
+/// max |a_ij|.
+pub fn max_abs<S: Real, const R: usize, const C: usize>(a: &SMatrix<S, R, C>) -> S {
+    let mut best = S::zero();
+    for v in a.iter() {
+        let v = v.abs();
+        if v > best {
+            best = v;
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Vector3};
+
+    #[test]
+    fn solves_a_system_needing_a_pivot() {
+        // a[0][0] = 0 forces a row swap; exact solution x = (1, 2, 3).
+        let a = Matrix3::new(0.0, 2.0, 1.0, 1.0, 1.0, 1.0, 2.0, 0.0, 3.0);
+        let x = Vector3::new(1.0, 2.0, 3.0);
+        let b = a * x;
+        let got = solve(a, &b).unwrap();
+        // Entries are small integers; any error beyond a few ulps would be a wrong algorithm.
+        assert!((got - x).amax() < 1e-14);
+    }
+
+    #[test]
+    fn singular_matrix_is_an_error() {
+        let a = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
+        assert!(Lu::new(a).is_err());
+    }
+}

@@ -1,0 +1,125 @@
+//! The force vector h(ẏ, y) of Eq. (1): centrifugal terms and gravity (spec/01-model.md §4),
+//! derived by Lagrange, h = −Ṁẏ + ∂T/∂y − ∂V/∂y; and the printed Appendix h, kept literally
+//! as erratum E1/E2 (spec/errata.md) so that the suite can show it is wrong.
+
+use super::{leg_angles, Coords, Leg, Model, N, TH_T, X_H, Y_H};
+use crate::scalar::Real;
+use nalgebra::SVector;
+
+/// h(ẏ, y), derived (spec/01-model.md §4):
+///
+/// h_H = [μ_T θ̇_T² sin θ_T + Σ μ_j θ̇_ij² sin θ_ij, μ_T θ̇_T² cos θ_T − Σ μ_j θ̇_ij² cos θ_ij − m g],
+/// h_i1 = μ2 l1 θ̇2² sin(θ2 − θ1) + μ3 l1 θ̇3² sin(θ3 − θ1) − g μ1 sin θ1,
+/// h_i2 = −μ2 l1 θ̇1² sin(θ2 − θ1) + μ3 l2 θ̇3² sin(θ3 − θ2) − g μ2 sin θ2,
+/// h_i3 = −μ3 l1 θ̇1² sin(θ3 − θ1) − μ3 l2 θ̇2² sin(θ3 − θ2) − g μ3 sin θ3,
+/// h_T = g μ_T sin θ_T.
+pub fn forces<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coords<S>) -> SVector<S, N> {
+    let mut h = SVector::<S, N>::zeros();
+    let g = &model.g;
+    let mu = [&model.mu1, &model.mu2, &model.mu3];
+    let (l1, l2) = (&model.l1, &model.l2);
+    let (st, ct) = y[TH_T].sin_cos();
+    let wt2 = yd[TH_T].sq();
+    h[X_H] = model.mu_t.clone() * wt2.clone() * st.clone();
+    h[Y_H] = model.mu_t.clone() * wt2 * ct - model.mass.clone() * g.clone();
+    for leg in Leg::BOTH {
+        let idx = leg.angles();
+        let th = leg_angles(y, leg);
+        let w2: [S; 3] = std::array::from_fn(|j| yd[idx[j]].sq());
+        for j in 0..3 {
+            let (s, c) = th[j].sin_cos();
+            h[X_H] += mu[j].clone() * w2[j].clone() * s.clone();
+            h[Y_H] -= mu[j].clone() * w2[j].clone() * c;
+            // Gravity −∂V/∂θ_ij = −g μ_j sin θ_ij.
+            h[idx[j]] = -(g.clone() * mu[j].clone() * s);
+        }
+        let s21 = (th[1].clone() - th[0].clone()).sin();
+        let s31 = (th[2].clone() - th[0].clone()).sin();
+        let s32 = (th[2].clone() - th[1].clone()).sin();
+        let k12 = model.mu2.clone() * l1.clone();
+        let k13 = model.mu3.clone() * l1.clone();
+        let k23 = model.mu3.clone() * l2.clone();
+        h[idx[0]] +=
+            k12.clone() * w2[1].clone() * s21.clone() + k13.clone() * w2[2].clone() * s31.clone();
+        h[idx[1]] += k23.clone() * w2[2].clone() * s32.clone() - k12 * w2[0].clone() * s21;
+        h[idx[2]] -= k13 * w2[0].clone() * s31 + k23 * w2[1].clone() * s32;
+    }
+    h[TH_T] = g.clone() * model.mu_t.clone() * st;
+    h
+}
+
+/// The Appendix's printed h_i and h_T, implemented literally (erratum E1, E2): the terms
+/// μ_j θ̇_j (ẋ_H sin θ_j − ẏ_H cos θ_j), μ_T θ̇_T (ẋ_H sin θ_T + ẏ_H cos θ_T) that ∂T/∂y cancels,
+/// couplings μ2 l1 θ̇2 (θ̇2 − θ̇1) sin(θ2 − θ1) without the ∂T/∂θ part, and the shank row's foot
+/// term with (θ3 − θ1). h_H is as printed, which agrees with the derivation.
+///
+/// Not used by the walk: it exists so `printed_appendix_h_fails_energy_identity` can show
+/// the printed formulas violate energy conservation.
+pub fn forces_printed_appendix<S: Real>(
+    model: &Model<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> SVector<S, N> {
+    let mut h = forces(model, y, yd);
+    let g = &model.g;
+    let (xd, ydot) = (yd[X_H].clone(), yd[Y_H].clone());
+    let mu = [&model.mu1, &model.mu2, &model.mu3];
+    let (l1, l2) = (&model.l1, &model.l2);
+    for leg in Leg::BOTH {
+        let idx = leg.angles();
+        let th = leg_angles(y, leg);
+        let w: [S; 3] = std::array::from_fn(|j| yd[idx[j]].clone());
+        let lin = |j: usize| {
+            let (s, c) = th[j].sin_cos();
+            mu[j].clone() * w[j].clone() * (xd.clone() * s - ydot.clone() * c)
+        };
+        let s21 = (th[1].clone() - th[0].clone()).sin();
+        let s31 = (th[2].clone() - th[0].clone()).sin();
+        let s32 = (th[2].clone() - th[1].clone()).sin();
+        h[idx[0]] = lin(0)
+            + model.mu2.clone()
+                * l1.clone()
+                * w[1].clone()
+                * (w[1].clone() - w[0].clone())
+                * s21.clone()
+            + model.mu3.clone()
+                * l1.clone()
+                * w[2].clone()
+                * (w[2].clone() - w[0].clone())
+                * s31.clone()
+            - g.clone() * mu[0].clone() * th[0].sin();
+        h[idx[1]] = lin(1)
+            + model.mu2.clone() * l1.clone() * w[0].clone() * (w[1].clone() - w[0].clone()) * s21
+            + model.mu3.clone()
+                * l2.clone()
+                * w[2].clone()
+                * (w[2].clone() - w[0].clone())
+                * s31.clone()
+            - g.clone() * mu[1].clone() * th[1].sin();
+        h[idx[2]] = lin(2)
+            + model.mu3.clone() * l1.clone() * w[0].clone() * (w[2].clone() - w[0].clone()) * s31
+            + model.mu3.clone() * l2.clone() * w[1].clone() * (w[2].clone() - w[1].clone()) * s32
+            - g.clone() * mu[2].clone() * th[2].sin();
+    }
+    let (st, ct) = y[TH_T].sin_cos();
+    h[TH_T] = model.mu_t.clone() * yd[TH_T].clone() * (xd * st.clone() + ydot * ct)
+        + model.mu_t.clone() * g.clone() * st;
+    h
+}
+
+/// ∂V/∂y, the gradient of the potential V = g[m y_H − Σ_i (μ1 cos θ_i1 + μ2 cos θ_i2 +
+/// μ3 cos θ_i3) + μ_T cos θ_T] (spec/01-model.md §4); the gravity part of h is −∂V/∂y.
+pub fn potential_gradient<S: Real>(model: &Model<S>, y: &Coords<S>) -> SVector<S, N> {
+    let mut dv = SVector::<S, N>::zeros();
+    let g = &model.g;
+    dv[Y_H] = model.mass.clone() * g.clone();
+    let mu = [&model.mu1, &model.mu2, &model.mu3];
+    for leg in Leg::BOTH {
+        let idx = leg.angles();
+        for j in 0..3 {
+            dv[idx[j]] = g.clone() * mu[j].clone() * y[idx[j]].sin();
+        }
+    }
+    dv[TH_T] = -(g.clone() * model.mu_t.clone() * y[TH_T].sin());
+    dv
+}

@@ -1,0 +1,146 @@
+//! Model parameters: Table 1 of the paper, plus gravity (a default; the paper gives none).
+
+use crate::scalar::{dec, Decimal, Real};
+
+/// The model as exact decimals (what the user wrote, or Table 1).
+///
+/// Inertias J are about the proximal joint (hip for the thigh and trunk, knee for the shank,
+/// ankle for the foot), as in the Appendix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelSpec {
+    pub m1: Decimal,
+    pub m2: Decimal,
+    pub m3: Decimal,
+    pub j1: Decimal,
+    pub j2: Decimal,
+    pub j3: Decimal,
+    pub l1: Decimal,
+    pub l2: Decimal,
+    pub c1: Decimal,
+    pub c2: Decimal,
+    pub c3: Decimal,
+    pub m_t: Decimal,
+    pub j_t: Decimal,
+    pub c_t: Decimal,
+    pub g: Decimal,
+}
+
+impl Default for ModelSpec {
+    /// Table 1 of the paper, g = 9.81 m/s².
+    fn default() -> Self {
+        ModelSpec {
+            m1: dec("5.3"),
+            m2: dec("2.25"),
+            m3: dec("0.5"),
+            j1: dec("0.08"),
+            j2: dec("0.09"),
+            j3: dec("0.006"),
+            l1: dec("0.3"),
+            l2: dec("0.35"),
+            c1: dec("0.07"),
+            c2: dec("0.145"),
+            c3: dec("0.05"),
+            m_t: dec("14.8"),
+            j_t: dec("0.9"),
+            c_t: dec("0.2"),
+            g: dec("9.81"),
+        }
+    }
+}
+
+impl ModelSpec {
+    /// (name, value) pairs in the paper's names, in a fixed order (fingerprints, messages).
+    pub fn entries(&self) -> [(&'static str, &Decimal); 15] {
+        [
+            ("m1", &self.m1),
+            ("m2", &self.m2),
+            ("m3", &self.m3),
+            ("J1", &self.j1),
+            ("J2", &self.j2),
+            ("J3", &self.j3),
+            ("l1", &self.l1),
+            ("l2", &self.l2),
+            ("c1", &self.c1),
+            ("c2", &self.c2),
+            ("c3", &self.c3),
+            ("mT", &self.m_t),
+            ("JT", &self.j_t),
+            ("cT", &self.c_t),
+            ("g", &self.g),
+        ]
+    }
+
+    /// The parameters in the scalar type, each rounded once from its exact decimal.
+    pub fn to_model<S: Real>(&self) -> Model<S> {
+        Model::new(self)
+    }
+}
+
+/// The model in the scalar type, with the Appendix's derived constants.
+#[derive(Clone, Debug)]
+pub struct Model<S: Real> {
+    pub m1: S,
+    pub m2: S,
+    pub m3: S,
+    pub j1: S,
+    pub j2: S,
+    pub j3: S,
+    pub l1: S,
+    pub l2: S,
+    pub c1: S,
+    pub c2: S,
+    pub c3: S,
+    pub m_t: S,
+    pub j_t: S,
+    pub c_t: S,
+    pub g: S,
+    /// m = 2(m1 + m2 + m3) + m_T.
+    pub mass: S,
+    /// μ1 = m1 c1 + (m2 + m3) l1.
+    pub mu1: S,
+    /// μ2 = m2 c2 + m3 l2.
+    pub mu2: S,
+    /// μ3 = m3 c3.
+    pub mu3: S,
+    /// μ_T = m_T c_T.
+    pub mu_t: S,
+}
+
+impl<S: Real> Model<S> {
+    /// Converts `spec` to the scalar type and forms the Appendix constants (spec/01-model.md §3).
+    pub fn new(spec: &ModelSpec) -> Self {
+        let v = |d: &Decimal| S::from_decimal(d);
+        let (m1, m2, m3) = (v(&spec.m1), v(&spec.m2), v(&spec.m3));
+        let (l1, l2) = (v(&spec.l1), v(&spec.l2));
+        let (c1, c2, c3) = (v(&spec.c1), v(&spec.c2), v(&spec.c3));
+        let (m_t, c_t) = (v(&spec.m_t), v(&spec.c_t));
+        let two = S::from_int(2);
+        let mass = two * (m1.clone() + m2.clone() + m3.clone()) + m_t.clone();
+        let mu1 = m1.clone() * c1.clone() + (m2.clone() + m3.clone()) * l1.clone();
+        let mu2 = m2.clone() * c2.clone() + m3.clone() * l2.clone();
+        let mu3 = m3.clone() * c3.clone();
+        let mu_t = m_t.clone() * c_t.clone();
+        Model {
+            j1: v(&spec.j1),
+            j2: v(&spec.j2),
+            j3: v(&spec.j3),
+            j_t: v(&spec.j_t),
+            g: v(&spec.g),
+            m1,
+            m2,
+            m3,
+            l1,
+            l2,
+            c1,
+            c2,
+            c3,
+            m_t,
+            c_t,
+            mass,
+            mu1,
+            mu2,
+            mu3,
+            mu_t,
+        }
+    }
+}

@@ -1,0 +1,18 @@
+//! The program of motion (spec/02-program-of-motion.md): gait parameters, the phase timeline,
+//! the motion program constraints (a), (b1) of Eqs. (14)–(15), the material constraints
+//! (b2), (c), their Jacobians C, C_b, C_c and complement D_c (Eqs. 16–18), and the nominal
+//! motion y_n, ẏ_n, ÿ_n (Eq. 8).
+
+mod constraints;
+mod gait;
+mod nominal;
+mod phases;
+mod trajectories;
+
+pub use constraints::{
+    complement, constraint_jacobian, constraint_residual, leg_rows, velocity_products, ROWS_A,
+};
+pub use gait::{GaitSpec, Periods};
+pub use nominal::{inverse_kinematics, nominal_motion, KinematicsError, NominalMotion};
+pub use phases::{Phase, PhaseKind, Timeline};
+pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

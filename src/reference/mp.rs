@@ -1,0 +1,186 @@
+//! [`Mp`]: a newtype over `rug::Float` implementing [`Real`].
+//!
+//! The working precision is thread-local ([`with_precision`]). A new thread (a rayon worker)
+//! starts at [`DEFAULT_PRECISION`], so code that fans out must carry the precision into each
+//! worker explicitly (see `walk::evaluate_parallel`). A global atomic would make parallel tests
+//! at different precisions interfere (issue 3's measurement).
+
+use crate::scalar::Real;
+use num_traits::{One, Zero};
+use rug::float::Constant;
+use rug::{Float, Rational};
+use std::cell::Cell;
+use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
+
+/// Precision (bits) of a thread that never set one.
+pub const DEFAULT_PRECISION: u32 = 256;
+/// Smallest accepted precision: below f64's 53 bits the "reference" would be worse than f64.
+pub const MIN_PRECISION: u32 = 53;
+/// Largest accepted precision (a resource limit; 1 M digits of nothing useful).
+pub const MAX_PRECISION: u32 = 1 << 16;
+
+thread_local! {
+    static PRECISION: Cell<u32> = const { Cell::new(DEFAULT_PRECISION) };
+}
+
+/// The current thread's working precision in bits.
+pub fn precision() -> u32 {
+    PRECISION.with(Cell::get)
+}
+
+/// Runs `f` with the current thread's working precision set to `bits`, restoring it after
+/// (also on unwind).
+pub fn with_precision<R>(bits: u32, f: impl FnOnce() -> R) -> R {
+    struct Restore(u32);
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            PRECISION.with(|p| p.set(self.0));
+        }
+    }
+    let bits = bits.clamp(MIN_PRECISION, MAX_PRECISION);
+    let _restore = Restore(PRECISION.with(|p| p.replace(bits)));
+    f()
+}
+
+/// An MPFR number at the working precision of the thread that made it.
+#[derive(Clone, Debug, PartialEq, PartialOrd)]
+pub struct Mp(pub Float);
+
+impl Mp {
+    /// The value in `Float`'s own representation.
+    pub fn as_float(&self) -> &Float {
+        &self.0
+    }
+    fn unary(&self, f: impl FnOnce(Float) -> Float) -> Mp {
+        Mp(f(self.0.clone()))
+    }
+}
+
+macro_rules! binary_op {
+    ($tr:ident, $method:ident, $atr:ident, $amethod:ident) => {
+        impl $tr for Mp {
+            type Output = Mp;
+            fn $method(self, rhs: Mp) -> Mp {
+                Mp($tr::$method(self.0, rhs.0))
+            }
+        }
+        impl $atr for Mp {
+            fn $amethod(&mut self, rhs: Mp) {
+                $atr::$amethod(&mut self.0, rhs.0);
+            }
+        }
+    };
+}
+
+binary_op!(Add, add, AddAssign, add_assign);
+binary_op!(Sub, sub, SubAssign, sub_assign);
+binary_op!(Mul, mul, MulAssign, mul_assign);
+binary_op!(Div, div, DivAssign, div_assign);
+
+impl Neg for Mp {
+    type Output = Mp;
+    fn neg(self) -> Mp {
+        Mp(-self.0)
+    }
+}
+
+impl Zero for Mp {
+    fn zero() -> Mp {
+        Mp(Float::new(precision()))
+    }
+    fn is_zero(&self) -> bool {
+        self.0.is_zero()
+    }
+}
+
+impl One for Mp {
+    fn one() -> Mp {
+        Mp(Float::with_val(precision(), 1))
+    }
+}
+
+impl Real for Mp {
+    fn from_rational(q: &Rational) -> Mp {
+        Mp(Float::with_val(precision(), q))
+    }
+    fn from_int(n: i32) -> Mp {
+        Mp(Float::with_val(precision(), n))
+    }
+    fn pi() -> Mp {
+        Mp(Float::with_val(precision(), Constant::Pi))
+    }
+    fn sin(&self) -> Mp {
+        self.unary(Float::sin)
+    }
+    fn cos(&self) -> Mp {
+        self.unary(Float::cos)
+    }
+    fn sin_cos(&self) -> (Mp, Mp) {
+        let mut s = self.0.clone();
+        let mut c = Float::new(s.prec());
+        s.sin_cos_mut(&mut c);
+        (Mp(s), Mp(c))
+    }
+    fn sqrt(&self) -> Mp {
+        self.unary(Float::sqrt)
+    }
+    fn acos(&self) -> Mp {
+        self.unary(Float::acos)
+    }
+    fn atan2(&self, x: &Mp) -> Mp {
+        Mp(self.0.clone().atan2(&x.0))
+    }
+    fn abs(&self) -> Mp {
+        self.unary(Float::abs)
+    }
+    fn epsilon() -> Mp {
+        let p = precision();
+        Mp(Float::with_val(p, Float::i_exp(1, 1 - p as i32)))
+    }
+    fn to_f64(&self) -> f64 {
+        self.0.to_f64()
+    }
+    type Context = u32;
+    fn context() -> u32 {
+        precision()
+    }
+    fn in_context<R>(bits: u32, f: impl FnOnce() -> R) -> R {
+        with_precision(bits, f)
+    }
+    fn to_text(&self) -> String {
+        let digits = significant_digits(self.0.prec());
+        self.0.to_string_radix(10, Some(digits))
+    }
+}
+
+/// Significant decimal digits that print a `bits`-bit float without loss: ⌈bits·log10 2⌉ + 1.
+pub fn significant_digits(bits: u32) -> usize {
+    // bits·log10 2 is never an integer (2^bits is no power of ten), so its ceiling is the
+    // number of decimal digits of 2^bits: exact, with no rounded log10 2 to go wrong.
+    let power = rug::Integer::from(1) << bits;
+    power.to_string_radix(10).len() + 1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn precision_is_scoped_and_restored() {
+        assert_eq!(precision(), DEFAULT_PRECISION);
+        with_precision(512, || {
+            assert_eq!(Mp::one().0.prec(), 512);
+            with_precision(113, || assert_eq!(Mp::pi().0.prec(), 113));
+            assert_eq!(precision(), 512);
+        });
+        assert_eq!(precision(), DEFAULT_PRECISION);
+    }
+
+    #[test]
+    fn digits_for_common_precisions() {
+        // ⌈53·0.30103⌉ + 1 = 17, the f64 round-trip count; 256 bits → ⌈77.06⌉ + 1 = 79.
+        assert_eq!(significant_digits(53), 17);
+        assert_eq!(significant_digits(256), 79);
+        assert_eq!(significant_digits(113), 36);
+    }
+}

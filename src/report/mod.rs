@@ -1,0 +1,7 @@
+//! Output of a walk: the CSV of every sample and the per-phase summary table.
+
+mod csv;
+mod summary;
+
+pub use csv::{csv_header, write_csv, COORD_NAMES, REACTION_NAMES, TORQUE_NAMES};
+pub use summary::{phase_summaries, write_summary, PhaseSummary};

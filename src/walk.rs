@@ -1,0 +1,267 @@
+//! A whole walk: the timeline, each phase's program in the scalar type, the λ_b0 of every
+//! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
+//! (spec/03-inverse-dynamics.md §5).
+
+use crate::inverse_dynamics::{control_torques, force_program, reaction_standing_leg};
+use crate::linalg::{Lu, Singular};
+use crate::model::{forces, input_matrix, mass_matrix, Leg, Model, ModelSpec, Reaction, Torques};
+use crate::program::{
+    complement, leg_rows, nominal_motion, program_targets, GaitSpec, KinematicsError,
+    NominalMotion, PhaseKind, PhaseProgram, Timeline,
+};
+use crate::scalar::Real;
+use nalgebra::SVector;
+use rayon::prelude::*;
+use rug::{Integer, Rational};
+use std::fmt;
+
+/// Why a walk cannot be computed at some instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WalkError {
+    /// Phase name (`SS0`, `DS1`, …).
+    pub phase: String,
+    /// Time into the walk, s.
+    pub t: f64,
+    pub cause: WalkErrorCause,
+}
+
+/// What failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WalkErrorCause {
+    Kinematics(KinematicsError),
+    /// A matrix of Eq. (6) or (9) is singular.
+    Singular(&'static str),
+}
+
+impl fmt::Display for WalkError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} at t = {} s: ", self.phase, self.t)?;
+        match &self.cause {
+            WalkErrorCause::Kinematics(e) => write!(f, "{e}"),
+            WalkErrorCause::Singular(what) => write!(f, "{what} is singular"),
+        }
+    }
+}
+
+impl std::error::Error for WalkError {}
+
+/// The full state of the nominal walk at one instant.
+#[derive(Clone, Debug)]
+pub struct State<S: Real> {
+    /// y_n, ẏ_n, ÿ_n, C, c0.
+    pub motion: NominalMotion<S>,
+    /// τ_n (Eq. 9).
+    pub tau: Torques<S>,
+    /// Ground reaction on the R and L foot: λ_c on the standing leg (Eq. 6), λ_bn on the
+    /// managed leg (Eq. 19), zero on a swinging leg.
+    pub reactions: [Reaction<S>; 2],
+}
+
+/// The walk before sampling: timeline, per-phase programs and force-program amplitudes.
+#[derive(Clone, Debug)]
+pub struct WalkPlan<S: Real> {
+    pub model: Model<S>,
+    pub timeline: Timeline,
+    pub programs: Vec<PhaseProgram<S>>,
+    /// λ_b0 of each phase (Some for double support).
+    pub lambda_b0: Vec<Option<Reaction<S>>>,
+}
+
+impl<S: Real> WalkPlan<S> {
+    /// Lays out the walk and computes every λ_b0 (Eq. 6 at the end of each SS phase that
+    /// precedes a DS phase). The gait must be valid (K ≥ 2, v0 > 0).
+    pub fn new(spec: &ModelSpec, gait: &GaitSpec) -> Result<Self, WalkError> {
+        let model = spec.to_model::<S>();
+        let timeline = Timeline::new(gait);
+        let programs: Vec<PhaseProgram<S>> = timeline
+            .phases
+            .iter()
+            .map(|p| PhaseProgram::new(p, gait))
+            .collect();
+        let mut plan = WalkPlan {
+            model,
+            timeline,
+            programs,
+            lambda_b0: Vec::new(),
+        };
+        let mut lambda_b0 = vec![None; plan.programs.len()];
+        for (i, phase) in plan.timeline.phases.iter().enumerate() {
+            if phase.kind == PhaseKind::Double {
+                let prev = &plan.programs[i - 1];
+                let end = plan.state(i - 1, &prev.duration)?;
+                lambda_b0[i] = Some(end.reactions[prev.standing.index()].clone());
+            }
+        }
+        plan.lambda_b0 = lambda_b0;
+        Ok(plan)
+    }
+
+    /// The state at time `t_local` into phase `phase` (an index into the timeline).
+    pub fn state(&self, phase: usize, t_local: &S) -> Result<State<S>, WalkError> {
+        let prog = &self.programs[phase];
+        let err = |cause| WalkError {
+            phase: self.timeline.phases[phase].name(),
+            t: (S::from_rational(&self.timeline.phases[phase].start) + t_local.clone()).to_f64(),
+            cause,
+        };
+        let lambda_b0 = self.lambda_b0.get(phase).and_then(Option::as_ref);
+        evaluate(&self.model, prog, lambda_b0, t_local).map_err(err)
+    }
+}
+
+/// One sample of the nominal walk: Eqs. (8), (9), (6), (19) at `t_local` into a phase.
+///
+/// Allocates nothing for fixed-size scalars such as f64 (all matrices are nalgebra
+/// fixed-size; see `tests/certify_performance.rs`).
+pub fn evaluate<S: Real>(
+    model: &Model<S>,
+    prog: &PhaseProgram<S>,
+    lambda_b0: Option<&Reaction<S>>,
+    t_local: &S,
+) -> Result<State<S>, WalkErrorCause> {
+    let targets = program_targets(prog, t_local);
+    let motion = nominal_motion(model, &targets).map_err(WalkErrorCause::Kinematics)?;
+    let mass = mass_matrix(model, &motion.y);
+    let h = forces(model, &motion.y, &motion.yd);
+    let standing = prog.standing;
+    let managed = standing.other();
+    let lambda_b = match (prog.kind, lambda_b0) {
+        (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
+        _ => Reaction::<S>::zeros(),
+    };
+    let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
+    let d_c = complement(model, &motion.y, standing);
+    let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
+    let tau = control_torques(&d_c, &mass, &h, &motion.ydd, &managed_force)
+        .map_err(singular("D_c Bᵀ"))?;
+    let applied = h + input_matrix::<S>().transpose() * tau.clone() + managed_force;
+    let mass_lu = Lu::new(mass).map_err(singular("M"))?;
+    let c_c = leg_rows(&motion.c, standing);
+    let c_c0 = motion
+        .c0
+        .fixed_rows::<3>(3 + 3 * standing.index())
+        .into_owned();
+    let lambda_c =
+        reaction_standing_leg(&mass_lu, &c_c, &c_c0, &applied).map_err(singular("C_c M⁻¹ C_cᵀ"))?;
+    let mut reactions = [Reaction::<S>::zeros(), Reaction::<S>::zeros()];
+    reactions[standing.index()] = lambda_c;
+    reactions[managed.index()] = lambda_b;
+    Ok(State {
+        motion,
+        tau,
+        reactions,
+    })
+}
+
+/// When a sample is taken: exact time, phase and time into the phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SampleTime {
+    /// Index of the phase in the timeline.
+    pub phase: usize,
+    /// t (exact): i·dt for grid rows, the switch instant for switch rows.
+    pub t: Rational,
+    /// t* = t − phase start (exact).
+    pub local: Rational,
+}
+
+/// Rows of the output: t = i·dt up to and including the end of the walk, and at every
+/// switch two rows with the same t, the left limit (old phase at its end) first, then the
+/// right limit (new phase at t* = 0). A grid time on a switch is not repeated.
+pub fn sample_times(timeline: &Timeline, dt: &Rational) -> Vec<SampleTime> {
+    let mut rows = Vec::new();
+    for (p, phase) in timeline.phases.iter().enumerate() {
+        let end = phase.end();
+        rows.push(SampleTime {
+            phase: p,
+            t: phase.start.clone(),
+            local: Rational::new(),
+        });
+        // First grid index strictly after the start.
+        let mut i = Integer::from((Rational::from(&phase.start / dt)).floor_ref()) + 1u32;
+        loop {
+            let t = Rational::from(dt * &i);
+            if t >= end {
+                break;
+            }
+            let local = Rational::from(&t - &phase.start);
+            rows.push(SampleTime { phase: p, t, local });
+            i += 1u32;
+        }
+        rows.push(SampleTime {
+            phase: p,
+            t: end,
+            local: phase.duration.clone(),
+        });
+    }
+    rows
+}
+
+/// An upper bound on the rows `sample_times` produces (exact but for grid times that fall on
+/// a switch), computed without producing them: for resource limits.
+pub fn sample_count(timeline: &Timeline, dt: &Rational) -> Integer {
+    let grid = Integer::from(Rational::from(timeline.end() / dt).floor_ref());
+    // Grid rows, plus two per phase (start and end), minus grid rows that coincide with them.
+    grid + 1u32 + 2 * timeline.phases.len() as u32
+}
+
+/// A sample: its time and the state.
+#[derive(Clone, Debug)]
+pub struct Sample<S: Real> {
+    pub phase: usize,
+    pub t: S,
+    pub t_local: S,
+    pub state: State<S>,
+}
+
+/// Computes all samples of the walk, in parallel (samples are independent once each
+/// phase's λ_b0 is known); the scalar's context (MPFR precision) is carried into each worker.
+pub fn evaluate_all<S: Real>(
+    plan: &WalkPlan<S>,
+    times: &[SampleTime],
+) -> Result<Vec<Sample<S>>, WalkError> {
+    evaluate_all_with_progress(plan, times, &|| {})
+}
+
+/// As [`evaluate_all`], calling `tick` once per finished sample (progress reporting).
+pub fn evaluate_all_with_progress<S: Real>(
+    plan: &WalkPlan<S>,
+    times: &[SampleTime],
+    tick: &(dyn Fn() + Sync),
+) -> Result<Vec<Sample<S>>, WalkError> {
+    let ctx = S::context();
+    times
+        .par_iter()
+        .map(|st| {
+            S::in_context(ctx, || {
+                let t_local = S::from_rational(&st.local);
+                let state = plan.state(st.phase, &t_local)?;
+                tick();
+                Ok(Sample {
+                    phase: st.phase,
+                    t: S::from_rational(&st.t),
+                    t_local,
+                    state,
+                })
+            })
+        })
+        .collect()
+}
+
+/// The nominal walk for `spec`, `gait`, sampled every `dt` (plus switch rows).
+pub fn nominal_walk<S: Real>(
+    spec: &ModelSpec,
+    gait: &GaitSpec,
+    dt: &Rational,
+) -> Result<(WalkPlan<S>, Vec<Sample<S>>), WalkError> {
+    let plan = WalkPlan::<S>::new(spec, gait)?;
+    let times = sample_times(&plan.timeline, dt);
+    let samples = evaluate_all(&plan, &times)?;
+    Ok((plan, samples))
+}
+
+impl<S: Real> WalkPlan<S> {
+    /// The leg under constraints (c) in phase `phase`.
+    pub fn standing(&self, phase: usize) -> Leg {
+        self.programs[phase].standing
+    }
+}
