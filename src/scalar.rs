@@ -47,8 +47,10 @@ pub trait Real:
     /// `self.atan2(x)`: the angle of the point (x, self).
     fn atan2(&self, x: &Self) -> Self;
     fn abs(&self) -> Self;
-    /// Unit roundoff of the working precision (2^(1−p)).
+    /// Machine epsilon of the working precision, 2^(1−p).
     fn epsilon() -> Self;
+    /// The working precision p in bits (53 for f64).
+    fn bits() -> u32;
     /// Nearest f64, for reports and comparisons only.
     fn to_f64(&self) -> f64;
     /// Text with enough significant digits that nothing is lost in print.
@@ -111,6 +113,9 @@ impl Real for f64 {
     }
     fn epsilon() -> Self {
         f64::EPSILON
+    }
+    fn bits() -> u32 {
+        f64::MANTISSA_DIGITS
     }
     fn to_f64(&self) -> f64 {
         *self

@@ -1,6 +1,8 @@
 //! The command line: argument parsing, dispatch, and the exit-status contract
 //! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason).
 
+mod compare_cmd;
+mod drift_cmd;
 mod output;
 mod walk_cmd;
 
@@ -24,6 +26,42 @@ pub struct Cli {
 pub enum Command {
     /// The nominal impactless walk: y, ẏ, ÿ, τ_n (Eq. 9) and ground reactions (Eqs. 6, 19) as CSV.
     Walk(WalkArgs),
+    /// Precision-drift report: f64 against the MPFR reference, column by column.
+    Drift(DriftArgs),
+    /// Certify a CSV from another implementation against this reference (exit 0 agree, 1 not).
+    Compare(CompareArgs),
+}
+
+/// `impactless drift`.
+#[derive(Args, Debug)]
+pub struct DriftArgs {
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Precision of the reference, in bits.
+    #[arg(long, value_name = "BITS", default_value_t = crate::reference::DEFAULT_PRECISION,
+          value_parser = clap::value_parser!(u32).range(i64::from(crate::reference::MIN_PRECISION)..=i64::from(crate::reference::MAX_PRECISION)))]
+    pub precision: u32,
+    /// JSON instead of Markdown.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `impactless compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// The CSV to certify (the columns of `impactless walk`).
+    pub file: PathBuf,
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Reference arithmetic: `f64` or MPFR bits.
+    #[arg(long, value_name = "f64|BITS", default_value = "256")]
+    pub against: Precision,
+    /// Largest accepted difference, relative to each column's peak.
+    #[arg(long, default_value_t = 1e-9)]
+    pub tol: f64,
+    /// JSON instead of Markdown.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arithmetic of a run: f64 or MPFR with a number of bits.
@@ -56,9 +94,6 @@ pub struct WalkOptions {
     /// Sampling interval in seconds (an exact decimal) [default: 0.01].
     #[arg(long, value_name = "SECONDS")]
     pub dt: Option<Decimal>,
-    /// Arithmetic: `f64` or MPFR bits (e.g. 256).
-    #[arg(long, value_name = "f64|BITS", default_value = "f64")]
-    pub precision: Precision,
 }
 
 /// `impactless walk`.
@@ -66,6 +101,9 @@ pub struct WalkOptions {
 pub struct WalkArgs {
     #[command(flatten)]
     pub opts: WalkOptions,
+    /// Arithmetic: `f64` or MPFR bits (e.g. 256).
+    #[arg(long, value_name = "f64|BITS", default_value = "f64")]
+    pub precision: Precision,
     /// Write the CSV to FILE (atomically) instead of standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -118,6 +156,8 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     };
     let result = match cli.command {
         Command::Walk(args) => walk_cmd::run(&args),
+        Command::Drift(args) => drift_cmd::run(&args),
+        Command::Compare(args) => compare_cmd::run(&args),
     };
     match result {
         Ok(code) => code,

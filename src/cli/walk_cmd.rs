@@ -70,7 +70,7 @@ fn render<S: Real>(input: &WalkInput, summary: bool) -> Result<Vec<u8>, WalkErro
 /// Runs `impactless walk`.
 pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
     let input = walk_input(&args.opts)?;
-    let bytes = match args.opts.precision {
+    let bytes = match args.precision {
         Precision::F64 => render::<f64>(&input, args.summary)?,
         Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, args.summary))?,
     };

@@ -137,6 +137,9 @@ impl Real for Mp {
         let p = precision();
         Mp(Float::with_val(p, Float::i_exp(1, 1 - p as i32)))
     }
+    fn bits() -> u32 {
+        precision()
+    }
     fn to_f64(&self) -> f64 {
         self.0.to_f64()
     }

@@ -1,6 +1,8 @@
 //! Output of a walk: the CSV of every sample and the per-phase summary table.
 
+pub mod conditioning;
 mod csv;
+pub mod drift;
 mod summary;
 
 pub use csv::{csv_header, write_csv, COORD_NAMES, REACTION_NAMES, TORQUE_NAMES};

@@ -1,0 +1,257 @@
+//! `impactless compare FILE.csv`: certifies another implementation's walk CSV against this
+//! reference. Exit 0 when every column agrees within `--tol` relative to its peak, 1 when
+//! not, 2 when the file is not a walk CSV (missing columns, rows off the walk).
+
+use super::walk_cmd::{walk_input, WalkInput};
+use super::{CompareArgs, Precision, UsageError};
+use crate::reference::{with_precision, Mp, DEFAULT_PRECISION};
+use crate::report::drift::{
+    column_drift, column_names, drift_markdown, worst, ColumnDrift, Lift, Table, COLUMNS,
+};
+use crate::scalar::{Decimal, Real};
+use crate::walk::{evaluate_all, SampleTime, WalkError, WalkPlan};
+use rug::{Float, Rational};
+use serde::Serialize;
+use std::process::ExitCode;
+
+/// A parsed user CSV: the rows' times and their 39 values as exact decimals.
+struct UserCsv {
+    times: Vec<SampleTime>,
+    values: Vec<Vec<Decimal>>,
+}
+
+fn parse_csv(text: &str, input: &WalkInput, path: &str) -> Result<UserCsv, UsageError> {
+    let err = |line: usize, msg: String| UsageError(format!("{path}:{line}: {msg}"));
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let (_, header) = lines.next().ok_or_else(|| {
+        err(
+            1,
+            "empty file: expected the header of `impactless walk`".into(),
+        )
+    })?;
+    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+    let find = |name: &str| cols.iter().position(|c| *c == name);
+    let names = column_names();
+    let mut missing: Vec<&str> = ["t", "phase"]
+        .into_iter()
+        .filter(|n| find(n).is_none())
+        .collect();
+    missing.extend(
+        names
+            .iter()
+            .map(String::as_str)
+            .filter(|n| find(n).is_none()),
+    );
+    if !missing.is_empty() {
+        return Err(err(1, format!("missing column(s): {}", missing.join(", "))));
+    }
+    let t_col = find("t").expect("checked");
+    let phase_col = find("phase").expect("checked");
+    let leg_col = find("standing_leg");
+    let value_cols: Vec<usize> = names.iter().map(|n| find(n).expect("checked")).collect();
+    let timeline = crate::program::Timeline::new(&input.gait);
+    let mut out = UserCsv {
+        times: Vec::new(),
+        values: Vec::new(),
+    };
+    for (i, line) in lines {
+        let n = i + 1;
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != cols.len() {
+            return Err(err(
+                n,
+                format!("{} fields, the header has {}", fields.len(), cols.len()),
+            ));
+        }
+        let t: Decimal = fields[t_col]
+            .parse()
+            .map_err(|e| err(n, format!("column t: {e}")))?;
+        let name = fields[phase_col];
+        let (p, phase) = timeline
+            .phases
+            .iter()
+            .enumerate()
+            .find(|(_, ph)| ph.name() == name)
+            .ok_or_else(|| {
+                err(
+                    n,
+                    format!(
+                        "phase `{name}` is not on this walk (SS0 … SS{})",
+                        input.gait.steps - 1
+                    ),
+                )
+            })?;
+        let local = Rational::from(t.rational() - &phase.start);
+        if local < 0 || local > phase.duration {
+            return Err(err(
+                n,
+                format!(
+                    "t = {t} is not in phase {name} [{}, {}] s of this walk",
+                    Decimal::from_rational(phase.start.clone()),
+                    Decimal::from_rational(phase.end())
+                ),
+            ));
+        }
+        if let Some(c) = leg_col {
+            if fields[c] != phase.standing.name() {
+                return Err(err(
+                    n,
+                    format!(
+                        "standing_leg `{}` but phase {name} stands on {}",
+                        fields[c],
+                        phase.standing.name()
+                    ),
+                ));
+            }
+        }
+        let mut row = Vec::with_capacity(COLUMNS);
+        for (k, c) in value_cols.iter().enumerate() {
+            row.push(
+                fields[*c]
+                    .parse::<Decimal>()
+                    .map_err(|e| err(n, format!("column {}: {e}", names[k])))?,
+            );
+        }
+        out.times.push(SampleTime {
+            phase: p,
+            t: t.rational().clone(),
+            local,
+        });
+        out.values.push(row);
+    }
+    if out.times.is_empty() {
+        return Err(err(2, "no data rows".into()));
+    }
+    Ok(out)
+}
+
+fn reference_table<S: Real + Lift>(
+    input: &WalkInput,
+    times: &[SampleTime],
+    bits: u32,
+) -> Result<Table, WalkError> {
+    let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
+    let samples = evaluate_all(&plan, times)?;
+    let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
+    Ok(Table::from_samples(&samples, &names, bits))
+}
+
+/// The compare report (JSON keys: README "compare JSON").
+#[derive(Serialize)]
+pub struct CompareReport {
+    pub file: String,
+    pub against: String,
+    pub rows: usize,
+    pub tol: f64,
+    pub pass: bool,
+    pub worst: Option<ColumnDrift>,
+    pub columns: Vec<ColumnDrift>,
+}
+
+/// Compares the CSV text against the reference.
+pub fn compare(
+    text: &str,
+    path: &str,
+    input: &WalkInput,
+    against: Precision,
+    tol: f64,
+) -> Result<CompareReport, UsageError> {
+    let user = parse_csv(text, input, path)?;
+    // The user's decimals are held at ≥ 256 bits, so rounding them adds nothing visible.
+    let (bits, reference) = match against {
+        Precision::F64 => (
+            DEFAULT_PRECISION,
+            reference_table::<f64>(input, &user.times, DEFAULT_PRECISION)?,
+        ),
+        Precision::Bits(b) => {
+            let hold = b.max(DEFAULT_PRECISION);
+            (
+                hold,
+                with_precision(b, || reference_table::<Mp>(input, &user.times, hold))?,
+            )
+        }
+    };
+    let run = Table {
+        bits,
+        source_bits: bits,
+        t: reference.t.clone(),
+        phase: reference.phase.clone(),
+        rows: user
+            .values
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .map(|d| Float::with_val(bits, d.rational()))
+                    .collect()
+            })
+            .collect(),
+    };
+    let columns = column_drift(&run, &reference, None);
+    let w = worst(&columns).cloned();
+    let pass = columns.iter().all(|c| c.max_rel <= tol);
+    Ok(CompareReport {
+        file: path.to_string(),
+        against: match against {
+            Precision::F64 => "f64".into(),
+            Precision::Bits(b) => b.to_string(),
+        },
+        rows: user.times.len(),
+        tol,
+        pass,
+        worst: w,
+        columns,
+    })
+}
+
+/// Runs `impactless compare`.
+pub fn run(args: &CompareArgs) -> Result<ExitCode, UsageError> {
+    if !(args.tol.is_finite() && args.tol >= 0.0) {
+        return Err(UsageError(format!(
+            "--tol must be a finite non-negative number, got {}",
+            args.tol
+        )));
+    }
+    let input = walk_input(&args.opts)?;
+    let path = args.file.display().to_string();
+    let text = std::fs::read_to_string(&args.file)
+        .map_err(|e| UsageError(format!("cannot read `{path}`: {e}")))?;
+    let report = compare(&text, &path, &input, args.against, args.tol)?;
+    let verdict = match &report.worst {
+        Some(w) => format!(
+            "{}: worst column {} at t = {} s ({}): {:.3e} relative to its peak (tol {:.1e}, {:.1} digits)",
+            if report.pass { "AGREES" } else { "DIFFERS" },
+            w.column,
+            w.t,
+            w.phase,
+            w.max_rel,
+            report.tol,
+            w.digits
+        ),
+        None => "no columns".into(),
+    };
+    let text = if args.json {
+        serde_json::to_string_pretty(&report).expect("serializable") + "\n"
+    } else {
+        format!(
+            "# {} against the {} reference ({} rows)\n\n{}\n{}\n",
+            report.file,
+            report.against,
+            report.rows,
+            drift_markdown(&report.columns),
+            verdict
+        )
+    };
+    super::output::emit(None, text.as_bytes())?;
+    if !args.json {
+        // The verdict also goes to stderr so a script piping stdout away still sees it.
+        eprintln!("{verdict}");
+    }
+    Ok(if report.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
