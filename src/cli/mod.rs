@@ -1,10 +1,10 @@
 //! The command line: argument parsing, dispatch, and the exit-status contract
 //! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason).
 
-mod compare_cmd;
-mod drift_cmd;
+pub mod compare_cmd;
+pub mod drift_cmd;
 mod output;
-mod walk_cmd;
+pub mod walk_cmd;
 
 use crate::scalar::Decimal;
 use clap::{Args, Parser, Subcommand};

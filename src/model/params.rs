@@ -1,6 +1,7 @@
 //! Model parameters: Table 1 of the paper, plus gravity (a default; the paper gives none).
 
 use crate::scalar::{dec, Decimal, Real};
+use rug::Rational;
 
 /// The model as exact decimals (what the user wrote, or Table 1).
 ///
@@ -108,39 +109,43 @@ pub struct Model<S: Real> {
 
 impl<S: Real> Model<S> {
     /// Converts `spec` to the scalar type and forms the Appendix constants (spec/01-model.md §3).
+    ///
+    /// The derived constants (m, μ1, μ2, μ3, μ_T) are formed exactly in rationals and rounded
+    /// once, like the parameters themselves.
     pub fn new(spec: &ModelSpec) -> Self {
         let v = |d: &Decimal| S::from_decimal(d);
-        let (m1, m2, m3) = (v(&spec.m1), v(&spec.m2), v(&spec.m3));
-        let (l1, l2) = (v(&spec.l1), v(&spec.l2));
-        let (c1, c2, c3) = (v(&spec.c1), v(&spec.c2), v(&spec.c3));
-        let (m_t, c_t) = (v(&spec.m_t), v(&spec.c_t));
-        let two = S::from_int(2);
-        let mass = two * (m1.clone() + m2.clone() + m3.clone()) + m_t.clone();
-        let mu1 = m1.clone() * c1.clone() + (m2.clone() + m3.clone()) * l1.clone();
-        let mu2 = m2.clone() * c2.clone() + m3.clone() * l2.clone();
-        let mu3 = m3.clone() * c3.clone();
-        let mu_t = m_t.clone() * c_t.clone();
+        let q = |d: &Decimal| d.rational().clone();
+        let exact = |r: Rational| S::from_rational(&r);
+        let (m1, m2, m3, m_t) = (q(&spec.m1), q(&spec.m2), q(&spec.m3), q(&spec.m_t));
+        let (l1, l2, c1, c2, c3, c_t) = (
+            q(&spec.l1),
+            q(&spec.l2),
+            q(&spec.c1),
+            q(&spec.c2),
+            q(&spec.c3),
+            q(&spec.c_t),
+        );
         Model {
+            m1: v(&spec.m1),
+            m2: v(&spec.m2),
+            m3: v(&spec.m3),
             j1: v(&spec.j1),
             j2: v(&spec.j2),
             j3: v(&spec.j3),
+            l1: v(&spec.l1),
+            l2: v(&spec.l2),
+            c1: v(&spec.c1),
+            c2: v(&spec.c2),
+            c3: v(&spec.c3),
+            m_t: v(&spec.m_t),
             j_t: v(&spec.j_t),
+            c_t: v(&spec.c_t),
             g: v(&spec.g),
-            m1,
-            m2,
-            m3,
-            l1,
-            l2,
-            c1,
-            c2,
-            c3,
-            m_t,
-            c_t,
-            mass,
-            mu1,
-            mu2,
-            mu3,
-            mu_t,
+            mass: exact((Rational::from(&m1 + &m2) + &m3) * 2u32 + &m_t),
+            mu1: exact(Rational::from(&m1 * &c1) + Rational::from(&m2 + &m3) * &l1),
+            mu2: exact(Rational::from(&m2 * &c2) + Rational::from(&m3 * &l2)),
+            mu3: exact(Rational::from(&m3 * &c3)),
+            mu_t: exact(Rational::from(&m_t * &c_t)),
         }
     }
 }
