@@ -14,7 +14,7 @@ pub use kinematics::{
     ankle, body_frames, knee, leg_angles, BodyFrame, Leg, BODY_COUNT, LEG_ANGLES, TH_T, X_H, Y_H,
 };
 pub use mass_matrix::mass_matrix;
-pub use params::{Model, ModelSpec};
+pub use params::{KneeBranch, Model, ModelSpec};
 
 /// Number of generalized coordinates of the "flying" biped, n = 9.
 pub const N: usize = 9;

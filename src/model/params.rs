@@ -24,6 +24,33 @@ pub struct ModelSpec {
     pub j_t: Decimal,
     pub c_t: Decimal,
     pub g: Decimal,
+    /// Knee branch of the two-link inverse kinematics (spec/02-program-of-motion.md §2.5).
+    pub knee: KneeBranch,
+    /// Foot extent behind the ankle (ankle to heel), m: optional, used only by the
+    /// feasibility diagnostics (centre of pressure on the foot), never by the walk.
+    pub heel: Option<Decimal>,
+    /// Foot extent ahead of the ankle (ankle to toe), m: optional, diagnostics only.
+    pub toe: Option<Decimal>,
+}
+
+/// Which of the two solutions of the leg's inverse kinematics the program uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum KneeBranch {
+    /// θ1 = α + β, θ2 = α − γ (θ1 > θ2): the knee ahead of the hip–ankle line (the paper's).
+    #[default]
+    Forward,
+    /// θ1 = α − β, θ2 = α + γ (θ1 < θ2): the knee behind the hip–ankle line.
+    Backward,
+}
+
+impl KneeBranch {
+    /// `forward` or `backward` (the config-file spelling).
+    pub fn name(self) -> &'static str {
+        match self {
+            KneeBranch::Forward => "forward",
+            KneeBranch::Backward => "backward",
+        }
+    }
 }
 
 impl Default for ModelSpec {
@@ -45,6 +72,9 @@ impl Default for ModelSpec {
             j_t: dec("0.9"),
             c_t: dec("0.2"),
             g: dec("9.81"),
+            knee: KneeBranch::Forward,
+            heel: None,
+            toe: None,
         }
     }
 }
@@ -95,6 +125,8 @@ pub struct Model<S: Real> {
     pub j_t: S,
     pub c_t: S,
     pub g: S,
+    /// Knee branch of the inverse kinematics.
+    pub knee: KneeBranch,
     /// m = 2(m1 + m2 + m3) + m_T.
     pub mass: S,
     /// μ1 = m1 c1 + (m2 + m3) l1.
@@ -141,6 +173,7 @@ impl<S: Real> Model<S> {
             j_t: v(&spec.j_t),
             c_t: v(&spec.c_t),
             g: v(&spec.g),
+            knee: spec.knee,
             mass: exact((Rational::from(&m1 + &m2) + &m3) * 2u32 + &m_t),
             mu1: exact(Rational::from(&m1 * &c1) + Rational::from(&m2 + &m3) * &l1),
             mu2: exact(Rational::from(&m2 * &c2) + Rational::from(&m3 * &l2)),

@@ -1,10 +1,10 @@
 //! The nominal motion y_n(t), ẏ_n(t), ÿ_n(t) (Sec. 3, Eq. 8; spec §2.7): closed-form
-//! two-link inverse kinematics with the knee forward, then C ẏ = −∂φ/∂t and C ÿ = −c0.
+//! two-link inverse kinematics (knee forward by default, or backward), then C ẏ = −∂φ/∂t and C ÿ = −c0.
 
 use super::constraints::{constraint_jacobian, velocity_products};
 use super::trajectories::ProgramTargets;
 use crate::linalg::Lu;
-use crate::model::{Coords, Leg, Model, N, TH_T, X_H, Y_H};
+use crate::model::{Coords, KneeBranch, Leg, Model, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::fmt;
@@ -33,9 +33,11 @@ impl fmt::Display for KinematicsError {
 
 impl std::error::Error for KinematicsError {}
 
-/// Leg angles (θ1, θ2) that put the ankle of a leg hung from `hip` at `ankle`, knee forward
-/// (θ1 > θ2): with d = A − H, r = |d|, α = atan2(d_x, −d_y),
-/// θ1 = α + acos((l1² + r² − l2²)/(2 l1 r)), θ2 = α − acos((l2² + r² − l1²)/(2 l2 r)).
+/// Leg angles (θ1, θ2) that put the ankle of a leg hung from `hip` at `ankle`
+/// (spec/02-program-of-motion.md §2.5): with d = A − H, r = |d|, α = atan2(d_x, −d_y),
+/// β = acos((l1² + r² − l2²)/(2 l1 r)), γ = acos((l2² + r² − l1²)/(2 l2 r)),
+/// knee forward (θ1 > θ2, the default): θ1 = α + β, θ2 = α − γ;
+/// knee backward (`model.knee`, θ1 < θ2): θ1 = α − β, θ2 = α + γ.
 pub fn inverse_kinematics<S: Real>(
     model: &Model<S>,
     hip: &Vector2<S>,
@@ -59,7 +61,10 @@ pub fn inverse_kinematics<S: Real>(
     let alpha = d.x.atan2(&(-d.y.clone()));
     let beta = ((l1.sq() + r2.clone() - l2.sq()) / (two.clone() * l1.clone() * r.clone())).acos();
     let gamma = ((l2.sq() + r2 - l1.sq()) / (two * l2.clone() * r)).acos();
-    Ok((alpha.clone() + beta, alpha - gamma))
+    Ok(match model.knee {
+        KneeBranch::Forward => (alpha.clone() + beta, alpha - gamma),
+        KneeBranch::Backward => (alpha.clone() - beta, alpha + gamma),
+    })
 }
 
 /// y_n, ẏ_n, ÿ_n at one instant.
