@@ -1,0 +1,246 @@
+//! Certification of the inverse dynamics: τ_n (Eq. 9), λ_c (Eq. 6, erratum E6) and the force
+//! program λ_bn (Eq. 19) along the default walk.
+//!
+//! Spec: spec/03-inverse-dynamics.md (constrained equations, projection, τ_n, λ_c, λ_bn,
+//! static check, forward dynamics); spec/01-model.md §1.8 for the model used as reference.
+//!
+//! Independent references:
+//! * the full constrained equation of motion M ÿ = h + Bᵀτ + C_cᵀλ_c + C_bᵀλ_b with M, h and
+//!   the constraint Jacobians from the body kinematics of `tests/common` (not `src/model`),
+//!   in f64 along the whole walk and in MPFR at 256 bits at 9 instants per phase;
+//! * the constrained forward dynamics (saddle-point system solved by nalgebra's dense LU in
+//!   f64), fed with τ_n (and λ_bn), which must give back ÿ_n and the walk's reactions;
+//! * the statics of the start pose (F_Ly = m g, τ_R3 = m3 g c3).
+
+mod common;
+
+use common::*;
+use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, N};
+use impactless::program::{GaitSpec, PhaseKind};
+use impactless::reference::{with_precision, Mp};
+use impactless::walk::{State, WalkPlan};
+use impactless::Real;
+use nalgebra::{DMatrix, DVector, SMatrix, Vector3};
+use rug::Rational;
+
+/// Leg constraint rows [J_v(ankle); e_θ3] (3×9) and their velocity-product part
+/// [J̇_v ẏ; 0] (the c0 of a fixed foot), from the own ankle kinematics.
+fn foot_constraint<S: Real>(
+    model: &Model<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    leg: Leg,
+) -> (SMatrix<S, 3, N>, Vector3<S>) {
+    let [c1, c2, c3] = cols(leg);
+    let (_, jv, bias) = leg_point(y, yd, &[(c1, model.l1.clone()), (c2, model.l2.clone())]);
+    let mut c = SMatrix::<S, 3, N>::zeros();
+    c.fixed_rows_mut::<2>(0).copy_from(&jv);
+    c[(2, c3)] = S::one();
+    (c, Vector3::new(bias.x.clone(), bias.y.clone(), S::zero()))
+}
+
+/// Relative residual of M ÿ = h + Bᵀτ + Σ_legs C_iᵀ λ_i with the body-Jacobian M, h.
+fn equation_of_motion_residual<S: Real>(model: &Model<S>, st: &State<S>) -> f64 {
+    let m = &st.motion;
+    let bd = bodies(model, &m.y, &m.yd);
+    let mass = mass_matrix_from_bodies(&bd);
+    let h = forces_from_bodies(model, &bd);
+    let inertia = mass * m.ydd.clone();
+    let torque = input_matrix::<S>().transpose() * st.tau.clone();
+    let mut reaction = Coords::<S>::zeros();
+    for leg in [Leg::R, Leg::L] {
+        let (c, _) = foot_constraint(model, &m.y, &m.yd, leg);
+        reaction += c.transpose() * st.reactions[leg.index()].clone();
+    }
+    let res = inertia.clone() - h.clone() - torque.clone() - reaction.clone();
+    let scale = [amax(&inertia), amax(&h), amax(&torque), amax(&reaction)]
+        .into_iter()
+        .fold(0.0, f64::max);
+    amax(&res) / scale
+}
+
+#[test]
+fn reaction_eq6_matches_full_equation_of_motion() {
+    let (plan, samples) = default_walk();
+    let worst = samples
+        .iter()
+        .map(|s| equation_of_motion_residual(&plan.model, &s.state))
+        .fold(0.0, f64::max);
+    eprintln!("equation of motion with τ_n, λ (f64), relative residual: {worst:.3e}");
+    // τ, λ come from 6×6 and 3×3 solves and M⁻¹ (κ₂(M) ≤ 5.6e3 on the walk): the residual
+    // is bounded by ~κ ε ≈ 1e-12 of the largest term (m g ≈ 303 N) and is in practice a few
+    // tens of ε; 1e-13 sits between.
+    assert!(worst <= 1e-13, "relative residual {worst:e}");
+}
+
+#[test]
+fn reaction_eq6_matches_full_equation_of_motion_in_mpfr() {
+    let gait = GaitSpec::default();
+    let worst = with_precision(256, || {
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
+        let mut worst = 0.0f64;
+        for (i, phase) in plan.timeline.phases.iter().enumerate() {
+            for k in 0..=8 {
+                let t =
+                    Mp::from_rational(&Rational::from(&phase.duration * Rational::from((k, 8))));
+                let st = plan.state(i, &t).unwrap();
+                worst = worst.max(equation_of_motion_residual(&plan.model, &st));
+            }
+        }
+        worst
+    });
+    eprintln!("equation of motion with τ_n, λ (MPFR 256), relative residual: {worst:.3e}");
+    // ε = 2^-255 ≈ 1.7e-77; the same solves as in f64 (a few hundred ε) plus 10^4 margin.
+    assert!(worst <= 1e-70, "relative residual {worst:e}");
+}
+
+/// Solves the constrained forward dynamics
+/// [[M, −C_1ᵀ, …], [C_1, 0, …], …] [ÿ; λ_1; …] = [f; −c_10; …] (dense LU, f64).
+fn forward_dynamics(
+    mass: &SMatrix<f64, N, N>,
+    force: &Coords<f64>,
+    constraints: &[(SMatrix<f64, 3, N>, Vector3<f64>)],
+) -> (Coords<f64>, Vec<Vector3<f64>>) {
+    let n = N + 3 * constraints.len();
+    let mut a = DMatrix::<f64>::zeros(n, n);
+    let mut b = DVector::<f64>::zeros(n);
+    a.view_mut((0, 0), (N, N)).copy_from(mass);
+    b.rows_mut(0, N).copy_from(force);
+    for (j, (c, c0)) in constraints.iter().enumerate() {
+        let r = N + 3 * j;
+        a.view_mut((0, r), (N, 3)).copy_from(&(-c.transpose()));
+        a.view_mut((r, 0), (3, N)).copy_from(c);
+        b.rows_mut(r, 3).copy_from(&(-c0));
+    }
+    let x = a.lu().solve(&b).expect("saddle-point matrix is regular");
+    let ydd = Coords::<f64>::from_fn(|i, _| x[i]);
+    let lambdas = (0..constraints.len())
+        .map(|j| Vector3::new(x[N + 3 * j], x[N + 3 * j + 1], x[N + 3 * j + 2]))
+        .collect();
+    (ydd, lambdas)
+}
+
+#[test]
+fn inverse_then_forward_dynamics_round_trip() {
+    let (plan, samples) = default_walk();
+    let b_t = input_matrix::<f64>().transpose();
+    let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
+    let l_peak = peak(samples, |s| {
+        s.state.reactions[0].amax().max(s.state.reactions[1].amax())
+    });
+    let (mut wa, mut wl, mut wb) = (0.0f64, 0.0f64, 0.0f64);
+    for s in samples {
+        let st = &s.state;
+        let m = &st.motion;
+        let prog = &plan.programs[s.phase];
+        let (standing, other) = (prog.standing, prog.standing.other());
+        let bd = bodies(&plan.model, &m.y, &m.yd);
+        let mass = mass_matrix_from_bodies(&bd);
+        let force = forces_from_bodies(&plan.model, &bd) + b_t * st.tau;
+        let cc = foot_constraint(&plan.model, &m.y, &m.yd, standing);
+        let (ydd, lam) = if prog.kind == PhaseKind::Double {
+            // Both feet fixed: the managed leg's reaction is an unknown too, and must come
+            // out as the force program λ_bn that τ_n was designed for.
+            let cb = foot_constraint(&plan.model, &m.y, &m.yd, other);
+            let (ydd, lam) = forward_dynamics(&mass, &force, &[cc.clone(), cb.clone()]);
+            wl = wl.max((lam[1] - st.reactions[other.index()]).amax());
+            // Variant: λ_bn applied as a known force on the managed foot, only the standing
+            // foot constrained: the managed ankle must then stay put (C_b ÿ + c_b0 = 0).
+            let f2 = force + cb.0.transpose() * st.reactions[other.index()];
+            let (ydd2, lam2) = forward_dynamics(&mass, &f2, &[cc.clone()]);
+            wa = wa.max((ydd2 - m.ydd).amax());
+            wl = wl.max((lam2[0] - st.reactions[standing.index()]).amax());
+            wb = wb.max((cb.0 * ydd2 + cb.1).amax());
+            (ydd, lam)
+        } else {
+            forward_dynamics(&mass, &force, &[cc.clone()])
+        };
+        wa = wa.max((ydd - m.ydd).amax());
+        wl = wl.max((lam[0] - st.reactions[standing.index()]).amax());
+    }
+    eprintln!(
+        "round trip: |ÿ − ÿ_n| ≤ {wa:.3e} (peak {a_peak:.3}), |λ − λ_walk| ≤ {wl:.3e} N (peak {l_peak:.3}), managed ankle acceleration {wb:.3e}"
+    );
+    // The saddle-point matrices have κ₂ ≤ 6e3 on the walk (measured: 5.6e3 SS, 2.2e2 DS):
+    // κ ε ≈ 1.3e-12; 1e-10 of the peaks leaves ~100× margin and is far below any
+    // modelling error.
+    assert!(wa <= 1e-10 * a_peak, "ÿ deviates {wa:e}");
+    assert!(wl <= 1e-10 * l_peak, "λ deviates {wl:e}");
+    assert!(wb <= 1e-10 * a_peak, "managed ankle accelerates {wb:e}");
+}
+
+#[test]
+fn static_equilibrium_at_start() {
+    let (plan, samples) = default_walk();
+    let s0 = &samples[0];
+    assert_eq!(s0.t, 0.0);
+    assert_eq!(s0.phase, 0);
+    assert_eq!(plan.programs[0].standing, Leg::L);
+    let st = &s0.state;
+    let p = &plan.model;
+    // At rest: every program rate and acceleration is an exact zero at t = 0 (x_first, the
+    // swing polynomials), so ẏ_n and ÿ_n are exact zeros.
+    assert_eq!(st.motion.yd.amax(), 0.0, "ẏ(0) = {}", st.motion.yd);
+    assert_eq!(st.motion.ydd.amax(), 0.0, "ÿ(0) = {}", st.motion.ydd);
+    let mg = 303.129;
+    let m3gc3 = 0.5 * 9.81 * 0.05;
+    let l = st.reactions[Leg::L.index()];
+    let r = st.reactions[Leg::R.index()];
+    let tau_r3 = st.tau[2];
+    eprintln!(
+        "t = 0: F_Ly = {} N (m g = {mg}), F_Lx = {:e}, λ_R = {r:?}, τ_R3 = {tau_r3} (m3 g c3 = {m3gc3})",
+        l[1], l[0]
+    );
+    // λ from the 3×3 Schur complement C_c M⁻¹ C_cᵀ (κ₂ ≤ 8e2 on the walk) after M⁻¹
+    // (κ₂ ≤ 5.6e3): κ ε ≈ 1e-12 relative.
+    assert!((l[1] - mg).abs() <= 1e-12 * mg, "F_Ly = {}", l[1]);
+    assert!(l[0].abs() <= 1e-12 * mg, "F_Lx = {}", l[0]);
+    // The swing leg carries no reaction by construction: exact zeros.
+    assert_eq!(r, Vector3::zeros());
+    // τ_R3 holds the flat R foot (CoM c3 ahead of the ankle) against gravity: 6×6 solve of
+    // Eq. (9) with a constant D_c Bᵀ, ~1e-13 relative.
+    assert!((tau_r3 - m3gc3).abs() <= 1e-12 * m3gc3, "τ_R3 = {tau_r3}");
+    // Same statics independently of the values above: m g = 2(m1+m2+m3) + m_T times g.
+    let m_total = 2.0 * (p.m1 + p.m2 + p.m3) + p.m_t;
+    assert!((m_total * p.g - mg).abs() <= 1e-13 * mg);
+}
+
+#[test]
+fn managed_leg_reaction_vanishes_at_liftoff() {
+    let (plan, samples) = default_walk();
+    let l_peak = peak(samples, |s| {
+        s.state.reactions[0].amax().max(s.state.reactions[1].amax())
+    });
+    let mut landing = 0.0f64;
+    let mut count = 0;
+    for (i, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Double {
+            continue;
+        }
+        count += 1;
+        let managed = phase.managed().unwrap();
+        let prog = &plan.programs[i];
+        let end = plan.state(i, &prog.duration).unwrap();
+        // Eq. (19): (λ_b0/2)(1 + cos(π t*/T_d)) at t* = T_d: t*/T_d = 1 exactly and cos π = −1
+        // in f64, so the reaction of the leg about to lift off is an exact zero.
+        assert_eq!(
+            end.reactions[managed.index()],
+            Vector3::zeros(),
+            "{phase}: managed leg reaction at lift-off"
+        );
+        let start = plan.state(i, &0.0).unwrap();
+        // At t* = 0 the managed leg carries λ_b0 exactly (cos 0 = 1) …
+        assert_eq!(
+            start.reactions[managed.index()],
+            plan.lambda_b0[i].unwrap(),
+            "{phase}: λ_b(0) = λ_b0"
+        );
+        // … and the landing (standing) leg, which had no reaction as a swing leg, none yet.
+        landing = landing.max(start.reactions[phase.standing.index()].amax());
+    }
+    assert_eq!(count, 5);
+    eprintln!("landing leg reaction at touchdown: {landing:.3e} N (peak {l_peak:.3} N)");
+    // λ_c(0) from Eq. (6) with λ_b = λ_b0: cancellation of O(m g) terms through M⁻¹ and the
+    // Schur complement (κ₂ ≤ 5.6e3, 8e2): κ ε ≈ 1e-12 of the peak reaction.
+    assert!(landing <= 1e-12 * l_peak, "landing reaction {landing:e}");
+}

@@ -1,0 +1,283 @@
+//! Certification of the program of motion and the nominal motion (Eqs. 2, 8, 14–18).
+//!
+//! Spec: spec/02-program-of-motion.md §2.1–2.2 (φ, C), §2.4 (Eq. 8, c0), §2.5 (inverse
+//! kinematics), §2.6–2.8 (hip and swing-ankle programs).
+//!
+//! Independent references:
+//! * the ankle kinematics of `tests/common` (A = H + l1 e(θ1) + l2 e(θ2), its Jacobian and
+//!   J̇ẏ written from the positions alone) for C, Ċẏ, and for φ, φ̇, φ̈ along the walk;
+//! * central finite differences of y_n(t) computed in MPFR at 256 bits with step h = 1e-20
+//!   (truncation ~h² ≈ 1e-40, roundoff ~1e-77/h² ≈ 1e-37) for ẏ_n and ÿ_n: the check that c0
+//!   contains Ċẏ and the program accelerations (errata E9).
+
+mod common;
+
+use common::*;
+use impactless::model::{Coords, Leg, Model, ModelSpec, N};
+use impactless::program::{
+    constraint_jacobian, constraint_residual, nominal_motion, program_targets, velocity_products,
+    GaitSpec, PhaseKind, PhaseProgram, Timeline,
+};
+use impactless::reference::{with_precision, Mp};
+use impactless::walk::WalkPlan;
+use impactless::Real;
+use proptest::prelude::*;
+use rug::Rational;
+
+#[test]
+fn constraint_jacobian_matches_ankle_kinematics() {
+    let p = ModelSpec::default().to_model::<f64>();
+    for_all(
+        "C, Ċẏ vs ankle kinematics",
+        64,
+        arb_state(),
+        |(y, yd)| {
+            let (y, yd) = (lift_vec::<f64>(&y), lift_vec::<f64>(&yd));
+            let c = constraint_jacobian(&p, &y);
+            let cdyd = velocity_products(&p, &y, &yd);
+            let mut want = nalgebra::SMatrix::<f64, N, N>::zeros();
+            let mut want_bias = Coords::<f64>::zeros();
+            // Rows (a): x_H, y_H, θ_T.
+            want[(0, XH)] = 1.0;
+            want[(1, YH)] = 1.0;
+            want[(2, TH_T)] = 1.0;
+            for (k, leg) in [Leg::R, Leg::L].into_iter().enumerate() {
+                let [c1, c2, c3] = cols(leg);
+                let (_, jv, bias) = leg_point(&y, &yd, &[(c1, p.l1), (c2, p.l2)]);
+                let r = 3 + 3 * k;
+                want.fixed_rows_mut::<2>(r).copy_from(&jv);
+                want[(r + 2, c3)] = 1.0;
+                want_bias[r] = bias.x;
+                want_bias[r + 1] = bias.y;
+            }
+            let dc = (c - want).amax();
+            let db = (cdyd - want_bias).amax();
+            // Same products l cos θ, l sin θ on both sides: a couple of ulps of ≤ 0.35.
+            prop_assert!(dc <= 2.0 * f64::EPSILON, "C deviates {dc:e}");
+            // l θ̇² (≤ 0.35·25) summed over two links: a few ulps of ~20.
+            prop_assert!(db <= 1e-14, "Ċẏ deviates {db:e}");
+            Ok(dc.max(db))
+        },
+    );
+}
+
+/// φ, φ̇, φ̈ at one sample, from the ankle kinematics of tests/common and the program targets.
+/// Returns (|φ|∞, |φ̇|∞, |φ̈|∞, |C ẏ + ∂φ/∂t|∞).
+fn constraint_violation<S: Real>(
+    model: &Model<S>,
+    prog: &PhaseProgram<S>,
+    t_local: &S,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    ydd: &Coords<S>,
+) -> [f64; 4] {
+    let tg = program_targets(prog, t_local);
+    let phi = amax(&constraint_residual(model, y, &tg));
+    let mut vel = vec![
+        yd[XH].clone() - tg.hip_x.vel.clone(),
+        yd[YH].clone(),
+        yd[TH_T].clone(),
+    ];
+    let mut acc = vec![
+        ydd[XH].clone() - tg.hip_x.acc.clone(),
+        ydd[YH].clone(),
+        ydd[TH_T].clone(),
+    ];
+    let mut pos = vec![
+        y[XH].clone() - tg.hip_x.pos.clone(),
+        y[YH].clone() - tg.hip_y.clone(),
+        y[TH_T].clone(),
+    ];
+    // −∂φ/∂t in constraint-row order (rows a, R leg, L leg).
+    let mut rates = Coords::<S>::zeros();
+    rates[0] = tg.hip_x.vel.clone();
+    for (k, leg) in [Leg::R, Leg::L].into_iter().enumerate() {
+        let (a, v, ac) = ankle_motion(model, y, yd, ydd, leg);
+        let t = &tg.ankle[k];
+        pos.push(a.x.clone() - t.pos.x.clone());
+        pos.push(a.y.clone() - t.pos.y.clone());
+        pos.push(y[cols(leg)[2]].clone() - tg.foot_angle.clone());
+        vel.push(v.x.clone() - t.vel.x.clone());
+        vel.push(v.y.clone() - t.vel.y.clone());
+        vel.push(yd[cols(leg)[2]].clone());
+        acc.push(ac.x.clone() - t.acc.x.clone());
+        acc.push(ac.y.clone() - t.acc.y.clone());
+        acc.push(ydd[cols(leg)[2]].clone());
+        rates[3 + 3 * k] = t.vel.x.clone();
+        rates[4 + 3 * k] = t.vel.y.clone();
+    }
+    let m = |v: &Vec<S>| v.iter().map(|x| x.to_f64().abs()).fold(0.0, f64::max);
+    let phid = amax(&(constraint_jacobian(model, y) * yd.clone() - rates));
+    [phi.max(m(&pos)), m(&vel), m(&acc), phid]
+}
+
+#[test]
+fn constraints_vanish_along_default_walk() {
+    let (plan, samples) = default_walk();
+    let v_peak = peak(samples, |s| s.state.motion.yd.amax());
+    let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
+    let mut worst = [0.0f64; 4];
+    for s in samples {
+        let m = &s.state.motion;
+        let d = constraint_violation(
+            &plan.model,
+            &plan.programs[s.phase],
+            &s.t_local,
+            &m.y,
+            &m.yd,
+            &m.ydd,
+        );
+        for k in 0..4 {
+            worst[k] = worst[k].max(d[k]);
+        }
+    }
+    eprintln!(
+        "along the walk: |φ| ≤ {:.3e} m, |φ̇| ≤ {:.3e} m/s, |φ̈| ≤ {:.3e} m/s², |Cẏ + ∂φ/∂t| ≤ {:.3e} (peaks |ẏ| {v_peak:.3}, |ÿ| {a_peak:.3})",
+        worst[0], worst[1], worst[2], worst[3]
+    );
+    // y_n is closed-form IK in f64 with acos arguments ≤ 0.88 (no ill-conditioning): the
+    // ankle position is reproduced to a few ulps of the 1.6 m coordinates.
+    assert!(worst[0] <= 1e-14, "φ = {:e}", worst[0]);
+    // ẏ_n solves C ẏ = −∂φ/∂t with κ₂(C) ≤ 14 on the walk: a few ulps of the peak rate.
+    assert!(worst[1] <= 1e-13 * v_peak, "φ̇ = {:e}", worst[1]);
+    assert!(worst[3] <= 1e-13 * v_peak, "Cẏ + ∂φ/∂t = {:e}", worst[3]);
+    // ÿ_n from C ÿ = −c0: the same conditioning, relative to the peak acceleration. φ̈ is
+    // built here from the own ankle kinematics, so a c0 missing a term would show at O(1).
+    assert!(worst[2] <= 1e-13 * a_peak, "φ̈ = {:e}", worst[2]);
+}
+
+/// y_n(t*) of program `prog` in the scalar type.
+fn y_n<S: Real>(model: &Model<S>, prog: &PhaseProgram<S>, t: &S) -> Coords<S> {
+    nominal_motion(model, &program_targets(prog, t))
+        .expect("nominal motion")
+        .y
+}
+
+#[test]
+fn nominal_acceleration_matches_high_precision_differences() {
+    let gait = GaitSpec::default();
+    let spec = ModelSpec::default();
+    let timeline = Timeline::new(&gait);
+    let p64 = spec.to_model::<f64>();
+    let (worst_v, worst_a, worst_64) = with_precision(256, || {
+        let model = spec.to_model::<Mp>();
+        // h = 1e-20: central differences err by h²/6 |y'''| and h²/12 |y''''| (≲ 1e-36 for
+        // derivatives ≲ 1e4) plus roundoff ε|y|/h² ≈ 1.7e-77·4/1e-40 ≈ 1e-36.
+        let h = Mp::from_rational(&Rational::from((
+            1,
+            rug::Integer::from(rug::Integer::u_pow_u(10, 20)),
+        )));
+        let two = Mp::from_int(2);
+        let (mut wv, mut wa, mut w64) = (0.0f64, 0.0f64, 0.0f64);
+        for phase in &timeline.phases {
+            let prog = PhaseProgram::<Mp>::new(phase, &gait);
+            let prog64 = PhaseProgram::<f64>::new(phase, &gait);
+            // The program is polynomial in t* (analytic beyond [0, T]), so the end points
+            // t* = 0 and t* = T, where the switches happen, are included.
+            for k in 0..=8 {
+                let tq = Rational::from(&phase.duration * Rational::from((k, 8)));
+                let t = Mp::from_rational(&tq);
+                let nm = nominal_motion(&model, &program_targets(&prog, &t)).unwrap();
+                let yp = y_n(&model, &prog, &(t.clone() + h.clone()));
+                let ym = y_n(&model, &prog, &(t.clone() - h.clone()));
+                let fd_v = (yp.clone() - ym.clone()) / (two.clone() * h.clone());
+                let fd_a = (yp + ym - nm.y.clone() * two.clone()) / (h.clone() * h.clone());
+                let sv = amax(&nm.yd).max(1.0);
+                let sa = amax(&nm.ydd).max(1.0);
+                let dv = amax(&(fd_v - nm.yd.clone())) / sv;
+                let da = amax(&(fd_a - nm.ydd.clone())) / sa;
+                // 1e-30 relative (floor 1 rad/s, 1 rad/s²): six orders above the ~1e-36
+                // error budget of the differences, thirty below any missing term of c0.
+                assert!(dv <= 1e-30, "{phase} t* = {tq}: ẏ_n deviates {dv:e}");
+                assert!(da <= 1e-30, "{phase} t* = {tq}: ÿ_n deviates {da:e}");
+                wv = wv.max(dv);
+                wa = wa.max(da);
+                // The f64 nominal motion against the 256-bit one at the same instant.
+                let t64 = f64::from_rational(&tq);
+                let n64 = nominal_motion(&p64, &program_targets(&prog64, &t64)).unwrap();
+                let mp_f64 = |v: &Coords<Mp>| Coords::<f64>::from_fn(|i, _| v[i].to_f64());
+                let d64 = [
+                    (n64.y - mp_f64(&nm.y)).amax() / amax(&nm.y),
+                    (n64.yd - mp_f64(&nm.yd)).amax() / sv,
+                    (n64.ydd - mp_f64(&nm.ydd)).amax() / sa,
+                ];
+                let d64 = d64.iter().cloned().fold(0.0, f64::max);
+                // f64: IK and two 9×9 solves with κ₂(C) ≤ 14: ~100 ε is 2e-14.
+                assert!(
+                    d64 <= 2e-14,
+                    "{phase} t* = {tq}: f64 nominal deviates {d64:e}"
+                );
+                w64 = w64.max(d64);
+            }
+        }
+        (wv, wa, w64)
+    });
+    eprintln!(
+        "finite differences (MPFR 256, h = 1e-20): ẏ_n {worst_v:.3e}, ÿ_n {worst_a:.3e} relative; f64 vs MPFR nominal {worst_64:.3e}"
+    );
+}
+
+/// Swing-ankle (b1) state at lift-off (t* = 0) and touchdown (t* = T) of every SS phase:
+/// (position error vs footprint, |velocity|, |acceleration|) from the own ankle kinematics.
+fn swing_ends<S: Real>(plan: &WalkPlan<S>, gait: &GaitSpec) -> [f64; 3] {
+    let stride = Rational::from(2 * gait.s.rational());
+    let mut worst = [0.0f64; 3];
+    for (i, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Single {
+            continue;
+        }
+        let leg = phase.swing().unwrap();
+        let lift = phase.ankles[leg.index()].clone();
+        let land = Rational::from(&lift + &stride);
+        for (t, x) in [(S::zero(), lift), (plan.programs[i].duration.clone(), land)] {
+            let st = plan.state(i, &t).unwrap();
+            let m = &st.motion;
+            let (a, v, ac) = ankle_motion(&plan.model, &m.y, &m.yd, &m.ydd, leg);
+            let c3 = cols(leg)[2];
+            let dx = (a.x.clone() - S::from_rational(&x)).to_f64().abs();
+            let pos = dx.max(a.y.to_f64().abs());
+            let vel =
+                v.x.to_f64()
+                    .abs()
+                    .max(v.y.to_f64().abs())
+                    .max(m.yd[c3].to_f64().abs());
+            let acc =
+                ac.x.to_f64()
+                    .abs()
+                    .max(ac.y.to_f64().abs())
+                    .max(m.ydd[c3].to_f64().abs());
+            worst = [worst[0].max(pos), worst[1].max(vel), worst[2].max(acc)];
+        }
+    }
+    worst
+}
+
+#[test]
+fn swing_ankle_at_rest_at_liftoff_and_touchdown() {
+    let gait = GaitSpec::default();
+    let (plan, samples) = default_walk();
+    let w = swing_ends(plan, &gait);
+    let v_peak = peak(samples, |s| s.state.motion.yd.amax());
+    let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
+    eprintln!(
+        "swing ankle at lift-off/touchdown, f64: position {:.3e} m, velocity {:.3e} m/s, acceleration {:.3e} m/s²",
+        w[0], w[1], w[2]
+    );
+    // The program's end values are exact zeros; what is left is the rounding of J_v ẏ and
+    // J_v ÿ + J̇ẏ (entries ≤ 0.35 times the peak rates): a few ulps of the peaks.
+    assert!(w[0] <= 1e-14, "position {:e}", w[0]);
+    assert!(w[1] <= 1e-14 * v_peak.max(1.0), "velocity {:e}", w[1]);
+    assert!(w[2] <= 1e-14 * a_peak.max(1.0), "acceleration {:e}", w[2]);
+    let wm = with_precision(256, || {
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
+        swing_ends(&plan, &gait)
+    });
+    eprintln!(
+        "swing ankle at lift-off/touchdown, MPFR 256: position {:.3e}, velocity {:.3e}, acceleration {:.3e}",
+        wm[0], wm[1], wm[2]
+    );
+    // In 256-bit arithmetic the zeros are exact up to roundoff ~1e-77 of O(10) quantities.
+    for v in wm {
+        assert!(v <= 1e-70, "MPFR swing end {v:e}");
+    }
+}
