@@ -1,0 +1,98 @@
+//! Certification that the per-sample f64 evaluation of the walk allocates nothing (issue 2,
+//! "Done when": fixed-size nalgebra matrices throughout).
+//!
+//! Spec: spec/04-numerics.md (generic LU on fixed-size matrices); spec/03-inverse-dynamics.md
+//! §5 (one sample = Eqs. 8, 9, 6, 19).
+//!
+//! Independent reference: a counting global allocator installed by this test binary
+//! (wrapping `std::alloc::System`), which counts only on a thread that has switched counting
+//! on, so the test harness's own threads and output do not interfere.
+
+use impactless::model::ModelSpec;
+use impactless::program::GaitSpec;
+use impactless::walk::{evaluate, WalkPlan};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::hint::black_box;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+thread_local! {
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
+fn note() {
+    // `try_with`: during thread teardown the flag may be gone; then we are not counting.
+    if COUNTING.try_with(Cell::get).unwrap_or(false) {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+    }
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        note();
+        System.alloc(layout)
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        note();
+        System.alloc_zeroed(layout)
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        note();
+        System.realloc(ptr, layout, new_size)
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
+    let r = black_box(f());
+    COUNTING.with(|c| c.set(false));
+    (ALLOCATIONS.load(Ordering::Relaxed) - before, r)
+}
+
+#[test]
+fn allocation_counter_sees_allocations() {
+    // The check below is only meaningful if the counter counts: a Vec must register.
+    let (n, v) = allocations_in(|| vec![1.0f64; 16]);
+    assert_eq!(v.len(), 16);
+    assert!(n >= 1, "counting allocator saw {n} allocations for a Vec");
+}
+
+#[test]
+fn per_sample_f64_evaluation_allocates_nothing() {
+    // The plan (timeline, per-phase constants, λ_b0) is built once, outside the count.
+    let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+    let mut total = 0;
+    let mut evaluated = 0;
+    for (i, prog) in plan.programs.iter().enumerate() {
+        let lambda_b0 = plan.lambda_b0[i].as_ref();
+        for k in 0..=4 {
+            let t = prog.duration * f64::from(k) / 4.0;
+            let (n, state) = allocations_in(|| evaluate::<f64>(&plan.model, prog, lambda_b0, &t));
+            let state = state.expect("sample evaluates");
+            black_box(&state);
+            assert_eq!(n, 0, "phase {i}, t* = {t}: evaluate allocated {n} times");
+            // The same through WalkPlan::state (what the walk's samples use).
+            let (n, state) = allocations_in(|| plan.state(i, &t));
+            black_box(&state.expect("sample evaluates"));
+            assert_eq!(
+                n, 0,
+                "phase {i}, t* = {t}: WalkPlan::state allocated {n} times"
+            );
+            total += n;
+            evaluated += 1;
+        }
+    }
+    eprintln!("{evaluated} samples evaluated, {total} allocations");
+}
