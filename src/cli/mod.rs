@@ -2,6 +2,7 @@
 //! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason).
 
 pub mod compare_cmd;
+mod config_cmd;
 pub mod drift_cmd;
 mod output;
 pub mod walk_cmd;
@@ -26,10 +27,21 @@ pub struct Cli {
 pub enum Command {
     /// The nominal impactless walk: y, ẏ, ÿ, τ_n (Eq. 9) and ground reactions (Eqs. 6, 19) as CSV.
     Walk(WalkArgs),
+    /// Configuration files: `config --default` prints the default file, commented, with units.
+    Config(config_cmd::ConfigArgs),
     /// Precision-drift report: f64 against the MPFR reference, column by column.
     Drift(DriftArgs),
     /// Certify a CSV from another implementation against this reference (exit 0 agree, 1 not).
     Compare(CompareArgs),
+    /// Print a golden file's text (256-bit reference, 30 digits) for the compiled-in defaults.
+    Golden(GoldenArgs),
+}
+
+/// `impactless golden`.
+#[derive(Args, Debug)]
+pub struct GoldenArgs {
+    /// default-walk, shortest-walk, long-walk, summary, model-matrices or errata.
+    pub name: String,
 }
 
 /// `impactless drift`.
@@ -94,6 +106,13 @@ pub struct WalkOptions {
     /// Sampling interval in seconds (an exact decimal) [default: 0.01].
     #[arg(long, value_name = "SECONDS")]
     pub dt: Option<Decimal>,
+    /// Read the model, gait and output settings from a TOML file (`impactless config
+    /// --default` prints one); --steps and --dt override it.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Refuse walks with more rows than this (a resource limit) [default: 5000000].
+    #[arg(long, value_name = "ROWS")]
+    pub max_rows: Option<u64>,
 }
 
 /// `impactless walk`.
@@ -110,6 +129,10 @@ pub struct WalkArgs {
     /// Print the per-phase summary table instead of the CSV.
     #[arg(long)]
     pub summary: bool,
+    /// Print the ground-feasibility report (F_y >= 0, friction, centre of pressure) instead
+    /// of the CSV.
+    #[arg(long, conflicts_with = "summary")]
+    pub feasibility: bool,
 }
 
 /// An error the user can act on: printed on one line, exit status 2.
@@ -126,6 +149,25 @@ impl<E: std::error::Error> From<E> for UsageError {
     fn from(e: E) -> Self {
         UsageError(e.to_string())
     }
+}
+
+fn golden_cmd(args: &GoldenArgs) -> Result<ExitCode, UsageError> {
+    use crate::report::golden::{render, Golden};
+    let golden = Golden::from_name(&args.name).ok_or_else(|| {
+        let names: Vec<&str> = Golden::ALL.iter().map(|g| g.name()).collect();
+        UsageError(format!(
+            "no golden `{}`; the goldens are {}",
+            args.name,
+            names.join(", ")
+        ))
+    })?;
+    let text = render(
+        golden,
+        &crate::model::ModelSpec::default(),
+        &crate::program::GaitSpec::default(),
+    )?;
+    output::emit(None, text.as_bytes())?;
+    Ok(ExitCode::SUCCESS)
 }
 
 /// Parses `args` and runs the command; returns the process exit status.
@@ -156,13 +198,18 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     };
     let result = match cli.command {
         Command::Walk(args) => walk_cmd::run(&args),
+        Command::Config(args) => config_cmd::run(&args),
         Command::Drift(args) => drift_cmd::run(&args),
         Command::Compare(args) => compare_cmd::run(&args),
+        Command::Golden(args) => golden_cmd(&args),
     };
     match result {
         Ok(code) => code,
         Err(e) => {
-            eprintln!("impactless: error: {}", e.0.replace('\n', "; "));
+            // One line per problem (validation reports all of them).
+            for line in e.0.lines().filter(|l| !l.trim().is_empty()) {
+                eprintln!("impactless: error: {line}");
+            }
             ExitCode::from(2)
         }
     }

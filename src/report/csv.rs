@@ -25,18 +25,28 @@ pub fn csv_header() -> String {
     cols.join(",")
 }
 
-/// Writes the header and one row per sample.
+/// Writes the header and one row per sample, each number in its loss-free text.
 pub fn write_csv<S: Real>(
     out: &mut dyn Write,
     plan: &WalkPlan<S>,
     samples: &[Sample<S>],
+) -> io::Result<()> {
+    write_csv_with(out, plan, samples, &S::to_text)
+}
+
+/// As [`write_csv`], with numbers printed by `text` (goldens print 30 digits).
+pub fn write_csv_with<S: Real>(
+    out: &mut dyn Write,
+    plan: &WalkPlan<S>,
+    samples: &[Sample<S>],
+    text: &dyn Fn(&S) -> String,
 ) -> io::Result<()> {
     writeln!(out, "{}", csv_header())?;
     let mut line = String::with_capacity(1024);
     for s in samples {
         line.clear();
         let phase = &plan.timeline.phases[s.phase];
-        line.push_str(&s.t.to_text());
+        line.push_str(&text(&s.t));
         line.push(',');
         line.push_str(&phase.name());
         line.push(',');
@@ -51,7 +61,7 @@ pub fn write_csv<S: Real>(
                 .chain(s.state.reactions[1].iter());
         for v in values {
             line.push(',');
-            line.push_str(&v.to_text());
+            line.push_str(&text(v));
         }
         writeln!(out, "{line}")?;
     }

@@ -1,0 +1,465 @@
+//! Golden files (issue 4; README "Goldens"): exact snapshots of the reference (MPFR, 256 bits,
+//! 30 significant digits), each with a header naming the parameters it was made with, their
+//! fingerprint, and the commands that regenerate and update it.
+//!
+//! MPFR is correctly rounded, so these texts are the same on every platform: the reference
+//! run must reproduce them character for character.
+
+use super::csv::write_csv_with;
+use super::summary::{phase_summaries, write_summary};
+use crate::model::{forces, forces_printed_appendix, mass_matrix, Coords, Leg, ModelSpec};
+use crate::program::{complement, velocity_products, GaitSpec};
+use crate::reference::{with_precision, Mp};
+use crate::scalar::{dec, Real};
+use crate::walk::{nominal_walk, WalkError, WalkPlan};
+use rug::Rational;
+use sha2::{Digest, Sha256};
+use std::fmt::Write as _;
+
+/// Precision the goldens are computed in.
+pub const GOLDEN_BITS: u32 = 256;
+/// Significant digits printed in goldens (the f64 comparison needs ~16; 30 leaves room to see
+/// a change far below f64's resolution while keeping files small).
+pub const GOLDEN_DIGITS: usize = 30;
+
+/// The golden set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Golden {
+    /// K = 6, dt = 0.01.
+    DefaultWalk,
+    /// K = 2, dt = 0.01.
+    ShortestWalk,
+    /// K = 40, dt = 0.1, plus all switch rows.
+    LongWalk,
+    /// The per-phase summary of the default walk.
+    Summary,
+    /// M, h, C, D_c, c0 at fixed states.
+    ModelMatrices,
+    /// Printed (Appendix) against derived h at a fixed state.
+    Errata,
+}
+
+impl Golden {
+    pub const ALL: [Golden; 6] = [
+        Golden::DefaultWalk,
+        Golden::ShortestWalk,
+        Golden::LongWalk,
+        Golden::Summary,
+        Golden::ModelMatrices,
+        Golden::Errata,
+    ];
+
+    /// File stem under `golden/` and the argument of `impactless golden`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Golden::DefaultWalk => "default-walk",
+            Golden::ShortestWalk => "shortest-walk",
+            Golden::LongWalk => "long-walk",
+            Golden::Summary => "summary",
+            Golden::ModelMatrices => "model-matrices",
+            Golden::Errata => "errata",
+        }
+    }
+
+    /// The golden called `name`.
+    pub fn from_name(name: &str) -> Option<Golden> {
+        Golden::ALL.into_iter().find(|g| g.name() == name)
+    }
+
+    /// (steps, dt) of a walk golden.
+    fn sampling(self) -> (u32, &'static str) {
+        match self {
+            Golden::DefaultWalk | Golden::Summary | Golden::ModelMatrices | Golden::Errata => {
+                (6, "0.01")
+            }
+            Golden::ShortestWalk => (2, "0.01"),
+            Golden::LongWalk => (40, "0.1"),
+        }
+    }
+
+    /// The gait of this golden: `gait` with its steps, and its dt.
+    pub fn walk_of(self, gait: &GaitSpec) -> (GaitSpec, crate::scalar::Decimal) {
+        let (steps, dt) = self.sampling();
+        (
+            GaitSpec {
+                steps,
+                ..gait.clone()
+            },
+            dec(dt),
+        )
+    }
+}
+
+/// `key=value` lines of the parameters a golden depends on (model, gait, sampling, precision).
+pub fn parameter_lines(
+    golden: Golden,
+    model: &ModelSpec,
+    gait: &GaitSpec,
+) -> Vec<(&'static str, String)> {
+    let (gait, dt) = golden.walk_of(gait);
+    let mut m: Vec<String> = model
+        .entries()
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    m.push(format!("knee={}", model.knee.name()));
+    let mut g: Vec<String> = gait
+        .entries()
+        .iter()
+        .map(|(k, v)| format!("{k}={v}"))
+        .collect();
+    g.push(format!("steps={}", gait.steps));
+    vec![
+        ("model", m.join(" ")),
+        ("gait", g.join(" ")),
+        ("sampling", format!("dt={dt}")),
+        (
+            "precision",
+            format!("{GOLDEN_BITS} bits, {GOLDEN_DIGITS} significant digits"),
+        ),
+    ]
+}
+
+/// First 16 hex digits of SHA-256 over the parameter lines.
+pub fn fingerprint(lines: &[(&'static str, String)]) -> String {
+    let mut h = Sha256::new();
+    for (k, v) in lines {
+        h.update(format!("{k}: {v}\n").as_bytes());
+    }
+    h.finalize()
+        .iter()
+        .take(8)
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The update command printed in every golden and in every golden failure.
+pub const UPDATE_COMMAND: &str = "cargo insta test --test certify_goldens --review";
+
+fn g30(x: &Mp) -> String {
+    x.0.to_string_radix(10, Some(GOLDEN_DIGITS))
+}
+
+/// The whole golden text: header and body.
+pub fn render(golden: Golden, model: &ModelSpec, gait: &GaitSpec) -> Result<String, WalkError> {
+    let lines = parameter_lines(golden, model, gait);
+    let mut s = format!("# impactless golden: {}\n", golden.name());
+    writeln!(s, "# regenerate: impactless golden {}", golden.name()).unwrap();
+    writeln!(s, "# update: {UPDATE_COMMAND}").unwrap();
+    for (k, v) in &lines {
+        writeln!(s, "# {k}: {v}").unwrap();
+    }
+    writeln!(s, "# fingerprint: {}", fingerprint(&lines)).unwrap();
+    let body = with_precision(GOLDEN_BITS, || body(golden, model, gait))?;
+    s.push_str(&body);
+    Ok(s)
+}
+
+fn body(golden: Golden, model: &ModelSpec, gait: &GaitSpec) -> Result<String, WalkError> {
+    let (gait, dt) = golden.walk_of(gait);
+    let mut out = Vec::new();
+    match golden {
+        Golden::DefaultWalk | Golden::ShortestWalk | Golden::LongWalk => {
+            let (plan, samples) = nominal_walk::<Mp>(model, &gait, dt.rational())?;
+            write_csv_with(&mut out, &plan, &samples, &g30).expect("memory");
+        }
+        Golden::Summary => {
+            let (plan, samples) = nominal_walk::<Mp>(model, &gait, dt.rational())?;
+            write_summary(&mut out, &phase_summaries(&plan, &samples)).expect("memory");
+        }
+        Golden::ModelMatrices => return model_matrices(model, &gait),
+        Golden::Errata => return Ok(errata(model)),
+    }
+    Ok(String::from_utf8(out).expect("ASCII"))
+}
+
+/// A state off the nominal walk with every coordinate and rate non-zero (θ_T ≠ 0, θ̇_T ≠ 0),
+/// so that every term of M and h shows in the golden (on the walk θ_T = θ̇_T = 0).
+pub fn probe_state<S: Real>() -> (Coords<S>, Coords<S>) {
+    let v = |s: &str| S::from_decimal(&dec(s));
+    let y = [
+        "0.1", "0.5", "0.3", "-0.2", "1.4", "-0.1", "-0.5", "1.7", "0.15",
+    ];
+    let yd = [
+        "0.3", "-0.2", "1.1", "-0.7", "0.4", "-0.9", "0.6", "-0.3", "0.5",
+    ];
+    (
+        Coords::<S>::from_fn(|i, _| v(y[i])),
+        Coords::<S>::from_fn(|i, _| v(yd[i])),
+    )
+}
+
+fn push_matrix<const R: usize, const C: usize>(
+    s: &mut String,
+    state: &str,
+    q: &str,
+    m: &nalgebra::SMatrix<Mp, R, C>,
+) {
+    for i in 0..R {
+        for j in 0..C {
+            writeln!(s, "{state},{q},{i},{j},{}", g30(&m[(i, j)])).unwrap();
+        }
+    }
+}
+
+fn model_matrices(spec: &ModelSpec, gait: &GaitSpec) -> Result<String, WalkError> {
+    let plan = WalkPlan::<Mp>::new(spec, gait)?;
+    let model = &plan.model;
+    let mut s = String::from("state,quantity,row,col,value\n");
+    // Three nominal states: mid SS0, mid DS1, mid SS1 (times into the phase).
+    for (phase, t) in [(0usize, (3, 10)), (1, (1, 10)), (2, (3, 20))] {
+        let name = format!(
+            "{}@{}",
+            plan.timeline.phases[phase].name(),
+            crate::scalar::Decimal::from_rational(Rational::from(t))
+        );
+        let st = plan.state(phase, &Mp::from_rational(&Rational::from(t)))?;
+        let m = &st.motion;
+        push_matrix(&mut s, &name, "M", &mass_matrix(model, &m.y));
+        push_matrix(&mut s, &name, "h", &forces(model, &m.y, &m.yd));
+        push_matrix(&mut s, &name, "C", &m.c);
+        push_matrix(
+            &mut s,
+            &name,
+            "D_c",
+            &complement(model, &m.y, plan.standing(phase)),
+        );
+        push_matrix(&mut s, &name, "c0", &m.c0);
+    }
+    let (y, yd) = probe_state::<Mp>();
+    push_matrix(&mut s, "probe", "M", &mass_matrix(model, &y));
+    push_matrix(&mut s, "probe", "h", &forces(model, &y, &yd));
+    push_matrix(
+        &mut s,
+        "probe",
+        "C",
+        &crate::program::constraint_jacobian(model, &y),
+    );
+    push_matrix(&mut s, "probe", "D_c(R)", &complement(model, &y, Leg::R));
+    push_matrix(&mut s, "probe", "D_c(L)", &complement(model, &y, Leg::L));
+    push_matrix(
+        &mut s,
+        "probe",
+        "Cdot_ydot",
+        &velocity_products(model, &y, &yd),
+    );
+    Ok(s)
+}
+
+fn errata(spec: &ModelSpec) -> String {
+    let model = spec.to_model::<Mp>();
+    let (y, yd) = probe_state::<Mp>();
+    let derived = forces(&model, &y, &yd);
+    let printed = forces_printed_appendix(&model, &y, &yd);
+    let names = super::csv::COORD_NAMES;
+    let mut s = String::from("component,derived_h,printed_h,printed_minus_derived\n");
+    for i in 0..9 {
+        let d = printed[i].clone() - derived[i].clone();
+        writeln!(
+            s,
+            "h_{},{},{},{}",
+            names[i],
+            g30(&derived[i]),
+            g30(&printed[i]),
+            g30(&d)
+        )
+        .unwrap();
+    }
+    s
+}
+
+/// The `# key: value` header lines of a golden text.
+pub fn header(text: &str) -> Vec<(String, String)> {
+    text.lines()
+        .map_while(|l| l.strip_prefix("# "))
+        .filter_map(|l| {
+            l.split_once(": ")
+                .map(|(k, v)| (k.to_string(), v.to_string()))
+        })
+        .collect()
+}
+
+/// The body (everything after the `#` header) split into rows of cells: CSV, or Markdown
+/// table rows (`| a | b |`), separator rows dropped.
+fn body_rows(text: &str) -> Vec<Vec<String>> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty() && !l.starts_with("|---"))
+        .map(|l| {
+            if l.starts_with('|') {
+                l.trim_matches('|')
+                    .split('|')
+                    .map(|c| c.trim().to_string())
+                    .collect()
+            } else {
+                l.split(',').map(str::to_string).collect()
+            }
+        })
+        .collect()
+}
+
+/// The group a numeric cell belongs to, for "largest change per column group".
+fn cell_group(columns: &[String], row: &[String], col: usize) -> String {
+    if let Some(q) = columns.iter().position(|c| c == "quantity") {
+        return row.get(q).cloned().unwrap_or_default();
+    }
+    let names = super::drift::column_names();
+    match names.iter().position(|n| *n == columns[col]) {
+        Some(i) => super::drift::column_group(i).to_string(),
+        None => columns[col].clone(),
+    }
+}
+
+/// A readable account of how `new` differs from the golden `old` (both whole golden texts):
+/// which parameters changed, the largest change per column group, and the update command.
+/// `None` when they are identical.
+pub fn describe_change(name: &str, old: &str, new: &str) -> Option<String> {
+    if old.trim_end() == new.trim_end() {
+        return None;
+    }
+    let mut msg = format!("golden `{name}` does not match the reference output.\n");
+    let (ho, hn) = (header(old), header(new));
+    let value =
+        |h: &[(String, String)], k: &str| h.iter().find(|(a, _)| a == k).map(|(_, v)| v.clone());
+    if value(&ho, "fingerprint") != value(&hn, "fingerprint") {
+        msg.push_str(&format!(
+            "  fingerprint changed: {} → {}\n",
+            value(&ho, "fingerprint").unwrap_or_else(|| "(none)".into()),
+            value(&hn, "fingerprint").unwrap_or_default()
+        ));
+        for key in ["model", "gait", "sampling", "precision"] {
+            let (a, b) = (
+                value(&ho, key).unwrap_or_default(),
+                value(&hn, key).unwrap_or_default(),
+            );
+            let pairs = |s: &str| -> Vec<(String, String)> {
+                s.split(' ')
+                    .filter_map(|kv| kv.split_once('=').map(|(k, v)| (k.into(), v.into())))
+                    .collect()
+            };
+            let (pa, pb) = (pairs(&a), pairs(&b));
+            for (k, v) in &pb {
+                match pa.iter().find(|(k2, _)| k2 == k) {
+                    Some((_, old_v)) if old_v != v => {
+                        msg.push_str(&format!("  {key} parameter {k}: {old_v} → {v}\n"))
+                    }
+                    None => msg.push_str(&format!("  {key} parameter {k}: (absent) → {v}\n")),
+                    _ => {}
+                }
+            }
+            if pa.is_empty() && pb.is_empty() && a != b {
+                msg.push_str(&format!("  {key}: `{a}` → `{b}`\n"));
+            }
+        }
+    } else {
+        msg.push_str("  same parameters (fingerprint unchanged): the code changed the results.\n");
+    }
+    let (ro, rn) = (body_rows(old), body_rows(new));
+    if ro.len() != rn.len() {
+        msg.push_str(&format!(
+            "  rows: {} in the golden, {} now\n",
+            ro.len(),
+            rn.len()
+        ));
+    }
+    if let (Some(co), Some(cn)) = (ro.first(), rn.first()) {
+        if co != cn {
+            msg.push_str("  the column header differs\n");
+        } else {
+            // (group → (largest |change|, column, row label)).
+            let mut worst: Vec<(String, f64, String, String)> = Vec::new();
+            for (r, (a, b)) in ro.iter().zip(rn.iter()).enumerate().skip(1) {
+                for (c, (x, y)) in a.iter().zip(b.iter()).enumerate() {
+                    if x == y {
+                        continue;
+                    }
+                    let label = format!(
+                        "row {r} ({})",
+                        a.iter().take(2).cloned().collect::<Vec<_>>().join(", ")
+                    );
+                    let change = match (
+                        x.parse::<crate::scalar::Decimal>(),
+                        y.parse::<crate::scalar::Decimal>(),
+                    ) {
+                        (Ok(p), Ok(q)) => {
+                            (Rational::from(q.rational() - p.rational())).abs().to_f64()
+                        }
+                        _ => f64::INFINITY,
+                    };
+                    let g = cell_group(co, a, c);
+                    match worst.iter_mut().find(|w| w.0 == g) {
+                        Some(w) if change > w.1 => *w = (g, change, co[c].clone(), label),
+                        Some(_) => {}
+                        None => worst.push((g, change, co[c].clone(), label)),
+                    }
+                }
+            }
+            if !worst.is_empty() {
+                msg.push_str("  largest change per column group:\n");
+                for (g, ch, col, label) in worst {
+                    let ch = if ch.is_finite() {
+                        format!("{ch:.3e}")
+                    } else {
+                        "text changed".into()
+                    };
+                    msg.push_str(&format!("    {g}: {ch} in {col} at {label}\n"));
+                }
+            }
+        }
+    }
+    msg.push_str(&format!(
+        "  if the change is intended, review and accept it: {UPDATE_COMMAND}\n  (or regenerate the text: impactless golden {name}); the commit must say what caused it."
+    ));
+    Some(msg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn describe_change_names_the_parameter_and_the_group() {
+        let old = "# impactless golden: x\n# model: m1=5.3 m2=2.25\n# fingerprint: aa\nt,phase,x_H,tau_R1\n0,SS0,1.5,2.0\n0.1,SS0,1.6,2.5\n";
+        let new = "# impactless golden: x\n# model: m1=5.31 m2=2.25\n# fingerprint: bb\nt,phase,x_H,tau_R1\n0,SS0,1.5,2.0\n0.1,SS0,1.6,2.75\n";
+        let msg = describe_change("x", old, new).unwrap();
+        assert!(msg.contains("model parameter m1: 5.3 → 5.31"), "{msg}");
+        assert!(
+            msg.contains("tau: 2.500e-1 in tau_R1 at row 2 (0.1, SS0)"),
+            "{msg}"
+        );
+        assert!(!msg.contains("x_H"), "unchanged column reported: {msg}");
+        assert!(msg.contains(UPDATE_COMMAND));
+        assert!(describe_change("x", old, old).is_none());
+    }
+
+    #[test]
+    fn fingerprint_depends_on_every_parameter() {
+        let base = parameter_lines(
+            Golden::DefaultWalk,
+            &ModelSpec::default(),
+            &GaitSpec::default(),
+        );
+        let f0 = fingerprint(&base);
+        let mut m = ModelSpec::default();
+        m.c3 = dec("0.051");
+        assert_ne!(
+            f0,
+            fingerprint(&parameter_lines(
+                Golden::DefaultWalk,
+                &m,
+                &GaitSpec::default()
+            ))
+        );
+        let g = GaitSpec {
+            h_a: dec("0.11"),
+            ..GaitSpec::default()
+        };
+        assert_ne!(
+            f0,
+            fingerprint(&parameter_lines(
+                Golden::DefaultWalk,
+                &ModelSpec::default(),
+                &g
+            ))
+        );
+    }
+}
