@@ -153,6 +153,7 @@ fn complement_has_rank_six() {
             let sv = DMatrix::from_column_slice(6, N, d.as_slice())
                 .svd(false, false)
                 .singular_values;
+            // Numerical rank: singular values above the SVD's rounding level 1e-12 σ_max.
             let rank = sv.iter().filter(|s| **s > 1e-12 * sv.max()).count();
             prop_assert_eq!(rank, 6);
             // D_c contains I_6 in the columns (θ_c1, θ_c2, θ_o1, θ_o2, θ_o3, θ_T), so

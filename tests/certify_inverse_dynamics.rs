@@ -81,8 +81,7 @@ fn reaction_eq6_matches_full_equation_of_motion_in_mpfr() {
         let mut worst = 0.0f64;
         for (i, phase) in plan.timeline.phases.iter().enumerate() {
             for k in 0..=8 {
-                let t =
-                    Mp::from_rational(&Rational::from(&phase.duration * Rational::from((k, 8))));
+                let t = Mp::from_rational(&(&phase.duration * Rational::from((k, 8))));
                 let st = plan.state(i, &t).unwrap();
                 worst = worst.max(equation_of_motion_residual(&plan.model, &st));
             }
@@ -142,18 +141,18 @@ fn inverse_then_forward_dynamics_round_trip() {
             // Both feet fixed: the managed leg's reaction is an unknown too, and must come
             // out as the force program λ_bn that τ_n was designed for.
             let cb = foot_constraint(&plan.model, &m.y, &m.yd, other);
-            let (ydd, lam) = forward_dynamics(&mass, &force, &[cc.clone(), cb.clone()]);
+            let (ydd, lam) = forward_dynamics(&mass, &force, &[cc, cb]);
             wl = wl.max((lam[1] - st.reactions[other.index()]).amax());
             // Variant: λ_bn applied as a known force on the managed foot, only the standing
             // foot constrained: the managed ankle must then stay put (C_b ÿ + c_b0 = 0).
             let f2 = force + cb.0.transpose() * st.reactions[other.index()];
-            let (ydd2, lam2) = forward_dynamics(&mass, &f2, &[cc.clone()]);
+            let (ydd2, lam2) = forward_dynamics(&mass, &f2, &[cc]);
             wa = wa.max((ydd2 - m.ydd).amax());
             wl = wl.max((lam2[0] - st.reactions[standing.index()]).amax());
             wb = wb.max((cb.0 * ydd2 + cb.1).amax());
             (ydd, lam)
         } else {
-            forward_dynamics(&mass, &force, &[cc.clone()])
+            forward_dynamics(&mass, &force, &[cc])
         };
         wa = wa.max((ydd - m.ydd).amax());
         wl = wl.max((lam[0] - st.reactions[standing.index()]).amax());
@@ -200,7 +199,8 @@ fn static_equilibrium_at_start() {
     // τ_R3 holds the flat R foot (CoM c3 ahead of the ankle) against gravity: 6×6 solve of
     // Eq. (9) with a constant D_c Bᵀ, ~1e-13 relative.
     assert!((tau_r3 - m3gc3).abs() <= 1e-12 * m3gc3, "τ_R3 = {tau_r3}");
-    // Same statics independently of the values above: m g = 2(m1+m2+m3) + m_T times g.
+    // The quoted m g = 303.129 N is 2(m1 + m2 + m3) + m_T = 30.9 kg times g: five roundings
+    // of O(30) numbers, 1e-13 relative.
     let m_total = 2.0 * (p.m1 + p.m2 + p.m3) + p.m_t;
     assert!((m_total * p.g - mg).abs() <= 1e-13 * mg);
 }

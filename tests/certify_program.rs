@@ -175,7 +175,7 @@ fn nominal_acceleration_matches_high_precision_differences() {
             // The program is polynomial in t* (analytic beyond [0, T]), so the end points
             // t* = 0 and t* = T, where the switches happen, are included.
             for k in 0..=8 {
-                let tq = Rational::from(&phase.duration * Rational::from((k, 8)));
+                let tq: Rational = &phase.duration * Rational::from((k, 8));
                 let t = Mp::from_rational(&tq);
                 let nm = nominal_motion(&model, &program_targets(&prog, &t)).unwrap();
                 let yp = y_n(&model, &prog, &(t.clone() + h.clone()));

@@ -89,7 +89,7 @@ fn torques_reactions_accelerations_continuous_at_every_switch() {
     let peaks: Vec<f64> = (0..21)
         .map(|k| q.iter().map(|v| v[k].abs()).fold(0.0, f64::max))
         .collect();
-    let mut worst = vec![0.0f64; 21];
+    let mut worst = [0.0f64; 21];
     let mut switches = 0;
     for k in 0..samples.len() - 1 {
         if samples[k].phase == samples[k + 1].phase {

@@ -125,7 +125,9 @@ pub fn bodies<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coords<S>) -> Vec<B
     let mut out = Vec::with_capacity(7);
     for leg in [Leg::R, Leg::L] {
         let [c1, c2, c3] = cols(leg);
-        let links: [(&'static str, Vec<(usize, S)>, &S, &S, &S); 3] = [
+        // (name, chain terms (column, length), mass, inertia about the proximal joint, c).
+        type Link<'a, S> = (&'static str, Vec<(usize, S)>, &'a S, &'a S, &'a S);
+        let links: [Link<S>; 3] = [
             (
                 "thigh",
                 vec![(c1, model.c1.clone())],
