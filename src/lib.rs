@@ -17,8 +17,13 @@
 //! | the whole walk | [`walk`] |
 //! | MPFR reference scalar | [`reference`] |
 //! | output | [`report`] |
+//! | model/gait files (TOML, exact decimals) | [`config`] |
+//! | validation of every input before computing | [`validation`] |
+//! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 
 pub mod cli;
+pub mod config;
+pub mod feasibility;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;
@@ -26,6 +31,7 @@ pub mod program;
 pub mod reference;
 pub mod report;
 pub mod scalar;
+pub mod validation;
 pub mod walk;
 
 pub use scalar::{Decimal, Real};

@@ -2,12 +2,16 @@
 
 use super::output::emit;
 use super::{Precision, UsageError, WalkArgs, WalkOptions};
+use crate::config::{self, Config};
+use crate::feasibility::{feasibility, write_report, write_table, write_verdicts, FootExtent};
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::reference::{with_precision, Mp};
 use crate::report::{phase_summaries, write_csv, write_summary};
 use crate::scalar::{Decimal, Real};
-use crate::walk::{nominal_walk, sample_count, WalkError};
+use crate::validation::{validate, Checks};
+use crate::walk::{nominal_walk, Sample, WalkPlan};
+use std::io::Write;
 use std::process::ExitCode;
 
 /// Largest number of rows a walk may have before it is refused (a resource limit).
@@ -20,49 +24,86 @@ pub struct WalkInput {
     pub dt: Decimal,
 }
 
-/// Resolves the options to a validated walk input.
+/// Resolves the options to a validated walk input: the defaults, then the `--config` file,
+/// then `--steps`/`--dt`; then every check of [`crate::validation`] (all problems, one line
+/// each).
 pub fn walk_input(opts: &WalkOptions) -> Result<WalkInput, UsageError> {
-    let model = ModelSpec::default();
-    let mut gait = GaitSpec::default();
-    if let Some(k) = opts.steps {
-        gait.steps = k;
-    }
-    let dt = opts
-        .dt
-        .clone()
-        .unwrap_or_else(|| "0.01".parse().expect("literal"));
-    let mut problems = Vec::new();
-    if gait.steps < 2 {
-        problems.push(format!(
-            "--steps must be at least 2 (a start step and a stop step), got {}",
-            gait.steps
-        ));
-    }
-    if *dt.rational() <= 0 {
-        problems.push(format!("--dt must be positive, got {dt}"));
-    }
-    if problems.is_empty() {
-        let timeline = crate::program::Timeline::new(&gait);
-        let rows = sample_count(&timeline, dt.rational());
-        if rows > MAX_ROWS {
-            problems.push(format!(
-                "--dt {dt} gives about {rows} rows, over the limit of {MAX_ROWS}"
-            ));
-        }
-    }
-    if !problems.is_empty() {
-        return Err(UsageError(problems.join("; ")));
-    }
-    Ok(WalkInput { model, gait, dt })
+    walk_input_checked(opts).map(|(input, _)| input)
 }
 
-fn render<S: Real>(input: &WalkInput, summary: bool) -> Result<Vec<u8>, WalkError> {
+/// As [`walk_input`], also returning what validation measured (reach, conditioning).
+pub fn walk_input_checked(opts: &WalkOptions) -> Result<(WalkInput, Checks), UsageError> {
+    let mut config = match &opts.config {
+        Some(path) => config::load(path).map_err(|e| UsageError(e.to_string()))?,
+        None => Config::default(),
+    };
+    if let Some(k) = opts.steps {
+        config.set_steps(k, "--steps");
+    }
+    if let Some(dt) = &opts.dt {
+        config.set_dt(dt.clone(), "--dt");
+    }
+    let max_rows = opts.max_rows.unwrap_or(MAX_ROWS);
+    let checks = validate(&config, max_rows).map_err(|problems| UsageError(problems.join("\n")))?;
+    let Config {
+        model, gait, dt, ..
+    } = config;
+    Ok((WalkInput { model, gait, dt }, checks))
+}
+
+/// Refuses a walk with a value f64 (or the MPFR exponent range) cannot represent: no NaN or
+/// infinity ever reaches the output.
+fn check_finite<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> Result<(), UsageError> {
+    for s in samples {
+        let st = &s.state;
+        let m = &st.motion;
+        let finite =
+            m.y.iter()
+                .chain(m.yd.iter())
+                .chain(m.ydd.iter())
+                .chain(st.tau.iter())
+                .chain(st.reactions[0].iter())
+                .chain(st.reactions[1].iter())
+                .all(|v| v.to_f64().is_finite());
+        if !finite {
+            return Err(UsageError(format!(
+                "the walk reaches a value out of the floating-point range at t = {} s ({}); \
+                 the parameters are too extreme to compute",
+                s.t.to_f64(),
+                plan.timeline.phases[s.phase].name()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// What `impactless walk` prints.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Output {
+    Csv,
+    Summary,
+    Feasibility,
+}
+
+fn render<S: Real>(input: &WalkInput, what: Output) -> Result<Vec<u8>, UsageError> {
     let (plan, samples) = nominal_walk::<S>(&input.model, &input.gait, input.dt.rational())?;
+    check_finite(&plan, &samples)?;
     let mut buf = Vec::new();
-    if summary {
-        write_summary(&mut buf, &phase_summaries(&plan, &samples)).expect("writing to memory");
-    } else {
-        write_csv(&mut buf, &plan, &samples).expect("writing to memory");
+    let foot = FootExtent::of(&input.model);
+    match what {
+        Output::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
+        Output::Summary => {
+            write_summary(&mut buf, &phase_summaries(&plan, &samples)).expect("writing to memory");
+            let report = feasibility(&plan, input.dt.rational(), foot)?;
+            writeln!(buf, "\n## Feasibility (ground reactions)\n").expect("writing to memory");
+            write_verdicts(&mut buf, &report).expect("writing to memory");
+            writeln!(buf).expect("writing to memory");
+            write_table(&mut buf, &report).expect("writing to memory");
+        }
+        Output::Feasibility => {
+            let report = feasibility(&plan, input.dt.rational(), foot)?;
+            write_report(&mut buf, &report).expect("writing to memory");
+        }
     }
     Ok(buf)
 }
@@ -70,9 +111,16 @@ fn render<S: Real>(input: &WalkInput, summary: bool) -> Result<Vec<u8>, WalkErro
 /// Runs `impactless walk`.
 pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
     let input = walk_input(&args.opts)?;
+    let what = if args.feasibility {
+        Output::Feasibility
+    } else if args.summary {
+        Output::Summary
+    } else {
+        Output::Csv
+    };
     let bytes = match args.precision {
-        Precision::F64 => render::<f64>(&input, args.summary)?,
-        Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, args.summary))?,
+        Precision::F64 => render::<f64>(&input, what)?,
+        Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, what))?,
     };
     emit(args.out.as_deref(), &bytes)?;
     Ok(ExitCode::SUCCESS)

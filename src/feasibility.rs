@@ -1,0 +1,816 @@
+//! Physical feasibility of the walk's demands on the ground, which the paper does not check
+//! (`impactless walk --feasibility`, and a section of `--summary`).
+//!
+//! For every loaded foot — the standing foot, and in double support also the managed
+//! (trailing) foot — with its ground reaction λ = [F_x, F_y, M] (force on the foot at the
+//! ankle A, moment on the foot counter-clockwise positive, Fig. 3):
+//!
+//! * **unilateral contact**: the ground can push but not pull, F_y ≥ 0;
+//! * **friction ratio** |F_x| / F_y: the Coulomb friction coefficient the contact needs;
+//! * **centre of pressure** (CoP): the point P of the sole line through which the resultant
+//!   ground force acts. The ankle is at the sole level (y_A = 0, as in the model), so
+//!   P = (x_A + d, 0), and the force F at P has the moment (P − A) × F = d F_y − 0·F_x about A;
+//!   it equals the wrench (F at A, M) iff d F_y = M:
+//!
+//!   **d = x_P − x_A = M / F_y** (positive: ahead of the ankle, in the walking direction).
+//!
+//!   Standing still at t = 0 this puts the CoP under the whole-body centre of mass
+//!   (tests/feasibility.rs checks it), which fixes the sign.
+//!
+//! A foot is *loaded* at an instant when F_y > [`LOAD_FRACTION`] · m g; below that (a foot
+//! at the very instant of touchdown, or of lift-off, where F_y is zero up to rounding) the
+//! ratios are 0/0 and are not evaluated; such instants are counted as unloaded.
+//!
+//! **Touchdown.** At the start of each double-support phase the new standing foot takes over
+//! continuously from zero load (λ is continuous), but its moment M grows linearly in t* while
+//! F_y starts with a small slope, so M/F_y starts metres ahead of the ankle and falls back
+//! only over the first tens of milliseconds. [`Touchdown`] quantifies this with probes at
+//! fixed times after touchdown and the time until the CoP comes (and stays) within a given
+//! distance of the ankle. With a foot extent (`heel`, `toe`), [`Excursion`]s say where and for
+//! how long the CoP leaves the foot.
+//!
+//! Sampling: the walk's own instants (t = i·dt and both ends of every phase) plus, near both
+//! ends of every phase, a fine grid of [`ZOOM_STEP`] over [`ZOOM_WINDOW`] and the probes;
+//! excursion boundaries and "within" times are refined by bisection to [`BISECTION_TOL`].
+
+use crate::model::Leg;
+use crate::program::PhaseKind;
+use crate::scalar::Real;
+use crate::walk::{evaluate_all, sample_times, SampleTime, WalkError, WalkPlan};
+use rug::Rational;
+use std::collections::BTreeMap;
+use std::fmt;
+use std::io::{self, Write};
+
+/// A foot is loaded when F_y exceeds this fraction of the body weight m g. 1e-9 m g is
+/// ~3e-7 N for Table 1: a thousand times the rounding noise of F_y at the instant of
+/// touchdown (~1e-12 N), and reached within ~0.1 µs after it.
+pub const LOAD_FRACTION: f64 = 1e-9;
+
+/// Width of the finely sampled windows at both ends of every phase, s.
+pub const ZOOM_WINDOW: f64 = 0.02;
+
+/// Step of the fine grid in those windows, s (exact 1/10000 s).
+pub const ZOOM_STEP: (i64, i64) = (1, 10_000);
+
+/// Times after touchdown at which the new standing foot is probed, s.
+pub const TOUCHDOWN_PROBES: [f64; 11] = [
+    1e-6, 1e-5, 1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2, 2e-2, 5e-2, 1e-1,
+];
+
+/// Distances from the ankle for which the time until the CoP comes within them is reported, m.
+pub const WITHIN: [f64; 3] = [1.0, 0.5, 0.25];
+
+/// Resolution of the bisection of boundary times, s.
+pub const BISECTION_TOL: f64 = 1e-7;
+
+/// The foot extent from the ankle, m (each side optional).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FootExtent {
+    /// Ankle to heel (the foot reaches x_A − heel).
+    pub heel: Option<f64>,
+    /// Ankle to toe (the foot reaches x_A + toe).
+    pub toe: Option<f64>,
+}
+
+impl FootExtent {
+    /// From the model's optional `heel` and `toe`.
+    pub fn of(spec: &crate::model::ModelSpec) -> FootExtent {
+        FootExtent {
+            heel: spec.heel.as_ref().map(|d| d.to_f64()),
+            toe: spec.toe.as_ref().map(|d| d.to_f64()),
+        }
+    }
+    /// Whether any side is given.
+    pub fn is_given(&self) -> bool {
+        self.heel.is_some() || self.toe.is_some()
+    }
+    /// The side of the foot the CoP `d` (relative to the ankle) has left, if any.
+    pub fn outside(&self, d: f64) -> Option<Side> {
+        if self.toe.is_some_and(|toe| d > toe) {
+            Some(Side::AheadOfToe)
+        } else if self.heel.is_some_and(|heel| d < -heel) {
+            Some(Side::BehindHeel)
+        } else {
+            None
+        }
+    }
+}
+
+/// Why a foot is loaded in a phase.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// Under constraints (c): its reaction is λ_c of Eq. (6).
+    Standing,
+    /// Under (b2) in double support: its reaction is the force program λ_bn of Eq. (19).
+    Managed,
+}
+
+impl Role {
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Standing => "standing",
+            Role::Managed => "managed",
+        }
+    }
+}
+
+/// A value and the walk time at which it occurs.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Extreme {
+    pub value: f64,
+    /// Walk time, s.
+    pub t: f64,
+}
+
+/// The demands on one loaded foot over one phase.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FootPhase {
+    /// Phase name and index into the timeline.
+    pub phase: String,
+    pub phase_index: usize,
+    pub leg: Leg,
+    pub role: Role,
+    pub start: f64,
+    pub end: f64,
+    /// Smallest F_y over all instants of the phase, N.
+    pub min_fy: Extreme,
+    /// Largest |F_x|/F_y over the loaded instants (`None` if never loaded).
+    pub max_friction: Option<Extreme>,
+    /// Smallest and largest CoP relative to the ankle over the loaded instants, m.
+    pub cop_min: Option<Extreme>,
+    pub cop_max: Option<Extreme>,
+    /// Instants evaluated, and how many of them were unloaded (F_y ≤ the load threshold).
+    pub instants: usize,
+    pub unloaded: usize,
+}
+
+/// The new standing foot right after a touchdown.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Touchdown {
+    /// The double-support phase that starts at touchdown.
+    pub phase: String,
+    pub leg: Leg,
+    /// Walk time of touchdown, s.
+    pub t: f64,
+    /// The new standing foot at fixed times after touchdown.
+    pub probes: Vec<Probe>,
+    /// For each distance of [`WITHIN`] (and the toe, if given): how long after touchdown
+    /// the CoP comes within it (behind the toe) and stays there for the rest of the phase,
+    /// s (`None`: not by the end of the phase).
+    pub within: Vec<(String, Option<f64>)>,
+}
+
+/// The reaction of a foot at an instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Probe {
+    /// Time after the phase start, s.
+    pub after: f64,
+    pub fx: f64,
+    pub fy: f64,
+    pub m: f64,
+    /// M/F_y, m (`None` if unloaded).
+    pub cop: Option<f64>,
+    /// |F_x|/F_y (`None` if unloaded).
+    pub friction: Option<f64>,
+}
+
+/// Which edge of the foot the CoP is beyond.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Side {
+    AheadOfToe,
+    BehindHeel,
+}
+
+impl Side {
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::AheadOfToe => "ahead of the toe",
+            Side::BehindHeel => "behind the heel",
+        }
+    }
+}
+
+/// An interval during which the CoP of a loaded foot is outside the foot.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Excursion {
+    pub phase: String,
+    pub leg: Leg,
+    pub role: Role,
+    pub side: Side,
+    /// Walk times, s (refined by bisection unless at a phase end or next to an unloaded
+    /// instant).
+    pub start: f64,
+    pub end: f64,
+    /// The farthest CoP of the interval, relative to the ankle, m.
+    pub extreme: Extreme,
+}
+
+impl Excursion {
+    /// Length of the interval, s.
+    pub fn duration(&self) -> f64 {
+        self.end - self.start
+    }
+}
+
+/// The whole report.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FeasibilityReport {
+    pub feet: Vec<FootPhase>,
+    pub touchdowns: Vec<Touchdown>,
+    pub excursions: Vec<Excursion>,
+    pub foot: FootExtent,
+    /// The load threshold LOAD_FRACTION · m g, N.
+    pub load_threshold: f64,
+    /// m g, N.
+    pub weight: f64,
+    /// Instants evaluated (before bisection).
+    pub instants: usize,
+}
+
+impl FeasibilityReport {
+    /// Loaded feet whose F_y falls below −threshold somewhere (the ground would have to pull).
+    pub fn pulling(&self) -> Vec<&FootPhase> {
+        self.feet
+            .iter()
+            .filter(|f| f.min_fy.value < -self.load_threshold)
+            .collect()
+    }
+    /// The largest friction ratio over the walk.
+    pub fn max_friction(&self) -> Option<(&FootPhase, Extreme)> {
+        self.feet
+            .iter()
+            .filter_map(|f| f.max_friction.map(|e| (f, e)))
+            .max_by(|a, b| a.1.value.total_cmp(&b.1.value))
+    }
+}
+
+/// What the foot `leg` does in phase `p`: loaded with a role, or swinging (`None`).
+fn role_of<S: Real>(plan: &WalkPlan<S>, p: usize, leg: Leg) -> Option<Role> {
+    let phase = &plan.timeline.phases[p];
+    if phase.standing == leg {
+        Some(Role::Standing)
+    } else if phase.kind == PhaseKind::Double {
+        Some(Role::Managed)
+    } else {
+        None
+    }
+}
+
+/// The evaluation instants: the walk's sample times at `dt` plus the zoom grids and probes,
+/// per phase in increasing local time, without duplicates.
+fn instants<S: Real>(plan: &WalkPlan<S>, dt: &Rational) -> Vec<SampleTime> {
+    let mut per_phase: Vec<BTreeMap<Rational, Rational>> =
+        vec![BTreeMap::new(); plan.timeline.phases.len()];
+    for st in sample_times(&plan.timeline, dt) {
+        per_phase[st.phase].insert(st.local, st.t);
+    }
+    let step = Rational::from(ZOOM_STEP);
+    let window = Rational::from_f64(ZOOM_WINDOW).expect("finite");
+    for (p, phase) in plan.timeline.phases.iter().enumerate() {
+        let dur = &phase.duration;
+        let w = if Rational::from(&window * 2u32) < *dur {
+            window.clone()
+        } else {
+            Rational::from(dur / 2u32)
+        };
+        let mut locals = Vec::new();
+        let mut k = Rational::from(&step);
+        while k <= w {
+            locals.push(k.clone());
+            locals.push(Rational::from(dur - &k));
+            k += &step;
+        }
+        for probe in TOUCHDOWN_PROBES {
+            let q = Rational::from_f64(probe).expect("finite");
+            if q < *dur {
+                locals.push(Rational::from(dur - &q));
+                locals.push(q);
+            }
+        }
+        for local in locals {
+            let t = Rational::from(&phase.start + &local);
+            per_phase[p].insert(local, t);
+        }
+    }
+    per_phase
+        .into_iter()
+        .enumerate()
+        .flat_map(|(phase, m)| {
+            m.into_iter()
+                .map(move |(local, t)| SampleTime { phase, t, local })
+        })
+        .collect()
+}
+
+/// One evaluated instant of one foot.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    local: f64,
+    t: f64,
+    fx: f64,
+    fy: f64,
+    m: f64,
+}
+
+impl Point {
+    fn loaded(&self, threshold: f64) -> bool {
+        self.fy > threshold
+    }
+    fn cop(&self) -> f64 {
+        self.m / self.fy
+    }
+}
+
+/// Evaluates the reaction of `leg` at `local` seconds into phase `p`.
+fn point_at<S: Real>(
+    plan: &WalkPlan<S>,
+    p: usize,
+    leg: Leg,
+    local: f64,
+) -> Result<Point, WalkError> {
+    let q = Rational::from_f64(local).unwrap_or_default();
+    let state = plan.state(p, &S::from_rational(&q))?;
+    let r = &state.reactions[leg.index()];
+    Ok(Point {
+        local,
+        t: (S::from_rational(&plan.timeline.phases[p].start) + S::from_rational(&q)).to_f64(),
+        fx: r[0].to_f64(),
+        fy: r[1].to_f64(),
+        m: r[2].to_f64(),
+    })
+}
+
+/// Bisects for the boundary between `a` (where `inside(a)` is `a_in`) and `b` (the opposite),
+/// returning the time of the first point of the `b` side, to [`BISECTION_TOL`].
+fn bisect<S: Real>(
+    plan: &WalkPlan<S>,
+    p: usize,
+    leg: Leg,
+    mut a: f64,
+    mut b: f64,
+    pred: &dyn Fn(&Point) -> bool,
+) -> Result<f64, WalkError> {
+    let want_a = {
+        let pa = point_at(plan, p, leg, a)?;
+        pred(&pa)
+    };
+    for _ in 0..64 {
+        if (b - a).abs() <= BISECTION_TOL {
+            break;
+        }
+        let mid = 0.5 * (a + b);
+        let pm = point_at(plan, p, leg, mid)?;
+        if pred(&pm) == want_a {
+            a = mid;
+        } else {
+            b = mid;
+        }
+    }
+    Ok(b)
+}
+
+/// The feasibility report of `plan`, sampled at the walk's instants for `dt` plus the fine
+/// windows near every switch (see the module documentation).
+pub fn feasibility<S: Real>(
+    plan: &WalkPlan<S>,
+    dt: &Rational,
+    foot: FootExtent,
+) -> Result<FeasibilityReport, WalkError> {
+    let times = instants(plan, dt);
+    let samples = evaluate_all(plan, &times)?;
+    let weight = (plan.model.mass.clone() * plan.model.g.clone()).to_f64();
+    let threshold = LOAD_FRACTION * weight;
+    let phase_start: Vec<f64> = plan
+        .timeline
+        .phases
+        .iter()
+        .map(|p| f64::from_rational(&p.start))
+        .collect();
+
+    // Points per (phase, leg), in time order.
+    let mut series: BTreeMap<(usize, usize), Vec<Point>> = BTreeMap::new();
+    for (st, s) in times.iter().zip(&samples) {
+        for leg in Leg::BOTH {
+            if role_of(plan, st.phase, leg).is_none() {
+                continue;
+            }
+            let r = &s.state.reactions[leg.index()];
+            series
+                .entry((st.phase, leg.index()))
+                .or_default()
+                .push(Point {
+                    local: f64::from_rational(&st.local),
+                    t: f64::from_rational(&st.t),
+                    fx: r[0].to_f64(),
+                    fy: r[1].to_f64(),
+                    m: r[2].to_f64(),
+                });
+        }
+    }
+
+    let mut feet = Vec::new();
+    let mut excursions = Vec::new();
+    for (&(p, li), pts) in &series {
+        let leg = Leg::BOTH[li];
+        let role = role_of(plan, p, leg).expect("loaded");
+        let phase = &plan.timeline.phases[p];
+        let mut fp = FootPhase {
+            phase: phase.name(),
+            phase_index: p,
+            leg,
+            role,
+            start: phase_start[p],
+            end: f64::from_rational(&phase.end()),
+            min_fy: Extreme {
+                value: f64::INFINITY,
+                t: 0.0,
+            },
+            max_friction: None,
+            cop_min: None,
+            cop_max: None,
+            instants: pts.len(),
+            unloaded: 0,
+        };
+        for pt in pts {
+            if pt.fy < fp.min_fy.value {
+                fp.min_fy = Extreme {
+                    value: pt.fy,
+                    t: pt.t,
+                };
+            }
+            if !pt.loaded(threshold) {
+                fp.unloaded += 1;
+                continue;
+            }
+            let fr = pt.fx.abs() / pt.fy;
+            let cop = pt.cop();
+            let e = |value| Some(Extreme { value, t: pt.t });
+            if fp.max_friction.map_or(true, |x| fr > x.value) {
+                fp.max_friction = e(fr);
+            }
+            if fp.cop_min.map_or(true, |x| cop < x.value) {
+                fp.cop_min = e(cop);
+            }
+            if fp.cop_max.map_or(true, |x| cop > x.value) {
+                fp.cop_max = e(cop);
+            }
+        }
+        feet.push(fp);
+        if foot.is_given() {
+            excursions.extend(foot_excursions(plan, p, leg, role, pts, foot, threshold)?);
+        }
+    }
+
+    let mut touchdowns = Vec::new();
+    for (p, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Double {
+            continue;
+        }
+        let leg = phase.standing;
+        let dur = f64::from_rational(&phase.duration);
+        let mut probes = Vec::new();
+        for after in TOUCHDOWN_PROBES.into_iter().filter(|&a| a < dur) {
+            let pt = point_at(plan, p, leg, after)?;
+            let loaded = pt.loaded(threshold);
+            probes.push(Probe {
+                after,
+                fx: pt.fx,
+                fy: pt.fy,
+                m: pt.m,
+                cop: loaded.then(|| pt.cop()),
+                friction: loaded.then(|| pt.fx.abs() / pt.fy),
+            });
+        }
+        let pts = &series[&(p, leg.index())];
+        let mut within = Vec::new();
+        for d in WITHIN {
+            let name = format!("abs(CoP) <= {d} m");
+            let inside = move |pt: &Point| pt.loaded(threshold) && pt.cop().abs() <= d;
+            within.push((name, settle_time(plan, p, leg, pts, &inside)?));
+        }
+        if let Some(toe) = foot.toe {
+            let inside = move |pt: &Point| pt.loaded(threshold) && pt.cop() <= toe;
+            let name = format!("CoP behind the toe (<= {toe} m)");
+            within.push((name, settle_time(plan, p, leg, pts, &inside)?));
+        }
+        touchdowns.push(Touchdown {
+            phase: phase.name(),
+            leg,
+            t: phase_start[p],
+            probes,
+            within,
+        });
+    }
+
+    Ok(FeasibilityReport {
+        feet,
+        touchdowns,
+        excursions,
+        foot,
+        load_threshold: threshold,
+        weight,
+        instants: times.len(),
+    })
+}
+
+/// Time after the phase start from which `inside` holds at every later sample of the phase
+/// (refined by bisection at the last crossing); `None` if it does not hold at the phase end.
+fn settle_time<S: Real>(
+    plan: &WalkPlan<S>,
+    p: usize,
+    leg: Leg,
+    pts: &[Point],
+    inside: &dyn Fn(&Point) -> bool,
+) -> Result<Option<f64>, WalkError> {
+    let Some(last_out) = pts.iter().rposition(|pt| !inside(pt)) else {
+        return Ok(Some(0.0));
+    };
+    if last_out + 1 == pts.len() {
+        return Ok(None);
+    }
+    let (a, b) = (pts[last_out].local, pts[last_out + 1].local);
+    Ok(Some(bisect(plan, p, leg, a, b, inside)?))
+}
+
+/// The intervals of the phase during which the CoP of a loaded `leg` is outside the foot.
+fn foot_excursions<S: Real>(
+    plan: &WalkPlan<S>,
+    p: usize,
+    leg: Leg,
+    role: Role,
+    pts: &[Point],
+    foot: FootExtent,
+    threshold: f64,
+) -> Result<Vec<Excursion>, WalkError> {
+    let start = f64::from_rational(&plan.timeline.phases[p].start);
+    let side_of = |pt: &Point| {
+        if pt.loaded(threshold) {
+            foot.outside(pt.cop())
+        } else {
+            None
+        }
+    };
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < pts.len() {
+        let Some(side) = side_of(&pts[i]) else {
+            i += 1;
+            continue;
+        };
+        let mut j = i;
+        let mut extreme = Extreme {
+            value: pts[i].cop(),
+            t: pts[i].t,
+        };
+        while j + 1 < pts.len() && side_of(&pts[j + 1]) == Some(side) {
+            j += 1;
+            let c = pts[j].cop();
+            let farther = match side {
+                Side::AheadOfToe => c > extreme.value,
+                Side::BehindHeel => c < extreme.value,
+            };
+            if farther {
+                extreme = Extreme {
+                    value: c,
+                    t: pts[j].t,
+                };
+            }
+        }
+        let out_side =
+            move |pt: &Point| pt.loaded(threshold) && foot.outside(pt.cop()) == Some(side);
+        // Start: the previous sample is inside (bisect) or unloaded/none (the excursion starts
+        // as soon as the foot is loaded, i.e. at that sample).
+        let t0 = if i > 0 && pts[i - 1].loaded(threshold) {
+            start + bisect(plan, p, leg, pts[i - 1].local, pts[i].local, &out_side)?
+        } else if i > 0 {
+            pts[i - 1].t
+        } else {
+            pts[i].t
+        };
+        let t1 = if j + 1 < pts.len() && pts[j + 1].loaded(threshold) {
+            start + bisect(plan, p, leg, pts[j + 1].local, pts[j].local, &out_side)?
+        } else if j + 1 < pts.len() {
+            pts[j + 1].t
+        } else {
+            pts[j].t
+        };
+        out.push(Excursion {
+            phase: plan.timeline.phases[p].name(),
+            leg,
+            role,
+            side,
+            start: t0,
+            end: t1,
+            extreme,
+        });
+        i = j + 1;
+    }
+    Ok(out)
+}
+
+/// Four significant digits (tables).
+fn g4(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if (-3..5).contains(&mag) {
+        let decimals = (3 - mag).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+fn opt(e: &Option<Extreme>) -> (String, String) {
+    match e {
+        Some(e) => (g4(e.value), g4(e.t)),
+        None => ("-".into(), "-".into()),
+    }
+}
+
+/// The per-phase table (also the `--summary` section).
+pub fn write_table(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()> {
+    writeln!(
+        out,
+        "| phase | foot | role | min F_y N | at t s | max abs(F_x)/F_y | at t s | CoP min m | at t s | CoP max m | at t s | unloaded instants |"
+    )?;
+    writeln!(out, "|{}", "---|".repeat(12))?;
+    for f in &r.feet {
+        let (fr, frt) = opt(&f.max_friction);
+        let (cmin, cmint) = opt(&f.cop_min);
+        let (cmax, cmaxt) = opt(&f.cop_max);
+        writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {fr} | {frt} | {cmin} | {cmint} | {cmax} | {cmaxt} | {} of {} |",
+            f.phase,
+            f.leg.name(),
+            f.role.name(),
+            g4(f.min_fy.value),
+            g4(f.min_fy.t),
+            f.unloaded,
+            f.instants
+        )?;
+    }
+    Ok(())
+}
+
+/// A few lines that state the verdicts.
+pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()> {
+    let pulling = r.pulling();
+    if pulling.is_empty() {
+        writeln!(
+            out,
+            "- F_y >= 0 on every loaded foot (to the load threshold {} N).",
+            g4(r.load_threshold)
+        )?;
+    } else {
+        for f in pulling {
+            writeln!(
+                out,
+                "- F_y < 0 on foot {} in {}: {} N at t = {} s (the ground would have to pull).",
+                f.leg.name(),
+                f.phase,
+                g4(f.min_fy.value),
+                g4(f.min_fy.t)
+            )?;
+        }
+    }
+    if let Some((f, e)) = r.max_friction() {
+        writeln!(
+            out,
+            "- Largest friction ratio abs(F_x)/F_y = {} (foot {}, {}, t = {} s): the friction coefficient the ground must offer.",
+            g4(e.value),
+            f.leg.name(),
+            f.phase,
+            g4(e.t)
+        )?;
+    }
+    if let Some(td) = r.touchdowns.first() {
+        let at = |a: f64| td.probes.iter().find(|p| p.after == a).and_then(|p| p.cop);
+        if let (Some(c1), Some(c2)) = (at(1e-6), at(1e-3)) {
+            writeln!(
+                out,
+                "- Touchdown: the new standing foot's CoP is {} m ahead of the ankle 1 µs after touchdown, {} m after 1 ms (F_y = {} N of m g = {} N); see the touchdown table.",
+                g4(c1),
+                g4(c2),
+                g4(td.probes.iter().find(|p| p.after == 1e-3).map_or(f64::NAN, |p| p.fy)),
+                g4(r.weight)
+            )?;
+        }
+    }
+    if r.foot.is_given() {
+        let total: f64 = r.excursions.iter().map(Excursion::duration).sum();
+        writeln!(
+            out,
+            "- The CoP leaves the foot (heel {}, toe {}) {} times, {} ms in all.",
+            r.foot.heel.map_or("-".into(), |h| format!("{h} m")),
+            r.foot.toe.map_or("-".into(), |t| format!("{t} m")),
+            r.excursions.len(),
+            g4(total * 1e3)
+        )?;
+    }
+    Ok(())
+}
+
+/// The full report of `impactless walk --feasibility` (Markdown).
+pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()> {
+    writeln!(out, "# Feasibility of the ground reactions")?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "Loaded feet: the standing foot, and in double support also the managed (trailing) foot. \
+         F at the ankle, M on the foot counter-clockwise; CoP = M/F_y relative to the ankle \
+         (positive ahead). Ratios only where F_y > {} N ({:e} m g); {} instants evaluated.",
+        g4(r.load_threshold),
+        LOAD_FRACTION,
+        r.instants
+    )?;
+    writeln!(out)?;
+    write_verdicts(out, r)?;
+    writeln!(out)?;
+    writeln!(out, "## Per phase and loaded foot")?;
+    writeln!(out)?;
+    write_table(out, r)?;
+    writeln!(out)?;
+    writeln!(out, "## Touchdown: the new standing foot")?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "| phase | foot | touchdown t s | after s | F_x N | F_y N | M N m | CoP m | abs(F_x)/F_y |"
+    )?;
+    writeln!(out, "|{}", "---|".repeat(9))?;
+    for td in &r.touchdowns {
+        for p in &td.probes {
+            writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                td.phase,
+                td.leg.name(),
+                g4(td.t),
+                p.after,
+                g4(p.fx),
+                g4(p.fy),
+                g4(p.m),
+                p.cop.map_or("-".into(), g4),
+                p.friction.map_or("-".into(), g4)
+            )?;
+        }
+    }
+    writeln!(out)?;
+    writeln!(
+        out,
+        "| phase | foot | condition | from (after touchdown) ms |"
+    )?;
+    writeln!(out, "|---|---|---|---|")?;
+    for td in &r.touchdowns {
+        for (name, t) in &td.within {
+            writeln!(
+                out,
+                "| {} | {} | {name} | {} |",
+                td.phase,
+                td.leg.name(),
+                t.map_or("not within the phase".into(), |t| g4(t * 1e3))
+            )?;
+        }
+    }
+    if r.foot.is_given() {
+        writeln!(out)?;
+        writeln!(out, "## Centre of pressure outside the foot")?;
+        writeln!(out)?;
+        if r.excursions.is_empty() {
+            writeln!(out, "The CoP stays on the foot at every loaded instant.")?;
+        } else {
+            writeln!(
+                out,
+                "| phase | foot | role | side | from t s | to t s | duration ms | farthest CoP m | at t s |"
+            )?;
+            writeln!(out, "|{}", "---|".repeat(9))?;
+            for e in &r.excursions {
+                writeln!(
+                    out,
+                    "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+                    e.phase,
+                    e.leg.name(),
+                    e.role.name(),
+                    e.side.name(),
+                    g4(e.start),
+                    g4(e.end),
+                    g4(e.duration() * 1e3),
+                    g4(e.extreme.value),
+                    g4(e.extreme.t)
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+impl fmt::Display for FeasibilityReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut buf = Vec::new();
+        write_report(&mut buf, self).map_err(|_| fmt::Error)?;
+        f.write_str(&String::from_utf8_lossy(&buf))
+    }
+}
