@@ -2,7 +2,7 @@
 //!
 //! The working precision is thread-local ([`with_precision`]). A new thread (a rayon worker)
 //! starts at [`DEFAULT_PRECISION`], so code that fans out must carry the precision into each
-//! worker explicitly (see `walk::evaluate_parallel`). A global atomic would make parallel tests
+//! worker explicitly (see `walk::evaluate_all`). A global atomic would make parallel tests
 //! at different precisions interfere (issue 3's measurement).
 
 use crate::scalar::Real;
