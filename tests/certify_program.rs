@@ -281,3 +281,45 @@ fn swing_ankle_at_rest_at_liftoff_and_touchdown() {
         assert!(v <= 1e-70, "MPFR swing end {v:e}");
     }
 }
+
+/// Sec. 4's first step (erratum E11): x_H(0) = ẋ_H(0) = ẍ_H(0) = 0 and x_H(T0) = s0,
+/// ẋ_H(T0) = v0, ẍ_H(T0) = 0 with T0 = 2 s0/v0; the stop step mirrors it (from v0 to rest
+/// over s0). Checked at 256 bits against the exact gait values.
+#[test]
+fn first_step_meets_six_boundary_conditions() {
+    with_precision(256, || {
+        let gait = impactless::program::GaitSpec::default();
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
+        let v = |d: &impactless::scalar::Decimal| Mp::from_decimal(d);
+        let (s0, v0) = (v(&gait.s0), v(&gait.v0));
+        let hip = |phase: usize, t: &Mp| {
+            let p = impactless::program::program_targets(&plan.programs[phase], t).hip_x;
+            [p.pos, p.vel, p.acc]
+        };
+        let zero = Mp::from_int(0);
+        let t0 = plan.programs[0].duration.clone();
+        // T0 = 2 s0 / v0 = 0.6 s exactly (the timeline is exact rationals).
+        assert_eq!(plan.timeline.phases[0].duration, Rational::from((3, 5)));
+        let last = plan.programs.len() - 1;
+        let x_stop = plan.programs[last].hip_start.clone();
+        let checks = [
+            (hip(0, &zero), [zero.clone(), zero.clone(), zero.clone()]),
+            (hip(0, &t0), [s0.clone(), v0.clone(), zero.clone()]),
+            (hip(last, &zero), [x_stop.clone(), v0.clone(), zero.clone()]),
+            (
+                hip(last, &t0),
+                [x_stop + s0.clone(), zero.clone(), zero.clone()],
+            ),
+        ];
+        for (k, (got, want)) in checks.iter().enumerate() {
+            for d in 0..3 {
+                // Polynomials of exact inputs at 256 bits: a few roundings of ~1e-77.
+                let err = (got[d].clone() - want[d].clone()).abs().to_f64();
+                assert!(err < 1e-70, "condition {k}, derivative {d}: off by {err:e}");
+            }
+        }
+        // And the steady phase continues at v0 with zero acceleration.
+        let steady = hip(1, &zero);
+        assert!((steady[1].clone() - v0).abs().to_f64() < 1e-70 && steady[2].0.is_zero());
+    });
+}
