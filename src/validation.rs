@@ -146,7 +146,7 @@ pub fn validate_spec(
     let rows = rows.to_u64().unwrap_or(u64::MAX);
     let timeline = Timeline::new(gait);
     let reach = check_reach(model, gait, &timeline, dt.rational());
-    let problems = reach_problems(&reach, gait, sources);
+    let problems = reach_problems(&reach, model, gait, sources);
     if !problems.is_empty() {
         return Err(problems);
     }
@@ -476,7 +476,13 @@ fn instant(timeline: &Timeline, phase: usize, t: &Rational) -> Instant {
     }
 }
 
-fn reach_problems(reach: &Reach, gait: &GaitSpec, sources: &Sources) -> Vec<String> {
+fn reach_problems(
+    reach: &Reach,
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    sources: &Sources,
+) -> Vec<String> {
+    let full = Decimal::from_rational(Rational::from(model.l1.rational() + model.l2.rational()));
     let mut out = Vec::new();
     let set_by = |keys: &[&str]| -> String {
         keys.iter()
@@ -493,7 +499,7 @@ fn reach_problems(reach: &Reach, gait: &GaitSpec, sources: &Sources) -> Vec<Stri
             reach.max,
             reach.max_at,
             reach.limit,
-            reach.full,
+            full,
             gait.h0,
             set_by(&["h0", "s", "s0", "x_stance0", "x_swing0", "l1", "l2"])
         ));

@@ -787,11 +787,28 @@ fn unknown_key_message(section: &str, name: &str) -> String {
     )
 }
 
-/// A known section spelled like `name` up to case.
+/// A known section spelled like `name` up to case or a typo.
 fn suggest_section(name: &str) -> Option<&'static str> {
-    SECTIONS.iter().map(|(s, _)| *s).find(|s| {
-        s.eq_ignore_ascii_case(name) || s.eq_ignore_ascii_case(name.trim_end_matches('s'))
-    })
+    SECTIONS
+        .iter()
+        .map(|(s, _)| *s)
+        .find(|s| edit_distance(&s.to_lowercase(), &name.to_lowercase()) <= 2)
+}
+
+/// Levenshtein distance (for "did you mean" hints; names are short).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + usize::from(ca != cb)).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
 }
 
 /// The default configuration file: every key with its default value, unit and meaning.
