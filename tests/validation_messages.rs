@@ -1,0 +1,417 @@
+//! Validation before computing (issue 5 §2): every documented bad input gives its own
+//! message naming the key and where it was set, all problems are reported together, and the
+//! command line exits with status 2 without leaving an output file.
+
+use impactless::config::{self, Config};
+use impactless::model::{ankle, Leg};
+use impactless::validation::{validate, Checks, MAX_CONDITION, REACH_MARGIN};
+use impactless::walk::nominal_walk;
+use std::path::PathBuf;
+use std::process::Command;
+
+const NO_LIMIT: u64 = 5_000_000;
+
+fn cfg(text: &str) -> Config {
+    config::parse(text, "my.toml").unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn problems(text: &str) -> Vec<String> {
+    match validate(&cfg(text), NO_LIMIT) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(p) => p,
+    }
+}
+
+fn checks(text: &str) -> Checks {
+    validate(&cfg(text), NO_LIMIT).unwrap_or_else(|p| panic!("{}", p.join("\n")))
+}
+
+/// One problem, starting with `prefix` and mentioning every word.
+fn assert_one(text: &str, prefix: &str, words: &[&str]) {
+    let p = problems(text);
+    assert_eq!(p.len(), 1, "{text:?}: {p:#?}");
+    assert!(
+        p[0].starts_with(prefix),
+        "{text:?}: `{}` should start with `{prefix}`",
+        p[0]
+    );
+    for w in words {
+        assert!(
+            p[0].contains(w),
+            "{text:?}: `{}` should mention `{w}`",
+            p[0]
+        );
+    }
+    assert!(!p[0].contains('\n'));
+}
+
+#[test]
+fn each_parameter_rule_has_its_message() {
+    let cases: &[(&str, &str, &[&str])] = &[
+        (
+            "[model]\nm1 = 0\n",
+            "my.toml:2: m1 = 0:",
+            &["thigh mass must be positive"],
+        ),
+        (
+            "[model]\nmT = -14.8\n",
+            "my.toml:2: mT = -14.8:",
+            &["trunk mass must be positive"],
+        ),
+        (
+            "[model]\nl2 = 0\nc2 = 0\n",
+            "my.toml:2: l2 = 0:",
+            &["shank length must be positive"],
+        ),
+        (
+            "[model]\nJ3 = 0\n",
+            "my.toml:2: J3 = 0:",
+            &["must be positive"],
+        ),
+        (
+            "[model]\nJ1 = 0.025969\n",
+            "my.toml:2: J1 = 0.025969:",
+            &[
+                "at least m1*c1^2 = 0.02597 kg m^2",
+                "m1 = 5.3 (default)",
+                "c1 = 0.07 (default)",
+            ],
+        ),
+        (
+            "[model]\nJT = 0.5\n",
+            "my.toml:2: JT = 0.5:",
+            &["trunk", "mT*cT^2 = 0.592"],
+        ),
+        (
+            "[model]\nc1 = 0.31\nJ1 = 0.6\n",
+            "my.toml:2: c1 = 0.31:",
+            &["beyond the end", "l1 = 0.3 (default)"],
+        ),
+        (
+            "[model]\nc2 = 0.36\nJ2 = 0.4\n",
+            "my.toml:2: c2 = 0.36:",
+            &["0 <= c2 <= l2"],
+        ),
+        (
+            "[model]\nc3 = -0.01\n",
+            "my.toml:2: c3 = -0.01:",
+            &["must not be negative"],
+        ),
+        (
+            "[model]\ncT = -0.2\n",
+            "my.toml:2: cT = -0.2:",
+            &["trunk centre of mass"],
+        ),
+        (
+            "[model]\ng = 0\n",
+            "my.toml:2: g = 0:",
+            &["gravity must be positive"],
+        ),
+        (
+            "[gait]\nv0 = 0\n",
+            "my.toml:2: v0 = 0:",
+            &["walking speed must be positive"],
+        ),
+        (
+            "[gait]\ns0 = -0.15\n",
+            "my.toml:2: s0 = -0.15:",
+            &["T0 = 2 s0/v0 > 0"],
+        ),
+        (
+            "[gait]\ns_d = 0\n",
+            "my.toml:2: s_d = 0:",
+            &["T_d = s_d/v0 > 0"],
+        ),
+        (
+            "[gait]\ns = 0.1\n",
+            "my.toml:2: s = 0.1:",
+            &["must exceed s_d = 0.1 (default)", "T_s"],
+        ),
+        (
+            "[gait]\nh0 = 0\n",
+            "my.toml:2: h0 = 0:",
+            &["hip height must be positive"],
+        ),
+        (
+            "[gait]\nh_A = -0.1\n",
+            "my.toml:2: h_A = -0.1:",
+            &["below the ground"],
+        ),
+        (
+            "[gait]\nsteps = 1\n",
+            "my.toml:2: steps = 1:",
+            &["at least 2 steps"],
+        ),
+        (
+            "[output]\ndt = 0\n",
+            "my.toml:2: dt = 0:",
+            &["sampling interval must be positive"],
+        ),
+        (
+            "[foot]\nheel = -0.05\n",
+            "my.toml:2: heel = -0.05:",
+            &["foot extent", "negative"],
+        ),
+        (
+            "[model]\nm1 = 1e13\n",
+            "my.toml:2: m1 = 1e13:",
+            &["out of the supported range"],
+        ),
+        (
+            "[pose]\nx_swing0 = -1e-13\n",
+            "my.toml:2: x_swing0 = -1e-13:",
+            &["out of the supported range"],
+        ),
+    ];
+    for (text, prefix, words) in cases {
+        assert_one(text, prefix, words);
+    }
+}
+
+/// J = m c² exactly is allowed (a point mass about its CoM): decided in exact rationals,
+/// where f64 would round 5.3 · 0.07² to 0.025970000000000002 and refuse 0.02597.
+#[test]
+fn inertia_bound_is_decided_exactly() {
+    assert!(5.3f64 * 0.07 * 0.07 > 0.02597, "the f64 product overshoots");
+    checks("[model]\nJ1 = 0.02597\n");
+}
+
+#[test]
+fn all_problems_are_reported_at_once_with_their_origins() {
+    let mut c = cfg("[model]\nm1 = -5.3\nc2 = 0.5\n[gait]\nv0 = 0\ns_d = 0.3\nsteps = 1\n");
+    c.set_dt("0".parse().unwrap(), "--dt");
+    let p = validate(&c, NO_LIMIT).unwrap_err();
+    let expected = [
+        "my.toml:2: m1 = -5.3: the thigh mass must be positive",
+        "J2 = 0.09 (default): the shank moment of inertia about the knee must be at least m2*c2^2 = 0.5625",
+        "my.toml:3: c2 = 0.5: the shank centre of mass lies beyond the end of the link (l2 = 0.35 (default))",
+        "my.toml:5: v0 = 0: the walking speed must be positive",
+        "s = 0.25 (default): the step length must exceed s_d = 0.3 (my.toml:6)",
+        "my.toml:7: steps = 1: a walk needs at least 2 steps",
+        "--dt 0: the sampling interval must be positive (s)",
+    ];
+    assert_eq!(p.len(), expected.len(), "{p:#?}");
+    for (got, want) in p.iter().zip(expected) {
+        assert!(got.starts_with(want), "`{got}` should start with `{want}`");
+    }
+}
+
+#[test]
+fn row_limit_is_a_resource_limit_that_can_be_raised() {
+    let c = cfg("[output]\ndt = 0.001\n");
+    let p = validate(&c, 1000).unwrap_err();
+    assert_eq!(p.len(), 1);
+    assert!(
+        p[0].starts_with("my.toml:2: dt = 0.001: the walk (3.4 s) would have about 3423 rows, over the limit of 1000")
+            && p[0].contains("--max-rows"),
+        "{}",
+        p[0]
+    );
+    assert_eq!(validate(&c, 3423).unwrap().rows, 3423);
+    // Huge walks are refused before anything is laid out (no timeline of 4e9 phases).
+    let p = problems("[gait]\nsteps = 4000000000\n");
+    assert!(p[0].contains("rows, over the limit"), "{}", p[0]);
+}
+
+/// The reach reported for the default walk is the extreme of |A − H| over the walk's own
+/// samples, recomputed here by forward kinematics of y_n (an independent path: inverse
+/// kinematics then forward kinematics agree to rounding, 1e-12 m).
+#[test]
+fn reach_of_the_default_walk_matches_forward_kinematics() {
+    let c = Config::default();
+    let ch = checks("");
+    let (plan, samples) = nominal_walk::<f64>(&c.model, &c.gait, c.dt.rational()).unwrap();
+    let (mut max, mut min) = (0.0f64, f64::INFINITY);
+    for s in &samples {
+        let y = &s.state.motion.y;
+        for leg in Leg::BOTH {
+            let a = ankle(&plan.model, y, leg);
+            let r = (a.x - y[0]).hypot(a.y - y[1]);
+            max = max.max(r);
+            min = min.min(r);
+        }
+    }
+    assert!(
+        (ch.reach.max - max).abs() < 1e-12,
+        "{} vs {max}",
+        ch.reach.max
+    );
+    assert!(
+        (ch.reach.min - min).abs() < 1e-12,
+        "{} vs {min}",
+        ch.reach.min
+    );
+    // spec/02 §2.5: 0.45 ≤ r ≤ 0.5817 m in the default walk, 0.45 at mid-swing (SS1 at 0.95 s).
+    assert!((ch.reach.min - 0.45).abs() < 1e-12);
+    assert_eq!(ch.reach.min_at.t, 0.95);
+    assert!((ch.reach.max - 0.5816).abs() < 1e-4);
+    assert_eq!(ch.reach.instants as usize, samples.len());
+    assert!((ch.reach.limit - 0.65 * (1.0 - REACH_MARGIN)).abs() < 1e-15);
+}
+
+#[test]
+fn reach_violations_name_the_worst_instant() {
+    // h0 = 0.61 keeps every hip–ankle distance below 0.99 (l1 + l2) = 0.6435 m; 0.62 does not.
+    let ok = checks("[gait]\nh0 = 0.61\n");
+    assert!(ok.reach.max < ok.reach.limit);
+    assert_one(
+        "[gait]\nh0 = 0.62\n",
+        "kinematic reach: the hip-ankle distance of leg R is",
+        &[
+            "(SS0)",
+            "(1 - 0.01)(l1 + l2) = 0.643500 m",
+            "straighten",
+            "h0 (my.toml:2)",
+        ],
+    );
+    // Worst instant of h0 = 0.635: the first swing (R) near its end, t = 0.56 s, where
+    // x_H = s0 (2u³ − u⁴) and the swing ankle is at x_swing0 + 2s p(σ), y = h_A 64 σ³(1 − σ)³.
+    let (u, s0, h0, h_a) = (0.56f64 / 0.6, 0.15, 0.635, 0.1);
+    let xh = s0 * (2.0 * u.powi(3) - u.powi(4));
+    let xa = -0.175 + 0.5 * u.powi(3) * (10.0 - 15.0 * u + 6.0 * u * u);
+    let ya = h_a * 64.0 * (u * (1.0 - u)).powi(3);
+    let r = (xa - xh).hypot(ya - h0);
+    assert_one(
+        "[gait]\nh0 = 0.635\n",
+        &format!(
+            "kinematic reach: the hip-ankle distance of leg R is {r:.6} m at t = 0.56 s (SS0)"
+        ),
+        &[],
+    );
+    // The knee folding completely: mid-swing distance h0 − h_A = 0.15 m < |l1 − l2| = 0.2 m.
+    assert_one(
+        "[model]\nl2 = 0.1\nc2 = 0.05\n[gait]\nh0 = 0.25\n",
+        "kinematic reach: the hip-ankle distance of leg L is 0.150000 m at t = 0.95 s (SS1), not above |l1 - l2| = 0.200000 m",
+        &["fold"],
+    );
+}
+
+#[test]
+fn conditioning_along_the_walk_is_reported_and_bounded() {
+    let ch = checks("");
+    let names: Vec<&str> = ch.conditioning.iter().map(|c| c.matrix).collect();
+    assert_eq!(names, ["C", "D_c B^T", "M", "C_c M^-1 C_c^T"]);
+    for c in &ch.conditioning {
+        // Measured for Table 1: κ(C) 40, κ(D_c Bᵀ) 12, κ(M) 7.0e3, κ(C_c M⁻¹ C_cᵀ) 850; an
+        // order of magnitude of headroom flags a regression without pinning rounding.
+        assert!(c.worst > 1.0 && c.worst < 1e5, "{c:?}");
+        assert!(!c.at.phase.is_empty());
+    }
+    assert_eq!(ch.conditioning_instants, 351);
+    // A massless-inertia foot (c3 = 0, J3 = 1e-12) makes M and C_c M⁻¹ C_cᵀ ill-conditioned.
+    let p = problems("[model]\nc3 = 0\nJ3 = 1e-12\n");
+    assert_eq!(p.len(), 2, "{p:#?}");
+    assert!(p[0].starts_with("the matrix M of Eq. (1) is ill-conditioned: condition number"));
+    assert!(p[1].starts_with("the matrix C_c M^-1 C_c^T of Eq. (6) is ill-conditioned"));
+    for m in &p {
+        assert!(
+            m.contains(&format!("over the limit {MAX_CONDITION:e}")) && m.contains(" at t = "),
+            "{m}"
+        );
+    }
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_impactless"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("impactless-val-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn command_line_errors_exit_2_one_line_per_problem_and_leave_no_file() {
+    let dir = scratch("cli");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[model]\nm1 = -5.3\nc2 = 0.5\n[gait]\nv0 = 0\n").unwrap();
+    let out = dir.join("walk.csv");
+    let o = bin()
+        .args(["walk", "--config"])
+        .arg(&bad)
+        .args(["--dt", "0", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(o.stdout.is_empty());
+    let err = String::from_utf8(o.stderr).unwrap();
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 5, "{err}");
+    for l in &lines {
+        assert!(l.starts_with("impactless: error: "), "{l}");
+    }
+    assert!(lines[0].contains("bad.toml:2: m1 = -5.3"), "{err}");
+    assert!(
+        lines[4].contains("--dt 0: the sampling interval must be positive"),
+        "{err}"
+    );
+    assert!(!out.exists(), "no output file on error");
+
+    // An existing output file is left untouched by a failing run.
+    std::fs::write(&out, "previous").unwrap();
+    let o = bin()
+        .args(["walk", "--config"])
+        .arg(dir.join("missing.toml"))
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("missing.toml: cannot read the file"), "{err}");
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "previous");
+    // No temporary file left behind either.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+
+    // A syntax error names the line and the key.
+    std::fs::write(&bad, "[gait]\nv0 = 0.5.1\n").unwrap();
+    let o = bin().args(["walk", "--config"]).arg(&bad).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.starts_with("impactless: error: ") && err.contains("bad.toml:2: v0: TOML syntax error"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn config_default_prints_a_file_that_walks_like_the_defaults() {
+    let dir = scratch("default");
+    let o = bin().args(["config", "--default"]).output().unwrap();
+    assert!(o.status.success());
+    let file = dir.join("my.toml");
+    std::fs::write(&file, &o.stdout).unwrap();
+    let from_file = bin()
+        .arg("walk")
+        .arg("--config")
+        .arg(&file)
+        .output()
+        .unwrap();
+    let built_in = bin().arg("walk").output().unwrap();
+    assert!(from_file.status.success() && built_in.status.success());
+    assert_eq!(from_file.stdout, built_in.stdout, "identical CSV");
+    // Edit, then walk: the issue's "Done when".
+    let edited = String::from_utf8(o.stdout)
+        .unwrap()
+        .replace("steps = 6 ", "steps = 2 ")
+        .replace("v0 = 0.5 ", "v0 = 0.4 ");
+    std::fs::write(&file, edited).unwrap();
+    let o = bin()
+        .args(["walk", "--summary", "--config"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = String::from_utf8(o.stdout).unwrap();
+    // T0 = 2 s0/v0 = 0.75 s, T_d = 0.25 s: SS0, DS1, SS1 end at 1.75 s.
+    assert!(text.contains("| SS1 | 1 | 1.75 |"), "{text}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
