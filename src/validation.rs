@@ -10,7 +10,7 @@
 //!    about the centre of mass; J is about the proximal joint); 0 ≤ c1 ≤ l1, 0 ≤ c2 ≤ l2,
 //!    c3, c_T ≥ 0 (the centre of mass on the link); s_d > 0, s > s_d, v0 > 0, s0 > 0 (so
 //!    T_d, T_s, T0 > 0), h0 > 0, h_A ≥ 0, K ≥ 2, dt > 0; heel, toe ≥ 0; every number within
-//!    [`MIN_MAGNITUDE`, `MAX_MAGNITUDE`] (or 0) so f64 can carry it through the equations.
+//!    [1/[`MIN_MAGNITUDE_RECIPROCAL`], [`MAX_MAGNITUDE`]] = [1e-12, 1e12] (or 0) so f64 can carry it through the equations.
 //! 2. **Resources and reach**: the number of rows against the limit; the hip–ankle distance
 //!    r of both legs from the program itself (`program_targets`, f64) at every sample
 //!    instant: r < (l1 + l2)(1 − [`REACH_MARGIN`]) (the knee does not straighten) and
@@ -153,12 +153,12 @@ pub fn validate_spec(
     let grid = if rows <= CONDITION_INSTANTS {
         dt.rational().clone()
     } else {
-        Rational::from(timeline.end() / Rational::from(CONDITION_INSTANTS))
+        timeline.end() / Rational::from(CONDITION_INSTANTS)
     };
     let (conditioning, instants) = check_conditioning(model, gait, &timeline, &grid);
     let problems: Vec<String> = conditioning
         .iter()
-        .filter(|c| !(c.worst <= MAX_CONDITION))
+        .filter(|c| c.worst.is_nan() || c.worst > MAX_CONDITION)
         .map(|c| {
             if c.worst.is_infinite() {
                 format!(
@@ -380,7 +380,7 @@ pub fn check_parameters(
 pub fn walk_duration(gait: &GaitSpec) -> Rational {
     let p = gait.periods();
     let k = i64::from(gait.steps);
-    Rational::from(2 * p.t0)
+    2 * p.t0
         + Rational::from(&p.t_d * Integer::from(k - 1))
         + Rational::from(&p.t_s * Integer::from(k - 2))
 }
@@ -388,7 +388,7 @@ pub fn walk_duration(gait: &GaitSpec) -> Rational {
 /// Rows of the output without laying out the walk: ⌊T/dt⌋ + 1 grid rows plus two per phase
 /// (the same bound as [`crate::walk::sample_count`], which needs the timeline).
 pub fn row_count(gait: &GaitSpec, dt: &Rational) -> Integer {
-    let grid = Integer::from(Rational::from(walk_duration(gait) / dt).floor_ref());
+    let grid = Integer::from((walk_duration(gait) / dt).floor_ref());
     let phases = 2 * Integer::from(gait.steps) - 1u32;
     grid + 1u32 + 2 * phases
 }
@@ -453,13 +453,13 @@ pub fn check_reach(
         for leg in Leg::BOTH {
             let a = &targets.ankle[leg.index()].pos;
             let r = (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y);
-            // `!(r <= max)` also catches a NaN distance.
-            if !(r <= reach.max) {
+            // A NaN distance counts as the worst.
+            if r.is_nan() || r > reach.max {
                 reach.max = r;
                 reach.max_leg = leg;
                 reach.max_at = instant(timeline, p, t);
             }
-            if !(r >= reach.min) {
+            if r.is_nan() || r < reach.min {
                 reach.min = r;
                 reach.min_leg = leg;
                 reach.min_at = instant(timeline, p, t);
@@ -490,7 +490,7 @@ fn reach_problems(
             .collect::<Vec<_>>()
             .join(", ")
     };
-    if !(reach.max < reach.limit) {
+    if reach.max.is_nan() || reach.max >= reach.limit {
         out.push(format!(
             "kinematic reach: the hip-ankle distance of leg {} is {:.6} m at {}, beyond \
              (1 - {REACH_MARGIN})(l1 + l2) = {:.6} m: the knee would straighten (l1 + l2 = {} m); \
@@ -504,7 +504,7 @@ fn reach_problems(
             set_by(&["h0", "s", "s0", "x_stance0", "x_swing0", "l1", "l2"])
         ));
     }
-    if !(reach.min > reach.fold) {
+    if reach.min.is_nan() || reach.min <= reach.fold {
         out.push(format!(
             "kinematic reach: the hip-ankle distance of leg {} is {:.6} m at {}, not above \
              |l1 - l2| = {:.6} m: the knee would fold completely; raise h0 = {} or lower h_A = {} [{}]",
@@ -563,7 +563,7 @@ pub fn check_conditioning(
         .collect();
     for (st, ks) in times.iter().zip(&per_instant) {
         for (slot, &k) in out.iter_mut().zip(ks) {
-            if !(k <= slot.worst) {
+            if k.is_nan() || k > slot.worst {
                 slot.worst = if k.is_nan() { f64::INFINITY } else { k };
                 slot.at = instant(timeline, st.phase, &st.t);
             }

@@ -172,7 +172,8 @@ fn each_parameter_rule_has_its_message() {
 /// where f64 would round 5.3 · 0.07² to 0.025970000000000002 and refuse 0.02597.
 #[test]
 fn inertia_bound_is_decided_exactly() {
-    assert!(5.3f64 * 0.07 * 0.07 > 0.02597, "the f64 product overshoots");
+    let (m1, c1) = (std::hint::black_box(5.3f64), std::hint::black_box(0.07f64));
+    assert!(m1 * c1 * c1 > 0.02597, "the f64 product overshoots");
     checks("[model]\nJ1 = 0.02597\n");
 }
 
