@@ -257,6 +257,15 @@ fn role_of<S: Real>(plan: &WalkPlan<S>, p: usize, leg: Leg) -> Option<Role> {
     }
 }
 
+/// An upper bound on the instants [`feasibility`] evaluates before bisection, for a walk of
+/// `rows` output rows and `phases` phases: the rows plus, per phase, the two zoom windows
+/// and the probes at both ends (a resource limit; see `--max-rows`).
+pub fn instant_bound(rows: u64, phases: u64) -> u64 {
+    let per_window = (ZOOM_WINDOW * ZOOM_STEP.1 as f64 / ZOOM_STEP.0 as f64).ceil() as u64;
+    let per_phase = 2 * per_window + 2 * TOUCHDOWN_PROBES.len() as u64;
+    rows.saturating_add(phases.saturating_mul(per_phase))
+}
+
 /// The evaluation instants: the walk's sample times at `dt` plus the zoom grids and probes,
 /// per phase in increasing local time, without duplicates.
 fn instants<S: Real>(plan: &WalkPlan<S>, dt: &Rational) -> Vec<SampleTime> {

@@ -330,3 +330,27 @@ fn feasibility_report_and_summary_section_on_the_command_line() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// The instants evaluated are bounded in advance (a resource limit): the bound holds for the
+/// default walk, and a walk of 40 000 phases is refused before anything is computed.
+#[test]
+fn feasibility_work_is_bounded_before_computing() {
+    let c = Config::default();
+    let checks = impactless::validation::validate(&c, 5_000_000).unwrap();
+    let r = report("");
+    let phases = 2 * u64::from(c.gait.steps) - 1;
+    let bound = impactless::feasibility::instant_bound(checks.rows, phases);
+    assert!(r.instants as u64 <= bound, "{} > {bound}", r.instants);
+    // Not a loose bound either: the zoom windows and probes are most of the instants.
+    assert!(bound < 2 * r.instants as u64, "{bound} vs {}", r.instants);
+    let o = bin()
+        .args(["walk", "--steps", "20000", "--dt", "1", "--feasibility"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("feasibility diagnostics would evaluate about") && err.contains("--max-rows"),
+        "{err}"
+    );
+}

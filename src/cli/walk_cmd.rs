@@ -3,13 +3,15 @@
 use super::output::emit;
 use super::{Precision, UsageError, WalkArgs, WalkOptions};
 use crate::config::{self, Config};
-use crate::feasibility::{feasibility, write_report, write_table, write_verdicts, FootExtent};
+use crate::feasibility::{
+    feasibility, instant_bound, write_report, write_table, write_verdicts, FootExtent,
+};
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::reference::{with_precision, Mp};
 use crate::report::{phase_summaries, write_csv, write_summary};
 use crate::scalar::{Decimal, Real};
-use crate::validation::{validate, Checks};
+use crate::validation::{validate, Checks, REACH_MARGIN};
 use crate::walk::{nominal_walk, Sample, WalkPlan};
 use std::io::Write;
 use std::process::ExitCode;
@@ -77,6 +79,35 @@ fn check_finite<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> Result<()
     Ok(())
 }
 
+/// The validation measurements, as a section of the summary.
+fn write_checks(out: &mut dyn Write, checks: &Checks) -> std::io::Result<()> {
+    let r = &checks.reach;
+    writeln!(out, "\n## Validation\n")?;
+    writeln!(
+        out,
+        "- Reach: hip-ankle distance from {:.6} m (leg {}, {}) to {:.6} m (leg {}, {}); \
+         at most {:.1} % of l1 + l2 (limit {:.0} %), above |l1 - l2| = {:.6} m; {} instants.",
+        r.min,
+        r.min_leg.name(),
+        r.min_at,
+        r.max,
+        r.max_leg.name(),
+        r.max_at,
+        100.0 * r.max / r.full,
+        100.0 * (1.0 - REACH_MARGIN),
+        r.fold,
+        r.instants
+    )?;
+    for c in &checks.conditioning {
+        writeln!(
+            out,
+            "- Condition number of {} (Eq. {}): at most {:.4e}, at {} ({} instants).",
+            c.matrix, c.equation, c.worst, c.at, checks.conditioning_instants
+        )?;
+    }
+    Ok(())
+}
+
 /// What `impactless walk` prints.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Output {
@@ -85,7 +116,11 @@ enum Output {
     Feasibility,
 }
 
-fn render<S: Real>(input: &WalkInput, what: Output) -> Result<Vec<u8>, UsageError> {
+fn render<S: Real>(
+    input: &WalkInput,
+    checks: &Checks,
+    what: Output,
+) -> Result<Vec<u8>, UsageError> {
     let (plan, samples) = nominal_walk::<S>(&input.model, &input.gait, input.dt.rational())?;
     check_finite(&plan, &samples)?;
     let mut buf = Vec::new();
@@ -94,6 +129,7 @@ fn render<S: Real>(input: &WalkInput, what: Output) -> Result<Vec<u8>, UsageErro
         Output::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
         Output::Summary => {
             write_summary(&mut buf, &phase_summaries(&plan, &samples)).expect("writing to memory");
+            write_checks(&mut buf, checks).expect("writing to memory");
             let report = feasibility(&plan, input.dt.rational(), foot)?;
             writeln!(buf, "\n## Feasibility (ground reactions)\n").expect("writing to memory");
             write_verdicts(&mut buf, &report).expect("writing to memory");
@@ -110,7 +146,7 @@ fn render<S: Real>(input: &WalkInput, what: Output) -> Result<Vec<u8>, UsageErro
 
 /// Runs `impactless walk`.
 pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
-    let input = walk_input(&args.opts)?;
+    let (input, checks) = walk_input_checked(&args.opts)?;
     let what = if args.feasibility {
         Output::Feasibility
     } else if args.summary {
@@ -118,9 +154,20 @@ pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
     } else {
         Output::Csv
     };
+    if what != Output::Csv {
+        let max_rows = args.opts.max_rows.unwrap_or(MAX_ROWS);
+        let phases = 2 * u64::from(input.gait.steps) - 1;
+        let instants = instant_bound(checks.rows, phases);
+        if instants > max_rows {
+            return Err(UsageError(format!(
+                "the feasibility diagnostics would evaluate about {instants} instants ({phases} phases), \
+                 over the limit of {max_rows}; use fewer steps or raise the limit with --max-rows"
+            )));
+        }
+    }
     let bytes = match args.precision {
-        Precision::F64 => render::<f64>(&input, what)?,
-        Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, what))?,
+        Precision::F64 => render::<f64>(&input, &checks, what)?,
+        Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, &checks, what))?,
     };
     emit(args.out.as_deref(), &bytes)?;
     Ok(ExitCode::SUCCESS)
