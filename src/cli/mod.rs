@@ -1,5 +1,6 @@
 //! The command line: argument parsing, dispatch, and the exit-status contract
-//! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason).
+//! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason per
+//! problem: validation reports every problem it finds, each on its own line).
 
 pub mod compare_cmd;
 mod config_cmd;
