@@ -632,9 +632,14 @@ fn g4(x: f64) -> String {
     }
 }
 
+/// A walk time, s, to the microsecond (the first probe is 1 µs after a switch).
+fn ts(t: f64) -> String {
+    format!("{t:.6}")
+}
+
 fn opt(e: &Option<Extreme>) -> (String, String) {
     match e {
-        Some(e) => (g4(e.value), g4(e.t)),
+        Some(e) => (g4(e.value), ts(e.t)),
         None => ("-".into(), "-".into()),
     }
 }
@@ -657,7 +662,7 @@ pub fn write_table(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()>
             f.leg.name(),
             f.role.name(),
             g4(f.min_fy.value),
-            g4(f.min_fy.t),
+            ts(f.min_fy.t),
             f.unloaded,
             f.instants
         )?;
@@ -682,7 +687,7 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
                 f.leg.name(),
                 f.phase,
                 g4(f.min_fy.value),
-                g4(f.min_fy.t)
+                ts(f.min_fy.t)
             )?;
         }
     }
@@ -693,7 +698,7 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
             g4(e.value),
             f.leg.name(),
             f.phase,
-            g4(e.t)
+            ts(e.t)
         )?;
     }
     if let Some(td) = r.touchdowns.first() {
@@ -757,7 +762,7 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 td.phase,
                 td.leg.name(),
-                g4(td.t),
+                ts(td.t),
                 p.after,
                 g4(p.fx),
                 g4(p.fy),
@@ -804,11 +809,11 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
                     e.leg.name(),
                     e.role.name(),
                     e.side.name(),
-                    g4(e.start),
-                    g4(e.end),
+                    ts(e.start),
+                    ts(e.end),
                     g4(e.duration() * 1e3),
                     g4(e.extreme.value),
-                    g4(e.extreme.t)
+                    ts(e.extreme.t)
                 )?;
             }
         }
