@@ -191,7 +191,8 @@ impl Side {
     }
 }
 
-/// An interval during which the CoP of a loaded foot is outside the foot.
+/// An interval during which the CoP of a loaded foot is outside the foot, within one phase
+/// (an excursion that runs through a switch appears once in each phase, split at the switch).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Excursion {
     pub phase: String,
