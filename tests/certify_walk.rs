@@ -10,13 +10,15 @@
 //! * work–energy per phase: E = T + V from the body kinematics, ∫ τ·(B ẏ) dt by Gauss–Legendre
 //!   quadrature with nodes and weights computed in `tests/common`;
 //! * the exact phase layout of the issue (switch instants, 351 rows, footprints).
+//!
+//! The balance and continuity checks are functions of `tests/common` (`switch_jumps`,
+//! `momentum_residual`, `work_energy_residuals`), shared with `certify_walk_properties.rs`,
+//! which runs them on random feasible walks; the tolerances for the default walk are here.
 
 mod common;
 
 use common::*;
-use impactless::model::{input_matrix, Leg};
-use impactless::walk::{Sample, State};
-use nalgebra::Vector2;
+use impactless::walk::Sample;
 use rug::Rational;
 
 #[test]
@@ -60,161 +62,38 @@ fn walk_has_default_timeline_and_rows() {
     assert_eq!(last.ankles[1], Rational::from((1075, 1000)));
 }
 
-/// The 21 quantities that must be continuous: τ (6), λ_R, λ_L (6), ÿ (9).
-fn continuous_quantities(st: &State<f64>) -> Vec<f64> {
-    let mut v: Vec<f64> = st.tau.iter().cloned().collect();
-    v.extend(st.reactions[0].iter());
-    v.extend(st.reactions[1].iter());
-    v.extend(st.motion.ydd.iter());
-    v
-}
-
 #[test]
 fn torques_reactions_accelerations_continuous_at_every_switch() {
     let (_, samples) = default_walk();
-    let names: Vec<String> = ["tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3"]
-        .iter()
-        .map(|s| s.to_string())
-        .chain(
-            ["F_Rx", "F_Ry", "M_R", "F_Lx", "F_Ly", "M_L"]
-                .iter()
-                .map(|s| s.to_string()),
-        )
-        .chain((0..9).map(|k| format!("dd_y{k}")))
-        .collect();
-    let q: Vec<Vec<f64>> = samples
-        .iter()
-        .map(|s| continuous_quantities(&s.state))
-        .collect();
-    let peaks: Vec<f64> = (0..21)
-        .map(|k| q.iter().map(|v| v[k].abs()).fold(0.0, f64::max))
-        .collect();
-    let mut worst = [0.0f64; 21];
-    let mut switches = 0;
-    for k in 0..samples.len() - 1 {
-        if samples[k].phase == samples[k + 1].phase {
-            continue;
-        }
-        switches += 1;
-        assert_eq!(samples[k].t, samples[k + 1].t, "switch rows share t");
-        for j in 0..21 {
-            worst[j] = worst[j].max((q[k][j] - q[k + 1][j]).abs());
-        }
-    }
-    assert_eq!(switches, 10);
-    let mut max_rel = 0.0f64;
-    for j in 0..21 {
-        let rel = if peaks[j] > 0.0 {
-            worst[j] / peaks[j]
-        } else {
-            worst[j]
-        };
-        max_rel = max_rel.max(rel);
-        // Issue 2 "Done when": jumps below 1e-9 of each quantity's peak. Both limits are the
-        // same smooth functions evaluated at the same instant from two phase formulas, so
-        // the jump is rounding (κ ε ~ 1e-12) unless a program is not C² at the switch.
-        if peaks[j] > 0.0 {
-            assert!(
-                worst[j] <= 1e-9 * peaks[j],
-                "{}: jump {:e} of peak {:e}",
-                names[j],
-                worst[j],
-                peaks[j]
-            );
-        } else {
-            // An identically zero quantity (ÿ_H, θ̈_T, θ̈_i3) must stay exactly zero.
-            assert_eq!(
-                worst[j], 0.0,
-                "{}: jump of an identically zero quantity",
-                names[j]
-            );
-        }
-    }
-    eprintln!("largest jump at the 10 switches, relative to the quantity's peak: {max_rel:.3e}");
+    let jumps = switch_jumps(samples);
+    assert_eq!(jumps.switches, 10);
+    assert!(
+        jumps.unequal_t.is_empty(),
+        "switch rows share t: {:?}",
+        jumps.unequal_t
+    );
+    // Issue 2 "Done when": jumps below 1e-9 of each quantity's peak. Both limits are the
+    // same smooth functions evaluated at the same instant from two phase formulas, so
+    // the jump is rounding (κ ε ~ 1e-12) unless a program is not C² at the switch.
+    // An identically zero quantity (ÿ_H, θ̈_T, θ̈_i3) must stay exactly zero.
+    let bad = jumps.violations(1e-9);
+    assert!(bad.is_empty(), "{}", bad.join("; "));
+    eprintln!(
+        "largest jump at the 10 switches, relative to the quantity's peak: {:.3e}",
+        jumps.max_relative()
+    );
 }
 
 #[test]
 fn linear_and_angular_momentum_balance_along_walk() {
     let (plan, samples) = default_walk();
-    let p = &plan.model;
-    let g = gravity(p);
-    let (mut wl, mut wa) = (0.0f64, 0.0f64);
-    for s in samples {
-        let m = &s.state.motion;
-        let bd = bodies(p, &m.y, &m.yd);
-        // Σ m_j a_j and Σ (r_j × m_j a_j + J_cj ω̇_j): the rates of linear and angular
-        // momentum about the origin (v × m v = 0).
-        let mut dp = Vector2::<f64>::zeros();
-        let mut weight = Vector2::<f64>::zeros();
-        let mut dl = 0.0;
-        let mut gravity_moment = 0.0;
-        let (mut scale_l, mut scale_a) = (0.0f64, 0.0f64);
-        for b in &bd {
-            let ma = b.acceleration(&m.ydd) * b.mass;
-            dp += ma;
-            weight += g * b.mass;
-            let h = cross(&b.pos, &ma) + b.inertia_com * b.alpha(&m.ydd);
-            dl += h;
-            gravity_moment += cross(&b.pos, &(g * b.mass));
-            scale_l += ma.amax() + b.mass * p.g;
-            scale_a += h.abs() + cross(&b.pos, &(g * b.mass)).abs();
-        }
-        let mut ground = Vector2::<f64>::zeros();
-        let mut ground_moment = 0.0;
-        for leg in [Leg::R, Leg::L] {
-            let lam = s.state.reactions[leg.index()];
-            let f = Vector2::new(lam[0], lam[1]);
-            let (a, _, _) = ankle_motion(p, &m.y, &m.yd, &m.ydd, leg);
-            ground += f;
-            ground_moment += cross(&a, &f) + lam[2];
-            scale_l += f.amax();
-            scale_a += cross(&a, &f).abs() + lam[2].abs();
-        }
-        let rl = (ground + weight - dp).amax() / scale_l;
-        let ra = (ground_moment + gravity_moment - dl).abs() / scale_a;
-        wl = wl.max(rl);
-        wa = wa.max(ra);
-    }
+    let (wl, wa) = momentum_residual(plan, samples);
     eprintln!("momentum balance along the walk (relative): linear {wl:.3e}, angular {wa:.3e}");
     // The internal joint torques cancel exactly in the sums; what is left is the rounding of
     // τ, λ, ÿ (solves with κ₂ ≤ 6e3 ⇒ ≲ 1e-12) and of the sums themselves, relative to the
     // sum of the magnitudes of the terms (~300 N, ~500 N m).
     assert!(wl <= 1e-12, "linear momentum balance {wl:e}");
     assert!(wa <= 1e-12, "angular momentum balance {wa:e}");
-}
-
-/// E = T + V of a state, from the body kinematics.
-fn energy(plan: &impactless::walk::WalkPlan<f64>, st: &State<f64>) -> f64 {
-    let m = &st.motion;
-    let (t, v) = energies(&plan.model, &bodies(&plan.model, &m.y, &m.yd), &m.yd);
-    t + v
-}
-
-/// Work–energy per phase with `nodes`-point Gauss–Legendre quadrature of τ·(B ẏ):
-/// (phase, ΔE, W, scale) where the scale is ∫|τ·Bẏ| dt + |E(0)| + |E(T)|.
-fn work_energy(nodes: usize) -> Vec<(String, f64, f64, f64)> {
-    let (plan, _) = default_walk();
-    let b = input_matrix::<f64>();
-    let rule = gauss_legendre(nodes);
-    plan.timeline
-        .phases
-        .iter()
-        .enumerate()
-        .map(|(i, phase)| {
-            let tt = plan.programs[i].duration;
-            let (mut w, mut wabs) = (0.0, 0.0);
-            for (x, wt) in &rule {
-                let t = 0.5 * tt * (x + 1.0);
-                let st = plan.state(i, &t).unwrap();
-                let power = st.tau.dot(&(b * st.motion.yd));
-                w += 0.5 * tt * wt * power;
-                wabs += 0.5 * tt * wt * power.abs();
-            }
-            let e0 = energy(plan, &plan.state(i, &0.0).unwrap());
-            let e1 = energy(plan, &plan.state(i, &tt).unwrap());
-            (phase.name(), e1 - e0, w, wabs + e0.abs() + e1.abs())
-        })
-        .collect()
 }
 
 #[test]
@@ -231,13 +110,15 @@ fn work_energy_balance_per_phase() {
     // The integrand is analytic within a phase but the inverse kinematics (sqrt, acos) has
     // complex branch points near the real t axis: measured, 24 nodes leave 3e-8 J in SS1,
     // 32 nodes 7e-12 J; 48 nodes are converged to rounding (64 nodes change nothing).
-    let r48 = work_energy(48);
-    let r64 = work_energy(64);
+    let (plan, _) = default_walk();
+    let r48 = work_energy_residuals(plan, 48).expect("default walk");
+    let r64 = work_energy_residuals(plan, 64).expect("default walk");
     let mut worst = 0.0f64;
     let mut worst_rule = 0.0f64;
-    for ((name, de, w, scale), (_, _, w64, _)) in r48.iter().zip(&r64) {
-        let rel = (de - w).abs() / scale;
-        let conv = (w - w64).abs() / scale;
+    for (p48, p64) in r48.iter().zip(&r64) {
+        let (name, de, w, scale) = (&p48.phase, p48.delta_e, p48.work, p48.scale);
+        let rel = p48.residual();
+        let conv = (w - p64.work).abs() / scale;
         eprintln!(
             "{name}: ΔE = {de:+.9e} J, ∫τ·Bẏ = {w:+.9e} J, residual {:.2e} J ({rel:.2e} of {scale:.1} J), 48 vs 64 nodes {conv:.2e}",
             (de - w).abs()

@@ -10,11 +10,19 @@
 //! * Gauss–Legendre nodes and weights (Newton on the Legendre polynomials).
 //! * A proptest runner with a fixed seed that reports the measured extremes of each property.
 //! * The default walk (K = 6, dt = 0.01 s) in f64, computed once per test binary.
+//! * Whole-walk checks, shared by `certify_walk.rs` (the default walk) and
+//!   `certify_walk_properties.rs` (random feasible walks): continuity at the switches,
+//!   linear and angular momentum balance, work–energy per phase, D_c C_cᵀ, φ/φ̇/φ̈ along the
+//!   walk, the swing ankle at lift-off and touchdown, the support transfer of each DS phase.
+//!   Each returns the measured residuals; the callers hold the tolerances.
 #![allow(dead_code)]
 
-use impactless::model::{Coords, Leg, Model, ModelSpec, N};
-use impactless::program::GaitSpec;
-use impactless::walk::{nominal_walk, Sample, WalkPlan};
+use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, Reaction, N};
+use impactless::program::{
+    complement, constraint_jacobian, constraint_residual, program_targets, GaitSpec, PhaseKind,
+    PhaseProgram,
+};
+use impactless::walk::{nominal_walk, Sample, State, WalkError, WalkPlan};
 use impactless::Real;
 use nalgebra::{SMatrix, SVector, Vector2};
 use proptest::prelude::*;
@@ -372,4 +380,394 @@ pub fn default_walk() -> &'static (WalkPlan<f64>, Vec<Sample<f64>>) {
 /// Peak |value| of column `f` over the walk's samples.
 pub fn peak(samples: &[Sample<f64>], f: impl Fn(&Sample<f64>) -> f64) -> f64 {
     samples.iter().map(|s| f(s).abs()).fold(0.0, f64::max)
+}
+
+// ---------------------------------------------------------------------------------------
+// Whole-walk checks (f64). They measure; the tests assert.
+
+/// The 21 quantities that must be continuous at a switch: τ (6), λ_R, λ_L (6), ÿ (9).
+pub const CONTINUOUS_NAMES: [&str; 21] = [
+    "tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3", "F_Rx", "F_Ry", "M_R", "F_Lx",
+    "F_Ly", "M_L", "dd_y0", "dd_y1", "dd_y2", "dd_y3", "dd_y4", "dd_y5", "dd_y6", "dd_y7", "dd_y8",
+];
+
+/// τ, λ_R, λ_L, ÿ of a state, in the order of [`CONTINUOUS_NAMES`].
+pub fn continuous_quantities(st: &State<f64>) -> [f64; 21] {
+    let mut v = [0.0; 21];
+    let all = st
+        .tau
+        .iter()
+        .chain(st.reactions[0].iter())
+        .chain(st.reactions[1].iter())
+        .chain(st.motion.ydd.iter());
+    for (slot, x) in v.iter_mut().zip(all) {
+        *slot = *x;
+    }
+    v
+}
+
+/// The jumps of the continuous quantities at the switches of a sampled walk.
+#[derive(Clone, Debug)]
+pub struct SwitchJumps {
+    /// Consecutive rows of different phases (the switch row pairs).
+    pub switches: usize,
+    /// (t, t) of switch row pairs whose times differ (there must be none).
+    pub unequal_t: Vec<(f64, f64)>,
+    /// Largest |left limit − right limit| over the switches, per quantity.
+    pub jump: [f64; 21],
+    /// Peak |value| over the whole walk, per quantity.
+    pub peak: [f64; 21],
+}
+
+impl SwitchJumps {
+    /// Jump of quantity `j` relative to its peak (absolute for an identically zero quantity).
+    pub fn relative(&self, j: usize) -> f64 {
+        if self.peak[j] > 0.0 {
+            self.jump[j] / self.peak[j]
+        } else {
+            self.jump[j]
+        }
+    }
+    /// The largest relative jump.
+    pub fn max_relative(&self) -> f64 {
+        (0..21).map(|j| self.relative(j)).fold(0.0, f64::max)
+    }
+    /// One message per quantity whose jump exceeds `rel` times its peak, or, for an
+    /// identically zero quantity (ÿ_H, θ̈_T, θ̈_i3), is not an exact zero.
+    pub fn violations(&self, rel: f64) -> Vec<String> {
+        (0..21)
+            .filter_map(|j| {
+                let (jump, peak) = (self.jump[j], self.peak[j]);
+                if peak > 0.0 {
+                    (jump > rel * peak)
+                        .then(|| format!("{}: jump {jump:e} of peak {peak:e}", CONTINUOUS_NAMES[j]))
+                } else {
+                    (jump != 0.0).then(|| {
+                        format!(
+                            "{}: jump {jump:e} of an identically zero quantity",
+                            CONTINUOUS_NAMES[j]
+                        )
+                    })
+                }
+            })
+            .collect()
+    }
+}
+
+/// Jumps of τ, λ, ÿ between the two rows of every switch (left limit first, same t).
+pub fn switch_jumps(samples: &[Sample<f64>]) -> SwitchJumps {
+    let q: Vec<[f64; 21]> = samples
+        .iter()
+        .map(|s| continuous_quantities(&s.state))
+        .collect();
+    let mut out = SwitchJumps {
+        switches: 0,
+        unequal_t: Vec::new(),
+        jump: [0.0; 21],
+        peak: [0.0; 21],
+    };
+    for v in &q {
+        for (p, x) in out.peak.iter_mut().zip(v) {
+            *p = p.max(x.abs());
+        }
+    }
+    for k in 0..samples.len().saturating_sub(1) {
+        if samples[k].phase == samples[k + 1].phase {
+            continue;
+        }
+        out.switches += 1;
+        if samples[k].t != samples[k + 1].t {
+            out.unequal_t.push((samples[k].t, samples[k + 1].t));
+        }
+        for ((jump, l), r) in out.jump.iter_mut().zip(&q[k]).zip(&q[k + 1]) {
+            *jump = jump.max((l - r).abs());
+        }
+    }
+    out
+}
+
+/// Linear and angular momentum balance of the whole biped at every sample, from the body
+/// kinematics (not M or h): the largest relative residuals (linear, angular) over the walk.
+///
+/// Σ m_j a_j = Σ m_j g⃗ + Σ_legs F and Σ (r_j × m_j a_j + J_cj ω̇_j) = Σ r_j × m_j g⃗ +
+/// Σ_legs (A × F + M) about the origin (v × m v = 0), each residual relative to the sum of
+/// the magnitudes of its terms.
+pub fn momentum_residual(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> (f64, f64) {
+    let p = &plan.model;
+    let g = gravity(p);
+    let (mut wl, mut wa) = (0.0f64, 0.0f64);
+    for s in samples {
+        let m = &s.state.motion;
+        let bd = bodies(p, &m.y, &m.yd);
+        let mut dp = Vector2::<f64>::zeros();
+        let mut weight = Vector2::<f64>::zeros();
+        let mut dl = 0.0;
+        let mut gravity_moment = 0.0;
+        let (mut scale_l, mut scale_a) = (0.0f64, 0.0f64);
+        for b in &bd {
+            let ma = b.acceleration(&m.ydd) * b.mass;
+            dp += ma;
+            weight += g * b.mass;
+            let h = cross(&b.pos, &ma) + b.inertia_com * b.alpha(&m.ydd);
+            dl += h;
+            gravity_moment += cross(&b.pos, &(g * b.mass));
+            scale_l += ma.amax() + b.mass * p.g;
+            scale_a += h.abs() + cross(&b.pos, &(g * b.mass)).abs();
+        }
+        let mut ground = Vector2::<f64>::zeros();
+        let mut ground_moment = 0.0;
+        for leg in [Leg::R, Leg::L] {
+            let lam = s.state.reactions[leg.index()];
+            let f = Vector2::new(lam[0], lam[1]);
+            let (a, _, _) = ankle_motion(p, &m.y, &m.yd, &m.ydd, leg);
+            ground += f;
+            ground_moment += cross(&a, &f) + lam[2];
+            scale_l += f.amax();
+            scale_a += cross(&a, &f).abs() + lam[2].abs();
+        }
+        let rl = (ground + weight - dp).amax() / scale_l;
+        let ra = (ground_moment + gravity_moment - dl).abs() / scale_a;
+        wl = wl.max(rl);
+        wa = wa.max(ra);
+    }
+    (wl, wa)
+}
+
+/// E = T + V of a state, from the body kinematics.
+pub fn walk_energy(plan: &WalkPlan<f64>, st: &State<f64>) -> f64 {
+    let m = &st.motion;
+    let (t, v) = energies(&plan.model, &bodies(&plan.model, &m.y, &m.yd), &m.yd);
+    t + v
+}
+
+/// The work–energy balance of one phase.
+#[derive(Clone, Debug)]
+pub struct PhaseWork {
+    pub phase: String,
+    /// E(T) − E(0).
+    pub delta_e: f64,
+    /// ∫ τ·(B ẏ) dt over the phase (Gauss–Legendre).
+    pub work: f64,
+    /// ∫|τ·Bẏ| dt + |E(0)| + |E(T)|: the magnitude the residual is relative to.
+    pub scale: f64,
+}
+
+impl PhaseWork {
+    /// |ΔE − W| / scale.
+    pub fn residual(&self) -> f64 {
+        (self.delta_e - self.work).abs() / self.scale
+    }
+}
+
+/// Work–energy per phase with `nodes`-point Gauss–Legendre quadrature of τ·(B ẏ) on
+/// `plan.state(phase, t)`. Fixed feet do no work and a swing foot has no reaction, so ΔE is
+/// the torques' work alone.
+pub fn work_energy_residuals(
+    plan: &WalkPlan<f64>,
+    nodes: usize,
+) -> Result<Vec<PhaseWork>, WalkError> {
+    work_energy_panels(plan, nodes, 1)
+}
+
+/// As [`work_energy_residuals`], with the `nodes`-point rule on each of `panels` equal
+/// sub-intervals of every phase (composite Gauss–Legendre: halving the panel doubles the
+/// relative distance of the inverse kinematics' complex branch points from the interval).
+pub fn work_energy_panels(
+    plan: &WalkPlan<f64>,
+    nodes: usize,
+    panels: usize,
+) -> Result<Vec<PhaseWork>, WalkError> {
+    let b = input_matrix::<f64>();
+    let rule = gauss_legendre(nodes);
+    plan.timeline
+        .phases
+        .iter()
+        .enumerate()
+        .map(|(i, phase)| {
+            let tt = plan.programs[i].duration;
+            let h = tt / panels as f64;
+            let (mut w, mut wabs) = (0.0, 0.0);
+            for p in 0..panels {
+                let a = h * p as f64;
+                for (x, wt) in &rule {
+                    let t = a + 0.5 * h * (x + 1.0);
+                    let st = plan.state(i, &t)?;
+                    let power = st.tau.dot(&(b * st.motion.yd));
+                    w += 0.5 * h * wt * power;
+                    wabs += 0.5 * h * wt * power.abs();
+                }
+            }
+            let e0 = walk_energy(plan, &plan.state(i, &0.0)?);
+            let e1 = walk_energy(plan, &plan.state(i, &tt)?);
+            Ok(PhaseWork {
+                phase: phase.name(),
+                delta_e: e1 - e0,
+                work: w,
+                scale: wabs + e0.abs() + e1.abs(),
+            })
+        })
+        .collect()
+}
+
+/// φ, φ̇, φ̈ at one instant from the ankle kinematics here and the program targets:
+/// (|φ|∞, |φ̇|∞, |φ̈|∞, |C ẏ + ∂φ/∂t|∞), C being the crate's Jacobian in the last one.
+pub fn program_violation<S: Real>(
+    model: &Model<S>,
+    prog: &PhaseProgram<S>,
+    t_local: &S,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    ydd: &Coords<S>,
+) -> [f64; 4] {
+    let tg = program_targets(prog, t_local);
+    let phi = amax(&constraint_residual(model, y, &tg));
+    let mut pos = vec![
+        y[XH].clone() - tg.hip_x.pos.clone(),
+        y[YH].clone() - tg.hip_y.clone(),
+        y[TH_T].clone(),
+    ];
+    let mut vel = vec![
+        yd[XH].clone() - tg.hip_x.vel.clone(),
+        yd[YH].clone(),
+        yd[TH_T].clone(),
+    ];
+    let mut acc = vec![
+        ydd[XH].clone() - tg.hip_x.acc.clone(),
+        ydd[YH].clone(),
+        ydd[TH_T].clone(),
+    ];
+    // −∂φ/∂t in constraint-row order (rows a, R leg, L leg).
+    let mut rates = Coords::<S>::zeros();
+    rates[0] = tg.hip_x.vel.clone();
+    for (k, leg) in [Leg::R, Leg::L].into_iter().enumerate() {
+        let (a, v, ac) = ankle_motion(model, y, yd, ydd, leg);
+        let t = &tg.ankle[k];
+        let c3 = cols(leg)[2];
+        pos.push(a.x.clone() - t.pos.x.clone());
+        pos.push(a.y.clone() - t.pos.y.clone());
+        pos.push(y[c3].clone() - tg.foot_angle.clone());
+        vel.push(v.x.clone() - t.vel.x.clone());
+        vel.push(v.y.clone() - t.vel.y.clone());
+        vel.push(yd[c3].clone());
+        acc.push(ac.x.clone() - t.acc.x.clone());
+        acc.push(ac.y.clone() - t.acc.y.clone());
+        acc.push(ydd[c3].clone());
+        rates[3 + 3 * k] = t.vel.x.clone();
+        rates[4 + 3 * k] = t.vel.y.clone();
+    }
+    let m = |v: &Vec<S>| v.iter().map(|x| x.to_f64().abs()).fold(0.0, f64::max);
+    let phid = amax(&(constraint_jacobian(model, y) * yd.clone() - rates));
+    [phi.max(m(&pos)), m(&vel), m(&acc), phid]
+}
+
+/// [`program_violation`] at every sample: the largest (|φ|, |φ̇|, |φ̈|, |Cẏ + ∂φ/∂t|).
+pub fn program_residuals(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> [f64; 4] {
+    let mut worst = [0.0f64; 4];
+    for s in samples {
+        let m = &s.state.motion;
+        let d = program_violation(
+            &plan.model,
+            &plan.programs[s.phase],
+            &s.t_local,
+            &m.y,
+            &m.yd,
+            &m.ydd,
+        );
+        for k in 0..4 {
+            worst[k] = worst[k].max(d[k]);
+        }
+    }
+    worst
+}
+
+/// max |D_c C_cᵀ| over the samples: the crate's D_c (Eq. 17) of the standing leg against
+/// the standing foot's constraint rows [J_v(ankle); e_θ3] from the ankle kinematics here.
+pub fn complement_residual(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> f64 {
+    let p = &plan.model;
+    let mut worst = 0.0f64;
+    for s in samples {
+        let m = &s.state.motion;
+        let standing = plan.standing(s.phase);
+        let [c1, c2, c3] = cols(standing);
+        let (_, jv, _) = leg_point(&m.y, &m.yd, &[(c1, p.l1), (c2, p.l2)]);
+        let mut cc = SMatrix::<f64, 3, N>::zeros();
+        cc.fixed_rows_mut::<2>(0).copy_from(&jv);
+        cc[(2, c3)] = 1.0;
+        let prod = complement(p, &m.y, standing) * cc.transpose();
+        worst = worst.max(prod.amax());
+    }
+    worst
+}
+
+/// The swing ankle (b1) at lift-off (t* = 0) and touchdown (t* = T) of every SS phase, from
+/// the ankle kinematics here: the largest (position error against the footprint, |velocity|,
+/// |acceleration|), foot angle θ_i3 and its rates included. A swing moves its ankle by 2s.
+pub fn swing_ankle_ends<S: Real>(
+    plan: &WalkPlan<S>,
+    gait: &GaitSpec,
+) -> Result<[f64; 3], WalkError> {
+    let stride = Rational::from(2 * gait.s.rational());
+    let mut worst = [0.0f64; 3];
+    for (i, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Single {
+            continue;
+        }
+        let leg = phase.swing().expect("an SS phase has a swing leg");
+        let lift = phase.ankles[leg.index()].clone();
+        let land = Rational::from(&lift + &stride);
+        for (t, x) in [(S::zero(), lift), (plan.programs[i].duration.clone(), land)] {
+            let st = plan.state(i, &t)?;
+            let m = &st.motion;
+            let (a, v, ac) = ankle_motion(&plan.model, &m.y, &m.yd, &m.ydd, leg);
+            let c3 = cols(leg)[2];
+            let dx = (a.x.clone() - S::from_rational(&x)).to_f64().abs();
+            let pos = dx.max(a.y.to_f64().abs());
+            let vel =
+                v.x.to_f64()
+                    .abs()
+                    .max(v.y.to_f64().abs())
+                    .max(m.yd[c3].to_f64().abs());
+            let acc =
+                ac.x.to_f64()
+                    .abs()
+                    .max(ac.y.to_f64().abs())
+                    .max(m.ydd[c3].to_f64().abs());
+            worst = [worst[0].max(pos), worst[1].max(vel), worst[2].max(acc)];
+        }
+    }
+    Ok(worst)
+}
+
+/// The support transfer of one DS phase (Eq. 19 and Eq. 6 at its ends).
+#[derive(Clone, Debug)]
+pub struct SupportTransfer {
+    pub phase: String,
+    /// The managed leg's reaction at t* = T_d (lift-off): must be exactly zero.
+    pub managed_at_liftoff: Reaction<f64>,
+    /// The managed leg's reaction at t* = 0 minus λ_b0 (exactly zero: cos 0 = 1).
+    pub managed_at_start_minus_b0: Reaction<f64>,
+    /// max |λ_c(0)| of the landing (standing) leg, which had no reaction as a swing leg.
+    pub landing_at_touchdown: f64,
+}
+
+/// [`SupportTransfer`] of every DS phase of the plan.
+pub fn support_transfers(plan: &WalkPlan<f64>) -> Result<Vec<SupportTransfer>, WalkError> {
+    let mut out = Vec::new();
+    for (i, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Double {
+            continue;
+        }
+        let managed = phase.managed().expect("a DS phase has a managed leg");
+        let prog = &plan.programs[i];
+        let end = plan.state(i, &prog.duration)?;
+        let start = plan.state(i, &0.0)?;
+        let b0 = plan.lambda_b0[i].expect("λ_b0 of a DS phase");
+        out.push(SupportTransfer {
+            phase: phase.name(),
+            managed_at_liftoff: end.reactions[managed.index()],
+            managed_at_start_minus_b0: start.reactions[managed.index()] - b0,
+            landing_at_touchdown: start.reactions[phase.standing.index()].amax(),
+        });
+    }
+    Ok(out)
 }
