@@ -27,7 +27,7 @@ use crate::program::{
     complement, leg_rows, nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline,
 };
 use crate::scalar::{Decimal, Real};
-use crate::walk::sample_times;
+use crate::walk::{for_each_sample_time, sample_times};
 use rayon::prelude::*;
 use rug::{Integer, Rational};
 use std::fmt;
@@ -393,32 +393,18 @@ pub fn row_count(gait: &GaitSpec, dt: &Rational) -> Integer {
     grid + 1u32 + 2 * phases
 }
 
-/// Calls `f(phase, t, t_local)` for every instant [`crate::walk::sample_times`] produces,
-/// in the same order, without holding them all.
-pub fn for_each_sample_time(
-    timeline: &Timeline,
-    dt: &Rational,
-    mut f: impl FnMut(usize, &Rational, &Rational),
-) {
-    for (p, phase) in timeline.phases.iter().enumerate() {
-        let end = phase.end();
-        f(p, &phase.start, &Rational::new());
-        let mut i = Integer::from(Rational::from(&phase.start / dt).floor_ref()) + 1u32;
-        loop {
-            let t = Rational::from(dt * &i);
-            if t >= end {
-                break;
-            }
-            let local = Rational::from(&t - &phase.start);
-            f(p, &t, &local);
-            i += 1u32;
-        }
-        f(p, &end, &phase.duration);
-    }
-}
+/// Intervals per phase of the reach grid, which is a property of the program, not of dt.
+///
+/// Between two grid points the hip–ankle distance r(t) can exceed the larger of them by at
+/// most ½·max|r̈|·h². For the paper's gait |r̈| ≲ 40 m/s² (swing-ankle acceleration 2s·5.8/T_s²
+/// plus the centripetal term) and h = T/1024 ≤ 0.6 s/1024, so the grid misses at most ~1e-5 m,
+/// far inside the 1 % margin (6.5 mm); sampling only the output rows missed excursions
+/// beyond full reach at dt = 0.2 s (tests/validation_messages.rs).
+pub const REACH_GRID: u32 = 1024;
 
-/// Stage 2: hip–ankle distance of both legs at every sample instant, from the program of
-/// motion (hip (x_Hn, h0), ankle footprint or swing program), in f64.
+/// Stage 2: hip–ankle distance of both legs, from the program of motion (hip (x_Hn, h0),
+/// ankle footprint or swing program), in f64, at every sample instant and on a grid of
+/// [`REACH_GRID`] intervals per phase, so that acceptance does not depend on dt.
 pub fn check_reach(
     model: &ModelSpec,
     gait: &GaitSpec,
@@ -447,7 +433,7 @@ pub fn check_reach(
         fold: (l1 - l2).abs(),
         instants: 0,
     };
-    for_each_sample_time(timeline, dt, |p, t, local| {
+    let mut visit = |p: usize, t: &Rational, local: &Rational| {
         reach.instants += 1;
         let targets = program_targets(&programs[p], &f64::from_rational(local));
         for leg in Leg::BOTH {
@@ -465,7 +451,15 @@ pub fn check_reach(
                 reach.min_at = instant(timeline, p, t);
             }
         }
-    });
+    };
+    for_each_sample_time(timeline, dt, &mut visit);
+    for (p, phase) in timeline.phases.iter().enumerate() {
+        for j in 1..REACH_GRID {
+            let local = Rational::from(&phase.duration * Rational::from((j, REACH_GRID)));
+            let t = Rational::from(&phase.start + &local);
+            visit(p, &t, &local);
+        }
+    }
     reach
 }
 

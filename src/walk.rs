@@ -169,31 +169,39 @@ pub struct SampleTime {
 /// right limit (new phase at t* = 0). A grid time on a switch is not repeated.
 pub fn sample_times(timeline: &Timeline, dt: &Rational) -> Vec<SampleTime> {
     let mut rows = Vec::new();
+    for_each_sample_time(timeline, dt, |phase, t, local| {
+        rows.push(SampleTime {
+            phase,
+            t: t.clone(),
+            local: local.clone(),
+        })
+    });
+    rows
+}
+
+/// Calls `f(phase, t, t_local)` for every instant [`sample_times`] produces, in the same
+/// order, without holding them all.
+pub fn for_each_sample_time(
+    timeline: &Timeline,
+    dt: &Rational,
+    mut f: impl FnMut(usize, &Rational, &Rational),
+) {
     for (p, phase) in timeline.phases.iter().enumerate() {
         let end = phase.end();
-        rows.push(SampleTime {
-            phase: p,
-            t: phase.start.clone(),
-            local: Rational::new(),
-        });
+        f(p, &phase.start, &Rational::new());
         // First grid index strictly after the start.
-        let mut i = Integer::from((Rational::from(&phase.start / dt)).floor_ref()) + 1u32;
+        let mut i = Integer::from(Rational::from(&phase.start / dt).floor_ref()) + 1u32;
         loop {
             let t = Rational::from(dt * &i);
             if t >= end {
                 break;
             }
             let local = Rational::from(&t - &phase.start);
-            rows.push(SampleTime { phase: p, t, local });
+            f(p, &t, &local);
             i += 1u32;
         }
-        rows.push(SampleTime {
-            phase: p,
-            t: end,
-            local: phase.duration.clone(),
-        });
+        f(p, &end, &phase.duration);
     }
-    rows
 }
 
 /// An upper bound on the rows `sample_times` produces (exact but for grid times that fall on

@@ -232,8 +232,11 @@ fn reach_of_the_default_walk_matches_forward_kinematics() {
             min = min.min(r);
         }
     }
+    // The reach grid (REACH_GRID intervals per phase) includes the sample instants and
+    // more, so its maximum is at least the samples' and exceeds it by less than the
+    // ½·|r̈|·dt² ≈ ½·40·1e-4 = 2e-3 m a 0.01 s sampling can miss.
     assert!(
-        (ch.reach.max - max).abs() < 1e-12,
+        ch.reach.max >= max - 1e-15 && ch.reach.max - max < 2e-3,
         "{} vs {max}",
         ch.reach.max
     );
@@ -246,8 +249,30 @@ fn reach_of_the_default_walk_matches_forward_kinematics() {
     assert!((ch.reach.min - 0.45).abs() < 1e-12);
     assert_eq!(ch.reach.min_at.t, 0.95);
     assert!((ch.reach.max - 0.5816).abs() < 1e-4);
-    assert_eq!(ch.reach.instants as usize, samples.len());
+    let grid = plan.timeline.phases.len() * (impactless::validation::REACH_GRID as usize - 1);
+    assert_eq!(ch.reach.instants as usize, samples.len() + grid);
     assert!((ch.reach.limit - 0.65 * (1.0 - REACH_MARGIN)).abs() < 1e-15);
+}
+
+/// A program that passes full reach between output rows must be refused at every dt
+/// (found by tests/certify_walk_properties.rs: at dt = 0.2 s the rows missed it).
+#[test]
+fn reach_is_checked_on_the_program_not_only_at_the_rows() {
+    let text = "[model]\nl1 = 0.246\nl2 = 0.3815\n[gait]\ns = 0.196\ns0 = 0.185\ns_d = 0.08036\n\
+                v0 = 0.599\nh0 = 0.583\nh_A = 0.032\nsteps = 4\n[pose]\nx_stance0 = 0.05782\n\
+                x_swing0 = -0.13818\n";
+    for dt in ["0.2", "0.1", "0.01"] {
+        let mut c = cfg(text);
+        c.set_dt(dt.parse().unwrap(), "--dt");
+        let p = validate(&c, NO_LIMIT)
+            .err()
+            .unwrap_or_else(|| panic!("accepted at dt = {dt}"));
+        assert!(
+            p.iter()
+                .any(|m| m.contains("knee would straighten") && m.contains("SS3")),
+            "{p:?}"
+        );
+    }
 }
 
 #[test]
@@ -265,20 +290,39 @@ fn reach_violations_name_the_worst_instant() {
             "h0 (my.toml:2)",
         ],
     );
-    // Worst instant of h0 = 0.635: the first swing (R) near its end, t = 0.56 s, where
-    // x_H = s0 (2u³ − u⁴) and the swing ankle is at x_swing0 + 2s p(σ), y = h_A 64 σ³(1 − σ)³.
-    let (u, s0, h0, h_a) = (0.56f64 / 0.6, 0.15, 0.635, 0.1);
-    let xh = s0 * (2.0 * u.powi(3) - u.powi(4));
-    let xa = -0.175 + 0.5 * u.powi(3) * (10.0 - 15.0 * u + 6.0 * u * u);
-    let ya = h_a * 64.0 * (u * (1.0 - u)).powi(3);
-    let r = (xa - xh).hypot(ya - h0);
-    assert_one(
-        "[gait]\nh0 = 0.635\n",
-        &format!(
-            "kinematic reach: the hip-ankle distance of leg R is {r:.6} m at t = 0.56 s (SS0)"
-        ),
-        &[],
-    );
+    // Worst instant of h0 = 0.635: the first swing (R) near its end, where
+    // x_H = s0 (2u³ − u⁴) and the swing ankle is at x_swing0 + 2s p(σ), y = h_A 64 σ³(1 − σ)³
+    // (u = σ = t/T0 in SS0). The true maximum by a dense search of this closed form:
+    let (s0, h0, h_a) = (0.15, 0.635, 0.1);
+    let r_at = |t: f64| {
+        let u = t / 0.6;
+        let xh = s0 * (2.0 * u.powi(3) - u.powi(4));
+        let xa = -0.175 + 0.5 * u.powi(3) * (10.0 - 15.0 * u + 6.0 * u * u);
+        let ya = h_a * 64.0 * (u * (1.0 - u)).powi(3);
+        (xa - xh).hypot(ya - h0)
+    };
+    let (t_star, r_star) = (0..=600_000)
+        .map(|i| f64::from(i) * 1e-6)
+        .map(|t| (t, r_at(t)))
+        .fold((0.0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    let msg = problems("[gait]\nh0 = 0.635\n").join("\n");
+    let prefix = "kinematic reach: the hip-ankle distance of leg R is ";
+    let rest = msg.strip_prefix(prefix).unwrap_or_else(|| panic!("{msg}"));
+    let r: f64 = rest.split(' ').next().unwrap().parse().unwrap();
+    let t: f64 = rest
+        .split("at t = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    // The message prints 6 decimals, and the reach grid (T0/1024 apart) misses the maximum
+    // by at most ½·|r̈|·h² ≈ 1e-5 m; it lies within one grid step of the true argmax.
+    assert!((r - r_star).abs() < 1e-5, "{r} vs {r_star}");
+    assert!((t - t_star).abs() <= 0.6 / 1024.0, "{t} vs {t_star}");
+    assert!(rest.contains("(SS0)"), "{msg}");
     // The knee folding completely: mid-swing distance h0 − h_A = 0.15 m < |l1 − l2| = 0.2 m.
     assert_one(
         "[model]\nl2 = 0.1\nc2 = 0.05\n[gait]\nh0 = 0.25\n",
