@@ -140,7 +140,7 @@ pub fn validate_spec(
             "{}: the walk ({} s) would have about {rows} rows, over the limit of {max_rows}; \
              use a larger dt or raise the limit with --max-rows",
             sources.describe("dt", dt),
-            walk_duration(gait).to_f64()
+            f64::from_rational(&walk_duration(gait))
         )]);
     }
     let rows = rows.to_u64().unwrap_or(u64::MAX);
