@@ -21,11 +21,9 @@
 //!    error. The worst κ₁ of each matrix and where it occurs are returned in [`Checks`].
 
 use crate::config::{Config, Sources};
-use crate::linalg::{condition1, Lu};
-use crate::model::{input_matrix, mass_matrix, Leg, Model, ModelSpec};
-use crate::program::{
-    complement, leg_rows, nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline,
-};
+use crate::model::{Leg, Model, ModelSpec};
+use crate::program::{nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline};
+use crate::report::conditioning::{matrix_conditioning, MATRICES};
 use crate::scalar::{Decimal, Real};
 use crate::walk::{for_each_sample_time, sample_times};
 use rayon::prelude::*;
@@ -537,13 +535,7 @@ pub fn check_conditioning(
             conditioning_at(&model, prog.standing, &targets)
         })
         .collect();
-    let names = [
-        ("C", "8"),
-        ("D_c B^T", "9"),
-        ("M", "1"),
-        ("C_c M^-1 C_c^T", "6"),
-    ];
-    let mut out: Vec<Conditioning> = names
+    let mut out: Vec<Conditioning> = MATRICES
         .iter()
         .map(|&(matrix, equation)| Conditioning {
             matrix,
@@ -572,24 +564,11 @@ fn conditioning_at(
     standing: Leg,
     targets: &crate::program::ProgramTargets<f64>,
 ) -> [f64; 4] {
-    let inf = f64::INFINITY;
     let Ok(motion) = nominal_motion(model, targets) else {
-        return [inf; 4];
+        return [f64::INFINITY; 4];
     };
-    let kappa = |k: Option<f64>| k.filter(|k| k.is_finite()).unwrap_or(inf);
-    let c = kappa(condition1(&motion.c));
-    let d_bt = complement(model, &motion.y, standing) * input_matrix::<f64>().transpose();
-    let d = kappa(condition1(&d_bt));
-    let mass = mass_matrix(model, &motion.y);
-    let m = kappa(condition1(&mass));
-    let g = match Lu::new(mass) {
-        Ok(lu) => {
-            let c_c = leg_rows(&motion.c, standing);
-            kappa(condition1(&(c_c * lu.solve(&c_c.transpose()))))
-        }
-        Err(_) => inf,
-    };
-    [c, d, m, g]
+    matrix_conditioning(model, &motion.y, &motion.c, standing)
+        .map(|k| k.filter(|k| k.is_finite()).unwrap_or(f64::INFINITY))
 }
 
 #[cfg(test)]
