@@ -125,18 +125,6 @@ pub fn condition1<S: Real, const N: usize>(a: &SMatrix<S, N, N>) -> Option<S> {
     Some(norm1(a) * norm1(&lu.inverse()))
 }
 
-/// max |a_ij|.
-pub fn max_abs<S: Real, const R: usize, const C: usize>(a: &SMatrix<S, R, C>) -> S {
-    let mut best = S::zero();
-    for v in a.iter() {
-        let v = v.abs();
-        if v > best {
-            best = v;
-        }
-    }
-    best
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -151,6 +139,19 @@ mod tests {
         let got = solve(a, &b).unwrap();
         // Entries are small integers; any error beyond a few ulps would be a wrong algorithm.
         assert!((got - x).amax() < 1e-14);
+    }
+
+    #[test]
+    fn condition_number_of_a_known_matrix() {
+        // A = [[1, 2], [3, 4]]: ‖A‖₁ = max(4, 6) = 6; A⁻¹ = [[−2, 1], [1.5, −0.5]], ‖A⁻¹‖₁ =
+        // max(3.5, 1.5) = 3.5; κ₁ = 21. All steps are exact or within an ulp in f64.
+        let a = nalgebra::Matrix2::new(1.0, 2.0, 3.0, 4.0);
+        assert_eq!(norm1(&a), 6.0);
+        assert!((condition1(&a).unwrap() - 21.0).abs() < 1e-13);
+        // A column of negatives counts by magnitude.
+        let b = nalgebra::Matrix2::new(-5.0, 1.0, -2.0, 1.0);
+        assert_eq!(norm1(&b), 7.0);
+        assert!(condition1(&nalgebra::Matrix2::new(1.0, 2.0, 2.0, 4.0)).is_none());
     }
 
     #[test]

@@ -10,9 +10,7 @@ mod params;
 
 pub use forces::{forces, forces_printed_appendix, potential_gradient};
 pub use input::{input_matrix, joint_rates};
-pub use kinematics::{
-    ankle, body_frames, knee, leg_angles, BodyFrame, Leg, BODY_COUNT, LEG_ANGLES, TH_T, X_H, Y_H,
-};
+pub use kinematics::{ankle, knee, leg_angles, Leg, LEG_ANGLES, TH_T, X_H, Y_H};
 pub use mass_matrix::mass_matrix;
 pub use params::{KneeBranch, Model, ModelSpec};
 
