@@ -298,3 +298,34 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
         off.0
     );
 }
+
+#[test]
+fn reference_csv_at_256_bits_certifies_against_512_bits() {
+    use impactless::cli::compare_cmd::compare;
+    use impactless::cli::walk_cmd::WalkInput;
+    use impactless::cli::Precision;
+    let input = WalkInput {
+        model: ModelSpec::default(),
+        gait: GaitSpec {
+            steps: 2,
+            ..GaitSpec::default()
+        },
+        dt: "0.1".parse().unwrap(),
+    };
+    let text = with_precision(256, || {
+        let (plan, samples) =
+            nominal_walk::<Mp>(&input.model, &input.gait, input.dt.rational()).unwrap();
+        let mut csv = Vec::new();
+        impactless::report::write_csv(&mut csv, &plan, &samples).unwrap();
+        String::from_utf8(csv).unwrap()
+    });
+    // The printed switch times (0.6 prints as 0.6000…035 at 256 bits) must still be on the walk.
+    let report = compare(&text, "w256.csv", &input, Precision::Bits(512), 1e-70).unwrap();
+    // 79 printed digits carry the 256-bit values exactly; 256 vs 512 bits differ by ~1e-75
+    // (reference_at_256_bits_agrees_with_512_bits_to_1e_70).
+    assert!(report.pass, "{:?}", report.worst);
+    assert!(
+        report.worst.unwrap().max_rel > 0.0,
+        "256 and 512 bits cannot agree exactly"
+    );
+}

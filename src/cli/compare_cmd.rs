@@ -14,6 +14,11 @@ use rug::{Float, Rational};
 use serde::Serialize;
 use std::process::ExitCode;
 
+/// How far (s) a row's t may lie outside its phase and still mean the phase's end: far above
+/// any print rounding (an f64 t of 100 s is within 1.5e-14 of its value), far below any real
+/// sampling interval.
+const SWITCH_SLACK: (i32, i32) = (1, 1_000_000_000);
+
 /// A parsed user CSV: the rows' times and their 39 values as exact decimals.
 struct UserCsv {
     times: Vec<SampleTime>,
@@ -84,7 +89,15 @@ fn parse_csv(text: &str, input: &WalkInput, path: &str) -> Result<UserCsv, Usage
                     ),
                 )
             })?;
-        let local = Rational::from(t.rational() - &phase.start);
+        // A time printed at finite precision may sit a rounding outside its phase (0.6 at
+        // 256 bits prints as 0.6000…035); within SWITCH_SLACK of an end it means that end.
+        let mut local = Rational::from(t.rational() - &phase.start);
+        let slack = Rational::from(SWITCH_SLACK);
+        if local < 0 && Rational::from(-&local) <= slack {
+            local = Rational::new();
+        } else if local > phase.duration && Rational::from(&local - &phase.duration) <= slack {
+            local = phase.duration.clone();
+        }
         if local < 0 || local > phase.duration {
             return Err(err(
                 n,
