@@ -7,14 +7,16 @@
 //!   uses none of the crate's formulas (no μ constants, no M, h, C, c0): only the Table 1
 //!   parameters of [`Model`]. From it: M and h in the Newton–Euler form of spec §1.8, ∂V/∂y,
 //!   T and V, CoM accelerations, ankle kinematics.
-//! * Gauss–Legendre nodes and weights (Newton on the Legendre polynomials).
+//! * Gauss–Legendre nodes and weights (Newton on the Legendre polynomials), in any `Real`.
 //! * A proptest runner with a fixed seed that reports the measured extremes of each property.
 //! * The default walk (K = 6, dt = 0.01 s) in f64, computed once per test binary.
 //! * Whole-walk checks, shared by `certify_walk.rs` (the default walk) and
 //!   `certify_walk_properties.rs` (random feasible walks): continuity at the switches,
 //!   linear and angular momentum balance, work–energy per phase, D_c C_cᵀ, φ/φ̇/φ̈ along the
 //!   walk, the swing ankle at lift-off and touchdown, the support transfer of each DS phase.
-//!   Each returns the measured residuals; the callers hold the tolerances.
+//!   Each returns the measured residuals; the callers hold the tolerances. The momentum,
+//!   work–energy and D_c C_cᵀ checks are generic: `certify_reference_identities.rs` runs
+//!   them at 256 bits.
 #![allow(dead_code)]
 
 use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, Reaction, N};
@@ -60,6 +62,20 @@ pub fn lift_vec<S: Real>(v: &[f64; N]) -> Coords<S> {
 /// max |a_ij| as f64 (for reports and tolerances; the subtraction is done in S before).
 pub fn amax<S: Real, const R: usize, const C: usize>(a: &SMatrix<S, R, C>) -> f64 {
     a.iter().map(|v| v.to_f64().abs()).fold(0.0, f64::max)
+}
+
+/// max |a_ij| in the scalar type (nalgebra's `amax` needs a SIMD field, which `Mp` is not).
+pub fn abs_max<S: Real, const R: usize, const C: usize>(a: &SMatrix<S, R, C>) -> S {
+    a.iter().fold(S::zero(), |m, v| larger(m, v.abs()))
+}
+
+/// The larger of `a` and `b` (`b` if `a` < `b`; no NaN in these checks).
+pub fn larger<S: Real>(a: S, b: S) -> S {
+    if b > a {
+        b
+    } else {
+        a
+    }
 }
 
 /// One rigid body at a state (y, ẏ).
@@ -276,34 +292,51 @@ pub fn cross<S: Real>(a: &Vector2<S>, b: &Vector2<S>) -> S {
     a.x.clone() * b.y.clone() - a.y.clone() * b.x.clone()
 }
 
-/// Gauss–Legendre nodes and weights on [−1, 1]: Newton on P_n from the Chebyshev guesses,
-/// P_n by the three-term recurrence, w_i = 2 / ((1 − x_i²) P_n'(x_i)²).
+/// Gauss–Legendre nodes and weights on [−1, 1] in f64: [`gauss_legendre_in`] at f64.
 pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    let legendre = |x: f64| {
+    gauss_legendre_in::<f64>(n)
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1] in the scalar type: Newton on P_n from the
+/// Chebyshev guesses cos(π (i + 3/4) / (n + 1/2)), P_n by the three-term recurrence,
+/// w_i = 2 / ((1 − x_i²) P_n'(x_i)²). Only `Real` operations and exact small integers (no
+/// f64 constant), so the rule has the working precision. Newton stops after the first
+/// correction below 4ε: the node it leaves is then off by O(correction²) plus rounding
+/// (measured: ≤ 5 steps in f64 for n ≤ 256, ≤ 7 at 256 bits for n = 64, 128; never more
+/// than 100).
+pub fn gauss_legendre_in<S: Real>(n: usize) -> Vec<(S, S)> {
+    let ni = i32::try_from(n).expect("a modest number of nodes");
+    let legendre = |x: &S| {
         // (P_n(x), P_n'(x))
-        let (mut p0, mut p1) = (1.0, x);
-        for k in 2..=n {
-            let kf = k as f64;
-            let p2 = ((2.0 * kf - 1.0) * x * p1 - (kf - 1.0) * p0) / kf;
+        let (mut p0, mut p1) = (S::one(), x.clone());
+        for k in 2..=ni {
+            let p2 = (S::from_int(2 * k - 1) * x.clone() * p1.clone()
+                - S::from_int(k - 1) * p0.clone())
+                / S::from_int(k);
             p0 = p1;
             p1 = p2;
         }
-        let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+        let dp = S::from_int(ni) * (x.clone() * p1.clone() - p0) / (x.sq() - S::one());
         (p1, dp)
     };
-    (0..n)
+    let tol = S::epsilon() * S::from_int(4);
+    (0..ni)
         .map(|i| {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            // π (i + 3/4) / (n + 1/2), the quarters and halves exact.
+            let arg = S::pi() * (S::from_int(4 * i + 3) / S::from_int(4))
+                / (S::from_int(2 * ni + 1) / S::from_int(2));
+            let mut x = arg.cos();
             for _ in 0..100 {
-                let (p, dp) = legendre(x);
+                let (p, dp) = legendre(&x);
                 let dx = p / dp;
-                x -= dx;
-                if dx.abs() < 1e-17 {
+                x -= dx.clone();
+                if dx.abs() < tol {
                     break;
                 }
             }
-            let (_, dp) = legendre(x);
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
+            let (_, dp) = legendre(&x);
+            let w = S::from_int(2) / ((S::one() - x.sq()) * dp.clone() * dp);
+            (x, w)
         })
         .collect()
 }
@@ -383,7 +416,8 @@ pub fn peak(samples: &[Sample<f64>], f: impl Fn(&Sample<f64>) -> f64) -> f64 {
 }
 
 // ---------------------------------------------------------------------------------------
-// Whole-walk checks (f64). They measure; the tests assert.
+// Whole-walk checks. They measure; the tests assert. The momentum, work–energy and
+// D_c C_cᵀ checks are generic over S (f64 here, `Mp` in certify_reference_identities.rs).
 
 /// The 21 quantities that must be continuous at a switch: τ (6), λ_R, λ_L (6), ÿ (9).
 pub const CONTINUOUS_NAMES: [&str; 21] = [
@@ -491,117 +525,137 @@ pub fn switch_jumps(samples: &[Sample<f64>]) -> SwitchJumps {
 ///
 /// Σ m_j a_j = Σ m_j g⃗ + Σ_legs F and Σ (r_j × m_j a_j + J_cj ω̇_j) = Σ r_j × m_j g⃗ +
 /// Σ_legs (A × F + M) about the origin (v × m v = 0), each residual relative to the sum of
-/// the magnitudes of its terms.
-pub fn momentum_residual(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> (f64, f64) {
+/// the magnitudes of its terms. Computed in S; only the final ratios are converted to f64.
+pub fn momentum_residual<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> (f64, f64) {
     let p = &plan.model;
     let g = gravity(p);
-    let (mut wl, mut wa) = (0.0f64, 0.0f64);
+    let (mut wl, mut wa) = (S::zero(), S::zero());
     for s in samples {
         let m = &s.state.motion;
         let bd = bodies(p, &m.y, &m.yd);
-        let mut dp = Vector2::<f64>::zeros();
-        let mut weight = Vector2::<f64>::zeros();
-        let mut dl = 0.0;
-        let mut gravity_moment = 0.0;
-        let (mut scale_l, mut scale_a) = (0.0f64, 0.0f64);
+        let mut dp = Vector2::<S>::zeros();
+        let mut weight = Vector2::<S>::zeros();
+        let mut dl = S::zero();
+        let mut gravity_moment = S::zero();
+        let (mut scale_l, mut scale_a) = (S::zero(), S::zero());
         for b in &bd {
-            let ma = b.acceleration(&m.ydd) * b.mass;
-            dp += ma;
-            weight += g * b.mass;
-            let h = cross(&b.pos, &ma) + b.inertia_com * b.alpha(&m.ydd);
-            dl += h;
-            gravity_moment += cross(&b.pos, &(g * b.mass));
-            scale_l += ma.amax() + b.mass * p.g;
-            scale_a += h.abs() + cross(&b.pos, &(g * b.mass)).abs();
+            let ma = b.acceleration(&m.ydd) * b.mass.clone();
+            let mg = g.clone() * b.mass.clone();
+            dp += ma.clone();
+            weight += mg.clone();
+            let h = cross(&b.pos, &ma) + b.inertia_com.clone() * b.alpha(&m.ydd);
+            let gm = cross(&b.pos, &mg);
+            dl += h.clone();
+            gravity_moment += gm.clone();
+            scale_l += abs_max(&ma) + b.mass.clone() * p.g.clone();
+            scale_a += h.abs() + gm.abs();
         }
-        let mut ground = Vector2::<f64>::zeros();
-        let mut ground_moment = 0.0;
+        let mut ground = Vector2::<S>::zeros();
+        let mut ground_moment = S::zero();
         for leg in [Leg::R, Leg::L] {
-            let lam = s.state.reactions[leg.index()];
-            let f = Vector2::new(lam[0], lam[1]);
+            let lam = &s.state.reactions[leg.index()];
+            let f = Vector2::new(lam[0].clone(), lam[1].clone());
             let (a, _, _) = ankle_motion(p, &m.y, &m.yd, &m.ydd, leg);
-            ground += f;
-            ground_moment += cross(&a, &f) + lam[2];
-            scale_l += f.amax();
-            scale_a += cross(&a, &f).abs() + lam[2].abs();
+            let af = cross(&a, &f);
+            ground += f.clone();
+            ground_moment += af.clone() + lam[2].clone();
+            scale_l += abs_max(&f);
+            scale_a += af.abs() + lam[2].abs();
         }
-        let rl = (ground + weight - dp).amax() / scale_l;
+        let rl = abs_max(&(ground + weight - dp)) / scale_l;
         let ra = (ground_moment + gravity_moment - dl).abs() / scale_a;
-        wl = wl.max(rl);
-        wa = wa.max(ra);
+        wl = larger(wl, rl);
+        wa = larger(wa, ra);
     }
-    (wl, wa)
+    (wl.to_f64(), wa.to_f64())
 }
 
 /// E = T + V of a state, from the body kinematics.
-pub fn walk_energy(plan: &WalkPlan<f64>, st: &State<f64>) -> f64 {
+pub fn walk_energy<S: Real>(plan: &WalkPlan<S>, st: &State<S>) -> S {
     let m = &st.motion;
     let (t, v) = energies(&plan.model, &bodies(&plan.model, &m.y, &m.yd), &m.yd);
     t + v
 }
 
-/// The work–energy balance of one phase.
+/// The work–energy balance of one phase, in the scalar type.
 #[derive(Clone, Debug)]
-pub struct PhaseWork {
+pub struct PhaseWork<S: Real> {
     pub phase: String,
     /// E(T) − E(0).
-    pub delta_e: f64,
+    pub delta_e: S,
     /// ∫ τ·(B ẏ) dt over the phase (Gauss–Legendre).
-    pub work: f64,
+    pub work: S,
     /// ∫|τ·Bẏ| dt + |E(0)| + |E(T)|: the magnitude the residual is relative to.
-    pub scale: f64,
+    pub scale: S,
 }
 
-impl PhaseWork {
-    /// |ΔE − W| / scale.
+impl<S: Real> PhaseWork<S> {
+    /// |ΔE − W| / scale (the difference taken in S).
     pub fn residual(&self) -> f64 {
-        (self.delta_e - self.work).abs() / self.scale
+        ((self.delta_e.clone() - self.work.clone()).abs() / self.scale.clone()).to_f64()
+    }
+    /// |W − W_finer| / scale of `finer`: how much a finer quadrature of the same phase
+    /// changes the work (the difference taken in S).
+    pub fn work_change(&self, finer: &PhaseWork<S>) -> f64 {
+        ((self.work.clone() - finer.work.clone()).abs() / finer.scale.clone()).to_f64()
     }
 }
 
 /// Work–energy per phase with `nodes`-point Gauss–Legendre quadrature of τ·(B ẏ) on
 /// `plan.state(phase, t)`. Fixed feet do no work and a swing foot has no reaction, so ΔE is
 /// the torques' work alone.
-pub fn work_energy_residuals(
-    plan: &WalkPlan<f64>,
+pub fn work_energy_residuals<S: Real>(
+    plan: &WalkPlan<S>,
     nodes: usize,
-) -> Result<Vec<PhaseWork>, WalkError> {
+) -> Result<Vec<PhaseWork<S>>, WalkError> {
     work_energy_panels(plan, nodes, 1)
 }
 
 /// As [`work_energy_residuals`], with the `nodes`-point rule on each of `panels` equal
 /// sub-intervals of every phase (composite Gauss–Legendre: halving the panel doubles the
 /// relative distance of the inverse kinematics' complex branch points from the interval).
-pub fn work_energy_panels(
-    plan: &WalkPlan<f64>,
+pub fn work_energy_panels<S: Real>(
+    plan: &WalkPlan<S>,
     nodes: usize,
     panels: usize,
-) -> Result<Vec<PhaseWork>, WalkError> {
-    let b = input_matrix::<f64>();
-    let rule = gauss_legendre(nodes);
-    plan.timeline
-        .phases
+) -> Result<Vec<PhaseWork<S>>, WalkError> {
+    let phases: Vec<usize> = (0..plan.timeline.phases.len()).collect();
+    work_energy_phases(plan, &phases, nodes, panels)
+}
+
+/// As [`work_energy_panels`], for the phases (indices into the timeline) `phases` only.
+pub fn work_energy_phases<S: Real>(
+    plan: &WalkPlan<S>,
+    phases: &[usize],
+    nodes: usize,
+    panels: usize,
+) -> Result<Vec<PhaseWork<S>>, WalkError> {
+    let b = input_matrix::<S>();
+    let rule = gauss_legendre_in::<S>(nodes);
+    let half = S::one() / S::from_int(2);
+    let panels = i32::try_from(panels).expect("a modest number of panels");
+    phases
         .iter()
-        .enumerate()
-        .map(|(i, phase)| {
-            let tt = plan.programs[i].duration;
-            let h = tt / panels as f64;
-            let (mut w, mut wabs) = (0.0, 0.0);
+        .map(|&i| {
+            let tt = plan.programs[i].duration.clone();
+            let h = tt.clone() / S::from_int(panels);
+            let (mut w, mut wabs) = (S::zero(), S::zero());
             for p in 0..panels {
-                let a = h * p as f64;
+                let a = h.clone() * S::from_int(p);
                 for (x, wt) in &rule {
-                    let t = a + 0.5 * h * (x + 1.0);
+                    let t = a.clone() + half.clone() * h.clone() * (x.clone() + S::one());
                     let st = plan.state(i, &t)?;
-                    let power = st.tau.dot(&(b * st.motion.yd));
-                    w += 0.5 * h * wt * power;
-                    wabs += 0.5 * h * wt * power.abs();
+                    let power = st.tau.dot(&(b.clone() * st.motion.yd.clone()));
+                    let c = half.clone() * h.clone() * wt.clone();
+                    w += c.clone() * power.clone();
+                    wabs += c * power.abs();
                 }
             }
-            let e0 = walk_energy(plan, &plan.state(i, &0.0)?);
+            let e0 = walk_energy(plan, &plan.state(i, &S::zero())?);
             let e1 = walk_energy(plan, &plan.state(i, &tt)?);
             Ok(PhaseWork {
-                phase: phase.name(),
-                delta_e: e1 - e0,
+                phase: plan.timeline.phases[i].name(),
+                delta_e: e1.clone() - e0.clone(),
                 work: w,
                 scale: wabs + e0.abs() + e1.abs(),
             })
@@ -682,21 +736,22 @@ pub fn program_residuals(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> [f64;
 
 /// max |D_c C_cᵀ| over the samples: the crate's D_c (Eq. 17) of the standing leg against
 /// the standing foot's constraint rows [J_v(ankle); e_θ3] from the ankle kinematics here.
-pub fn complement_residual(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> f64 {
+/// The maximum is taken in S; only it is converted to f64.
+pub fn complement_residual<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> f64 {
     let p = &plan.model;
-    let mut worst = 0.0f64;
+    let mut worst = S::zero();
     for s in samples {
         let m = &s.state.motion;
         let standing = plan.standing(s.phase);
         let [c1, c2, c3] = cols(standing);
-        let (_, jv, _) = leg_point(&m.y, &m.yd, &[(c1, p.l1), (c2, p.l2)]);
-        let mut cc = SMatrix::<f64, 3, N>::zeros();
+        let (_, jv, _) = leg_point(&m.y, &m.yd, &[(c1, p.l1.clone()), (c2, p.l2.clone())]);
+        let mut cc = SMatrix::<S, 3, N>::zeros();
         cc.fixed_rows_mut::<2>(0).copy_from(&jv);
-        cc[(2, c3)] = 1.0;
+        cc[(2, c3)] = S::one();
         let prod = complement(p, &m.y, standing) * cc.transpose();
-        worst = worst.max(prod.amax());
+        worst = larger(worst, abs_max(&prod));
     }
-    worst
+    worst.to_f64()
 }
 
 /// The swing ankle (b1) at lift-off (t* = 0) and touchdown (t* = T) of every SS phase, from
