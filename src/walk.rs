@@ -204,14 +204,6 @@ pub fn for_each_sample_time(
     }
 }
 
-/// An upper bound on the rows `sample_times` produces (exact but for grid times that fall on
-/// a switch), computed without producing them: for resource limits.
-pub fn sample_count(timeline: &Timeline, dt: &Rational) -> Integer {
-    let grid = Integer::from(Rational::from(timeline.end() / dt).floor_ref());
-    // Grid rows, plus two per phase (start and end), minus grid rows that coincide with them.
-    grid + 1u32 + 2 * timeline.phases.len() as u32
-}
-
 /// A sample: its time and the state.
 #[derive(Clone, Debug)]
 pub struct Sample<S: Real> {
