@@ -157,6 +157,8 @@ mod tests {
     #[test]
     fn singular_matrix_is_an_error() {
         let a = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 1.0, 1.0);
-        assert!(Lu::new(a).is_err());
+        let e = Lu::new(a).unwrap_err();
+        // Row 2 = 2·row 1: after eliminating column 0 and 1 nothing is left for column 2.
+        assert_eq!(e.to_string(), "matrix is singular (no pivot in column 2)");
     }
 }

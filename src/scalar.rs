@@ -345,6 +345,32 @@ mod tests {
     }
 
     #[test]
+    fn epsilon_and_bits_describe_the_arithmetic() {
+        // ε = 2^(1−p): 1 + ε is the next number after 1, 1 + ε/2 rounds back to 1 (ties to even).
+        assert_eq!(f64::bits(), 53);
+        let eps = <f64 as Real>::epsilon();
+        assert!(1.0 + eps > 1.0 && 1.0 + eps / 2.0 == 1.0);
+        crate::reference::with_precision(113, || {
+            use crate::reference::Mp;
+            assert_eq!(Mp::bits(), 113);
+            let one = Mp::from_int(1);
+            let eps = Mp::epsilon();
+            assert!(one.clone() + eps.clone() > one);
+            assert!(one.clone() + eps / Mp::from_int(2) == one);
+        });
+    }
+
+    #[test]
+    fn decimals_print_as_written_and_errors_say_why() {
+        let d: Decimal = " 2.250 ".parse().unwrap();
+        assert_eq!(d.text(), "2.250");
+        assert_eq!(format!("{d}"), "2.250");
+        assert_eq!(format!("{d:?}"), "2.250");
+        let e = "x1".parse::<Decimal>().unwrap_err();
+        assert_eq!(e.to_string(), "`x1` is not a decimal number");
+    }
+
+    #[test]
     fn f64_from_rational_rounds_to_nearest() {
         // 0.1 parsed by Rust's correctly rounded parser is the reference rounding.
         assert_eq!(f64::from_rational(&Rational::from((1, 10))), 0.1);
