@@ -277,7 +277,7 @@ fn rational_text(q: &Rational) -> String {
         return format!("{}/{}", q.numer(), q.denom());
     }
     let places = twos.max(fives);
-    let scaled = Integer::from(q.numer() * Integer::from(Integer::u_pow_u(10, places))) / q.denom();
+    let scaled = q.numer() * Integer::from(Integer::u_pow_u(10, places)) / q.denom();
     let neg = scaled < 0;
     let digits = scaled.abs().to_string();
     let places = places as usize;

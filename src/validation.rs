@@ -453,7 +453,7 @@ pub fn check_reach(
     for_each_sample_time(timeline, dt, &mut visit);
     for (p, phase) in timeline.phases.iter().enumerate() {
         for j in 1..REACH_GRID {
-            let local = Rational::from(&phase.duration * Rational::from((j, REACH_GRID)));
+            let local = &phase.duration * Rational::from((j, REACH_GRID));
             let t = Rational::from(&phase.start + &local);
             visit(p, &t, &local);
         }

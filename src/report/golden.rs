@@ -439,8 +439,10 @@ mod tests {
             &GaitSpec::default(),
         );
         let f0 = fingerprint(&base);
-        let mut m = ModelSpec::default();
-        m.c3 = dec("0.051");
+        let m = ModelSpec {
+            c3: dec("0.051"),
+            ..ModelSpec::default()
+        };
         assert_ne!(
             f0,
             fingerprint(&parameter_lines(
