@@ -211,33 +211,28 @@ fn managed_leg_reaction_vanishes_at_liftoff() {
     let l_peak = peak(samples, |s| {
         s.state.reactions[0].amax().max(s.state.reactions[1].amax())
     });
+    let transfers = support_transfers(plan).unwrap();
     let mut landing = 0.0f64;
-    let mut count = 0;
-    for (i, phase) in plan.timeline.phases.iter().enumerate() {
-        if phase.kind != PhaseKind::Double {
-            continue;
-        }
-        count += 1;
-        let managed = phase.managed().unwrap();
-        let prog = &plan.programs[i];
-        let end = plan.state(i, &prog.duration).unwrap();
+    for tr in &transfers {
         // Eq. (19): (λ_b0/2)(1 + cos(π t*/T_d)) at t* = T_d: t*/T_d = 1 exactly and cos π = −1
         // in f64, so the reaction of the leg about to lift off is an exact zero.
         assert_eq!(
-            end.reactions[managed.index()],
+            tr.managed_at_liftoff,
             Vector3::zeros(),
-            "{phase}: managed leg reaction at lift-off"
+            "{}: managed leg reaction at lift-off",
+            tr.phase
         );
-        let start = plan.state(i, &0.0).unwrap();
         // At t* = 0 the managed leg carries λ_b0 exactly (cos 0 = 1) …
         assert_eq!(
-            start.reactions[managed.index()],
-            plan.lambda_b0[i].unwrap(),
-            "{phase}: λ_b(0) = λ_b0"
+            tr.managed_at_start_minus_b0,
+            Vector3::zeros(),
+            "{}: λ_b(0) = λ_b0",
+            tr.phase
         );
         // … and the landing (standing) leg, which had no reaction as a swing leg, none yet.
-        landing = landing.max(start.reactions[phase.standing.index()].amax());
+        landing = landing.max(tr.landing_at_touchdown);
     }
+    let count = transfers.len();
     assert_eq!(count, 5);
     eprintln!("landing leg reaction at touchdown: {landing:.3e} N (peak {l_peak:.3} N)");
     // λ_c(0) from Eq. (6) with λ_b = λ_b0: cancellation of O(m g) terms through M⁻¹ and the

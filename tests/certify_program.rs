@@ -16,7 +16,7 @@ use common::*;
 use impactless::model::{Coords, Leg, Model, ModelSpec, N};
 use impactless::program::{
     constraint_jacobian, constraint_residual, nominal_motion, program_targets, velocity_products,
-    GaitSpec, PhaseKind, PhaseProgram, Timeline,
+    GaitSpec, PhaseProgram, Timeline,
 };
 use impactless::reference::{with_precision, Mp};
 use impactless::walk::WalkPlan;
@@ -217,46 +217,11 @@ fn nominal_acceleration_matches_high_precision_differences() {
     );
 }
 
-/// Swing-ankle (b1) state at lift-off (t* = 0) and touchdown (t* = T) of every SS phase:
-/// (position error vs footprint, |velocity|, |acceleration|) from the own ankle kinematics.
-fn swing_ends<S: Real>(plan: &WalkPlan<S>, gait: &GaitSpec) -> [f64; 3] {
-    let stride = Rational::from(2 * gait.s.rational());
-    let mut worst = [0.0f64; 3];
-    for (i, phase) in plan.timeline.phases.iter().enumerate() {
-        if phase.kind != PhaseKind::Single {
-            continue;
-        }
-        let leg = phase.swing().unwrap();
-        let lift = phase.ankles[leg.index()].clone();
-        let land = Rational::from(&lift + &stride);
-        for (t, x) in [(S::zero(), lift), (plan.programs[i].duration.clone(), land)] {
-            let st = plan.state(i, &t).unwrap();
-            let m = &st.motion;
-            let (a, v, ac) = ankle_motion(&plan.model, &m.y, &m.yd, &m.ydd, leg);
-            let c3 = cols(leg)[2];
-            let dx = (a.x.clone() - S::from_rational(&x)).to_f64().abs();
-            let pos = dx.max(a.y.to_f64().abs());
-            let vel =
-                v.x.to_f64()
-                    .abs()
-                    .max(v.y.to_f64().abs())
-                    .max(m.yd[c3].to_f64().abs());
-            let acc =
-                ac.x.to_f64()
-                    .abs()
-                    .max(ac.y.to_f64().abs())
-                    .max(m.ydd[c3].to_f64().abs());
-            worst = [worst[0].max(pos), worst[1].max(vel), worst[2].max(acc)];
-        }
-    }
-    worst
-}
-
 #[test]
 fn swing_ankle_at_rest_at_liftoff_and_touchdown() {
     let gait = GaitSpec::default();
     let (plan, samples) = default_walk();
-    let w = swing_ends(plan, &gait);
+    let w = swing_ankle_ends(plan, &gait).unwrap();
     let v_peak = peak(samples, |s| s.state.motion.yd.amax());
     let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
     eprintln!(
@@ -270,7 +235,7 @@ fn swing_ankle_at_rest_at_liftoff_and_touchdown() {
     assert!(w[2] <= 1e-14 * a_peak.max(1.0), "acceleration {:e}", w[2]);
     let wm = with_precision(256, || {
         let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
-        swing_ends(&plan, &gait)
+        swing_ankle_ends(&plan, &gait).unwrap()
     });
     eprintln!(
         "swing ankle at lift-off/touchdown, MPFR 256: position {:.3e}, velocity {:.3e}, acceleration {:.3e}",
