@@ -337,6 +337,33 @@ mod tests {
     }
 
     #[test]
+    fn decimal_signs_exponents_and_limits() {
+        let q = |s: &str| s.parse::<Decimal>().map(|d| d.rational().clone());
+        assert_eq!(q("+5").unwrap(), Rational::from(5));
+        assert_eq!(q("1e+2").unwrap(), Rational::from(100));
+        assert_eq!(q(".5").unwrap(), Rational::from((1, 2)));
+        assert_eq!(q("5.").unwrap(), Rational::from(5));
+        // Exponents of up to six digits; |exponent| ≤ 4000 after the fraction shifts it.
+        assert_eq!(q("1e000003").unwrap(), Rational::from(1000));
+        assert!(q("1e0000003").is_err());
+        assert!(q("1e4000").is_ok() && q("1e-4000").is_ok());
+        assert!(q("1e4001").is_err() && q("1e-4001").is_err());
+        assert!(
+            q("0.1e4001").is_ok(),
+            "the fraction brings the exponent back to 4000"
+        );
+        assert!(
+            q("10e-4001").is_err(),
+            "digits before the point do not shift the exponent"
+        );
+        // At most 10 000 digits in all.
+        assert!(q(&"1".repeat(10_000)).is_ok());
+        assert!(q(&"1".repeat(10_001)).is_err());
+        assert!(q(&format!("1.{}e9999", "1".repeat(9_999))).is_ok());
+        assert!(q(&format!("1.{}e10000", "1".repeat(10_000))).is_err());
+    }
+
+    #[test]
     fn rational_text_is_exact() {
         assert_eq!(rational_text(&Rational::from((3, 5))), "0.6");
         assert_eq!(rational_text(&Rational::from((-7, 400))), "-0.0175");

@@ -61,6 +61,42 @@ fn constraint_jacobian_matches_ankle_kinematics() {
     );
 }
 
+/// φ (Eqs. 14, 15) off the program: at random states, against random program instants of the
+/// default walk, every row of `constraint_residual` equals the violation computed from the
+/// ankle kinematics of tests/common (on the walk both are zero, which would hide a wrong row).
+#[test]
+fn constraint_residual_matches_ankle_kinematics_off_the_program() {
+    let (plan, _) = default_walk();
+    let p = &plan.model;
+    for_all(
+        "φ vs ankle kinematics off the program",
+        64,
+        (arb_state(), 0usize..11, 0.0f64..1.0),
+        |((y, yd), phase, frac)| {
+            let y = lift_vec::<f64>(&y);
+            let yd = lift_vec::<f64>(&yd);
+            let prog = &plan.programs[phase];
+            let tg = program_targets(prog, &(frac * prog.duration));
+            let phi = constraint_residual(p, &y, &tg);
+            let mut want = Coords::<f64>::zeros();
+            want[0] = y[XH] - tg.hip_x.pos;
+            want[1] = y[YH] - tg.hip_y;
+            want[2] = y[TH_T];
+            for (k, leg) in [Leg::R, Leg::L].into_iter().enumerate() {
+                let (a, _, _) = ankle_motion(p, &y, &yd, &Coords::<f64>::zeros(), leg);
+                let t = &tg.ankle[k].pos;
+                want[3 + 3 * k] = a.x - t.x;
+                want[4 + 3 * k] = a.y - t.y;
+                want[5 + 3 * k] = y[cols(leg)[2]] - tg.foot_angle;
+            }
+            let d = (phi - want).amax();
+            // The same few products and sums on both sides, of terms ≤ ~2 m or rad: ulps.
+            prop_assert!(d <= 1e-15, "φ deviates {d:e}");
+            Ok(d)
+        },
+    );
+}
+
 /// φ, φ̇, φ̈ at one sample, from the ankle kinematics of tests/common and the program targets.
 /// Returns (|φ|∞, |φ̇|∞, |φ̈|∞, |C ẏ + ∂φ/∂t|∞).
 fn constraint_violation<S: Real>(

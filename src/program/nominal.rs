@@ -118,3 +118,46 @@ pub fn nominal_motion<S: Real>(
     let ydd = lu.solve(&(-c0.clone()));
     Ok(NominalMotion { y, yd, ydd, c, c0 })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelSpec;
+
+    fn ik(ankle: (f64, f64)) -> Result<(f64, f64), KinematicsError> {
+        let model = ModelSpec::default().to_model::<f64>();
+        inverse_kinematics(
+            &model,
+            &Vector2::new(0.0, 0.55),
+            &Vector2::new(ankle.0, ankle.1),
+            Leg::R,
+        )
+    }
+
+    #[test]
+    fn inverse_kinematics_reproduces_the_ankle_with_the_knee_forward() {
+        let (t1, t2) = ik((0.1, 0.05)).unwrap();
+        // Forward kinematics of the two links, l1 = 0.3, l2 = 0.35 (Table 1).
+        let x = 0.3 * t1.sin() + 0.35 * t2.sin();
+        let y = 0.55 - 0.3 * t1.cos() - 0.35 * t2.cos();
+        // A handful of trig evaluations and acos near 0.8: a few ulps.
+        assert!(
+            (x - 0.1).abs() < 1e-15 && (y - 0.05).abs() < 1e-15,
+            "({x}, {y})"
+        );
+        assert!(t1 > t2, "knee forward");
+    }
+
+    #[test]
+    fn out_of_reach_ankles_are_errors_naming_the_leg() {
+        // Too far: |A − H| = 0.66 > l1 + l2 = 0.65; too close: 0.04 < |l1 − l2| = 0.05.
+        for ankle in [(0.0, -0.11), (0.0, 0.51)] {
+            let e = ik(ankle).unwrap_err();
+            let text = e.to_string();
+            assert!(text.starts_with("leg R: hip–ankle distance"), "{text}");
+            assert!(text.contains("l1 + l2 = 0.650000 m"), "{text}");
+        }
+        // At full extension (r = l1 + l2 up to rounding) the knee would be straight: an error too.
+        assert!(ik((0.0, -0.1)).is_err());
+    }
+}
