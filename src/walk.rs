@@ -265,3 +265,27 @@ impl<S: Real> WalkPlan<S> {
         self.programs[phase].standing
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn an_unreachable_instant_is_an_error_naming_phase_and_time() {
+        let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        // SS1 starts at 0.8 s; 10 s into it the hip (v0 = 0.5 m/s) is ~5 m past the standing R
+        // foot, far out of reach (validation never lets a walk get there; `state` still says so).
+        let e = plan.state(2, &10.0).unwrap_err();
+        assert_eq!(e.phase, "SS1");
+        assert!((e.t - 10.8).abs() < 1e-12, "t = {}", e.t);
+        assert!(matches!(
+            e.cause,
+            WalkErrorCause::Kinematics(KinematicsError::OutOfReach { .. })
+        ));
+        assert!(
+            e.to_string()
+                .starts_with("SS1 at t = 10.8 s: leg R: hip–ankle distance"),
+            "{e}"
+        );
+    }
+}
