@@ -157,7 +157,13 @@ mod tests {
             assert!(text.starts_with("leg R: hip–ankle distance"), "{text}");
             assert!(text.contains("l1 + l2 = 0.650000 m"), "{text}");
         }
-        // At full extension (r = l1 + l2 up to rounding) the knee would be straight: an error too.
-        assert!(ik((0.0, -0.1)).is_err());
+        // Exactly at full extension or full fold (r = l1 + l2 or |l1 − l2| to the last bit) the
+        // knee is straight or folded and C singular: errors too, not boundary cases let through.
+        let model = ModelSpec::default().to_model::<f64>();
+        let hip = Vector2::new(0.0, 0.0);
+        for r in [model.l1 + model.l2, (model.l1 - model.l2).abs()] {
+            let e = inverse_kinematics(&model, &hip, &Vector2::new(0.0, -r), Leg::L);
+            assert!(e.is_err(), "r = {r} accepted");
+        }
     }
 }
