@@ -331,6 +331,10 @@ mod tests {
             ".",
             "1e9999999",
             "1,5",
+            // A second exponent sign (Rust's integer parser alone would take "+5").
+            "1e++5",
+            "1e+-5",
+            "1e-+5",
         ] {
             assert!(s.parse::<Decimal>().is_err(), "{s:?} accepted");
         }
