@@ -97,76 +97,13 @@ fn constraint_residual_matches_ankle_kinematics_off_the_program() {
     );
 }
 
-/// φ, φ̇, φ̈ at one sample, from the ankle kinematics of tests/common and the program targets.
-/// Returns (|φ|∞, |φ̇|∞, |φ̈|∞, |C ẏ + ∂φ/∂t|∞).
-fn constraint_violation<S: Real>(
-    model: &Model<S>,
-    prog: &PhaseProgram<S>,
-    t_local: &S,
-    y: &Coords<S>,
-    yd: &Coords<S>,
-    ydd: &Coords<S>,
-) -> [f64; 4] {
-    let tg = program_targets(prog, t_local);
-    let phi = amax(&constraint_residual(model, y, &tg));
-    let mut vel = vec![
-        yd[XH].clone() - tg.hip_x.vel.clone(),
-        yd[YH].clone(),
-        yd[TH_T].clone(),
-    ];
-    let mut acc = vec![
-        ydd[XH].clone() - tg.hip_x.acc.clone(),
-        ydd[YH].clone(),
-        ydd[TH_T].clone(),
-    ];
-    let mut pos = vec![
-        y[XH].clone() - tg.hip_x.pos.clone(),
-        y[YH].clone() - tg.hip_y.clone(),
-        y[TH_T].clone(),
-    ];
-    // −∂φ/∂t in constraint-row order (rows a, R leg, L leg).
-    let mut rates = Coords::<S>::zeros();
-    rates[0] = tg.hip_x.vel.clone();
-    for (k, leg) in [Leg::R, Leg::L].into_iter().enumerate() {
-        let (a, v, ac) = ankle_motion(model, y, yd, ydd, leg);
-        let t = &tg.ankle[k];
-        pos.push(a.x.clone() - t.pos.x.clone());
-        pos.push(a.y.clone() - t.pos.y.clone());
-        pos.push(y[cols(leg)[2]].clone() - tg.foot_angle.clone());
-        vel.push(v.x.clone() - t.vel.x.clone());
-        vel.push(v.y.clone() - t.vel.y.clone());
-        vel.push(yd[cols(leg)[2]].clone());
-        acc.push(ac.x.clone() - t.acc.x.clone());
-        acc.push(ac.y.clone() - t.acc.y.clone());
-        acc.push(ydd[cols(leg)[2]].clone());
-        rates[3 + 3 * k] = t.vel.x.clone();
-        rates[4 + 3 * k] = t.vel.y.clone();
-    }
-    let m = |v: &Vec<S>| v.iter().map(|x| x.to_f64().abs()).fold(0.0, f64::max);
-    let phid = amax(&(constraint_jacobian(model, y) * yd.clone() - rates));
-    [phi.max(m(&pos)), m(&vel), m(&acc), phid]
-}
-
 #[test]
 fn constraints_vanish_along_default_walk() {
     let (plan, samples) = default_walk();
     let v_peak = peak(samples, |s| s.state.motion.yd.amax());
     let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
-    let mut worst = [0.0f64; 4];
-    for s in samples {
-        let m = &s.state.motion;
-        let d = constraint_violation(
-            &plan.model,
-            &plan.programs[s.phase],
-            &s.t_local,
-            &m.y,
-            &m.yd,
-            &m.ydd,
-        );
-        for k in 0..4 {
-            worst[k] = worst[k].max(d[k]);
-        }
-    }
+    // φ, φ̇, φ̈ from the ankle kinematics of tests/common and the program targets.
+    let worst = program_residuals(plan, samples);
     eprintln!(
         "along the walk: |φ| ≤ {:.3e} m, |φ̇| ≤ {:.3e} m/s, |φ̈| ≤ {:.3e} m/s², |Cẏ + ∂φ/∂t| ≤ {:.3e} (peaks |ẏ| {v_peak:.3}, |ÿ| {a_peak:.3})",
         worst[0], worst[1], worst[2], worst[3]
