@@ -31,6 +31,15 @@ fn walk_table_mp(bits: u32, hold: u32) -> Table {
     })
 }
 
+/// The CSV `impactless walk` writes for `input`, in the scalar S.
+fn walk_csv<S: Real>(input: &impactless::cli::walk_cmd::WalkInput) -> String {
+    let (plan, samples) =
+        nominal_walk::<S>(&input.model, &input.gait, input.dt.rational()).unwrap();
+    let mut csv = Vec::new();
+    impactless::report::write_csv(&mut csv, &plan, &samples).unwrap();
+    String::from_utf8(csv).unwrap()
+}
+
 #[test]
 fn f64_walk_agrees_with_256_bit_reference() {
     let (plan, samples) =
@@ -204,11 +213,7 @@ fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
         },
         dt: "0.05".parse().unwrap(),
     };
-    let (plan, samples) =
-        nominal_walk::<f64>(&input.model, &input.gait, input.dt.rational()).unwrap();
-    let mut csv = Vec::new();
-    impactless::report::write_csv(&mut csv, &plan, &samples).unwrap();
-    let text = String::from_utf8(csv).unwrap();
+    let text = walk_csv::<f64>(&input);
     // Unperturbed f64 output agrees with the reference (f64 drift is ~1e-14, see above).
     let clean = compare(&text, "clean.csv", &input, Precision::Bits(256), 1e-9).unwrap();
     assert!(clean.pass, "{:?}", clean.worst);
@@ -282,11 +287,7 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
         "{}",
         missing.0
     );
-    let (plan, samples) =
-        nominal_walk::<f64>(&input.model, &input.gait, input.dt.rational()).unwrap();
-    let mut csv = Vec::new();
-    impactless::report::write_csv(&mut csv, &plan, &samples).unwrap();
-    let text = String::from_utf8(csv).unwrap();
+    let text = walk_csv::<f64>(&input);
     // Move the first data row to a time that is not in its phase (SS0 spans [0, 0.6]).
     let shifted = text.replacen("\n0,SS0,", "\n0.7,SS0,", 1);
     let off = compare(&shifted, "off.csv", &input, Precision::F64, 1e-9)
@@ -312,13 +313,7 @@ fn reference_csv_at_256_bits_certifies_against_512_bits() {
         },
         dt: "0.1".parse().unwrap(),
     };
-    let text = with_precision(256, || {
-        let (plan, samples) =
-            nominal_walk::<Mp>(&input.model, &input.gait, input.dt.rational()).unwrap();
-        let mut csv = Vec::new();
-        impactless::report::write_csv(&mut csv, &plan, &samples).unwrap();
-        String::from_utf8(csv).unwrap()
-    });
+    let text = with_precision(256, || walk_csv::<Mp>(&input));
     // The printed switch times (0.6 prints as 0.6000…035 at 256 bits) must still be on the walk.
     let report = compare(&text, "w256.csv", &input, Precision::Bits(512), 1e-70).unwrap();
     // 79 printed digits carry the 256-bit values exactly; 256 vs 512 bits differ by ~1e-75
