@@ -8,6 +8,7 @@ use super::csv::{COORD_NAMES, REACTION_NAMES, TORQUE_NAMES};
 use crate::reference::Mp;
 use crate::scalar::Real;
 use crate::walk::Sample;
+use rayon::prelude::*;
 use rug::Float;
 use serde::Serialize;
 
@@ -90,8 +91,9 @@ impl Table {
                 .iter()
                 .map(|s| phase_names[s.phase].clone())
                 .collect(),
+            // Every Float here has an explicit precision, so the rows lift in parallel.
             rows: samples
-                .iter()
+                .par_iter()
                 .map(|s| sample_values(s).map(|v| v.lift(bits)).collect())
                 .collect(),
         }
@@ -127,6 +129,7 @@ pub fn column_drift(run: &Table, reference: &Table, rows: Option<&[usize]>) -> V
     // An exact agreement is reported as all the digits the reference carries.
     let cap = f64::from(reference.source_bits) * std::f64::consts::LOG10_2;
     (0..COLUMNS)
+        .into_par_iter()
         .map(|c| {
             let mut peak = Float::new(bits);
             for r in rows {
