@@ -3,24 +3,24 @@
 //! and the force program of the managed leg λ_bn (Eq. 19).
 
 use crate::linalg::{Lu, Singular};
-use crate::model::{input_matrix, Reaction, Torques, K, N};
+use crate::model::{Reaction, Torques, K, N};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
 /// Eq. (9): τ_n = (D_c Bᵀ)⁻¹ D_c (M ÿ_n − h − C_bᵀ λ_bn).
 ///
-/// `managed_force` is C_bᵀ λ_bn (zero in single support). D_c Bᵀ is the constant matrix of
-/// spec/03 §2, invertible for either standing leg.
+/// `b_t` is Bᵀ (`input_matrix().transpose()`); `managed_force` is C_bᵀ λ_bn (zero in single
+/// support). D_c Bᵀ is the constant matrix of spec/03 §2, invertible for either standing leg.
 pub fn control_torques<S: Real>(
     d_c: &SMatrix<S, K, N>,
+    b_t: &SMatrix<S, N, K>,
     mass: &SMatrix<S, N, N>,
     h: &SVector<S, N>,
     ydd: &SVector<S, N>,
     managed_force: &SVector<S, N>,
 ) -> Result<Torques<S>, Singular> {
-    let b_t = input_matrix::<S>().transpose();
     let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
-    Ok(Lu::new(d_c.clone() * b_t)?.solve(&(d_c.clone() * rhs)))
+    Ok(Lu::new(d_c.clone() * b_t.clone())?.solve(&(d_c.clone() * rhs)))
 }
 
 /// Eq. (6), corrected (erratum E6):

@@ -96,6 +96,11 @@ impl<S: Real> WalkPlan<S> {
         Ok(plan)
     }
 
+    /// The leg under constraints (c) in phase `phase`.
+    pub fn standing(&self, phase: usize) -> Leg {
+        self.programs[phase].standing
+    }
+
     /// The state at time `t_local` into phase `phase` (an index into the timeline).
     pub fn state(&self, phase: usize, t_local: &S) -> Result<State<S>, WalkError> {
         let prog = &self.programs[phase];
@@ -132,9 +137,10 @@ pub fn evaluate<S: Real>(
     let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
     let d_c = complement(model, &motion.y, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
-    let tau = control_torques(&d_c, &mass, &h, &motion.ydd, &managed_force)
+    let b_t = input_matrix::<S>().transpose();
+    let tau = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
         .map_err(singular("D_c Bᵀ"))?;
-    let applied = h + input_matrix::<S>().transpose() * tau.clone() + managed_force;
+    let applied = h + b_t * tau.clone() + managed_force;
     let mass_lu = Lu::new(mass).map_err(singular("M"))?;
     let c_c = leg_rows(&motion.c, standing);
     let c_c0 = motion
@@ -257,13 +263,6 @@ pub fn nominal_walk<S: Real>(
     let times = sample_times(&plan.timeline, dt);
     let samples = evaluate_all(&plan, &times)?;
     Ok((plan, samples))
-}
-
-impl<S: Real> WalkPlan<S> {
-    /// The leg under constraints (c) in phase `phase`.
-    pub fn standing(&self, phase: usize) -> Leg {
-        self.programs[phase].standing
-    }
 }
 
 #[cfg(test)]

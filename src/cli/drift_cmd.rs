@@ -8,7 +8,9 @@ use crate::report::drift::{
     column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table,
 };
 use crate::scalar::Real;
-use crate::walk::{evaluate_all_with_progress, sample_times, SampleTime, WalkError, WalkPlan};
+use crate::walk::{
+    evaluate_all_with_progress, sample_times, Sample, SampleTime, WalkError, WalkPlan,
+};
 use serde::Serialize;
 use std::process::ExitCode;
 
@@ -57,14 +59,14 @@ fn run_at<S: Real + Lift>(
     times: &[SampleTime],
     bits: u32,
     show: bool,
-) -> Result<(WalkPlan<S>, Table), WalkError> {
+) -> Result<(WalkPlan<S>, Vec<Sample<S>>, Table), WalkError> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
     let bar = progress(times.len(), show, bits);
     let samples = evaluate_all_with_progress(&plan, times, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
     let table = Table::from_samples(&samples, &names, bits);
-    Ok((plan, table))
+    Ok((plan, samples, table))
 }
 
 fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
@@ -98,10 +100,10 @@ pub fn drift_report(
         v
     };
     let top = *ladder_bits.last().expect("non-empty ladder");
-    let (plan64, f64_table) = run_at::<f64>(input, &times, top, show_progress)?;
+    let (plan64, samples64, f64_table) = run_at::<f64>(input, &times, top, show_progress)?;
     let mut tables = Vec::new();
     for b in &ladder_bits {
-        let (_, t) = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?;
+        let (_, _, t) = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?;
         tables.push((*b, t));
     }
     let reference = &tables
@@ -118,7 +120,6 @@ pub fn drift_report(
             worst: worst(&column_drift(&w[0].1, &w[1].1, None)).cloned(),
         })
         .collect();
-    let samples64 = crate::walk::evaluate_all(&plan64, &times)?;
     let conditioning = walk_conditioning(&plan64, &samples64);
     let last_ss = plan64.timeline.phases.len() - 1;
     let growth = [0, last_ss]
