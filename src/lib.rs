@@ -20,10 +20,13 @@
 //! | model/gait files (TOML, exact decimals) | [`config`] |
 //! | validation of every input before computing | [`validation`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
+//! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
+//! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 
 pub mod cli;
 pub mod config;
 pub mod feasibility;
+pub mod feedback;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;
@@ -31,6 +34,7 @@ pub mod program;
 pub mod reference;
 pub mod report;
 pub mod scalar;
+pub mod simulation;
 pub mod validation;
 pub mod walk;
 

@@ -1,0 +1,299 @@
+//! The feedback half of the paper's motion/force control (Sec. 3, Eqs. 10–13): the gain
+//! matrices G_p, G_f along the nominal walk, the program-constraint violations φ*, φ̇* of a
+//! measured state, and the correction Δτ (spec/06-feedback-and-simulation.md §6.1–§6.4).
+//!
+//! Everything is generic over [`Real`]; the tables are evaluated with the *controller's*
+//! model (the [`WalkPlan`]'s), which may differ from the plant's.
+
+use crate::linalg::{Lu, Singular};
+use crate::model::{input_matrix, mass_matrix, Coords, Leg, Reaction, Torques, K, N};
+use crate::program::{
+    complement, constraint_jacobian, constraint_residual, leg_rows, program_targets, PhaseKind,
+    ProgramTargets, ROWS_A,
+};
+use crate::scalar::{dec, Decimal, Real};
+use crate::walk::{State, WalkError, WalkPlan};
+use nalgebra::{SMatrix, SVector};
+use std::fmt;
+
+/// How the force loop reads λ_b (spec/06 §6.5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Measurement {
+    /// λ_b measured at the same instant as the torque it produces: the algebraic loop
+    /// λ_b = λ_b(τ(λ_b)) is solved exactly (it is affine in τ). The default.
+    #[default]
+    Exact,
+    /// λ_b from the previous control sample (one integrator step earlier).
+    Delayed,
+}
+
+impl Measurement {
+    /// `exact` or `delayed` (the config-file spelling).
+    pub fn name(self) -> &'static str {
+        match self {
+            Measurement::Exact => "exact",
+            Measurement::Delayed => "delayed",
+        }
+    }
+    /// Parses the config-file spelling.
+    pub fn parse(text: &str) -> Option<Measurement> {
+        match text {
+            "exact" => Some(Measurement::Exact),
+            "delayed" => Some(Measurement::Delayed),
+            _ => None,
+        }
+    }
+}
+
+/// The feedback gains as exact decimals (spec/06 §6.6): one ω with K_p = ω², K_c = 2ω
+/// (critically damped program errors), the force gains K_f, K_f0 of Eq. (11) (scalar
+/// multiples of I₃), and the measurement mode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GainSpec {
+    /// ω, 1/s: bandwidth of the program-error dynamics φ̈* + 2ω φ̇* + ω² φ* = 0.
+    pub omega: Decimal,
+    /// K_f (dimensionless): proportional force gain.
+    pub k_f: Decimal,
+    /// K_f0, 1/s: integral force gain.
+    pub k_f0: Decimal,
+    pub measurement: Measurement,
+}
+
+impl Default for GainSpec {
+    /// ω = 20 /s, K_f = 0.5, K_f0 = 30 /s, exact measurement (justified in spec/06 §6.6).
+    fn default() -> Self {
+        GainSpec {
+            omega: dec("20"),
+            k_f: dec("0.5"),
+            k_f0: dec("30"),
+            measurement: Measurement::Exact,
+        }
+    }
+}
+
+/// Why a gain set is refused.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GainError(pub String);
+
+impl fmt::Display for GainError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for GainError {}
+
+impl GainSpec {
+    /// Checks the stability conditions of spec/06 §6.6: ω ≥ 0, K_f0 ≥ 0, and K_f > −1
+    /// (exact loop) or |K_f| < 1 (delayed loop), and ω·h, K_f0·h small enough for the
+    /// integrator step `h` (ω h ≤ 1, K_f0 h ≤ 1).
+    pub fn validate(&self, step: f64) -> Result<(), GainError> {
+        let (w, kf, kf0) = (self.omega.to_f64(), self.k_f.to_f64(), self.k_f0.to_f64());
+        if w < 0.0 {
+            return Err(GainError(format!("feedback.omega = {} must be ≥ 0", self.omega)));
+        }
+        if kf0 < 0.0 {
+            return Err(GainError(format!("feedback.K_f0 = {} must be ≥ 0", self.k_f0)));
+        }
+        match self.measurement {
+            Measurement::Exact if kf <= -1.0 => {
+                return Err(GainError(format!(
+                    "feedback.K_f = {} must be > -1 (the exact force loop divides by 1 + K_f)",
+                    self.k_f
+                )))
+            }
+            Measurement::Delayed if kf.abs() >= 1.0 => {
+                return Err(GainError(format!(
+                    "feedback.K_f = {} must satisfy |K_f| < 1 with a delayed measurement",
+                    self.k_f
+                )))
+            }
+            _ => {}
+        }
+        if w * step > 1.0 || kf0 * step > 1.0 {
+            return Err(GainError(format!(
+                "feedback gains too fast for the step {step} s: need omega·h ≤ 1 and K_f0·h ≤ 1"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The gains in the scalar type.
+    pub fn to_gains<S: Real>(&self) -> Gains<S> {
+        let w = S::from_decimal(&self.omega);
+        Gains {
+            k_p: w.sq(),
+            k_c: S::from_int(2) * w,
+            k_f: S::from_decimal(&self.k_f),
+            k_f0: S::from_decimal(&self.k_f0),
+            measurement: self.measurement,
+        }
+    }
+}
+
+/// The gains in the scalar type: K_p = ω² I, K_c = 2ω I, K_f I₃, K_f0 I₃.
+#[derive(Clone, Debug)]
+pub struct Gains<S: Real> {
+    pub k_p: S,
+    pub k_c: S,
+    pub k_f: S,
+    pub k_f0: S,
+    pub measurement: Measurement,
+}
+
+/// What the controller stores for one instant of the nominal walk (spec/06 §6.2): the
+/// nominal state and control (Eqs. 8, 9, 6, 19) and the gain matrices (Eqs. 12, 13).
+#[derive(Clone, Debug)]
+pub struct Tables<S: Real> {
+    pub kind: PhaseKind,
+    pub standing: Leg,
+    /// The program (a), (b) at this instant (for φ* of a measured state).
+    pub targets: ProgramTargets<S>,
+    /// y_n, ẏ_n, ÿ_n, τ_n, λ_n of the nominal walk.
+    pub nominal: State<S>,
+    /// λ_bn (Eq. 19) in DS, zero in SS.
+    pub lambda_bn: Reaction<S>,
+    /// G_p = (D_c Bᵀ)⁻¹ D_c M C⁻¹ (Eq. 12), k×n (erratum N2).
+    pub g_p: SMatrix<S, K, N>,
+    /// G_f = (D_c Bᵀ)⁻¹ D_c C_bᵀ (Eq. 13), k×m in every phase (erratum N2).
+    pub g_f: SMatrix<S, K, 3>,
+}
+
+/// Why the tables cannot be formed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TablesError {
+    Walk(WalkError),
+    /// C (straight knee) or D_c Bᵀ is singular.
+    Singular(&'static str),
+}
+
+impl fmt::Display for TablesError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TablesError::Walk(e) => write!(f, "{e}"),
+            TablesError::Singular(what) => write!(f, "{what} is singular"),
+        }
+    }
+}
+
+impl std::error::Error for TablesError {}
+
+/// The controller's tables at `t_local` into phase `phase` of `plan` (Eqs. 9, 12, 13, 19;
+/// spec/06 §6.2), all evaluated on the nominal state (y_n, ẏ_n) of the controller's model.
+pub fn tables<S: Real>(
+    plan: &WalkPlan<S>,
+    phase: usize,
+    t_local: &S,
+) -> Result<Tables<S>, TablesError> {
+    let nominal = plan.state(phase, t_local).map_err(TablesError::Walk)?;
+    let prog = &plan.programs[phase];
+    let targets = program_targets(prog, t_local);
+    let model = &plan.model;
+    let y = &nominal.motion.y;
+    let standing = prog.standing;
+    let mass = mass_matrix(model, y);
+    let d_c = complement(model, y, standing);
+    let singular = |what| move |_: Singular| TablesError::Singular(what);
+    let d_bt = Lu::new(d_c.clone() * input_matrix::<S>().transpose()).map_err(singular("D_c Bᵀ"))?;
+    let c_inv = Lu::new(nominal.motion.c.clone())
+        .map_err(singular("C"))?
+        .inverse();
+    let g_p = d_bt.solve(&(d_c.clone() * mass * c_inv));
+    let c_b = leg_rows(&nominal.motion.c, standing.other());
+    let g_f = d_bt.solve(&(d_c * c_b.transpose()));
+    let lambda_bn = match prog.kind {
+        PhaseKind::Double => nominal.reactions[standing.other().index()].clone(),
+        PhaseKind::Single => Reaction::<S>::zeros(),
+    };
+    Ok(Tables {
+        kind: prog.kind,
+        standing,
+        targets,
+        nominal,
+        lambda_bn,
+        g_p,
+        g_f,
+    })
+}
+
+/// The rows of φ that are motion program constraints in a phase (spec/06 §6.3): (a) always,
+/// (b1) of the swing leg in SS; never (c), never (b2).
+pub fn program_rows(kind: PhaseKind, standing: Leg) -> [bool; N] {
+    let mut rows = [false; N];
+    for r in rows.iter_mut().take(ROWS_A) {
+        *r = true;
+    }
+    if kind == PhaseKind::Single {
+        let r0 = ROWS_A + 3 * standing.other().index();
+        for r in rows.iter_mut().skip(r0).take(3) {
+            *r = true;
+        }
+    }
+    rows
+}
+
+/// φ* and φ̇* of a measured state (y_s, ẏ_s) (spec/06 §6.3): φ(y_s, t) of Eqs. (14), (15)
+/// and φ̇ = C(y_s) ẏ_s + ∂φ/∂t, with the rows that are not motion program constraints set
+/// to zero. Uses the controller's kinematic parameters.
+pub fn program_errors<S: Real>(
+    plan: &WalkPlan<S>,
+    tables: &Tables<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> (SVector<S, N>, SVector<S, N>) {
+    let model = &plan.model;
+    let p = &tables.targets;
+    let phi = constraint_residual(model, y, p);
+    // ∂φ/∂t = −(program velocities): ẋ_Hn in row 0, the ankle velocities in the leg rows.
+    let mut dphi = constraint_jacobian(model, y) * yd.clone();
+    dphi[0] -= p.hip_x.vel.clone();
+    for leg in Leg::BOTH {
+        let r = ROWS_A + 3 * leg.index();
+        let a = &p.ankle[leg.index()];
+        dphi[r] -= a.vel.x.clone();
+        dphi[r + 1] -= a.vel.y.clone();
+    }
+    let rows = program_rows(tables.kind, tables.standing);
+    let mask = |v: SVector<S, N>| SVector::<S, N>::from_fn(|i, _| if rows[i] { v[i].clone() } else { S::zero() });
+    (mask(phi), mask(dphi))
+}
+
+/// The motion part of Eq. (11): −G_p (K_c φ̇* + K_p φ*).
+pub fn motion_correction<S: Real>(
+    tables: &Tables<S>,
+    gains: &Gains<S>,
+    phi: &SVector<S, N>,
+    dphi: &SVector<S, N>,
+) -> Torques<S> {
+    let v = dphi.clone() * gains.k_c.clone() + phi.clone() * gains.k_p.clone();
+    -(tables.g_p.clone() * v)
+}
+
+/// The force part of Eq. (11), sign as derived in spec/06 §6.4 (the printed + is right):
+/// G_f (K_f Δλ_b + K_f0 ∫Δλ_b dt). Zero in SS (no managed leg).
+pub fn force_correction<S: Real>(
+    tables: &Tables<S>,
+    gains: &Gains<S>,
+    delta_lambda: &Reaction<S>,
+    integral: &Reaction<S>,
+) -> Torques<S> {
+    if tables.kind == PhaseKind::Single {
+        return Torques::<S>::zeros();
+    }
+    let v = delta_lambda.clone() * gains.k_f.clone() + integral.clone() * gains.k_f0.clone();
+    tables.g_f.clone() * v
+}
+
+/// Δτ of Eq. (11) in full: −G_p (K_c φ̇* + K_p φ*) + G_f (K_f Δλ_b + K_f0 ∫Δλ_b dt).
+pub fn correction<S: Real>(
+    tables: &Tables<S>,
+    gains: &Gains<S>,
+    phi: &SVector<S, N>,
+    dphi: &SVector<S, N>,
+    delta_lambda: &Reaction<S>,
+    integral: &Reaction<S>,
+) -> Torques<S> {
+    motion_correction(tables, gains, phi, dphi)
+        + force_correction(tables, gains, delta_lambda, integral)
+}

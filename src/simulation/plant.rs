@@ -1,0 +1,238 @@
+//! The plant: the biped of Eq. (1) under the material constraints of its current support
+//! (spec/06-feedback-and-simulation.md §6.7), with its own parameters, driven by τ and an
+//! optional external force. Forward dynamics from the saddle-point system of spec/03 §3.9,
+//! with Baumgarte stabilisation of the material constraints; the plastic impact of a
+//! landing foot (§6.10). Generic over [`Real`].
+
+use crate::linalg::{Lu, Singular};
+use crate::model::{
+    ankle, forces, input_matrix, mass_matrix, Coords, Leg, Model, Reaction, Torques, K, N, TH_T,
+    X_H, Y_H,
+};
+use crate::program::{constraint_jacobian, leg_rows, velocity_products, ROWS_A};
+use crate::scalar::Real;
+use nalgebra::{SMatrix, SVector};
+
+/// Which feet are fixed to the ground, and where (the ground is y = 0; a fixed foot is flat,
+/// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Support<S: Real> {
+    pub feet: [Option<S>; 2],
+}
+
+impl<S: Real> Support<S> {
+    /// Only `leg` on the ground at `x`.
+    pub fn single(leg: Leg, x: S) -> Self {
+        let mut feet = [None, None];
+        feet[leg.index()] = Some(x);
+        Support { feet }
+    }
+    /// Whether `leg` is fixed.
+    pub fn holds(&self, leg: Leg) -> bool {
+        self.feet[leg.index()].is_some()
+    }
+}
+
+/// The material constraint of a fixed foot (spec/06 §6.7): φ_i = [A_x − x_fp, A_y, θ_i3 − π/2]
+/// with its Jacobian C_i (the leg rows of Eq. (16)/(18)) and velocity products c_i0.
+#[derive(Clone, Debug)]
+pub struct FootConstraint<S: Real> {
+    pub leg: Leg,
+    pub phi: SVector<S, 3>,
+    pub c: SMatrix<S, 3, N>,
+    pub c0: SVector<S, 3>,
+}
+
+/// The constraints of every fixed foot at (y, ẏ), per leg (`None` for a free foot; an array,
+/// so the per-sample f64 path allocates nothing).
+pub fn foot_constraints<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> [Option<FootConstraint<S>>; 2] {
+    let c = constraint_jacobian(model, y);
+    let v = velocity_products(model, y, yd);
+    let half_pi = S::pi() / S::from_int(2);
+    Leg::BOTH.map(|leg| {
+            let x = support.feet[leg.index()].as_ref()?;
+            let a = ankle(model, y, leg);
+            let r = ROWS_A + 3 * leg.index();
+            Some(FootConstraint {
+                leg,
+                phi: SVector::<S, 3>::new(
+                    a.x.clone() - x.clone(),
+                    a.y.clone(),
+                    y[leg.angles()[2]].clone() - half_pi.clone(),
+                ),
+                c: leg_rows(&c, leg),
+                c0: v.fixed_rows::<3>(r).into_owned(),
+            })
+        })
+}
+
+/// The plant's response at one state, affine in τ (spec/06 §6.7):
+/// ÿ = ÿ₀ + Y τ, λ_i = λ_i0 + S_i τ for every fixed foot i (zero for a free foot).
+#[derive(Clone, Debug)]
+pub struct Response<S: Real> {
+    pub ydd0: Coords<S>,
+    /// Y = ∂ÿ/∂τ (9×6).
+    pub ydd_tau: SMatrix<S, N, K>,
+    pub lambda0: [Reaction<S>; 2],
+    /// S_i = ∂λ_i/∂τ (3×6); S_b is that of the managed leg.
+    pub lambda_tau: [SMatrix<S, 3, K>; 2],
+    /// The material-constraint residuals φ_i, C_i ẏ (for the drift report), per leg.
+    pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
+}
+
+impl<S: Real> Response<S> {
+    /// ÿ and both reactions for the torques τ.
+    pub fn at(&self, tau: &Torques<S>) -> (Coords<S>, [Reaction<S>; 2]) {
+        let ydd = self.ydd0.clone() + self.ydd_tau.clone() * tau.clone();
+        let lam = |i: usize| self.lambda0[i].clone() + self.lambda_tau[i].clone() * tau.clone();
+        (ydd, [lam(0), lam(1)])
+    }
+}
+
+/// Solves the saddle-point system of spec/03 §3.9 for D = 9 + 3·(fixed feet) unknowns and the
+/// seven right-hand sides [h + f_ext | Bᵀ] (spec/06 §6.7):
+/// [M −C_iᵀ…; C_i 0 …] [ÿ; λ_i…] = [f; −c_i0 − 2α C_i ẏ − α² φ_i …].
+fn saddle<S: Real, const D: usize>(
+    mass: &SMatrix<S, N, N>,
+    force: &Coords<S>,
+    rows: &[Option<FootConstraint<S>>; 2],
+    yd: &Coords<S>,
+    alpha: &S,
+) -> Result<SMatrix<S, D, 7>, Singular> {
+    let mut a = SMatrix::<S, D, D>::zeros();
+    let mut b = SMatrix::<S, D, 7>::zeros();
+    a.fixed_view_mut::<N, N>(0, 0).copy_from(mass);
+    b.fixed_view_mut::<N, 1>(0, 0).copy_from(force);
+    b.fixed_view_mut::<N, K>(0, 1)
+        .copy_from(&input_matrix::<S>().transpose());
+    let two_alpha = S::from_int(2) * alpha.clone();
+    let alpha2 = alpha.sq();
+    for (j, fc) in rows.iter().flatten().enumerate() {
+        let r = N + 3 * j;
+        a.fixed_view_mut::<N, 3>(0, r).copy_from(&(-fc.c.transpose()));
+        a.fixed_view_mut::<3, N>(r, 0).copy_from(&fc.c);
+        let v = fc.c.clone() * yd.clone();
+        let rhs = -(fc.c0.clone() + v * two_alpha.clone() + fc.phi.clone() * alpha2.clone());
+        b.fixed_view_mut::<3, 1>(r, 0).copy_from(&rhs);
+    }
+    Ok(Lu::new(a)?.solve(&b))
+}
+
+/// Forward dynamics of the plant at (y, ẏ) with support `support`, external generalized
+/// force `f_ext` and Baumgarte rate α (1/s) on the material constraints (spec/06 §6.7).
+pub fn forward_dynamics<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    f_ext: &Coords<S>,
+    alpha: &S,
+) -> Result<Response<S>, Singular> {
+    let mass = mass_matrix(model, y);
+    let force = forces(model, y, yd) + f_ext.clone();
+    let rows = foot_constraints(model, support, y, yd);
+    let mut out = Response {
+        ydd0: Coords::<S>::zeros(),
+        ydd_tau: SMatrix::<S, N, K>::zeros(),
+        lambda0: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
+        lambda_tau: [SMatrix::<S, 3, K>::zeros(), SMatrix::<S, 3, K>::zeros()],
+        drift: [
+            (SVector::<S, 3>::zeros(), SVector::<S, 3>::zeros()),
+            (SVector::<S, 3>::zeros(), SVector::<S, 3>::zeros()),
+        ],
+    };
+    macro_rules! unpack {
+        ($x:expr) => {{
+            let x = $x;
+            out.ydd0 = x.fixed_view::<N, 1>(0, 0).into_owned();
+            out.ydd_tau = x.fixed_view::<N, K>(0, 1).into_owned();
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                let i = fc.leg.index();
+                out.lambda0[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
+                out.lambda_tau[i] = x.fixed_view::<3, K>(N + 3 * j, 1).into_owned();
+            }
+        }};
+    }
+    match rows.iter().flatten().count() {
+        0 => unpack!(saddle::<S, 9>(&mass, &force, &rows, yd, alpha)?),
+        1 => unpack!(saddle::<S, 12>(&mass, &force, &rows, yd, alpha)?),
+        _ => unpack!(saddle::<S, 15>(&mass, &force, &rows, yd, alpha)?),
+    }
+    for fc in rows.iter().flatten() {
+        out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());
+    }
+    Ok(out)
+}
+
+/// The generalized force of a force (F_x, F_y) at the trunk centre of mass
+/// H + c_T (sin θ_T, cos θ_T) (spec/06 §6.7): J_vᵀ F.
+pub fn trunk_force<S: Real>(model: &Model<S>, y: &Coords<S>, fx: &S, fy: &S) -> Coords<S> {
+    let (s, c) = y[TH_T].sin_cos();
+    let mut f = Coords::<S>::zeros();
+    f[X_H] = fx.clone();
+    f[Y_H] = fy.clone();
+    f[TH_T] = model.c_t.clone() * (c * fx.clone() - s * fy.clone());
+    f
+}
+
+/// Potential energy V = g [m y_H − Σ_i (μ1 cos θ_i1 + μ2 cos θ_i2 + μ3 cos θ_i3) + μ_T cos θ_T]
+/// (spec/01-model.md §4; its gradient is `model::potential_gradient`).
+pub fn potential_energy<S: Real>(model: &Model<S>, y: &Coords<S>) -> S {
+    let mut v = model.mass.clone() * y[Y_H].clone() + model.mu_t.clone() * y[TH_T].cos();
+    let mu = [&model.mu1, &model.mu2, &model.mu3];
+    for leg in Leg::BOTH {
+        for (j, &col) in leg.angles().iter().enumerate() {
+            v -= mu[j].clone() * y[col].cos();
+        }
+    }
+    v * model.g.clone()
+}
+
+/// Mechanical energy ½ ẏᵀ M ẏ + V.
+pub fn mechanical_energy<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coords<S>) -> S {
+    let t = (mass_matrix(model, y) * yd.clone()).dot(yd) / S::from_int(2);
+    t + potential_energy(model, y)
+}
+
+/// A plastic impact (spec/06 §6.10): the impulses Λ_i on every foot of `support` that make
+/// C_i ẏ⁺ = 0 for all of them, from M (ẏ⁺ − ẏ⁻) = Σ C_iᵀ Λ_i. Returns ẏ⁺ and Λ per leg
+/// (zero for a free foot), N·s, N·s, N·m·s.
+pub fn plastic_impact<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> Result<(Coords<S>, [Reaction<S>; 2]), Singular> {
+    let mass = mass_matrix(model, y);
+    let rows = foot_constraints(model, support, y, yd);
+    let momentum = mass.clone() * yd.clone();
+    macro_rules! solve {
+        ($d:literal) => {{
+            let mut a = SMatrix::<S, $d, $d>::zeros();
+            let mut b = SVector::<S, $d>::zeros();
+            a.fixed_view_mut::<N, N>(0, 0).copy_from(&mass);
+            b.fixed_rows_mut::<N>(0).copy_from(&momentum);
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                let r = N + 3 * j;
+                a.fixed_view_mut::<N, 3>(0, r).copy_from(&(-fc.c.transpose()));
+                a.fixed_view_mut::<3, N>(r, 0).copy_from(&fc.c);
+            }
+            let x = Lu::new(a)?.solve(&b);
+            let mut imp = [Reaction::<S>::zeros(), Reaction::<S>::zeros()];
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                imp[fc.leg.index()] = x.fixed_rows::<3>(N + 3 * j).into_owned();
+            }
+            (x.fixed_rows::<N>(0).into_owned(), imp)
+        }};
+    }
+    Ok(match rows.iter().flatten().count() {
+        0 => (yd.clone(), [Reaction::<S>::zeros(), Reaction::<S>::zeros()]),
+        1 => solve!(12),
+        _ => solve!(15),
+    })
+}

@@ -1,0 +1,236 @@
+//! Perturbations of the plant and of the measurement, and the named scenarios of issue 10
+//! (spec/06-feedback-and-simulation.md §6.11). All numbers are exact decimals, like the model.
+
+use crate::scalar::{dec, Decimal};
+use std::fmt;
+
+/// What differs between the plant and the controller's nominal walk.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Perturbation {
+    /// Hip x offset at t = 0, m (the standing leg re-solved onto its footprint).
+    pub hip_offset: Decimal,
+    /// Trunk angle offset at t = 0, degrees (θ_T clockwise positive: + leans forward).
+    pub trunk_offset_deg: Decimal,
+    /// Plant trunk mass m_T = scale · (the controller's m_T).
+    pub trunk_mass_scale: Decimal,
+    /// Horizontal force on the trunk centre of mass, N (+ forward).
+    pub push_force: Decimal,
+    /// Start of the push, s; `None` = mid-walk (t_end / 2, exact).
+    pub push_start: Option<Decimal>,
+    /// Duration of the push, s.
+    pub push_duration: Decimal,
+    /// Standard deviation of the measurement noise on y, m or rad.
+    pub noise_y: Decimal,
+    /// Standard deviation of the measurement noise on ẏ, m/s or rad/s.
+    pub noise_yd: Decimal,
+    /// Standard deviation of the measurement noise on λ_b, N or N·m.
+    pub noise_lambda: Decimal,
+}
+
+impl Default for Perturbation {
+    /// No perturbation (the `nominal` scenario).
+    fn default() -> Self {
+        Perturbation {
+            hip_offset: dec("0"),
+            trunk_offset_deg: dec("0"),
+            trunk_mass_scale: dec("1"),
+            push_force: dec("0"),
+            push_start: None,
+            push_duration: dec("0"),
+            noise_y: dec("0"),
+            noise_yd: dec("0"),
+            noise_lambda: dec("0"),
+        }
+    }
+}
+
+/// The named scenarios.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Scenario {
+    Nominal,
+    Offset,
+    Mass,
+    Push,
+    Noise,
+}
+
+impl Scenario {
+    pub const ALL: [Scenario; 5] = [
+        Scenario::Nominal,
+        Scenario::Offset,
+        Scenario::Mass,
+        Scenario::Push,
+        Scenario::Noise,
+    ];
+
+    /// The command-line spelling.
+    pub fn name(self) -> &'static str {
+        match self {
+            Scenario::Nominal => "nominal",
+            Scenario::Offset => "offset",
+            Scenario::Mass => "mass",
+            Scenario::Push => "push",
+            Scenario::Noise => "noise",
+        }
+    }
+
+    /// Parses the command-line spelling.
+    pub fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::ALL
+            .into_iter()
+            .find(|s| s.name() == text)
+            .ok_or_else(|| {
+                ScenarioError(format!(
+                    "unknown scenario `{text}` (known: nominal, offset, mass, push, noise)"
+                ))
+            })
+    }
+
+    /// The perturbation of the scenario (spec/06 §6.11).
+    pub fn perturbation(self) -> Perturbation {
+        let none = Perturbation::default();
+        match self {
+            Scenario::Nominal => none,
+            Scenario::Offset => Perturbation {
+                hip_offset: dec("0.01"),
+                trunk_offset_deg: dec("2"),
+                ..none
+            },
+            Scenario::Mass => Perturbation {
+                trunk_mass_scale: dec("1.1"),
+                ..none
+            },
+            Scenario::Push => Perturbation {
+                push_force: dec("50"),
+                push_duration: dec("0.1"),
+                ..none
+            },
+            Scenario::Noise => Perturbation {
+                noise_y: dec("1e-4"),
+                noise_yd: dec("1e-3"),
+                noise_lambda: dec("1"),
+                ..none
+            },
+        }
+    }
+}
+
+/// A scenario or perturbation that cannot be simulated.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioError(pub String);
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+impl Perturbation {
+    /// Plausibility checks (one line per problem): |offsets| small enough that the start
+    /// pose exists, positive mass scale, non-negative durations and deviations.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let mut problems = Vec::new();
+        let f = |d: &Decimal| d.to_f64();
+        if f(&self.hip_offset).abs() > 0.1 {
+            problems.push(format!(
+                "perturbation.hip_offset = {} m: |offset| must be ≤ 0.1 m",
+                self.hip_offset
+            ));
+        }
+        if f(&self.trunk_offset_deg).abs() > 45.0 {
+            problems.push(format!(
+                "perturbation.trunk_offset = {} deg: |offset| must be ≤ 45 deg",
+                self.trunk_offset_deg
+            ));
+        }
+        if !(f(&self.trunk_mass_scale) > 0.0 && f(&self.trunk_mass_scale) <= 10.0) {
+            problems.push(format!(
+                "perturbation.trunk_mass_scale = {} must be in (0, 10]",
+                self.trunk_mass_scale
+            ));
+        }
+        if f(&self.push_force).abs() > 1e4 {
+            problems.push(format!(
+                "perturbation.push_force = {} N: |force| must be ≤ 10000 N",
+                self.push_force
+            ));
+        }
+        if f(&self.push_duration) < 0.0 {
+            problems.push(format!(
+                "perturbation.push_duration = {} s must be ≥ 0",
+                self.push_duration
+            ));
+        }
+        if let Some(t) = &self.push_start {
+            if f(t) < 0.0 {
+                problems.push(format!("perturbation.push_start = {t} s must be ≥ 0"));
+            }
+        }
+        for (name, v) in [
+            ("noise_y", &self.noise_y),
+            ("noise_yd", &self.noise_yd),
+            ("noise_lambda", &self.noise_lambda),
+        ] {
+            if f(v) < 0.0 {
+                problems.push(format!("perturbation.{name} = {v} must be ≥ 0"));
+            }
+        }
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(ScenarioError(problems.join("\n")))
+        }
+    }
+
+    /// Whether the measurement is noisy.
+    pub fn noisy(&self) -> bool {
+        [&self.noise_y, &self.noise_yd, &self.noise_lambda]
+            .iter()
+            .any(|d| d.to_f64() != 0.0)
+    }
+}
+
+/// Seeded Gaussian measurement noise: SplitMix64 and Box–Muller (spec/06 §6.11). The
+/// samples are data, drawn in f64 and lifted exactly into the scalar, so an f64 and an MPFR
+/// run see the same noise.
+#[derive(Clone, Debug)]
+pub struct NoiseSource {
+    state: u64,
+    spare: Option<f64>,
+}
+
+impl NoiseSource {
+    pub fn new(seed: u64) -> Self {
+        NoiseSource {
+            state: seed,
+            spare: None,
+        }
+    }
+
+    fn next_u64(&mut self) -> u64 {
+        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in (0, 1].
+    fn uniform(&mut self) -> f64 {
+        ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
+    }
+
+    /// A standard normal sample.
+    pub fn gaussian(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        let (u1, u2) = (self.uniform(), self.uniform());
+        let r = (-2.0 * u1.ln()).sqrt();
+        let a = 2.0 * std::f64::consts::PI * u2;
+        self.spare = Some(r * a.sin());
+        r * a.cos()
+    }
+}
