@@ -5,14 +5,15 @@
 //! Everything is generic over [`Real`]; the tables are evaluated with the *controller's*
 //! model (the [`WalkPlan`]'s), which may differ from the plant's.
 
+use crate::inverse_dynamics::{control_torques, force_program};
 use crate::linalg::{Lu, Singular};
-use crate::model::{input_matrix, mass_matrix, Coords, Leg, Reaction, Torques, K, N};
+use crate::model::{forces, input_matrix, mass_matrix, Coords, Leg, Reaction, Torques, K, N};
 use crate::program::{
-    complement, constraint_jacobian, constraint_residual, leg_rows, program_targets, PhaseKind,
-    ProgramTargets, ROWS_A,
+    complement, constraint_jacobian, constraint_residual, leg_rows, nominal_motion,
+    program_targets, KinematicsError, NominalMotion, PhaseKind, ProgramTargets, ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
-use crate::walk::{State, WalkError, WalkPlan};
+use crate::walk::WalkPlan;
 use nalgebra::{SMatrix, SVector};
 use std::fmt;
 
@@ -150,8 +151,10 @@ pub struct Tables<S: Real> {
     pub standing: Leg,
     /// The program (a), (b) at this instant (for φ* of a measured state).
     pub targets: ProgramTargets<S>,
-    /// y_n, ẏ_n, ÿ_n, τ_n, λ_n of the nominal walk.
-    pub nominal: State<S>,
+    /// y_n, ẏ_n, ÿ_n, C(y_n), c0 of the nominal walk.
+    pub motion: NominalMotion<S>,
+    /// τ_n (Eq. 9).
+    pub tau_n: Torques<S>,
     /// λ_bn (Eq. 19) in DS, zero in SS.
     pub lambda_bn: Reaction<S>,
     /// G_p = (D_c Bᵀ)⁻¹ D_c M C⁻¹ (Eq. 12), k×n (erratum N2).
@@ -163,7 +166,7 @@ pub struct Tables<S: Real> {
 /// Why the tables cannot be formed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TablesError {
-    Walk(WalkError),
+    Kinematics(KinematicsError),
     /// C (straight knee) or D_c Bᵀ is singular.
     Singular(&'static str),
 }
@@ -171,7 +174,7 @@ pub enum TablesError {
 impl fmt::Display for TablesError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            TablesError::Walk(e) => write!(f, "{e}"),
+            TablesError::Kinematics(e) => write!(f, "{e}"),
             TablesError::Singular(what) => write!(f, "{what} is singular"),
         }
     }
@@ -179,38 +182,49 @@ impl fmt::Display for TablesError {
 
 impl std::error::Error for TablesError {}
 
-/// The controller's tables at `t_local` into phase `phase` of `plan` (Eqs. 9, 12, 13, 19;
+/// The controller's tables at `t_local` into phase `phase` of `plan` (Eqs. 8, 9, 12, 13, 19;
 /// spec/06 §6.2), all evaluated on the nominal state (y_n, ẏ_n) of the controller's model.
+/// τ_n is computed by the same function and inputs as the nominal walk's (`walk::evaluate`),
+/// so it is the walk's τ_n to the last bit.
 pub fn tables<S: Real>(
     plan: &WalkPlan<S>,
     phase: usize,
     t_local: &S,
 ) -> Result<Tables<S>, TablesError> {
-    let nominal = plan.state(phase, t_local).map_err(TablesError::Walk)?;
     let prog = &plan.programs[phase];
-    let targets = program_targets(prog, t_local);
     let model = &plan.model;
-    let y = &nominal.motion.y;
+    let targets = program_targets(prog, t_local);
+    let motion = nominal_motion(model, &targets).map_err(TablesError::Kinematics)?;
+    let y = &motion.y;
     let standing = prog.standing;
+    let managed = standing.other();
     let mass = mass_matrix(model, y);
+    let h = forces(model, y, &motion.yd);
     let d_c = complement(model, y, standing);
-    let singular = |what| move |_: Singular| TablesError::Singular(what);
-    let d_bt = Lu::new(d_c.clone() * input_matrix::<S>().transpose()).map_err(singular("D_c Bᵀ"))?;
-    let c_inv = Lu::new(nominal.motion.c.clone())
-        .map_err(singular("C"))?
-        .inverse();
-    let g_p = d_bt.solve(&(d_c.clone() * mass * c_inv));
-    let c_b = leg_rows(&nominal.motion.c, standing.other());
-    let g_f = d_bt.solve(&(d_c * c_b.transpose()));
-    let lambda_bn = match prog.kind {
-        PhaseKind::Double => nominal.reactions[standing.other().index()].clone(),
-        PhaseKind::Single => Reaction::<S>::zeros(),
+    let lambda_bn = match (prog.kind, plan.lambda_b0.get(phase).and_then(Option::as_ref)) {
+        (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
+        _ => Reaction::<S>::zeros(),
     };
+    let c_b = leg_rows(&motion.c, managed);
+    let managed_force: SVector<S, N> = c_b.transpose() * lambda_bn.clone();
+    let b_t = input_matrix::<S>().transpose();
+    let singular = |what| move |_: Singular| TablesError::Singular(what);
+    let tau_n = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
+        .map_err(singular("D_c Bᵀ"))?;
+    let d_bt = Lu::new(d_c.clone() * b_t).map_err(singular("D_c Bᵀ"))?;
+    // G_p = (D_c Bᵀ)⁻¹ (D_c M) C⁻¹, with (D_c M) C⁻¹ = (C⁻ᵀ (D_c M)ᵀ)ᵀ: one 6-column solve.
+    let dm = d_c.clone() * mass;
+    let x = Lu::new(motion.c.transpose())
+        .map_err(singular("C"))?
+        .solve(&dm.transpose());
+    let g_p = d_bt.solve(&x.transpose());
+    let g_f = d_bt.solve(&(d_c * c_b.transpose()));
     Ok(Tables {
         kind: prog.kind,
         standing,
         targets,
-        nominal,
+        motion,
+        tau_n,
         lambda_bn,
         g_p,
         g_f,

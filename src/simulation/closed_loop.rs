@@ -5,7 +5,7 @@
 //! nominal times.
 
 use super::integrator::{rk4_step, OdeState};
-use super::plant::{forward_dynamics, plastic_impact, trunk_force, Support};
+use super::plant::{plastic_impact, respond, trunk_force, Support};
 use super::scenario::{NoiseSource, Perturbation, ScenarioError};
 use super::summary::{Event, Liftoff, Outcome, Recorder, Touchdown};
 use crate::feedback::{
@@ -44,7 +44,7 @@ pub struct Setup {
 
 impl Default for Setup {
     /// The default walk, default gains, feedback on, no perturbation, dt = 0.01 s,
-    /// h = 0.005 s, α = 20 /s, seed 1 (spec/06 §6.6, §6.8).
+    /// h = 0.0025 s, α = 20 /s, seed 1 (spec/06 §6.6, §6.8).
     fn default() -> Self {
         Setup {
             model: ModelSpec::default(),
@@ -53,7 +53,7 @@ impl Default for Setup {
             feedback: true,
             perturbation: Perturbation::default(),
             dt: dec("0.01"),
-            step: dec("0.005"),
+            step: dec("0.0025"),
             seed: 1,
             baumgarte: dec("20"),
         }
@@ -175,16 +175,16 @@ impl<S: Real> Loop<'_, S> {
         } else {
             Coords::<S>::zeros()
         };
-        let resp = forward_dynamics(&self.plant, support, &x.y, &x.yd, &f_ext, &self.alpha)
-            .map_err(|_| "the plant's saddle-point matrix is singular")?;
         let (phi, dphi) = program_errors(self.plan, tab, &x.y, &x.yd);
         let managed = tab.standing.other();
         let ds = tab.kind == PhaseKind::Double;
-        let tau_n = &tab.nominal.tau;
+        let tau_n = &tab.tau_n;
         let g = &self.gains;
+        // τ_a: everything but the exact loop's K_f λ_b(τ) term (spec/06 §6.5).
         let mut tau = tau_n.clone();
+        let exact_loop = self.feedback && ds && g.measurement == Measurement::Exact;
         if self.feedback {
-            let motion = if self.noisy {
+            tau += if self.noisy {
                 let ym = x.y.clone() + sense.noise_y.clone();
                 let ydm = x.yd.clone() + sense.noise_yd.clone();
                 let (pm, dpm) = program_errors(self.plan, tab, &ym, &ydm);
@@ -192,31 +192,36 @@ impl<S: Real> Loop<'_, S> {
             } else {
                 motion_correction(tab, g, &phi, &dphi)
             };
-            tau += motion;
             if ds {
-                let zero3 = Reaction::<S>::zeros();
-                tau += force_correction(tab, g, &zero3, &x.z);
-                match g.measurement {
-                    Measurement::Exact => {
-                        // τ = a + G_f K_f (λ_b(τ) + n − λ_bn), λ_b(τ) = λ_b0 + S_b τ: solve
-                        // (I − K_f S_b G_f) λ_b = λ_b0 + S_b a (spec/06 §6.5).
-                        let off = sense.noise_lambda.clone() - tab.lambda_bn.clone();
-                        tau += force_correction(tab, g, &off, &zero3);
-                        let s_b = &resp.lambda_tau[managed.index()];
-                        let loop_gain = s_b.clone() * tab.g_f.clone() * g.k_f.clone();
-                        let lam = Lu::new(Matrix3::<S>::identity() - loop_gain)
-                            .map_err(|_| "the force loop I − K_f S_b G_f is singular")?
-                            .solve(&(resp.lambda0[managed.index()].clone() + s_b.clone() * tau.clone()));
-                        tau += force_correction(tab, g, &lam, &zero3);
-                    }
+                let measured_part = match g.measurement {
+                    // λ_meas = λ_b(τ) + n: here the n − λ_bn part, λ_b(τ) below.
+                    Measurement::Exact => sense.noise_lambda.clone() - tab.lambda_bn.clone(),
                     Measurement::Delayed => {
-                        let dl = sense.held[managed.index()].clone() - tab.lambda_bn.clone();
-                        tau += force_correction(tab, g, &dl, &zero3);
+                        sense.held[managed.index()].clone() - tab.lambda_bn.clone()
                     }
-                }
+                };
+                tau += force_correction(tab, g, &measured_part, &x.z);
             }
         }
-        let (ydd, reactions) = resp.at(&tau);
+        let rep = respond(
+            &self.plant, support, &x.y, &x.yd, &f_ext, &self.alpha, &tau, &tab.g_f,
+        )
+        .map_err(|_| "the plant's saddle-point matrix is singular")?;
+        let (mut ydd, mut reactions) = (rep.ydd.clone(), rep.lambda.clone());
+        if exact_loop {
+            // τ = τ_a + G_f K_f λ_b, λ_b = λ_b(τ_a) + (S_b G_f) K_f λ_b:
+            // (I − K_f S_b G_f) λ_b = λ_b(τ_a).
+            let s_g = &rep.lambda_dirs[managed.index()];
+            let lam = Lu::new(Matrix3::<S>::identity() - s_g.clone() * g.k_f.clone())
+                .map_err(|_| "the force loop I − K_f S_b G_f is singular")?
+                .solve(&rep.lambda[managed.index()]);
+            let v = lam * g.k_f.clone();
+            tau += tab.g_f.clone() * v.clone();
+            ydd += rep.ydd_dirs.clone() * v.clone();
+            for leg in Leg::BOTH {
+                reactions[leg.index()] += rep.lambda_dirs[leg.index()].clone() * v.clone();
+            }
+        }
         let mut measured = reactions.clone();
         measured[managed.index()] += sense.noise_lambda.clone();
         let dz = if ds && self.feedback {
@@ -235,7 +240,7 @@ impl<S: Real> Loop<'_, S> {
             Reaction::<S>::zeros()
         };
         let mut drift = (S::zero(), S::zero());
-        for (p, v) in &resp.drift {
+        for (p, v) in &rep.drift {
             drift.0 = larger(drift.0, amax(p));
             drift.1 = larger(drift.1, amax(v));
         }
@@ -346,7 +351,7 @@ pub fn simulate<S: Real>(
     // footprint with the plant's own kinematics, at rest (spec/06 §6.11).
     let tab0 = tables(&plan, 0, &S::zero()).map_err(ctl)?;
     let standing0 = plan.programs[0].standing;
-    let mut y = tab0.nominal.motion.y.clone();
+    let mut y = tab0.motion.y.clone();
     y[X_H] += S::from_decimal(&pert.hip_offset);
     y[TH_T] += S::from_decimal(&pert.trunk_offset_deg) * S::pi() / S::from_int(180);
     let fp0 = plan.programs[0].ankles[standing0.index()].clone();
@@ -411,10 +416,10 @@ pub fn simulate<S: Real>(
             phi_star: ev.phi_star.clone(),
             delta_lambda: ev.delta_lambda.clone(),
             delta_tau: ev.delta_tau.clone(),
-            y_nominal: tab.nominal.motion.y.clone(),
+            y_nominal: tab.motion.y.clone(),
         })
     };
-    rec.sample(0.0, 0, tab.kind, tab.standing, &x.y, &x.yd, &tab.nominal.motion.y, &tab.nominal.motion.yd, &ev);
+    rec.sample(0.0, 0, tab.kind, tab.standing, &x.y, &x.yd, &tab.motion.y, &tab.motion.yd, &ev);
     emit(sink, &t, 0, &x, &tab, &ev);
 
     'phases: for (p, phase) in timeline.phases.iter().enumerate() {
@@ -478,7 +483,7 @@ pub fn simulate<S: Real>(
                     }
                 };
                 let tf = t.to_f64();
-                rec.sample(tf, p, tab.kind, tab.standing, &x.y, &x.yd, &tab.nominal.motion.y, &tab.nominal.motion.yd, &ev);
+                rec.sample(tf, p, tab.kind, tab.standing, &x.y, &x.yd, &tab.motion.y, &tab.motion.yd, &ev);
                 if let Some(why) = fallen(&x, &ev) {
                     emit(sink, &t, p, &x, &tab, &ev);
                     rec.fall(tf, why.to_string());
@@ -521,7 +526,7 @@ pub fn simulate<S: Real>(
             }
         }
         if last {
-            rec.finish(&x.y, &x.yd, &tab.nominal.motion.y, &tab.nominal.motion.yd);
+            rec.finish(&x.y, &x.yd, &tab.motion.y, &tab.motion.yd);
             break;
         }
         // Right limit: the new phase at t* = 0.
@@ -536,7 +541,7 @@ pub fn simulate<S: Real>(
                 break;
             }
         };
-        rec.sample(tf, p + 1, tab.kind, tab.standing, &x.y, &x.yd, &tab.nominal.motion.y, &tab.nominal.motion.yd, &ev);
+        rec.sample(tf, p + 1, tab.kind, tab.standing, &x.y, &x.yd, &tab.motion.y, &tab.motion.yd, &ev);
         emit(sink, &t, p + 1, &x, &tab, &ev);
     }
     Ok(rec.outcome())
@@ -601,6 +606,7 @@ fn touchdown<S: Real>(
         impulse: f3(&imp[w.index()]),
         other_impulse: f3(&imp[other.index()]),
         velocity_jump: dv,
-        ground_pulls: imp[w.index()][1].to_f64() < 0.0 || imp[other.index()][1].to_f64() < 0.0,
+        ground_pulls: imp[w.index()][1].to_f64() < 0.0,
+        other_pulls: imp[other.index()][1].to_f64() < 0.0,
     })
 }

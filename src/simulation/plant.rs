@@ -94,22 +94,21 @@ impl<S: Real> Response<S> {
     }
 }
 
-/// Solves the saddle-point system of spec/03 §3.9 for D = 9 + 3·(fixed feet) unknowns and the
-/// seven right-hand sides [h + f_ext | Bᵀ] (spec/06 §6.7):
-/// [M −C_iᵀ…; C_i 0 …] [ÿ; λ_i…] = [f; −c_i0 − 2α C_i ẏ − α² φ_i …].
-fn saddle<S: Real, const D: usize>(
+/// Solves the saddle-point system of spec/03 §3.9 for D = 9 + 3·(fixed feet) unknowns and
+/// R right-hand sides (spec/06 §6.7): column 0 is the state's own
+/// [M −C_iᵀ…; C_i 0 …] [ÿ; λ_i…] = [f; −c_i0 − 2α C_i ẏ − α² φ_i …], the others are
+/// directions [g_j; 0] (sensitivities).
+fn saddle<S: Real, const D: usize, const R: usize>(
     mass: &SMatrix<S, N, N>,
-    force: &Coords<S>,
+    top: &SMatrix<S, N, R>,
     rows: &[Option<FootConstraint<S>>; 2],
     yd: &Coords<S>,
     alpha: &S,
-) -> Result<SMatrix<S, D, 7>, Singular> {
+) -> Result<SMatrix<S, D, R>, Singular> {
     let mut a = SMatrix::<S, D, D>::zeros();
-    let mut b = SMatrix::<S, D, 7>::zeros();
+    let mut b = SMatrix::<S, D, R>::zeros();
     a.fixed_view_mut::<N, N>(0, 0).copy_from(mass);
-    b.fixed_view_mut::<N, 1>(0, 0).copy_from(force);
-    b.fixed_view_mut::<N, K>(0, 1)
-        .copy_from(&input_matrix::<S>().transpose());
+    b.fixed_view_mut::<N, R>(0, 0).copy_from(top);
     let two_alpha = S::from_int(2) * alpha.clone();
     let alpha2 = alpha.sq();
     for (j, fc) in rows.iter().flatten().enumerate() {
@@ -134,7 +133,10 @@ pub fn forward_dynamics<S: Real>(
     alpha: &S,
 ) -> Result<Response<S>, Singular> {
     let mass = mass_matrix(model, y);
-    let force = forces(model, y, yd) + f_ext.clone();
+    let mut top = SMatrix::<S, N, 7>::zeros();
+    top.set_column(0, &(forces(model, y, yd) + f_ext.clone()));
+    top.fixed_view_mut::<N, K>(0, 1)
+        .copy_from(&input_matrix::<S>().transpose());
     let rows = foot_constraints(model, support, y, yd);
     let mut out = Response {
         ydd0: Coords::<S>::zeros(),
@@ -159,9 +161,70 @@ pub fn forward_dynamics<S: Real>(
         }};
     }
     match rows.iter().flatten().count() {
-        0 => unpack!(saddle::<S, 9>(&mass, &force, &rows, yd, alpha)?),
-        1 => unpack!(saddle::<S, 12>(&mass, &force, &rows, yd, alpha)?),
-        _ => unpack!(saddle::<S, 15>(&mass, &force, &rows, yd, alpha)?),
+        0 => unpack!(saddle::<S, 9, 7>(&mass, &top, &rows, yd, alpha)?),
+        1 => unpack!(saddle::<S, 12, 7>(&mass, &top, &rows, yd, alpha)?),
+        _ => unpack!(saddle::<S, 15, 7>(&mass, &top, &rows, yd, alpha)?),
+    }
+    for fc in rows.iter().flatten() {
+        out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());
+    }
+    Ok(out)
+}
+
+/// The plant's response to given torques τ and to three torque directions (spec/06 §6.5):
+/// ÿ, λ for τ, and ∂ÿ/∂v, ∂λ_i/∂v for τ + G v (G = `dirs`, 6×3: the force loop's G_f).
+/// A cheaper [`forward_dynamics`] (4 right-hand sides instead of 7) for the closed loop.
+#[derive(Clone, Debug)]
+pub struct Reply<S: Real> {
+    pub ydd: Coords<S>,
+    pub lambda: [Reaction<S>; 2],
+    pub ydd_dirs: SMatrix<S, N, 3>,
+    pub lambda_dirs: [SMatrix<S, 3, 3>; 2],
+    pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
+}
+
+/// See [`Reply`].
+#[allow(clippy::too_many_arguments)]
+pub fn respond<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    f_ext: &Coords<S>,
+    alpha: &S,
+    tau: &Torques<S>,
+    dirs: &SMatrix<S, K, 3>,
+) -> Result<Reply<S>, Singular> {
+    let mass = mass_matrix(model, y);
+    let b_t = input_matrix::<S>().transpose();
+    let mut top = SMatrix::<S, N, 4>::zeros();
+    top.set_column(0, &(forces(model, y, yd) + f_ext.clone() + b_t.clone() * tau.clone()));
+    top.fixed_view_mut::<N, 3>(0, 1).copy_from(&(b_t * dirs.clone()));
+    let rows = foot_constraints(model, support, y, yd);
+    let z3 = SVector::<S, 3>::zeros();
+    let mut out = Reply {
+        ydd: Coords::<S>::zeros(),
+        lambda: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
+        ydd_dirs: SMatrix::<S, N, 3>::zeros(),
+        lambda_dirs: [SMatrix::<S, 3, 3>::zeros(), SMatrix::<S, 3, 3>::zeros()],
+        drift: [(z3.clone(), z3.clone()), (z3.clone(), z3)],
+    };
+    macro_rules! unpack {
+        ($x:expr) => {{
+            let x = $x;
+            out.ydd = x.fixed_view::<N, 1>(0, 0).into_owned();
+            out.ydd_dirs = x.fixed_view::<N, 3>(0, 1).into_owned();
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                let i = fc.leg.index();
+                out.lambda[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
+                out.lambda_dirs[i] = x.fixed_view::<3, 3>(N + 3 * j, 1).into_owned();
+            }
+        }};
+    }
+    match rows.iter().flatten().count() {
+        0 => unpack!(saddle::<S, 9, 4>(&mass, &top, &rows, yd, alpha)?),
+        1 => unpack!(saddle::<S, 12, 4>(&mass, &top, &rows, yd, alpha)?),
+        _ => unpack!(saddle::<S, 15, 4>(&mass, &top, &rows, yd, alpha)?),
     }
     for fc in rows.iter().flatten() {
         out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());

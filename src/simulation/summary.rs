@@ -29,8 +29,10 @@ pub struct Touchdown {
     pub other_impulse: [f64; 3],
     /// max |ẏ⁺ − ẏ⁻|, m/s or rad/s.
     pub velocity_jump: f64,
-    /// A vertical impulse < 0: the ground would have to pull.
+    /// The landing foot's vertical impulse is < 0: the ground would have to pull it.
     pub ground_pulls: bool,
+    /// The other foot's vertical impulse is < 0 (the impact would lift it).
+    pub other_pulls: bool,
 }
 
 /// A lift-off: the managed leg's reaction just before (the force program wants 0).
@@ -85,7 +87,7 @@ pub struct StepSummary {
     pub max_y_error: f64,
     /// min F_y over the feet on the ground, N (< 0: the ground would pull).
     pub min_fy: f64,
-    /// max |F_x| / F_y over the feet on the ground with F_y > 0.
+    /// max |F_x| / F_y over the loaded feet (F_y > [`LOAD_SHARE`] · m g).
     pub max_friction: f64,
 }
 
@@ -125,7 +127,13 @@ pub(crate) struct Recorder {
     step_of: Vec<usize>,
     last_above: f64,
     last_t: f64,
+    /// F_y above which a foot counts as loaded for the friction ratio, N.
+    loaded: f64,
 }
+
+/// A foot is loaded for the friction ratio when F_y > LOAD_SHARE · m g (spec/06 §6.12): at
+/// touchdown and lift-off F_y passes through 0 and |F_x|/F_y is 0/0 in the perturbation.
+pub const LOAD_SHARE: f64 = 0.01;
 
 fn amax<S: Real>(v: impl Iterator<Item = S>) -> f64 {
     v.map(|x| x.to_f64().abs()).fold(0.0, f64::max)
@@ -184,6 +192,10 @@ impl Recorder {
             step_of,
             last_above: 0.0,
             last_t: 0.0,
+            loaded: {
+                let m = setup.model.to_model::<f64>();
+                LOAD_SHARE * m.mass * m.g
+            },
         }
     }
 
@@ -210,15 +222,13 @@ impl Recorder {
             .max(amax(ev.delta_lambda.iter().cloned()));
         st.max_delta_tau = st.max_delta_tau.max(amax(ev.delta_tau.iter().cloned()));
         st.max_y_error = st.max_y_error.max(y_err);
-        let mut contact = vec![standing];
-        if kind == PhaseKind::Double {
-            contact.push(standing.other());
-        }
-        for leg in contact {
+        let both = [standing, standing.other()];
+        let contact = if kind == PhaseKind::Double { &both[..] } else { &both[..1] };
+        for &leg in contact {
             let r = &ev.reactions[leg.index()];
             let (fx, fy) = (r[0].to_f64(), r[1].to_f64());
             st.min_fy = st.min_fy.min(fy);
-            if fy > 0.0 {
+            if fy > self.loaded {
                 st.max_friction = st.max_friction.max(fx.abs() / fy);
             }
         }
@@ -328,7 +338,7 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
                     t.impulse[0],
                     t.impulse[1],
                     t.impulse[2],
-                    if t.ground_pulls { " (pulls)" } else { "" }
+                    if t.ground_pulls { " (pulls)" } else if t.other_pulls { " (lifts other)" } else { "" }
                 )
             })
             .unwrap_or_else(|| "—".into());
