@@ -1,16 +1,277 @@
-use impactless::simulation::{simulate, write_markdown, Scenario, Setup};
+//! Certification of the plant, the integrator and the closed loop
+//! (spec/06-feedback-and-simulation.md §6.7–§6.12):
+//!
+//! * RK4 convergence order measured by halving the step, for the plant alone and for the whole
+//!   closed loop (switches, touchdowns and all);
+//! * τ = 0 with one foot fixed conserves the mechanical energy to the integrator's accuracy;
+//! * an f64 run against the same run at 256 bits: the difference is roundoff, orders of
+//!   magnitude below the truncation error;
+//! * the scenarios of issue 10: the nominal scenario reproduces the nominal walk, the offset
+//!   decays within two steps with impulses below the bound of §6.12, feedforward alone does
+//!   measurably worse, and the feedforward-only walk without perturbation diverges.
 
-#[test]
-fn scratch_scenarios() {
-    for sc in Scenario::ALL {
-        for fb in [true, false] {
-            let setup = Setup { perturbation: sc.perturbation(), feedback: fb, ..Setup::default() };
-            let mut n = 0;
-            let t0 = std::time::Instant::now();
-            let o = simulate::<f64>(&setup, &mut |_r| n += 1).unwrap();
-            let mut s = Vec::new();
-            write_markdown(&mut s, &format!("{} fb={fb} rows={n} {:?}", sc.name(), t0.elapsed()), &o).unwrap();
-            eprintln!("{}", String::from_utf8(s).unwrap());
+use impactless::feedback::{GainSpec, Measurement};
+use impactless::model::{Coords, Leg, ModelSpec, Torques};
+use impactless::program::GaitSpec;
+use impactless::reference::{with_precision, Mp};
+use impactless::simulation::integrator::{rk4_step, OdeState};
+use impactless::simulation::plant::{forward_dynamics, mechanical_energy, Support};
+use impactless::simulation::{simulate, Outcome, Row, Scenario, Setup};
+use impactless::walk::WalkPlan;
+use impactless::Real;
+
+#[derive(Clone)]
+struct Xs<S: Real> {
+    y: Coords<S>,
+    yd: Coords<S>,
+}
+
+impl<S: Real> OdeState<S> for Xs<S> {
+    fn add_scaled(&self, k: &S, d: &Self) -> Self {
+        Xs {
+            y: self.y.clone() + d.y.clone() * k.clone(),
+            yd: self.yd.clone() + d.yd.clone() * k.clone(),
         }
     }
+}
+
+/// The plant alone from the start pose, L foot fixed, constant τ, `n` RK4 steps of `h`.
+/// Returns the final state and the largest |E − E(0)| on the way.
+fn plant_run(tau: &Torques<f64>, h: f64, n: usize) -> (Xs<f64>, f64) {
+    let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+    let model = &plan.model;
+    let st = plan.state(0, &0.0).unwrap();
+    let support = Support::single(Leg::L, plan.programs[0].ankles[1]);
+    let zero = Coords::<f64>::zeros();
+    let f = |x: &Xs<f64>| -> Result<Xs<f64>, ()> {
+        let r = forward_dynamics(model, &support, &x.y, &x.yd, &zero, &20.0).map_err(|_| ())?;
+        Ok(Xs {
+            y: x.yd,
+            yd: r.at(tau).0,
+        })
+    };
+    let mut x = Xs {
+        y: st.motion.y,
+        yd: st.motion.yd,
+    };
+    let e0 = mechanical_energy(model, &x.y, &x.yd);
+    let mut drift = 0.0f64;
+    for _ in 0..n {
+        let k1 = f(&x).unwrap();
+        x = rk4_step(&x, &h, &k1, |_, xs| f(xs)).unwrap();
+        drift = drift.max((mechanical_energy(model, &x.y, &x.yd) - e0).abs());
+    }
+    (x, drift)
+}
+
+fn diff(a: &Xs<f64>, b: &Xs<f64>) -> f64 {
+    (a.y - b.y).amax().max((a.yd - b.yd).amax())
+}
+
+#[test]
+fn plant_rk4_converges_with_order_four() {
+    // τ = 0 over 0.2 s: the biped collapses about the fixed L foot, a smooth motion.
+    let tau = Torques::<f64>::zeros();
+    let runs: Vec<Xs<f64>> = [10usize, 20, 40, 80]
+        .iter()
+        .map(|&n| plant_run(&tau, 0.2 / n as f64, n).0)
+        .collect();
+    let d: Vec<f64> = runs.windows(2).map(|w| diff(&w[0], &w[1])).collect();
+    let orders: Vec<f64> = d.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    eprintln!("plant: successive differences {d:?}, orders {orders:.3?}");
+    // RK4 on a smooth ODE: order 4; ±0.4 leaves room for the pre-asymptotic first halving.
+    for p in orders {
+        assert!((3.6..4.4).contains(&p), "order {p}");
+    }
+}
+
+#[test]
+fn zero_torque_conserves_energy_to_integrator_accuracy() {
+    let tau = Torques::<f64>::zeros();
+    let (_, d1) = plant_run(&tau, 0.005, 40);
+    let (_, d2) = plant_run(&tau, 0.0025, 80);
+    let (x, _) = plant_run(&tau, 0.0025, 80);
+    let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+    let kinetic = mechanical_energy(&plan.model, &x.y, &x.yd)
+        - impactless::simulation::plant::potential_energy(&plan.model, &x.y);
+    eprintln!("τ = 0, 0.2 s: |ΔE| ≤ {d1:.3e} J (h = 5 ms), {d2:.3e} J (h = 2.5 ms); kinetic energy at the end {kinetic:.3} J");
+    // Not conserved by construction (RK4 is not symplectic) but by accuracy: the drift falls
+    // like h⁴ (ratio 16; > 8 allows for the pre-asymptotic range) ...
+    assert!(d1 / d2 > 8.0, "energy drift ratio {}", d1 / d2);
+    // ... and is a tiny fraction of the energy exchanged (kinetic energy gained by falling).
+    assert!(d2 < 1e-6 * kinetic, "drift {d2} J vs kinetic {kinetic} J");
+    // The motion is not trivial: the biped falls with several joules of kinetic energy.
+    assert!(kinetic > 1.0);
+}
+
+fn setup(sc: Scenario, feedback: bool) -> Setup {
+    Setup {
+        perturbation: sc.perturbation(),
+        feedback,
+        ..Setup::default()
+    }
+}
+
+fn run<S: Real>(s: &Setup) -> (Outcome, Vec<Row<S>>) {
+    let mut rows = Vec::new();
+    let o = simulate::<S>(s, &mut |r| rows.push(r.clone())).unwrap();
+    (o, rows)
+}
+
+fn two_steps(mut s: Setup) -> Setup {
+    s.gait.steps = 2;
+    s
+}
+
+fn max_row_diff<A: Real, B: Real>(a: &[Row<A>], b: &[Row<B>]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    a.iter()
+        .zip(b)
+        .map(|(r, q)| {
+            r.y.iter()
+                .zip(q.y.iter())
+                .chain(r.yd.iter().zip(q.yd.iter()))
+                .map(|(u, v)| (u.to_f64() - v.to_f64()).abs())
+                .fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn closed_loop_converges_with_order_four() {
+    // The offset scenario, K = 2 (SS0, DS1, SS1): feedback, a switch, two touchdowns.
+    let mut rows = Vec::new();
+    for h in ["0.01", "0.005", "0.0025"] {
+        let mut s = two_steps(setup(Scenario::Offset, true));
+        s.step = h.parse().unwrap();
+        rows.push(run::<f64>(&s).1);
+    }
+    let d1 = max_row_diff(&rows[0], &rows[1]);
+    let d2 = max_row_diff(&rows[1], &rows[2]);
+    let p = (d1 / d2).log2();
+    eprintln!("closed loop: differences {d1:.3e}, {d2:.3e}: order {p:.3}");
+    assert!((3.5..4.5).contains(&p), "order {p}");
+}
+
+#[test]
+fn f64_and_256_bits_differ_by_roundoff_only() {
+    let mut s = two_steps(setup(Scenario::Offset, true));
+    s.step = "0.005".parse().unwrap();
+    let (_, f) = run::<f64>(&s);
+    let (_, m) = with_precision(256, || run::<Mp>(&s));
+    let mut s2 = s.clone();
+    s2.step = "0.0025".parse().unwrap();
+    let (_, f2) = run::<f64>(&s2);
+    let roundoff = max_row_diff(&f, &m);
+    let truncation = max_row_diff(&f, &f2);
+    eprintln!("f64 vs 256 bits (h = 5 ms): {roundoff:.3e}; h vs h/2 (f64): {truncation:.3e}");
+    // The same arithmetic sequence in two precisions: ~1e3 ε (hundreds of steps, κ ~ 1e4 solves)
+    // — and far below the truncation error, so the f64 run is as good as its step allows.
+    assert!(roundoff < 1e-11, "roundoff {roundoff:e}");
+    assert!(roundoff < 1e-3 * truncation);
+}
+
+#[test]
+fn nominal_scenario_with_feedback_reproduces_the_nominal_walk() {
+    let (o, rows) = run::<f64>(&setup(Scenario::Nominal, true));
+    eprintln!(
+        "nominal with feedback: max |y − y_n| {:.3e}, max impulse {:.3e} N·s, drift {:.3e}",
+        o.max_y_error, o.max_impulse, o.drift_position
+    );
+    // The issue's criterion, 1e-6 m or rad (measured 6e-8 at the default h = 2.5 ms).
+    assert!(o.max_y_error < 1e-6);
+    assert!(o.fell.is_none());
+    // The walk's row convention: 351 rows for the default walk, t = i·dt or a switch.
+    assert_eq!(rows.len(), 351);
+    let max_dev = rows
+        .iter()
+        .map(|r| (r.y - r.y_nominal).amax())
+        .fold(0.0, f64::max);
+    assert!(max_dev <= o.max_y_error);
+    // Touchdowns with feedback on the nominal walk: truncation-level, 1e-6 N·s.
+    assert!(o.max_impulse < 1e-5, "impulse {}", o.max_impulse);
+}
+
+/// The bound on a touchdown impulse (spec/06 §6.12): 1e-3 N·s changes the speed of the
+/// 30.9 kg biped by 3e-5 m/s, 6e-5 of v0 = 0.5 m/s.
+const IMPULSE_BOUND: f64 = 1e-3;
+
+#[test]
+fn offset_error_decays_within_two_steps_and_stays_impactless() {
+    let (o, _) = run::<f64>(&setup(Scenario::Offset, true));
+    let decay = o.decay_time.expect("the error settles");
+    eprintln!(
+        "offset, feedback: peak |φ*| {:.3e} at t = {} s, below 1 % after {decay} s; max impulse {:.3e} N·s; min F_y {:.2} N",
+        o.phi_peak, o.phi_peak_t, o.max_impulse, o.min_fy
+    );
+    assert!(o.fell.is_none());
+    // The initial error is the peak (2° of trunk = 0.0349 rad).
+    assert!(o.phi_peak_t == 0.0 && (o.phi_peak - 2f64.to_radians()).abs() < 1e-12);
+    // Two steps end with DS2 at 1.3 s.
+    assert!(o.phi_peak_t + decay <= 1.3, "decay {decay} s");
+    for s in &o.steps {
+        let td = s.touchdown.as_ref().unwrap();
+        assert!(td.impulse[0].abs().max(td.impulse[1].abs()) < IMPULSE_BOUND, "{td:?}");
+    }
+    // Without feedback the same offset is measurably worse: a fall, or impulses 100× larger.
+    let (ff, _) = run::<f64>(&setup(Scenario::Offset, false));
+    eprintln!(
+        "offset, feedforward only: fell {:?}, max impulse {:.3e} N·s",
+        ff.fell, ff.max_impulse
+    );
+    assert!(ff.fell.is_some() || ff.max_impulse > 100.0 * o.max_impulse);
+    assert!(ff.max_impulse > 100.0 * o.max_impulse);
+}
+
+#[test]
+fn delayed_force_measurement_is_stable_too() {
+    let mut s = setup(Scenario::Offset, true);
+    s.gains = GainSpec {
+        measurement: Measurement::Delayed,
+        ..GainSpec::default()
+    };
+    let (o, _) = run::<f64>(&s);
+    let (exact, _) = run::<f64>(&setup(Scenario::Offset, true));
+    let dl = |o: &Outcome| o.steps.iter().map(|s| s.max_delta_lambda).fold(0.0, f64::max);
+    eprintln!(
+        "offset, delayed λ_b: decay {:?} s, max |Δλ_b| {:.3e} (exact loop {:.3e}), max impulse {:.3e}",
+        o.decay_time,
+        dl(&o),
+        dl(&exact),
+        o.max_impulse
+    );
+    assert!(o.fell.is_none());
+    assert!(o.decay_time.unwrap() <= 1.3);
+    assert!(o.max_impulse < IMPULSE_BOUND);
+}
+
+#[test]
+fn every_scenario_walks_with_feedback() {
+    for sc in Scenario::ALL {
+        let (o, _) = run::<f64>(&setup(sc, true));
+        eprintln!(
+            "{}: fell {:?}, max impulse {:.3e}, min F_y {:.2}, max friction {:.3}, end {:?}",
+            sc.name(),
+            o.fell,
+            o.max_impulse,
+            o.min_fy,
+            o.max_friction,
+            o.end
+        );
+        assert!(o.fell.is_none(), "{}", sc.name());
+    }
+}
+
+#[test]
+fn feedforward_alone_diverges_even_without_perturbation() {
+    // Reported, not hidden (issue 10 §6): τ_n alone on the exact plant leaves the program
+    // by the integrator's truncation and grows: the walk is open-loop unstable.
+    let (o, _) = run::<f64>(&setup(Scenario::Nominal, false));
+    eprintln!(
+        "nominal, feedforward only: fell {:?}, max |y − y_n| {:.3e}",
+        o.fell, o.max_y_error
+    );
+    assert!(o.fell.is_some() || o.max_y_error > 1e-2);
+    // The first step is still close to the program: the divergence is growth, not a bug.
+    assert!(o.steps[0].max_y_error < 1e-4, "{}", o.steps[0].max_y_error);
 }
