@@ -92,10 +92,16 @@ impl GainSpec {
     pub fn validate(&self, step: f64) -> Result<(), GainError> {
         let (w, kf, kf0) = (self.omega.to_f64(), self.k_f.to_f64(), self.k_f0.to_f64());
         if w < 0.0 {
-            return Err(GainError(format!("feedback.omega = {} must be ≥ 0", self.omega)));
+            return Err(GainError(format!(
+                "feedback.omega = {} must be ≥ 0",
+                self.omega
+            )));
         }
         if kf0 < 0.0 {
-            return Err(GainError(format!("feedback.K_f0 = {} must be ≥ 0", self.k_f0)));
+            return Err(GainError(format!(
+                "feedback.K_f0 = {} must be ≥ 0",
+                self.k_f0
+            )));
         }
         match self.measurement {
             Measurement::Exact if kf <= -1.0 => {
@@ -201,7 +207,10 @@ pub fn tables<S: Real>(
     let mass = mass_matrix(model, y);
     let h = forces(model, y, &motion.yd);
     let d_c = complement(model, y, standing);
-    let lambda_bn = match (prog.kind, plan.lambda_b0.get(phase).and_then(Option::as_ref)) {
+    let lambda_bn = match (
+        prog.kind,
+        plan.lambda_b0.get(phase).and_then(Option::as_ref),
+    ) {
         (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
         _ => Reaction::<S>::zeros(),
     };
@@ -269,7 +278,9 @@ pub fn program_errors<S: Real>(
         dphi[r + 1] -= a.vel.y.clone();
     }
     let rows = program_rows(tables.kind, tables.standing);
-    let mask = |v: SVector<S, N>| SVector::<S, N>::from_fn(|i, _| if rows[i] { v[i].clone() } else { S::zero() });
+    let mask = |v: SVector<S, N>| {
+        SVector::<S, N>::from_fn(|i, _| if rows[i] { v[i].clone() } else { S::zero() })
+    };
     (mask(phi), mask(dphi))
 }
 

@@ -58,14 +58,17 @@ fn saddle_condition<S: Real>(plan: &WalkPlan<S>, p: usize, tab: &Tables<S>) -> f
     a.fixed_view_mut::<N, N>(0, 0).copy_from(&mass);
     let mut k = N;
     for fc in rows.iter().flatten() {
-        a.fixed_view_mut::<N, 3>(0, k).copy_from(&(-fc.c.transpose()));
+        a.fixed_view_mut::<N, 3>(0, k)
+            .copy_from(&(-fc.c.transpose()));
         a.fixed_view_mut::<3, N>(k, 0).copy_from(&fc.c);
         k += 3;
     }
     for i in k..15 {
         a[(i, i)] = S::one(); // pad SS to 15×15 with an identity block (κ unaffected in order)
     }
-    condition1(&a).expect("saddle-point matrix regular").to_f64()
+    condition1(&a)
+        .expect("saddle-point matrix regular")
+        .to_f64()
 }
 
 #[derive(Debug, Default)]
@@ -91,15 +94,25 @@ fn certify<S: Real>() -> Worst {
             assert!(tab.lambda_bn == st.reactions[tab.standing.other().index()]);
         }
         let zero = SVector::<S, N>::zeros();
-        let resp = forward_dynamics(&plan.model, &support(&plan, p), &m.y, &m.yd, &zero, &S::zero())
-            .unwrap();
+        let resp = forward_dynamics(
+            &plan.model,
+            &support(&plan, p),
+            &m.y,
+            &m.yd,
+            &zero,
+            &S::zero(),
+        )
+        .unwrap();
         // The plant reproduces the nominal acceleration with τ_n (so these are the sensitivities
         // at the nominal state, not elsewhere).
         let (ydd, _) = resp.at(&tab.tau_n);
         let y_scale = norm1(&m.ydd) + S::one();
         assert!(rel(&(ydd - m.ydd.clone()), y_scale) < 1e3 * 1e4 * eps);
         let c_inv = Lu::new(m.c.clone()).unwrap().inverse();
-        let (k_sp, k_c) = (saddle_condition(&plan, p, &tab), condition1(&m.c).unwrap().to_f64());
+        let (k_sp, k_c) = (
+            saddle_condition(&plan, p, &tab),
+            condition1(&m.c).unwrap().to_f64(),
+        );
         eprintln!("phase {p}: κ₁(saddle) = {k_sp:.3e}, κ₁(C) = {k_c:.3e}");
         let kappa = k_sp + k_c;
         // First-order forward-error bound of the backward-stable solves behind Y, S_b (saddle
@@ -128,15 +141,21 @@ fn certify<S: Real>() -> Worst {
             let gf = &tab.g_f;
             let res_f = s_b.clone() * gf.clone() + SMatrix::<S, 3, 3>::identity();
             let res_y = y_tau.clone() * gf.clone();
-            let force = rel(&res_f, norm1(s_b) * norm1(gf))
-                .max(rel(&res_y, norm1(y_tau) * norm1(gf)));
-            assert!(force <= bound, "phase {p}: S_b G_f + I, Y G_f: {force:e} > {bound:e}");
+            let force =
+                rel(&res_f, norm1(s_b) * norm1(gf)).max(rel(&res_y, norm1(y_tau) * norm1(gf)));
+            assert!(
+                force <= bound,
+                "phase {p}: S_b G_f + I, Y G_f: {force:e} > {bound:e}"
+            );
             w.force = w.force.max(force);
             w.bound_ratio = w.bound_ratio.max(force / bound);
             // The printed sign is the right one: with +G_f the force error shrinks.
             assert!((s_b.clone() * gf.clone())[(1, 1)].to_f64() < 0.0);
         }
-        assert!(motion <= bound, "phase {p}: Y G_p − C⁻¹, S_b G_p: {motion:e} > {bound:e}");
+        assert!(
+            motion <= bound,
+            "phase {p}: Y G_p − C⁻¹, S_b G_p: {motion:e} > {bound:e}"
+        );
         w.motion = w.motion.max(motion);
         w.bound_ratio = w.bound_ratio.max(motion / bound);
     }
@@ -146,13 +165,19 @@ fn certify<S: Real>() -> Worst {
 #[test]
 fn decoupling_holds_in_f64() {
     let w = certify::<f64>();
-    eprintln!("f64: force loop {:.3e}, motion loop {:.3e}, worst/bound {:.3e}", w.force, w.motion, w.bound_ratio);
+    eprintln!(
+        "f64: force loop {:.3e}, motion loop {:.3e}, worst/bound {:.3e}",
+        w.force, w.motion, w.bound_ratio
+    );
 }
 
 #[test]
 fn decoupling_holds_at_256_bits() {
     let w = with_precision(256, certify::<Mp>);
-    eprintln!("256 bits: force loop {:.3e}, motion loop {:.3e}, worst/bound {:.3e}", w.force, w.motion, w.bound_ratio);
+    eprintln!(
+        "256 bits: force loop {:.3e}, motion loop {:.3e}, worst/bound {:.3e}",
+        w.force, w.motion, w.bound_ratio
+    );
 }
 
 /// With K_c = K_p = 0 and Δλ_b = 0 (and no integral) Δτ is exactly zero, whatever the state.
@@ -172,7 +197,10 @@ fn zero_gains_give_zero<S: Real>() {
         let yd = tab.motion.yd.clone()
             - SVector::<S, N>::from_fn(|i, _| S::from_int(i as i32 + 1) / S::from_int(10));
         let (phi, dphi) = program_errors(&plan, &tab, &y, &yd);
-        assert!(phi.iter().any(|v| !v.is_zero()), "the state is off the program");
+        assert!(
+            phi.iter().any(|v| !v.is_zero()),
+            "the state is off the program"
+        );
         let z = Reaction::<S>::zeros();
         let dtau = correction(&tab, &gains, &phi, &dphi, &z, &z);
         assert!(dtau.iter().all(|v| v.is_zero()), "phase {p}: Δτ = {dtau:?}");
@@ -189,7 +217,13 @@ fn zero_gains_give_exactly_zero_correction() {
 #[test]
 fn program_rows_are_a_and_b1() {
     let ss = program_rows(PhaseKind::Single, Leg::L);
-    assert_eq!(ss, [true, true, true, true, true, true, false, false, false]);
+    assert_eq!(
+        ss,
+        [true, true, true, true, true, true, false, false, false]
+    );
     let ds = program_rows(PhaseKind::Double, Leg::R);
-    assert_eq!(ds, [true, true, true, false, false, false, false, false, false]);
+    assert_eq!(
+        ds,
+        [true, true, true, false, false, false, false, false, false]
+    );
 }

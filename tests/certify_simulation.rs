@@ -211,7 +211,10 @@ fn offset_error_decays_within_two_steps_and_stays_impactless() {
     assert!(o.phi_peak_t + decay <= 1.3, "decay {decay} s");
     for s in &o.steps {
         let td = s.touchdown.as_ref().unwrap();
-        assert!(td.impulse[0].abs().max(td.impulse[1].abs()) < IMPULSE_BOUND, "{td:?}");
+        assert!(
+            td.impulse[0].abs().max(td.impulse[1].abs()) < IMPULSE_BOUND,
+            "{td:?}"
+        );
     }
     // Without feedback the same offset is measurably worse: a fall, or impulses 100× larger.
     let (ff, _) = run::<f64>(&setup(Scenario::Offset, false));
@@ -232,7 +235,12 @@ fn delayed_force_measurement_is_stable_too() {
     };
     let (o, _) = run::<f64>(&s);
     let (exact, _) = run::<f64>(&setup(Scenario::Offset, true));
-    let dl = |o: &Outcome| o.steps.iter().map(|s| s.max_delta_lambda).fold(0.0, f64::max);
+    let dl = |o: &Outcome| {
+        o.steps
+            .iter()
+            .map(|s| s.max_delta_lambda)
+            .fold(0.0, f64::max)
+    };
     eprintln!(
         "offset, delayed λ_b: decay {:?} s, max |Δλ_b| {:.3e} (exact loop {:.3e}), max impulse {:.3e}",
         o.decay_time,

@@ -204,7 +204,14 @@ impl<S: Real> Loop<'_, S> {
             }
         }
         let rep = respond(
-            &self.plant, support, &x.y, &x.yd, &f_ext, &self.alpha, &tau, &tab.g_f,
+            &self.plant,
+            support,
+            &x.y,
+            &x.yd,
+            &f_ext,
+            &self.alpha,
+            &tau,
+            &tab.g_f,
         )
         .map_err(|_| "the plant's saddle-point matrix is singular")?;
         let (mut ydd, mut reactions) = (rep.ydd.clone(), rep.lambda.clone());
@@ -227,9 +234,7 @@ impl<S: Real> Loop<'_, S> {
         let dz = if ds && self.feedback {
             match g.measurement {
                 Measurement::Exact => measured[managed.index()].clone() - tab.lambda_bn.clone(),
-                Measurement::Delayed => {
-                    sense.held[managed.index()].clone() - tab.lambda_bn.clone()
-                }
+                Measurement::Delayed => sense.held[managed.index()].clone() - tab.lambda_bn.clone(),
             }
         } else {
             Reaction::<S>::zeros()
@@ -291,7 +296,7 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
         problems.push(format!("--step {} s must be in (0, 0.05]", setup.step));
     }
     let dt = setup.dt.to_f64();
-    if !(dt > 0.0) {
+    if dt.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
         problems.push(format!("--dt {} s must be > 0", setup.dt));
     }
     if !(setup.baumgarte.to_f64() >= 0.0 && setup.baumgarte.to_f64() * step <= 1.0) {
@@ -356,8 +361,13 @@ pub fn simulate<S: Real>(
     y[TH_T] += S::from_decimal(&pert.trunk_offset_deg) * S::pi() / S::from_int(180);
     let fp0 = plan.programs[0].ankles[standing0.index()].clone();
     let hip = Vector2::new(y[X_H].clone(), y[Y_H].clone());
-    let (t1, t2) = inverse_kinematics(&lp.plant, &hip, &Vector2::new(fp0.clone(), S::zero()), standing0)
-        .map_err(|e| SimError(format!("start pose: {e}")))?;
+    let (t1, t2) = inverse_kinematics(
+        &lp.plant,
+        &hip,
+        &Vector2::new(fp0.clone(), S::zero()),
+        standing0,
+    )
+    .map_err(|e| SimError(format!("start pose: {e}")))?;
     let idx = standing0.angles();
     y[idx[0]] = t1;
     y[idx[1]] = t2;
@@ -403,7 +413,12 @@ pub fn simulate<S: Real>(
         .eval(&tab, &support, &x, &sense)
         .map_err(|e| SimError(format!("t = 0: {e}")))?;
     let mut t = Rational::new();
-    let emit = |sink: &mut dyn FnMut(&Row<S>), t: &Rational, phase: usize, x: &PlantState<S>, tab: &Tables<S>, ev: &Eval<S>| {
+    let emit = |sink: &mut dyn FnMut(&Row<S>),
+                t: &Rational,
+                phase: usize,
+                x: &PlantState<S>,
+                tab: &Tables<S>,
+                ev: &Eval<S>| {
         sink(&Row {
             t: S::from_rational(t),
             phase,
@@ -419,7 +434,17 @@ pub fn simulate<S: Real>(
             y_nominal: tab.motion.y.clone(),
         })
     };
-    rec.sample(0.0, 0, tab.kind, tab.standing, &x.y, &x.yd, &tab.motion.y, &tab.motion.yd, &ev);
+    rec.sample(
+        0.0,
+        0,
+        tab.kind,
+        tab.standing,
+        &x.y,
+        &x.yd,
+        &tab.motion.y,
+        &tab.motion.yd,
+        &ev,
+    );
     emit(sink, &t, 0, &x, &tab, &ev);
 
     'phases: for (p, phase) in timeline.phases.iter().enumerate() {
@@ -454,8 +479,12 @@ pub fn simulate<S: Real>(
             let n = n.to_u64().unwrap_or(u64::MAX);
             for _ in 0..n {
                 let local = Rational::from(&t - &start);
-                let mid = S::from_rational(&Rational::from(&local + Rational::from(&h_q / 2u32)));
-                let t_next = if Rational::from(&t + &h_q) > *b { b.clone() } else { Rational::from(&t + &h_q) };
+                let mid = S::from_rational(&(&local + Rational::from(&h_q / 2u32)));
+                let t_next = if Rational::from(&t + &h_q) > *b {
+                    b.clone()
+                } else {
+                    Rational::from(&t + &h_q)
+                };
                 let fin = S::from_rational(&Rational::from(&t_next - &start));
                 let tab_mid = tables(&plan, p, &mid).map_err(ctl)?;
                 let tab_end = tables(&plan, p, &fin).map_err(ctl)?;
@@ -483,7 +512,17 @@ pub fn simulate<S: Real>(
                     }
                 };
                 let tf = t.to_f64();
-                rec.sample(tf, p, tab.kind, tab.standing, &x.y, &x.yd, &tab.motion.y, &tab.motion.yd, &ev);
+                rec.sample(
+                    tf,
+                    p,
+                    tab.kind,
+                    tab.standing,
+                    &x.y,
+                    &x.yd,
+                    &tab.motion.y,
+                    &tab.motion.yd,
+                    &ev,
+                );
                 if let Some(why) = fallen(&x, &ev) {
                     emit(sink, &t, p, &x, &tab, &ev);
                     rec.fall(tf, why.to_string());
@@ -541,7 +580,17 @@ pub fn simulate<S: Real>(
                 break;
             }
         };
-        rec.sample(tf, p + 1, tab.kind, tab.standing, &x.y, &x.yd, &tab.motion.y, &tab.motion.yd, &ev);
+        rec.sample(
+            tf,
+            p + 1,
+            tab.kind,
+            tab.standing,
+            &x.y,
+            &x.yd,
+            &tab.motion.y,
+            &tab.motion.yd,
+            &ev,
+        );
         emit(sink, &t, p + 1, &x, &tab, &ev);
     }
     Ok(rec.outcome())
@@ -553,13 +602,12 @@ fn f3<S: Real>(v: &Reaction<S>) -> [f64; 3] {
 
 /// Fall criteria (spec/06 §6.12): hip below 0.3 m, or a non-finite value.
 fn fallen<S: Real>(x: &PlantState<S>, ev: &Eval<S>) -> Option<&'static str> {
-    let finite = x
-        .y
-        .iter()
-        .chain(x.yd.iter())
-        .chain(ev.ydd.iter())
-        .chain(ev.tau.iter())
-        .all(|v| v.to_f64().is_finite());
+    let finite =
+        x.y.iter()
+            .chain(x.yd.iter())
+            .chain(ev.ydd.iter())
+            .chain(ev.tau.iter())
+            .all(|v| v.to_f64().is_finite());
     if !finite {
         return Some("a value left the floating-point range");
     }

@@ -3,12 +3,12 @@
 //! fixed-step RK4 integrator whose steps land exactly on the phase switches, touchdown and
 //! lift-off, the controller τ = τ_n + Δτ of Eq. (11), scenarios, and the per-step summary.
 
+pub mod closed_loop;
 pub mod integrator;
 pub mod plant;
-pub mod closed_loop;
 pub mod scenario;
 pub mod summary;
 
-pub use closed_loop::{plant_model, simulate, validate_setup, Row, SimError, Setup};
+pub use closed_loop::{plant_model, simulate, validate_setup, Row, Setup, SimError};
 pub use scenario::{NoiseSource, Perturbation, Scenario, ScenarioError};
 pub use summary::{write_markdown, EndState, Fall, Liftoff, Outcome, StepSummary, Touchdown};

@@ -55,20 +55,20 @@ pub fn foot_constraints<S: Real>(
     let v = velocity_products(model, y, yd);
     let half_pi = S::pi() / S::from_int(2);
     Leg::BOTH.map(|leg| {
-            let x = support.feet[leg.index()].as_ref()?;
-            let a = ankle(model, y, leg);
-            let r = ROWS_A + 3 * leg.index();
-            Some(FootConstraint {
-                leg,
-                phi: SVector::<S, 3>::new(
-                    a.x.clone() - x.clone(),
-                    a.y.clone(),
-                    y[leg.angles()[2]].clone() - half_pi.clone(),
-                ),
-                c: leg_rows(&c, leg),
-                c0: v.fixed_rows::<3>(r).into_owned(),
-            })
+        let x = support.feet[leg.index()].as_ref()?;
+        let a = ankle(model, y, leg);
+        let r = ROWS_A + 3 * leg.index();
+        Some(FootConstraint {
+            leg,
+            phi: SVector::<S, 3>::new(
+                a.x.clone() - x.clone(),
+                a.y.clone(),
+                y[leg.angles()[2]].clone() - half_pi.clone(),
+            ),
+            c: leg_rows(&c, leg),
+            c0: v.fixed_rows::<3>(r).into_owned(),
         })
+    })
 }
 
 /// The plant's response at one state, affine in τ (spec/06 §6.7):
@@ -113,7 +113,8 @@ fn saddle<S: Real, const D: usize, const R: usize>(
     let alpha2 = alpha.sq();
     for (j, fc) in rows.iter().flatten().enumerate() {
         let r = N + 3 * j;
-        a.fixed_view_mut::<N, 3>(0, r).copy_from(&(-fc.c.transpose()));
+        a.fixed_view_mut::<N, 3>(0, r)
+            .copy_from(&(-fc.c.transpose()));
         a.fixed_view_mut::<3, N>(r, 0).copy_from(&fc.c);
         let v = fc.c.clone() * yd.clone();
         let rhs = -(fc.c0.clone() + v * two_alpha.clone() + fc.phi.clone() * alpha2.clone());
@@ -198,8 +199,12 @@ pub fn respond<S: Real>(
     let mass = mass_matrix(model, y);
     let b_t = input_matrix::<S>().transpose();
     let mut top = SMatrix::<S, N, 4>::zeros();
-    top.set_column(0, &(forces(model, y, yd) + f_ext.clone() + b_t.clone() * tau.clone()));
-    top.fixed_view_mut::<N, 3>(0, 1).copy_from(&(b_t * dirs.clone()));
+    top.set_column(
+        0,
+        &(forces(model, y, yd) + f_ext.clone() + b_t.clone() * tau.clone()),
+    );
+    top.fixed_view_mut::<N, 3>(0, 1)
+        .copy_from(&(b_t * dirs.clone()));
     let rows = foot_constraints(model, support, y, yd);
     let z3 = SVector::<S, 3>::zeros();
     let mut out = Reply {
@@ -282,7 +287,8 @@ pub fn plastic_impact<S: Real>(
             b.fixed_rows_mut::<N>(0).copy_from(&momentum);
             for (j, fc) in rows.iter().flatten().enumerate() {
                 let r = N + 3 * j;
-                a.fixed_view_mut::<N, 3>(0, r).copy_from(&(-fc.c.transpose()));
+                a.fixed_view_mut::<N, 3>(0, r)
+                    .copy_from(&(-fc.c.transpose()));
                 a.fixed_view_mut::<3, N>(r, 0).copy_from(&fc.c);
             }
             let x = Lu::new(a)?.solve(&b);

@@ -223,7 +223,11 @@ impl Recorder {
         st.max_delta_tau = st.max_delta_tau.max(amax(ev.delta_tau.iter().cloned()));
         st.max_y_error = st.max_y_error.max(y_err);
         let both = [standing, standing.other()];
-        let contact = if kind == PhaseKind::Double { &both[..] } else { &both[..1] };
+        let contact = if kind == PhaseKind::Double {
+            &both[..]
+        } else {
+            &both[..1]
+        };
         for &leg in contact {
             let r = &ev.reactions[leg.index()];
             let (fx, fy) = (r[0].to_f64(), r[1].to_f64());
@@ -338,7 +342,13 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
                     t.impulse[0],
                     t.impulse[1],
                     t.impulse[2],
-                    if t.ground_pulls { " (pulls)" } else if t.other_pulls { " (lifts other)" } else { "" }
+                    if t.ground_pulls {
+                        " (pulls)"
+                    } else if t.other_pulls {
+                        " (lifts other)"
+                    } else {
+                        ""
+                    }
                 )
             })
             .unwrap_or_else(|| "—".into());
@@ -350,7 +360,12 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
         let lo = s
             .liftoff
             .as_ref()
-            .map(|l| format!("{:.3e}, {:.3e}, {:.3e}", l.reaction[0], l.reaction[1], l.reaction[2]))
+            .map(|l| {
+                format!(
+                    "{:.3e}, {:.3e}, {:.3e}",
+                    l.reaction[0], l.reaction[1], l.reaction[2]
+                )
+            })
             .unwrap_or_else(|| "—".into());
         writeln!(
             out,
