@@ -188,56 +188,85 @@ impl fmt::Display for TablesError {
 
 impl std::error::Error for TablesError {}
 
-/// The controller's tables at `t_local` into phase `phase` of `plan` (Eqs. 8, 9, 12, 13, 19;
-/// spec/06 §6.2), all evaluated on the nominal state (y_n, ẏ_n) of the controller's model.
-/// τ_n is computed by the same function and inputs as the nominal walk's (`walk::evaluate`),
-/// so it is the walk's τ_n to the last bit.
+/// The controller's nominal walk with the constant (D_c Bᵀ)⁻¹ of each standing leg
+/// (spec/03 §3.4: D_c Bᵀ does not depend on y), from which [`Controller::tables`] forms
+/// G_p and G_f by products.
+#[derive(Clone, Debug)]
+pub struct Controller<'a, S: Real> {
+    pub plan: &'a WalkPlan<S>,
+    inv_dbt: [SMatrix<S, K, K>; 2],
+}
+
+impl<'a, S: Real> Controller<'a, S> {
+    /// Precomputes (D_c Bᵀ)⁻¹ for both standing legs (unimodular: never singular).
+    pub fn new(plan: &'a WalkPlan<S>) -> Self {
+        let b_t = input_matrix::<S>().transpose();
+        let y0 = Coords::<S>::zeros();
+        let inv = |leg: Leg| {
+            Lu::new(complement(&plan.model, &y0, leg) * b_t.clone())
+                .expect("D_c Bᵀ is unimodular (spec/03 §3.4)")
+                .inverse()
+        };
+        Controller {
+            plan,
+            inv_dbt: [inv(Leg::R), inv(Leg::L)],
+        }
+    }
+
+    /// The tables at `t_local` into phase `phase` (Eqs. 8, 9, 12, 13, 19; spec/06 §6.2), all
+    /// evaluated on the nominal state (y_n, ẏ_n) of the controller's model. τ_n is computed by
+    /// the same function and inputs as the nominal walk's (`walk::evaluate`), so it is the
+    /// walk's τ_n to the last bit.
+    pub fn tables(&self, phase: usize, t_local: &S) -> Result<Tables<S>, TablesError> {
+        let plan = self.plan;
+        let prog = &plan.programs[phase];
+        let model = &plan.model;
+        let targets = program_targets(prog, t_local);
+        let motion = nominal_motion(model, &targets).map_err(TablesError::Kinematics)?;
+        let y = &motion.y;
+        let standing = prog.standing;
+        let managed = standing.other();
+        let mass = mass_matrix(model, y);
+        let h = forces(model, y, &motion.yd);
+        let d_c = complement(model, y, standing);
+        let lambda_bn = match (prog.kind, plan.lambda_b0.get(phase).and_then(Option::as_ref)) {
+            (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
+            _ => Reaction::<S>::zeros(),
+        };
+        let c_b = leg_rows(&motion.c, managed);
+        let managed_force: SVector<S, N> = c_b.transpose() * lambda_bn.clone();
+        let b_t = input_matrix::<S>().transpose();
+        let singular = |what| move |_: Singular| TablesError::Singular(what);
+        let tau_n = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
+            .map_err(singular("D_c Bᵀ"))?;
+        let inv = &self.inv_dbt[standing.index()];
+        // G_p = (D_c Bᵀ)⁻¹ (D_c M) C⁻¹, with (D_c M) C⁻¹ = (C⁻ᵀ (D_c M)ᵀ)ᵀ: one 6-column solve.
+        let dm = d_c.clone() * mass;
+        let x = Lu::new(motion.c.transpose())
+            .map_err(singular("C"))?
+            .solve(&dm.transpose());
+        let g_p = inv.clone() * x.transpose();
+        let g_f = inv.clone() * (d_c * c_b.transpose());
+        Ok(Tables {
+            kind: prog.kind,
+            standing,
+            targets,
+            motion,
+            tau_n,
+            lambda_bn,
+            g_p,
+            g_f,
+        })
+    }
+}
+
+/// [`Controller::tables`] for a one-off instant.
 pub fn tables<S: Real>(
     plan: &WalkPlan<S>,
     phase: usize,
     t_local: &S,
 ) -> Result<Tables<S>, TablesError> {
-    let prog = &plan.programs[phase];
-    let model = &plan.model;
-    let targets = program_targets(prog, t_local);
-    let motion = nominal_motion(model, &targets).map_err(TablesError::Kinematics)?;
-    let y = &motion.y;
-    let standing = prog.standing;
-    let managed = standing.other();
-    let mass = mass_matrix(model, y);
-    let h = forces(model, y, &motion.yd);
-    let d_c = complement(model, y, standing);
-    let lambda_bn = match (
-        prog.kind,
-        plan.lambda_b0.get(phase).and_then(Option::as_ref),
-    ) {
-        (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
-        _ => Reaction::<S>::zeros(),
-    };
-    let c_b = leg_rows(&motion.c, managed);
-    let managed_force: SVector<S, N> = c_b.transpose() * lambda_bn.clone();
-    let b_t = input_matrix::<S>().transpose();
-    let singular = |what| move |_: Singular| TablesError::Singular(what);
-    let tau_n = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
-        .map_err(singular("D_c Bᵀ"))?;
-    let d_bt = Lu::new(d_c.clone() * b_t).map_err(singular("D_c Bᵀ"))?;
-    // G_p = (D_c Bᵀ)⁻¹ (D_c M) C⁻¹, with (D_c M) C⁻¹ = (C⁻ᵀ (D_c M)ᵀ)ᵀ: one 6-column solve.
-    let dm = d_c.clone() * mass;
-    let x = Lu::new(motion.c.transpose())
-        .map_err(singular("C"))?
-        .solve(&dm.transpose());
-    let g_p = d_bt.solve(&x.transpose());
-    let g_f = d_bt.solve(&(d_c * c_b.transpose()));
-    Ok(Tables {
-        kind: prog.kind,
-        standing,
-        targets,
-        motion,
-        tau_n,
-        lambda_bn,
-        g_p,
-        g_f,
-    })
+    Controller::new(plan).tables(phase, t_local)
 }
 
 /// The rows of φ that are motion program constraints in a phase (spec/06 §6.3): (a) always,

@@ -178,7 +178,7 @@ fn nominal_scenario_with_feedback_reproduces_the_nominal_walk() {
         "nominal with feedback: max |y − y_n| {:.3e}, max impulse {:.3e} N·s, drift {:.3e}",
         o.max_y_error, o.max_impulse, o.drift_position
     );
-    // The criterion, 1e-6 m or rad (measured 6e-8 at the default h = 2.5 ms).
+    // The criterion, 1e-6 m or rad (measured 2.0e-7 at the default h = 1/300 s).
     assert!(o.max_y_error < 1e-6);
     assert!(o.fell.is_none());
     // The walk's row convention: 351 rows for the default walk, t = i·dt or a switch.

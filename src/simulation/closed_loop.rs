@@ -9,7 +9,7 @@ use super::plant::{plastic_impact, respond, trunk_force, Support};
 use super::scenario::{NoiseSource, Perturbation, ScenarioError};
 use super::summary::{Event, Liftoff, Outcome, Recorder, Touchdown};
 use crate::feedback::{
-    force_correction, motion_correction, program_errors, tables, GainSpec, Gains, Measurement,
+    force_correction, motion_correction, program_errors, Controller, GainSpec, Gains, Measurement,
     Tables,
 };
 use crate::linalg::Lu;
@@ -44,7 +44,8 @@ pub struct Setup {
 
 impl Default for Setup {
     /// The default walk, default gains, feedback on, no perturbation, dt = 0.01 s,
-    /// h = 0.0025 s, α = 20 /s, seed 1 (spec/06 §6.6, §6.8).
+    /// step bound h ≤ 0.004 s (three steps of 1/300 s per output interval), α = 20 /s, seed 1
+    /// (spec/06 §6.6, §6.8).
     fn default() -> Self {
         Setup {
             model: ModelSpec::default(),
@@ -53,7 +54,7 @@ impl Default for Setup {
             feedback: true,
             perturbation: Perturbation::default(),
             dt: dec("0.01"),
-            step: dec("0.0025"),
+            step: dec("0.004"),
             seed: 1,
             baumgarte: dec("20"),
         }
@@ -354,7 +355,8 @@ pub fn simulate<S: Real>(
 
     // Start pose: the nominal y_n(0) with the offsets, standing leg re-solved onto its
     // footprint with the plant's own kinematics, at rest (spec/06 §6.11).
-    let tab0 = tables(&plan, 0, &S::zero()).map_err(ctl)?;
+    let controller = Controller::new(&plan);
+    let tab0 = controller.tables(0, &S::zero()).map_err(ctl)?;
     let standing0 = plan.programs[0].standing;
     let mut y = tab0.motion.y.clone();
     y[X_H] += S::from_decimal(&pert.hip_offset);
@@ -475,19 +477,22 @@ pub fn simulate<S: Real>(
             let len = Rational::from(b - &t);
             let n = Integer::from(Rational::from(&len / &h_max).ceil_ref()).max(Integer::from(1));
             let h_q = Rational::from(&len / &n);
+            let half = Rational::from(&h_q / 2u32);
             let h = S::from_rational(&h_q);
             let n = n.to_u64().unwrap_or(u64::MAX);
-            for _ in 0..n {
-                let local = Rational::from(&t - &start);
-                let mid = S::from_rational(&(&local + Rational::from(&h_q / 2u32)));
-                let t_next = if Rational::from(&t + &h_q) > *b {
-                    b.clone()
-                } else {
-                    Rational::from(&t + &h_q)
-                };
-                let fin = S::from_rational(&Rational::from(&t_next - &start));
-                let tab_mid = tables(&plan, p, &mid).map_err(ctl)?;
-                let tab_end = tables(&plan, p, &fin).map_err(ctl)?;
+            // The push edges are breakpoints: a segment is wholly inside or outside the push.
+            let on = in_push(&t);
+            let grid = *b != end && Rational::from(b / &dt).is_integer();
+            let mut local = Rational::from(&t - &start);
+            for j in 0..n {
+                // Stage times from exact rationals (n·h_q = len: the last step lands on b).
+                let mid = S::from_rational(&Rational::from(&local + &half));
+                local += &h_q;
+                t += &h_q;
+                let last = j + 1 == n;
+                let fin = S::from_rational(&local);
+                let tab_mid = controller.tables(p, &mid).map_err(ctl)?;
+                let tab_end = controller.tables(p, &fin).map_err(ctl)?;
                 let step = rk4_step(&x, &h, &ev.deriv, |stage, xs| {
                     let tb = if stage == 4 { &tab_end } else { &tab_mid };
                     lp.eval(tb, &support, xs, &sense).map(|e| e.deriv)
@@ -499,11 +504,10 @@ pub fn simulate<S: Real>(
                         break 'phases;
                     }
                 };
-                t = t_next;
                 x = x_new;
                 tab = tab_end;
                 let held = ev.measured.clone();
-                sense = draw(held, in_push(&t));
+                sense = draw(held, if last { in_push(&t) } else { on });
                 ev = match lp.eval(&tab, &support, &x, &sense) {
                     Ok(e) => e,
                     Err(why) => {
@@ -528,7 +532,7 @@ pub fn simulate<S: Real>(
                     rec.fall(tf, why.to_string());
                     break 'phases;
                 }
-                if t != end && Rational::from(&t / &dt).is_integer() {
+                if last && grid {
                     emit(sink, &t, p, &x, &tab, &ev);
                 }
             }
@@ -569,7 +573,7 @@ pub fn simulate<S: Real>(
             break;
         }
         // Right limit: the new phase at t* = 0.
-        tab = tables(&plan, p + 1, &S::zero()).map_err(ctl)?;
+        tab = controller.tables(p + 1, &S::zero()).map_err(ctl)?;
         if tab.kind == PhaseKind::Double {
             x.z = Reaction::<S>::zeros();
         }

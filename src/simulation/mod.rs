@@ -5,6 +5,7 @@
 
 pub mod closed_loop;
 pub mod integrator;
+pub mod output;
 pub mod plant;
 pub mod scenario;
 pub mod summary;

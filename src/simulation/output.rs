@@ -1,0 +1,95 @@
+//! What `impactless simulate` writes (README "Closed loop"): the CSV of the walk's columns plus
+//! the feedback signals, in the walk's row convention, and the per-step summary in Markdown or
+//! JSON. Everything is computed into memory first, so a failure never leaves a partial file.
+
+use super::closed_loop::{simulate, Row, SimError, Setup};
+use super::summary::{write_markdown, Outcome};
+use crate::program::Timeline;
+use crate::reference::{with_precision, Mp};
+use crate::report::csv_header;
+use crate::scalar::Real;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// The columns after the walk's: max |φ*|, Δλ_b, Δτ.
+pub const FEEDBACK_COLUMNS: [&str; 10] = [
+    "phi_star", "dlam_Fx", "dlam_Fy", "dlam_M", "dtau_R1", "dtau_R2", "dtau_R3", "dtau_L1",
+    "dtau_L2", "dtau_L3",
+];
+
+/// The header line (without newline): `impactless walk`'s columns, then [`FEEDBACK_COLUMNS`].
+pub fn header() -> String {
+    format!("{},{}", csv_header(), FEEDBACK_COLUMNS.join(","))
+}
+
+fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
+    out.push_str(&row.t.to_text());
+    let _ = write!(out, ",{},{}", names[row.phase], row.standing.name());
+    let values = row
+        .y
+        .iter()
+        .chain(row.yd.iter())
+        .chain(row.ydd.iter())
+        .chain(row.tau.iter())
+        .chain(row.reactions[0].iter())
+        .chain(row.reactions[1].iter())
+        .chain(std::iter::once(&row.phi_star))
+        .chain(row.delta_lambda.iter())
+        .chain(row.delta_tau.iter());
+    for v in values {
+        out.push(',');
+        out.push_str(&v.to_text());
+    }
+    out.push('\n');
+}
+
+/// Arithmetic of a run: `None` for f64, `Some(bits)` for MPFR.
+pub type Bits = Option<u32>;
+
+/// A run's results: the CSV text (numbers loss-free, as `impactless walk`) and the outcome.
+pub struct Run {
+    pub csv: String,
+    pub outcome: Outcome,
+}
+
+fn run_in<S: Real>(setup: &Setup) -> Result<Run, SimError> {
+    let names: Vec<String> = Timeline::new(&setup.gait)
+        .phases
+        .iter()
+        .map(|p| p.name())
+        .collect();
+    let mut csv = header();
+    csv.push('\n');
+    let outcome = simulate::<S>(setup, &mut |row| push_row(&mut csv, &names, row))?;
+    Ok(Run { csv, outcome })
+}
+
+/// Runs `setup` in f64 or at `bits` bits and collects the CSV and the summary.
+pub fn run(setup: &Setup, bits: Bits) -> Result<Run, SimError> {
+    match bits {
+        None => run_in::<f64>(setup),
+        Some(b) => with_precision(b, || run_in::<Mp>(setup)),
+    }
+}
+
+#[derive(Serialize)]
+struct JsonReport<'a> {
+    scenario: &'a str,
+    #[serde(flatten)]
+    outcome: &'a Outcome,
+}
+
+/// The summary as Markdown, or as JSON (`json`), titled with the scenario's name.
+pub fn summary_text(scenario: &str, outcome: &Outcome, json: bool) -> String {
+    if json {
+        let report = JsonReport { scenario, outcome };
+        let mut s = serde_json::to_string_pretty(&report).expect("the summary is plain data");
+        s.push('\n');
+        s
+    } else {
+        let mut out = Vec::new();
+        write_markdown(&mut out, &format!("impactless simulate: scenario `{scenario}`"), outcome)
+            .expect("writing to memory");
+        String::from_utf8(out).expect("the summary is UTF-8")
+    }
+}
