@@ -229,7 +229,10 @@ impl<'a, S: Real> Controller<'a, S> {
         let mass = mass_matrix(model, y);
         let h = forces(model, y, &motion.yd);
         let d_c = complement(model, y, standing);
-        let lambda_bn = match (prog.kind, plan.lambda_b0.get(phase).and_then(Option::as_ref)) {
+        let lambda_bn = match (
+            prog.kind,
+            plan.lambda_b0.get(phase).and_then(Option::as_ref),
+        ) {
             (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
             _ => Reaction::<S>::zeros(),
         };

@@ -283,3 +283,39 @@ fn feedforward_alone_diverges_even_without_perturbation() {
     // The first step is still close to the program: the divergence is growth, not a bug.
     assert!(o.steps[0].max_y_error < 1e-4, "{}", o.steps[0].max_y_error);
 }
+
+#[test]
+fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
+    let mut s = Setup::default();
+    s.gains.k_f = "-1".parse().unwrap();
+    s.perturbation.trunk_mass_scale = "0".parse().unwrap();
+    s.perturbation.noise_y = "-1e-3".parse().unwrap();
+    let e = simulate::<f64>(&s, &mut |_| ()).unwrap_err().to_string();
+    let lines: Vec<&str> = e.lines().collect();
+    assert_eq!(lines.len(), 3, "{e}");
+    assert!(lines[0].contains("K_f = -1 must be > -1"), "{e}");
+    assert!(lines[1].contains("trunk_mass_scale = 0"), "{e}");
+    assert!(lines[2].contains("noise_y = -1e-3 must be ≥ 0"), "{e}");
+    // The delayed loop needs |K_f| < 1; ω h ≤ 1 bounds the gains by the step.
+    let mut s = Setup::default();
+    s.gains.measurement = Measurement::Delayed;
+    s.gains.k_f = "1".parse().unwrap();
+    assert!(simulate::<f64>(&s, &mut |_| ())
+        .unwrap_err()
+        .0
+        .contains("|K_f| < 1"));
+    let mut s = Setup::default();
+    s.gains.omega = "300".parse().unwrap();
+    assert!(simulate::<f64>(&s, &mut |_| ())
+        .unwrap_err()
+        .0
+        .contains("omega·h ≤ 1"));
+    // Boundary: ω h = 1 exactly is accepted (h = 0.004 bound, ω = 250).
+    let mut s = two_steps(Setup::default());
+    s.gains.omega = "250".parse().unwrap();
+    assert!(impactless::simulation::validate_setup(&s).is_ok());
+    assert!(Scenario::parse("walk")
+        .unwrap_err()
+        .0
+        .contains("unknown scenario `walk`"));
+}

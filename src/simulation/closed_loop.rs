@@ -500,7 +500,7 @@ pub fn simulate<S: Real>(
                 let x_new = match step {
                     Ok(v) => v,
                     Err(why) => {
-                        rec.fall(t.to_f64(), why.to_string());
+                        rec.fall(secs(&t), why.to_string());
                         break 'phases;
                     }
                 };
@@ -511,11 +511,11 @@ pub fn simulate<S: Real>(
                 ev = match lp.eval(&tab, &support, &x, &sense) {
                     Ok(e) => e,
                     Err(why) => {
-                        rec.fall(t.to_f64(), why.to_string());
+                        rec.fall(secs(&t), why.to_string());
                         break 'phases;
                     }
                 };
-                let tf = t.to_f64();
+                let tf = secs(&t);
                 rec.sample(
                     tf,
                     p,
@@ -539,7 +539,7 @@ pub fn simulate<S: Real>(
         }
         // Left limit at the switch (or the end of the walk).
         emit(sink, &t, p, &x, &tab, &ev);
-        let tf = t.to_f64();
+        let tf = secs(&t);
         let last = p + 1 == timeline.phases.len();
         match phase.kind {
             PhaseKind::Double => {
@@ -598,6 +598,11 @@ pub fn simulate<S: Real>(
         emit(sink, &t, p + 1, &x, &tab, &ev);
     }
     Ok(rec.outcome())
+}
+
+/// A time for the reports, rounded to nearest (`Rational::to_f64` truncates).
+fn secs(t: &Rational) -> f64 {
+    f64::from_rational(t)
 }
 
 fn f3<S: Real>(v: &Reaction<S>) -> [f64; 3] {

@@ -2,7 +2,7 @@
 //! the feedback signals, in the walk's row convention, and the per-step summary in Markdown or
 //! JSON. Everything is computed into memory first, so a failure never leaves a partial file.
 
-use super::closed_loop::{simulate, Row, SimError, Setup};
+use super::closed_loop::{simulate, Row, Setup, SimError};
 use super::summary::{write_markdown, Outcome};
 use crate::program::Timeline;
 use crate::reference::{with_precision, Mp};
@@ -88,8 +88,12 @@ pub fn summary_text(scenario: &str, outcome: &Outcome, json: bool) -> String {
         s
     } else {
         let mut out = Vec::new();
-        write_markdown(&mut out, &format!("impactless simulate: scenario `{scenario}`"), outcome)
-            .expect("writing to memory");
+        write_markdown(
+            &mut out,
+            &format!("impactless simulate: scenario `{scenario}`"),
+            outcome,
+        )
+        .expect("writing to memory");
         String::from_utf8(out).expect("the summary is UTF-8")
     }
 }

@@ -149,7 +149,7 @@ impl Recorder {
                 PhaseKind::Double => ph.index - 1,
             } as usize;
             step_of.push(k);
-            let (s, e) = (ph.start.to_f64(), ph.end().to_f64());
+            let (s, e) = (f64::from_rational(&ph.start), f64::from_rational(&ph.end()));
             if k == steps.len() {
                 steps.push(StepSummary {
                     step: k as u32,
