@@ -2,13 +2,14 @@
 //! at 256 bits, and the drift report. `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impactless::cli::drift_cmd::drift_report;
-use impactless::cli::walk_cmd::WalkInput;
+use impactless::certify::drift_report;
+use impactless::config::WalkInput;
+use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
 use impactless::scalar::Real;
-use impactless::walk::{evaluate, nominal_walk, WalkPlan};
+use impactless::walk::{nominal_walk, WalkPlan};
 use rug::Rational;
 use std::hint::black_box;
 

@@ -1,11 +1,82 @@
 //! Inverse dynamics of the constrained biped (Sec. 3; spec/03-inverse-dynamics.md):
 //! the nominal control τ_n (Eq. 9), the reactions of the standing leg λ_c (Eq. 6, erratum E6)
-//! and the force program of the managed leg λ_bn (Eq. 19).
+//! and the force program of the managed leg λ_bn (Eq. 19), and the whole pipeline at one
+//! instant, [`evaluate`] (Eqs. 8 → 9 → 6 → 19).
 
 use crate::linalg::{Lu, Singular};
-use crate::model::{Reaction, Torques, K, N};
+use crate::model::{forces, input_matrix, mass_matrix, Model, Reaction, Torques, K, N};
+use crate::program::{
+    complement, leg_rows, nominal_motion, program_targets, KinematicsError, NominalMotion,
+    PhaseKind, PhaseProgram,
+};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
+
+/// The inverse dynamics of the nominal walk at one instant: the motion and the forces that
+/// produce it.
+#[derive(Clone, Debug)]
+pub struct InverseDynamics<S: Real> {
+    /// y_n, ẏ_n, ÿ_n, C, c0.
+    pub motion: NominalMotion<S>,
+    /// τ_n (Eq. 9).
+    pub tau: Torques<S>,
+    /// Ground reaction on the R and L foot: λ_c on the standing leg (Eq. 6), λ_bn on the
+    /// managed leg (Eq. 19), zero on a swinging leg.
+    pub reactions: [Reaction<S>; 2],
+}
+
+/// Why the inverse dynamics cannot be computed at an instant.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WalkErrorCause {
+    Kinematics(KinematicsError),
+    /// A matrix of Eq. (6) or (9) is singular.
+    Singular(&'static str),
+}
+
+/// The inverse dynamics at `t_local` into a phase: Eqs. (8), (9), (6), (19).
+///
+/// Allocates nothing for fixed-size scalars such as f64 (all matrices are nalgebra
+/// fixed-size; see `tests/certify_performance.rs`).
+pub fn evaluate<S: Real>(
+    model: &Model<S>,
+    prog: &PhaseProgram<S>,
+    lambda_b0: Option<&Reaction<S>>,
+    t_local: &S,
+) -> Result<InverseDynamics<S>, WalkErrorCause> {
+    let targets = program_targets(prog, t_local);
+    let motion = nominal_motion(model, &targets).map_err(WalkErrorCause::Kinematics)?;
+    let mass = mass_matrix(model, &motion.y);
+    let h = forces(model, &motion.y, &motion.yd);
+    let standing = prog.standing;
+    let managed = standing.other();
+    let lambda_b = match (prog.kind, lambda_b0) {
+        (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
+        _ => Reaction::<S>::zeros(),
+    };
+    let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
+    let d_c = complement(model, &motion.y, standing);
+    let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
+    let b_t = input_matrix::<S>().transpose();
+    let tau = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
+        .map_err(singular("D_c Bᵀ"))?;
+    let applied = h + b_t * tau.clone() + managed_force;
+    let mass_lu = Lu::new(mass).map_err(singular("M"))?;
+    let c_c = leg_rows(&motion.c, standing);
+    let c_c0 = motion
+        .c0
+        .fixed_rows::<3>(3 + 3 * standing.index())
+        .into_owned();
+    let lambda_c =
+        reaction_standing_leg(&mass_lu, &c_c, &c_c0, &applied).map_err(singular("C_c M⁻¹ C_cᵀ"))?;
+    let mut reactions = [Reaction::<S>::zeros(), Reaction::<S>::zeros()];
+    reactions[standing.index()] = lambda_c;
+    reactions[managed.index()] = lambda_b;
+    Ok(InverseDynamics {
+        motion,
+        tau,
+        reactions,
+    })
+}
 
 /// Eq. (9): τ_n = (D_c Bᵀ)⁻¹ D_c (M ÿ_n − h − C_bᵀ λ_bn).
 ///

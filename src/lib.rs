@@ -13,16 +13,22 @@
 //! | scalar abstraction, exact decimals | [`scalar`] |
 //! | M(y), h(ẏ, y), B, kinematics (Eq. 1, Appendix) | [`model`] |
 //! | constraints, program of motion, nominal motion (Eqs. 2, 8, 14–18) | [`program`] |
-//! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19) | [`inverse_dynamics`] |
+//! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19), the pipeline at one instant (Eqs. 8 → 9 → 6 → 19) | [`inverse_dynamics`] |
 //! | the whole walk | [`walk`] |
+//! | the 39 values of a sample: names, groups, order | [`sample`] |
 //! | MPFR reference scalar | [`reference`] |
-//! | output | [`report`] |
-//! | model/gait files (TOML, exact decimals) | [`config`] |
+//! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
+//! | drift report, comparison of another implementation's CSV | [`certify`] |
+//! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
 //! | validation of every input before computing | [`validation`] |
+//! | bad input against a failed computation | [`failure`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
+//! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
+pub mod certify;
 pub mod cli;
 pub mod config;
+pub mod failure;
 pub mod feasibility;
 pub mod inverse_dynamics;
 pub mod linalg;
@@ -30,6 +36,7 @@ pub mod model;
 pub mod program;
 pub mod reference;
 pub mod report;
+pub mod sample;
 pub mod scalar;
 pub mod validation;
 pub mod walk;

@@ -2,15 +2,11 @@
 //! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
 //! (spec/03-inverse-dynamics.md §5).
 
-use crate::inverse_dynamics::{control_torques, force_program, reaction_standing_leg};
-use crate::linalg::{Lu, Singular};
-use crate::model::{forces, input_matrix, mass_matrix, Leg, Model, ModelSpec, Reaction, Torques};
-use crate::program::{
-    complement, leg_rows, nominal_motion, program_targets, GaitSpec, KinematicsError,
-    NominalMotion, PhaseKind, PhaseProgram, Timeline,
-};
+pub use crate::inverse_dynamics::WalkErrorCause;
+use crate::inverse_dynamics::{evaluate, InverseDynamics};
+use crate::model::{Leg, Model, ModelSpec, Reaction};
+use crate::program::{GaitSpec, PhaseKind, PhaseProgram, Timeline};
 use crate::scalar::Real;
-use nalgebra::SVector;
 use rayon::prelude::*;
 use rug::{Integer, Rational};
 use std::fmt;
@@ -25,14 +21,6 @@ pub struct WalkError {
     pub cause: WalkErrorCause,
 }
 
-/// What failed.
-#[derive(Clone, Debug, PartialEq)]
-pub enum WalkErrorCause {
-    Kinematics(KinematicsError),
-    /// A matrix of Eq. (6) or (9) is singular.
-    Singular(&'static str),
-}
-
 impl fmt::Display for WalkError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{} at t = {} s: ", self.phase, self.t)?;
@@ -44,18 +32,6 @@ impl fmt::Display for WalkError {
 }
 
 impl std::error::Error for WalkError {}
-
-/// The full state of the nominal walk at one instant.
-#[derive(Clone, Debug)]
-pub struct State<S: Real> {
-    /// y_n, ẏ_n, ÿ_n, C, c0.
-    pub motion: NominalMotion<S>,
-    /// τ_n (Eq. 9).
-    pub tau: Torques<S>,
-    /// Ground reaction on the R and L foot: λ_c on the standing leg (Eq. 6), λ_bn on the
-    /// managed leg (Eq. 19), zero on a swinging leg.
-    pub reactions: [Reaction<S>; 2],
-}
 
 /// The walk before sampling: timeline, per-phase programs and force-program amplitudes.
 #[derive(Clone, Debug)]
@@ -101,8 +77,8 @@ impl<S: Real> WalkPlan<S> {
         self.programs[phase].standing
     }
 
-    /// The state at time `t_local` into phase `phase` (an index into the timeline).
-    pub fn state(&self, phase: usize, t_local: &S) -> Result<State<S>, WalkError> {
+    /// The inverse dynamics at time `t_local` into phase `phase` (an index into the timeline).
+    pub fn state(&self, phase: usize, t_local: &S) -> Result<InverseDynamics<S>, WalkError> {
         let prog = &self.programs[phase];
         let err = |cause| WalkError {
             phase: self.timeline.phases[phase].name(),
@@ -112,51 +88,6 @@ impl<S: Real> WalkPlan<S> {
         let lambda_b0 = self.lambda_b0.get(phase).and_then(Option::as_ref);
         evaluate(&self.model, prog, lambda_b0, t_local).map_err(err)
     }
-}
-
-/// One sample of the nominal walk: Eqs. (8), (9), (6), (19) at `t_local` into a phase.
-///
-/// Allocates nothing for fixed-size scalars such as f64 (all matrices are nalgebra
-/// fixed-size; see `tests/certify_performance.rs`).
-pub fn evaluate<S: Real>(
-    model: &Model<S>,
-    prog: &PhaseProgram<S>,
-    lambda_b0: Option<&Reaction<S>>,
-    t_local: &S,
-) -> Result<State<S>, WalkErrorCause> {
-    let targets = program_targets(prog, t_local);
-    let motion = nominal_motion(model, &targets).map_err(WalkErrorCause::Kinematics)?;
-    let mass = mass_matrix(model, &motion.y);
-    let h = forces(model, &motion.y, &motion.yd);
-    let standing = prog.standing;
-    let managed = standing.other();
-    let lambda_b = match (prog.kind, lambda_b0) {
-        (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
-        _ => Reaction::<S>::zeros(),
-    };
-    let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
-    let d_c = complement(model, &motion.y, standing);
-    let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
-    let b_t = input_matrix::<S>().transpose();
-    let tau = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
-        .map_err(singular("D_c Bᵀ"))?;
-    let applied = h + b_t * tau.clone() + managed_force;
-    let mass_lu = Lu::new(mass).map_err(singular("M"))?;
-    let c_c = leg_rows(&motion.c, standing);
-    let c_c0 = motion
-        .c0
-        .fixed_rows::<3>(3 + 3 * standing.index())
-        .into_owned();
-    let lambda_c =
-        reaction_standing_leg(&mass_lu, &c_c, &c_c0, &applied).map_err(singular("C_c M⁻¹ C_cᵀ"))?;
-    let mut reactions = [Reaction::<S>::zeros(), Reaction::<S>::zeros()];
-    reactions[standing.index()] = lambda_c;
-    reactions[managed.index()] = lambda_b;
-    Ok(State {
-        motion,
-        tau,
-        reactions,
-    })
 }
 
 /// When a sample is taken: exact time, phase and time into the phase.
@@ -210,13 +141,13 @@ pub fn for_each_sample_time(
     }
 }
 
-/// A sample: its time and the state.
+/// A sample: its time and the inverse dynamics there.
 #[derive(Clone, Debug)]
 pub struct Sample<S: Real> {
     pub phase: usize,
     pub t: S,
     pub t_local: S,
-    pub state: State<S>,
+    pub state: InverseDynamics<S>,
 }
 
 /// Computes all samples of the walk, in parallel (samples are independent once each
@@ -268,6 +199,7 @@ pub fn nominal_walk<S: Real>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::program::KinematicsError;
 
     #[test]
     fn an_unreachable_instant_is_an_error_naming_phase_and_time() {

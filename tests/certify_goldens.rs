@@ -6,12 +6,13 @@
 //! A mismatch fails with a readable account (changed parameters, largest change per column
 //! group) and leaves a pending `.snap.new` for `cargo insta review`.
 
+mod common;
+
+use common::golden::{describe_change, header};
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
-use impactless::report::drift::column_names;
-use impactless::report::golden::{
-    describe_change, fingerprint, header, parameter_lines, render, Golden,
-};
+use impactless::report::golden::{fingerprint, parameter_lines, render, Golden, UPDATE_COMMAND};
+use impactless::sample::{column_names, values};
 use impactless::scalar::Decimal;
 use impactless::walk::nominal_walk;
 use std::path::PathBuf;
@@ -51,8 +52,7 @@ fn check(golden: Golden) {
         let why = match &old {
             Some(old) => describe_change(name, old, &text).unwrap_or_default(),
             None => format!(
-                "golden `{name}` does not exist yet; review and accept it: {}",
-                impactless::report::golden::UPDATE_COMMAND
+                "golden `{name}` does not exist yet; review and accept it: {UPDATE_COMMAND}"
             ),
         };
         panic!("{why}");
@@ -128,10 +128,7 @@ fn f64_matches_golden(golden: Golden) {
             .collect();
         let peak = golden_vals.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         for (i, s) in samples.iter().enumerate() {
-            let v = impactless::report::drift::sample_values(s)
-                .nth(k)
-                .copied()
-                .unwrap();
+            let v = values(&s.state).nth(k).copied().unwrap();
             let scale = if peak > 0.0 { peak } else { 1.0 };
             // f64 drifts ≤ 2.7e-14 of the peak on this walk (impactless drift); the bound is
             // ε·κ₁(C)·κ₁(C_c M⁻¹ C_cᵀ) ≈ 2.2e-16·40·850 ≈ 7.5e-12 < 1e-11. The golden's own
@@ -155,4 +152,19 @@ fn f64_default_walk_matches_golden_within_drift_bound() {
 #[test]
 fn f64_long_walk_matches_golden_within_drift_bound() {
     f64_matches_golden(Golden::LongWalk);
+}
+
+#[test]
+fn describe_change_names_the_parameter_and_the_group() {
+    let old = "# impactless golden: x\n# model: m1=5.3 m2=2.25\n# fingerprint: aa\nt,phase,x_H,tau_R1\n0,SS0,1.5,2.0\n0.1,SS0,1.6,2.5\n";
+    let new = "# impactless golden: x\n# model: m1=5.31 m2=2.25\n# fingerprint: bb\nt,phase,x_H,tau_R1\n0,SS0,1.5,2.0\n0.1,SS0,1.6,2.75\n";
+    let msg = describe_change("x", old, new).unwrap();
+    assert!(msg.contains("model parameter m1: 5.3 → 5.31"), "{msg}");
+    assert!(
+        msg.contains("tau: 2.500e-1 in tau_R1 at row 2 (0.1, SS0)"),
+        "{msg}"
+    );
+    assert!(!msg.contains("x_H"), "unchanged column reported: {msg}");
+    assert!(msg.contains(UPDATE_COMMAND));
+    assert!(describe_change("x", old, old).is_none());
 }

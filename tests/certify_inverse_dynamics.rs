@@ -15,10 +15,11 @@
 mod common;
 
 use common::*;
+use impactless::inverse_dynamics::InverseDynamics;
 use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, N};
 use impactless::program::{GaitSpec, PhaseKind};
 use impactless::reference::{with_precision, Mp};
-use impactless::walk::{State, WalkPlan};
+use impactless::walk::WalkPlan;
 use impactless::Real;
 use nalgebra::{DMatrix, DVector, SMatrix, Vector3};
 use rug::Rational;
@@ -40,7 +41,7 @@ fn foot_constraint<S: Real>(
 }
 
 /// Relative residual of M ÿ = h + Bᵀτ + Σ_legs C_iᵀ λ_i with the body-Jacobian M, h.
-fn equation_of_motion_residual<S: Real>(model: &Model<S>, st: &State<S>) -> f64 {
+fn equation_of_motion_residual<S: Real>(model: &Model<S>, st: &InverseDynamics<S>) -> f64 {
     let m = &st.motion;
     let bd = bodies(model, &m.y, &m.yd);
     let mass = mass_matrix_from_bodies(&bd);

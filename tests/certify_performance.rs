@@ -8,9 +8,10 @@
 //! (wrapping `std::alloc::System`), which counts only on a thread that has switched counting
 //! on, so the test harness's own threads and output do not interfere.
 
+use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
-use impactless::walk::{evaluate, WalkPlan};
+use impactless::walk::WalkPlan;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::hint::black_box;

@@ -6,10 +6,11 @@
 //! itself; exact rational arithmetic (rug::Rational) for the parameters; the 256-bit
 //! reference for f64.
 
+use impactless::certify::{column_drift, worst, Lift, Table};
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
-use impactless::report::drift::{column_drift, sample_values, worst, Lift, Table};
+use impactless::sample::{group_values, values, Group};
 use impactless::scalar::{Decimal, Real};
 use impactless::walk::{nominal_walk, Sample, WalkPlan};
 use rug::{Float, Rational};
@@ -32,7 +33,7 @@ fn walk_table_mp(bits: u32, hold: u32) -> Table {
 }
 
 /// The CSV `impactless walk` writes for `input`, in the scalar S.
-fn walk_csv<S: Real>(input: &impactless::cli::walk_cmd::WalkInput) -> String {
+fn walk_csv<S: Real>(input: &impactless::config::WalkInput) -> String {
     let (plan, samples) =
         nominal_walk::<S>(&input.model, &input.gait, input.dt.rational()).unwrap();
     let mut csv = Vec::new();
@@ -88,14 +89,13 @@ fn reference_is_continuous_at_every_switch_to_1e_60() {
     with_precision(256, || {
         let (plan, samples) =
             nominal_walk::<Mp>(&ModelSpec::default(), &GaitSpec::default(), &dt()).unwrap();
-        let values = |s: &Sample<Mp>| -> Vec<Mp> {
-            let v: Vec<Mp> = sample_values(s).cloned().collect();
-            // ÿ (18..27), τ (27..33), λ (33..39).
-            v[18..39].to_vec()
-        };
+        // The quantities continuous at a switch: ÿ, τ, λ.
+        let continuous = [Group::Ydd, Group::Tau, Group::Lambda];
+        let continuous_values =
+            |s: &Sample<Mp>| -> Vec<Mp> { group_values(&s.state, &continuous).cloned().collect() };
         let mut peaks = vec![Mp::from_int(0); 21];
         for s in &samples {
-            for (p, v) in peaks.iter_mut().zip(values(s)) {
+            for (p, v) in peaks.iter_mut().zip(continuous_values(s)) {
                 if v.abs() > *p {
                     *p = v.abs();
                 }
@@ -105,7 +105,11 @@ fn reference_is_continuous_at_every_switch_to_1e_60() {
         for w in samples.windows(2) {
             if w[0].t == w[1].t {
                 switches += 1;
-                for (k, (a, b)) in values(&w[0]).into_iter().zip(values(&w[1])).enumerate() {
+                for (k, (a, b)) in continuous_values(&w[0])
+                    .into_iter()
+                    .zip(continuous_values(&w[1]))
+                    .enumerate()
+                {
                     let jump = (a - b).abs();
                     let scale = if peaks[k].0.is_zero() {
                         Mp::from_int(1)
@@ -189,7 +193,7 @@ fn parallel_runs_at_different_precisions_do_not_interfere() {
                 .unwrap();
                 samples
                     .iter()
-                    .flat_map(|s| sample_values(s).map(|v| v.0.prec()).collect::<Vec<_>>())
+                    .flat_map(|s| values(&s.state).map(|v| v.0.prec()).collect::<Vec<_>>())
                     .collect::<Vec<u32>>()
             })
         })
@@ -202,9 +206,8 @@ fn parallel_runs_at_different_precisions_do_not_interfere() {
 
 #[test]
 fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
-    use impactless::cli::compare_cmd::compare;
-    use impactless::cli::walk_cmd::WalkInput;
-    use impactless::cli::Precision;
+    use impactless::certify::compare;
+    use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
         gait: GaitSpec {
@@ -262,9 +265,8 @@ fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
 
 #[test]
 fn compare_rejects_a_file_that_is_not_a_walk() {
-    use impactless::cli::compare_cmd::compare;
-    use impactless::cli::walk_cmd::WalkInput;
-    use impactless::cli::Precision;
+    use impactless::certify::compare;
+    use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
         gait: GaitSpec {
@@ -282,10 +284,10 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
     )
     .err()
     .unwrap();
+    let missing = missing.to_string();
     assert!(
-        missing.0.contains("missing column(s)") && missing.0.contains("tau_R1"),
-        "{}",
-        missing.0
+        missing.contains("missing column(s)") && missing.contains("tau_R1"),
+        "{missing}"
     );
     let text = walk_csv::<f64>(&input);
     // Move the first data row to a time that is not in its phase (SS0 spans [0, 0.6]).
@@ -293,18 +295,17 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
     let off = compare(&shifted, "off.csv", &input, Precision::F64, 1e-9)
         .err()
         .unwrap();
+    let off = off.to_string();
     assert!(
-        off.0.contains("off.csv:2") && off.0.contains("not in phase SS0"),
-        "{}",
-        off.0
+        off.contains("off.csv:2") && off.contains("not in phase SS0"),
+        "{off}"
     );
 }
 
 #[test]
 fn reference_csv_at_256_bits_certifies_against_512_bits() {
-    use impactless::cli::compare_cmd::compare;
-    use impactless::cli::walk_cmd::WalkInput;
-    use impactless::cli::Precision;
+    use impactless::certify::compare;
+    use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
         gait: GaitSpec {

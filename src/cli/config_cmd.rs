@@ -1,8 +1,8 @@
 //! `impactless config`: the configuration file format.
 
 use super::output::emit;
-use super::UsageError;
 use crate::config::default_toml;
+use crate::failure::{BadInput, Failure};
 use clap::Args;
 use std::process::ExitCode;
 
@@ -16,12 +16,13 @@ pub struct ConfigArgs {
 }
 
 /// Runs `impactless config`.
-pub fn run(args: &ConfigArgs) -> Result<ExitCode, UsageError> {
+pub fn run(args: &ConfigArgs) -> Result<ExitCode, Failure> {
     if !args.default {
-        return Err(UsageError(
+        return Err(BadInput(
             "nothing to do: `impactless config --default` prints the default configuration file"
                 .into(),
-        ));
+        )
+        .into());
     }
     emit(None, default_toml().as_bytes())?;
     Ok(ExitCode::SUCCESS)

@@ -1,17 +1,20 @@
-//! The command line: argument parsing, dispatch, and the exit-status contract
-//! (0 success; 1 a check that did not pass; 2 bad input, with a one-line reason per
-//! problem: validation reports every problem it finds, each on its own line).
+//! The command line: argument parsing, one library call per command, printing, and the
+//! exit-status contract (README "Command line"): 0 success; 1 a check that did not pass;
+//! 2 bad input, with a one-line reason per problem (validation reports every problem it
+//! finds, each on its own line); 3 a computation that failed on input that passed
+//! validation.
 
-pub mod compare_cmd;
+mod compare_cmd;
 mod config_cmd;
-pub mod drift_cmd;
+mod drift_cmd;
 mod output;
-pub mod walk_cmd;
+mod walk_cmd;
 
+use crate::config::{InputOptions, Precision};
+use crate::failure::{BadInput, Failure};
 use crate::scalar::Decimal;
 use clap::{Args, Parser, Subcommand};
 use std::ffi::OsString;
-use std::fmt;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -77,27 +80,6 @@ pub struct CompareArgs {
     pub json: bool,
 }
 
-/// Arithmetic of a run: f64 or MPFR with a number of bits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Precision {
-    F64,
-    Bits(u32),
-}
-
-impl std::str::FromStr for Precision {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        use crate::reference::{MAX_PRECISION, MIN_PRECISION};
-        if s == "f64" {
-            return Ok(Precision::F64);
-        }
-        match s.parse::<u32>() {
-            Ok(b) if (MIN_PRECISION..=MAX_PRECISION).contains(&b) => Ok(Precision::Bits(b)),
-            _ => Err(format!("expected `f64` or a number of bits from {MIN_PRECISION} to {MAX_PRECISION}, got `{s}`")),
-        }
-    }
-}
-
 /// Options shared by every command that computes a walk.
 #[derive(Args, Debug, Clone)]
 pub struct WalkOptions {
@@ -114,6 +96,18 @@ pub struct WalkOptions {
     /// Refuse walks with more rows than this (a resource limit) [default: 5000000].
     #[arg(long, value_name = "ROWS")]
     pub max_rows: Option<u64>,
+}
+
+impl WalkOptions {
+    /// The library's form of these options.
+    pub fn input(&self) -> InputOptions {
+        InputOptions {
+            config: self.config.clone(),
+            steps: self.steps,
+            dt: self.dt.clone(),
+            max_rows: self.max_rows,
+        }
+    }
 }
 
 /// `impactless walk`.
@@ -136,27 +130,11 @@ pub struct WalkArgs {
     pub feasibility: bool,
 }
 
-/// An error the user can act on: printed on one line, exit status 2.
-#[derive(Debug)]
-pub struct UsageError(pub String);
-
-impl fmt::Display for UsageError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl<E: std::error::Error> From<E> for UsageError {
-    fn from(e: E) -> Self {
-        UsageError(e.to_string())
-    }
-}
-
-fn golden_cmd(args: &GoldenArgs) -> Result<ExitCode, UsageError> {
+fn golden_cmd(args: &GoldenArgs) -> Result<ExitCode, Failure> {
     use crate::report::golden::{render, Golden};
     let golden = Golden::from_name(&args.name).ok_or_else(|| {
         let names: Vec<&str> = Golden::ALL.iter().map(|g| g.name()).collect();
-        UsageError(format!(
+        BadInput(format!(
             "no golden `{}`; the goldens are {}",
             args.name,
             names.join(", ")
@@ -206,12 +184,16 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     };
     match result {
         Ok(code) => code,
-        Err(e) => {
+        Err(Failure::BadInput(e)) => {
             // One line per problem (validation reports all of them).
             for line in e.0.lines().filter(|l| !l.trim().is_empty()) {
                 eprintln!("impactless: error: {line}");
             }
             ExitCode::from(2)
+        }
+        Err(e @ Failure::Computation(_)) => {
+            eprintln!("impactless: error: {e}");
+            ExitCode::from(3)
         }
     }
 }

@@ -31,6 +31,9 @@ use std::fmt;
 use std::path::Path;
 use toml_edit::{ImDocument, Item, TableLike, Value};
 
+mod input;
+pub use input::{walk_input, walk_input_checked, InputOptions, Precision, WalkInput, MAX_ROWS};
+
 /// Largest configuration file read (a resource limit; real files are a few kB).
 pub const MAX_FILE_BYTES: u64 = 1 << 20;
 

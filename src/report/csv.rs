@@ -1,27 +1,15 @@
 //! The walk CSV (README "CSV columns"): one row per sample, numbers in the scalar's
 //! loss-free text (`{}` of f64: shortest round-trip; MPFR: ⌈bits·log10 2⌉ + 1 digits).
 
+use crate::sample::{column_names, values};
 use crate::scalar::Real;
 use crate::walk::{Sample, WalkPlan};
 use std::io::{self, Write};
 
-/// Names of y in column order.
-pub const COORD_NAMES: [&str; 9] = [
-    "x_H", "y_H", "th_R1", "th_R2", "th_R3", "th_L1", "th_L2", "th_L3", "th_T",
-];
-/// Names of τ in column order.
-pub const TORQUE_NAMES: [&str; 6] = ["tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3"];
-/// Names of the ground reactions in column order.
-pub const REACTION_NAMES: [&str; 6] = ["F_Rx", "F_Ry", "M_R", "F_Lx", "F_Ly", "M_L"];
-
 /// The header line (without newline).
 pub fn csv_header() -> String {
     let mut cols: Vec<String> = vec!["t".into(), "phase".into(), "standing_leg".into()];
-    cols.extend(COORD_NAMES.iter().map(|s| s.to_string()));
-    cols.extend(COORD_NAMES.iter().map(|s| format!("d_{s}")));
-    cols.extend(COORD_NAMES.iter().map(|s| format!("dd_{s}")));
-    cols.extend(TORQUE_NAMES.iter().map(|s| s.to_string()));
-    cols.extend(REACTION_NAMES.iter().map(|s| s.to_string()));
+    cols.extend(column_names());
     cols.join(",")
 }
 
@@ -51,15 +39,7 @@ pub fn write_csv_with<S: Real>(
         line.push_str(&phase.name());
         line.push(',');
         line.push_str(phase.standing.name());
-        let m = &s.state.motion;
-        let values =
-            m.y.iter()
-                .chain(m.yd.iter())
-                .chain(m.ydd.iter())
-                .chain(s.state.tau.iter())
-                .chain(s.state.reactions[0].iter())
-                .chain(s.state.reactions[1].iter());
-        for v in values {
+        for v in values(&s.state) {
             line.push(',');
             line.push_str(&text(v));
         }

@@ -1,10 +1,12 @@
-//! Output of a walk: the CSV of every sample and the per-phase summary table.
+//! Output of a walk: the CSV of every sample, the per-phase summary table, what
+//! `impactless walk` prints, the conditioning along the walk, the goldens.
 
 pub mod conditioning;
 mod csv;
-pub mod drift;
 pub mod golden;
 mod summary;
+mod walk_output;
 
-pub use csv::{csv_header, write_csv, write_csv_with, COORD_NAMES, REACTION_NAMES, TORQUE_NAMES};
+pub use csv::{csv_header, write_csv, write_csv_with};
 pub use summary::{phase_summaries, write_summary, PhaseSummary};
+pub use walk_output::{render as render_walk, walk_output, WalkOutput};

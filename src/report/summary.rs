@@ -1,7 +1,7 @@
 //! The per-phase summary (`impactless walk --summary`): span, standing leg, peak |τ| per
 //! joint and peak F_y per leg over each phase's samples.
 
-use super::csv::TORQUE_NAMES;
+use crate::sample::TORQUE_NAMES;
 use crate::scalar::Real;
 use crate::walk::{Sample, WalkPlan};
 use std::io::{self, Write};

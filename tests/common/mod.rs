@@ -17,14 +17,19 @@
 //!   Each returns the measured residuals; the callers hold the tolerances. The momentum,
 //!   work–energy and D_c C_cᵀ checks are generic: `certify_reference_identities.rs` runs
 //!   them at 256 bits.
+//! * Golden snapshot diffing ([`golden`]): what moved when a golden no longer matches.
 #![allow(dead_code)]
 
+pub mod golden;
+
+use impactless::inverse_dynamics::InverseDynamics;
 use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, Reaction, N};
 use impactless::program::{
     complement, constraint_jacobian, constraint_residual, program_targets, GaitSpec, PhaseKind,
     PhaseProgram,
 };
-use impactless::walk::{nominal_walk, Sample, State, WalkError, WalkPlan};
+use impactless::sample::{column_names, group_values, Group};
+use impactless::walk::{nominal_walk, Sample, WalkError, WalkPlan};
 use impactless::Real;
 use nalgebra::{SMatrix, SVector, Vector2};
 use proptest::prelude::*;
@@ -420,21 +425,21 @@ pub fn peak(samples: &[Sample<f64>], f: impl Fn(&Sample<f64>) -> f64) -> f64 {
 // D_c C_cᵀ checks are generic over S (f64 here, `Mp` in certify_reference_identities.rs).
 
 /// The 21 quantities that must be continuous at a switch: τ (6), λ_R, λ_L (6), ÿ (9).
-pub const CONTINUOUS_NAMES: [&str; 21] = [
-    "tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3", "F_Rx", "F_Ry", "M_R", "F_Lx",
-    "F_Ly", "M_L", "dd_y0", "dd_y1", "dd_y2", "dd_y3", "dd_y4", "dd_y5", "dd_y6", "dd_y7", "dd_y8",
-];
+pub const CONTINUOUS: [Group; 3] = [Group::Tau, Group::Lambda, Group::Ydd];
 
-/// τ, λ_R, λ_L, ÿ of a state, in the order of [`CONTINUOUS_NAMES`].
-pub fn continuous_quantities(st: &State<f64>) -> [f64; 21] {
-    let mut v = [0.0; 21];
-    let all = st
-        .tau
+/// Names of the continuous quantities, in the order of [`continuous_quantities`].
+pub fn continuous_names() -> Vec<String> {
+    let names = column_names();
+    CONTINUOUS
         .iter()
-        .chain(st.reactions[0].iter())
-        .chain(st.reactions[1].iter())
-        .chain(st.motion.ydd.iter());
-    for (slot, x) in v.iter_mut().zip(all) {
+        .flat_map(|g| names[g.columns()].to_vec())
+        .collect()
+}
+
+/// τ, λ_R, λ_L, ÿ of a state, in the order of [`continuous_names`].
+pub fn continuous_quantities(st: &InverseDynamics<f64>) -> [f64; 21] {
+    let mut v = [0.0; 21];
+    for (slot, x) in v.iter_mut().zip(group_values(st, &CONTINUOUS)) {
         *slot = *x;
     }
     v
@@ -473,13 +478,14 @@ impl SwitchJumps {
             .filter_map(|j| {
                 let (jump, peak) = (self.jump[j], self.peak[j]);
                 if peak > 0.0 {
-                    (jump > rel * peak)
-                        .then(|| format!("{}: jump {jump:e} of peak {peak:e}", CONTINUOUS_NAMES[j]))
+                    (jump > rel * peak).then(|| {
+                        format!("{}: jump {jump:e} of peak {peak:e}", continuous_names()[j])
+                    })
                 } else {
                     (jump != 0.0).then(|| {
                         format!(
                             "{}: jump {jump:e} of an identically zero quantity",
-                            CONTINUOUS_NAMES[j]
+                            continuous_names()[j]
                         )
                     })
                 }
@@ -571,7 +577,7 @@ pub fn momentum_residual<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> 
 }
 
 /// E = T + V of a state, from the body kinematics.
-pub fn walk_energy<S: Real>(plan: &WalkPlan<S>, st: &State<S>) -> S {
+pub fn walk_energy<S: Real>(plan: &WalkPlan<S>, st: &InverseDynamics<S>) -> S {
     let m = &st.motion;
     let (t, v) = energies(&plan.model, &bodies(&plan.model, &m.y, &m.yd), &m.yd);
     t + v

@@ -1,51 +1,16 @@
-//! Precision-drift reports (issue 3; spec/04-numerics.md §4): how far one run of the walk
-//! (f64, or MPFR at some precision) is from another (the reference), column by column.
+//! How far one run of the walk (f64, MPFR at some precision, or another implementation's
+//! CSV) is from another (the reference), column by column (spec/04-numerics.md §4).
 //!
 //! Differences are formed exactly: both values are lifted to the higher precision (an f64 or
 //! a lower-precision MPFR value is exactly representable there) before subtracting.
 
-use super::csv::{COORD_NAMES, REACTION_NAMES, TORQUE_NAMES};
 use crate::reference::Mp;
+use crate::sample::{column_names, values, Group, COLUMNS};
 use crate::scalar::Real;
 use crate::walk::Sample;
 use rayon::prelude::*;
 use rug::Float;
 use serde::Serialize;
-
-/// Number of numeric columns of the walk CSV (y, ẏ, ÿ, τ, λ_R, λ_L).
-pub const COLUMNS: usize = 39;
-
-/// Names of the numeric CSV columns, in CSV order.
-pub fn column_names() -> Vec<String> {
-    let mut v: Vec<String> = COORD_NAMES.iter().map(|s| s.to_string()).collect();
-    v.extend(COORD_NAMES.iter().map(|s| format!("d_{s}")));
-    v.extend(COORD_NAMES.iter().map(|s| format!("dd_{s}")));
-    v.extend(TORQUE_NAMES.iter().map(|s| s.to_string()));
-    v.extend(REACTION_NAMES.iter().map(|s| s.to_string()));
-    v
-}
-
-/// Column group of column `i`: `y`, `yd`, `ydd`, `tau`, `lambda`.
-pub fn column_group(i: usize) -> &'static str {
-    match i {
-        0..=8 => "y",
-        9..=17 => "yd",
-        18..=26 => "ydd",
-        27..=32 => "tau",
-        _ => "lambda",
-    }
-}
-
-/// The 39 numeric values of a sample, in CSV order.
-pub fn sample_values<S: Real>(s: &Sample<S>) -> impl Iterator<Item = &S> {
-    let m = &s.state.motion;
-    m.y.iter()
-        .chain(m.yd.iter())
-        .chain(m.ydd.iter())
-        .chain(s.state.tau.iter())
-        .chain(s.state.reactions[0].iter())
-        .chain(s.state.reactions[1].iter())
-}
 
 /// A scalar that can be lifted exactly to an MPFR float of at least its own precision.
 pub trait Lift {
@@ -94,7 +59,7 @@ impl Table {
             // Every Float here has an explicit precision, so the rows lift in parallel.
             rows: samples
                 .par_iter()
-                .map(|s| sample_values(s).map(|v| v.lift(bits)).collect())
+                .map(|s| values(&s.state).map(|v| v.lift(bits)).collect())
                 .collect(),
         }
     }
@@ -104,7 +69,7 @@ impl Table {
 #[derive(Clone, Debug, Serialize)]
 pub struct ColumnDrift {
     pub column: String,
-    pub group: &'static str,
+    pub group: Group,
     /// max |value − reference| over the rows.
     pub max_abs: f64,
     /// max |value − reference| / peak.
@@ -161,7 +126,7 @@ pub fn column_drift(run: &Table, reference: &Table, rows: Option<&[usize]>) -> V
             };
             ColumnDrift {
                 column: names[c].clone(),
-                group: column_group(c),
+                group: Group::of(c),
                 max_abs,
                 max_rel,
                 peak: peak.to_f64(),
@@ -182,7 +147,7 @@ pub fn worst(columns: &[ColumnDrift]) -> Option<&ColumnDrift> {
 
 /// The worst column of each group, in group order.
 pub fn group_worst(columns: &[ColumnDrift]) -> Vec<ColumnDrift> {
-    ["y", "yd", "ydd", "tau", "lambda"]
+    Group::ALL
         .iter()
         .filter_map(|g| {
             worst(

@@ -1,0 +1,247 @@
+//! The precision-drift report (`impactless drift`; spec/04-numerics.md §4): f64 against the
+//! MPFR reference column by column, the reference against itself at successive precisions
+//! (the ladder), the conditioning along the walk, and the growth from the first to the last
+//! step.
+
+use super::table::{column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table};
+use crate::config::WalkInput;
+use crate::reference::{with_precision, Mp};
+use crate::report::conditioning::{walk_conditioning, Conditioning};
+use crate::sample::Group;
+use crate::scalar::Real;
+use crate::walk::{
+    evaluate_all_with_progress, sample_times, Sample, SampleTime, WalkError, WalkPlan,
+};
+use serde::Serialize;
+
+/// The report (JSON keys are part of the interface: README "drift JSON").
+#[derive(Serialize)]
+pub struct DriftReport {
+    pub steps: u32,
+    pub dt: String,
+    pub rows: usize,
+    pub reference_bits: u32,
+    /// f64 against the reference, per column.
+    pub columns: Vec<ColumnDrift>,
+    /// The worst column of each group (y, yd, ydd, tau, lambda).
+    pub groups: Vec<ColumnDrift>,
+    pub worst: Option<ColumnDrift>,
+    /// The reference against itself at successive precisions.
+    pub ladder: Vec<Rung>,
+    pub conditioning: Vec<Conditioning>,
+    /// f64 error in the first and the last step.
+    pub growth: Vec<StepDrift>,
+}
+
+/// Two successive precisions of the reference.
+#[derive(Serialize)]
+pub struct Rung {
+    pub bits_low: u32,
+    pub bits_high: u32,
+    pub worst: Option<ColumnDrift>,
+}
+
+/// f64 drift over the rows of one step, relative to the peaks over those rows.
+#[derive(Serialize)]
+pub struct StepDrift {
+    pub phase: String,
+    pub start: f64,
+    pub worst: Option<ColumnDrift>,
+    /// |x_H(f64) − x_H(ref)| at the step's end, m.
+    pub hip_x_abs_error_at_end: f64,
+    /// |t(f64) − t(exact)| at the step's end, s (the time base is exact rationals, so this is
+    /// one rounding, not an accumulation).
+    pub time_abs_error_at_end: f64,
+}
+
+fn run_at<S: Real + Lift>(
+    input: &WalkInput,
+    times: &[SampleTime],
+    bits: u32,
+    show: bool,
+) -> Result<(WalkPlan<S>, Vec<Sample<S>>, Table), WalkError> {
+    let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
+    let bar = progress(times.len(), show, bits);
+    let samples = evaluate_all_with_progress(&plan, times, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
+    let table = Table::from_samples(&samples, &names, bits);
+    Ok((plan, samples, table))
+}
+
+fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    // indicatif draws on stderr only when it is a terminal.
+    let bar = indicatif::ProgressBar::new(n as u64);
+    bar.set_message(format!("{bits}-bit walk"));
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} samples ({eta})")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    bar
+}
+
+/// Computes the report.
+pub fn drift_report(
+    input: &WalkInput,
+    bits: u32,
+    show_progress: bool,
+) -> Result<DriftReport, WalkError> {
+    let timeline = crate::program::Timeline::new(&input.gait);
+    let times = sample_times(&timeline, input.dt.rational());
+    let ladder_bits: Vec<u32> = {
+        let mut v = vec![64, 113, bits, 2 * bits];
+        v.retain(|b| *b <= 2 * bits);
+        v.sort_unstable();
+        v.dedup();
+        v
+    };
+    let top = *ladder_bits.last().expect("non-empty ladder");
+    let (plan64, samples64, f64_table) = run_at::<f64>(input, &times, top, show_progress)?;
+    let mut tables = Vec::new();
+    for b in &ladder_bits {
+        let (_, _, t) = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?;
+        tables.push((*b, t));
+    }
+    let reference = &tables
+        .iter()
+        .find(|(b, _)| *b == bits)
+        .expect("bits in ladder")
+        .1;
+    let columns = column_drift(&f64_table, reference, None);
+    let ladder = tables
+        .windows(2)
+        .map(|w| Rung {
+            bits_low: w[0].0,
+            bits_high: w[1].0,
+            worst: worst(&column_drift(&w[0].1, &w[1].1, None)).cloned(),
+        })
+        .collect();
+    let conditioning = walk_conditioning(&plan64, &samples64);
+    let last_ss = plan64.timeline.phases.len() - 1;
+    let growth = [0, last_ss]
+        .iter()
+        .map(|&p| {
+            let rows: Vec<usize> = times
+                .iter()
+                .enumerate()
+                .filter(|(_, st)| st.phase == p)
+                .map(|(i, _)| i)
+                .collect();
+            let end = *rows.last().expect("every phase has rows");
+            // x_H, the first column of y.
+            let x_h = Group::Y.columns().start;
+            let x_err = (f64_table.rows[end][x_h].clone() - &reference.rows[end][x_h])
+                .abs()
+                .to_f64();
+            let t_exact = rug::Float::with_val(top, &times[end].t);
+            let t_err = (rug::Float::with_val(top, f64::from_rational(&times[end].t)) - t_exact)
+                .abs()
+                .to_f64();
+            StepDrift {
+                phase: plan64.timeline.phases[p].name(),
+                start: f64::from_rational(&plan64.timeline.phases[p].start),
+                worst: worst(&column_drift(&f64_table, reference, Some(&rows))).cloned(),
+                hip_x_abs_error_at_end: x_err,
+                time_abs_error_at_end: t_err,
+            }
+        })
+        .collect();
+    Ok(DriftReport {
+        steps: input.gait.steps,
+        dt: input.dt.to_string(),
+        rows: times.len(),
+        reference_bits: bits,
+        groups: group_worst(&columns),
+        worst: worst(&columns).cloned(),
+        columns,
+        ladder,
+        conditioning,
+        growth,
+    })
+}
+
+fn fmt_worst(w: &Option<ColumnDrift>) -> String {
+    match w {
+        Some(c) => format!(
+            "{:.3e} ({:.1} digits) in {} at t = {} s ({})",
+            c.max_rel, c.digits, c.column, c.t, c.phase
+        ),
+        None => "—".into(),
+    }
+}
+
+impl DriftReport {
+    /// The JSON form of the report (README "drift JSON").
+    pub fn json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("serializable") + "\n"
+    }
+
+    /// The Markdown form of the report.
+    pub fn markdown(&self) -> String {
+        markdown(self)
+    }
+}
+
+fn markdown(r: &DriftReport) -> String {
+    let mut s = format!(
+        "# Precision drift: f64 against the {}-bit MPFR reference\n\nWalk: {} steps, dt = {} s, {} rows.\n\n",
+        r.reference_bits, r.steps, r.dt, r.rows
+    );
+    s.push_str("## f64 against the reference, per column\n\nRelative differences are relative to the column's peak magnitude.\n\n");
+    s.push_str(&drift_markdown(&r.columns));
+    s.push_str("\n## Worst column per group\n\n| group | worst |\n|---|---|\n");
+    for g in &r.groups {
+        s.push_str(&format!(
+            "| {} | {} |\n",
+            g.group,
+            fmt_worst(&Some(g.clone()))
+        ));
+    }
+    s.push_str("\n## The reference's own convergence\n\n| bits | against | worst relative difference |\n|---|---|---|\n");
+    for rung in &r.ladder {
+        s.push_str(&format!(
+            "| {} | {} | {} |\n",
+            rung.bits_low,
+            rung.bits_high,
+            fmt_worst(&rung.worst)
+        ));
+    }
+    s.push_str("\n## Conditioning along the walk (κ₁)\n\n| matrix | min κ₁ | max κ₁ | at t s | phase | f64 digits at risk |\n|---|---|---|---|---|---|\n");
+    for c in &r.conditioning {
+        s.push_str(&format!(
+            "| {} | {:.3e} | {:.3e} | {} | {} | {:.1} |\n",
+            c.matrix,
+            c.min,
+            c.max,
+            c.t,
+            c.phase,
+            c.max.log10()
+        ));
+    }
+    s.push_str("\n## Growth over the walk: first and last step\n\n| step | starts s | worst f64 relative difference | |x_H error| at end m | |t error| at end s |\n|---|---|---|---|---|\n");
+    for g in &r.growth {
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.3e} | {:.3e} |\n",
+            g.phase,
+            g.start,
+            fmt_worst(&g.worst),
+            g.hip_x_abs_error_at_end,
+            g.time_abs_error_at_end
+        ));
+    }
+    s
+}
+
+/// `impactless drift`: resolves the input and computes the report against `bits`.
+pub fn drift_of(
+    opts: &crate::config::InputOptions,
+    bits: u32,
+    show_progress: bool,
+) -> Result<DriftReport, crate::failure::Failure> {
+    let input = crate::config::walk_input(opts)?;
+    Ok(drift_report(&input, bits, show_progress)?)
+}

@@ -1,0 +1,11 @@
+//! Certification of a run against the reference (spec/04-numerics.md §4): the
+//! column-by-column difference of two runs ([`table`]), the precision-drift report of f64
+//! against MPFR ([`drift`]), and the comparison of another implementation's CSV ([`compare`]).
+
+pub mod compare;
+pub mod drift;
+pub mod table;
+
+pub use compare::{check_tolerance, compare, compare_file, CompareReport};
+pub use drift::{drift_report, DriftReport, Rung, StepDrift};
+pub use table::{column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table};

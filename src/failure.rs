@@ -1,0 +1,54 @@
+//! Why a library operation produced no result, split the way the command line's exit status
+//! is (README "Command line"): input the user can correct, or a computation that failed on
+//! input that passed validation.
+
+use crate::walk::WalkError;
+use std::fmt;
+
+/// Input the user can correct: one line per problem (exit status 2).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct BadInput(pub String);
+
+impl fmt::Display for BadInput {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+/// A failure of a walk command.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Failure {
+    /// The input is wrong (exit status 2).
+    BadInput(BadInput),
+    /// The input passed validation and the computation still failed (exit status 3): not
+    /// the user's input, a limit of the validation or of the implementation.
+    Computation(WalkError),
+}
+
+impl From<BadInput> for Failure {
+    fn from(e: BadInput) -> Self {
+        Failure::BadInput(e)
+    }
+}
+
+impl From<WalkError> for Failure {
+    fn from(e: WalkError) -> Self {
+        Failure::Computation(e)
+    }
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::BadInput(e) => e.fmt(f),
+            Failure::Computation(e) => write!(
+                f,
+                "computation failed: {e} (the input passed validation: not bad input)"
+            ),
+        }
+    }
+}
+
+impl std::error::Error for Failure {}
