@@ -33,7 +33,8 @@ pub enum WalkErrorCause {
     Singular(&'static str),
 }
 
-/// The inverse dynamics at `t_local` into a phase: Eqs. (8), (9), (6), (19).
+/// The inverse dynamics at `t_local` into a phase: the nominal motion (Eq. 8), then τ_n
+/// (Eq. 9), λ_bn (Eq. 19) and λ_c (Eq. 6); spec/03-inverse-dynamics.md §3.4–3.6.
 ///
 /// Allocates nothing for fixed-size scalars such as f64 (all matrices are nalgebra
 /// fixed-size; see `tests/certify_performance.rs`).

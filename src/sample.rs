@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::fmt;
 use std::ops::Range;
 
-/// Names of y in column order (spec/01-model.md: hip, right leg, left leg, trunk).
+/// Names of y in column order (spec/01-model.md §1.1: hip, right leg, left leg, trunk).
 pub const COORD_NAMES: [&str; 9] = [
     "x_H", "y_H", "th_R1", "th_R2", "th_R3", "th_L1", "th_L2", "th_L3", "th_T",
 ];

@@ -1,4 +1,4 @@
-//! The precision-drift report (`impactless drift`; spec/04-numerics.md §4): f64 against the
+//! The precision-drift report (`impactless drift`; spec/04-numerics.md §4.4): f64 against the
 //! MPFR reference column by column, the reference against itself at successive precisions
 //! (the ladder), the conditioning along the walk, and the growth from the first to the last
 //! step.
@@ -54,19 +54,30 @@ pub struct StepDrift {
     pub time_abs_error_at_end: f64,
 }
 
+/// One run of the walk: its plan, its samples, and their values lifted to the top precision.
+struct Run<S: Real> {
+    plan: WalkPlan<S>,
+    samples: Vec<Sample<S>>,
+    table: Table,
+}
+
 fn run_at<S: Real + Lift>(
     input: &WalkInput,
     times: &[SampleTime],
     bits: u32,
     show: bool,
-) -> Result<(WalkPlan<S>, Vec<Sample<S>>, Table), WalkError> {
+) -> Result<Run<S>, WalkError> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
     let bar = progress(times.len(), show, bits);
     let samples = evaluate_all_with_progress(&plan, times, &|| bar.inc(1))?;
     bar.finish_and_clear();
     let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
     let table = Table::from_samples(&samples, &names, bits);
-    Ok((plan, samples, table))
+    Ok(Run {
+        plan,
+        samples,
+        table,
+    })
 }
 
 fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
@@ -100,10 +111,14 @@ pub fn drift_report(
         v
     };
     let top = *ladder_bits.last().expect("non-empty ladder");
-    let (plan64, samples64, f64_table) = run_at::<f64>(input, &times, top, show_progress)?;
+    let Run {
+        plan: plan64,
+        samples: samples64,
+        table: f64_table,
+    } = run_at::<f64>(input, &times, top, show_progress)?;
     let mut tables = Vec::new();
     for b in &ladder_bits {
-        let (_, _, t) = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?;
+        let t = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?.table;
         tables.push((*b, t));
     }
     let reference = &tables

@@ -1,5 +1,5 @@
 //! How far one run of the walk (f64, MPFR at some precision, or another implementation's
-//! CSV) is from another (the reference), column by column (spec/04-numerics.md §4).
+//! CSV) is from another (the reference), column by column (spec/04-numerics.md §4.4).
 //!
 //! Differences are formed exactly: both values are lifted to the higher precision (an f64 or
 //! a lower-precision MPFR value is exactly representable there) before subtracting.

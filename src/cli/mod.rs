@@ -182,6 +182,11 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Golden(args) => golden_cmd(&args),
     };
+    exit_status(result)
+}
+
+/// The exit-status contract: prints a failure on standard error and gives its status.
+fn exit_status(result: Result<ExitCode, Failure>) -> ExitCode {
     match result {
         Ok(code) => code,
         Err(Failure::BadInput(e)) => {
@@ -195,5 +200,32 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
             eprintln!("impactless: error: {e}");
             ExitCode::from(3)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelSpec;
+    use crate::program::GaitSpec;
+    use crate::walk::WalkPlan;
+
+    #[test]
+    fn a_computation_failure_is_exit_3_and_says_so() {
+        // A real failure of the computation: 10 s into SS1 the hip is ~5 m past the standing
+        // foot (validation never lets a walk get there).
+        let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        let failure = Failure::from(plan.state(2, &10.0).unwrap_err());
+        let text = failure.to_string();
+        assert!(
+            text.starts_with("computation failed: SS1 at t = 10.8 s: leg R:"),
+            "{text}"
+        );
+        assert_eq!(exit_status(Err(failure)), ExitCode::from(3));
+        let bad = Failure::from(BadInput(
+            "--tol must be a finite non-negative number".into(),
+        ));
+        assert_eq!(exit_status(Err(bad)), ExitCode::from(2));
+        assert_eq!(exit_status(Ok(ExitCode::from(1))), ExitCode::from(1));
     }
 }
