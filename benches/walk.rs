@@ -44,11 +44,7 @@ fn benches(c: &mut Criterion) {
             })
         })
     });
-    let input = WalkInput {
-        model: ModelSpec::default(),
-        gait: GaitSpec::default(),
-        dt: "0.01".parse().unwrap(),
-    };
+    let input = WalkInput::default();
     let mut g = c.benchmark_group("report");
     g.sample_size(10);
     g.bench_function("drift_default", |b| {

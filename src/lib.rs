@@ -16,7 +16,7 @@
 //! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19), the pipeline at one instant (Eqs. 8 → 9 → 6 → 19) | [`inverse_dynamics`] |
 //! | the whole walk | [`walk`] |
 //! | the 39 values of a sample: names, groups, order | [`sample`] |
-//! | MPFR reference scalar | [`reference`] |
+//! | MPFR reference scalar | [`reference`](mod@reference) |
 //! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
 //! | drift report, comparison of another implementation's CSV | [`certify`] |
 //! | model/gait files (TOML, exact decimals), input resolution | [`config`] |

@@ -32,7 +32,8 @@ fn scratch_dir(name: &str) -> PathBuf {
 }
 
 /// Arbitrary argument vectors through `impactless::cli::run` in-process: no panic, exit
-/// status 0 or 2, and a success leaves a well-formed output file. Walks are kept small by
+/// status 0 or 2 (a 3, a computation failing on validated input, would be a gap in the
+/// validation), and a success leaves a well-formed output file. Walks are kept small by
 /// the vocabulary (dt ≥ 0.05 or an invalid dt; `--out` always given so nothing floods the
 /// test output).
 #[test]

@@ -1,6 +1,6 @@
 //! Certification of a run against the reference (spec/04-numerics.md §4.4): the
 //! column-by-column difference of two runs ([`table`]), the precision-drift report of f64
-//! against MPFR ([`drift`]), and the comparison of another implementation's CSV ([`compare`]).
+//! against MPFR ([`drift`]), and the comparison of another implementation's CSV ([`mod@compare`]).
 
 pub mod compare;
 pub mod drift;

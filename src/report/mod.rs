@@ -9,4 +9,4 @@ mod walk_output;
 
 pub use csv::{csv_header, write_csv, write_csv_with};
 pub use summary::{phase_summaries, write_summary, PhaseSummary};
-pub use walk_output::{render as render_walk, walk_output, WalkOutput};
+pub use walk_output::{render_walk, walk_output, WalkOutput};

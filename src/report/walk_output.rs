@@ -46,8 +46,8 @@ pub fn walk_output(
         }
     }
     match precision {
-        Precision::F64 => render::<f64>(&input, &checks, what),
-        Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, &checks, what)),
+        Precision::F64 => render_walk::<f64>(&input, &checks, what),
+        Precision::Bits(bits) => with_precision(bits, || render_walk::<Mp>(&input, &checks, what)),
     }
 }
 
@@ -97,7 +97,7 @@ fn write_checks(out: &mut dyn Write, checks: &Checks) -> std::io::Result<()> {
 }
 
 /// Computes the walk of `input` in S and renders `what`.
-pub fn render<S: Real>(
+pub fn render_walk<S: Real>(
     input: &WalkInput,
     checks: &Checks,
     what: WalkOutput,
