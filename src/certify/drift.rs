@@ -197,58 +197,55 @@ impl DriftReport {
 
     /// The Markdown form of the report.
     pub fn markdown(&self) -> String {
-        markdown(self)
+        let r = self;
+        let mut s = format!(
+            "# Precision drift: f64 against the {}-bit MPFR reference\n\nWalk: {} steps, dt = {} s, {} rows.\n\n",
+            r.reference_bits, r.steps, r.dt, r.rows
+        );
+        s.push_str("## f64 against the reference, per column\n\nRelative differences are relative to the column's peak magnitude.\n\n");
+        s.push_str(&drift_markdown(&r.columns));
+        s.push_str("\n## Worst column per group\n\n| group | worst |\n|---|---|\n");
+        for g in &r.groups {
+            s.push_str(&format!(
+                "| {} | {} |\n",
+                g.group,
+                fmt_worst(&Some(g.clone()))
+            ));
+        }
+        s.push_str("\n## The reference's own convergence\n\n| bits | against | worst relative difference |\n|---|---|---|\n");
+        for rung in &r.ladder {
+            s.push_str(&format!(
+                "| {} | {} | {} |\n",
+                rung.bits_low,
+                rung.bits_high,
+                fmt_worst(&rung.worst)
+            ));
+        }
+        s.push_str("\n## Conditioning along the walk (κ₁)\n\n| matrix | min κ₁ | max κ₁ | at t s | phase | f64 digits at risk |\n|---|---|---|---|---|---|\n");
+        for c in &r.conditioning {
+            s.push_str(&format!(
+                "| {} | {:.3e} | {:.3e} | {} | {} | {:.1} |\n",
+                c.matrix,
+                c.min,
+                c.max,
+                c.t,
+                c.phase,
+                c.max.log10()
+            ));
+        }
+        s.push_str("\n## Growth over the walk: first and last step\n\n| step | starts s | worst f64 relative difference | |x_H error| at end m | |t error| at end s |\n|---|---|---|---|---|\n");
+        for g in &r.growth {
+            s.push_str(&format!(
+                "| {} | {} | {} | {:.3e} | {:.3e} |\n",
+                g.phase,
+                g.start,
+                fmt_worst(&g.worst),
+                g.hip_x_abs_error_at_end,
+                g.time_abs_error_at_end
+            ));
+        }
+        s
     }
-}
-
-fn markdown(r: &DriftReport) -> String {
-    let mut s = format!(
-        "# Precision drift: f64 against the {}-bit MPFR reference\n\nWalk: {} steps, dt = {} s, {} rows.\n\n",
-        r.reference_bits, r.steps, r.dt, r.rows
-    );
-    s.push_str("## f64 against the reference, per column\n\nRelative differences are relative to the column's peak magnitude.\n\n");
-    s.push_str(&drift_markdown(&r.columns));
-    s.push_str("\n## Worst column per group\n\n| group | worst |\n|---|---|\n");
-    for g in &r.groups {
-        s.push_str(&format!(
-            "| {} | {} |\n",
-            g.group,
-            fmt_worst(&Some(g.clone()))
-        ));
-    }
-    s.push_str("\n## The reference's own convergence\n\n| bits | against | worst relative difference |\n|---|---|---|\n");
-    for rung in &r.ladder {
-        s.push_str(&format!(
-            "| {} | {} | {} |\n",
-            rung.bits_low,
-            rung.bits_high,
-            fmt_worst(&rung.worst)
-        ));
-    }
-    s.push_str("\n## Conditioning along the walk (κ₁)\n\n| matrix | min κ₁ | max κ₁ | at t s | phase | f64 digits at risk |\n|---|---|---|---|---|---|\n");
-    for c in &r.conditioning {
-        s.push_str(&format!(
-            "| {} | {:.3e} | {:.3e} | {} | {} | {:.1} |\n",
-            c.matrix,
-            c.min,
-            c.max,
-            c.t,
-            c.phase,
-            c.max.log10()
-        ));
-    }
-    s.push_str("\n## Growth over the walk: first and last step\n\n| step | starts s | worst f64 relative difference | |x_H error| at end m | |t error| at end s |\n|---|---|---|---|---|\n");
-    for g in &r.growth {
-        s.push_str(&format!(
-            "| {} | {} | {} | {:.3e} | {:.3e} |\n",
-            g.phase,
-            g.start,
-            fmt_worst(&g.worst),
-            g.hip_x_abs_error_at_end,
-            g.time_abs_error_at_end
-        ));
-    }
-    s
 }
 
 /// `impactless drift`: resolves the input and computes the report against `bits`.
