@@ -10,7 +10,7 @@ use nalgebra::{SMatrix, SVector};
 /// Eq. (9): τ_n = (D_c Bᵀ)⁻¹ D_c (M ÿ_n − h − C_bᵀ λ_bn).
 ///
 /// `b_t` is Bᵀ (`input_matrix().transpose()`); `managed_force` is C_bᵀ λ_bn (zero in single
-/// support). D_c Bᵀ is the constant matrix of spec/03 §2, invertible for either standing leg.
+/// support). D_c Bᵀ is the constant matrix of spec/03 §3.4, invertible for either standing leg.
 pub fn control_torques<S: Real>(
     d_c: &SMatrix<S, K, N>,
     b_t: &SMatrix<S, N, K>,

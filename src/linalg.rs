@@ -1,5 +1,5 @@
 //! Small dense linear algebra shared by both scalars: LU with partial pivoting on fixed-size
-//! matrices (spec/04-numerics.md §2). nalgebra's decompositions would need the full
+//! matrices (spec/04-numerics.md §4.3). nalgebra's decompositions would need the full
 //! `ComplexField` trait for the MPFR type; a 9×9 LU here is a few dozen lines, allocates
 //! nothing for f64, and was measured faster at 256 bits (issue 3).
 

@@ -3,7 +3,7 @@
 //!
 //! Parameters never pass through an `f64` on their way into a scalar: they are exact
 //! [`Decimal`]s (kept as the text the user wrote), turned into exact rationals, and rounded
-//! once, correctly, to the scalar's precision (spec/04-numerics.md §1).
+//! once, correctly, to the scalar's precision (spec/04-numerics.md §4.2).
 
 use nalgebra::Scalar;
 use num_traits::{One, Zero};

@@ -1,6 +1,6 @@
 //! A whole walk: the timeline, each phase's program in the scalar type, the λ_b0 of every
 //! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
-//! (spec/03-inverse-dynamics.md §5).
+//! (spec/03-inverse-dynamics.md §3.6; samples: spec/02-program-of-motion.md §2.9).
 
 use crate::inverse_dynamics::{control_torques, force_program, reaction_standing_leg};
 use crate::linalg::{Lu, Singular};

@@ -112,7 +112,7 @@ fn reference_is_continuous_at_every_switch_to_1e_60() {
                     } else {
                         peaks[k].clone()
                     };
-                    // Continuity is exact by construction (spec/03 §3.9); at 256 bits the two
+                    // Continuity is exact by construction (spec/03 §3.7); at 256 bits the two
                     // one-sided evaluations differ by roundings only, ~1e-74 relative.
                     assert!(
                         (jump.clone() / scale).to_f64() < 1e-60,
@@ -323,4 +323,20 @@ fn reference_csv_at_256_bits_certifies_against_512_bits() {
         report.worst.unwrap().max_rel > 0.0,
         "256 and 512 bits cannot agree exactly"
     );
+}
+
+/// spec/04-numerics.md §4.4: an operation on values of two precisions is a bug that debug
+/// builds catch (rug would silently keep the left operand's precision).
+#[test]
+#[cfg(debug_assertions)]
+fn mixing_precisions_is_caught_in_debug_builds() {
+    use impactless::reference::{with_precision, Mp};
+    use impactless::Real;
+    let a = with_precision(128, || Mp::from_int(3));
+    let b = with_precision(256, || Mp::from_int(5));
+    // Same precision: fine.
+    let c = with_precision(256, || Mp::from_int(7));
+    assert_eq!((b.clone() + c).to_f64(), 12.0);
+    let mixed = std::panic::catch_unwind(move || a + b);
+    assert!(mixed.is_err(), "a 128-bit + 256-bit sum was not caught");
 }

@@ -2,7 +2,7 @@
 //! also hold in the MPFR reference, at 256 bits on the default walk (K = 6, dt = 0.01 s):
 //! issue 3, "Tests", third item. The energy identity and M, h against the body Jacobians are
 //! certified at 256 bits in `certify_dynamics.rs`; this file adds, along the walk, D_c C_cᵀ = 0
-//! (spec/02-program-of-motion.md §2.2), the linear and angular momentum balance
+//! (spec/02-program-of-motion.md §2.3), the linear and angular momentum balance
 //! (spec/03-inverse-dynamics.md §3.10) and the work–energy balance per phase (spec/03 §3.11).
 //!
 //! Independent reference: the body kinematics of `tests/common` (centres of mass, J_v, J_ω,

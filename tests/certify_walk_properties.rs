@@ -3,7 +3,7 @@
 //! `certify_walk.rs`, `certify_program.rs` and `certify_inverse_dynamics.rs` certify for the
 //! default walk, measured by the same functions of `tests/common`.
 //!
-//! Spec: spec/02-program-of-motion.md §2.2 (D_c C_cᵀ = 0), §2.4–2.8 (φ, φ̇, φ̈, the swing
+//! Spec: spec/02-program-of-motion.md §2.3 (D_c C_cᵀ = 0), §2.4–2.8 (φ, φ̇, φ̈, the swing
 //! ankle at rest at its ends); spec/03-inverse-dynamics.md (continuity at the switches,
 //! momentum and work–energy balances, the force program (19) and λ_c of Eq. 6 at the ends of
 //! each double support).

@@ -29,7 +29,7 @@ fn reaction(plan: &WalkPlan<f64>, p: usize, leg: Leg, local: f64) -> [f64; 3] {
     [r[0], r[1], r[2]]
 }
 
-/// x of the whole-body centre of mass, from the body positions of spec/01 §1 written out
+/// x of the whole-body centre of mass, from the body positions of spec/01 §1.1 written out
 /// here (leg links along e(θ) = (sin θ, −cos θ), the trunk along (sin θ_T, cos θ_T)).
 fn com_x(m: &Model<f64>, y: &[f64]) -> f64 {
     let mut sum = m.m_t * (y[0] + m.c_t * y[8].sin());

@@ -1,4 +1,4 @@
-//! The force vector h(ẏ, y) of Eq. (1): centrifugal terms and gravity (spec/01-model.md §4),
+//! The force vector h(ẏ, y) of Eq. (1): centrifugal terms and gravity (spec/01-model.md §1.5),
 //! derived by Lagrange, h = −Ṁẏ + ∂T/∂y − ∂V/∂y; and the printed Appendix h, kept literally
 //! as erratum E1/E2 (spec/errata.md) so that the suite can show it is wrong.
 
@@ -6,7 +6,7 @@ use super::{leg_angles, Coords, Leg, Model, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
 use nalgebra::SVector;
 
-/// h(ẏ, y), derived (spec/01-model.md §4):
+/// h(ẏ, y), derived (spec/01-model.md §1.5):
 ///
 /// h_H = [μ_T θ̇_T² sin θ_T + Σ μ_j θ̇_ij² sin θ_ij, μ_T θ̇_T² cos θ_T − Σ μ_j θ̇_ij² cos θ_ij − m g],
 /// h_i1 = μ2 l1 θ̇2² sin(θ2 − θ1) + μ3 l1 θ̇3² sin(θ3 − θ1) − g μ1 sin θ1,
@@ -108,7 +108,7 @@ pub fn forces_printed_appendix<S: Real>(
 }
 
 /// ∂V/∂y, the gradient of the potential V = g[m y_H − Σ_i (μ1 cos θ_i1 + μ2 cos θ_i2 +
-/// μ3 cos θ_i3) + μ_T cos θ_T] (spec/01-model.md §4); the gravity part of h is −∂V/∂y.
+/// μ3 cos θ_i3) + μ_T cos θ_T] (spec/01-model.md §1.5); the gravity part of h is −∂V/∂y.
 pub fn potential_gradient<S: Real>(model: &Model<S>, y: &Coords<S>) -> SVector<S, N> {
     let mut dv = SVector::<S, N>::zeros();
     let g = &model.g;

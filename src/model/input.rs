@@ -1,4 +1,4 @@
-//! The control input matrix B of Eq. (1), as printed in the Appendix (spec/01-model.md §5).
+//! The control input matrix B of Eq. (1), as printed in the Appendix (spec/01-model.md §1.6).
 
 use super::{Coords, K, N};
 use crate::scalar::Real;

@@ -1,4 +1,4 @@
-//! The mass matrix M(y) of Eq. (1), Appendix (with errata E4, E5): spec/01-model.md §3.
+//! The mass matrix M(y) of Eq. (1), Appendix (with errata E4, E5): spec/01-model.md §1.4.
 
 use super::{leg_angles, Coords, Leg, Model, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;

@@ -140,7 +140,7 @@ pub struct Model<S: Real> {
 }
 
 impl<S: Real> Model<S> {
-    /// Converts `spec` to the scalar type and forms the Appendix constants (spec/01-model.md §3).
+    /// Converts `spec` to the scalar type and forms the Appendix constants (spec/01-model.md §1.2).
     ///
     /// The derived constants (m, μ1, μ2, μ3, μ_T) are formed exactly in rationals and rounded
     /// once, like the parameters themselves.

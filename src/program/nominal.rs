@@ -1,4 +1,4 @@
-//! The nominal motion y_n(t), ẏ_n(t), ÿ_n(t) (Sec. 3, Eq. 8; spec §2.7): closed-form
+//! The nominal motion y_n(t), ẏ_n(t), ÿ_n(t) (Sec. 3, Eq. 8, spec/02-program-of-motion.md §2.4): closed-form
 //! two-link inverse kinematics (knee forward by default, or backward), then C ẏ = −∂φ/∂t and C ÿ = −c0.
 
 use super::constraints::{constraint_jacobian, velocity_products};

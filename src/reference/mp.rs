@@ -61,11 +61,15 @@ macro_rules! binary_op {
         impl $tr for Mp {
             type Output = Mp;
             fn $method(self, rhs: Mp) -> Mp {
+                // rug keeps the left operand's precision: mixing precisions would silently
+                // drop the right operand's bits (spec/04-numerics.md §4.4).
+                debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
                 Mp($tr::$method(self.0, rhs.0))
             }
         }
         impl $atr for Mp {
             fn $amethod(&mut self, rhs: Mp) {
+                debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
                 $atr::$amethod(&mut self.0, rhs.0);
             }
         }

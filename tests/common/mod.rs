@@ -1,4 +1,4 @@
-//! Shared helpers of the certification suite (issue 2, §6).
+//! Shared helpers of the certification suite (issue 2, item 6).
 //!
 //! * An **independent body kinematics** of the seven-link biped, written here from the body
 //!   positions of spec/01-model.md §1.1 only (e(θ) = (sin θ, −cos θ) along a leg link,
