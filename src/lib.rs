@@ -15,7 +15,7 @@
 //! | constraints, program of motion, nominal motion (Eqs. 2, 8, 14–18) | [`program`] |
 //! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19) | [`inverse_dynamics`] |
 //! | the whole walk | [`walk`] |
-//! | MPFR reference scalar | [`reference`] |
+//! | MPFR reference scalar | [`mod@reference`] |
 //! | output | [`report`] |
 //! | model/gait files (TOML, exact decimals) | [`config`] |
 //! | validation of every input before computing | [`validation`] |
