@@ -239,3 +239,135 @@ fn managed_leg_reaction_vanishes_at_liftoff() {
     // Schur complement (κ₂ ≤ 5.6e3, 8e2): κ ε ≈ 1e-12 of the peak reaction.
     assert!(landing <= 1e-12 * l_peak, "landing reaction {landing:e}");
 }
+
+// ---------------------------------------------------------------------------------------
+// Eq. (19)'s defining property. λ_bn(t*) = (λ_b0/2)(1 + cos(π t*/T_d)) was chosen so that the
+// managed leg's reaction starts at λ_b0 and fades to zero *with zero slope at both ends* of
+// every DS phase: no jerk in the demanded reaction at touchdown or lift-off. A linear ramp
+// λ_b0 (1 − t*/T_d) has the same end values and passes every end-value check; only the
+// slope and the interior shape tell them apart. The check below is run on the walk and on a
+// ramp, and must accept the first and reject the second.
+
+/// A force program as a function of (DS phase index, t*), at 256 bits.
+type ForceProgramFn<'a> = dyn Fn(usize, &Mp) -> impactless::model::Reaction<Mp> + 'a;
+
+/// What [`force_program_check`] measured, each relative to the phase's λ_b0.
+#[derive(Debug, Clone, Copy)]
+struct ForceProgramMeasure {
+    /// max over DS phases and both ends of |λ̇_b| T_d / |λ_b0| (0 for Eq. 19, 1 for a ramp).
+    end_slope: f64,
+    /// max over the interior points of |λ_b(t*) − closed form| / |λ_b0|.
+    shape: f64,
+    /// The same closed-form deviation at the two ends t* = 0, T_d.
+    ends: f64,
+}
+
+/// Precision of the force-program check.
+const FP_BITS: u32 = 256;
+
+/// Measures a force program against Eq. (19) on every DS phase of the 256-bit default walk.
+///
+/// λ_b0 is taken from the walk itself: the standing leg's reaction at the end of the SS
+/// phase before (Eq. 6 there), not from `plan.lambda_b0`. The closed form is evaluated here
+/// with rug's own π and cos, not through `inverse_dynamics::force_program`. End slopes come
+/// from second-order one-sided differences inside the phase,
+/// λ̇(0) ≈ (−3λ(0) + 4λ(h) − λ(2h)) / 2h and the mirror at T_d, with h = 1e-20 s.
+fn force_program_check(plan: &WalkPlan<Mp>, lambda: &ForceProgramFn) -> ForceProgramMeasure {
+    use rug::float::Constant;
+    use rug::Float;
+    let mut m = ForceProgramMeasure {
+        end_slope: 0.0,
+        shape: 0.0,
+        ends: 0.0,
+    };
+    let h = Mp::from_rational(&Rational::from((
+        1,
+        rug::Integer::from(rug::Integer::u_pow_u(10, 20)),
+    )));
+    let (two, three, four) = (Mp::from_int(2), Mp::from_int(3), Mp::from_int(4));
+    let mut ds = 0;
+    for (i, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Double {
+            continue;
+        }
+        ds += 1;
+        let prev = &plan.programs[i - 1];
+        let b0 =
+            plan.state(i - 1, &prev.duration).unwrap().reactions[prev.standing.index()].clone();
+        let b0_size = abs_max(&b0);
+        assert!(
+            b0_size.to_f64() > 1.0,
+            "{phase}: λ_b0 = {b0:?} carries load"
+        );
+        let t_d = Mp::from_rational(&phase.duration);
+        let rel = |v: &impactless::model::Reaction<Mp>| (abs_max(v) / b0_size.clone()).to_f64();
+        // End slopes, made dimensionless by T_d / |λ_b0| (a ramp's is exactly 1).
+        let at = |t: Mp| lambda(i, &t);
+        let z = Mp::from_int(0);
+        let d0 = (at(z.clone()) * (-three.clone()) + at(h.clone()) * four.clone()
+            - at(h.clone() * two.clone()))
+            / (two.clone() * h.clone());
+        let d1 = (at(t_d.clone()) * three.clone() - at(t_d.clone() - h.clone()) * four.clone()
+            + at(t_d.clone() - h.clone() * two.clone()))
+            / (two.clone() * h.clone());
+        for d in [d0, d1] {
+            m.end_slope = m.end_slope.max(rel(&(d * t_d.clone())));
+        }
+        // The closed form at t* = k T_d / 16, k = 0..16 (ends and 15 interior points).
+        for k in 0..=16 {
+            let tq = Rational::from(&phase.duration * Rational::from((k, 16)));
+            let x = Float::with_val(FP_BITS, &tq) / Float::with_val(FP_BITS, &phase.duration);
+            let w = (Float::with_val(FP_BITS, Constant::Pi) * x).cos() + 1u32;
+            let w = Mp(w / 2u32);
+            let closed = b0.map(|v| v * w.clone());
+            let dev = rel(&(lambda(i, &Mp::from_rational(&tq)) - closed));
+            if k == 0 || k == 16 {
+                m.ends = m.ends.max(dev);
+            } else {
+                m.shape = m.shape.max(dev);
+            }
+        }
+    }
+    assert_eq!(ds, 5, "the default walk has 5 DS phases");
+    m
+}
+
+#[test]
+fn force_program_has_zero_slope_at_both_ends_and_the_cosine_shape() {
+    let m = with_precision(FP_BITS, || {
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        // The walk's managed-leg reaction, as the walk computes it at t*.
+        let walk = |i: usize, t: &Mp| {
+            let managed = plan.standing(i).other();
+            plan.state(i, t).unwrap().reactions[managed.index()].clone()
+        };
+        let m = force_program_check(&plan, &walk);
+        // A linear ramp with the same λ_b0 (taken from the walk at t* = 0).
+        let ramp = |i: usize, t: &Mp| {
+            let t_d = Mp::from_rational(&plan.timeline.phases[i].duration);
+            let b0 = walk(i, &Mp::from_int(0));
+            let w = Mp::from_int(1) - t.clone() / t_d;
+            b0.map(|v| v * w.clone())
+        };
+        let r = force_program_check(&plan, &ramp);
+        eprintln!("Eq. 19 (walk): {m:?}; linear ramp: {r:?}");
+        // The ramp has the right end values …
+        assert!(r.ends <= 1e-70, "ramp ends {}", r.ends);
+        // … and is rejected by both the slope and the shape test (slope exactly 1; shape
+        // max |1 − x − (1 + cos πx)/2| over x = k/16 ≈ 0.11).
+        assert!(
+            r.end_slope > 0.5 && r.shape > 0.05,
+            "ramp not rejected: {r:?}"
+        );
+        m
+    });
+    // Differences with h = 1e-20: truncation h²/3 |λ'''| (λ''' = 0 at the ends; the next term,
+    // h³|λ''''|, is ~1e-60 relative) plus rounding ε·|λ|/h ≈ 1.7e-77/1e-20 ≈ 2e-57 of λ_b0·T_d/h
+    // scaled back: 1e-40 is 17 orders above both, 40 orders below a ramp's 1.
+    assert!(m.end_slope <= 1e-40, "λ̇_bn at a DS end: {:e}", m.end_slope);
+    // The closed form and the walk's value are a handful of correctly rounded operations
+    // (π, a division, cos, 1 +, /2, one product) on the same λ_b0: 64 ε of |λ_b0|.
+    let eps = with_precision(FP_BITS, || Mp::epsilon().to_f64());
+    assert!(m.shape <= 64.0 * eps, "interior deviation {:e}", m.shape);
+    assert!(m.ends <= 64.0 * eps, "end deviation {:e}", m.ends);
+}
