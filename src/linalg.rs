@@ -94,6 +94,31 @@ impl<S: Real, const N: usize> Lu<S, N> {
     pub fn inverse(&self) -> SMatrix<S, N, N> {
         self.solve(&SMatrix::<S, N, N>::identity())
     }
+
+    /// The unit lower triangular factor L of PA = LU (for checks of the factorization).
+    pub fn lower(&self) -> SMatrix<S, N, N> {
+        SMatrix::<S, N, N>::from_fn(|i, j| match i.cmp(&j) {
+            std::cmp::Ordering::Greater => self.lu[(i, j)].clone(),
+            std::cmp::Ordering::Equal => S::one(),
+            std::cmp::Ordering::Less => S::zero(),
+        })
+    }
+
+    /// The upper triangular factor U of PA = LU.
+    pub fn upper(&self) -> SMatrix<S, N, N> {
+        SMatrix::<S, N, N>::from_fn(|i, j| {
+            if i <= j {
+                self.lu[(i, j)].clone()
+            } else {
+                S::zero()
+            }
+        })
+    }
+
+    /// The row permutation P of PA = LU: row i of PA is row `permutation()[i]` of A.
+    pub fn permutation(&self) -> [usize; N] {
+        self.perm
+    }
 }
 
 /// Solves A X = B (LU with partial pivoting).
