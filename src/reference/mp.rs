@@ -156,6 +156,42 @@ impl Real for Mp {
     }
 }
 
+/// `approx` comparisons of MPFR numbers (and, through nalgebra's impls, of matrices of them),
+/// with the same semantics as approx's `f64` impls: equal within an absolute `epsilon`, or
+/// within `max_relative` of the larger magnitude. The defaults are the working precision's
+/// ε = 2^(1−p), as `f64::EPSILON` is for f64.
+impl approx::AbsDiffEq for Mp {
+    type Epsilon = Mp;
+    fn default_epsilon() -> Mp {
+        Mp::epsilon()
+    }
+    fn abs_diff_eq(&self, other: &Mp, epsilon: Mp) -> bool {
+        // NaN compares false, as for f64.
+        (self.clone() - other.clone()).abs() <= epsilon
+    }
+}
+
+impl approx::RelativeEq for Mp {
+    fn default_max_relative() -> Mp {
+        Mp::epsilon()
+    }
+    fn relative_eq(&self, other: &Mp, epsilon: Mp, max_relative: Mp) -> bool {
+        if self == other {
+            return true;
+        }
+        if self.0.is_infinite() || other.0.is_infinite() {
+            return false;
+        }
+        let diff = (self.clone() - other.clone()).abs();
+        if diff <= epsilon {
+            return true;
+        }
+        let (a, b) = (self.abs(), other.abs());
+        let largest = if a > b { a } else { b };
+        diff <= largest * max_relative
+    }
+}
+
 /// Significant decimal digits that print a `bits`-bit float without loss: ⌈bits·log10 2⌉ + 1.
 pub fn significant_digits(bits: u32) -> usize {
     // bits·log10 2 is never an integer (2^bits is no power of ten), so its ceiling is the
@@ -177,6 +213,39 @@ mod tests {
             assert_eq!(precision(), 512);
         });
         assert_eq!(precision(), DEFAULT_PRECISION);
+    }
+
+    #[test]
+    fn approx_compares_at_the_working_precision() {
+        use approx::{abs_diff_eq, relative_eq};
+        with_precision(256, || {
+            let one = Mp::from_int(1);
+            let eps = Mp::epsilon();
+            let third = Mp::from_int(1) / Mp::from_int(3);
+            // 1 + ε is one ulp from 1: equal at the default ε, not at ε/2.
+            let next = one.clone() + eps.clone();
+            assert!(relative_eq!(next, one));
+            assert!(!relative_eq!(
+                next,
+                one,
+                epsilon = Mp::from_int(0),
+                max_relative = eps.clone() / Mp::from_int(2)
+            ));
+            // An f64-sized error is far outside the 256-bit defaults.
+            let f64_third = Mp::from_rational(&rug::Rational::from_f64(1.0 / 3.0).unwrap());
+            assert!(!relative_eq!(third, f64_third));
+            assert!(relative_eq!(
+                third,
+                f64_third,
+                max_relative = Mp::from_rational(&rug::Rational::from((1, 1u64 << 52)))
+            ));
+            assert!(abs_diff_eq!(
+                third,
+                f64_third,
+                epsilon = Mp::from_int(1) / Mp::from_int(1 << 30)
+            ));
+            assert!(!abs_diff_eq!(third, f64_third));
+        });
     }
 
     #[test]
