@@ -19,7 +19,7 @@ use impactless::model::{
     Model, ModelSpec, N,
 };
 use impactless::program::{complement, constraint_jacobian, leg_rows};
-use impactless::reference::{with_precision, Mp};
+use impactless::reference::Mp;
 use impactless::Real;
 use nalgebra::{DMatrix, SMatrix};
 use proptest::prelude::*;
@@ -193,40 +193,41 @@ fn mass_matrix_is_symmetric_positive_definite() {
     eprintln!("smallest λ_min/λ_max seen: {lo:.3e}");
 }
 
+/// The energy identity for the derived h on `cases` random states, in the scalar `S` run in
+/// `ctx` (f64, or MPFR at some precision). Returns the largest residual in units of ε·scale.
+///
+/// The residual is a sum of ~100 products of correctly rounded trig values and parameters,
+/// so its error is bounded by a small multiple of ε times Σ|terms| (the scale): the scale is
+/// the sum's condition number times |Σ|, measured per state. h itself is a sum of products
+/// of the same size (spec §1.5), which adds another few ε of the scale. Measured worst: 0.67 ε
+/// (f64, 64 cases; 1.2 ε over 20 000), 0.43 ε (256 bits, 16 cases); 16 ε leaves > 10× and is
+/// 10^15 below a wrong term in h, which shows at O(1) of the scale
+/// (`printed_appendix_h_fails_energy_identity`).
+fn check_energy_identity<S: Real>(what: &str, ctx: S::Context, cases: u32) -> f64 {
+    let (_, worst) = for_all(what, cases, arb_state(), |(y, yd)| {
+        S::in_context(ctx, || {
+            let p = model::<S>();
+            let (y, yd) = (lift_vec::<S>(&y), lift_vec::<S>(&yd));
+            let (res, scale, _) = energy_identity(&p, &y, &yd, &forces(&p, &y, &yd));
+            let ulps = res / (S::epsilon().to_f64() * scale);
+            prop_assert!(
+                ulps <= 16.0,
+                "residual {res:e} = {ulps:.1} ε of scale {scale:e}"
+            );
+            Ok(ulps)
+        })
+    });
+    worst
+}
+
 #[test]
 fn energy_identity_holds_for_derived_h() {
-    let p = model::<f64>();
-    for_all(
-        "energy identity, f64 (relative)",
-        64,
-        arb_state(),
-        |(y, yd)| {
-            let (y, yd) = (lift_vec::<f64>(&y), lift_vec::<f64>(&yd));
-            let (res, scale, _) = energy_identity(&p, &y, &yd, &forces(&p, &y, &yd));
-            // ~100 products of rounded trig values summed: a few tens of ε of the scale.
-            prop_assert!(res <= 1e-14 * scale, "residual {res:e} of scale {scale:e}");
-            Ok(res / scale)
-        },
-    );
+    check_energy_identity::<f64>("energy identity, f64 (units of ε·scale)", (), 64);
 }
 
 #[test]
 fn energy_identity_holds_for_derived_h_in_mpfr() {
-    for_all(
-        "energy identity, MPFR 256 (relative)",
-        16,
-        arb_state(),
-        |(y, yd)| {
-            with_precision(256, || {
-                let p = model::<Mp>();
-                let (y, yd) = (lift_vec::<Mp>(&y), lift_vec::<Mp>(&yd));
-                let (res, scale, _) = energy_identity(&p, &y, &yd, &forces(&p, &y, &yd));
-                // 256 bits: ε = 2^-255 ≈ 1.7e-77; 1e-70 leaves 10^6 for ~100 roundings.
-                prop_assert!(res <= 1e-70 * scale, "residual {res:e} of scale {scale:e}");
-                Ok(res / scale)
-            })
-        },
-    );
+    check_energy_identity::<Mp>("energy identity, MPFR 256 (units of ε·scale)", 256, 16);
 }
 
 /// The printed Appendix h_i, h_T are −Ṁẏ − ∂V/∂y: they omit the ∂T/∂y of Lagrange's
@@ -292,48 +293,64 @@ fn printed_appendix_h_fails_energy_identity() {
     assert!((signed - expected).abs() <= 1e-12, "{signed} vs {expected}");
 }
 
+/// M, h, ∂V/∂y and ẏᵀMẏ against the body-Jacobian forms on `cases` random states in the
+/// scalar `S` (run in `ctx`). Returns the largest deviation in units of ε·κ.
+///
+/// M, h and ∂V/∂y are sums of ≤ 15 products of rounded parameters and trig values on both
+/// sides, compared relative to their own scale (max |M|, Σ|terms| of h, max |∂V/∂y|): κ = 1
+/// there, and a few ε per side is the rounding. ẏᵀMẏ sums 81 terms of either sign; its
+/// condition number as a sum, κ_T = Σ|ẏ_k M_kl ẏ_l| / ẏᵀMẏ, is measured per state and
+/// multiplies the error relative to 2T. Measured worst over the four: 2.4 ε·κ (f64, 64 cases;
+/// 4.5 over 20 000), 1.9 ε·κ (256 bits, 16 cases); 16 ε·κ for all four. The parameters are the
+/// same rounded decimals on both sides, so only the arithmetic differs.
+fn check_body_jacobians<S: Real>(what: &str, ctx: S::Context, cases: u32) -> f64 {
+    let (_, worst) = for_all(what, cases, arb_state(), |(y, yd)| {
+        S::in_context(ctx, || {
+            let p = model::<S>();
+            let (y, yd) = (lift_vec::<S>(&y), lift_vec::<S>(&yd));
+            let d = body_jacobian_deviation(&p, &y, &yd);
+            let m = mass_matrix(&p, &y);
+            let terms = SMatrix::<S, N, N>::from_fn(|k, l| {
+                (yd[k].clone() * m[(k, l)].clone() * yd[l].clone()).abs()
+            });
+            let two_t = (yd.transpose() * m * yd.clone())[(0, 0)].to_f64();
+            let kappa_t = terms.sum().to_f64() / two_t;
+            let eps = S::epsilon().to_f64();
+            let mut worst = 0.0f64;
+            for (what, v, kappa) in [
+                ("M", d[0], 1.0),
+                ("h", d[1], 1.0),
+                ("∂V/∂y", d[2], 1.0),
+                ("2T", d[3], kappa_t),
+            ] {
+                let units = v / (eps * kappa);
+                prop_assert!(
+                    units <= 16.0,
+                    "{what} deviates {v:e} = {units:.1} ε·κ (κ = {kappa:.2e})"
+                );
+                worst = worst.max(units);
+            }
+            Ok(worst)
+        })
+    });
+    worst
+}
+
 #[test]
 fn mass_matrix_and_forces_match_body_jacobians() {
-    let p = model::<f64>();
-    for_all(
-        "body Jacobians vs M, h, ∂V/∂y, 2T, f64 (relative)",
+    check_body_jacobians::<f64>(
+        "body Jacobians vs M, h, ∂V/∂y, 2T, f64 (units of ε·κ)",
+        (),
         64,
-        arb_state(),
-        |(y, yd)| {
-            let (y, yd) = (lift_vec::<f64>(&y), lift_vec::<f64>(&yd));
-            let [dm, dh, dg, dt] = body_jacobian_deviation(&p, &y, &yd);
-            // Entries are sums of ≤ 15 products of rounded parameters and trig values:
-            // a few ε of the largest term. 1e-14 ≈ 45 ε.
-            prop_assert!(dm <= 1e-14, "M deviates {dm:e}");
-            prop_assert!(dh <= 1e-14, "h deviates {dh:e}");
-            prop_assert!(dg <= 1e-14, "∂V/∂y deviates {dg:e}");
-            // ẏᵀMẏ sums 81 terms of either sign; relative to 2T > 0 the cancellation can
-            // cost a factor ~ cond; 1e-12 covers the observed worst case with margin.
-            prop_assert!(dt <= 1e-12, "ẏᵀMẏ vs 2T deviates {dt:e}");
-            Ok(dm.max(dh).max(dg).max(dt))
-        },
     );
 }
 
 #[test]
 fn mass_matrix_and_forces_match_body_jacobians_in_mpfr() {
-    for_all(
-        "body Jacobians vs M, h, ∂V/∂y, 2T, MPFR 256 (relative)",
+    check_body_jacobians::<Mp>(
+        "body Jacobians vs M, h, ∂V/∂y, 2T, MPFR 256 (units of ε·κ)",
+        256,
         16,
-        arb_state(),
-        |(y, yd)| {
-            with_precision(256, || {
-                let p = model::<Mp>();
-                let (y, yd) = (lift_vec::<Mp>(&y), lift_vec::<Mp>(&yd));
-                let d = body_jacobian_deviation(&p, &y, &yd);
-                // 256 bits, ε ≈ 1.7e-77: 1e-70 is 10^6 roundings of margin. The parameters are
-                // the same rounded decimals on both sides, so only arithmetic differs.
-                for (what, v) in ["M", "h", "∂V/∂y", "2T"].iter().zip(d) {
-                    prop_assert!(v <= 1e-70, "{what} deviates {v:e}");
-                }
-                Ok(d.iter().cloned().fold(0.0, f64::max))
-            })
-        },
     );
 }
 

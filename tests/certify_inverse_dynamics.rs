@@ -15,6 +15,7 @@
 mod common;
 
 use common::*;
+use impactless::linalg::{condition1, Lu};
 use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, N};
 use impactless::program::{GaitSpec, PhaseKind};
 use impactless::reference::{with_precision, Mp};
@@ -59,38 +60,73 @@ fn equation_of_motion_residual<S: Real>(model: &Model<S>, st: &State<S>) -> f64 
     amax(&res) / scale
 }
 
+/// The equation-of-motion residual of the walk's τ_n, λ at `states` (phase index, state), in
+/// units of ε·κ_S with κ_S = κ₁(C_c M⁻¹ C_cᵀ) measured at each state (body-Jacobian M and
+/// the own constraint rows, not the crate's). Returns (worst units, worst relative residual,
+/// κ_S range).
+///
+/// Why κ_S: λ_c solves the 3×3 Schur system, whose backward error ~ε is amplified by κ_S
+/// into λ and so into the residual C_cᵀ δλ. M⁻¹ enters through one factorization applied to
+/// both C_cᵀ and the forces, which acts as one consistent backward perturbation of M
+/// (κ(M)-free), and τ through the constant D_c Bᵀ (κ₁ = 12). Measured worst: 0.07 ε κ_S in
+/// f64, 0.03 at 256 bits; a missing or wrong term would show at O(1) (erratum E6).
+fn check_equation_of_motion<S: Real>(
+    plan: &WalkPlan<S>,
+    states: impl Iterator<Item = (usize, State<S>)>,
+) -> (f64, f64, (f64, f64)) {
+    let eps = S::epsilon().to_f64();
+    let (mut units, mut rel, mut kappa) = (0.0f64, 0.0f64, (f64::INFINITY, 0.0f64));
+    for (phase, st) in states {
+        let m = &st.motion;
+        let standing = plan.standing(phase);
+        let mass = mass_matrix_from_bodies(&bodies(&plan.model, &m.y, &m.yd));
+        let (c, _) = foot_constraint(&plan.model, &m.y, &m.yd, standing);
+        let m_inv_ct = Lu::new(mass).unwrap().solve(&c.transpose());
+        let k = condition1(&(c * m_inv_ct)).unwrap().to_f64();
+        let r = equation_of_motion_residual(&plan.model, &st);
+        assert!(
+            r <= eps * k,
+            "{}: residual {r:e} above ε κ_S = {:e}",
+            plan.timeline.phases[phase],
+            eps * k
+        );
+        units = units.max(r / (eps * k));
+        rel = rel.max(r);
+        kappa = (kappa.0.min(k), kappa.1.max(k));
+    }
+    (units, rel, kappa)
+}
+
 #[test]
 fn reaction_eq6_matches_full_equation_of_motion() {
     let (plan, samples) = default_walk();
-    let worst = samples
-        .iter()
-        .map(|s| equation_of_motion_residual(&plan.model, &s.state))
-        .fold(0.0, f64::max);
-    eprintln!("equation of motion with τ_n, λ (f64), relative residual: {worst:.3e}");
-    // τ, λ come from 6×6 and 3×3 solves and M⁻¹ (κ₂(M) ≤ 5.6e3 on the walk): the residual
-    // is bounded by ~κ ε ≈ 1e-12 of the largest term (m g ≈ 303 N) and is in practice a few
-    // tens of ε; 1e-13 sits between.
-    assert!(worst <= 1e-13, "relative residual {worst:e}");
+    let states = samples.iter().map(|s| (s.phase, s.state.clone()));
+    let (units, rel, k) = check_equation_of_motion(plan, states);
+    eprintln!(
+        "equation of motion with τ_n, λ (f64, every sample): relative residual {rel:.3e} = {units:.3} ε κ_S, κ_S {:.1}…{:.1}",
+        k.0, k.1
+    );
 }
 
 #[test]
 fn reaction_eq6_matches_full_equation_of_motion_in_mpfr() {
-    let gait = GaitSpec::default();
-    let worst = with_precision(256, || {
-        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
-        let mut worst = 0.0f64;
-        for (i, phase) in plan.timeline.phases.iter().enumerate() {
-            for k in 0..=8 {
-                let t = Mp::from_rational(&(&phase.duration * Rational::from((k, 8))));
-                let st = plan.state(i, &t).unwrap();
-                worst = worst.max(equation_of_motion_residual(&plan.model, &st));
-            }
-        }
-        worst
+    let (units, rel, k) = with_precision(256, || {
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        // 9 instants per phase, both ends included.
+        let states = (0..plan.timeline.phases.len()).flat_map(|i| {
+            let plan = &plan;
+            (0..=8).map(move |k| {
+                let d = &plan.timeline.phases[i].duration;
+                let t = Mp::from_rational(&Rational::from(d * Rational::from((k, 8))));
+                (i, plan.state(i, &t).unwrap())
+            })
+        });
+        check_equation_of_motion(&plan, states)
     });
-    eprintln!("equation of motion with τ_n, λ (MPFR 256), relative residual: {worst:.3e}");
-    // ε = 2^-255 ≈ 1.7e-77; the same solves as in f64 (a few hundred ε) plus 10^4 margin.
-    assert!(worst <= 1e-70, "relative residual {worst:e}");
+    eprintln!(
+        "equation of motion with τ_n, λ (MPFR 256, 9 instants per phase): relative residual {rel:.3e} = {units:.3} ε κ_S, κ_S {:.1}…{:.1}",
+        k.0, k.1
+    );
 }
 
 /// Solves the constrained forward dynamics
