@@ -14,6 +14,7 @@
 
 mod common;
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use common::*;
 use impactless::linalg::{condition1, Lu};
 use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, N};
@@ -77,12 +78,7 @@ fn check_equation_of_motion<S: Real>(
     let eps = S::epsilon().to_f64();
     let (mut units, mut rel, mut kappa) = (0.0f64, 0.0f64, (f64::INFINITY, 0.0f64));
     for (phase, st) in states {
-        let m = &st.motion;
-        let standing = plan.standing(phase);
-        let mass = mass_matrix_from_bodies(&bodies(&plan.model, &m.y, &m.yd));
-        let (c, _) = foot_constraint(&plan.model, &m.y, &m.yd, standing);
-        let m_inv_ct = Lu::new(mass).unwrap().solve(&c.transpose());
-        let k = condition1(&(c * m_inv_ct)).unwrap().to_f64();
+        let k = schur_condition(plan, phase, &st);
         let r = equation_of_motion_residual(&plan.model, &st);
         assert!(
             r <= eps * k,
@@ -130,12 +126,13 @@ fn reaction_eq6_matches_full_equation_of_motion_in_mpfr() {
 }
 
 /// Solves the constrained forward dynamics
-/// [[M, −C_1ᵀ, …], [C_1, 0, …], …] [ÿ; λ_1; …] = [f; −c_10; …] (dense LU, f64).
+/// [[M, −C_1ᵀ, …], [C_1, 0, …], …] [ÿ; λ_1; …] = [f; −c_10; …] (dense LU, f64), and
+/// returns the saddle-point matrix's κ₁ = ‖A‖₁ ‖A⁻¹‖₁ with the solution.
 fn forward_dynamics(
     mass: &SMatrix<f64, N, N>,
     force: &Coords<f64>,
     constraints: &[(SMatrix<f64, 3, N>, Vector3<f64>)],
-) -> (Coords<f64>, Vec<Vector3<f64>>) {
+) -> (Coords<f64>, Vec<Vector3<f64>>, f64) {
     let n = N + 3 * constraints.len();
     let mut a = DMatrix::<f64>::zeros(n, n);
     let mut b = DVector::<f64>::zeros(n);
@@ -147,12 +144,19 @@ fn forward_dynamics(
         a.view_mut((r, 0), (3, N)).copy_from(c);
         b.rows_mut(r, 3).copy_from(&(-c0));
     }
-    let x = a.lu().solve(&b).expect("saddle-point matrix is regular");
+    let norm1 = |m: &DMatrix<f64>| {
+        (0..m.ncols())
+            .map(|j| m.column(j).iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let lu = a.clone().lu();
+    let kappa = norm1(&a) * norm1(&lu.try_inverse().expect("saddle-point matrix is regular"));
+    let x = lu.solve(&b).expect("saddle-point matrix is regular");
     let ydd = Coords::<f64>::from_fn(|i, _| x[i]);
     let lambdas = (0..constraints.len())
         .map(|j| Vector3::new(x[N + 3 * j], x[N + 3 * j + 1], x[N + 3 * j + 2]))
         .collect();
-    (ydd, lambdas)
+    (ydd, lambdas, kappa)
 }
 
 #[test]
@@ -164,6 +168,8 @@ fn inverse_then_forward_dynamics_round_trip() {
         s.state.reactions[0].amax().max(s.state.reactions[1].amax())
     });
     let (mut wa, mut wl, mut wb) = (0.0f64, 0.0f64, 0.0f64);
+    let mut kappa = (f64::INFINITY, 0.0f64);
+    let mut seen = |k: f64| kappa = (kappa.0.min(k), kappa.1.max(k));
     for s in samples {
         let st = &s.state;
         let m = &st.motion;
@@ -177,31 +183,38 @@ fn inverse_then_forward_dynamics_round_trip() {
             // Both feet fixed: the managed leg's reaction is an unknown too, and must come
             // out as the force program λ_bn that τ_n was designed for.
             let cb = foot_constraint(&plan.model, &m.y, &m.yd, other);
-            let (ydd, lam) = forward_dynamics(&mass, &force, &[cc, cb]);
+            let (ydd, lam, k) = forward_dynamics(&mass, &force, &[cc, cb]);
+            seen(k);
             wl = wl.max((lam[1] - st.reactions[other.index()]).amax());
             // Variant: λ_bn applied as a known force on the managed foot, only the standing
             // foot constrained: the managed ankle must then stay put (C_b ÿ + c_b0 = 0).
             let f2 = force + cb.0.transpose() * st.reactions[other.index()];
-            let (ydd2, lam2) = forward_dynamics(&mass, &f2, &[cc]);
+            let (ydd2, lam2, k2) = forward_dynamics(&mass, &f2, &[cc]);
+            seen(k2);
             wa = wa.max((ydd2 - m.ydd).amax());
             wl = wl.max((lam2[0] - st.reactions[standing.index()]).amax());
             wb = wb.max((cb.0 * ydd2 + cb.1).amax());
             (ydd, lam)
         } else {
-            forward_dynamics(&mass, &force, &[cc])
+            let (ydd, lam, k) = forward_dynamics(&mass, &force, &[cc]);
+            seen(k);
+            (ydd, lam)
         };
         wa = wa.max((ydd - m.ydd).amax());
         wl = wl.max((lam[0] - st.reactions[standing.index()]).amax());
     }
+    let tol = f64::EPSILON * kappa.1;
     eprintln!(
-        "round trip: |ÿ − ÿ_n| ≤ {wa:.3e} (peak {a_peak:.3}), |λ − λ_walk| ≤ {wl:.3e} N (peak {l_peak:.3}), managed ankle acceleration {wb:.3e}"
+        "round trip: |ÿ − ÿ_n| ≤ {:.3e}, |λ − λ_walk| ≤ {:.3e}, managed ankle acceleration {:.3e} of the peaks ({a_peak:.3}, {l_peak:.3}); saddle-point κ₁ {:.3e}…{:.3e}, ε κ₁ = {tol:.3e}",
+        wa / a_peak, wl / l_peak, wb / a_peak, kappa.0, kappa.1
     );
-    // The saddle-point matrices have κ₂ ≤ 6e3 on the walk (measured: 5.6e3 SS, 2.2e2 DS):
-    // κ ε ≈ 1.3e-12; 1e-10 of the peaks leaves ~100× margin and is far below any
-    // modelling error.
-    assert!(wa <= 1e-10 * a_peak, "ÿ deviates {wa:e}");
-    assert!(wl <= 1e-10 * l_peak, "λ deviates {wl:e}");
-    assert!(wb <= 1e-10 * a_peak, "managed ankle accelerates {wb:e}");
+    // Two independent solves of one well-posed problem (ours by Eqs. 9, 6; nalgebra's dense LU
+    // of the saddle-point system): each forward error is ≲ ε κ₁ of the peaks, κ₁ the largest
+    // saddle-point condition number measured above (the crate's own solves are better
+    // conditioned: κ₁(C_c M⁻¹ C_cᵀ) ≤ 850). Measured: ≤ 6e-3 ε κ₁ (κ₁ ≤ 7.2e3).
+    assert!(wa <= tol * a_peak, "ÿ deviates {wa:e}");
+    assert!(wl <= tol * l_peak, "λ deviates {wl:e}");
+    assert!(wb <= tol * a_peak, "managed ankle accelerates {wb:e}");
 }
 
 #[test]
@@ -226,19 +239,35 @@ fn static_equilibrium_at_start() {
         "t = 0: F_Ly = {} N (m g = {mg}), F_Lx = {:e}, λ_R = {r:?}, τ_R3 = {tau_r3} (m3 g c3 = {m3gc3})",
         l[1], l[0]
     );
-    // λ from the 3×3 Schur complement C_c M⁻¹ C_cᵀ (κ₂ ≤ 8e2 on the walk) after M⁻¹
-    // (κ₂ ≤ 5.6e3): κ ε ≈ 1e-12 relative.
-    assert!((l[1] - mg).abs() <= 1e-12 * mg, "F_Ly = {}", l[1]);
-    assert!(l[0].abs() <= 1e-12 * mg, "F_Lx = {}", l[0]);
+    // λ from the 3×3 Schur complement C_c M⁻¹ C_cᵀ, its κ₁ measured here at t = 0: the
+    // solve's ε backward error amplified by κ₁ (see `check_equation_of_motion`), relative to
+    // m g. Measured: F_Ly off by ≈ 5e-13 N = 1.7e-15 relative, ~1e-2 ε κ_S.
+    let kappa_s = schur_condition(plan, 0, st);
+    let tol = f64::EPSILON * kappa_s;
+    eprintln!("κ₁(C_c M⁻¹ C_cᵀ) at t = 0: {kappa_s:.1}, ε κ₁ = {tol:.3e}");
+    assert_relative_eq!(l[1], mg, epsilon = 0.0, max_relative = tol);
+    assert_abs_diff_eq!(l[0], 0.0, epsilon = tol * mg);
     // The swing leg carries no reaction by construction: exact zeros.
     assert_eq!(r, Vector3::zeros());
     // τ_R3 holds the flat R foot (CoM c3 ahead of the ankle) against gravity: 6×6 solve of
-    // Eq. (9) with a constant D_c Bᵀ, ~1e-13 relative.
-    assert!((tau_r3 - m3gc3).abs() <= 1e-12 * m3gc3, "τ_R3 = {tau_r3}");
+    // Eq. (9) with the constant D_c Bᵀ (κ₁ = 12) of a right-hand side D_c h that cancels
+    // O(m g l) ≈ 100 N m terms down to 0.245 N m: up to ~1e3 ε κ₁ ≈ 3e-12 relative; measured
+    // an exact match in f64 (both print 0.24525000000000002).
+    assert_relative_eq!(tau_r3, m3gc3, epsilon = 0.0, max_relative = 1e-12);
     // The quoted m g = 303.129 N is 2(m1 + m2 + m3) + m_T = 30.9 kg times g: five roundings
-    // of O(30) numbers, 1e-13 relative.
+    // of O(30) numbers, within 8 ε relative.
     let m_total = 2.0 * (p.m1 + p.m2 + p.m3) + p.m_t;
-    assert!((m_total * p.g - mg).abs() <= 1e-13 * mg);
+    assert_relative_eq!(m_total * p.g, mg, max_relative = 8.0 * f64::EPSILON);
+}
+
+/// κ₁(C_c M⁻¹ C_cᵀ) of the standing leg in phase `phase` at `st` (body-Jacobian M, own
+/// constraint rows).
+fn schur_condition<S: Real>(plan: &WalkPlan<S>, phase: usize, st: &State<S>) -> f64 {
+    let m = &st.motion;
+    let mass = mass_matrix_from_bodies(&bodies(&plan.model, &m.y, &m.yd));
+    let (c, _) = foot_constraint(&plan.model, &m.y, &m.yd, plan.standing(phase));
+    let m_inv_ct = Lu::new(mass).unwrap().solve(&c.transpose());
+    condition1(&(c * m_inv_ct)).unwrap().to_f64()
 }
 
 #[test]
@@ -271,9 +300,15 @@ fn managed_leg_reaction_vanishes_at_liftoff() {
     let count = transfers.len();
     assert_eq!(count, 5);
     eprintln!("landing leg reaction at touchdown: {landing:.3e} N (peak {l_peak:.3} N)");
-    // λ_c(0) from Eq. (6) with λ_b = λ_b0: cancellation of O(m g) terms through M⁻¹ and the
-    // Schur complement (κ₂ ≤ 5.6e3, 8e2): κ ε ≈ 1e-12 of the peak reaction.
-    assert!(landing <= 1e-12 * l_peak, "landing reaction {landing:e}");
+    // λ_c(0) from Eq. (6) with λ_b = λ_b0: O(m g) terms cancel through the Schur complement,
+    // whose κ₁ is measured at each touchdown: ε κ₁ of the peak reaction (measured ~2e-2 of it).
+    let kappa = (0..plan.timeline.phases.len())
+        .filter(|i| plan.timeline.phases[*i].kind == PhaseKind::Double)
+        .map(|i| schur_condition(plan, i, &plan.state(i, &0.0).unwrap()))
+        .fold(0.0, f64::max);
+    let tol = f64::EPSILON * kappa * l_peak;
+    eprintln!("touchdown κ₁(C_c M⁻¹ C_cᵀ) ≤ {kappa:.1}: tolerance {tol:.3e} N");
+    assert!(landing <= tol, "landing reaction {landing:e}");
 }
 
 // ---------------------------------------------------------------------------------------
