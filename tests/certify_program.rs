@@ -12,7 +12,9 @@
 
 mod common;
 
+use approx::assert_abs_diff_eq;
 use common::*;
+use impactless::linalg::condition1;
 use impactless::model::{Coords, Leg, Model, ModelSpec, N};
 use impactless::program::{
     constraint_jacobian, constraint_residual, nominal_motion, program_targets, velocity_products,
@@ -104,6 +106,10 @@ fn constraints_vanish_along_default_walk() {
     let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
     // φ, φ̇, φ̈ from the ankle kinematics of tests/common and the program targets.
     let worst = program_residuals(plan, samples);
+    let kappa_c = samples
+        .iter()
+        .map(|s| condition1(&s.state.motion.c).unwrap())
+        .fold(0.0, f64::max);
     eprintln!(
         "along the walk: |φ| ≤ {:.3e} m, |φ̇| ≤ {:.3e} m/s, |φ̈| ≤ {:.3e} m/s², |Cẏ + ∂φ/∂t| ≤ {:.3e} (peaks |ẏ| {v_peak:.3}, |ÿ| {a_peak:.3})",
         worst[0], worst[1], worst[2], worst[3]
@@ -111,12 +117,21 @@ fn constraints_vanish_along_default_walk() {
     // y_n is closed-form IK in f64 with acos arguments ≤ 0.88 (no ill-conditioning): the
     // ankle position is reproduced to a few ulps of the 1.6 m coordinates.
     assert!(worst[0] <= 1e-14, "φ = {:e}", worst[0]);
-    // ẏ_n solves C ẏ = −∂φ/∂t with κ₂(C) ≤ 14 on the walk: a few ulps of the peak rate.
-    assert!(worst[1] <= 1e-13 * v_peak, "φ̇ = {:e}", worst[1]);
-    assert!(worst[3] <= 1e-13 * v_peak, "Cẏ + ∂φ/∂t = {:e}", worst[3]);
+    // ẏ_n solves C ẏ = −∂φ/∂t: its error is ≤ ~ε κ₁(C) of the peak rate, κ₁(C) measured
+    // along the walk (40), and ‖C‖₁ ≤ 2 maps it into φ̇. Measured: 7e-3 ε κ₁(C) (the residual
+    // of a backward-stable solve hardly feels κ).
+    let tol = f64::EPSILON * kappa_c;
+    eprintln!(
+        "κ₁(C) ≤ {kappa_c:.1}; in units of ε κ₁(C) of the peaks: φ̇ {:.3}, Cẏ + ∂φ/∂t {:.3}, φ̈ {:.3}",
+        worst[1] / (tol * v_peak),
+        worst[3] / (tol * v_peak),
+        worst[2] / (tol * a_peak)
+    );
+    assert!(worst[1] <= tol * v_peak, "φ̇ = {:e}", worst[1]);
+    assert!(worst[3] <= tol * v_peak, "Cẏ + ∂φ/∂t = {:e}", worst[3]);
     // ÿ_n from C ÿ = −c0: the same conditioning, relative to the peak acceleration. φ̈ is
     // built here from the own ankle kinematics, so a c0 missing a term would show at O(1).
-    assert!(worst[2] <= 1e-13 * a_peak, "φ̈ = {:e}", worst[2]);
+    assert!(worst[2] <= tol * a_peak, "φ̈ = {:e}", worst[2]);
 }
 
 /// y_n(t*) of program `prog` in the scalar type.
@@ -175,18 +190,22 @@ fn nominal_acceleration_matches_high_precision_differences() {
                     (n64.ydd - mp_f64(&nm.ydd)).amax() / sa,
                 ];
                 let d64 = d64.iter().cloned().fold(0.0, f64::max);
-                // f64: IK and two 9×9 solves with κ₂(C) ≤ 14: ~100 ε is 2e-14.
+                // f64: closed-form IK (a few ε) and two chained 9×9 solves with C (ẏ, then ÿ
+                // through c0(ẏ)), each forward error ≤ ~ε κ₁(C), κ₁(C) measured at the instant:
+                // 2 ε κ₁(C). Measured worst 0.25 ε κ₁(C) (κ₁(C) 33…40).
+                let k64 = condition1(&n64.c).unwrap();
+                let tol = 2.0 * f64::EPSILON * k64;
+                w64 = w64.max(d64 / (f64::EPSILON * k64));
                 assert!(
-                    d64 <= 2e-14,
-                    "{phase} t* = {tq}: f64 nominal deviates {d64:e}"
+                    d64 <= tol,
+                    "{phase} t* = {tq}: f64 nominal deviates {d64:e} (2 ε κ₁(C) = {tol:e})"
                 );
-                w64 = w64.max(d64);
             }
         }
         (wv, wa, w64)
     });
     eprintln!(
-        "finite differences (MPFR 256, h = 1e-20): ẏ_n {worst_v:.3e}, ÿ_n {worst_a:.3e} relative; f64 vs MPFR nominal {worst_64:.3e}"
+        "finite differences (MPFR 256, h = 1e-20): ẏ_n {worst_v:.3e}, ÿ_n {worst_a:.3e} relative; f64 vs MPFR nominal {worst_64:.3} ε κ₁(C)"
     );
 }
 
@@ -249,15 +268,26 @@ fn first_step_meets_six_boundary_conditions() {
                 [x_stop + s0.clone(), zero.clone(), zero.clone()],
             ),
         ];
-        for (k, (got, want)) in checks.iter().enumerate() {
+        // Polynomials of exact inputs at 256 bits: a few roundings of O(1) values (≤ 2 m,
+        // 1 m/s, 10 m/s²), so 16 ε absolute. A wrong coefficient is off by O(1).
+        let tol = Mp::epsilon() * Mp::from_int(16);
+        let mut worst = Mp::from_int(0);
+        for (got, want) in &checks {
             for d in 0..3 {
-                // Polynomials of exact inputs at 256 bits: a few roundings of ~1e-77.
-                let err = (got[d].clone() - want[d].clone()).abs().to_f64();
-                assert!(err < 1e-70, "condition {k}, derivative {d}: off by {err:e}");
+                assert_abs_diff_eq!(got[d], want[d], epsilon = tol.clone());
+                let e = (got[d].clone() - want[d].clone()).abs();
+                if e > worst {
+                    worst = e;
+                }
             }
         }
+        eprintln!(
+            "first/stop step boundary conditions: off by ≤ {} ε",
+            (worst / Mp::epsilon()).to_f64()
+        );
         // And the steady phase continues at v0 with zero acceleration.
         let steady = hip(1, &zero);
-        assert!((steady[1].clone() - v0).abs().to_f64() < 1e-70 && steady[2].0.is_zero());
+        assert_abs_diff_eq!(steady[1], v0, epsilon = tol);
+        assert!(steady[2].0.is_zero());
     });
 }
