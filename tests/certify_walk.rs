@@ -17,8 +17,12 @@
 
 mod common;
 
+use approx::assert_abs_diff_eq;
 use common::*;
-use impactless::walk::Sample;
+use impactless::linalg::{condition1, Lu};
+use impactless::model::mass_matrix;
+use impactless::program::leg_rows;
+use impactless::walk::{Sample, WalkPlan};
 use rug::Rational;
 
 #[test]
@@ -64,7 +68,7 @@ fn walk_has_default_timeline_and_rows() {
 
 #[test]
 fn torques_reactions_accelerations_continuous_at_every_switch() {
-    let (_, samples) = default_walk();
+    let (plan, samples) = default_walk();
     let jumps = switch_jumps(samples);
     assert_eq!(jumps.switches, 10);
     assert!(
@@ -74,14 +78,35 @@ fn torques_reactions_accelerations_continuous_at_every_switch() {
     );
     // Issue 2 "Done when": jumps below 1e-9 of each quantity's peak. Both limits are the
     // same smooth functions evaluated at the same instant from two phase formulas, so
-    // the jump is rounding (κ ε ~ 1e-12) unless a program is not C² at the switch.
+    // the jump is rounding unless a program is not C² at the switch.
     // An identically zero quantity (ÿ_H, θ̈_T, θ̈_i3) must stay exactly zero.
     let bad = jumps.violations(1e-9);
     assert!(bad.is_empty(), "{}", bad.join("; "));
+    // The rounding itself: ε κ₁ of the worst-conditioned solve (C_c M⁻¹ C_cᵀ, κ₁ measured
+    // at the switch rows), the contract's 1e-9 being far above it. Measured ~0.1 ε κ₁.
+    let kappa = samples
+        .windows(2)
+        .filter(|w| w[0].phase != w[1].phase)
+        .flat_map(|w| [schur_condition(plan, &w[0]), schur_condition(plan, &w[1])])
+        .fold(0.0, f64::max);
+    let tol = f64::EPSILON * kappa;
     eprintln!(
-        "largest jump at the 10 switches, relative to the quantity's peak: {:.3e}",
-        jumps.max_relative()
+        "largest jump at the 10 switches, relative to the quantity's peak: {:.3e} = {:.3} ε κ₁ (κ₁ ≤ {kappa:.1})",
+        jumps.max_relative(),
+        jumps.max_relative() / tol
     );
+    let bad = jumps.violations(tol);
+    assert!(bad.is_empty(), "{}", bad.join("; "));
+}
+
+/// κ₁(C_c M⁻¹ C_cᵀ) of the standing leg at a sample (the crate's M and C: a measurement of
+/// the conditioning, not a check of them).
+fn schur_condition(plan: &WalkPlan<f64>, s: &Sample<f64>) -> f64 {
+    let m = &s.state.motion;
+    let c = leg_rows(&m.c, plan.standing(s.phase));
+    let mass = mass_matrix(&plan.model, &m.y);
+    let x = Lu::new(mass).unwrap().solve(&c.transpose());
+    condition1(&(c * x)).unwrap()
 }
 
 #[test]
@@ -90,10 +115,21 @@ fn linear_and_angular_momentum_balance_along_walk() {
     let (wl, wa) = momentum_residual(plan, samples);
     eprintln!("momentum balance along the walk (relative): linear {wl:.3e}, angular {wa:.3e}");
     // The internal joint torques cancel exactly in the sums; what is left is the rounding of
-    // τ, λ, ÿ (solves with κ₂ ≤ 6e3 ⇒ ≲ 1e-12) and of the sums themselves, relative to the
-    // sum of the magnitudes of the terms (~300 N, ~500 N m).
-    assert!(wl <= 1e-12, "linear momentum balance {wl:e}");
-    assert!(wa <= 1e-12, "angular momentum balance {wa:e}");
+    // τ, λ, ÿ and of the sums themselves, relative to the sum of the magnitudes of the terms
+    // (~300 N, ~500 N m). λ comes from the Schur system C_c M⁻¹ C_cᵀ, whose κ₁ (measured
+    // here along the walk) amplifies its ε backward error: ε κ₁ of the terms.
+    let kappa = samples
+        .iter()
+        .map(|s| schur_condition(plan, s))
+        .fold(0.0, f64::max);
+    let tol = f64::EPSILON * kappa;
+    eprintln!(
+        "κ₁(C_c M⁻¹ C_cᵀ) ≤ {kappa:.1}: linear {:.3} ε κ₁, angular {:.3} ε κ₁",
+        wl / tol,
+        wa / tol
+    );
+    assert!(wl <= tol, "linear momentum balance {wl:e}");
+    assert!(wa <= tol, "angular momentum balance {wa:e}");
 }
 
 #[test]
@@ -103,10 +139,7 @@ fn work_energy_balance_per_phase() {
         .iter()
         .map(|(x, w)| 0.5 * w * (0.5 * (x + 1.0)).powi(94))
         .sum();
-    assert!(
-        (mono - 1.0 / 95.0).abs() <= 1e-15,
-        "Gauss–Legendre rule: {mono}"
-    );
+    assert_abs_diff_eq!(mono, 1.0 / 95.0, epsilon = 1e-15);
     // The integrand is analytic within a phase but the inverse kinematics (sqrt, acos) has
     // complex branch points near the real t axis: measured, 24 nodes leave 3e-8 J in SS1,
     // 32 nodes 7e-12 J; 48 nodes are converged to rounding (64 nodes change nothing).
@@ -168,7 +201,7 @@ fn walk_ends_at_rest_with_last_swing_foot_down_and_unloaded() {
     );
     // Down on the ground at its new footprint: IK rounding of ~1 m coordinates.
     assert!(a.y.abs() <= 1e-14, "last swing ankle height {}", a.y);
-    assert!((a.x - (prog.ankles[swing.index()] + 0.5)).abs() <= 1e-14);
+    assert_abs_diff_eq!(a.x, prog.ankles[swing.index()] + 0.5, epsilon = 1e-14);
     // The hip has travelled 1.4 m (spec §2.6).
-    assert!((st.motion.y[XH] - 1.4).abs() <= 1e-14);
+    assert_abs_diff_eq!(st.motion.y[XH], 1.4, epsilon = 1e-14);
 }
