@@ -18,6 +18,8 @@
 //!   `linalg::condition1`: ‖x̂ − x‖₁/‖x‖₁ ≤ κ₁ (γ_{3N} g + γ_N) / (1 − κ₁ γ_{3N} g), g the
 //!   measured growth. This is the c·ε·κ tolerance, with c = 3N g + N to first order.
 //!
+//! * pivoting: P is a permutation and every multiplier |l_ij| ≤ 1 (exactly, no tolerance).
+//!
 //! Each check returns measured/bound, so ≤ 1 is the assertion and the printed maxima show the
 //! margin. A factorization whose L is wrong by 100× the bound is rejected by the same check
 //! (`reconstruction_check_rejects_a_wrong_factor`).
@@ -127,6 +129,20 @@ fn measure<S: Real, const N: usize>(d: &Draw<N>) -> Measure {
     let a = matrix::<S, N>(d);
     let lu = Lu::new(a.clone()).expect("σ_min > 0: regular");
     let (l, u) = (lu.lower(), lu.upper());
+    // Partial pivoting: P is a permutation and every multiplier |l_ij| ≤ 1 (the pivot is the
+    // column's largest entry), which is what keeps the growth small; without pivoting the
+    // bounds below would still hold but with a growth that can be arbitrarily large.
+    let mut p = lu.permutation();
+    p.sort_unstable();
+    assert_eq!(
+        p,
+        std::array::from_fn::<usize, N, _>(|i| i),
+        "not a permutation"
+    );
+    assert!(
+        l.iter().all(|v| v.abs() <= S::one()),
+        "multiplier above 1: {l:?}"
+    );
     let norm_a = norm1(&a).to_f64();
     let lu_abs = norm1(&(abs(&l) * abs(&u))).to_f64();
     let growth = lu_abs / norm_a;
