@@ -209,34 +209,50 @@ fn nominal_acceleration_matches_high_precision_differences() {
     );
 }
 
+/// The swing ankle's position, velocity and acceleration at every lift-off and touchdown of
+/// the default walk in the scalar `S` (run in `ctx`), in units of ε times the scale: 1 m for
+/// positions, the f64 walk's peak |ẏ|, |ÿ| (floor 1) for the rates.
+///
+/// The program's end values are exact zeros; what is left is the rounding of the IK and of
+/// J_v ẏ, J_v ÿ + J̇ẏ (entries ≤ 0.35 times the peak rates): a few ε of the scales. Measured
+/// ≤ 1 ε in f64 and at 256 bits; 16 ε. A program that is not at rest is off by O(1).
+fn check_swing_ankle_ends<S: Real>(ctx: S::Context) -> [f64; 3] {
+    let gait = GaitSpec::default();
+    let (_, samples) = default_walk();
+    let v_peak = peak(samples, |s| s.state.motion.yd.amax()).max(1.0);
+    let a_peak = peak(samples, |s| s.state.motion.ydd.amax()).max(1.0);
+    S::in_context(ctx, || {
+        let plan = WalkPlan::<S>::new(&ModelSpec::default(), &gait).unwrap();
+        let w = swing_ankle_ends(&plan, &gait).unwrap();
+        let eps = S::epsilon().to_f64();
+        let units = [w[0] / eps, w[1] / (eps * v_peak), w[2] / (eps * a_peak)];
+        for (what, u) in ["position", "velocity", "acceleration"].iter().zip(units) {
+            assert!(
+                u <= 16.0,
+                "{} bits: swing ankle {what} {u:.1} ε of its scale",
+                S::bits()
+            );
+        }
+        units
+    })
+}
+
 #[test]
 fn swing_ankle_at_rest_at_liftoff_and_touchdown() {
-    let gait = GaitSpec::default();
-    let (plan, samples) = default_walk();
-    let w = swing_ankle_ends(plan, &gait).unwrap();
-    let v_peak = peak(samples, |s| s.state.motion.yd.amax());
-    let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
+    let w = check_swing_ankle_ends::<f64>(());
     eprintln!(
-        "swing ankle at lift-off/touchdown, f64: position {:.3e} m, velocity {:.3e} m/s, acceleration {:.3e} m/s²",
+        "swing ankle at lift-off/touchdown, f64 (units of ε·scale): position {:.3}, velocity {:.3}, acceleration {:.3}",
         w[0], w[1], w[2]
     );
-    // The program's end values are exact zeros; what is left is the rounding of J_v ẏ and
-    // J_v ÿ + J̇ẏ (entries ≤ 0.35 times the peak rates): a few ulps of the peaks.
-    assert!(w[0] <= 1e-14, "position {:e}", w[0]);
-    assert!(w[1] <= 1e-14 * v_peak.max(1.0), "velocity {:e}", w[1]);
-    assert!(w[2] <= 1e-14 * a_peak.max(1.0), "acceleration {:e}", w[2]);
-    let wm = with_precision(256, || {
-        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
-        swing_ankle_ends(&plan, &gait).unwrap()
-    });
+}
+
+#[test]
+fn swing_ankle_at_rest_at_liftoff_and_touchdown_in_mpfr() {
+    let w = check_swing_ankle_ends::<Mp>(256);
     eprintln!(
-        "swing ankle at lift-off/touchdown, MPFR 256: position {:.3e}, velocity {:.3e}, acceleration {:.3e}",
-        wm[0], wm[1], wm[2]
+        "swing ankle at lift-off/touchdown, MPFR 256 (units of ε·scale): position {:.3}, velocity {:.3}, acceleration {:.3}",
+        w[0], w[1], w[2]
     );
-    // In 256-bit arithmetic the zeros are exact up to roundoff ~1e-77 of O(10) quantities.
-    for v in wm {
-        assert!(v <= 1e-70, "MPFR swing end {v:e}");
-    }
 }
 
 /// Sec. 4's first step (erratum E11): x_H(0) = ẋ_H(0) = ẍ_H(0) = 0 and x_H(T0) = s0,
