@@ -258,14 +258,14 @@ fn constraint_property(w: &Walk) -> Result<Vec<Measure>, String> {
         // the ≤ 2 m coordinates (certify_program's bound).
         measure("|φ| (m)", phi, 1e-14),
         // φ̇ and Cẏ + ∂φ/∂t are the residual of the LU solve C ẏ = −∂φ/∂t (partial pivoting,
-        // ‖C‖ ≤ 2): backward stable, ~γ₉ ‖C‖ |ẏ|, independent of κ(C) (measured 2e-16·peak
-        // for κ₁(C) from 24 to 113); certify_program's 1e-13 of the peak rate.
-        measure("|φ̇| / peak|ẏ|", phid / w.v_peak, 1e-13),
-        measure("|Cẏ + ∂φ/∂t| / peak|ẏ|", cyd / w.v_peak, 1e-13),
+        // ‖C‖ ≤ 2): backward stable, ~γ₉ ‖C‖ |ẏ|, hardly feeling κ(C) (measured 1.8e-16·peak
+        // for κ₁(C) from 24 to 113); bounded by the forward error ε κ₁(C) of the draw, as
+        // certify_program bounds it for the default walk.
+        measure("|φ̇| / peak|ẏ|", phid / w.v_peak, w.kappa("C") * EPS),
+        measure("|Cẏ + ∂φ/∂t| / peak|ẏ|", cyd / w.v_peak, w.kappa("C") * EPS),
         // φ̈ is the residual of C ÿ = −c0 with c0 rebuilt here from the same ẏ: the same
-        // backward-error bound relative to the peak acceleration; a missing term of c0
-        // would show at O(1).
-        measure("|φ̈| / peak|ÿ|", phidd / w.a_peak, 1e-13),
+        // bound relative to the peak acceleration; a missing term of c0 would show at O(1).
+        measure("|φ̈| / peak|ÿ|", phidd / w.a_peak, w.kappa("C") * EPS),
     ])
 }
 
@@ -274,7 +274,8 @@ fn momentum_property(w: &Walk) -> Result<Vec<Measure>, String> {
     let (linear, angular) = momentum_residual(&w.plan, &w.samples);
     // The joint torques cancel in the sums; what is left is the forward error of λ_c, which
     // goes through M⁻¹ (≤ κ₁(M) ε relative; τ through the constant D_c Bᵀ, κ₁ = 12). For
-    // the default walk κ₁(M) = 7.0e3, κ₁(M) ε ≈ 1.6e-12, the order of certify_walk's 1e-12.
+    // the default walk κ₁(M) = 7.0e3, κ₁(M) ε ≈ 1.6e-12 (certify_walk bounds the default walk
+    // tighter, by ε κ₁(C_c M⁻¹ C_cᵀ) ≈ 1.9e-13, measured there).
     let tol = w.kappa("M") * EPS;
     Ok(vec![
         measure("linear momentum (relative)", linear, tol),
@@ -361,20 +362,21 @@ fn continuity_property(w: &Walk) -> Result<Vec<Measure>, String> {
 fn swing_property(w: &Walk) -> Result<Vec<Measure>, String> {
     let [pos, vel, acc] = swing_ankle_ends(&w.plan, &w.gait).map_err(|e| e.to_string())?;
     Ok(vec![
-        // The footprint is reached by the IK to a few ulps of the ≤ 2 m coordinates.
-        measure("swing ankle position error (m)", pos, 1e-14),
+        // The footprint is reached by the IK to a few ulps of the ≤ 2 m coordinates
+        // (measured 2 ε); 16 ε as in certify_program.
+        measure("swing ankle position error (m)", pos, 16.0 * EPS),
         // The program's end rates are exact zeros, so J_v ẏ and J_v ÿ + J̇ẏ are residuals of
         // the solves for ẏ, ÿ (backward stable, κ-free): a few ulps of the peaks
-        // (certify_program's 1e-14, with a floor of 1 m/s, 1 m/s²).
+        // (certify_program's 16 ε, with a floor of 1 m/s, 1 m/s²; measured ≤ 0.2 ε).
         measure(
             "swing ankle |velocity| / peak|ẏ|",
             vel / w.v_peak.max(1.0),
-            1e-14,
+            16.0 * EPS,
         ),
         measure(
             "swing ankle |acceleration| / peak|ÿ|",
             acc / w.a_peak.max(1.0),
-            1e-14,
+            16.0 * EPS,
         ),
     ])
 }
@@ -405,7 +407,8 @@ fn support_property(w: &Walk) -> Result<Vec<Measure>, String> {
             0.0,
         ),
         // λ_c(0) of Eq. (6) is a cancellation of O(m g) terms through M⁻¹ and the Schur
-        // complement: κ₁(M) ε of the peak reaction (the default walk's 1e-12 bound).
+        // complement: κ₁(M) ε of the peak reaction (certify_inverse_dynamics bounds the
+        // default walk by ε κ₁(C_c M⁻¹ C_cᵀ) measured at its touchdowns).
         measure(
             "landing leg |λ_c(0)| / peak|λ|",
             max(|t| t.landing_at_touchdown) / w.l_peak,
