@@ -61,7 +61,7 @@ fn perturbed(text: &str, name: &str, factor: Rational) -> String {
     let tol = TOL.parse::<Decimal>().unwrap().rational().clone();
     let delta = factor * tol * &peak;
     let mut fields: Vec<String> = lines[row].split(',').map(String::from).collect();
-    let moved = Rational::from(value(&lines[row]).rational() + delta);
+    let moved: Rational = value(&lines[row]).rational() + delta;
     fields[col] = Decimal::from_rational(moved).to_string();
     lines[row] = fields.join(",");
     lines.join("\n") + "\n"

@@ -63,9 +63,7 @@ fn gait_fields() -> Vec<(&'static str, Field<GaitSpec>)> {
 
 /// `d + 1e-9`, exactly.
 fn nudged(d: &Decimal) -> Decimal {
-    Decimal::from_rational(Rational::from(
-        d.rational() + Rational::from((1, 1_000_000_000)),
-    ))
+    Decimal::from_rational(d.rational() + Rational::from((1, 1_000_000_000)))
 }
 
 fn fp(golden: Golden, model: &ModelSpec, gait: &GaitSpec) -> String {

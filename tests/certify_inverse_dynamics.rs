@@ -113,7 +113,7 @@ fn reaction_eq6_matches_full_equation_of_motion_in_mpfr() {
             let plan = &plan;
             (0..=8).map(move |k| {
                 let d = &plan.timeline.phases[i].duration;
-                let t = Mp::from_rational(&Rational::from(d * Rational::from((k, 8))));
+                let t = Mp::from_rational(&(d * Rational::from((k, 8))));
                 (i, plan.state(i, &t).unwrap())
             })
         });
@@ -386,7 +386,7 @@ fn force_program_check(plan: &WalkPlan<Mp>, lambda: &ForceProgramFn) -> ForcePro
         }
         // The closed form at t* = k T_d / 16, k = 0..16 (ends and 15 interior points).
         for k in 0..=16 {
-            let tq = Rational::from(&phase.duration * Rational::from((k, 16)));
+            let tq: Rational = &phase.duration * Rational::from((k, 16));
             let x = Float::with_val(FP_BITS, &tq) / Float::with_val(FP_BITS, &phase.duration);
             let w = (Float::with_val(FP_BITS, Constant::Pi) * x).cos() + 1u32;
             let w = Mp(w / 2u32);
