@@ -14,8 +14,10 @@
 
 mod common;
 
+use approx::{assert_abs_diff_eq, assert_relative_eq};
 use common::*;
 use impactless::inverse_dynamics::InverseDynamics;
+use impactless::linalg::{condition1, Lu};
 use impactless::model::{input_matrix, Coords, Leg, Model, ModelSpec, N};
 use impactless::program::{GaitSpec, PhaseKind};
 use impactless::reference::{with_precision, Mp};
@@ -60,47 +62,78 @@ fn equation_of_motion_residual<S: Real>(model: &Model<S>, st: &InverseDynamics<S
     amax(&res) / scale
 }
 
+/// The equation-of-motion residual of the walk's τ_n, λ at `states` (phase index, state), in
+/// units of ε·κ_S with κ_S = κ₁(C_c M⁻¹ C_cᵀ) measured at each state (body-Jacobian M and
+/// the own constraint rows, not the crate's). Returns (worst units, worst relative residual,
+/// κ_S range).
+///
+/// Why κ_S: λ_c solves the 3×3 Schur system, whose backward error ~ε is amplified by κ_S
+/// into λ and so into the residual C_cᵀ δλ. M⁻¹ enters through one factorization applied to
+/// both C_cᵀ and the forces, which acts as one consistent backward perturbation of M
+/// (κ(M)-free), and τ through the constant D_c Bᵀ (κ₁ = 12). Measured worst: 0.07 ε κ_S in
+/// f64, 0.03 at 256 bits; a missing or wrong term would show at O(1) (erratum E6).
+fn check_equation_of_motion<S: Real>(
+    plan: &WalkPlan<S>,
+    states: impl Iterator<Item = (usize, InverseDynamics<S>)>,
+) -> (f64, f64, (f64, f64)) {
+    let eps = S::epsilon().to_f64();
+    let (mut units, mut rel, mut kappa) = (0.0f64, 0.0f64, (f64::INFINITY, 0.0f64));
+    for (phase, st) in states {
+        let k = schur_condition(plan, phase, &st);
+        let r = equation_of_motion_residual(&plan.model, &st);
+        assert!(
+            r <= eps * k,
+            "{}: residual {r:e} above ε κ_S = {:e}",
+            plan.timeline.phases[phase],
+            eps * k
+        );
+        units = units.max(r / (eps * k));
+        rel = rel.max(r);
+        kappa = (kappa.0.min(k), kappa.1.max(k));
+    }
+    (units, rel, kappa)
+}
+
 #[test]
 fn reaction_eq6_matches_full_equation_of_motion() {
     let (plan, samples) = default_walk();
-    let worst = samples
-        .iter()
-        .map(|s| equation_of_motion_residual(&plan.model, &s.state))
-        .fold(0.0, f64::max);
-    eprintln!("equation of motion with τ_n, λ (f64), relative residual: {worst:.3e}");
-    // τ, λ come from 6×6 and 3×3 solves and M⁻¹ (κ₂(M) ≤ 5.6e3 on the walk): the residual
-    // is bounded by ~κ ε ≈ 1e-12 of the largest term (m g ≈ 303 N) and is in practice a few
-    // tens of ε; 1e-13 sits between.
-    assert!(worst <= 1e-13, "relative residual {worst:e}");
+    let states = samples.iter().map(|s| (s.phase, s.state.clone()));
+    let (units, rel, k) = check_equation_of_motion(plan, states);
+    eprintln!(
+        "equation of motion with τ_n, λ (f64, every sample): relative residual {rel:.3e} = {units:.3} ε κ_S, κ_S {:.1}…{:.1}",
+        k.0, k.1
+    );
 }
 
 #[test]
 fn reaction_eq6_matches_full_equation_of_motion_in_mpfr() {
-    let gait = GaitSpec::default();
-    let worst = with_precision(256, || {
-        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
-        let mut worst = 0.0f64;
-        for (i, phase) in plan.timeline.phases.iter().enumerate() {
-            for k in 0..=8 {
-                let t = Mp::from_rational(&(&phase.duration * Rational::from((k, 8))));
-                let st = plan.state(i, &t).unwrap();
-                worst = worst.max(equation_of_motion_residual(&plan.model, &st));
-            }
-        }
-        worst
+    let (units, rel, k) = with_precision(256, || {
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        // 9 instants per phase, both ends included.
+        let states = (0..plan.timeline.phases.len()).flat_map(|i| {
+            let plan = &plan;
+            (0..=8).map(move |k| {
+                let d = &plan.timeline.phases[i].duration;
+                let t = Mp::from_rational(&(d * Rational::from((k, 8))));
+                (i, plan.state(i, &t).unwrap())
+            })
+        });
+        check_equation_of_motion(&plan, states)
     });
-    eprintln!("equation of motion with τ_n, λ (MPFR 256), relative residual: {worst:.3e}");
-    // ε = 2^-255 ≈ 1.7e-77; the same solves as in f64 (a few hundred ε) plus 10^4 margin.
-    assert!(worst <= 1e-70, "relative residual {worst:e}");
+    eprintln!(
+        "equation of motion with τ_n, λ (MPFR 256, 9 instants per phase): relative residual {rel:.3e} = {units:.3} ε κ_S, κ_S {:.1}…{:.1}",
+        k.0, k.1
+    );
 }
 
 /// Solves the constrained forward dynamics
-/// [[M, −C_1ᵀ, …], [C_1, 0, …], …] [ÿ; λ_1; …] = [f; −c_10; …] (dense LU, f64).
+/// [[M, −C_1ᵀ, …], [C_1, 0, …], …] [ÿ; λ_1; …] = [f; −c_10; …] (dense LU, f64), and
+/// returns the saddle-point matrix's κ₁ = ‖A‖₁ ‖A⁻¹‖₁ with the solution.
 fn forward_dynamics(
     mass: &SMatrix<f64, N, N>,
     force: &Coords<f64>,
     constraints: &[(SMatrix<f64, 3, N>, Vector3<f64>)],
-) -> (Coords<f64>, Vec<Vector3<f64>>) {
+) -> (Coords<f64>, Vec<Vector3<f64>>, f64) {
     let n = N + 3 * constraints.len();
     let mut a = DMatrix::<f64>::zeros(n, n);
     let mut b = DVector::<f64>::zeros(n);
@@ -112,12 +145,19 @@ fn forward_dynamics(
         a.view_mut((r, 0), (3, N)).copy_from(c);
         b.rows_mut(r, 3).copy_from(&(-c0));
     }
-    let x = a.lu().solve(&b).expect("saddle-point matrix is regular");
+    let norm1 = |m: &DMatrix<f64>| {
+        (0..m.ncols())
+            .map(|j| m.column(j).iter().map(|v| v.abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    let lu = a.clone().lu();
+    let kappa = norm1(&a) * norm1(&lu.try_inverse().expect("saddle-point matrix is regular"));
+    let x = lu.solve(&b).expect("saddle-point matrix is regular");
     let ydd = Coords::<f64>::from_fn(|i, _| x[i]);
     let lambdas = (0..constraints.len())
         .map(|j| Vector3::new(x[N + 3 * j], x[N + 3 * j + 1], x[N + 3 * j + 2]))
         .collect();
-    (ydd, lambdas)
+    (ydd, lambdas, kappa)
 }
 
 #[test]
@@ -129,6 +169,8 @@ fn inverse_then_forward_dynamics_round_trip() {
         s.state.reactions[0].amax().max(s.state.reactions[1].amax())
     });
     let (mut wa, mut wl, mut wb) = (0.0f64, 0.0f64, 0.0f64);
+    let mut kappa = (f64::INFINITY, 0.0f64);
+    let mut seen = |k: f64| kappa = (kappa.0.min(k), kappa.1.max(k));
     for s in samples {
         let st = &s.state;
         let m = &st.motion;
@@ -142,31 +184,38 @@ fn inverse_then_forward_dynamics_round_trip() {
             // Both feet fixed: the managed leg's reaction is an unknown too, and must come
             // out as the force program λ_bn that τ_n was designed for.
             let cb = foot_constraint(&plan.model, &m.y, &m.yd, other);
-            let (ydd, lam) = forward_dynamics(&mass, &force, &[cc, cb]);
+            let (ydd, lam, k) = forward_dynamics(&mass, &force, &[cc, cb]);
+            seen(k);
             wl = wl.max((lam[1] - st.reactions[other.index()]).amax());
             // Variant: λ_bn applied as a known force on the managed foot, only the standing
             // foot constrained: the managed ankle must then stay put (C_b ÿ + c_b0 = 0).
             let f2 = force + cb.0.transpose() * st.reactions[other.index()];
-            let (ydd2, lam2) = forward_dynamics(&mass, &f2, &[cc]);
+            let (ydd2, lam2, k2) = forward_dynamics(&mass, &f2, &[cc]);
+            seen(k2);
             wa = wa.max((ydd2 - m.ydd).amax());
             wl = wl.max((lam2[0] - st.reactions[standing.index()]).amax());
             wb = wb.max((cb.0 * ydd2 + cb.1).amax());
             (ydd, lam)
         } else {
-            forward_dynamics(&mass, &force, &[cc])
+            let (ydd, lam, k) = forward_dynamics(&mass, &force, &[cc]);
+            seen(k);
+            (ydd, lam)
         };
         wa = wa.max((ydd - m.ydd).amax());
         wl = wl.max((lam[0] - st.reactions[standing.index()]).amax());
     }
+    let tol = f64::EPSILON * kappa.1;
     eprintln!(
-        "round trip: |ÿ − ÿ_n| ≤ {wa:.3e} (peak {a_peak:.3}), |λ − λ_walk| ≤ {wl:.3e} N (peak {l_peak:.3}), managed ankle acceleration {wb:.3e}"
+        "round trip: |ÿ − ÿ_n| ≤ {:.3e}, |λ − λ_walk| ≤ {:.3e}, managed ankle acceleration {:.3e} of the peaks ({a_peak:.3}, {l_peak:.3}); saddle-point κ₁ {:.3e}…{:.3e}, ε κ₁ = {tol:.3e}",
+        wa / a_peak, wl / l_peak, wb / a_peak, kappa.0, kappa.1
     );
-    // The saddle-point matrices have κ₂ ≤ 6e3 on the walk (measured: 5.6e3 SS, 2.2e2 DS):
-    // κ ε ≈ 1.3e-12; 1e-10 of the peaks leaves ~100× margin and is far below any
-    // modelling error.
-    assert!(wa <= 1e-10 * a_peak, "ÿ deviates {wa:e}");
-    assert!(wl <= 1e-10 * l_peak, "λ deviates {wl:e}");
-    assert!(wb <= 1e-10 * a_peak, "managed ankle accelerates {wb:e}");
+    // Two independent solves of one well-posed problem (ours by Eqs. 9, 6; nalgebra's dense LU
+    // of the saddle-point system): each forward error is ≲ ε κ₁ of the peaks, κ₁ the largest
+    // saddle-point condition number measured above (the crate's own solves are better
+    // conditioned: κ₁(C_c M⁻¹ C_cᵀ) ≤ 850). Measured: ≤ 6e-3 ε κ₁ (κ₁ ≤ 7.2e3).
+    assert!(wa <= tol * a_peak, "ÿ deviates {wa:e}");
+    assert!(wl <= tol * l_peak, "λ deviates {wl:e}");
+    assert!(wb <= tol * a_peak, "managed ankle accelerates {wb:e}");
 }
 
 #[test]
@@ -191,19 +240,35 @@ fn static_equilibrium_at_start() {
         "t = 0: F_Ly = {} N (m g = {mg}), F_Lx = {:e}, λ_R = {r:?}, τ_R3 = {tau_r3} (m3 g c3 = {m3gc3})",
         l[1], l[0]
     );
-    // λ from the 3×3 Schur complement C_c M⁻¹ C_cᵀ (κ₂ ≤ 8e2 on the walk) after M⁻¹
-    // (κ₂ ≤ 5.6e3): κ ε ≈ 1e-12 relative.
-    assert!((l[1] - mg).abs() <= 1e-12 * mg, "F_Ly = {}", l[1]);
-    assert!(l[0].abs() <= 1e-12 * mg, "F_Lx = {}", l[0]);
+    // λ from the 3×3 Schur complement C_c M⁻¹ C_cᵀ, its κ₁ measured here at t = 0: the
+    // solve's ε backward error amplified by κ₁ (see `check_equation_of_motion`), relative to
+    // m g. Measured: F_Ly off by ≈ 5e-13 N = 1.7e-15 relative, ~1e-2 ε κ_S.
+    let kappa_s = schur_condition(plan, 0, st);
+    let tol = f64::EPSILON * kappa_s;
+    eprintln!("κ₁(C_c M⁻¹ C_cᵀ) at t = 0: {kappa_s:.1}, ε κ₁ = {tol:.3e}");
+    assert_relative_eq!(l[1], mg, epsilon = 0.0, max_relative = tol);
+    assert_abs_diff_eq!(l[0], 0.0, epsilon = tol * mg);
     // The swing leg carries no reaction by construction: exact zeros.
     assert_eq!(r, Vector3::zeros());
     // τ_R3 holds the flat R foot (CoM c3 ahead of the ankle) against gravity: 6×6 solve of
-    // Eq. (9) with a constant D_c Bᵀ, ~1e-13 relative.
-    assert!((tau_r3 - m3gc3).abs() <= 1e-12 * m3gc3, "τ_R3 = {tau_r3}");
+    // Eq. (9) with the constant D_c Bᵀ (κ₁ = 12) of a right-hand side D_c h that cancels
+    // O(m g l) ≈ 100 N m terms down to 0.245 N m: up to ~1e3 ε κ₁ ≈ 3e-12 relative; measured
+    // an exact match in f64 (both print 0.24525000000000002).
+    assert_relative_eq!(tau_r3, m3gc3, epsilon = 0.0, max_relative = 1e-12);
     // The quoted m g = 303.129 N is 2(m1 + m2 + m3) + m_T = 30.9 kg times g: five roundings
-    // of O(30) numbers, 1e-13 relative.
+    // of O(30) numbers, within 8 ε relative.
     let m_total = 2.0 * (p.m1 + p.m2 + p.m3) + p.m_t;
-    assert!((m_total * p.g - mg).abs() <= 1e-13 * mg);
+    assert_relative_eq!(m_total * p.g, mg, max_relative = 8.0 * f64::EPSILON);
+}
+
+/// κ₁(C_c M⁻¹ C_cᵀ) of the standing leg in phase `phase` at `st` (body-Jacobian M, own
+/// constraint rows).
+fn schur_condition<S: Real>(plan: &WalkPlan<S>, phase: usize, st: &InverseDynamics<S>) -> f64 {
+    let m = &st.motion;
+    let mass = mass_matrix_from_bodies(&bodies(&plan.model, &m.y, &m.yd));
+    let (c, _) = foot_constraint(&plan.model, &m.y, &m.yd, plan.standing(phase));
+    let m_inv_ct = Lu::new(mass).unwrap().solve(&c.transpose());
+    condition1(&(c * m_inv_ct)).unwrap().to_f64()
 }
 
 #[test]
@@ -236,7 +301,145 @@ fn managed_leg_reaction_vanishes_at_liftoff() {
     let count = transfers.len();
     assert_eq!(count, 5);
     eprintln!("landing leg reaction at touchdown: {landing:.3e} N (peak {l_peak:.3} N)");
-    // λ_c(0) from Eq. (6) with λ_b = λ_b0: cancellation of O(m g) terms through M⁻¹ and the
-    // Schur complement (κ₂ ≤ 5.6e3, 8e2): κ ε ≈ 1e-12 of the peak reaction.
-    assert!(landing <= 1e-12 * l_peak, "landing reaction {landing:e}");
+    // λ_c(0) from Eq. (6) with λ_b = λ_b0: O(m g) terms cancel through the Schur complement,
+    // whose κ₁ is measured at each touchdown: ε κ₁ of the peak reaction (measured ~2e-2 of it).
+    let kappa = (0..plan.timeline.phases.len())
+        .filter(|i| plan.timeline.phases[*i].kind == PhaseKind::Double)
+        .map(|i| schur_condition(plan, i, &plan.state(i, &0.0).unwrap()))
+        .fold(0.0, f64::max);
+    let tol = f64::EPSILON * kappa * l_peak;
+    eprintln!("touchdown κ₁(C_c M⁻¹ C_cᵀ) ≤ {kappa:.1}: tolerance {tol:.3e} N");
+    assert!(landing <= tol, "landing reaction {landing:e}");
+}
+
+// ---------------------------------------------------------------------------------------
+// Eq. (19)'s defining property. λ_bn(t*) = (λ_b0/2)(1 + cos(π t*/T_d)) was chosen so that the
+// managed leg's reaction starts at λ_b0 and fades to zero *with zero slope at both ends* of
+// every DS phase: no jerk in the demanded reaction at touchdown or lift-off. A linear ramp
+// λ_b0 (1 − t*/T_d) has the same end values and passes every end-value check; only the
+// slope and the interior shape tell them apart. The check below is run on the walk and on a
+// ramp, and must accept the first and reject the second.
+
+/// A force program as a function of (DS phase index, t*), at 256 bits.
+type ForceProgramFn<'a> = dyn Fn(usize, &Mp) -> impactless::model::Reaction<Mp> + 'a;
+
+/// What [`force_program_check`] measured, each relative to the phase's λ_b0.
+#[derive(Debug, Clone, Copy)]
+struct ForceProgramMeasure {
+    /// max over DS phases and both ends of |λ̇_b| T_d / |λ_b0| (0 for Eq. 19, 1 for a ramp).
+    end_slope: f64,
+    /// max over the interior points of |λ_b(t*) − closed form| / |λ_b0|.
+    shape: f64,
+    /// The same closed-form deviation at the two ends t* = 0, T_d.
+    ends: f64,
+}
+
+/// Precision of the force-program check.
+const FP_BITS: u32 = 256;
+
+/// Measures a force program against Eq. (19) on every DS phase of the 256-bit default walk.
+///
+/// λ_b0 is taken from the walk itself: the standing leg's reaction at the end of the SS
+/// phase before (Eq. 6 there), not from `plan.lambda_b0`. The closed form is evaluated here
+/// with rug's own π and cos, not through `inverse_dynamics::force_program`. End slopes come
+/// from second-order one-sided differences inside the phase,
+/// λ̇(0) ≈ (−3λ(0) + 4λ(h) − λ(2h)) / 2h and the mirror at T_d, with h = 1e-20 s.
+fn force_program_check(plan: &WalkPlan<Mp>, lambda: &ForceProgramFn) -> ForceProgramMeasure {
+    use rug::float::Constant;
+    use rug::Float;
+    let mut m = ForceProgramMeasure {
+        end_slope: 0.0,
+        shape: 0.0,
+        ends: 0.0,
+    };
+    let h = Mp::from_rational(&Rational::from((
+        1,
+        rug::Integer::from(rug::Integer::u_pow_u(10, 20)),
+    )));
+    let (two, three, four) = (Mp::from_int(2), Mp::from_int(3), Mp::from_int(4));
+    let mut ds = 0;
+    for (i, phase) in plan.timeline.phases.iter().enumerate() {
+        if phase.kind != PhaseKind::Double {
+            continue;
+        }
+        ds += 1;
+        let prev = &plan.programs[i - 1];
+        let b0 =
+            plan.state(i - 1, &prev.duration).unwrap().reactions[prev.standing.index()].clone();
+        let b0_size = abs_max(&b0);
+        assert!(
+            b0_size.to_f64() > 1.0,
+            "{phase}: λ_b0 = {b0:?} carries load"
+        );
+        let t_d = Mp::from_rational(&phase.duration);
+        let rel = |v: &impactless::model::Reaction<Mp>| (abs_max(v) / b0_size.clone()).to_f64();
+        // End slopes, made dimensionless by T_d / |λ_b0| (a ramp's is exactly 1).
+        let at = |t: Mp| lambda(i, &t);
+        let z = Mp::from_int(0);
+        let d0 = (at(z.clone()) * (-three.clone()) + at(h.clone()) * four.clone()
+            - at(h.clone() * two.clone()))
+            / (two.clone() * h.clone());
+        let d1 = (at(t_d.clone()) * three.clone() - at(t_d.clone() - h.clone()) * four.clone()
+            + at(t_d.clone() - h.clone() * two.clone()))
+            / (two.clone() * h.clone());
+        for d in [d0, d1] {
+            m.end_slope = m.end_slope.max(rel(&(d * t_d.clone())));
+        }
+        // The closed form at t* = k T_d / 16, k = 0..16 (ends and 15 interior points).
+        for k in 0..=16 {
+            let tq: Rational = &phase.duration * Rational::from((k, 16));
+            let x = Float::with_val(FP_BITS, &tq) / Float::with_val(FP_BITS, &phase.duration);
+            let w = (Float::with_val(FP_BITS, Constant::Pi) * x).cos() + 1u32;
+            let w = Mp(w / 2u32);
+            let closed = b0.map(|v| v * w.clone());
+            let dev = rel(&(lambda(i, &Mp::from_rational(&tq)) - closed));
+            if k == 0 || k == 16 {
+                m.ends = m.ends.max(dev);
+            } else {
+                m.shape = m.shape.max(dev);
+            }
+        }
+    }
+    assert_eq!(ds, 5, "the default walk has 5 DS phases");
+    m
+}
+
+#[test]
+fn force_program_has_zero_slope_at_both_ends_and_the_cosine_shape() {
+    let m = with_precision(FP_BITS, || {
+        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        // The walk's managed-leg reaction, as the walk computes it at t*.
+        let walk = |i: usize, t: &Mp| {
+            let managed = plan.standing(i).other();
+            plan.state(i, t).unwrap().reactions[managed.index()].clone()
+        };
+        let m = force_program_check(&plan, &walk);
+        // A linear ramp with the same λ_b0 (taken from the walk at t* = 0).
+        let ramp = |i: usize, t: &Mp| {
+            let t_d = Mp::from_rational(&plan.timeline.phases[i].duration);
+            let b0 = walk(i, &Mp::from_int(0));
+            let w = Mp::from_int(1) - t.clone() / t_d;
+            b0.map(|v| v * w.clone())
+        };
+        let r = force_program_check(&plan, &ramp);
+        eprintln!("Eq. 19 (walk): {m:?}; linear ramp: {r:?}");
+        // The ramp has the right end values …
+        assert!(r.ends <= 1e-70, "ramp ends {}", r.ends);
+        // … and is rejected by both the slope and the shape test (slope exactly 1; shape
+        // max |1 − x − (1 + cos πx)/2| over x = k/16 ≈ 0.11).
+        assert!(
+            r.end_slope > 0.5 && r.shape > 0.05,
+            "ramp not rejected: {r:?}"
+        );
+        m
+    });
+    // Differences with h = 1e-20: truncation h²/3 |λ'''| (λ''' = 0 at the ends; the next term,
+    // h³|λ''''|, is ~1e-60 relative) plus rounding ε·|λ|/h ≈ 1.7e-77/1e-20 ≈ 2e-57 of λ_b0·T_d/h
+    // scaled back: 1e-40 is 17 orders above both, 40 orders below a ramp's 1.
+    assert!(m.end_slope <= 1e-40, "λ̇_bn at a DS end: {:e}", m.end_slope);
+    // The closed form and the walk's value are a handful of correctly rounded operations
+    // (π, a division, cos, 1 +, /2, one product) on the same λ_b0: 64 ε of |λ_b0|.
+    let eps = with_precision(FP_BITS, || Mp::epsilon().to_f64());
+    assert!(m.shape <= 64.0 * eps, "interior deviation {:e}", m.shape);
+    assert!(m.ends <= 64.0 * eps, "end deviation {:e}", m.ends);
 }

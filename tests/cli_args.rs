@@ -1,4 +1,4 @@
-//! Robustness of the command line (issue 5 §4), in-process through `impactless::cli::run`:
+//! Robustness of the command line (issue 5, item 4), in-process through `impactless::cli::run`:
 //! arbitrary argument vectors (no panic; every case ends in a valid output or a clear
 //! error), and command-line flags overriding the configuration file.
 
