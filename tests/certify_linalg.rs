@@ -1,5 +1,5 @@
 //! Certification of the crate's only solver, the LU with partial pivoting of `src/linalg.rs`
-//! (spec/04-numerics.md §2), shared by f64 and MPFR. Random N×N matrices (N = 3, 6, 9: the
+//! (spec/04-numerics.md §4.3), shared by f64 and MPFR. Random N×N matrices (N = 3, 6, 9: the
 //! sizes of C_c M⁻¹ C_cᵀ, D_c Bᵀ, and M and C) with chosen singular values,
 //! A = Q₁ diag(σ) Q₂ with Q₁, Q₂ products of three random Householder reflections and σ
 //! log-spaced from 1 down to 1/κ, κ from 1 (well conditioned) to 1e8 (ill conditioned).
