@@ -35,7 +35,7 @@
 
 use crate::model::Leg;
 use crate::program::PhaseKind;
-use crate::scalar::Real;
+use crate::scalar::{Decimal, Real};
 use crate::walk::{evaluate_all, sample_times, SampleTime, WalkError, WalkPlan};
 use rug::Rational;
 use std::collections::BTreeMap;
@@ -64,6 +64,16 @@ pub const WITHIN: [f64; 3] = [1.0, 0.5, 0.25];
 /// Resolution of the bisection of boundary times, s.
 pub const BISECTION_TOL: f64 = 1e-7;
 
+/// The foot extent as exact decimals (the `[foot]` section): optional on each side, used only
+/// by these diagnostics, never by the walk (the model's foot is a point at the ankle).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FootSpec {
+    /// Ankle to heel, m.
+    pub heel: Option<Decimal>,
+    /// Ankle to toe, m.
+    pub toe: Option<Decimal>,
+}
+
 /// The foot extent from the ankle, m (each side optional).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FootExtent {
@@ -74,11 +84,11 @@ pub struct FootExtent {
 }
 
 impl FootExtent {
-    /// From the model's optional `heel` and `toe`.
-    pub fn of(spec: &crate::model::ModelSpec) -> FootExtent {
+    /// From the `[foot]` section.
+    pub fn of(spec: &FootSpec) -> FootExtent {
         FootExtent {
-            heel: spec.heel.as_ref().map(|d| d.to_f64()),
-            toe: spec.toe.as_ref().map(|d| d.to_f64()),
+            heel: spec.heel.as_ref().map(Decimal::to_f64),
+            toe: spec.toe.as_ref().map(Decimal::to_f64),
         }
     }
     /// Whether any side is given.

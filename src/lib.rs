@@ -18,10 +18,12 @@
 //! | MPFR reference scalar | [`reference`] |
 //! | output | [`report`] |
 //! | model/gait files (TOML, exact decimals) | [`config`] |
+//! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 
 pub mod cli;
+pub mod conditioning;
 pub mod config;
 pub mod feasibility;
 pub mod inverse_dynamics;

@@ -73,11 +73,7 @@ impl<S: Real> WalkPlan<S> {
     pub fn new(spec: &ModelSpec, gait: &GaitSpec) -> Result<Self, WalkError> {
         let model = spec.to_model::<S>();
         let timeline = Timeline::new(gait);
-        let programs: Vec<PhaseProgram<S>> = timeline
-            .phases
-            .iter()
-            .map(|p| PhaseProgram::new(p, gait))
-            .collect();
+        let programs = timeline.programs::<S>(gait);
         let mut plan = WalkPlan {
             model,
             timeline,

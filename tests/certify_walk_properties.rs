@@ -36,7 +36,7 @@ use impactless::config::Sources;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::scalar::Decimal;
-use impactless::validation::{validate_spec, Checks};
+use impactless::validation::{validate_spec, Checks, Matrix};
 use impactless::walk::{nominal_walk, Sample, WalkPlan};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -148,8 +148,8 @@ impl Draw {
             h0: dec(550 + i64::from(self.h0), 3),
             h_a: dec(100 + i64::from(self.h_a), 3),
             steps: self.steps,
-            x_stance0: dec(x_stance, 6),
-            x_swing0: dec(x_stance - 1000 * s_mm, 6),
+            x_stance0: Some(dec(x_stance, 6)),
+            x_swing0: Some(dec(x_stance - 1000 * s_mm, 6)),
         };
         let v: Vec<Decimal> = TABLE1_MILLI
             .iter()
@@ -191,8 +191,8 @@ impl fmt::Debug for Draw {
         }
         writeln!(f, "steps = {}", g.steps)?;
         writeln!(f, "[pose]")?;
-        writeln!(f, "x_stance0 = {}", g.x_stance0)?;
-        writeln!(f, "x_swing0 = {}", g.x_swing0)?;
+        writeln!(f, "x_stance0 = {}", g.pose().stance)?;
+        writeln!(f, "x_swing0 = {}", g.pose().swing)?;
         writeln!(f, "[output]")?;
         writeln!(f, "dt = {DT}")
     }
@@ -212,13 +212,8 @@ struct Walk {
 
 impl Walk {
     /// κ₁ of `matrix` along the walk, as validation measured it.
-    fn kappa(&self, matrix: &str) -> f64 {
-        self.checks
-            .conditioning
-            .iter()
-            .find(|c| c.matrix == matrix)
-            .map(|c| c.worst)
-            .expect("validation reports the matrix")
+    fn kappa(&self, matrix: Matrix) -> f64 {
+        self.checks.conditioning[matrix].max
     }
 }
 
@@ -275,7 +270,7 @@ fn momentum_property(w: &Walk) -> Result<Vec<Measure>, String> {
     // The joint torques cancel in the sums; what is left is the forward error of λ_c, which
     // goes through M⁻¹ (≤ κ₁(M) ε relative; τ through the constant D_c Bᵀ, κ₁ = 12). For
     // the default walk κ₁(M) = 7.0e3, κ₁(M) ε ≈ 1.6e-12, the order of certify_walk's 1e-12.
-    let tol = w.kappa("M") * EPS;
+    let tol = w.kappa(Matrix::M) * EPS;
     Ok(vec![
         measure("linear momentum (relative)", linear, tol),
         measure("angular momentum (relative)", angular, tol),
@@ -409,7 +404,7 @@ fn support_property(w: &Walk) -> Result<Vec<Measure>, String> {
         measure(
             "landing leg |λ_c(0)| / peak|λ|",
             max(|t| t.landing_at_touchdown) / w.l_peak,
-            w.kappa("M") * EPS,
+            w.kappa(Matrix::M) * EPS,
         ),
     ])
 }
@@ -495,7 +490,7 @@ fn run(what: &str, cases: u32, properties: &[(&str, Property)]) -> Stats {
         let mut margin = 0.0f64;
         {
             let mut st = stats.borrow_mut();
-            let (km, kc) = (walk.kappa("M"), walk.kappa("C"));
+            let (km, kc) = (walk.kappa(Matrix::M), walk.kappa(Matrix::C));
             st.kappa_m = (st.kappa_m.0.min(km), st.kappa_m.1.max(km));
             st.kappa_c = (st.kappa_c.0.min(kc), st.kappa_c.1.max(kc));
         }

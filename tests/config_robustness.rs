@@ -3,7 +3,7 @@
 //! branch, and property tests over arbitrary config text and argument vectors (no panic;
 //! every case ends in a valid walk or a clear error).
 
-use impactless::config::{self, default_toml, Config, KeyKind, Source, KEYS};
+use impactless::config::{self, default_toml, Config, KeyKind, Source, PARAMS};
 use impactless::model::{ankle, KneeBranch, Leg, Model};
 use impactless::program::{program_targets, GaitSpec};
 use impactless::reference::{with_precision, Mp};
@@ -45,12 +45,14 @@ fn default_file_loads_back_to_exactly_the_defaults() {
     assert_eq!(loaded.model, defaults.model);
     assert_eq!(loaded.gait, defaults.gait);
     assert_eq!(loaded.dt, defaults.dt);
-    // Every non-optional key is written (uncommented) in the default file.
-    for k in KEYS {
+    assert_eq!(loaded.foot, defaults.foot);
+    // Every key with a value of its own is written (uncommented) in the default file; the
+    // derived pose and the optional foot are shown commented out.
+    for k in PARAMS {
         let written = matches!(loaded.sources.get(k.key), Source::File { .. });
         assert_eq!(
             written,
-            k.kind != KeyKind::OptionalNumber,
+            !matches!(k.kind(), KeyKind::OptionalNumber | KeyKind::Derived),
             "key {} in the default file",
             k.key
         );
@@ -73,9 +75,59 @@ fn default_file_loads_back_to_exactly_the_defaults() {
         .replace("# heel = ", "heel = ")
         .replace("# toe = ", "toe = ");
     let c = parse(&with_foot).unwrap();
-    assert_eq!(c.model.heel.as_ref().map(|d| d.text()), Some("0.05"));
-    assert_eq!(c.model.toe.as_ref().map(|d| d.text()), Some("0.15"));
+    assert_eq!(c.foot.heel.as_ref().map(|d| d.text()), Some("0.05"));
+    assert_eq!(c.foot.toe.as_ref().map(|d| d.text()), Some("0.15"));
     assert_eq!(c.gait, defaults.gait);
+    // Uncommenting the pose gives the pose the default gait derives: the same walk.
+    let with_pose = text
+        .replace("# x_stance0 = ", "x_stance0 = ")
+        .replace("# x_swing0 = ", "x_swing0 = ");
+    let c = parse(&with_pose).unwrap();
+    assert_eq!(c.gait.pose(), defaults.gait.pose());
+    assert_eq!(c.gait.x_stance0.as_ref().map(|d| d.text()), Some("0.075"));
+    assert_eq!(c.gait.x_swing0.as_ref().map(|d| d.text()), Some("-0.175"));
+}
+
+/// spec/02 §2.6: left out, the start pose follows the gait (standing ankle s_s/2 ahead of the
+/// hip, the other s − s_s/2 behind), so the footprints are s apart whatever s and s_d; one
+/// key given fixes the other s away.
+#[test]
+fn the_start_pose_follows_the_gait() {
+    let footprints = |text: &str| -> Vec<Rational> {
+        let c = parse(text).unwrap();
+        let timeline = impactless::program::Timeline::new(&c.gait);
+        let mut x: Vec<Rational> = timeline
+            .phases
+            .iter()
+            .flat_map(|p| p.ankles.iter().cloned())
+            .collect();
+        x.sort();
+        x.dedup();
+        x.windows(2)
+            .map(|w| Rational::from(&w[1] - &w[0]))
+            .collect()
+    };
+    for (text, s) in [
+        ("", (1, 4)),
+        ("[gait]\ns = 0.3\n", (3, 10)),
+        ("[gait]\ns = 0.3\ns_d = 0.05\n", (3, 10)),
+        ("[gait]\ns = 0.3\n[pose]\nx_stance0 = 0.1\n", (3, 10)),
+        ("[gait]\ns = 0.3\n[pose]\nx_swing0 = -0.2\n", (3, 10)),
+    ] {
+        let gaps = footprints(text);
+        // K = 6: the start pose and 6 landings, 8 footprints (exact rationals).
+        assert_eq!(gaps.len(), 7, "{text:?}: {gaps:?}");
+        assert!(
+            gaps.iter().all(|g| *g == Rational::from(s)),
+            "{text:?}: {gaps:?}"
+        );
+    }
+    let c = parse("[gait]\ns = 0.3\ns_d = 0.05\n").unwrap();
+    // s_s = 0.25: stance 0.125 ahead, swing 0.175 behind.
+    assert_eq!(c.gait.pose().stance.rational(), &Rational::from((1, 8)));
+    assert_eq!(c.gait.pose().swing.rational(), &Rational::from((-7, 40)));
+    let c = parse("[pose]\nx_swing0 = -0.2\n").unwrap();
+    assert_eq!(c.gait.pose().stance.text(), "0.05");
 }
 
 #[test]
@@ -123,25 +175,27 @@ fn numbers_are_kept_as_the_exact_decimals_written() {
 #[test]
 fn every_key_is_accepted_in_its_section() {
     let mut text = String::new();
-    let mut section = "";
-    for k in KEYS {
-        if k.section != section {
+    let mut section = None;
+    for k in PARAMS {
+        if Some(k.section) != section {
             text.push_str(&format!("[{}]\n", k.section));
-            section = k.section;
+            section = Some(k.section);
         }
-        let value = match k.kind {
+        let value = match k.kind() {
             KeyKind::Integer => "3".to_string(),
             KeyKind::Knee => "\"backward\"".to_string(),
-            _ => Config::default()
-                .value_text(k.key)
-                .unwrap_or_else(|| "0.1".into()),
+            // The default pose (footprints s apart), the rest their defaults or 0.1.
+            _ => k
+                .effective(&Config::default())
+                .map_or_else(|| "0.1".into(), |d| d.to_string()),
         };
         text.push_str(&format!("{} = {value}\n", k.key));
     }
     let c = parse(&text).unwrap();
     assert_eq!(c.gait.steps, 3);
     assert_eq!(c.model.knee, KneeBranch::Backward);
-    assert!(c.model.heel.is_some() && c.model.toe.is_some());
+    assert!(c.foot.heel.is_some() && c.foot.toe.is_some());
+    assert!(c.gait.x_stance0.is_some() && c.gait.x_swing0.is_some());
     // Inline tables and dotted keys are the same TOML.
     let c = parse("model = { m1 = 6 }\ngait.steps = 4\n").unwrap();
     assert_eq!(c.model.m1.text(), "6");
@@ -314,7 +368,10 @@ fn knee_backward_branch_solves_the_same_program() {
     let c =
         parse("[model]\nknee = \"backward\"\n[gait]\nsteps = 2\n[output]\ndt = 0.05\n").unwrap();
     let checks = validate(&c, 1_000_000).expect("the backward walk is valid");
-    assert!(checks.conditioning.iter().all(|k| k.worst < 1e10));
+    assert!(checks
+        .conditioning
+        .iter()
+        .all(|k| k.max < impactless::validation::MAX_CONDITION));
     let (plan, samples): (WalkPlan<f64>, _) =
         nominal_walk(&c.model, &c.gait, c.dt.rational()).unwrap();
     let (_, forward) =
@@ -340,7 +397,8 @@ fn knee_backward_branch_solves_the_same_program() {
 /// Config text: TOML-ish lines mixing real keys, wrong sections, hostile values and noise.
 fn arb_config_text() -> impl Strategy<Value = String> {
     let keys = prop::sample::select(
-        KEYS.iter()
+        PARAMS
+            .iter()
             .map(|k| k.key.to_string())
             .chain(["m4", "J 1", "", "=", "model", "x.y", "\"m1\""].map(String::from))
             .collect::<Vec<_>>(),
@@ -470,9 +528,9 @@ fn arbitrary_config_text_never_panics_and_errors_are_clear() {
 /// validation error or a walk with finite values everywhere.
 #[test]
 fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
-    let keys: Vec<&str> = KEYS
+    let keys: Vec<&str> = PARAMS
         .iter()
-        .filter(|k| k.kind == KeyKind::Number)
+        .filter(|k| k.kind() == KeyKind::Number)
         .map(|k| k.key)
         .filter(|k| *k != "dt")
         .collect();
@@ -493,7 +551,7 @@ fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
             let base = Config::default();
             let mut text = String::from("[gait]\nsteps = 2\n[output]\ndt = 0.1\n");
             for (key, (how, v)) in &changes {
-                let doc = config::key_doc(key).unwrap();
+                let doc = config::param(key).unwrap();
                 let value = match *how {
                     "scale" => base.number(key).unwrap().to_f64() * v,
                     _ => *v,

@@ -20,7 +20,7 @@ fn plan_of(text: &str) -> (Config, WalkPlan<f64>) {
 
 fn report(text: &str) -> FeasibilityReport {
     let (c, plan) = plan_of(text);
-    feasibility(&plan, c.dt.rational(), FootExtent::of(&c.model)).unwrap()
+    feasibility(&plan, c.dt.rational(), FootExtent::of(&c.foot)).unwrap()
 }
 
 /// Reaction [F_x, F_y, M] of `leg` at `local` seconds into phase `p`.
@@ -338,7 +338,7 @@ fn feasibility_work_is_bounded_before_computing() {
     let c = Config::default();
     let checks = impactless::validation::validate(&c, 5_000_000).unwrap();
     let r = report("");
-    let phases = 2 * u64::from(c.gait.steps) - 1;
+    let phases = c.gait.phase_count();
     let bound = impactless::feasibility::instant_bound(checks.rows, phases);
     assert!(r.instants as u64 <= bound, "{} > {bound}", r.instants);
     // Not a loose bound either: the zoom windows and probes are most of the instants.

@@ -334,13 +334,14 @@ fn reach_violations_name_the_worst_instant() {
 #[test]
 fn conditioning_along_the_walk_is_reported_and_bounded() {
     let ch = checks("");
-    let names: Vec<&str> = ch.conditioning.iter().map(|c| c.matrix).collect();
+    let names: Vec<&str> = ch.conditioning.iter().map(|c| c.matrix.name()).collect();
     assert_eq!(names, ["C", "D_c B^T", "M", "C_c M^-1 C_c^T"]);
     for c in &ch.conditioning {
         // Measured for Table 1: κ(C) 40, κ(D_c Bᵀ) 12, κ(M) 7.0e3, κ(C_c M⁻¹ C_cᵀ) 850; an
         // order of magnitude of headroom flags a regression without pinning rounding.
-        assert!(c.worst > 1.0 && c.worst < 1e5, "{c:?}");
-        assert!(!c.at.phase.is_empty());
+        assert!(c.max > 1.0 && c.max < 1e5, "{c:?}");
+        assert!(c.min >= 1.0 && c.min <= c.max, "{c:?}");
+        assert!(!c.at().phase.is_empty());
     }
     assert_eq!(ch.conditioning_instants, 351);
     // A massless-inertia foot (c3 = 0, J3 = 1e-12) makes M and C_c M⁻¹ C_cᵀ ill-conditioned.

@@ -2,8 +2,8 @@
 
 use super::walk_cmd::{walk_input, WalkInput};
 use super::{DriftArgs, UsageError};
+use crate::conditioning::{walk_conditioning, WalkConditioning};
 use crate::reference::{with_precision, Mp};
-use crate::report::conditioning::{walk_conditioning, Conditioning};
 use crate::report::drift::{
     column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table,
 };
@@ -28,7 +28,7 @@ pub struct DriftReport {
     pub worst: Option<ColumnDrift>,
     /// The reference against itself at successive precisions.
     pub ladder: Vec<Rung>,
-    pub conditioning: Vec<Conditioning>,
+    pub conditioning: WalkConditioning,
     /// f64 error in the first and the last step.
     pub growth: Vec<StepDrift>,
 }

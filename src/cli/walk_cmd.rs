@@ -30,11 +30,14 @@ pub struct WalkInput {
 /// then `--steps`/`--dt`; then every check of [`crate::validation`] (all problems, one line
 /// each).
 pub fn walk_input(opts: &WalkOptions) -> Result<WalkInput, UsageError> {
-    walk_input_checked(opts).map(|(input, _)| input)
+    walk_input_checked(opts).map(|(input, ..)| input)
 }
 
-/// As [`walk_input`], also returning what validation measured (reach, conditioning).
-pub fn walk_input_checked(opts: &WalkOptions) -> Result<(WalkInput, Checks), UsageError> {
+/// As [`walk_input`], also returning what validation measured (reach, conditioning) and the
+/// `[foot]` extent for the feasibility diagnostics.
+pub fn walk_input_checked(
+    opts: &WalkOptions,
+) -> Result<(WalkInput, Checks, FootExtent), UsageError> {
     let mut config = match &opts.config {
         Some(path) => config::load(path).map_err(|e| UsageError(e.to_string()))?,
         None => Config::default(),
@@ -47,10 +50,11 @@ pub fn walk_input_checked(opts: &WalkOptions) -> Result<(WalkInput, Checks), Usa
     }
     let max_rows = opts.max_rows.unwrap_or(MAX_ROWS);
     let checks = validate(&config, max_rows).map_err(|problems| UsageError(problems.join("\n")))?;
+    let foot = FootExtent::of(&config.foot);
     let Config {
         model, gait, dt, ..
     } = config;
-    Ok((WalkInput { model, gait, dt }, checks))
+    Ok((WalkInput { model, gait, dt }, checks, foot))
 }
 
 /// Refuses a walk with a value f64 (or the MPFR exponent range) cannot represent: no NaN or
@@ -102,7 +106,11 @@ fn write_checks(out: &mut dyn Write, checks: &Checks) -> std::io::Result<()> {
         writeln!(
             out,
             "- Condition number of {} (Eq. {}): at most {:.4e}, at {} ({} instants).",
-            c.matrix, c.equation, c.worst, c.at, checks.conditioning_instants
+            c.matrix,
+            c.matrix.equation(),
+            c.max,
+            c.at(),
+            checks.conditioning_instants
         )?;
     }
     Ok(())
@@ -119,12 +127,12 @@ enum Output {
 fn render<S: Real>(
     input: &WalkInput,
     checks: &Checks,
+    foot: FootExtent,
     what: Output,
 ) -> Result<Vec<u8>, UsageError> {
     let (plan, samples) = nominal_walk::<S>(&input.model, &input.gait, input.dt.rational())?;
     check_finite(&plan, &samples)?;
     let mut buf = Vec::new();
-    let foot = FootExtent::of(&input.model);
     match what {
         Output::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
         Output::Summary => {
@@ -146,7 +154,7 @@ fn render<S: Real>(
 
 /// Runs `impactless walk`.
 pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
-    let (input, checks) = walk_input_checked(&args.opts)?;
+    let (input, checks, foot) = walk_input_checked(&args.opts)?;
     let what = if args.feasibility {
         Output::Feasibility
     } else if args.summary {
@@ -156,7 +164,7 @@ pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
     };
     if what != Output::Csv {
         let max_rows = args.opts.max_rows.unwrap_or(MAX_ROWS);
-        let phases = 2 * u64::from(input.gait.steps) - 1;
+        let phases = input.gait.phase_count();
         let instants = instant_bound(checks.rows, phases);
         if instants > max_rows {
             return Err(UsageError(format!(
@@ -166,8 +174,10 @@ pub fn run(args: &WalkArgs) -> Result<ExitCode, UsageError> {
         }
     }
     let bytes = match args.precision {
-        Precision::F64 => render::<f64>(&input, &checks, what)?,
-        Precision::Bits(bits) => with_precision(bits, || render::<Mp>(&input, &checks, what))?,
+        Precision::F64 => render::<f64>(&input, &checks, foot, what)?,
+        Precision::Bits(bits) => {
+            with_precision(bits, || render::<Mp>(&input, &checks, foot, what))?
+        }
     };
     emit(args.out.as_deref(), &bytes)?;
     Ok(ExitCode::SUCCESS)

@@ -26,11 +26,6 @@ pub struct ModelSpec {
     pub g: Decimal,
     /// Knee branch of the two-link inverse kinematics (spec/02-program-of-motion.md §2.5).
     pub knee: KneeBranch,
-    /// Foot extent behind the ankle (ankle to heel), m: optional, used only by the
-    /// feasibility diagnostics (centre of pressure on the foot), never by the walk.
-    pub heel: Option<Decimal>,
-    /// Foot extent ahead of the ankle (ankle to toe), m: optional, diagnostics only.
-    pub toe: Option<Decimal>,
 }
 
 /// Which of the two solutions of the leg's inverse kinematics the program uses.
@@ -73,33 +68,13 @@ impl Default for ModelSpec {
             c_t: dec("0.2"),
             g: dec("9.81"),
             knee: KneeBranch::Forward,
-            heel: None,
-            toe: None,
         }
     }
 }
 
 impl ModelSpec {
-    /// (name, value) pairs in the paper's names, in a fixed order (fingerprints, messages).
-    pub fn entries(&self) -> [(&'static str, &Decimal); 15] {
-        [
-            ("m1", &self.m1),
-            ("m2", &self.m2),
-            ("m3", &self.m3),
-            ("J1", &self.j1),
-            ("J2", &self.j2),
-            ("J3", &self.j3),
-            ("l1", &self.l1),
-            ("l2", &self.l2),
-            ("c1", &self.c1),
-            ("c2", &self.c2),
-            ("c3", &self.c3),
-            ("mT", &self.m_t),
-            ("JT", &self.j_t),
-            ("cT", &self.c_t),
-            ("g", &self.g),
-        ]
-    }
+    // The (name, value) pairs, `ModelSpec::entries`, derive from the parameter table
+    // (src/config/table.rs), where each key is declared once.
 
     /// The parameters in the scalar type, each rounded once from its exact decimal.
     pub fn to_model<S: Real>(&self) -> Model<S> {

@@ -1,7 +1,7 @@
-//! Gait parameters (Sec. 4 of the paper) and the start pose (a product decision, spec §2.4).
+//! Gait parameters (Sec. 4 of the paper) and the start pose (spec/02-program-of-motion.md §2.6).
 
 use crate::scalar::{dec, Decimal};
-use rug::Rational;
+use rug::{Integer, Rational};
 
 /// The gait as exact decimals.
 #[derive(Clone, Debug, PartialEq)]
@@ -20,14 +20,15 @@ pub struct GaitSpec {
     pub h_a: Decimal,
     /// Number of steps K (SS phases), ≥ 2.
     pub steps: u32,
-    /// Ankle x of the standing (L) leg at t = 0, relative to the hip, m.
-    pub x_stance0: Decimal,
-    /// Ankle x of the first swing (R) leg at t = 0, relative to the hip, m.
-    pub x_swing0: Decimal,
+    /// Ankle x of the standing (L) leg at t = 0, relative to the hip, m; `None`: derived
+    /// from the gait ([`GaitSpec::pose`]).
+    pub x_stance0: Option<Decimal>,
+    /// Ankle x of the first swing (R) leg at t = 0, relative to the hip, m; `None`: derived.
+    pub x_swing0: Option<Decimal>,
 }
 
 impl Default for GaitSpec {
-    /// The paper's gait (Sec. 4), K = 6 steps, start pose L at +0.075 m, R at −0.175 m.
+    /// The paper's gait (Sec. 4), K = 6 steps, the start pose derived from it.
     fn default() -> Self {
         GaitSpec {
             s: dec("0.25"),
@@ -37,8 +38,8 @@ impl Default for GaitSpec {
             h0: dec("0.55"),
             h_a: dec("0.1"),
             steps: 6,
-            x_stance0: dec("0.075"),
-            x_swing0: dec("-0.175"),
+            x_stance0: None,
+            x_swing0: None,
         }
     }
 }
@@ -54,6 +55,15 @@ pub struct Periods {
     pub t_s: Rational,
 }
 
+/// The start pose: both ankles' x at t = 0, relative to the hip (exact).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    /// The standing (L) ankle.
+    pub stance: Decimal,
+    /// The first swing (R) ankle.
+    pub swing: Decimal,
+}
+
 impl GaitSpec {
     /// T0, T_d, T_s. Needs v0 ≠ 0 (validated before any walk is computed).
     pub fn periods(&self) -> Periods {
@@ -65,17 +75,39 @@ impl GaitSpec {
         }
     }
 
-    /// (name, value) pairs of the decimal parameters in a fixed order.
-    pub fn entries(&self) -> [(&'static str, &Decimal); 8] {
-        [
-            ("s", &self.s),
-            ("s0", &self.s0),
-            ("s_d", &self.s_d),
-            ("v0", &self.v0),
-            ("h0", &self.h0),
-            ("h_A", &self.h_a),
-            ("x_stance0", &self.x_stance0),
-            ("x_swing0", &self.x_swing0),
-        ]
+    /// Number of phases of the walk, 2K − 1 (K SS phases, K − 1 DS phases; spec/02 §2.6).
+    pub fn phase_count(&self) -> u64 {
+        (2 * u64::from(self.steps)).saturating_sub(1)
+    }
+
+    /// The start pose (spec/02-program-of-motion.md §2.6): by default the steady
+    /// configuration at the end of a DS phase, standing ankle s_s/2 = (s − s_d)/2 ahead of the
+    /// hip and the other s − s_s/2 behind, so that the footprints are s apart. A pose key
+    /// given alone fixes the other one s away; both given are taken as written (validation
+    /// refuses them unless x_stance0 − x_swing0 = s).
+    pub fn pose(&self) -> Pose {
+        let s = self.s.rational();
+        let from = |r: Rational| Decimal::from_rational(r);
+        match (&self.x_stance0, &self.x_swing0) {
+            (Some(a), Some(b)) => Pose {
+                stance: a.clone(),
+                swing: b.clone(),
+            },
+            (Some(a), None) => Pose {
+                stance: a.clone(),
+                swing: from(Rational::from(a.rational() - s)),
+            },
+            (None, Some(b)) => Pose {
+                stance: from(Rational::from(b.rational() + s)),
+                swing: b.clone(),
+            },
+            (None, None) => {
+                let stance = Rational::from(s - self.s_d.rational()) / Integer::from(2);
+                Pose {
+                    swing: from(Rational::from(&stance - s)),
+                    stance: from(stance),
+                }
+            }
+        }
     }
 }

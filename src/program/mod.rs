@@ -12,7 +12,7 @@ mod trajectories;
 pub use constraints::{
     complement, constraint_jacobian, constraint_residual, leg_rows, velocity_products, ROWS_A,
 };
-pub use gait::{GaitSpec, Periods};
+pub use gait::{GaitSpec, Periods, Pose};
 pub use nominal::{inverse_kinematics, nominal_motion, KinematicsError, NominalMotion};
-pub use phases::{Phase, PhaseKind, Timeline};
+pub use phases::{Instant, Layout, Phase, PhaseKind, Timeline};
 pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

@@ -1,9 +1,10 @@
-//! Gait phases and the timeline of a walk (spec/02-program-of-motion.md §2.5), in exact
+//! Gait phases and the timeline of a walk (spec/02-program-of-motion.md §2.6), in exact
 //! rational time.
 
 use super::gait::GaitSpec;
-use super::trajectories::HipMotion;
+use super::trajectories::{HipMotion, PhaseProgram};
 use crate::model::Leg;
+use crate::scalar::Real;
 use rug::Rational;
 use std::fmt;
 
@@ -70,68 +71,142 @@ pub struct Timeline {
 }
 
 impl Timeline {
-    /// Lays out a walk of `gait.steps` steps (K ≥ 2; validated by the caller).
-    ///
-    /// SS_k and DS_k have standing leg L for even k and R for odd k; SS0 and SS<K−1> last T0,
-    /// DS T_d, the other SS T_s. Each swing moves the ankle 2s forward.
+    /// Lays out a walk of `gait.steps` steps (K ≥ 2; validated by the caller): the phases of
+    /// [`Layout`], collected.
     pub fn new(gait: &GaitSpec) -> Timeline {
-        let p = gait.periods();
-        let k_last = gait.steps.max(2) - 1;
-        let stride = Rational::from(2 * gait.s.rational());
-        let mut ankles = [
-            gait.x_swing0.rational().clone(),
-            gait.x_stance0.rational().clone(),
-        ];
-        let mut t = Rational::new();
-        let mut hip = Rational::new();
-        let v0 = gait.v0.rational();
-        let mut phases = Vec::with_capacity(2 * k_last as usize + 1);
-        for k in 0..=k_last {
-            let standing = if k % 2 == 0 { Leg::L } else { Leg::R };
-            if k > 0 {
-                let duration = p.t_d.clone();
-                phases.push(Phase {
-                    kind: PhaseKind::Double,
-                    index: k,
-                    standing,
-                    start: t.clone(),
-                    duration: duration.clone(),
-                    hip: HipMotion::Steady,
-                    hip_start: hip.clone(),
-                    ankles: ankles.clone(),
-                });
-                t += &duration;
-                hip += Rational::from(v0 * &duration);
-            }
-            let (duration, motion) = if k == 0 {
-                (p.t0.clone(), HipMotion::First)
-            } else if k == k_last {
-                (p.t0.clone(), HipMotion::Stop)
-            } else {
-                (p.t_s.clone(), HipMotion::Steady)
-            };
-            phases.push(Phase {
-                kind: PhaseKind::Single,
-                index: k,
-                standing,
-                start: t.clone(),
-                duration: duration.clone(),
-                hip: motion,
-                hip_start: hip.clone(),
-                ankles: ankles.clone(),
-            });
-            t += &duration;
-            hip += match motion {
-                HipMotion::First | HipMotion::Stop => gait.s0.rational().clone(),
-                HipMotion::Steady => Rational::from(v0 * &duration),
-            };
-            ankles[standing.other().index()] += &stride;
+        Timeline {
+            phases: Layout::new(gait).collect(),
         }
-        Timeline { phases }
     }
 
-    /// End of the walk (exact).
+    /// End of the walk (exact), 2 T0 + (K − 1) T_d + (K − 2) T_s (spec/02 §2.6).
     pub fn end(&self) -> Rational {
         self.phases.last().map(Phase::end).unwrap_or_default()
+    }
+
+    /// Each phase's program constants in the scalar type, in timeline order.
+    pub fn programs<S: Real>(&self, gait: &GaitSpec) -> Vec<PhaseProgram<S>> {
+        self.phases
+            .iter()
+            .map(|p| PhaseProgram::new(p, gait))
+            .collect()
+    }
+
+    /// The instant `t` of phase `phase` (an index into the timeline), for messages.
+    pub fn instant(&self, phase: usize, t: &Rational) -> Instant {
+        Instant {
+            phase: self.phases[phase].name(),
+            t: f64::from_rational(t),
+        }
+    }
+}
+
+/// An instant of the walk, for reports and messages: the phase and the walk time.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Instant {
+    /// Phase name (`SS0`, `DS1`, …).
+    pub phase: String,
+    /// Walk time, s.
+    pub t: f64,
+}
+
+impl fmt::Display for Instant {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "t = {} s ({})", self.t, self.phase)
+    }
+}
+
+/// The phases of a walk one at a time, in time order (spec/02-program-of-motion.md §2.6): the
+/// one place the timeline is laid out, which [`Timeline::new`] collects and validation counts
+/// without holding them.
+///
+/// SS_k and DS_k have standing leg L for even k and R for odd k; SS0 and SS<K−1> last T0,
+/// DS T_d, the other SS T_s. Each swing moves the ankle 2s forward (spec/02 §2.7).
+#[derive(Clone, Debug)]
+pub struct Layout {
+    periods: super::Periods,
+    k: u32,
+    k_last: u32,
+    /// The DS phase of step k is next (before SS_k).
+    double_next: bool,
+    stride: Rational,
+    v0: Rational,
+    s0: Rational,
+    ankles: [Rational; 2],
+    t: Rational,
+    hip: Rational,
+}
+
+impl Layout {
+    /// The layout of `gait` (K < 2 is laid out as K = 2).
+    pub fn new(gait: &GaitSpec) -> Layout {
+        let pose = gait.pose();
+        Layout {
+            periods: gait.periods(),
+            k: 0,
+            k_last: gait.steps.max(2) - 1,
+            double_next: false,
+            stride: Rational::from(2 * gait.s.rational()),
+            v0: gait.v0.rational().clone(),
+            s0: gait.s0.rational().clone(),
+            ankles: [
+                pose.swing.rational().clone(),
+                pose.stance.rational().clone(),
+            ],
+            t: Rational::new(),
+            hip: Rational::new(),
+        }
+    }
+}
+
+impl Iterator for Layout {
+    type Item = Phase;
+
+    fn next(&mut self) -> Option<Phase> {
+        let k = self.k;
+        if k > self.k_last {
+            return None;
+        }
+        let standing = if k % 2 == 0 { Leg::L } else { Leg::R };
+        let (kind, duration, hip) = if self.double_next {
+            (
+                PhaseKind::Double,
+                self.periods.t_d.clone(),
+                HipMotion::Steady,
+            )
+        } else if k == 0 {
+            (PhaseKind::Single, self.periods.t0.clone(), HipMotion::First)
+        } else if k == self.k_last {
+            (PhaseKind::Single, self.periods.t0.clone(), HipMotion::Stop)
+        } else {
+            (
+                PhaseKind::Single,
+                self.periods.t_s.clone(),
+                HipMotion::Steady,
+            )
+        };
+        let phase = Phase {
+            kind,
+            index: k,
+            standing,
+            start: self.t.clone(),
+            duration,
+            hip,
+            hip_start: self.hip.clone(),
+            ankles: self.ankles.clone(),
+        };
+        self.t += &phase.duration;
+        self.hip += match hip {
+            HipMotion::First | HipMotion::Stop => self.s0.clone(),
+            HipMotion::Steady => Rational::from(&self.v0 * &phase.duration),
+        };
+        if kind == PhaseKind::Single {
+            self.ankles[standing.other().index()] += &self.stride;
+            self.k += 1;
+            self.double_next = true;
+        } else {
+            self.double_next = false;
+        }
+        Some(phase)
     }
 }

@@ -1,6 +1,5 @@
 //! Output of a walk: the CSV of every sample and the per-phase summary table.
 
-pub mod conditioning;
 mod csv;
 pub mod drift;
 pub mod golden;

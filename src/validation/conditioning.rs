@@ -1,0 +1,92 @@
+//! Stage 3 of validation (spec/05-validation-and-feasibility.md §5.1): the conditioning of the
+//! four matrices solved at every sample, reduced by [`WalkConditioning::along`] (the reduction
+//! the drift report uses too), against the limit set by the digits an f64 solve keeps.
+
+use super::{Instant, Matrix, WalkConditioning};
+use crate::conditioning::matrix_conditioning;
+use crate::model::{Model, ModelSpec};
+use crate::program::{nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline};
+use crate::scalar::Real;
+use crate::walk::sample_times;
+use rayon::prelude::*;
+use rug::Rational;
+
+/// Fewest correct digits an f64 solve must keep: the walk is refused where the drift bound
+/// ε·κ₁ (ε = 2^−52) leaves fewer (spec/05 §5.1).
+pub const MIN_DIGITS: i32 = 6;
+
+/// Largest accepted condition number κ₁ of the matrices solved at every sample:
+/// ε·κ₁ ≤ 10^−[`MIN_DIGITS`], i.e. κ₁ ≤ 10⁻⁶/2^−52 ≈ 4.50e9.
+pub const MAX_CONDITION: f64 = 1e-6 / f64::EPSILON;
+
+/// Largest number of instants at which the conditioning is checked (longer outputs are
+/// checked on an even grid of this many instants plus every phase switch).
+pub const CONDITION_INSTANTS: u64 = 20_000;
+
+/// The worst κ₁ of the four matrices over the instants of the grid `dt` (f64), and the number
+/// of instants.
+pub fn check_conditioning(
+    spec: &ModelSpec,
+    gait: &GaitSpec,
+    timeline: &Timeline,
+    dt: &Rational,
+) -> (WalkConditioning, usize) {
+    let model: Model<f64> = spec.to_model();
+    let programs: Vec<PhaseProgram<f64>> = timeline.programs(gait);
+    let times = sample_times(timeline, dt);
+    let per_instant: Vec<[Option<f64>; 4]> = times
+        .par_iter()
+        .map(|st| {
+            let prog = &programs[st.phase];
+            let targets = program_targets(prog, &f64::from_rational(&st.local));
+            // Out of reach or C singular: every matrix counts as singular there.
+            nominal_motion(&model, &targets).map_or([None; 4], |motion| {
+                matrix_conditioning(&model, &motion.y, &motion.c, prog.standing)
+            })
+        })
+        .collect();
+    let along = times
+        .iter()
+        .zip(per_instant)
+        .map(|(st, k)| (move || timeline.instant(st.phase, &st.t), k));
+    (WalkConditioning::along(along), times.len())
+}
+
+/// The digits an f64 solve keeps at condition number κ: −log10(ε κ).
+pub fn f64_digits(kappa: f64) -> f64 {
+    -(f64::EPSILON * kappa).log10()
+}
+
+/// One message per matrix that is singular or over [`MAX_CONDITION`] somewhere.
+pub(super) fn conditioning_problems(w: &WalkConditioning) -> Vec<String> {
+    w.iter()
+        .filter(|c| c.max.is_nan() || c.max > MAX_CONDITION)
+        .map(|c| problem(c.matrix, c.max, &c.at()))
+        .collect()
+}
+
+fn problem(matrix: Matrix, kappa: f64, at: &Instant) -> String {
+    let eq = matrix.equation();
+    if kappa.is_infinite() {
+        format!("the matrix {matrix} of Eq. ({eq}) is singular at {at}: the walk cannot be computed there")
+    } else {
+        format!(
+            "the matrix {matrix} of Eq. ({eq}) is ill-conditioned: condition number {kappa:.3e} at {at}, \
+             over the limit {MAX_CONDITION:.3e} (an f64 solve would keep {:.1} digits, fewer than {MIN_DIGITS})",
+            f64_digits(kappa)
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_limit_is_where_f64_keeps_min_digits() {
+        // ε·κ = 10^-6 exactly at the limit (to rounding of the division and log).
+        assert!((f64_digits(MAX_CONDITION) - f64::from(MIN_DIGITS)).abs() < 1e-12);
+        assert!(f64_digits(MAX_CONDITION * 1.01) < f64::from(MIN_DIGITS));
+        assert!((MAX_CONDITION - 4.5036e9).abs() < 1e5, "{MAX_CONDITION}");
+    }
+}

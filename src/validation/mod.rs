@@ -1,0 +1,98 @@
+//! Validation of every input before a walk is computed (spec/05-validation-and-feasibility.md
+//! §5.1): one message per problem, all of them collected (not only the first), each naming the
+//! key and where it was set.
+//!
+//! Three stages, one file each, each run only when the previous one found nothing (a later
+//! stage needs the earlier ones to hold: the periods need v0 > 0, the program needs the
+//! periods, the matrices need the legs to reach):
+//!
+//! 1. [`parameters`]: each key by the sign rule declared with it in the parameter table
+//!    ([`crate::config::PARAMS`]), every number within [1e-12, 1e12] (or 0), and the named
+//!    relations between keys ([`parameters::RELATIONS`]: J ≥ m c², c ≤ l, s > s_d, footprints
+//!    s apart), exactly.
+//! 2. [`reach`]: the number of rows against the limit; the hip–ankle distance r of both legs
+//!    from the program itself, with a margin of [`REACH_MARGIN`]·(l1 + l2) from both singular
+//!    distances: the knee neither straightens nor folds completely.
+//! 3. [`conditioning`]: κ₁ of C (Eq. 8), D_c Bᵀ (Eq. 9), M and C_c M⁻¹ C_cᵀ (Eq. 6) along the
+//!    walk, against [`MAX_CONDITION`], the κ at which an f64 solve keeps [`MIN_DIGITS`]
+//!    digits. The worst κ₁ of each matrix and where it occurs are returned in [`Checks`].
+
+pub mod conditioning;
+pub mod parameters;
+pub mod reach;
+
+pub use self::conditioning::{check_conditioning, CONDITION_INSTANTS, MAX_CONDITION, MIN_DIGITS};
+pub use parameters::{check_parameters, MAX_MAGNITUDE, MIN_MAGNITUDE_RECIPROCAL};
+pub use reach::{check_reach, row_count, Reach, REACH_GRID, REACH_MARGIN};
+
+pub use crate::conditioning::{Conditioning, Matrix, WalkConditioning};
+pub use crate::program::Instant;
+
+use crate::config::{Config, Sources};
+use crate::feasibility::FootSpec;
+use crate::model::ModelSpec;
+use crate::program::{GaitSpec, Timeline};
+use crate::scalar::Decimal;
+use rug::Rational;
+
+/// What validation measured (for the summary and the feasibility report).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checks {
+    /// Rows of the output (an upper bound: grid times on a switch are not repeated).
+    pub rows: u64,
+    pub reach: Reach,
+    /// The worst κ₁ of each matrix along the walk.
+    pub conditioning: WalkConditioning,
+    /// Instants at which the conditioning was checked.
+    pub conditioning_instants: usize,
+}
+
+/// Validates `config` (all three stages); on failure, every problem found, one per entry.
+pub fn validate(config: &Config, max_rows: u64) -> Result<Checks, Vec<String>> {
+    let problems = check_parameters(config);
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    let (model, gait, dt) = (&config.model, &config.gait, &config.dt);
+    let rows = reach::check_rows(gait, dt, max_rows, &config.sources)?;
+    let timeline = Timeline::new(gait);
+    let reach = check_reach(model, gait, &timeline, dt.rational());
+    let problems = reach::reach_problems(&reach, model, gait, &config.sources);
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    let grid = if rows <= CONDITION_INSTANTS {
+        dt.rational().clone()
+    } else {
+        timeline.end() / Rational::from(CONDITION_INSTANTS)
+    };
+    let (conditioning, instants) = check_conditioning(model, gait, &timeline, &grid);
+    let problems = self::conditioning::conditioning_problems(&conditioning);
+    if !problems.is_empty() {
+        return Err(problems);
+    }
+    Ok(Checks {
+        rows,
+        reach,
+        conditioning,
+        conditioning_instants: instants,
+    })
+}
+
+/// As [`validate`], for a model, gait and sampling interval given directly (no foot extent).
+pub fn validate_spec(
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    dt: &Decimal,
+    max_rows: u64,
+    sources: &Sources,
+) -> Result<Checks, Vec<String>> {
+    let config = Config {
+        model: model.clone(),
+        gait: gait.clone(),
+        dt: dt.clone(),
+        foot: FootSpec::default(),
+        sources: sources.clone(),
+    };
+    validate(&config, max_rows)
+}

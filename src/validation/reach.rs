@@ -1,0 +1,241 @@
+//! Stage 2 of validation (spec/05-validation-and-feasibility.md §5.1): resources (the number of
+//! rows) and kinematic reach, the hip–ankle distance of both legs along the program of motion.
+
+use super::Instant;
+use crate::config::Sources;
+use crate::model::{Leg, ModelSpec};
+use crate::program::{program_targets, GaitSpec, Layout, PhaseProgram, Timeline};
+use crate::scalar::{Decimal, Real};
+use crate::walk::for_each_sample_time;
+use rug::{Integer, Rational};
+
+/// Margin of the reach at both singular ends, as a fraction of l1 + l2: the hip–ankle distance
+/// must stay below (l1 + l2)(1 − 0.01) (the knee does not straighten) and above
+/// |l1 − l2| + 0.01 (l1 + l2) (it does not fold completely). At either end C is singular
+/// (spec/02-program-of-motion.md §2.5, det G = 0); 1 % keeps the knee bent by at least ~16°
+/// for Table 1 at the straight end (the default walk uses at most 89.5 % of the reach) and
+/// 6.5 mm away from the fold (|l1 − l2| = 0.05 m; the default walk's nearest is 0.45 m).
+pub const REACH_MARGIN: f64 = 0.01;
+
+/// Intervals per phase of the reach grid, which is a property of the program, not of dt.
+///
+/// Between two grid points the hip–ankle distance r(t) can exceed the larger of them (or
+/// undercut the smaller) by at most ½·max|r̈|·h². For the paper's gait |r̈| ≲ 40 m/s²
+/// (swing-ankle acceleration 2s·5.8/T_s² plus the centripetal term) and h = T/1024 ≤
+/// 0.6 s/1024, so the grid misses at most ~1e-5 m, far inside the 1 % margin (6.5 mm); sampling
+/// only the output rows missed excursions beyond full reach at dt = 0.2 s
+/// (tests/validation_messages.rs).
+pub const REACH_GRID: u32 = 1024;
+
+/// The extremes of the hip–ankle distance over the instants checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reach {
+    /// Largest hip–ankle distance, m, the leg and the instant.
+    pub max: f64,
+    pub max_leg: Leg,
+    pub max_at: Instant,
+    /// Smallest hip–ankle distance, m, the leg and the instant.
+    pub min: f64,
+    pub min_leg: Leg,
+    pub min_at: Instant,
+    /// (l1 + l2)(1 − margin), m: the largest distance accepted is below it.
+    pub limit: f64,
+    /// |l1 − l2| + margin (l1 + l2), m: the smallest distance accepted is above it.
+    pub fold_limit: f64,
+    /// l1 + l2, m.
+    pub full: f64,
+    /// |l1 − l2|, m.
+    pub fold: f64,
+    /// Number of instants checked.
+    pub instants: u64,
+}
+
+/// Rows of the output without holding the timeline: ⌊t_end/dt⌋ + 1 grid rows plus two per
+/// phase (an upper bound: a grid time on a phase boundary is one of those two). The end is
+/// that of the phases of [`Layout`], one at a time.
+pub fn row_count(gait: &GaitSpec, dt: &Rational) -> Integer {
+    let end = Layout::new(gait)
+        .last()
+        .map(|p| p.end())
+        .unwrap_or_default();
+    let grid = Integer::from((end / dt).floor_ref());
+    grid + 1u32 + 2 * Integer::from(gait.phase_count())
+}
+
+/// The row bound against `max_rows`. A walk whose phases alone (two rows each) exceed the
+/// limit is refused for its number of steps before anything is laid out.
+pub(super) fn check_rows(
+    gait: &GaitSpec,
+    dt: &Decimal,
+    max_rows: u64,
+    sources: &Sources,
+) -> Result<u64, Vec<String>> {
+    let phases = gait.phase_count();
+    if phases.saturating_mul(2) > max_rows {
+        return Err(vec![format!(
+            "{}: the walk would have {phases} phases of at least 2 rows each, over the limit of \
+             {max_rows} rows; take fewer steps or raise the limit with --max-rows",
+            sources.describe("steps", &gait.steps)
+        )]);
+    }
+    let rows = row_count(gait, dt.rational());
+    if rows > max_rows {
+        let end = Layout::new(gait)
+            .last()
+            .map(|p| p.end())
+            .unwrap_or_default();
+        return Err(vec![format!(
+            "{}: the walk ({} s) would have about {rows} rows, over the limit of {max_rows}; \
+             use a larger dt or raise the limit with --max-rows",
+            sources.describe("dt", dt),
+            f64::from_rational(&end)
+        )]);
+    }
+    Ok(rows.to_u64().unwrap_or(u64::MAX))
+}
+
+/// The hip–ankle distance of both legs, from the program of motion (hip (x_Hn, h0), ankle
+/// footprint or swing program), in f64, at every sample instant and on a grid of
+/// [`REACH_GRID`] intervals per phase, so that acceptance does not depend on dt.
+pub fn check_reach(
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    timeline: &Timeline,
+    dt: &Rational,
+) -> Reach {
+    let (l1, l2) = (model.l1.to_f64(), model.l2.to_f64());
+    let programs: Vec<PhaseProgram<f64>> = timeline.programs(gait);
+    let margin = (l1 + l2) * REACH_MARGIN;
+    let mut reach = Reach {
+        max: f64::NEG_INFINITY,
+        max_leg: Leg::R,
+        max_at: Instant::default(),
+        min: f64::INFINITY,
+        min_leg: Leg::R,
+        min_at: Instant::default(),
+        limit: (l1 + l2) * (1.0 - REACH_MARGIN),
+        fold_limit: (l1 - l2).abs() + margin,
+        full: l1 + l2,
+        fold: (l1 - l2).abs(),
+        instants: 0,
+    };
+    let mut visit = |p: usize, t: &Rational, local: &Rational| {
+        reach.instants += 1;
+        let targets = program_targets(&programs[p], &f64::from_rational(local));
+        for leg in Leg::BOTH {
+            let a = &targets.ankle[leg.index()].pos;
+            let r = (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y);
+            // A NaN distance counts as the worst.
+            if r.is_nan() || r > reach.max {
+                reach.max = r;
+                reach.max_leg = leg;
+                reach.max_at = timeline.instant(p, t);
+            }
+            if r.is_nan() || r < reach.min {
+                reach.min = r;
+                reach.min_leg = leg;
+                reach.min_at = timeline.instant(p, t);
+            }
+        }
+    };
+    for_each_sample_time(timeline, dt, &mut visit);
+    for (p, phase) in timeline.phases.iter().enumerate() {
+        for j in 1..REACH_GRID {
+            let local = &phase.duration * Rational::from((j, REACH_GRID));
+            let t = Rational::from(&phase.start + &local);
+            visit(p, &t, &local);
+        }
+    }
+    reach
+}
+
+/// The messages for a reach outside the margins.
+pub(super) fn reach_problems(
+    reach: &Reach,
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    sources: &Sources,
+) -> Vec<String> {
+    let full = Decimal::from_rational(Rational::from(model.l1.rational() + model.l2.rational()));
+    let mut out = Vec::new();
+    let set_by = |keys: &[&str]| -> String {
+        keys.iter()
+            .map(|k| format!("{k} {}", sources.origin(k)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if reach.max.is_nan() || reach.max >= reach.limit {
+        out.push(format!(
+            "kinematic reach: the hip-ankle distance of leg {} is {:.6} m at {}, beyond \
+             (1 - {REACH_MARGIN})(l1 + l2) = {:.6} m: the knee would straighten (l1 + l2 = {} m); \
+             lower h0 = {} or shorten the steps, or lengthen the legs [{}]",
+            reach.max_leg.name(),
+            reach.max,
+            reach.max_at,
+            reach.limit,
+            full,
+            gait.h0,
+            set_by(&["h0", "s", "s0", "x_stance0", "x_swing0", "l1", "l2"])
+        ));
+    }
+    if reach.min.is_nan() || reach.min <= reach.fold_limit {
+        out.push(format!(
+            "kinematic reach: the hip-ankle distance of leg {} is {:.6} m at {}, not above \
+             |l1 - l2| + {REACH_MARGIN}(l1 + l2) = {:.6} m: the knee would fold completely \
+             (|l1 - l2| = {:.6} m); raise h0 = {} or lower h_A = {} [{}]",
+            reach.min_leg.name(),
+            reach.min,
+            reach.min_at,
+            reach.fold_limit,
+            reach.fold,
+            gait.h0,
+            gait.h_a,
+            set_by(&["h0", "h_A", "l1", "l2"])
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::walk::sample_times;
+
+    #[test]
+    fn row_count_bounds_the_rows_and_counts_switches_on_the_grid() {
+        let gait = GaitSpec {
+            steps: 3,
+            ..GaitSpec::default()
+        };
+        let timeline = Timeline::new(&gait);
+        for dt in [
+            Rational::from((1, 100)),
+            Rational::from((7, 100)),
+            Rational::from(1),
+        ] {
+            let rows = sample_times(&timeline, &dt).len();
+            // Every phase boundary (t = 0, each switch, the end) that is a multiple of dt is a
+            // grid row already counted in the phase's own start/end rows.
+            let mut bounds: Vec<Rational> =
+                timeline.phases.iter().map(|p| p.start.clone()).collect();
+            bounds.push(timeline.end());
+            let on_grid = bounds
+                .iter()
+                .filter(|b| Rational::from(*b / &dt).denom() == &1u32)
+                .count();
+            assert_eq!(
+                row_count(&gait, &dt),
+                Integer::from(rows + on_grid),
+                "dt = {dt}"
+            );
+        }
+    }
+
+    #[test]
+    fn the_layout_ends_where_the_closed_form_says() {
+        // spec/02 §2.6: t_end = 2 T0 + (K − 1) T_d + (K − 2) T_s = 3.4 s for the default gait.
+        let gait = GaitSpec::default();
+        assert_eq!(Timeline::new(&gait).end(), Rational::from((17, 5)));
+        assert_eq!(Timeline::new(&gait).phases.len() as u64, gait.phase_count());
+    }
+}
