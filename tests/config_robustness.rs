@@ -115,8 +115,9 @@ fn the_start_pose_follows_the_gait() {
         ("[gait]\ns = 0.3\n[pose]\nx_swing0 = -0.2\n", (3, 10)),
     ] {
         let gaps = footprints(text);
-        // K = 6: the start pose and 6 landings, 8 footprints (exact rationals).
-        assert_eq!(gaps.len(), 7, "{text:?}: {gaps:?}");
+        // K = 6: the ankles at the phase starts are the start pose and the 5 landings before
+        // the stop step's, 7 footprints (exact rationals).
+        assert_eq!(gaps.len(), 6, "{text:?}: {gaps:?}");
         assert!(
             gaps.iter().all(|g| *g == Rational::from(s)),
             "{text:?}: {gaps:?}"

@@ -4,7 +4,7 @@
 
 use impactless::config::{self, Config};
 use impactless::model::{ankle, Leg};
-use impactless::validation::{validate, Checks, MAX_CONDITION, REACH_MARGIN};
+use impactless::validation::{validate, Checks, Matrix, MAX_CONDITION, REACH_MARGIN};
 use impactless::walk::nominal_walk;
 use std::path::PathBuf;
 use std::process::Command;
@@ -187,8 +187,8 @@ fn all_problems_are_reported_at_once_with_their_origins() {
         "J2 = 0.09 (default): the shank moment of inertia about the knee must be at least m2*c2^2 = 0.5625",
         "my.toml:3: c2 = 0.5: the shank centre of mass lies beyond the end of the link (l2 = 0.35 (default))",
         "my.toml:5: v0 = 0: the walking speed must be positive",
-        "s = 0.25 (default): the step length must exceed s_d = 0.3 (my.toml:6)",
         "my.toml:7: steps = 1: a walk needs at least 2 steps",
+        "s = 0.25 (default): the step length must exceed s_d = 0.3 (my.toml:6)",
         "--dt 0: the sampling interval must be positive (s)",
     ];
     assert_eq!(p.len(), expected.len(), "{p:#?}");
@@ -209,9 +209,25 @@ fn row_limit_is_a_resource_limit_that_can_be_raised() {
         p[0]
     );
     assert_eq!(validate(&c, 3423).unwrap().rows, 3423);
-    // Huge walks are refused before anything is laid out (no timeline of 4e9 phases).
+    // Huge walks are refused for their steps before anything is laid out (no timeline of
+    // 8e9 phases): each phase has at least its two switch rows.
     let p = problems("[gait]\nsteps = 4000000000\n");
-    assert!(p[0].contains("rows, over the limit"), "{}", p[0]);
+    assert!(
+        p[0].starts_with("my.toml:2: steps = 4000000000: the walk would have 7999999999 phases")
+            && p[0].contains("over the limit of 5000000 rows"),
+        "{}",
+        p[0]
+    );
+    // Both sides of that bound: 2 (2K − 1) rows against the limit.
+    let steps = |k: u32, limit: u64| {
+        let mut c = cfg("[output]\ndt = 1000\n");
+        c.set_steps(k, "--steps");
+        validate(&c, limit)
+    };
+    // K = 3 at dt = 1000 s: 5 phases, 1 grid row and 2 per phase, 11 rows.
+    assert!(steps(3, 9).unwrap_err()[0].contains("5 phases of at least 2 rows"));
+    assert!(steps(3, 10).unwrap_err()[0].contains("would have about 11 rows"));
+    assert_eq!(steps(3, 11).unwrap().rows, 11);
 }
 
 /// The reach reported for the default walk is the extreme of |A − H| over the walk's own
@@ -326,9 +342,97 @@ fn reach_violations_name_the_worst_instant() {
     // The knee folding completely: mid-swing distance h0 − h_A = 0.15 m < |l1 − l2| = 0.2 m.
     assert_one(
         "[model]\nl2 = 0.1\nc2 = 0.05\n[gait]\nh0 = 0.25\n",
-        "kinematic reach: the hip-ankle distance of leg L is 0.150000 m at t = 0.95 s (SS1), not above |l1 - l2| = 0.200000 m",
-        &["fold"],
+        "kinematic reach: the hip-ankle distance of leg L is 0.150000 m at t = 0.95 s (SS1), \
+         not above |l1 - l2| + 0.01(l1 + l2) = 0.204000 m",
+        &["fold", "|l1 - l2| = 0.200000 m"],
     );
+}
+
+/// Issue 9 §2: `h_A = 0.5` brings the swing ankle to h0 − h_A = 0.05 m = |l1 − l2| below the hip
+/// at mid-swing (t = 0.95 s): the knee folds completely and C is singular (κ₁(C) = 8.45e9 in
+/// f64, under the old limit 1e10, with no correct digit in τ and λ). The fold end now has the
+/// straight end's margin, 0.01 (l1 + l2) = 6.5 mm: r must exceed 0.0565 m. Mid-swing of a steady
+/// step is a reach-grid point (σ = 1/2) with the ankle straight below the hip, so the smallest r
+/// is exactly h0 − h_A; 0.1 mm either side of the limit is far beyond rounding (1e-16 m).
+#[test]
+fn the_fold_end_of_the_reach_has_a_margin_on_both_knee_branches() {
+    for knee in ["forward", "backward"] {
+        let text = |h_a: &str| format!("[model]\nknee = \"{knee}\"\n[gait]\nh_A = {h_a}\n");
+        // The singular case of the issue.
+        assert_one(
+            &text("0.5"),
+            "kinematic reach: the hip-ankle distance of leg L is 0.050000 m at t = 0.95 s (SS1), not above",
+            &["0.056500 m", "fold completely", "h_A = 0.5"],
+        );
+        // Just inside the fold margin: refused by the reach check.
+        assert_one(
+            &text("0.4936"),
+            "kinematic reach: the hip-ankle distance of leg L is 0.056400 m",
+            &["fold"],
+        );
+        // Just outside: accepted, and every matrix well inside the conditioning limit (the
+        // knee is still bent to within 5° of folding: κ₁(C) grows like 1/sin of that angle).
+        let ok = checks(&text("0.4934"));
+        assert!(
+            (ok.reach.min - 0.0566).abs() < 1e-12,
+            "{knee}: {}",
+            ok.reach.min
+        );
+        assert!(ok.reach.min > ok.reach.fold_limit);
+        for c in &ok.conditioning {
+            assert!(c.max < MAX_CONDITION / 1e3, "{knee}: {c:?}");
+        }
+    }
+}
+
+/// The conditioning limit is where an f64 solve keeps MIN_DIGITS = 6 digits: ε κ₁ ≤ 1e-6,
+/// κ₁ ≤ 4.50e9 (spec/05 §5.1). A foot of vanishing inertia about its joint (c3 = 0) makes
+/// κ₁(M) ∝ 1/J3 (measured 36.8/J3 here); J3 = 1e-8 puts it at 3.7e9, just under the limit,
+/// J3 = 6e-9 at 6.1e9, just over (accepted by the old limit 1e10).
+#[test]
+fn the_conditioning_limit_is_checked_on_both_sides() {
+    assert!((MAX_CONDITION * f64::EPSILON - 1e-6).abs() < 1e-20);
+    let ok = checks("[model]\nc3 = 0\nJ3 = 1e-8\n[gait]\nsteps = 2\n");
+    let m = &ok.conditioning[Matrix::M];
+    assert!(
+        m.max < MAX_CONDITION && m.max > MAX_CONDITION / 2.0,
+        "{m:?}"
+    );
+    let p = problems("[model]\nc3 = 0\nJ3 = 6e-9\n[gait]\nsteps = 2\n");
+    assert_eq!(p.len(), 1, "{p:#?}");
+    let kappa: f64 = p[0]
+        .strip_prefix("the matrix M of Eq. (1) is ill-conditioned: condition number ")
+        .unwrap_or_else(|| panic!("{}", p[0]))
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        kappa > MAX_CONDITION && kappa < 2.0 * MAX_CONDITION,
+        "{}",
+        p[0]
+    );
+    assert!(p[0].contains("fewer than 6"), "{}", p[0]);
+}
+
+/// spec/02 §2.6–2.7: an explicit start pose must put the footprints s apart.
+#[test]
+fn an_explicit_pose_with_uneven_footprints_is_an_error() {
+    // The old fixed default pose with s = 0.3: footprints 0.25, 0.35, 0.25, … apart.
+    assert_one(
+        "[gait]\ns = 0.3\n[pose]\nx_stance0 = 0.075\nx_swing0 = -0.175\n",
+        "my.toml:4: x_stance0 = 0.075 and my.toml:5: x_swing0 = -0.175: the footprints would \
+         alternate 0.25 and 0.35 m apart",
+        &[
+            "x_stance0 - x_swing0 = s = 0.3 (my.toml:2)",
+            "set x_swing0 = -0.225",
+        ],
+    );
+    // The same pose s apart is accepted, and so is either key alone (the other follows).
+    checks("[gait]\ns = 0.3\n[pose]\nx_stance0 = 0.075\nx_swing0 = -0.225\n");
+    checks("[gait]\ns = 0.3\n[pose]\nx_stance0 = 0.075\n");
+    checks("[gait]\ns = 0.3\n");
 }
 
 #[test]
@@ -351,7 +455,7 @@ fn conditioning_along_the_walk_is_reported_and_bounded() {
     assert!(p[1].starts_with("the matrix C_c M^-1 C_c^T of Eq. (6) is ill-conditioned"));
     for m in &p {
         assert!(
-            m.contains(&format!("over the limit {MAX_CONDITION:e}")) && m.contains(" at t = "),
+            m.contains(&format!("over the limit {MAX_CONDITION:.3e}")) && m.contains(" at t = "),
             "{m}"
         );
     }
