@@ -29,7 +29,6 @@ pub use crate::conditioning::{Conditioning, Matrix, WalkConditioning};
 pub use crate::program::Instant;
 
 use crate::config::{Config, Sources};
-use crate::feasibility::FootSpec;
 use crate::model::ModelSpec;
 use crate::program::{GaitSpec, Timeline};
 use crate::scalar::Decimal;
@@ -91,8 +90,8 @@ pub fn validate_spec(
         model: model.clone(),
         gait: gait.clone(),
         dt: dt.clone(),
-        foot: FootSpec::default(),
         sources: sources.clone(),
+        ..Config::default()
     };
     validate(&config, max_rows)
 }
