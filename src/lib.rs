@@ -20,6 +20,7 @@
 //! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
 //! | drift report, comparison of another implementation's CSV | [`certify`] |
 //! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
+//! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
 //! | bad input against a failed computation | [`failure`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
@@ -27,6 +28,7 @@
 
 pub mod certify;
 pub mod cli;
+pub mod conditioning;
 pub mod config;
 pub mod failure;
 pub mod feasibility;

@@ -10,8 +10,8 @@
 //! arithmetic on the printed value: δ = f · tol · peak, with peak the column's max |value|.
 
 use impactless::certify::compare;
-use impactless::config::WalkInput;
 use impactless::config::Precision;
+use impactless::config::WalkInput;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
@@ -34,6 +34,7 @@ fn input() -> WalkInput {
             ..GaitSpec::default()
         },
         dt: "0.1".parse().unwrap(),
+        ..WalkInput::default()
     }
 }
 

@@ -7,6 +7,7 @@
 //! Each parameter is moved by the smallest step a user would write, 1e-9 in its last digit, so
 //! the test also shows the fingerprint sees the exact decimal, not a rounded f64 of it.
 
+use impactless::config::{Config, KeyKind, Param, Section, PARAMS};
 use impactless::model::{KneeBranch, ModelSpec};
 use impactless::program::GaitSpec;
 use impactless::report::golden::{fingerprint, parameter_lines, Golden};
@@ -14,51 +15,25 @@ use impactless::Decimal;
 use rug::Rational;
 use std::collections::BTreeMap;
 
-/// An accessor of one decimal field.
-type Field<T> = fn(&mut T) -> &mut Decimal;
-
-macro_rules! field {
-    ($t:ty, $f:ident) => {{
-        fn get(x: &mut $t) -> &mut Decimal {
-            &mut x.$f
-        }
-        get as Field<$t>
-    }};
+/// Every decimal key of the parameter table that a walk (and so a golden header) depends on:
+/// [model], [gait] and [pose]; the table is the one home of the parameters, so a key added
+/// there is covered here without a new test line.
+fn decimal_keys() -> Vec<&'static Param> {
+    PARAMS
+        .iter()
+        .filter(|p| matches!(p.section, Section::Model | Section::Gait | Section::Pose))
+        .filter(|p| matches!(p.kind(), KeyKind::Number | KeyKind::Derived))
+        .collect()
 }
 
-/// Every decimal model parameter, under its name in `ModelSpec::entries`.
-fn model_fields() -> Vec<(&'static str, Field<ModelSpec>)> {
-    vec![
-        ("m1", field!(ModelSpec, m1)),
-        ("m2", field!(ModelSpec, m2)),
-        ("m3", field!(ModelSpec, m3)),
-        ("J1", field!(ModelSpec, j1)),
-        ("J2", field!(ModelSpec, j2)),
-        ("J3", field!(ModelSpec, j3)),
-        ("l1", field!(ModelSpec, l1)),
-        ("l2", field!(ModelSpec, l2)),
-        ("c1", field!(ModelSpec, c1)),
-        ("c2", field!(ModelSpec, c2)),
-        ("c3", field!(ModelSpec, c3)),
-        ("mT", field!(ModelSpec, m_t)),
-        ("JT", field!(ModelSpec, j_t)),
-        ("cT", field!(ModelSpec, c_t)),
-        ("g", field!(ModelSpec, g)),
-    ]
-}
-
-/// Every decimal gait parameter, under its name in `GaitSpec::entries`.
-fn gait_fields() -> Vec<(&'static str, Field<GaitSpec>)> {
-    vec![
-        ("s", field!(GaitSpec, s)),
-        ("s0", field!(GaitSpec, s0)),
-        ("s_d", field!(GaitSpec, s_d)),
-        ("v0", field!(GaitSpec, v0)),
-        ("h0", field!(GaitSpec, h0)),
-        ("h_A", field!(GaitSpec, h_a)),
-        ("x_stance0", field!(GaitSpec, x_stance0)),
-        ("x_swing0", field!(GaitSpec, x_swing0)),
-    ]
+/// The default configuration with `key` moved by 1e-9 from the value in effect.
+fn nudged_config(key: &Param) -> Config {
+    let mut c = Config::default();
+    let d = key
+        .effective(&c)
+        .expect("a decimal key has a value in effect");
+    key.set_number(&mut c, nudged(&d));
+    c
 }
 
 /// `d + 1e-9`, exactly.
@@ -82,34 +57,37 @@ fn collect(variants: Vec<(String, String)>) -> BTreeMap<String, String> {
 }
 
 #[test]
-fn the_accessor_lists_cover_every_parameter() {
-    // A parameter added to `entries` (so to the golden header) but not here would go untested.
-    let (mut m, mut g) = (ModelSpec::default(), GaitSpec::default());
-    let names = |e: &[(&'static str, &Decimal)]| e.iter().map(|(k, _)| *k).collect::<Vec<_>>();
-    let mf: Vec<&str> = model_fields().iter().map(|(k, _)| *k).collect();
-    let gf: Vec<&str> = gait_fields().iter().map(|(k, _)| *k).collect();
-    assert_eq!(mf, names(&m.entries()));
-    assert_eq!(gf, names(&g.entries()));
-    // Each accessor reaches the field of its name: nudging it changes that entry and no other.
-    for (name, f) in model_fields() {
-        let before: Vec<String> = m.entries().iter().map(|(_, v)| v.to_string()).collect();
-        *f(&mut m) = nudged(f(&mut m));
-        let after: Vec<String> = m.entries().iter().map(|(_, v)| v.to_string()).collect();
-        let changed: Vec<&str> = (0..before.len())
-            .filter(|i| before[*i] != after[*i])
-            .map(|i| m.entries()[i].0)
+fn the_table_keys_are_the_golden_header_entries() {
+    // The header lists `entries()`; the test nudges the table's keys: they must be the same
+    // names, and nudging a key must change its own entry and no other.
+    let names = |e: &[(&'static str, Decimal)]| e.iter().map(|(k, _)| *k).collect::<Vec<_>>();
+    let c0 = Config::default();
+    let mut header = names(&c0.model.entries());
+    header.extend(names(&c0.gait.entries()));
+    let keys: Vec<&str> = decimal_keys().iter().map(|p| p.key).collect();
+    assert_eq!(keys, header);
+    let values = |c: &Config| {
+        let mut v: Vec<(&str, String)> = c
+            .model
+            .entries()
+            .iter()
+            .map(|(k, v)| (*k, v.to_string()))
             .collect();
-        assert_eq!(changed, [name]);
-    }
-    for (name, f) in gait_fields() {
-        let before: Vec<String> = g.entries().iter().map(|(_, v)| v.to_string()).collect();
-        *f(&mut g) = nudged(f(&mut g));
-        let after: Vec<String> = g.entries().iter().map(|(_, v)| v.to_string()).collect();
-        let changed: Vec<&str> = (0..before.len())
-            .filter(|i| before[*i] != after[*i])
-            .map(|i| g.entries()[i].0)
+        v.extend(c.gait.entries().iter().map(|(k, v)| (*k, v.to_string())));
+        v
+    };
+    let before = values(&c0);
+    for key in decimal_keys() {
+        let after = values(&nudged_config(key));
+        let changed: Vec<&str> = before
+            .iter()
+            .zip(&after)
+            .filter(|(b, a)| b.1 != a.1)
+            .map(|(b, _)| b.0)
             .collect();
-        assert_eq!(changed, [name]);
+        // Giving one pose key explicitly fixes the other to the default's relation: only the
+        // pose key itself may change (spec/02-program-of-motion.md §2.6).
+        assert_eq!(changed, [key.key], "nudging {}", key.key);
     }
 }
 
@@ -121,21 +99,18 @@ fn fingerprint_changes_when_any_one_parameter_changes() {
     // Same parameters, same fingerprint (it is a function of the parameters alone).
     assert_eq!(base, fp(golden, &m0.clone(), &g0.clone()));
     let mut variants = vec![("(defaults)".to_string(), base.clone())];
-    for (name, f) in model_fields() {
-        let mut m = m0.clone();
-        *f(&mut m) = nudged(f(&mut m));
-        variants.push((format!("model {name} + 1e-9"), fp(golden, &m, &g0)));
+    for key in decimal_keys() {
+        let c = nudged_config(key);
+        variants.push((
+            format!("[{}] {} + 1e-9", key.section.name(), key.key),
+            fp(golden, &c.model, &c.gait),
+        ));
     }
     let backward = ModelSpec {
         knee: KneeBranch::Backward,
         ..m0.clone()
     };
     variants.push(("knee = backward".into(), fp(golden, &backward, &g0)));
-    for (name, f) in gait_fields() {
-        let mut g = g0.clone();
-        *f(&mut g) = nudged(f(&mut g));
-        variants.push((format!("gait {name} + 1e-9"), fp(golden, &m0, &g)));
-    }
     // Sampling: K and dt are the golden's own (`Golden::walk_of`); the shortest walk differs
     // from the default walk in K alone (2 vs 6, both dt = 0.01), the long walk in both.
     variants.push((

@@ -215,6 +215,7 @@ fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
             ..GaitSpec::default()
         },
         dt: "0.05".parse().unwrap(),
+        ..WalkInput::default()
     };
     let text = walk_csv::<f64>(&input);
     // Unperturbed f64 output agrees with the reference (f64 drift is ~1e-14, see above).
@@ -274,6 +275,7 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
             ..GaitSpec::default()
         },
         dt: "0.1".parse().unwrap(),
+        ..WalkInput::default()
     };
     let missing = compare(
         "t,phase,x_H\n0,SS0,0\n",
@@ -313,6 +315,7 @@ fn reference_csv_at_256_bits_certifies_against_512_bits() {
             ..GaitSpec::default()
         },
         dt: "0.1".parse().unwrap(),
+        ..WalkInput::default()
     };
     let text = with_precision(256, || walk_csv::<Mp>(&input));
     // The printed switch times (0.6 prints as 0.6000…035 at 256 bits) must still be on the walk.

@@ -36,7 +36,7 @@ use impactless::config::Sources;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::scalar::Decimal;
-use impactless::validation::{validate_spec, Checks};
+use impactless::validation::{validate_spec, Checks, Matrix};
 use impactless::walk::{nominal_walk, Sample, WalkPlan};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -148,8 +148,8 @@ impl Draw {
             h0: dec(550 + i64::from(self.h0), 3),
             h_a: dec(100 + i64::from(self.h_a), 3),
             steps: self.steps,
-            x_stance0: dec(x_stance, 6),
-            x_swing0: dec(x_stance - 1000 * s_mm, 6),
+            x_stance0: Some(dec(x_stance, 6)),
+            x_swing0: Some(dec(x_stance - 1000 * s_mm, 6)),
         };
         let v: Vec<Decimal> = TABLE1_MILLI
             .iter()
@@ -191,8 +191,8 @@ impl fmt::Debug for Draw {
         }
         writeln!(f, "steps = {}", g.steps)?;
         writeln!(f, "[pose]")?;
-        writeln!(f, "x_stance0 = {}", g.x_stance0)?;
-        writeln!(f, "x_swing0 = {}", g.x_swing0)?;
+        writeln!(f, "x_stance0 = {}", g.pose().stance)?;
+        writeln!(f, "x_swing0 = {}", g.pose().swing)?;
         writeln!(f, "[output]")?;
         writeln!(f, "dt = {DT}")
     }
@@ -212,13 +212,8 @@ struct Walk {
 
 impl Walk {
     /// κ₁ of `matrix` along the walk, as validation measured it.
-    fn kappa(&self, matrix: &str) -> f64 {
-        self.checks
-            .conditioning
-            .iter()
-            .find(|c| c.matrix == matrix)
-            .map(|c| c.worst)
-            .expect("validation reports the matrix")
+    fn kappa(&self, matrix: Matrix) -> f64 {
+        self.checks.conditioning[matrix].max
     }
 }
 
@@ -261,11 +256,15 @@ fn constraint_property(w: &Walk) -> Result<Vec<Measure>, String> {
         // ‖C‖ ≤ 2): backward stable, ~γ₉ ‖C‖ |ẏ|, hardly feeling κ(C) (measured 1.8e-16·peak
         // for κ₁(C) from 24 to 113); bounded by the forward error ε κ₁(C) of the draw, as
         // certify_program bounds it for the default walk.
-        measure("|φ̇| / peak|ẏ|", phid / w.v_peak, w.kappa("C") * EPS),
-        measure("|Cẏ + ∂φ/∂t| / peak|ẏ|", cyd / w.v_peak, w.kappa("C") * EPS),
+        measure("|φ̇| / peak|ẏ|", phid / w.v_peak, w.kappa(Matrix::C) * EPS),
+        measure(
+            "|Cẏ + ∂φ/∂t| / peak|ẏ|",
+            cyd / w.v_peak,
+            w.kappa(Matrix::C) * EPS,
+        ),
         // φ̈ is the residual of C ÿ = −c0 with c0 rebuilt here from the same ẏ: the same
         // bound relative to the peak acceleration; a missing term of c0 would show at O(1).
-        measure("|φ̈| / peak|ÿ|", phidd / w.a_peak, w.kappa("C") * EPS),
+        measure("|φ̈| / peak|ÿ|", phidd / w.a_peak, w.kappa(Matrix::C) * EPS),
     ])
 }
 
@@ -276,7 +275,7 @@ fn momentum_property(w: &Walk) -> Result<Vec<Measure>, String> {
     // goes through M⁻¹ (≤ κ₁(M) ε relative; τ through the constant D_c Bᵀ, κ₁ = 12). For
     // the default walk κ₁(M) = 7.0e3, κ₁(M) ε ≈ 1.6e-12 (certify_walk bounds the default walk
     // tighter, by ε κ₁(C_c M⁻¹ C_cᵀ) ≈ 1.9e-13, measured there).
-    let tol = w.kappa("M") * EPS;
+    let tol = w.kappa(Matrix::M) * EPS;
     Ok(vec![
         measure("linear momentum (relative)", linear, tol),
         measure("angular momentum (relative)", angular, tol),
@@ -412,7 +411,7 @@ fn support_property(w: &Walk) -> Result<Vec<Measure>, String> {
         measure(
             "landing leg |λ_c(0)| / peak|λ|",
             max(|t| t.landing_at_touchdown) / w.l_peak,
-            w.kappa("M") * EPS,
+            w.kappa(Matrix::M) * EPS,
         ),
     ])
 }
@@ -498,7 +497,7 @@ fn run(what: &str, cases: u32, properties: &[(&str, Property)]) -> Stats {
         let mut margin = 0.0f64;
         {
             let mut st = stats.borrow_mut();
-            let (km, kc) = (walk.kappa("M"), walk.kappa("C"));
+            let (km, kc) = (walk.kappa(Matrix::M), walk.kappa(Matrix::C));
             st.kappa_m = (st.kappa_m.0.min(km), st.kappa_m.1.max(km));
             st.kappa_c = (st.kappa_c.0.min(kc), st.kappa_c.1.max(kc));
         }

@@ -4,9 +4,9 @@
 //! step.
 
 use super::table::{column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table};
+use crate::conditioning::{walk_conditioning, WalkConditioning};
 use crate::config::WalkInput;
 use crate::reference::{with_precision, Mp};
-use crate::report::conditioning::{walk_conditioning, Conditioning};
 use crate::sample::Group;
 use crate::scalar::Real;
 use crate::walk::{
@@ -28,7 +28,7 @@ pub struct DriftReport {
     pub worst: Option<ColumnDrift>,
     /// The reference against itself at successive precisions.
     pub ladder: Vec<Rung>,
-    pub conditioning: Vec<Conditioning>,
+    pub conditioning: WalkConditioning,
     /// f64 error in the first and the last step.
     pub growth: Vec<StepDrift>,
 }

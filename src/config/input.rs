@@ -3,6 +3,7 @@
 
 use super::{load, Config};
 use crate::failure::BadInput;
+use crate::feasibility::FootSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
@@ -63,21 +64,32 @@ impl fmt::Display for Precision {
     }
 }
 
-/// The walk a command computes: model, gait, sampling interval.
+/// The walk a command computes: model, gait, sampling interval, and the foot extent that
+/// only the feasibility diagnostics use.
 #[derive(Clone, Debug)]
 pub struct WalkInput {
     pub model: ModelSpec,
     pub gait: GaitSpec,
     pub dt: Decimal,
+    pub foot: FootSpec,
 }
 
 impl Default for WalkInput {
     /// The paper's walk (Table 1, K = 6) sampled every 0.01 s.
     fn default() -> Self {
         let Config {
-            model, gait, dt, ..
+            model,
+            gait,
+            dt,
+            foot,
+            ..
         } = Config::default();
-        WalkInput { model, gait, dt }
+        WalkInput {
+            model,
+            gait,
+            dt,
+            foot,
+        }
     }
 }
 
@@ -103,7 +115,19 @@ pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), Ba
     let checks =
         validate(&config, opts.max_rows()).map_err(|problems| BadInput(problems.join("\n")))?;
     let Config {
-        model, gait, dt, ..
+        model,
+        gait,
+        dt,
+        foot,
+        ..
     } = config;
-    Ok((WalkInput { model, gait, dt }, checks))
+    Ok((
+        WalkInput {
+            model,
+            gait,
+            dt,
+            foot,
+        },
+        checks,
+    ))
 }

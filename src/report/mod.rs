@@ -1,7 +1,6 @@
 //! Output of a walk: the CSV of every sample, the per-phase summary table, what
 //! `impactless walk` prints, the conditioning along the walk, the goldens.
 
-pub mod conditioning;
 mod csv;
 pub mod golden;
 mod summary;

@@ -35,7 +35,7 @@ pub fn walk_output(
     let (input, checks) = walk_input_checked(opts)?;
     if what != WalkOutput::Csv {
         let max_rows = opts.max_rows();
-        let phases = 2 * u64::from(input.gait.steps) - 1;
+        let phases = input.gait.phase_count();
         let instants = instant_bound(checks.rows, phases);
         if instants > max_rows {
             return Err(BadInput(format!(
@@ -90,7 +90,11 @@ fn write_checks(out: &mut dyn Write, checks: &Checks) -> std::io::Result<()> {
         writeln!(
             out,
             "- Condition number of {} (Eq. {}): at most {:.4e}, at {} ({} instants).",
-            c.matrix, c.equation, c.worst, c.at, checks.conditioning_instants
+            c.matrix,
+            c.matrix.equation(),
+            c.max,
+            c.at(),
+            checks.conditioning_instants
         )?;
     }
     Ok(())
@@ -105,7 +109,7 @@ pub fn render_walk<S: Real>(
     let (plan, samples) = nominal_walk::<S>(&input.model, &input.gait, input.dt.rational())?;
     check_finite(&plan, &samples)?;
     let mut buf = Vec::new();
-    let foot = FootExtent::of(&input.model);
+    let foot = FootExtent::of(&input.foot);
     match what {
         WalkOutput::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
         WalkOutput::Summary => {
