@@ -45,15 +45,24 @@ fn fp(golden: Golden, model: &ModelSpec, gait: &GaitSpec) -> String {
     fingerprint(&parameter_lines(golden, model, gait))
 }
 
-/// Every variant's fingerprint, keyed by what was changed; panics on a collision.
-fn collect(variants: Vec<(String, String)>) -> BTreeMap<String, String> {
-    let mut by_fp: BTreeMap<String, String> = BTreeMap::new();
-    for (what, f) in variants {
-        if let Some(other) = by_fp.insert(f.clone(), what.clone()) {
-            panic!("{what} and {other} have the same fingerprint {f}");
+/// Every variant's fingerprint, keyed by what was changed; panics when two variants with
+/// different parameter lines share a fingerprint. Two changes that give the same lines are the
+/// same input (e.g. x_stance0 + 1e-9 and x_swing0 + 1e-9: giving one pose key fixes the other
+/// s behind it, spec/02-program-of-motion.md §2.6) and must share one.
+fn collect(variants: Vec<(String, Vec<(&'static str, String)>)>) -> BTreeMap<String, String> {
+    let mut by_fp: BTreeMap<String, (String, Vec<(&'static str, String)>)> = BTreeMap::new();
+    for (what, lines) in variants {
+        let f = fingerprint(&lines);
+        if let Some((other, other_lines)) = by_fp.get(&f) {
+            assert_eq!(
+                &lines, other_lines,
+                "{what} and {other} have the same fingerprint {f}"
+            );
+            continue;
         }
+        by_fp.insert(f, (what, lines));
     }
-    by_fp
+    by_fp.into_iter().map(|(f, (what, _))| (f, what)).collect()
 }
 
 #[test]
@@ -85,9 +94,23 @@ fn the_table_keys_are_the_golden_header_entries() {
             .filter(|(b, a)| b.1 != a.1)
             .map(|(b, _)| b.0)
             .collect();
-        // Giving one pose key explicitly fixes the other to the default's relation: only the
-        // pose key itself may change (spec/02-program-of-motion.md §2.6).
-        assert_eq!(changed, [key.key], "nudging {}", key.key);
+        // The key's own entry changes; besides it only derived keys may follow (the pose is
+        // derived from s and s_d, and one pose key given fixes the other:
+        // spec/02-program-of-motion.md §2.6).
+        assert!(
+            changed.contains(&key.key),
+            "nudging {} changed {changed:?}",
+            key.key
+        );
+        for other in changed.iter().filter(|k| **k != key.key) {
+            let p = PARAMS.iter().find(|p| p.key == *other).unwrap();
+            assert_eq!(
+                p.kind(),
+                KeyKind::Derived,
+                "nudging {} changed {other}",
+                key.key
+            );
+        }
     }
 }
 
@@ -98,28 +121,29 @@ fn fingerprint_changes_when_any_one_parameter_changes() {
     let base = fp(golden, &m0, &g0);
     // Same parameters, same fingerprint (it is a function of the parameters alone).
     assert_eq!(base, fp(golden, &m0.clone(), &g0.clone()));
-    let mut variants = vec![("(defaults)".to_string(), base.clone())];
+    let lines_of = |golden, m: &ModelSpec, g: &GaitSpec| parameter_lines(golden, m, g);
+    let mut variants = vec![("(defaults)".to_string(), lines_of(golden, &m0, &g0))];
     for key in decimal_keys() {
         let c = nudged_config(key);
         variants.push((
             format!("[{}] {} + 1e-9", key.section.name(), key.key),
-            fp(golden, &c.model, &c.gait),
+            lines_of(golden, &c.model, &c.gait),
         ));
     }
     let backward = ModelSpec {
         knee: KneeBranch::Backward,
         ..m0.clone()
     };
-    variants.push(("knee = backward".into(), fp(golden, &backward, &g0)));
+    variants.push(("knee = backward".into(), lines_of(golden, &backward, &g0)));
     // Sampling: K and dt are the golden's own (`Golden::walk_of`); the shortest walk differs
     // from the default walk in K alone (2 vs 6, both dt = 0.01), the long walk in both.
     variants.push((
         "steps K = 2 (shortest walk)".into(),
-        fp(Golden::ShortestWalk, &m0, &g0),
+        lines_of(Golden::ShortestWalk, &m0, &g0),
     ));
     variants.push((
         "K = 40, dt = 0.1 (long walk)".into(),
-        fp(Golden::LongWalk, &m0, &g0),
+        lines_of(Golden::LongWalk, &m0, &g0),
     ));
     // dt alone and the precision alone: the same lines with only that one changed.
     let lines = parameter_lines(golden, &m0, &g0);
@@ -138,14 +162,18 @@ fn fingerprint_changes_when_any_one_parameter_changes() {
                 }
             })
             .collect();
-        variants.push((format!("{key}: {from} → {to}"), fingerprint(&changed)));
+        variants.push((format!("{key}: {from} → {to}"), changed));
     }
     let count = variants.len();
     let distinct = collect(variants);
-    // 1 + 15 model + knee + 8 gait + 2 sampling goldens + dt + precision, all different.
+    // 1 + 15 model + knee + 6 gait + 2 pose + 2 sampling goldens + dt + precision; the two
+    // pose nudges are one input (above), every other variant has its own fingerprint.
     assert_eq!(count, 29);
-    assert_eq!(distinct.len(), count);
-    eprintln!("{count} parameter variants, {count} distinct fingerprints (base {base})");
+    assert_eq!(distinct.len(), count - 1);
+    eprintln!(
+        "{count} parameter variants, {} distinct fingerprints (base {base})",
+        distinct.len()
+    );
 }
 
 #[test]
