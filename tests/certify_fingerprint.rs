@@ -45,12 +45,15 @@ fn fp(golden: Golden, model: &ModelSpec, gait: &GaitSpec) -> String {
     fingerprint(&parameter_lines(golden, model, gait))
 }
 
+/// A golden's parameter lines (`parameter_lines`).
+type Lines = Vec<(&'static str, String)>;
+
 /// Every variant's fingerprint, keyed by what was changed; panics when two variants with
 /// different parameter lines share a fingerprint. Two changes that give the same lines are the
 /// same input (e.g. x_stance0 + 1e-9 and x_swing0 + 1e-9: giving one pose key fixes the other
 /// s behind it, spec/02-program-of-motion.md §2.6) and must share one.
-fn collect(variants: Vec<(String, Vec<(&'static str, String)>)>) -> BTreeMap<String, String> {
-    let mut by_fp: BTreeMap<String, (String, Vec<(&'static str, String)>)> = BTreeMap::new();
+fn collect(variants: Vec<(String, Lines)>) -> BTreeMap<String, String> {
+    let mut by_fp: BTreeMap<String, (String, Lines)> = BTreeMap::new();
     for (what, lines) in variants {
         let f = fingerprint(&lines);
         if let Some((other, other_lines)) = by_fp.get(&f) {
