@@ -565,17 +565,9 @@ fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
                 validate(&c, 20_000).map_err(|p| p.join("\n"))?;
                 let (_, samples) = nominal_walk::<f64>(&c.model, &c.gait, c.dt.rational())
                     .map_err(|e| e.to_string())?;
-                Ok(samples.iter().all(|s| {
-                    let st = &s.state;
-                    st.motion
-                        .y
-                        .iter()
-                        .chain(st.motion.ydd.iter())
-                        .chain(st.tau.iter())
-                        .chain(st.reactions[0].iter())
-                        .chain(st.reactions[1].iter())
-                        .all(|v| v.is_finite())
-                }))
+                Ok(samples
+                    .iter()
+                    .all(|s| impactless::sample::values(&s.state).all(|v| v.is_finite())))
             }))
             .map_err(|_| TestCaseError::fail(format!("panic on {text}")))?;
             match outcome {
