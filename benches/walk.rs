@@ -2,13 +2,14 @@
 //! at 256 bits, and the drift report. `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impactless::cli::drift_cmd::drift_report;
-use impactless::cli::walk_cmd::WalkInput;
+use impactless::certify::drift_report;
+use impactless::config::WalkInput;
+use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
 use impactless::scalar::Real;
-use impactless::walk::{evaluate, nominal_walk, WalkPlan};
+use impactless::walk::{nominal_walk, WalkPlan};
 use rug::Rational;
 use std::hint::black_box;
 
@@ -43,11 +44,7 @@ fn benches(c: &mut Criterion) {
             })
         })
     });
-    let input = WalkInput {
-        model: ModelSpec::default(),
-        gait: GaitSpec::default(),
-        dt: "0.01".parse().unwrap(),
-    };
+    let input = WalkInput::default();
     let mut g = c.benchmark_group("report");
     g.sample_size(10);
     g.bench_function("drift_default", |b| {

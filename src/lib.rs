@@ -13,18 +13,26 @@
 //! | scalar abstraction, exact decimals | [`scalar`] |
 //! | M(y), h(ẏ, y), B, kinematics (Eq. 1, Appendix) | [`model`] |
 //! | constraints, program of motion, nominal motion (Eqs. 2, 8, 14–18) | [`program`] |
-//! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19) | [`inverse_dynamics`] |
+//! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19), the pipeline at one instant (Eqs. 8 → 9 → 6 → 19) | [`inverse_dynamics`] |
 //! | the whole walk | [`walk`] |
-//! | MPFR reference scalar | [`reference`] |
-//! | output | [`report`] |
-//! | model/gait files (TOML, exact decimals) | [`config`] |
+//! | the 39 values of a sample: names, groups, order | [`sample`] |
+//! | MPFR reference scalar | [`reference`](mod@reference) |
+//! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
+//! | drift report, comparison of another implementation's CSV | [`certify`] |
+//! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
+//! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
+//! | bad input against a failed computation | [`failure`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
+//! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
+pub mod certify;
 pub mod cli;
+pub mod conditioning;
 pub mod config;
+pub mod failure;
 pub mod feasibility;
 pub mod feedback;
 pub mod inverse_dynamics;
@@ -33,6 +41,7 @@ pub mod model;
 pub mod program;
 pub mod reference;
 pub mod report;
+pub mod sample;
 pub mod scalar;
 pub mod simulation;
 pub mod validation;

@@ -12,7 +12,9 @@
 
 mod common;
 
+use approx::assert_abs_diff_eq;
 use common::*;
+use impactless::linalg::condition1;
 use impactless::model::{Coords, Leg, Model, ModelSpec, N};
 use impactless::program::{
     constraint_jacobian, constraint_residual, nominal_motion, program_targets, velocity_products,
@@ -104,6 +106,10 @@ fn constraints_vanish_along_default_walk() {
     let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
     // φ, φ̇, φ̈ from the ankle kinematics of tests/common and the program targets.
     let worst = program_residuals(plan, samples);
+    let kappa_c = samples
+        .iter()
+        .map(|s| condition1(&s.state.motion.c).unwrap())
+        .fold(0.0, f64::max);
     eprintln!(
         "along the walk: |φ| ≤ {:.3e} m, |φ̇| ≤ {:.3e} m/s, |φ̈| ≤ {:.3e} m/s², |Cẏ + ∂φ/∂t| ≤ {:.3e} (peaks |ẏ| {v_peak:.3}, |ÿ| {a_peak:.3})",
         worst[0], worst[1], worst[2], worst[3]
@@ -111,12 +117,21 @@ fn constraints_vanish_along_default_walk() {
     // y_n is closed-form IK in f64 with acos arguments ≤ 0.88 (no ill-conditioning): the
     // ankle position is reproduced to a few ulps of the 1.6 m coordinates.
     assert!(worst[0] <= 1e-14, "φ = {:e}", worst[0]);
-    // ẏ_n solves C ẏ = −∂φ/∂t with κ₂(C) ≤ 14 on the walk: a few ulps of the peak rate.
-    assert!(worst[1] <= 1e-13 * v_peak, "φ̇ = {:e}", worst[1]);
-    assert!(worst[3] <= 1e-13 * v_peak, "Cẏ + ∂φ/∂t = {:e}", worst[3]);
+    // ẏ_n solves C ẏ = −∂φ/∂t: its error is ≤ ~ε κ₁(C) of the peak rate, κ₁(C) measured
+    // along the walk (40), and ‖C‖₁ ≤ 2 maps it into φ̇. Measured: 7e-3 ε κ₁(C) (the residual
+    // of a backward-stable solve hardly feels κ).
+    let tol = f64::EPSILON * kappa_c;
+    eprintln!(
+        "κ₁(C) ≤ {kappa_c:.1}; in units of ε κ₁(C) of the peaks: φ̇ {:.3}, Cẏ + ∂φ/∂t {:.3}, φ̈ {:.3}",
+        worst[1] / (tol * v_peak),
+        worst[3] / (tol * v_peak),
+        worst[2] / (tol * a_peak)
+    );
+    assert!(worst[1] <= tol * v_peak, "φ̇ = {:e}", worst[1]);
+    assert!(worst[3] <= tol * v_peak, "Cẏ + ∂φ/∂t = {:e}", worst[3]);
     // ÿ_n from C ÿ = −c0: the same conditioning, relative to the peak acceleration. φ̈ is
     // built here from the own ankle kinematics, so a c0 missing a term would show at O(1).
-    assert!(worst[2] <= 1e-13 * a_peak, "φ̈ = {:e}", worst[2]);
+    assert!(worst[2] <= tol * a_peak, "φ̈ = {:e}", worst[2]);
 }
 
 /// y_n(t*) of program `prog` in the scalar type.
@@ -175,49 +190,69 @@ fn nominal_acceleration_matches_high_precision_differences() {
                     (n64.ydd - mp_f64(&nm.ydd)).amax() / sa,
                 ];
                 let d64 = d64.iter().cloned().fold(0.0, f64::max);
-                // f64: IK and two 9×9 solves with κ₂(C) ≤ 14: ~100 ε is 2e-14.
+                // f64: closed-form IK (a few ε) and two chained 9×9 solves with C (ẏ, then ÿ
+                // through c0(ẏ)), each forward error ≤ ~ε κ₁(C), κ₁(C) measured at the instant:
+                // 2 ε κ₁(C). Measured worst 0.25 ε κ₁(C) (κ₁(C) 33…40).
+                let k64 = condition1(&n64.c).unwrap();
+                let tol = 2.0 * f64::EPSILON * k64;
+                w64 = w64.max(d64 / (f64::EPSILON * k64));
                 assert!(
-                    d64 <= 2e-14,
-                    "{phase} t* = {tq}: f64 nominal deviates {d64:e}"
+                    d64 <= tol,
+                    "{phase} t* = {tq}: f64 nominal deviates {d64:e} (2 ε κ₁(C) = {tol:e})"
                 );
-                w64 = w64.max(d64);
             }
         }
         (wv, wa, w64)
     });
     eprintln!(
-        "finite differences (MPFR 256, h = 1e-20): ẏ_n {worst_v:.3e}, ÿ_n {worst_a:.3e} relative; f64 vs MPFR nominal {worst_64:.3e}"
+        "finite differences (MPFR 256, h = 1e-20): ẏ_n {worst_v:.3e}, ÿ_n {worst_a:.3e} relative; f64 vs MPFR nominal {worst_64:.3} ε κ₁(C)"
     );
+}
+
+/// The swing ankle's position, velocity and acceleration at every lift-off and touchdown of
+/// the default walk in the scalar `S` (run in `ctx`), in units of ε times the scale: 1 m for
+/// positions, the f64 walk's peak |ẏ|, |ÿ| (floor 1) for the rates.
+///
+/// The program's end values are exact zeros; what is left is the rounding of the IK and of
+/// J_v ẏ, J_v ÿ + J̇ẏ (entries ≤ 0.35 times the peak rates): a few ε of the scales. Measured
+/// ≤ 1 ε in f64 and at 256 bits; 16 ε. A program that is not at rest is off by O(1).
+fn check_swing_ankle_ends<S: Real>(ctx: S::Context) -> [f64; 3] {
+    let gait = GaitSpec::default();
+    let (_, samples) = default_walk();
+    let v_peak = peak(samples, |s| s.state.motion.yd.amax()).max(1.0);
+    let a_peak = peak(samples, |s| s.state.motion.ydd.amax()).max(1.0);
+    S::in_context(ctx, || {
+        let plan = WalkPlan::<S>::new(&ModelSpec::default(), &gait).unwrap();
+        let w = swing_ankle_ends(&plan, &gait).unwrap();
+        let eps = S::epsilon().to_f64();
+        let units = [w[0] / eps, w[1] / (eps * v_peak), w[2] / (eps * a_peak)];
+        for (what, u) in ["position", "velocity", "acceleration"].iter().zip(units) {
+            assert!(
+                u <= 16.0,
+                "{} bits: swing ankle {what} {u:.1} ε of its scale",
+                S::bits()
+            );
+        }
+        units
+    })
 }
 
 #[test]
 fn swing_ankle_at_rest_at_liftoff_and_touchdown() {
-    let gait = GaitSpec::default();
-    let (plan, samples) = default_walk();
-    let w = swing_ankle_ends(plan, &gait).unwrap();
-    let v_peak = peak(samples, |s| s.state.motion.yd.amax());
-    let a_peak = peak(samples, |s| s.state.motion.ydd.amax());
+    let w = check_swing_ankle_ends::<f64>(());
     eprintln!(
-        "swing ankle at lift-off/touchdown, f64: position {:.3e} m, velocity {:.3e} m/s, acceleration {:.3e} m/s²",
+        "swing ankle at lift-off/touchdown, f64 (units of ε·scale): position {:.3}, velocity {:.3}, acceleration {:.3}",
         w[0], w[1], w[2]
     );
-    // The program's end values are exact zeros; what is left is the rounding of J_v ẏ and
-    // J_v ÿ + J̇ẏ (entries ≤ 0.35 times the peak rates): a few ulps of the peaks.
-    assert!(w[0] <= 1e-14, "position {:e}", w[0]);
-    assert!(w[1] <= 1e-14 * v_peak.max(1.0), "velocity {:e}", w[1]);
-    assert!(w[2] <= 1e-14 * a_peak.max(1.0), "acceleration {:e}", w[2]);
-    let wm = with_precision(256, || {
-        let plan = WalkPlan::<Mp>::new(&ModelSpec::default(), &gait).unwrap();
-        swing_ankle_ends(&plan, &gait).unwrap()
-    });
+}
+
+#[test]
+fn swing_ankle_at_rest_at_liftoff_and_touchdown_in_mpfr() {
+    let w = check_swing_ankle_ends::<Mp>(256);
     eprintln!(
-        "swing ankle at lift-off/touchdown, MPFR 256: position {:.3e}, velocity {:.3e}, acceleration {:.3e}",
-        wm[0], wm[1], wm[2]
+        "swing ankle at lift-off/touchdown, MPFR 256 (units of ε·scale): position {:.3}, velocity {:.3}, acceleration {:.3}",
+        w[0], w[1], w[2]
     );
-    // In 256-bit arithmetic the zeros are exact up to roundoff ~1e-77 of O(10) quantities.
-    for v in wm {
-        assert!(v <= 1e-70, "MPFR swing end {v:e}");
-    }
 }
 
 /// Sec. 4's first step (erratum E11): x_H(0) = ẋ_H(0) = ẍ_H(0) = 0 and x_H(T0) = s0,
@@ -249,15 +284,26 @@ fn first_step_meets_six_boundary_conditions() {
                 [x_stop + s0.clone(), zero.clone(), zero.clone()],
             ),
         ];
-        for (k, (got, want)) in checks.iter().enumerate() {
+        // Polynomials of exact inputs at 256 bits: a few roundings of O(1) values (≤ 2 m,
+        // 1 m/s, 10 m/s²), so 16 ε absolute. A wrong coefficient is off by O(1).
+        let tol = Mp::epsilon() * Mp::from_int(16);
+        let mut worst = Mp::from_int(0);
+        for (got, want) in &checks {
             for d in 0..3 {
-                // Polynomials of exact inputs at 256 bits: a few roundings of ~1e-77.
-                let err = (got[d].clone() - want[d].clone()).abs().to_f64();
-                assert!(err < 1e-70, "condition {k}, derivative {d}: off by {err:e}");
+                assert_abs_diff_eq!(got[d], want[d], epsilon = tol.clone());
+                let e = (got[d].clone() - want[d].clone()).abs();
+                if e > worst {
+                    worst = e;
+                }
             }
         }
+        eprintln!(
+            "first/stop step boundary conditions: off by ≤ {} ε",
+            (worst / Mp::epsilon()).to_f64()
+        );
         // And the steady phase continues at v0 with zero acceleration.
         let steady = hip(1, &zero);
-        assert!((steady[1].clone() - v0).abs().to_f64() < 1e-70 && steady[2].0.is_zero());
+        assert_abs_diff_eq!(steady[1], v0, epsilon = tol);
+        assert!(steady[2].0.is_zero());
     });
 }

@@ -20,7 +20,7 @@ fn plan_of(text: &str) -> (Config, WalkPlan<f64>) {
 
 fn report(text: &str) -> FeasibilityReport {
     let (c, plan) = plan_of(text);
-    feasibility(&plan, c.dt.rational(), FootExtent::of(&c.model)).unwrap()
+    feasibility(&plan, c.dt.rational(), FootExtent::of(&c.foot)).unwrap()
 }
 
 /// Reaction [F_x, F_y, M] of `leg` at `local` seconds into phase `p`.
@@ -29,7 +29,7 @@ fn reaction(plan: &WalkPlan<f64>, p: usize, leg: Leg, local: f64) -> [f64; 3] {
     [r[0], r[1], r[2]]
 }
 
-/// x of the whole-body centre of mass, from the body positions of spec/01 §1 written out
+/// x of the whole-body centre of mass, from the body positions of spec/01 §1.1 written out
 /// here (leg links along e(θ) = (sin θ, −cos θ), the trunk along (sin θ_T, cos θ_T)).
 fn com_x(m: &Model<f64>, y: &[f64]) -> f64 {
     let mut sum = m.m_t * (y[0] + m.c_t * y[8].sin());
@@ -338,7 +338,7 @@ fn feasibility_work_is_bounded_before_computing() {
     let c = Config::default();
     let checks = impactless::validation::validate(&c, 5_000_000).unwrap();
     let r = report("");
-    let phases = 2 * u64::from(c.gait.steps) - 1;
+    let phases = c.gait.phase_count();
     let bound = impactless::feasibility::instant_bound(checks.rows, phases);
     assert!(r.instants as u64 <= bound, "{} > {bound}", r.instants);
     // Not a loose bound either: the zoom windows and probes are most of the instants.
