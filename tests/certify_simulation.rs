@@ -272,7 +272,7 @@ fn every_scenario_walks_with_feedback() {
 
 #[test]
 fn feedforward_alone_diverges_even_without_perturbation() {
-    // Reported, not hidden (issue 10 §6): τ_n alone on the exact plant leaves the program
+    // Reported, not hidden (issue 10, item 6): τ_n alone on the exact plant leaves the program
     // by the integrator's truncation and grows: the walk is open-loop unstable.
     let (o, _) = run::<f64>(&setup(Scenario::Nominal, false));
     eprintln!(

@@ -249,7 +249,7 @@ pub fn trunk_force<S: Real>(model: &Model<S>, y: &Coords<S>, fx: &S, fy: &S) -> 
 }
 
 /// Potential energy V = g [m y_H − Σ_i (μ1 cos θ_i1 + μ2 cos θ_i2 + μ3 cos θ_i3) + μ_T cos θ_T]
-/// (spec/01-model.md §4; its gradient is `model::potential_gradient`).
+/// (spec/01-model.md §1.3; its gradient is `model::potential_gradient`).
 pub fn potential_energy<S: Real>(model: &Model<S>, y: &Coords<S>) -> S {
     let mut v = model.mass.clone() * y[Y_H].clone() + model.mu_t.clone() * y[TH_T].cos();
     let mu = [&model.mu1, &model.mu2, &model.mu3];
