@@ -49,7 +49,8 @@ impl Measurement {
 
 /// The feedback gains as exact decimals (spec/06 §6.6): one ω with K_p = ω², K_c = 2ω
 /// (critically damped program errors), the force gains K_f, K_f0 of Eq. (11) (scalar
-/// multiples of I₃), and the measurement mode.
+/// multiples of I₃), and the force measurement's delay in control samples (0: exact, the
+/// algebraic loop solved; 1: one sample late) — a number, like every key of the config file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GainSpec {
     /// ω, 1/s: bandwidth of the program-error dynamics φ̈* + 2ω φ̇* + ω² φ* = 0.
@@ -58,7 +59,8 @@ pub struct GainSpec {
     pub k_f: Decimal,
     /// K_f0, 1/s: integral force gain.
     pub k_f0: Decimal,
-    pub measurement: Measurement,
+    /// 0 ([`Measurement::Exact`]) or 1 ([`Measurement::Delayed`]).
+    pub force_delay: Decimal,
 }
 
 impl Default for GainSpec {
@@ -68,7 +70,7 @@ impl Default for GainSpec {
             omega: dec("20"),
             k_f: dec("0.5"),
             k_f0: dec("30"),
-            measurement: Measurement::Exact,
+            force_delay: dec("0"),
         }
     }
 }
@@ -91,6 +93,13 @@ impl GainSpec {
     /// integrator step `h` (ω h ≤ 1, K_f0 h ≤ 1).
     pub fn validate(&self, step: f64) -> Result<(), GainError> {
         let (w, kf, kf0) = (self.omega.to_f64(), self.k_f.to_f64(), self.k_f0.to_f64());
+        let delay = self.force_delay.rational();
+        if *delay != 0 && *delay != 1 {
+            return Err(GainError(format!(
+                "feedback.force_delay = {} must be 0 (exact) or 1 (one sample delayed)",
+                self.force_delay
+            )));
+        }
         if w < 0.0 {
             return Err(GainError(format!(
                 "feedback.omega = {} must be ≥ 0",
@@ -103,7 +112,7 @@ impl GainSpec {
                 self.k_f0
             )));
         }
-        match self.measurement {
+        match self.measurement() {
             Measurement::Exact if kf <= -1.0 => {
                 return Err(GainError(format!(
                     "feedback.K_f = {} must be > -1 (the exact force loop divides by 1 + K_f)",
@@ -134,7 +143,28 @@ impl GainSpec {
             k_c: S::from_int(2) * w,
             k_f: S::from_decimal(&self.k_f),
             k_f0: S::from_decimal(&self.k_f0),
-            measurement: self.measurement,
+            measurement: self.measurement(),
+        }
+    }
+
+    /// The measurement mode `force_delay` selects (anything but 0 counts as delayed;
+    /// [`GainSpec::validate`] admits only 0 and 1).
+    pub fn measurement(&self) -> Measurement {
+        if *self.force_delay.rational() == 0 {
+            Measurement::Exact
+        } else {
+            Measurement::Delayed
+        }
+    }
+
+    /// The gains for `measurement`, the others unchanged.
+    pub fn with_measurement(self, measurement: Measurement) -> Self {
+        GainSpec {
+            force_delay: dec(match measurement {
+                Measurement::Exact => "0",
+                Measurement::Delayed => "1",
+            }),
+            ..self
         }
     }
 }

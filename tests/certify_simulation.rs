@@ -229,10 +229,7 @@ fn offset_error_decays_within_two_steps_and_stays_impactless() {
 #[test]
 fn delayed_force_measurement_is_stable_too() {
     let mut s = setup(Scenario::Offset, true);
-    s.gains = GainSpec {
-        measurement: Measurement::Delayed,
-        ..GainSpec::default()
-    };
+    s.gains = GainSpec::default().with_measurement(Measurement::Delayed);
     let (o, _) = run::<f64>(&s);
     let (exact, _) = run::<f64>(&setup(Scenario::Offset, true));
     let dl = |o: &Outcome| {
@@ -298,17 +295,17 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
     assert!(lines[2].contains("noise_y = -1e-3 must be ≥ 0"), "{e}");
     // The delayed loop needs |K_f| < 1; ω h ≤ 1 bounds the gains by the step.
     let mut s = Setup::default();
-    s.gains.measurement = Measurement::Delayed;
+    s.gains = s.gains.with_measurement(Measurement::Delayed);
     s.gains.k_f = "1".parse().unwrap();
     assert!(simulate::<f64>(&s, &mut |_| ())
         .unwrap_err()
-        .0
+        .to_string()
         .contains("|K_f| < 1"));
     let mut s = Setup::default();
     s.gains.omega = "300".parse().unwrap();
     assert!(simulate::<f64>(&s, &mut |_| ())
         .unwrap_err()
-        .0
+        .to_string()
         .contains("omega·h ≤ 1"));
     // Boundary: ω h = 1 exactly is accepted (h = 0.004 bound, ω = 250).
     let mut s = two_steps(Setup::default());
@@ -316,6 +313,6 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
     assert!(impactless::simulation::validate_setup(&s).is_ok());
     assert!(Scenario::parse("walk")
         .unwrap_err()
-        .0
+        .to_string()
         .contains("unknown scenario `walk`"));
 }

@@ -295,7 +295,7 @@ fn errors_name_the_file_the_line_and_the_key() {
         (
             "[feedback]\nkp = 1\n",
             "my.toml:2: [feedback] kp:",
-            &["reserved"],
+            &["unknown key", "omega K_f K_f0 force_delay"],
         ),
         (
             "[[model]]\nm1 = 1\n",

@@ -66,6 +66,12 @@ fn notes(section: Section) -> &'static str {
             "# Optional. When given, `impactless walk --feasibility` reports where and for how\n\
              # long the centre of pressure leaves the foot. Example values (uncomment to use):\n"
         }
-        Section::Output | Section::Feedback => "",
+        Section::Feedback => {
+            "# impactless simulate: tau = tau_n + dtau (Eq. 11); spec/06-feedback-and-simulation.md.\n"
+        }
+        Section::Perturbation => {
+            "# impactless simulate --scenario NAME replaces this section by a named scenario.\n"
+        }
+        Section::Output => "",
     }
 }

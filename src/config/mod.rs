@@ -15,7 +15,8 @@
 //! | `[pose]` | `x_stance0 x_swing0` (optional; derived from the gait when left out) |
 //! | `[output]` | `dt` |
 //! | `[foot]` | `heel toe` (optional; feasibility diagnostics only) |
-//! | `[feedback]` | reserved for the feedback gains of Eq. (11); takes no keys yet |
+//! | `[feedback]` | `omega K_f K_f0 force_delay` (the gains of Eq. (11), `impactless simulate`) |
+//! | `[perturbation]` | `hip_offset trunk_offset trunk_mass_scale push_force push_start push_duration noise_y noise_yd noise_lambda` (`impactless simulate`) |
 //!
 //! Every key is declared once, in the parameter table ([`PARAMS`]): the parser, the
 //! accessors, the default file ([`default_toml`]) and the per-key checks of
@@ -38,9 +39,11 @@ pub use sources::{Source, Sources};
 pub use table::{param, KeyKind, Param, Rule, Section, Slot, PARAMS};
 
 use crate::feasibility::FootSpec;
+use crate::feedback::GainSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
+use crate::simulation::Perturbation;
 
 mod input;
 pub use input::{walk_input, walk_input_checked, InputOptions, Precision, WalkInput, MAX_ROWS};
@@ -57,6 +60,10 @@ pub struct Config {
     pub dt: Decimal,
     /// The foot extent, for the feasibility diagnostics only.
     pub foot: FootSpec,
+    /// The feedback gains (`impactless simulate` only).
+    pub feedback: GainSpec,
+    /// The plant's and the sensors' perturbation (`impactless simulate` only).
+    pub perturbation: Perturbation,
     pub sources: Sources,
 }
 
@@ -68,6 +75,8 @@ impl Default for Config {
             gait: GaitSpec::default(),
             dt: DEFAULT_DT.parse().expect("literal"),
             foot: FootSpec::default(),
+            feedback: GainSpec::default(),
+            perturbation: Perturbation::default(),
             sources: Sources::default(),
         }
     }

@@ -18,17 +18,19 @@ pub enum Section {
     Output,
     Foot,
     Feedback,
+    Perturbation,
 }
 
 impl Section {
     /// In file order.
-    pub const ALL: [Section; 6] = [
+    pub const ALL: [Section; 7] = [
         Section::Model,
         Section::Gait,
         Section::Pose,
         Section::Output,
         Section::Foot,
         Section::Feedback,
+        Section::Perturbation,
     ];
 
     /// The spelling in the file, `model` for `[model]`.
@@ -40,6 +42,7 @@ impl Section {
             Section::Output => "output",
             Section::Foot => "foot",
             Section::Feedback => "feedback",
+            Section::Perturbation => "perturbation",
         }
     }
 
@@ -51,7 +54,10 @@ impl Section {
             Section::Pose => "the start pose: both feet on the ground, the whole weight on L",
             Section::Output => "sampling of the walk",
             Section::Foot => "foot extent, for the feasibility diagnostics only",
-            Section::Feedback => "reserved for the feedback gains of Eq. (11); no keys yet",
+            Section::Feedback => "the feedback gains of Eq. (11), for `impactless simulate`",
+            Section::Perturbation => {
+                "the simulated plant's perturbation, for `impactless simulate` (none by default)"
+            }
         }
     }
 
@@ -301,7 +307,38 @@ pub const PARAMS: &[Param] = &[
         .non_negative("a foot extent from the ankle"),
     optional!(Foot, "toe", "m", "ankle to toe (foot extent ahead of the ankle)", foot.toe, "0.15")
         .non_negative("a foot extent from the ankle"),
+    number!(Feedback, "omega", "1/s", "program-error bandwidth: K_p = omega^2, K_c = 2 omega", feedback.omega)
+        .non_negative("the feedback bandwidth omega"),
+    number!(Feedback, "K_f", "", "proportional force gain (> -1; |K_f| < 1 when delayed)", feedback.k_f),
+    number!(Feedback, "K_f0", "1/s", "integral force gain", feedback.k_f0)
+        .non_negative("the integral force gain K_f0"),
+    number!(Feedback, "force_delay", "", "lambda_b measured 0 (exact) or 1 control sample late", feedback.force_delay)
+        .non_negative("the force-measurement delay"),
+    number!(Perturbation, "hip_offset", "m", "hip x offset at t = 0", perturbation.hip_offset),
+    number!(Perturbation, "trunk_offset", "deg", "trunk angle offset at t = 0 (+ leans forward)", perturbation.trunk_offset_deg),
+    number!(Perturbation, "trunk_mass_scale", "", "plant trunk mass / the model's mT", perturbation.trunk_mass_scale)
+        .positive("the plant's trunk mass scale"),
+    number!(Perturbation, "push_force", "N", "horizontal force on the trunk centre of mass", perturbation.push_force),
+    derived!(Perturbation, "push_start", "s", "start of the push (left out: mid-walk)",
+        perturbation.push_start, mid_walk),
+    number!(Perturbation, "push_duration", "s", "duration of the push", perturbation.push_duration)
+        .non_negative("the push duration"),
+    number!(Perturbation, "noise_y", "m or rad", "measurement noise on y, standard deviation", perturbation.noise_y)
+        .non_negative("a noise standard deviation"),
+    number!(Perturbation, "noise_yd", "m/s or rad/s", "measurement noise on dy/dt, standard deviation", perturbation.noise_yd)
+        .non_negative("a noise standard deviation"),
+    number!(Perturbation, "noise_lambda", "N or N m", "measurement noise on lambda_b, standard deviation", perturbation.noise_lambda)
+        .non_negative("a noise standard deviation"),
 ];
+
+/// Mid-walk, t_end / 2, exactly (0 for a gait without a timeline: v0 = 0 is refused anyway).
+fn mid_walk(c: &Config) -> Decimal {
+    if *c.gait.v0.rational() == 0 {
+        return Decimal::from_rational(rug::Rational::new());
+    }
+    let end = crate::program::Timeline::new(&c.gait).end();
+    Decimal::from_rational(end / 2u32)
+}
 
 /// The key spelled `key` exactly (keys are unique across sections).
 pub fn param(key: &str) -> Option<&'static Param> {

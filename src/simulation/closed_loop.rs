@@ -8,15 +8,16 @@ use super::integrator::{rk4_step, OdeState};
 use super::plant::{plastic_impact, respond, trunk_force, Support};
 use super::scenario::{NoiseSource, Perturbation, ScenarioError};
 use super::summary::{Event, Liftoff, Outcome, Recorder, Touchdown};
+use crate::failure::{BadInput, Failure};
 use crate::feedback::{
     force_correction, motion_correction, program_errors, Controller, GainSpec, Gains, Measurement,
-    Tables,
+    Tables, TablesError,
 };
 use crate::linalg::Lu;
 use crate::model::{ankle, Coords, Leg, Model, ModelSpec, Reaction, Torques, N, TH_T, X_H, Y_H};
 use crate::program::{inverse_kinematics, GaitSpec, PhaseKind};
 use crate::scalar::{dec, Decimal, Real};
-use crate::walk::WalkPlan;
+use crate::walk::{WalkError, WalkErrorCause, WalkPlan};
 use nalgebra::{Matrix3, Vector2};
 use rug::{Integer, Rational};
 use std::fmt;
@@ -63,11 +64,20 @@ impl Default for Setup {
 
 /// Why a run could not start (falls are not errors: they are in the [`Outcome`]).
 #[derive(Clone, Debug, PartialEq)]
-pub struct SimError(pub String);
+pub enum SimError {
+    /// The setup is wrong (one line per problem): the user's to fix.
+    Invalid(String),
+    /// The controller's nominal walk or tables, or the first evaluation, failed on a setup
+    /// that passed validation.
+    Computation(WalkError),
+}
 
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        match self {
+            SimError::Invalid(why) => f.write_str(why),
+            SimError::Computation(e) => write!(f, "{e}"),
+        }
     }
 }
 
@@ -75,7 +85,16 @@ impl std::error::Error for SimError {}
 
 impl From<ScenarioError> for SimError {
     fn from(e: ScenarioError) -> Self {
-        SimError(e.0)
+        SimError::Invalid(e.0)
+    }
+}
+
+impl From<SimError> for Failure {
+    fn from(e: SimError) -> Self {
+        match e {
+            SimError::Invalid(why) => Failure::BadInput(BadInput(why)),
+            SimError::Computation(e) => Failure::Computation(e),
+        }
     }
 }
 
@@ -315,7 +334,7 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     if problems.is_empty() {
         Ok(())
     } else {
-        Err(SimError(problems.join("\n")))
+        Err(SimError::Invalid(problems.join("\n")))
     }
 }
 
@@ -327,8 +346,7 @@ pub fn simulate<S: Real>(
     sink: &mut dyn FnMut(&Row<S>),
 ) -> Result<Outcome, SimError> {
     validate_setup(setup)?;
-    let plan = WalkPlan::<S>::new(&setup.model, &setup.gait)
-        .map_err(|e| SimError(format!("nominal walk: {e}")))?;
+    let plan = WalkPlan::<S>::new(&setup.model, &setup.gait).map_err(SimError::Computation)?;
     let pert = &setup.perturbation;
     let lp = Loop {
         plan: &plan,
@@ -351,12 +369,25 @@ pub fn simulate<S: Real>(
     let dt = setup.dt.rational().clone();
     let h_max = setup.step.rational().clone();
     let mut rec = Recorder::new(setup, S::bits(), &plan.timeline);
-    let ctl = |e: crate::feedback::TablesError| SimError(format!("controller tables: {e}"));
+    // A failure of the controller's tables at (phase, t): a computation failure.
+    let ctl = |p: usize, t: &Rational, e: TablesError| {
+        let cause = match e {
+            TablesError::Kinematics(k) => WalkErrorCause::Kinematics(k),
+            TablesError::Singular(what) => WalkErrorCause::Singular(what),
+        };
+        SimError::Computation(WalkError {
+            phase: timeline.phases[p].name(),
+            t: secs(t),
+            cause,
+        })
+    };
 
     // Start pose: the nominal y_n(0) with the offsets, standing leg re-solved onto its
     // footprint with the plant's own kinematics, at rest (spec/06 §6.11).
     let controller = Controller::new(&plan);
-    let tab0 = controller.tables(0, &S::zero()).map_err(ctl)?;
+    let tab0 = controller
+        .tables(0, &S::zero())
+        .map_err(|e| ctl(0, &Rational::new(), e))?;
     let standing0 = plan.programs[0].standing;
     let mut y = tab0.motion.y.clone();
     y[X_H] += S::from_decimal(&pert.hip_offset);
@@ -369,7 +400,7 @@ pub fn simulate<S: Real>(
         &Vector2::new(fp0.clone(), S::zero()),
         standing0,
     )
-    .map_err(|e| SimError(format!("start pose: {e}")))?;
+    .map_err(|e| SimError::Invalid(format!("the start pose of the perturbation: {e}")))?;
     let idx = standing0.angles();
     y[idx[0]] = t1;
     y[idx[1]] = t2;
@@ -411,9 +442,13 @@ pub fn simulate<S: Real>(
     let in_push = |t: &Rational| pushing && *t >= push_on && *t < push_off;
     let mut sense = draw([zero3.clone(), zero3.clone()], in_push(&Rational::new()));
     let mut tab = tab0;
-    let mut ev = lp
-        .eval(&tab, &support, &x, &sense)
-        .map_err(|e| SimError(format!("t = 0: {e}")))?;
+    let mut ev = lp.eval(&tab, &support, &x, &sense).map_err(|why| {
+        SimError::Computation(WalkError {
+            phase: timeline.phases[0].name(),
+            t: 0.0,
+            cause: WalkErrorCause::Singular(why),
+        })
+    })?;
     let mut t = Rational::new();
     let emit = |sink: &mut dyn FnMut(&Row<S>),
                 t: &Rational,
@@ -491,8 +526,8 @@ pub fn simulate<S: Real>(
                 t += &h_q;
                 let last = j + 1 == n;
                 let fin = S::from_rational(&local);
-                let tab_mid = controller.tables(p, &mid).map_err(ctl)?;
-                let tab_end = controller.tables(p, &fin).map_err(ctl)?;
+                let tab_mid = controller.tables(p, &mid).map_err(|e| ctl(p, &t, e))?;
+                let tab_end = controller.tables(p, &fin).map_err(|e| ctl(p, &t, e))?;
                 let step = rk4_step(&x, &h, &ev.deriv, |stage, xs| {
                     let tb = if stage == 4 { &tab_end } else { &tab_mid };
                     lp.eval(tb, &support, xs, &sense).map(|e| e.deriv)
@@ -573,7 +608,9 @@ pub fn simulate<S: Real>(
             break;
         }
         // Right limit: the new phase at t* = 0.
-        tab = controller.tables(p + 1, &S::zero()).map_err(ctl)?;
+        tab = controller
+            .tables(p + 1, &S::zero())
+            .map_err(|e| ctl(p + 1, &t, e))?;
         if tab.kind == PhaseKind::Double {
             x.z = Reaction::<S>::zeros();
         }

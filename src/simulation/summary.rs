@@ -171,7 +171,7 @@ impl Recorder {
         Recorder {
             out: Outcome {
                 feedback: setup.feedback,
-                measurement: setup.gains.measurement.name(),
+                measurement: setup.gains.measurement().name(),
                 precision_bits: bits,
                 step: setup.step.to_string(),
                 dt: setup.dt.to_string(),
