@@ -8,6 +8,7 @@ mod compare_cmd;
 mod config_cmd;
 mod drift_cmd;
 mod output;
+mod simulate_cmd;
 mod walk_cmd;
 
 use crate::config::{InputOptions, Precision};
@@ -39,6 +40,38 @@ pub enum Command {
     Compare(CompareArgs),
     /// Print a golden file's text (256-bit reference, 30 digits) for the compiled-in defaults.
     Golden(GoldenArgs),
+    /// The closed loop (Eqs. 10–13) on a simulated, perturbed biped: per-step summary of
+    /// impulses, errors and reactions; the CSV with --out.
+    Simulate(SimulateArgs),
+}
+
+/// `impactless simulate`.
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// nominal, offset, mass, push or noise (replaces the file's [perturbation]).
+    #[arg(long, value_name = "NAME")]
+    pub scenario: Option<String>,
+    /// Feedforward τ_n only (no Δτ).
+    #[arg(long)]
+    pub no_feedback: bool,
+    /// Largest integrator step in seconds, an exact decimal [default: 0.004].
+    #[arg(long, value_name = "SECONDS")]
+    pub step: Option<Decimal>,
+    /// Arithmetic: `f64` or MPFR bits (e.g. 256).
+    #[arg(long, value_name = "f64|BITS", default_value = "f64")]
+    pub precision: Precision,
+    /// Seed of the measurement noise [default: 1].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// The summary as JSON instead of Markdown.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the CSV (the walk's columns, the plant's values, plus phi_star, dlam_*,
+    /// dtau_*) to FILE (atomically).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `impactless golden`.
@@ -181,6 +214,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Drift(args) => drift_cmd::run(&args),
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Golden(args) => golden_cmd(&args),
+        Command::Simulate(args) => simulate_cmd::run(&args),
     };
     exit_status(result)
 }

@@ -102,18 +102,7 @@ pub fn walk_input(opts: &InputOptions) -> Result<WalkInput, BadInput> {
 
 /// As [`walk_input`], also returning what validation measured (reach, conditioning).
 pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), BadInput> {
-    let mut config = match &opts.config {
-        Some(path) => load(path).map_err(|e| BadInput(e.to_string()))?,
-        None => Config::default(),
-    };
-    if let Some(k) = opts.steps {
-        config.set_steps(k, "--steps");
-    }
-    if let Some(dt) = &opts.dt {
-        config.set_dt(dt.clone(), "--dt");
-    }
-    let checks =
-        validate(&config, opts.max_rows()).map_err(|problems| BadInput(problems.join("\n")))?;
+    let (config, checks) = resolve_config(opts)?;
     let Config {
         model,
         gait,
@@ -130,4 +119,23 @@ pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), Ba
         },
         checks,
     ))
+}
+
+/// The whole validated configuration (also the `[feedback]` and `[perturbation]` sections
+/// `impactless simulate` reads): the defaults, then the `config` file, then `steps`/`dt`; then
+/// every check of [`crate::validation`].
+pub fn resolve_config(opts: &InputOptions) -> Result<(Config, Checks), BadInput> {
+    let mut config = match &opts.config {
+        Some(path) => load(path).map_err(|e| BadInput(e.to_string()))?,
+        None => Config::default(),
+    };
+    if let Some(k) = opts.steps {
+        config.set_steps(k, "--steps");
+    }
+    if let Some(dt) = &opts.dt {
+        config.set_dt(dt.clone(), "--dt");
+    }
+    let checks =
+        validate(&config, opts.max_rows()).map_err(|problems| BadInput(problems.join("\n")))?;
+    Ok((config, checks))
 }

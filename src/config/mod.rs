@@ -46,7 +46,9 @@ use crate::scalar::Decimal;
 use crate::simulation::Perturbation;
 
 mod input;
-pub use input::{walk_input, walk_input_checked, InputOptions, Precision, WalkInput, MAX_ROWS};
+pub use input::{
+    resolve_config, walk_input, walk_input_checked, InputOptions, Precision, WalkInput, MAX_ROWS,
+};
 
 /// The default sampling interval, s.
 pub const DEFAULT_DT: &str = "0.01";

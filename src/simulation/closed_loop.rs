@@ -308,6 +308,9 @@ pub fn plant_model(setup: &Setup) -> ModelSpec {
     m
 }
 
+/// Largest number of integrator steps a run may take (a resource limit: ~1 minute in f64).
+pub const MAX_STEPS: f64 = 1e7;
+
 /// Checks a setup before any computation (one line per problem).
 pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     let mut problems = Vec::new();
@@ -324,6 +327,15 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
             "baumgarte = {} /s must be ≥ 0 with baumgarte·h ≤ 1",
             setup.baumgarte
         ));
+    }
+    if step > 0.0 && *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2 {
+        let steps = f64::from_rational(&crate::program::Timeline::new(&setup.gait).end()) / step;
+        if steps > MAX_STEPS {
+            problems.push(format!(
+                "--step {} s would take about {steps:.0} integrator steps, over the limit of {MAX_STEPS:.0}",
+                setup.step
+            ));
+        }
     }
     if let Err(e) = setup.gains.validate(step) {
         problems.push(e.0);

@@ -4,6 +4,7 @@
 //! lift-off, the controller τ = τ_n + Δτ of Eq. (11), scenarios, and the per-step summary.
 
 pub mod closed_loop;
+pub mod command;
 pub mod integrator;
 pub mod output;
 pub mod plant;

@@ -1,0 +1,71 @@
+//! `impactless simulate` as one library call (README "Closed loop"): resolve and validate the
+//! configuration (with its `[feedback]` and `[perturbation]` sections), apply the scenario and
+//! the flags, run the closed loop in the requested arithmetic, render the summary and the CSV.
+
+use super::closed_loop::Setup;
+use super::output::{run, summary_text};
+use super::scenario::{Perturbation, Scenario};
+use crate::config::{resolve_config, InputOptions, Precision};
+use crate::failure::{BadInput, Failure};
+use crate::scalar::Decimal;
+
+/// What `impactless simulate` was asked.
+#[derive(Clone, Debug, Default)]
+pub struct SimulateOptions {
+    /// Model, gait, dt, gains and perturbation: defaults, `--config`, `--steps`, `--dt`.
+    pub input: InputOptions,
+    /// A named scenario (replaces the file's `[perturbation]`).
+    pub scenario: Option<String>,
+    /// `--no-feedback`: τ_n only.
+    pub no_feedback: bool,
+    /// Integrator step bound, s (default [`Setup::default`]'s).
+    pub step: Option<Decimal>,
+    pub precision: Option<Precision>,
+    pub seed: Option<u64>,
+    /// The summary as JSON instead of Markdown.
+    pub json: bool,
+}
+
+/// The rendered results: the summary (Markdown or JSON) and the CSV.
+pub struct SimulateOutput {
+    pub summary: Vec<u8>,
+    pub csv: Vec<u8>,
+}
+
+/// Runs `impactless simulate`: bad configuration, gains, scenario or perturbation is
+/// [`Failure::BadInput`] (one line per problem), a failed computation [`Failure::Computation`];
+/// a fall is a result (in the summary), not a failure.
+pub fn simulate_output(opts: &SimulateOptions) -> Result<SimulateOutput, Failure> {
+    let (config, _checks) = resolve_config(&opts.input)?;
+    let (name, perturbation) = match &opts.scenario {
+        Some(text) => {
+            let sc = Scenario::parse(text).map_err(|e| BadInput(e.0))?;
+            (sc.name().to_string(), sc.perturbation())
+        }
+        None if config.perturbation == Perturbation::default() => {
+            ("nominal".to_string(), Perturbation::default())
+        }
+        None => ("[perturbation]".to_string(), config.perturbation.clone()),
+    };
+    let defaults = Setup::default();
+    let setup = Setup {
+        model: config.model,
+        gait: config.gait,
+        gains: config.feedback,
+        feedback: !opts.no_feedback,
+        perturbation,
+        dt: config.dt,
+        step: opts.step.clone().unwrap_or(defaults.step),
+        seed: opts.seed.unwrap_or(defaults.seed),
+        baumgarte: defaults.baumgarte,
+    };
+    let bits = match opts.precision.unwrap_or(Precision::F64) {
+        Precision::F64 => None,
+        Precision::Bits(b) => Some(b),
+    };
+    let result = run(&setup, bits)?;
+    Ok(SimulateOutput {
+        summary: summary_text(&name, &result.outcome, opts.json).into_bytes(),
+        csv: result.csv.into_bytes(),
+    })
+}
