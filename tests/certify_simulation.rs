@@ -316,3 +316,114 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
         .to_string()
         .contains("unknown scenario `walk`"));
 }
+
+fn bin() -> std::process::Command {
+    std::process::Command::new(env!("CARGO_BIN_EXE_impactless"))
+}
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("impactless-sim-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn simulate_command_writes_summary_and_csv_and_reads_the_config_sections() {
+    let dir = scratch("ok");
+    let cfg = dir.join("sim.toml");
+    // A user's own scenario and gains, from the file.
+    std::fs::write(
+        &cfg,
+        "[feedback]\nforce_delay = 1\n[perturbation]\nhip_offset = -0.005\n",
+    )
+    .unwrap();
+    let csv = dir.join("sim.csv");
+    let o = bin()
+        .args(["simulate", "--steps", "2", "--json", "--config"])
+        .arg(&cfg)
+        .arg("--out")
+        .arg(&csv)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(json["scenario"], "[perturbation]");
+    assert_eq!(json["measurement"], "delayed");
+    assert_eq!(json["steps"].as_array().unwrap().len(), 2);
+    assert!(json["fell"].is_null());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.starts_with("t,phase,standing_leg,x_H,"));
+    assert!(header.ends_with(
+        ",phi_star,dlam_Fx,dlam_Fy,dlam_M,dtau_R1,dtau_R2,dtau_R3,dtau_L1,dtau_L2,dtau_L3"
+    ));
+    // K = 2: 1.4 s, 141 grid instants, 2 switches → 143 rows; the first has x_H = −0.005.
+    assert_eq!(lines.clone().count(), 143);
+    assert!(lines.next().unwrap().starts_with("0,SS0,L,-0.005,0.55,"));
+    // The named scenario replaces the file's perturbation; Markdown by default.
+    let o = bin()
+        .args([
+            "simulate",
+            "--steps",
+            "2",
+            "--scenario",
+            "offset",
+            "--no-feedback",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let md = String::from_utf8(o.stdout).unwrap();
+    assert!(
+        md.starts_with("# impactless simulate: scenario `offset`"),
+        "{md}"
+    );
+    assert!(md.contains("feedback: off (τ_n only)"), "{md}");
+}
+
+#[test]
+fn simulate_command_refuses_bad_input_with_exit_2_and_no_file() {
+    let dir = scratch("bad");
+    let csv = dir.join("never.csv");
+    for (args, says) in [
+        (vec!["--scenario", "walk"], "unknown scenario `walk`"),
+        (vec!["--step", "0"], "--step 0 s must be in (0, 0.05]"),
+        (vec!["--step", "0.000000001"], "over the limit of"),
+    ] {
+        let o = bin()
+            .arg("simulate")
+            .args(&args)
+            .arg("--out")
+            .arg(&csv)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(
+            err.starts_with("impactless: error: ") && err.contains(says),
+            "{err}"
+        );
+        assert!(o.stdout.is_empty() && !csv.exists());
+    }
+    let cfg = dir.join("bad.toml");
+    std::fs::write(
+        &cfg,
+        "[feedback]\nforce_delay = 2\n[perturbation]\ntrunk_mass_scale = -1\n",
+    )
+    .unwrap();
+    let o = bin()
+        .args(["simulate", "--config"])
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(err.contains("trunk_mass_scale = -1"), "{err}");
+}
