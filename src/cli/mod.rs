@@ -50,7 +50,7 @@ pub enum Command {
 pub struct SimulateArgs {
     #[command(flatten)]
     pub opts: WalkOptions,
-    /// nominal, offset, mass, push or noise (replaces the file's [perturbation]).
+    /// nominal, offset, mass, push or noise (replaces the file's `[perturbation]` section).
     #[arg(long, value_name = "NAME")]
     pub scenario: Option<String>,
     /// Feedforward τ_n only (no Δτ).
