@@ -231,7 +231,7 @@ impl<S: Real> Loop<'_, S> {
             &f_ext,
             &self.alpha,
             &tau,
-            &tab.g_f,
+            exact_loop.then_some(&tab.g_f),
         )
         .map_err(|_| "the plant's saddle-point matrix is singular")?;
         let (mut ydd, mut reactions) = (rep.ydd.clone(), rep.lambda.clone());

@@ -172,9 +172,10 @@ pub fn forward_dynamics<S: Real>(
     Ok(out)
 }
 
-/// The plant's response to given torques τ and to three torque directions (spec/06 §6.5):
-/// ÿ, λ for τ, and ∂ÿ/∂v, ∂λ_i/∂v for τ + G v (G = `dirs`, 6×3: the force loop's G_f).
-/// A cheaper [`forward_dynamics`] (4 right-hand sides instead of 7) for the closed loop.
+/// The plant's response to given torques τ and, optionally, to three torque directions
+/// (spec/06 §6.5): ÿ, λ for τ, and ∂ÿ/∂v, ∂λ_i/∂v for τ + G v (G = `dirs`, 6×3: the force
+/// loop's G_f; zero when `dirs` is `None`). A cheaper [`forward_dynamics`] (4 or 1
+/// right-hand sides instead of 7) for the closed loop.
 #[derive(Clone, Debug)]
 pub struct Reply<S: Real> {
     pub ydd: Coords<S>,
@@ -194,17 +195,11 @@ pub fn respond<S: Real>(
     f_ext: &Coords<S>,
     alpha: &S,
     tau: &Torques<S>,
-    dirs: &SMatrix<S, K, 3>,
+    dirs: Option<&SMatrix<S, K, 3>>,
 ) -> Result<Reply<S>, Singular> {
     let mass = mass_matrix(model, y);
     let b_t = input_matrix::<S>().transpose();
-    let mut top = SMatrix::<S, N, 4>::zeros();
-    top.set_column(
-        0,
-        &(forces(model, y, yd) + f_ext.clone() + b_t.clone() * tau.clone()),
-    );
-    top.fixed_view_mut::<N, 3>(0, 1)
-        .copy_from(&(b_t * dirs.clone()));
+    let force = forces(model, y, yd) + f_ext.clone() + b_t.clone() * tau.clone();
     let rows = foot_constraints(model, support, y, yd);
     let z3 = SVector::<S, 3>::zeros();
     let mut out = Reply {
@@ -215,21 +210,39 @@ pub fn respond<S: Real>(
         drift: [(z3.clone(), z3.clone()), (z3.clone(), z3)],
     };
     macro_rules! unpack {
-        ($x:expr) => {{
+        ($x:expr, $dirs:expr) => {{
             let x = $x;
             out.ydd = x.fixed_view::<N, 1>(0, 0).into_owned();
-            out.ydd_dirs = x.fixed_view::<N, 3>(0, 1).into_owned();
+            if $dirs {
+                out.ydd_dirs = x.fixed_view::<N, 3>(0, 1).into_owned();
+            }
             for (j, fc) in rows.iter().flatten().enumerate() {
                 let i = fc.leg.index();
                 out.lambda[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
-                out.lambda_dirs[i] = x.fixed_view::<3, 3>(N + 3 * j, 1).into_owned();
+                if $dirs {
+                    out.lambda_dirs[i] = x.fixed_view::<3, 3>(N + 3 * j, 1).into_owned();
+                }
             }
         }};
     }
-    match rows.iter().flatten().count() {
-        0 => unpack!(saddle::<S, 9, 4>(&mass, &top, &rows, yd, alpha)?),
-        1 => unpack!(saddle::<S, 12, 4>(&mass, &top, &rows, yd, alpha)?),
-        _ => unpack!(saddle::<S, 15, 4>(&mass, &top, &rows, yd, alpha)?),
+    let feet = rows.iter().flatten().count();
+    match dirs {
+        Some(g) => {
+            let mut top = SMatrix::<S, N, 4>::zeros();
+            top.set_column(0, &force);
+            top.fixed_view_mut::<N, 3>(0, 1)
+                .copy_from(&(b_t * g.clone()));
+            match feet {
+                0 => unpack!(saddle::<S, 9, 4>(&mass, &top, &rows, yd, alpha)?, true),
+                1 => unpack!(saddle::<S, 12, 4>(&mass, &top, &rows, yd, alpha)?, true),
+                _ => unpack!(saddle::<S, 15, 4>(&mass, &top, &rows, yd, alpha)?, true),
+            }
+        }
+        None => match feet {
+            0 => unpack!(saddle::<S, 9, 1>(&mass, &force, &rows, yd, alpha)?, false),
+            1 => unpack!(saddle::<S, 12, 1>(&mass, &force, &rows, yd, alpha)?, false),
+            _ => unpack!(saddle::<S, 15, 1>(&mass, &force, &rows, yd, alpha)?, false),
+        },
     }
     for fc in rows.iter().flatten() {
         out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());
