@@ -227,3 +227,109 @@ fn program_rows_are_a_and_b1() {
         [true, true, true, false, false, false, false, false, false]
     );
 }
+
+// ---------------------------------------------------------------------------------------
+// The per-evaluation f64 path of the closed loop allocates nothing (HELPERS: fixed-size
+// nalgebra throughout): a counting global allocator, counting only on a thread that asks.
+
+mod counting {
+    use std::alloc::{GlobalAlloc, Layout, System};
+    use std::cell::Cell;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+
+    pub struct Counting;
+    pub static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+    thread_local! {
+        pub static COUNTING: Cell<bool> = const { Cell::new(false) };
+    }
+    fn note() {
+        if COUNTING.try_with(Cell::get).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+    unsafe impl GlobalAlloc for Counting {
+        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+            note();
+            System.alloc(layout)
+        }
+        unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+            note();
+            System.alloc_zeroed(layout)
+        }
+        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+            note();
+            System.realloc(ptr, layout, new_size)
+        }
+        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+            System.dealloc(ptr, layout)
+        }
+    }
+    /// Allocations made by `f` on this thread.
+    pub fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        COUNTING.with(|c| c.set(true));
+        let r = std::hint::black_box(f());
+        COUNTING.with(|c| c.set(false));
+        (ALLOCATIONS.load(Ordering::Relaxed) - before, r)
+    }
+}
+
+#[global_allocator]
+static GLOBAL: counting::Counting = counting::Counting;
+
+#[test]
+fn closed_loop_evaluation_allocates_nothing_in_f64() {
+    use counting::allocations_in;
+    use impactless::feedback::{force_correction, motion_correction, Controller};
+    use impactless::simulation::plant::{plastic_impact, respond};
+    // The counter counts: a Vec registers.
+    assert!(allocations_in(|| vec![0.0f64; 8]).0 >= 1);
+    let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+    let controller = Controller::new(&plan);
+    let gains = GainSpec::default().to_gains::<f64>();
+    let zero9 = SVector::<f64, N>::zeros();
+    let mut total = 0;
+    for (p, num, den) in INSTANTS {
+        let t = plan.programs[p].duration * f64::from(num) / f64::from(den);
+        let sup = support(&plan, p);
+        let (n, ()) = allocations_in(|| {
+            let tab = controller.tables(p, &t).unwrap();
+            let y = tab.motion.y + SVector::<f64, N>::repeat(1e-3);
+            let (phi, dphi) = program_errors(&plan, &tab, &y, &tab.motion.yd);
+            let z = Reaction::<f64>::zeros();
+            let tau = tab.tau_n
+                + motion_correction(&tab, &gains, &phi, &dphi)
+                + force_correction(&tab, &gains, &z, &z);
+            let r1 = respond(
+                &plan.model,
+                &sup,
+                &y,
+                &tab.motion.yd,
+                &zero9,
+                &20.0,
+                &tau,
+                None,
+            );
+            let r4 = respond(
+                &plan.model,
+                &sup,
+                &y,
+                &tab.motion.yd,
+                &zero9,
+                &20.0,
+                &tau,
+                Some(&tab.g_f),
+            );
+            let full = forward_dynamics(&plan.model, &sup, &y, &tab.motion.yd, &zero9, &20.0);
+            let imp = plastic_impact(&plan.model, &sup, &y, &tab.motion.yd);
+            std::hint::black_box((r1.unwrap(), r4.unwrap(), full.unwrap(), imp.unwrap()));
+        });
+        total += n;
+    }
+    assert_eq!(
+        total,
+        0,
+        "{total} allocations in {} evaluations",
+        INSTANTS.len()
+    );
+}
