@@ -19,11 +19,13 @@
 //! | output | [`report`] |
 //! | model/gait files (TOML, exact decimals) | [`config`] |
 //! | validation of every input before computing | [`validation`] |
+//! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 
 pub mod cli;
 pub mod config;
 pub mod feasibility;
+pub mod figures;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;

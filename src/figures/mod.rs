@@ -1,0 +1,545 @@
+//! Figures of the computed walk (SVG, drawn with `plotters`): the paper's Fig. 2 (walking
+//! pattern), Fig. 4 (nominal control torques τ_n, Eq. 9) and Fig. 5 (ground reactions, Eqs. 6
+//! and 19), and three the paper does not have: the swing-ankle program (spec/02-program-of-motion.md
+//! §2.8), the centre of pressure under each loaded foot (spec/05-validation-and-feasibility.md
+//! §5.2) and the f64 drift against the MPFR reference (spec/04-numerics.md §4.4).
+//!
+//! Every figure is drawn from samples of a real walk; nothing here computes dynamics. Time
+//! plots shade the double-support phases and label every phase with its standing leg; the
+//! legend sits beside the plot, never on the data.
+
+mod chart;
+
+use crate::model::{ankle, knee, Leg, Model};
+use crate::program::PhaseKind;
+use crate::report::drift::{column_group, Table, COLUMNS};
+use crate::walk::{Sample, WalkPlan};
+use chart::{Panel, Series, TimeAxis, COLOR_L, COLOR_R};
+use plotters::prelude::*;
+
+/// One figure: its file name (`torques.svg`, …) and its SVG text.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub file: &'static str,
+    pub svg: String,
+}
+
+/// Why a figure could not be drawn (a plotting-backend failure; the data are never the cause).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigureError(pub String);
+
+impl std::fmt::Display for FigureError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "cannot draw the figure: {}", self.0)
+    }
+}
+
+impl std::error::Error for FigureError {}
+
+/// τ index → (column label, colour).
+const TORQUES: [(&str, RGBColor); 6] = [
+    ("tau_R1 (hip)", RGBColor(214, 39, 40)),
+    ("tau_R2 (knee)", RGBColor(255, 127, 14)),
+    ("tau_R3 (ankle)", RGBColor(140, 86, 75)),
+    ("tau_L1 (hip)", RGBColor(31, 119, 180)),
+    ("tau_L2 (knee)", RGBColor(23, 190, 207)),
+    ("tau_L3 (ankle)", RGBColor(148, 103, 189)),
+];
+
+fn time_axis(plan: &WalkPlan<f64>) -> TimeAxis {
+    let phases = plan
+        .timeline
+        .phases
+        .iter()
+        .map(|p| chart::PhaseBand {
+            start: crate::scalar::Real::from_rational(&p.start),
+            end: crate::scalar::Real::from_rational(&p.end()),
+            label: format!("{} {}", p.name(), p.standing.name()),
+            double: p.kind == PhaseKind::Double,
+        })
+        .collect();
+    TimeAxis { phases }
+}
+
+/// Fig. 4: the six nominal joint torques τ_n(t) (Eq. 9).
+pub fn torques(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure, FigureError> {
+    let series = TORQUES
+        .iter()
+        .enumerate()
+        .map(|(j, (label, color))| Series {
+            label: label.to_string(),
+            color: *color,
+            points: samples.iter().map(|s| (s.t, s.state.tau[j])).collect(),
+        })
+        .collect();
+    let panel = Panel {
+        title: "Nominal control torques τ_n(t), Eq. (9) (paper Fig. 4)".into(),
+        y_desc: "torque (N·m)".into(),
+        series,
+        log: false,
+    };
+    Ok(Figure {
+        file: "torques.svg",
+        svg: chart::time_figure(&time_axis(plan), &[panel], 1100, 560)?,
+    })
+}
+
+/// Fig. 5: F_x, F_y and M of both feet (Eqs. 6, 19): three panels, R and L in each. In double
+/// support the managed leg follows the force program (19) down to zero.
+pub fn reactions(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure, FigureError> {
+    let names = [
+        ("F_x", "horizontal force F_x (N)"),
+        ("F_y", "vertical force F_y (N)"),
+        ("M", "moment on the foot M (N·m)"),
+    ];
+    let panels = names
+        .iter()
+        .enumerate()
+        .map(|(k, (name, y_desc))| Panel {
+            title: format!(
+                "Ground reaction {name} on each foot, Eqs. (6), (19) (paper Fig. 5); \
+                 shaded: double support, the managed leg on its force program"
+            ),
+            y_desc: y_desc.to_string(),
+            series: Leg::BOTH
+                .iter()
+                .map(|&leg| Series {
+                    label: format!("{name} {} foot", leg.name()),
+                    color: leg_color(leg),
+                    points: samples
+                        .iter()
+                        .map(|s| (s.t, s.state.reactions[leg.index()][k]))
+                        .collect(),
+                })
+                .collect(),
+            log: false,
+        })
+        .collect::<Vec<_>>();
+    Ok(Figure {
+        file: "reactions.svg",
+        svg: chart::time_figure(&time_axis(plan), &panels, 1100, 900)?,
+    })
+}
+
+fn leg_color(leg: Leg) -> RGBColor {
+    match leg {
+        Leg::R => COLOR_R,
+        Leg::L => COLOR_L,
+    }
+}
+
+/// Positions of the joints of one stick figure.
+struct Stick {
+    trunk: [(f64, f64); 2],
+    /// Hip, knee, ankle, foot tip, per leg.
+    legs: [[(f64, f64); 4]; 2],
+}
+
+/// Length the trunk and the foot are drawn with: Table 1 gives only their centre-of-mass
+/// distances c_T and c3, so the figure draws each link to twice that distance.
+fn stick(model: &Model<f64>, y: &crate::model::Coords<f64>) -> Stick {
+    let hip = (y[0], y[1]);
+    let th_t = y[8];
+    let trunk_end = (
+        hip.0 + 2.0 * model.c_t * th_t.sin(),
+        hip.1 + 2.0 * model.c_t * th_t.cos(),
+    );
+    let legs = Leg::BOTH.map(|leg| {
+        let k = knee(model, y, leg);
+        let a = ankle(model, y, leg);
+        let th3 = y[leg.angles()[2]];
+        let tip = (a.x + 2.0 * model.c3 * th3.sin(), a.y - 2.0 * model.c3 * th3.cos());
+        [hip, (k.x, k.y), (a.x, a.y), tip]
+    });
+    Stick {
+        trunk: [hip, trunk_end],
+        legs,
+    }
+}
+
+/// Fig. 2: stick figures every `every` seconds (samples whose t is within 1e-9 s of a multiple
+/// of it), legs coloured R/L, the hip and ankle paths of the whole walk, the ground line and
+/// the footprints.
+pub fn walk(
+    plan: &WalkPlan<f64>,
+    samples: &[Sample<f64>],
+    every: f64,
+) -> Result<Figure, FigureError> {
+    let model = &plan.model;
+    let sticks: Vec<Stick> = samples
+        .iter()
+        .filter(|s| {
+            let k = (s.t / every).round();
+            (s.t - k * every).abs() < 1e-9
+        })
+        .map(|s| stick(model, &s.state.motion.y))
+        .collect();
+    let mut xs: Vec<f64> = Vec::new();
+    let mut ys: Vec<f64> = Vec::new();
+    for s in &sticks {
+        for p in s.trunk.iter().chain(s.legs.iter().flatten()) {
+            xs.push(p.0);
+            ys.push(p.1);
+        }
+    }
+    let (x0, x1) = chart::min_max(&xs);
+    let (_, y1) = chart::min_max(&ys);
+    let (x0, x1, y0, y1) = (x0 - 0.1, x1 + 0.1, -0.05, y1 + 0.05);
+    // Equal scales on both axes: the figure's height follows from its width.
+    let width = 1400u32;
+    let plot_w = f64::from(width - 90);
+    let height = (plot_w * (y1 - y0) / (x1 - x0)) as u32 + 110;
+    let hip_path: Vec<(f64, f64)> = samples
+        .iter()
+        .map(|s| (s.state.motion.y[0], s.state.motion.y[1]))
+        .collect();
+    let ankle_paths: Vec<Vec<(f64, f64)>> = Leg::BOTH
+        .iter()
+        .map(|&leg| {
+            samples
+                .iter()
+                .map(|s| {
+                    let a = ankle(model, &s.state.motion.y, leg);
+                    (a.x, a.y)
+                })
+                .collect()
+        })
+        .collect();
+    let footprints: Vec<(Leg, f64)> = plan
+        .timeline
+        .phases
+        .iter()
+        .zip(samples.iter().filter(|s| s.t_local == 0.0))
+        .map(|(p, s)| {
+            let a = ankle(model, &s.state.motion.y, p.standing);
+            (p.standing, a.x)
+        })
+        .collect();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
+        let e = |e: DrawingAreaErrorKind<_>| FigureError(format!("{e:?}"));
+        root.fill(&WHITE).map_err(e)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!(
+                    "Walking pattern (paper Fig. 2): the biped every {every} s, {} steps; \
+                     red R leg, blue L leg; trunk and foot drawn to 2 c_T and 2 c3",
+                    plan.timeline.phases.len().div_ceil(2)
+                ),
+                ("sans-serif", 18),
+            )
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("horizontal position x (m)")
+            .y_desc("height y (m)")
+            .light_line_style(WHITE)
+            .draw()
+            .map_err(e)?;
+        chart
+            .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.stroke_width(2)))
+            .map_err(e)?;
+        for s in &sticks {
+            chart
+                .draw_series(LineSeries::new(s.trunk.to_vec(), BLACK.stroke_width(1)))
+                .map_err(e)?;
+            for leg in Leg::BOTH {
+                chart
+                    .draw_series(LineSeries::new(
+                        s.legs[leg.index()].to_vec(),
+                        leg_color(leg).stroke_width(1),
+                    ))
+                    .map_err(e)?;
+            }
+        }
+        chart
+            .draw_series(LineSeries::new(hip_path, BLACK.mix(0.6).stroke_width(2)))
+            .map_err(e)?
+            .label("hip path");
+        for (leg, path) in Leg::BOTH.iter().zip(ankle_paths) {
+            chart
+                .draw_series(LineSeries::new(path, leg_color(*leg).mix(0.7).stroke_width(2)))
+                .map_err(e)?;
+        }
+        for (leg, x) in &footprints {
+            chart
+                .draw_series(std::iter::once(TriangleMarker::new(
+                    (*x, 0.0),
+                    7,
+                    leg_color(*leg).filled(),
+                )))
+                .map_err(e)?;
+        }
+        root.present().map_err(e)?;
+    }
+    Ok(Figure {
+        file: "walk.svg",
+        svg,
+    })
+}
+
+/// Swing-ankle program (b1) per step: height and horizontal position of the swing ankle
+/// during every single-support phase (spec/02-program-of-motion.md §2.8), R and L.
+pub fn swing(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure, FigureError> {
+    let swing_points = |leg: Leg, coord: fn(&nalgebra::Vector2<f64>) -> f64| {
+        samples
+            .iter()
+            .map(|s| {
+                let phase = &plan.timeline.phases[s.phase];
+                let value = (phase.swing() == Some(leg))
+                    .then(|| coord(&ankle(&plan.model, &s.state.motion.y, leg)));
+                (s.t, value.unwrap_or(f64::NAN))
+            })
+            .collect::<Vec<_>>()
+    };
+    let panel = |title: &str, y_desc: &str, coord: fn(&nalgebra::Vector2<f64>) -> f64| Panel {
+        title: title.into(),
+        y_desc: y_desc.into(),
+        series: Leg::BOTH
+            .iter()
+            .map(|&leg| Series {
+                label: format!("{} ankle, swinging", leg.name()),
+                color: leg_color(leg),
+                points: swing_points(leg, coord),
+            })
+            .collect(),
+        log: false,
+    };
+    let panels = [
+        panel(
+            "Swing-ankle height y_A (program b1): lifted to h_A, at rest at lift-off and touchdown",
+            "ankle height y_A (m)",
+            |a| a.y,
+        ),
+        panel(
+            "Swing-ankle horizontal position x_A: from one footprint to the next",
+            "ankle position x_A (m)",
+            |a| a.x,
+        ),
+    ];
+    Ok(Figure {
+        file: "swing.svg",
+        svg: chart::time_figure(&time_axis(plan), &panels, 1100, 720)?,
+    })
+}
+
+/// Centre of pressure d = M / F_y relative to the ankle of every loaded foot
+/// (spec/05-validation-and-feasibility.md §5.2), on a scale of the foot's size: values beyond it
+/// (just after touchdown d starts metres ahead of the ankle) are drawn on the border and the
+/// figure says how far they go. With a foot extent the heel and toe are drawn.
+pub fn centre_of_pressure(
+    plan: &WalkPlan<f64>,
+    samples: &[Sample<f64>],
+    foot: crate::feasibility::FootExtent,
+) -> Result<Figure, FigureError> {
+    let threshold = crate::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g;
+    let lo = -foot.heel.unwrap_or(0.15) - 0.15;
+    let hi = foot.toe.unwrap_or(0.15) + 0.15;
+    let mut off_scale = (0.0f64, 0.0f64);
+    let mut series: Vec<Series> = Leg::BOTH
+        .iter()
+        .map(|&leg| Series {
+            label: format!("CoP under the {} foot (loaded)", leg.name()),
+            color: leg_color(leg),
+            points: samples
+                .iter()
+                .map(|s| {
+                    let r = &s.state.reactions[leg.index()];
+                    if r[1] > threshold {
+                        let d = r[2] / r[1];
+                        off_scale = (off_scale.0.min(d), off_scale.1.max(d));
+                        (s.t, d.clamp(lo, hi))
+                    } else {
+                        (s.t, f64::NAN)
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    for (edge, label) in [(foot.toe, "toe"), (foot.heel.map(|h| -h), "heel")] {
+        if let Some(x) = edge {
+            let (t0, t1) = (samples[0].t, samples[samples.len() - 1].t);
+            series.push(Series {
+                label: format!("{label} ({x} m)"),
+                color: RGBColor(90, 90, 90),
+                points: vec![(t0, x), (t1, x)],
+            });
+        }
+    }
+    let panel = Panel {
+        title: format!(
+            "Centre of pressure d = M / F_y ahead of the ankle; clipped to [{lo:.2}, {hi:.2}] m \
+             — it reaches {:.2} m to {:.2} m (at touchdown it starts far ahead)",
+            off_scale.0, off_scale.1
+        ),
+        y_desc: "CoP ahead of the ankle d (m)".into(),
+        series,
+        log: false,
+    };
+    Ok(Figure {
+        file: "cop.svg",
+        svg: chart::time_figure_with_range(&time_axis(plan), &[panel], 1100, 560, Some((lo, hi)))?,
+    })
+}
+
+/// |f64 − reference| per column group against time, relative to each column's peak, log scale
+/// (the per-row view of `impactless drift`). An exactly equal row is drawn at the floor.
+pub fn drift(
+    plan: &WalkPlan<f64>,
+    f64_table: &Table,
+    reference: &Table,
+    reference_bits: u32,
+) -> Result<Figure, FigureError> {
+    let peaks: Vec<f64> = (0..COLUMNS)
+        .map(|c| {
+            reference
+                .rows
+                .iter()
+                .map(|r| r[c].to_f64().abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let groups = [
+        ("y", "y", RGBColor(31, 119, 180)),
+        ("yd", "ẏ", RGBColor(44, 160, 44)),
+        ("ydd", "ÿ", RGBColor(255, 127, 14)),
+        ("tau", "τ", RGBColor(214, 39, 40)),
+        ("lambda", "λ", RGBColor(148, 103, 189)),
+    ];
+    let t = &reference.t;
+    let mut all = Vec::new();
+    let raw: Vec<Vec<f64>> = groups
+        .iter()
+        .map(|(g, _, _)| {
+            (0..reference.rows.len())
+                .map(|i| {
+                    (0..COLUMNS)
+                        .filter(|&c| column_group(c) == *g && peaks[c] > 0.0)
+                        .map(|c| {
+                            let d = rug::Float::with_val(
+                                reference.bits,
+                                &f64_table.rows[i][c] - &reference.rows[i][c],
+                            );
+                            d.abs().to_f64() / peaks[c]
+                        })
+                        .fold(0.0, f64::max)
+                })
+                .inspect(|&v| all.push(v))
+                .collect()
+        })
+        .collect();
+    let nonzero: Vec<f64> = all.iter().copied().filter(|v| *v > 0.0).collect();
+    let (min, max) = if nonzero.is_empty() {
+        (1e-17, 1e-15)
+    } else {
+        chart::min_max(&nonzero)
+    };
+    let floor = min / 2.0;
+    let series = groups
+        .iter()
+        .zip(raw)
+        .map(|((_, label, color), v)| Series {
+            label: format!("{label} (worst column of the group)"),
+            color: *color,
+            points: t
+                .iter()
+                .zip(v)
+                .map(|(t, v)| (*t, v.max(floor)))
+                .collect(),
+        })
+        .collect();
+    let panel = Panel {
+        title: format!(
+            "f64 against the {reference_bits}-bit MPFR reference: |difference| / column peak \
+             (rows equal to the last bit drawn at {floor:.1e})"
+        ),
+        y_desc: "relative difference".into(),
+        series,
+        log: true,
+    };
+    Ok(Figure {
+        file: "drift.svg",
+        svg: chart::time_figure_with_range(
+            &time_axis(plan),
+            &[panel],
+            1100,
+            560,
+            Some((floor, max * 2.0)),
+        )?,
+    })
+}
+
+/// Sampling interval of the figures' walk, s: 1 ms resolves the first milliseconds after a
+/// touchdown (the centre of pressure) and makes smooth curves; the drift figure uses the
+/// caller's sampling (its reference runs in MPFR).
+pub const FIGURE_DT: (i64, i64) = (1, 1000);
+
+/// Interval between the stick figures of Fig. 2, s.
+pub const STICK_EVERY: f64 = 0.1;
+
+/// Every figure of the walk `model`, `gait`; the drift figure at sampling `dt` against the
+/// MPFR reference at `reference_bits`. The input must have passed validation.
+pub fn all_figures(
+    model: &crate::model::ModelSpec,
+    gait: &crate::program::GaitSpec,
+    dt: &rug::Rational,
+    reference_bits: u32,
+) -> Result<Vec<Figure>, PlotError> {
+    use crate::reference::{with_precision, Mp};
+    use crate::walk::{evaluate_all, nominal_walk, sample_times};
+    let fine = rug::Rational::from(FIGURE_DT);
+    let (plan, samples) = nominal_walk::<f64>(model, gait, &fine)?;
+    let foot = crate::feasibility::FootExtent::of(model);
+    let mut figures = vec![
+        torques(&plan, &samples)?,
+        reactions(&plan, &samples)?,
+        walk(&plan, &samples, STICK_EVERY)?,
+        swing(&plan, &samples)?,
+        centre_of_pressure(&plan, &samples, foot)?,
+    ];
+    let times = sample_times(&plan.timeline, dt);
+    let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
+    let coarse = evaluate_all(&plan, &times)?;
+    let f64_table = Table::from_samples(&coarse, &names, reference_bits);
+    let reference = with_precision(reference_bits, || {
+        let plan = WalkPlan::<Mp>::new(model, gait)?;
+        evaluate_all(&plan, &times).map(|s| Table::from_samples(&s, &names, reference_bits))
+    })?;
+    figures.push(drift(&plan, &f64_table, &reference, reference_bits)?);
+    Ok(figures)
+}
+
+/// Why the figures could not be made.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlotError {
+    Walk(crate::walk::WalkError),
+    Figure(FigureError),
+}
+
+impl std::fmt::Display for PlotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            PlotError::Walk(e) => write!(f, "{e}"),
+            PlotError::Figure(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for PlotError {}
+
+impl From<crate::walk::WalkError> for PlotError {
+    fn from(e: crate::walk::WalkError) -> Self {
+        PlotError::Walk(e)
+    }
+}
+
+impl From<FigureError> for PlotError {
+    fn from(e: FigureError) -> Self {
+        PlotError::Figure(e)
+    }
+}
