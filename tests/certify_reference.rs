@@ -6,10 +6,11 @@
 //! itself; exact rational arithmetic (rug::Rational) for the parameters; the 256-bit
 //! reference for f64.
 
+use impactless::certify::{column_drift, worst, Lift, Table};
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
-use impactless::report::drift::{column_drift, sample_values, worst, Lift, Table};
+use impactless::sample::{group_values, values, Group};
 use impactless::scalar::{Decimal, Real};
 use impactless::walk::{nominal_walk, Sample, WalkPlan};
 use rug::{Float, Rational};
@@ -32,7 +33,7 @@ fn walk_table_mp(bits: u32, hold: u32) -> Table {
 }
 
 /// The CSV `impactless walk` writes for `input`, in the scalar S.
-fn walk_csv<S: Real>(input: &impactless::cli::walk_cmd::WalkInput) -> String {
+fn walk_csv<S: Real>(input: &impactless::config::WalkInput) -> String {
     let (plan, samples) =
         nominal_walk::<S>(&input.model, &input.gait, input.dt.rational()).unwrap();
     let mut csv = Vec::new();
@@ -88,14 +89,13 @@ fn reference_is_continuous_at_every_switch_to_1e_60() {
     with_precision(256, || {
         let (plan, samples) =
             nominal_walk::<Mp>(&ModelSpec::default(), &GaitSpec::default(), &dt()).unwrap();
-        let values = |s: &Sample<Mp>| -> Vec<Mp> {
-            let v: Vec<Mp> = sample_values(s).cloned().collect();
-            // ÿ (18..27), τ (27..33), λ (33..39).
-            v[18..39].to_vec()
-        };
+        // The quantities continuous at a switch: ÿ, τ, λ.
+        let continuous = [Group::Ydd, Group::Tau, Group::Lambda];
+        let continuous_values =
+            |s: &Sample<Mp>| -> Vec<Mp> { group_values(&s.state, &continuous).cloned().collect() };
         let mut peaks = vec![Mp::from_int(0); 21];
         for s in &samples {
-            for (p, v) in peaks.iter_mut().zip(values(s)) {
+            for (p, v) in peaks.iter_mut().zip(continuous_values(s)) {
                 if v.abs() > *p {
                     *p = v.abs();
                 }
@@ -105,14 +105,18 @@ fn reference_is_continuous_at_every_switch_to_1e_60() {
         for w in samples.windows(2) {
             if w[0].t == w[1].t {
                 switches += 1;
-                for (k, (a, b)) in values(&w[0]).into_iter().zip(values(&w[1])).enumerate() {
+                for (k, (a, b)) in continuous_values(&w[0])
+                    .into_iter()
+                    .zip(continuous_values(&w[1]))
+                    .enumerate()
+                {
                     let jump = (a - b).abs();
                     let scale = if peaks[k].0.is_zero() {
                         Mp::from_int(1)
                     } else {
                         peaks[k].clone()
                     };
-                    // Continuity is exact by construction (spec/03 §3.9); at 256 bits the two
+                    // Continuity is exact by construction (spec/03 §3.7); at 256 bits the two
                     // one-sided evaluations differ by roundings only, ~1e-74 relative.
                     assert!(
                         (jump.clone() / scale).to_f64() < 1e-60,
@@ -189,7 +193,7 @@ fn parallel_runs_at_different_precisions_do_not_interfere() {
                 .unwrap();
                 samples
                     .iter()
-                    .flat_map(|s| sample_values(s).map(|v| v.0.prec()).collect::<Vec<_>>())
+                    .flat_map(|s| values(&s.state).map(|v| v.0.prec()).collect::<Vec<_>>())
                     .collect::<Vec<u32>>()
             })
         })
@@ -202,9 +206,8 @@ fn parallel_runs_at_different_precisions_do_not_interfere() {
 
 #[test]
 fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
-    use impactless::cli::compare_cmd::compare;
-    use impactless::cli::walk_cmd::WalkInput;
-    use impactless::cli::Precision;
+    use impactless::certify::compare;
+    use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
         gait: GaitSpec {
@@ -212,6 +215,7 @@ fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
             ..GaitSpec::default()
         },
         dt: "0.05".parse().unwrap(),
+        ..WalkInput::default()
     };
     let text = walk_csv::<f64>(&input);
     // Unperturbed f64 output agrees with the reference (f64 drift is ~1e-14, see above).
@@ -262,9 +266,8 @@ fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
 
 #[test]
 fn compare_rejects_a_file_that_is_not_a_walk() {
-    use impactless::cli::compare_cmd::compare;
-    use impactless::cli::walk_cmd::WalkInput;
-    use impactless::cli::Precision;
+    use impactless::certify::compare;
+    use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
         gait: GaitSpec {
@@ -272,6 +275,7 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
             ..GaitSpec::default()
         },
         dt: "0.1".parse().unwrap(),
+        ..WalkInput::default()
     };
     let missing = compare(
         "t,phase,x_H\n0,SS0,0\n",
@@ -282,10 +286,10 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
     )
     .err()
     .unwrap();
+    let missing = missing.to_string();
     assert!(
-        missing.0.contains("missing column(s)") && missing.0.contains("tau_R1"),
-        "{}",
-        missing.0
+        missing.contains("missing column(s)") && missing.contains("tau_R1"),
+        "{missing}"
     );
     let text = walk_csv::<f64>(&input);
     // Move the first data row to a time that is not in its phase (SS0 spans [0, 0.6]).
@@ -293,18 +297,17 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
     let off = compare(&shifted, "off.csv", &input, Precision::F64, 1e-9)
         .err()
         .unwrap();
+    let off = off.to_string();
     assert!(
-        off.0.contains("off.csv:2") && off.0.contains("not in phase SS0"),
-        "{}",
-        off.0
+        off.contains("off.csv:2") && off.contains("not in phase SS0"),
+        "{off}"
     );
 }
 
 #[test]
 fn reference_csv_at_256_bits_certifies_against_512_bits() {
-    use impactless::cli::compare_cmd::compare;
-    use impactless::cli::walk_cmd::WalkInput;
-    use impactless::cli::Precision;
+    use impactless::certify::compare;
+    use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
         gait: GaitSpec {
@@ -312,6 +315,7 @@ fn reference_csv_at_256_bits_certifies_against_512_bits() {
             ..GaitSpec::default()
         },
         dt: "0.1".parse().unwrap(),
+        ..WalkInput::default()
     };
     let text = with_precision(256, || walk_csv::<Mp>(&input));
     // The printed switch times (0.6 prints as 0.6000…035 at 256 bits) must still be on the walk.
@@ -323,4 +327,20 @@ fn reference_csv_at_256_bits_certifies_against_512_bits() {
         report.worst.unwrap().max_rel > 0.0,
         "256 and 512 bits cannot agree exactly"
     );
+}
+
+/// spec/04-numerics.md §4.4: an operation on values of two precisions is a bug that debug
+/// builds catch (rug would silently keep the left operand's precision).
+#[test]
+#[cfg(debug_assertions)]
+fn mixing_precisions_is_caught_in_debug_builds() {
+    use impactless::reference::{with_precision, Mp};
+    use impactless::Real;
+    let a = with_precision(128, || Mp::from_int(3));
+    let b = with_precision(256, || Mp::from_int(5));
+    // Same precision: fine.
+    let c = with_precision(256, || Mp::from_int(7));
+    assert_eq!((b.clone() + c).to_f64(), 12.0);
+    let mixed = std::panic::catch_unwind(move || a + b);
+    assert!(mixed.is_err(), "a 128-bit + 256-bit sum was not caught");
 }

@@ -1,11 +1,11 @@
-//! The configuration file (issue 5 §1) and robustness of the loader and the command line
-//! (issue 5 §4): exact decimals, line-numbered errors, the default file round trip, the knee
-//! branch, and property tests over arbitrary config text and argument vectors (no panic;
-//! every case ends in a valid walk or a clear error).
+//! The configuration file (issue 5 §1) and robustness of the loader (issue 5 §4): exact
+//! decimals, line-numbered errors, the default file round trip, the knee branch, and
+//! property tests over arbitrary config text (no panic; every case ends in a valid walk or a
+//! clear error). The argument-vector tests are in tests/cli_args.rs.
 
-use impactless::config::{self, default_toml, Config, KeyKind, Source, KEYS};
+use impactless::config::{self, default_toml, Config, KeyKind, Source, PARAMS};
 use impactless::model::{ankle, KneeBranch, Leg, Model};
-use impactless::program::{program_targets, GaitSpec};
+use impactless::program::program_targets;
 use impactless::reference::{with_precision, Mp};
 use impactless::validation::validate;
 use impactless::walk::{nominal_walk, WalkPlan};
@@ -14,10 +14,7 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config as PtConfig, TestCaseError, TestRunner};
 use rug::Rational;
 use std::cell::Cell;
-use std::ffi::OsString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::path::PathBuf;
-use std::process::ExitCode;
 
 fn parse(text: &str) -> Result<Config, config::ConfigErrors> {
     config::parse(text, "my.toml")
@@ -45,12 +42,14 @@ fn default_file_loads_back_to_exactly_the_defaults() {
     assert_eq!(loaded.model, defaults.model);
     assert_eq!(loaded.gait, defaults.gait);
     assert_eq!(loaded.dt, defaults.dt);
-    // Every non-optional key is written (uncommented) in the default file.
-    for k in KEYS {
+    assert_eq!(loaded.foot, defaults.foot);
+    // Every key with a value of its own is written (uncommented) in the default file; the
+    // derived pose and the optional foot are shown commented out.
+    for k in PARAMS {
         let written = matches!(loaded.sources.get(k.key), Source::File { .. });
         assert_eq!(
             written,
-            k.kind != KeyKind::OptionalNumber,
+            !matches!(k.kind(), KeyKind::OptionalNumber | KeyKind::Derived),
             "key {} in the default file",
             k.key
         );
@@ -73,9 +72,60 @@ fn default_file_loads_back_to_exactly_the_defaults() {
         .replace("# heel = ", "heel = ")
         .replace("# toe = ", "toe = ");
     let c = parse(&with_foot).unwrap();
-    assert_eq!(c.model.heel.as_ref().map(|d| d.text()), Some("0.05"));
-    assert_eq!(c.model.toe.as_ref().map(|d| d.text()), Some("0.15"));
+    assert_eq!(c.foot.heel.as_ref().map(|d| d.text()), Some("0.05"));
+    assert_eq!(c.foot.toe.as_ref().map(|d| d.text()), Some("0.15"));
     assert_eq!(c.gait, defaults.gait);
+    // Uncommenting the pose gives the pose the default gait derives: the same walk.
+    let with_pose = text
+        .replace("# x_stance0 = ", "x_stance0 = ")
+        .replace("# x_swing0 = ", "x_swing0 = ");
+    let c = parse(&with_pose).unwrap();
+    assert_eq!(c.gait.pose(), defaults.gait.pose());
+    assert_eq!(c.gait.x_stance0.as_ref().map(|d| d.text()), Some("0.075"));
+    assert_eq!(c.gait.x_swing0.as_ref().map(|d| d.text()), Some("-0.175"));
+}
+
+/// spec/02 §2.6: left out, the start pose follows the gait (standing ankle s_s/2 ahead of the
+/// hip, the other s − s_s/2 behind), so the footprints are s apart whatever s and s_d; one
+/// key given fixes the other s away.
+#[test]
+fn the_start_pose_follows_the_gait() {
+    let footprints = |text: &str| -> Vec<Rational> {
+        let c = parse(text).unwrap();
+        let timeline = impactless::program::Timeline::new(&c.gait);
+        let mut x: Vec<Rational> = timeline
+            .phases
+            .iter()
+            .flat_map(|p| p.ankles.iter().cloned())
+            .collect();
+        x.sort();
+        x.dedup();
+        x.windows(2)
+            .map(|w| Rational::from(&w[1] - &w[0]))
+            .collect()
+    };
+    for (text, s) in [
+        ("", (1, 4)),
+        ("[gait]\ns = 0.3\n", (3, 10)),
+        ("[gait]\ns = 0.3\ns_d = 0.05\n", (3, 10)),
+        ("[gait]\ns = 0.3\n[pose]\nx_stance0 = 0.1\n", (3, 10)),
+        ("[gait]\ns = 0.3\n[pose]\nx_swing0 = -0.2\n", (3, 10)),
+    ] {
+        let gaps = footprints(text);
+        // K = 6: the ankles at the phase starts are the start pose and the 5 landings before
+        // the stop step's, 7 footprints (exact rationals).
+        assert_eq!(gaps.len(), 6, "{text:?}: {gaps:?}");
+        assert!(
+            gaps.iter().all(|g| *g == Rational::from(s)),
+            "{text:?}: {gaps:?}"
+        );
+    }
+    let c = parse("[gait]\ns = 0.3\ns_d = 0.05\n").unwrap();
+    // s_s = 0.25: stance 0.125 ahead, swing 0.175 behind.
+    assert_eq!(c.gait.pose().stance.rational(), &Rational::from((1, 8)));
+    assert_eq!(c.gait.pose().swing.rational(), &Rational::from((-7, 40)));
+    let c = parse("[pose]\nx_swing0 = -0.2\n").unwrap();
+    assert_eq!(c.gait.pose().stance.text(), "0.05");
 }
 
 #[test]
@@ -123,25 +173,27 @@ fn numbers_are_kept_as_the_exact_decimals_written() {
 #[test]
 fn every_key_is_accepted_in_its_section() {
     let mut text = String::new();
-    let mut section = "";
-    for k in KEYS {
-        if k.section != section {
+    let mut section = None;
+    for k in PARAMS {
+        if Some(k.section) != section {
             text.push_str(&format!("[{}]\n", k.section));
-            section = k.section;
+            section = Some(k.section);
         }
-        let value = match k.kind {
+        let value = match k.kind() {
             KeyKind::Integer => "3".to_string(),
             KeyKind::Knee => "\"backward\"".to_string(),
-            _ => Config::default()
-                .value_text(k.key)
-                .unwrap_or_else(|| "0.1".into()),
+            // The default pose (footprints s apart), the rest their defaults or 0.1.
+            _ => k
+                .effective(&Config::default())
+                .map_or_else(|| "0.1".into(), |d| d.to_string()),
         };
         text.push_str(&format!("{} = {value}\n", k.key));
     }
     let c = parse(&text).unwrap();
     assert_eq!(c.gait.steps, 3);
     assert_eq!(c.model.knee, KneeBranch::Backward);
-    assert!(c.model.heel.is_some() && c.model.toe.is_some());
+    assert!(c.foot.heel.is_some() && c.foot.toe.is_some());
+    assert!(c.gait.x_stance0.is_some() && c.gait.x_swing0.is_some());
     // Inline tables and dotted keys are the same TOML.
     let c = parse("model = { m1 = 6 }\ngait.steps = 4\n").unwrap();
     assert_eq!(c.model.m1.text(), "6");
@@ -314,7 +366,10 @@ fn knee_backward_branch_solves_the_same_program() {
     let c =
         parse("[model]\nknee = \"backward\"\n[gait]\nsteps = 2\n[output]\ndt = 0.05\n").unwrap();
     let checks = validate(&c, 1_000_000).expect("the backward walk is valid");
-    assert!(checks.conditioning.iter().all(|k| k.worst < 1e10));
+    assert!(checks
+        .conditioning
+        .iter()
+        .all(|k| k.max < impactless::validation::MAX_CONDITION));
     let (plan, samples): (WalkPlan<f64>, _) =
         nominal_walk(&c.model, &c.gait, c.dt.rational()).unwrap();
     let (_, forward) =
@@ -340,7 +395,8 @@ fn knee_backward_branch_solves_the_same_program() {
 /// Config text: TOML-ish lines mixing real keys, wrong sections, hostile values and noise.
 fn arb_config_text() -> impl Strategy<Value = String> {
     let keys = prop::sample::select(
-        KEYS.iter()
+        PARAMS
+            .iter()
             .map(|k| k.key.to_string())
             .chain(["m4", "J 1", "", "=", "model", "x.y", "\"m1\""].map(String::from))
             .collect::<Vec<_>>(),
@@ -470,9 +526,9 @@ fn arbitrary_config_text_never_panics_and_errors_are_clear() {
 /// validation error or a walk with finite values everywhere.
 #[test]
 fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
-    let keys: Vec<&str> = KEYS
+    let keys: Vec<&str> = PARAMS
         .iter()
-        .filter(|k| k.kind == KeyKind::Number)
+        .filter(|k| k.kind() == KeyKind::Number)
         .map(|k| k.key)
         .filter(|k| *k != "dt")
         .collect();
@@ -493,7 +549,7 @@ fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
             let base = Config::default();
             let mut text = String::from("[gait]\nsteps = 2\n[output]\ndt = 0.1\n");
             for (key, (how, v)) in &changes {
-                let doc = config::key_doc(key).unwrap();
+                let doc = config::param(key).unwrap();
                 let value = match *how {
                     "scale" => base.number(key).unwrap().to_f64() * v,
                     _ => *v,
@@ -509,17 +565,9 @@ fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
                 validate(&c, 20_000).map_err(|p| p.join("\n"))?;
                 let (_, samples) = nominal_walk::<f64>(&c.model, &c.gait, c.dt.rational())
                     .map_err(|e| e.to_string())?;
-                Ok(samples.iter().all(|s| {
-                    let st = &s.state;
-                    st.motion
-                        .y
-                        .iter()
-                        .chain(st.motion.ydd.iter())
-                        .chain(st.tau.iter())
-                        .chain(st.reactions[0].iter())
-                        .chain(st.reactions[1].iter())
-                        .all(|v| v.is_finite())
-                }))
+                Ok(samples
+                    .iter()
+                    .all(|s| impactless::sample::values(&s.state).all(|v| v.is_finite())))
             }))
             .map_err(|_| TestCaseError::fail(format!("panic on {text}")))?;
             match outcome {
@@ -538,143 +586,4 @@ fn perturbed_configs_give_a_finite_walk_or_a_clear_error() {
     let (walks, refused) = (walks.get(), refused.get());
     eprintln!("perturbed configs: {walks} walks, {refused} refused");
     assert!(walks > 0 && refused > 0, "walks {walks}, refused {refused}");
-}
-
-fn scratch_dir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("impactless-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-/// Arbitrary argument vectors through `impactless::cli::run` in-process: no panic, exit
-/// status 0 or 2, and a success leaves a well-formed output file. Walks are kept small by
-/// the vocabulary (dt ≥ 0.05 or an invalid dt; `--out` always given so nothing floods the
-/// test output).
-#[test]
-fn arbitrary_command_lines_never_panic() {
-    let dir = scratch_dir("cli");
-    let good = dir.join("good.toml");
-    std::fs::write(
-        &good,
-        "[gait]\nsteps = 2\n[output]\ndt = 0.1\n[foot]\nheel = 0.06\ntoe = 0.16\n",
-    )
-    .unwrap();
-    let bad = dir.join("bad.toml");
-    std::fs::write(&bad, "[model]\nm1 = -1\n[gait]\nv0 = nan\n").unwrap();
-    let value = prop::sample::select(vec![
-        "2".to_string(),
-        "3".into(),
-        "0".into(),
-        "-1".into(),
-        "99999999999".into(),
-        "0.1".into(),
-        "0.05".into(),
-        "-0.1".into(),
-        "1e-30".into(),
-        "abc".into(),
-        "nan".into(),
-        "10".into(),
-        "f64".into(),
-        "1".into(),
-        good.display().to_string(),
-        bad.display().to_string(),
-        dir.join("missing.toml").display().to_string(),
-        "".into(),
-        "\u{0}".into(),
-        "ünïcode".into(),
-    ]);
-    let flag = prop::sample::select(vec![
-        "--steps",
-        "--dt",
-        "--max-rows",
-        "--precision",
-        "--config",
-    ]);
-    let item = prop_oneof![
-        4 => (flag, value.clone()).prop_map(|(f, v)| vec![f.to_string(), v]),
-        2 => prop::sample::select(vec!["--summary", "--feasibility", "--default", "--bogus"])
-            .prop_map(|f| vec![f.to_string()]),
-        1 => value.prop_map(|v| vec![v]),
-    ];
-    let command = prop::sample::select(vec![
-        "walk", "walk", "walk", "walk", "walk", "config", "", "bogus",
-    ]);
-    let argv = (command, prop::collection::vec(item, 0..5)).prop_map(|(c, items)| {
-        let mut v = vec![c.to_string()];
-        v.extend(items.into_iter().flatten());
-        v
-    });
-    let out = dir.join("out.txt");
-    let (success, usage) = (Cell::new(0), Cell::new(0));
-    runner(64)
-        .run(&argv, |tokens| {
-            let _ = std::fs::remove_file(&out);
-            let mut args: Vec<OsString> = vec!["impactless".into()];
-            args.extend(tokens.iter().map(OsString::from));
-            let writes = tokens.first().map(String::as_str) == Some("walk");
-            if writes {
-                args.push("--out".into());
-                args.push(out.clone().into());
-            }
-            let code = catch_unwind(AssertUnwindSafe(|| impactless::cli::run(args.clone())))
-                .map_err(|_| TestCaseError::fail(format!("panic on {args:?}")))?;
-            if code == ExitCode::SUCCESS {
-                success.set(success.get() + 1);
-                if writes {
-                    let text = std::fs::read_to_string(&out).unwrap_or_default();
-                    prop_assert!(!text.is_empty(), "no output for {:?}", args);
-                    prop_assert!(!text.contains("NaN") && !text.contains("inf"), "{:?}", args);
-                }
-            } else {
-                prop_assert_eq!(code, ExitCode::from(2), "{:?}", args);
-                usage.set(usage.get() + 1);
-                // An error never leaves an output file behind.
-                prop_assert!(!out.exists(), "partial output for {:?}", args);
-            }
-            Ok(())
-        })
-        .unwrap();
-    std::fs::remove_dir_all(&dir).unwrap();
-    let (success, usage) = (success.get(), usage.get());
-    eprintln!("command lines: {success} succeeded, {usage} usage errors");
-    assert!(
-        success > 0 && usage > 0,
-        "success {success}, usage errors {usage}"
-    );
-}
-
-#[test]
-fn cli_flags_override_the_file() {
-    let dir = scratch_dir("override");
-    std::fs::create_dir_all(&dir).unwrap();
-    let cfg = dir.join("c.toml");
-    std::fs::write(&cfg, "[gait]\nsteps = 3\n[output]\ndt = 0.2\n").unwrap();
-    let out = dir.join("walk.csv");
-    let run = |extra: &[&str]| {
-        let mut args: Vec<OsString> = vec!["impactless".into(), "walk".into(), "--config".into()];
-        args.push(cfg.clone().into());
-        args.extend(extra.iter().map(OsString::from));
-        args.push("--out".into());
-        args.push(out.clone().into());
-        assert_eq!(impactless::cli::run(args), ExitCode::SUCCESS);
-        std::fs::read_to_string(&out).unwrap()
-    };
-    let phases = |csv: &str| {
-        let mut p: Vec<String> = csv
-            .lines()
-            .skip(1)
-            .map(|l| l.split(',').nth(1).unwrap().to_string())
-            .collect();
-        p.dedup();
-        p
-    };
-    let from_file = run(&[]);
-    assert_eq!(phases(&from_file), ["SS0", "DS1", "SS1", "DS2", "SS2"]);
-    assert!(from_file.lines().any(|l| l.starts_with("0.2,")));
-    assert!(!from_file.lines().any(|l| l.starts_with("0.1,")));
-    let overridden = run(&["--steps", "2", "--dt", "0.1"]);
-    assert_eq!(phases(&overridden), ["SS0", "DS1", "SS1"]);
-    assert!(overridden.lines().any(|l| l.starts_with("0.1,")));
-    std::fs::remove_dir_all(&dir).unwrap();
-    let _ = GaitSpec::default();
 }

@@ -12,7 +12,7 @@ pub const COLOR_R: RGBColor = RGBColor(214, 39, 40);
 pub const COLOR_L: RGBColor = RGBColor(31, 119, 180);
 
 /// Width of the legend column, px.
-const LEGEND_W: u32 = 230;
+const LEGEND_W: u32 = 250;
 
 /// One phase of the walk on the time axis.
 pub struct PhaseBand {
@@ -53,6 +53,17 @@ pub fn min_max(v: &[f64]) -> (f64, f64) {
         (0.0, 1.0)
     } else {
         (lo, hi)
+    }
+}
+
+/// A tick value as a reader writes it: at most 6 decimals, no trailing zeros, no "-0".
+fn tick(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
     }
 }
 
@@ -133,18 +144,21 @@ fn draw_panel<DB: DrawingBackend>(
     let (y0, y1) = range.unwrap_or_else(|| y_range(panel));
     let mut builder = ChartBuilder::on(area);
     builder
-        .caption(&panel.title, ("sans-serif", 15))
+        .caption(&panel.title, ("sans-serif", 18))
         .margin(10)
         .margin_top(6)
-        .x_label_area_size(40)
-        .y_label_area_size(70);
+        .x_label_area_size(45)
+        .y_label_area_size(80);
     if panel.log {
         let mut chart = builder.build_cartesian_2d(t0..t1, (y0..y1).log_scale())?;
         chart
             .configure_mesh()
             .x_desc("time t (s)")
             .y_desc(&panel.y_desc)
+            .y_labels(16)
             .y_label_formatter(&|v| format!("{v:.0e}"))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
             .light_line_style(WHITE)
             .draw()?;
         shade(&mut chart, axis, y0, y1)?;
@@ -159,6 +173,9 @@ fn draw_panel<DB: DrawingBackend>(
             .configure_mesh()
             .x_desc("time t (s)")
             .y_desc(&panel.y_desc)
+            .y_label_formatter(&|v| tick(*v))
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
             .light_line_style(WHITE)
             .draw()?;
         shade(&mut chart, axis, y0, y1)?;
@@ -196,7 +213,7 @@ where
             )))?;
         }
         let grey = BLACK.mix(0.75);
-        let style = TextStyle::from(("sans-serif", 11).into_font())
+        let style = TextStyle::from(("sans-serif", 13).into_font())
             .color(&grey)
             .pos(plotters::style::text_anchor::Pos::new(
                 plotters::style::text_anchor::HPos::Center,
@@ -210,13 +227,27 @@ where
     Ok(())
 }
 
-fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Panel]) -> DrawResult<DB> {
+fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    panels: &[Panel],
+) -> DrawResult<DB> {
     let mut y = 40;
+    let mut shown: Vec<(&str, RGBColor)> = Vec::new();
     for (i, panel) in panels.iter().enumerate() {
-        if i > 0 {
+        if i > 0
+            && panel
+                .series
+                .iter()
+                .any(|s| !shown.contains(&(s.label.as_str(), s.color)))
+        {
             y += 10;
         }
         for s in &panel.series {
+            // Panels that repeat a series (same label and colour) share its legend entry.
+            if shown.contains(&(s.label.as_str(), s.color)) {
+                continue;
+            }
+            shown.push((&s.label, s.color));
             area.draw(&PathElement::new(
                 vec![(8, y), (38, y)],
                 s.color.stroke_width(3),
@@ -224,9 +255,9 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Pane
             area.draw(&Text::new(
                 s.label.clone(),
                 (46, y - 7),
-                ("sans-serif", 13).into_font(),
+                ("sans-serif", 15).into_font(),
             ))?;
-            y += 22;
+            y += 24;
         }
     }
     area.draw(&Rectangle::new(
@@ -236,7 +267,19 @@ fn draw_legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, panels: &[Pane
     area.draw(&Text::new(
         "double support".to_string(),
         (46, y + 4),
-        ("sans-serif", 13).into_font(),
+        ("sans-serif", 15).into_font(),
     ))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn ticks_print_as_a_reader_writes_them() {
+        assert_eq!(super::tick(0.09999999999999999), "0.1");
+        assert_eq!(super::tick(-0.0), "0");
+        assert_eq!(super::tick(-1e-12), "0");
+        assert_eq!(super::tick(350.0), "350");
+        assert_eq!(super::tick(-0.25), "-0.25");
+    }
 }

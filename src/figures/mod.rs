@@ -10,9 +10,11 @@
 
 mod chart;
 
+use crate::certify::Table;
+use crate::config::WalkInput;
 use crate::model::{ankle, knee, Leg, Model};
 use crate::program::PhaseKind;
-use crate::report::drift::{column_group, Table, COLUMNS};
+use crate::sample::{Group, COLUMNS};
 use crate::walk::{Sample, WalkPlan};
 use chart::{Panel, Series, TimeAxis, COLOR_L, COLOR_R};
 use plotters::prelude::*;
@@ -96,10 +98,14 @@ pub fn reactions(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure
         .iter()
         .enumerate()
         .map(|(k, (name, y_desc))| Panel {
-            title: format!(
-                "Ground reaction {name} on each foot, Eqs. (6), (19) (paper Fig. 5); \
-                 shaded: double support, the managed leg on its force program"
-            ),
+            title: if k == 0 {
+                format!(
+                    "Ground reactions (paper Fig. 5), Eqs. (6), (19): {name}; shaded: double \
+                     support, the managed leg on its force program"
+                )
+            } else {
+                format!("Ground reaction {name} on each foot")
+            },
             y_desc: y_desc.to_string(),
             series: Leg::BOTH
                 .iter()
@@ -148,13 +154,42 @@ fn stick(model: &Model<f64>, y: &crate::model::Coords<f64>) -> Stick {
         let k = knee(model, y, leg);
         let a = ankle(model, y, leg);
         let th3 = y[leg.angles()[2]];
-        let tip = (a.x + 2.0 * model.c3 * th3.sin(), a.y - 2.0 * model.c3 * th3.cos());
+        let tip = (
+            a.x + 2.0 * model.c3 * th3.sin(),
+            a.y - 2.0 * model.c3 * th3.cos(),
+        );
         [hip, (k.x, k.y), (a.x, a.y), tip]
     });
     Stick {
         trunk: [hip, trunk_end],
         legs,
     }
+}
+
+/// Where a foot stands on the ground during the walk: at the start of every phase the standing
+/// ankle, in double support also the managed one, at the start and the end of the walk both;
+/// one entry per footprint.
+pub fn footprints(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Vec<(Leg, f64)> {
+    let mut out: Vec<(Leg, f64)> = Vec::new();
+    let last = samples.len() - 1;
+    let instants = samples
+        .iter()
+        .enumerate()
+        .filter(|(i, s)| s.t_local == 0.0 || *i == last);
+    for (i, s) in instants {
+        let phase = &plan.timeline.phases[s.phase];
+        let mut on_ground = vec![phase.standing];
+        if phase.kind == PhaseKind::Double || s.phase == 0 || i == last {
+            on_ground.push(phase.standing.other());
+        }
+        for leg in on_ground {
+            let x = ankle(&plan.model, &s.state.motion.y, leg).x;
+            if !out.iter().any(|(l, x0)| *l == leg && (x0 - x).abs() < 1e-9) {
+                out.push((leg, x));
+            }
+        }
+    }
+    out
 }
 
 /// Fig. 2: stick figures every `every` seconds (samples whose t is within 1e-9 s of a multiple
@@ -205,16 +240,7 @@ pub fn walk(
                 .collect()
         })
         .collect();
-    let footprints: Vec<(Leg, f64)> = plan
-        .timeline
-        .phases
-        .iter()
-        .zip(samples.iter().filter(|s| s.t_local == 0.0))
-        .map(|(p, s)| {
-            let a = ankle(model, &s.state.motion.y, p.standing);
-            (p.standing, a.x)
-        })
-        .collect();
+    let footprints = footprints(plan, samples);
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
@@ -242,7 +268,10 @@ pub fn walk(
             .draw()
             .map_err(e)?;
         chart
-            .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                vec![(x0, 0.0), (x1, 0.0)],
+                BLACK.stroke_width(2),
+            ))
             .map_err(e)?;
         for s in &sticks {
             chart
@@ -263,7 +292,10 @@ pub fn walk(
             .label("hip path");
         for (leg, path) in Leg::BOTH.iter().zip(ankle_paths) {
             chart
-                .draw_series(LineSeries::new(path, leg_color(*leg).mix(0.7).stroke_width(2)))
+                .draw_series(LineSeries::new(
+                    path,
+                    leg_color(*leg).mix(0.7).stroke_width(2),
+                ))
                 .map_err(e)?;
         }
         for (leg, x) in &footprints {
@@ -373,8 +405,8 @@ pub fn centre_of_pressure(
     }
     let panel = Panel {
         title: format!(
-            "Centre of pressure d = M / F_y ahead of the ankle; clipped to [{lo:.2}, {hi:.2}] m \
-             — it reaches {:.2} m to {:.2} m (at touchdown it starts far ahead)",
+            "CoP d = M / F_y ahead of the ankle, clipped to [{lo:.2}, {hi:.2}] m; \
+             it spans {:.2} … {:.2} m (far ahead just after touchdown)",
             off_scale.0, off_scale.1
         ),
         y_desc: "CoP ahead of the ankle d (m)".into(),
@@ -405,11 +437,11 @@ pub fn drift(
         })
         .collect();
     let groups = [
-        ("y", "y", RGBColor(31, 119, 180)),
-        ("yd", "ẏ", RGBColor(44, 160, 44)),
-        ("ydd", "ÿ", RGBColor(255, 127, 14)),
-        ("tau", "τ", RGBColor(214, 39, 40)),
-        ("lambda", "λ", RGBColor(148, 103, 189)),
+        (Group::Y, "y", RGBColor(31, 119, 180)),
+        (Group::Yd, "ẏ", RGBColor(44, 160, 44)),
+        (Group::Ydd, "ÿ", RGBColor(255, 127, 14)),
+        (Group::Tau, "τ", RGBColor(214, 39, 40)),
+        (Group::Lambda, "λ", RGBColor(148, 103, 189)),
     ];
     let t = &reference.t;
     let mut all = Vec::new();
@@ -418,8 +450,8 @@ pub fn drift(
         .map(|(g, _, _)| {
             (0..reference.rows.len())
                 .map(|i| {
-                    (0..COLUMNS)
-                        .filter(|&c| column_group(c) == *g && peaks[c] > 0.0)
+                    g.columns()
+                        .filter(|&c| peaks[c] > 0.0)
                         .map(|c| {
                             let d = rug::Float::with_val(
                                 reference.bits,
@@ -446,11 +478,7 @@ pub fn drift(
         .map(|((_, label, color), v)| Series {
             label: format!("{label} (worst column of the group)"),
             color: *color,
-            points: t
-                .iter()
-                .zip(v)
-                .map(|(t, v)| (*t, v.max(floor)))
-                .collect(),
+            points: t.iter().zip(v).map(|(t, v)| (*t, v.max(floor))).collect(),
         })
         .collect();
     let panel = Panel {
@@ -482,19 +510,15 @@ pub const FIGURE_DT: (i64, i64) = (1, 1000);
 /// Interval between the stick figures of Fig. 2, s.
 pub const STICK_EVERY: f64 = 0.1;
 
-/// Every figure of the walk `model`, `gait`; the drift figure at sampling `dt` against the
-/// MPFR reference at `reference_bits`. The input must have passed validation.
-pub fn all_figures(
-    model: &crate::model::ModelSpec,
-    gait: &crate::program::GaitSpec,
-    dt: &rug::Rational,
-    reference_bits: u32,
-) -> Result<Vec<Figure>, PlotError> {
+/// Every figure of the walk `input` (which must have passed validation); the drift figure at
+/// the input's sampling against the MPFR reference at `reference_bits`.
+pub fn all_figures(input: &WalkInput, reference_bits: u32) -> Result<Vec<Figure>, PlotError> {
     use crate::reference::{with_precision, Mp};
     use crate::walk::{evaluate_all, nominal_walk, sample_times};
+    let (model, gait, dt) = (&input.model, &input.gait, input.dt.rational());
     let fine = rug::Rational::from(FIGURE_DT);
     let (plan, samples) = nominal_walk::<f64>(model, gait, &fine)?;
-    let foot = crate::feasibility::FootExtent::of(model);
+    let foot = crate::feasibility::FootExtent::of(&input.foot);
     let mut figures = vec![
         torques(&plan, &samples)?,
         reactions(&plan, &samples)?,
@@ -542,4 +566,15 @@ impl From<FigureError> for PlotError {
     fn from(e: FigureError) -> Self {
         PlotError::Figure(e)
     }
+}
+
+/// Resolves and validates `opts` (as every walk command does), then draws every figure
+/// against the 256-bit reference.
+pub fn plot_of(opts: &crate::config::InputOptions) -> Result<Vec<Figure>, crate::failure::Failure> {
+    use crate::failure::Failure;
+    let input = crate::config::walk_input(opts)?;
+    all_figures(&input, crate::reference::DEFAULT_PRECISION).map_err(|e| match e {
+        PlotError::Walk(e) => Failure::Computation(e),
+        PlotError::Figure(e) => Failure::Drawing(e.0),
+    })
 }
