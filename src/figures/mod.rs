@@ -201,11 +201,17 @@ pub fn walk(
     every: f64,
 ) -> Result<Figure, FigureError> {
     let model = &plan.model;
+    // A switch instant has two rows (left and right limit, the same configuration): one figure.
+    let mut last_t = f64::NEG_INFINITY;
     let sticks: Vec<Stick> = samples
         .iter()
         .filter(|s| {
             let k = (s.t / every).round();
-            (s.t - k * every).abs() < 1e-9
+            let take = (s.t - k * every).abs() < 1e-9 && s.t != last_t;
+            if take {
+                last_t = s.t;
+            }
+            take
         })
         .map(|s| stick(model, &s.state.motion.y))
         .collect();

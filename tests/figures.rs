@@ -1,0 +1,283 @@
+//! The figures (`impactless plot`) hold the walk they claim to show.
+//!
+//! Reference: the samples of the walk itself (computed here through the library's walk, not
+//! through the figure code) and the SVG as a browser reads it (parsed with roxmltree). The
+//! checks read only what a reader sees — polylines of the series' colours, the shaded
+//! double-support rectangles, the text — so they do not depend on how plotters lays them out.
+
+use impactless::config::WalkInput;
+use impactless::figures::{self, Figure};
+use impactless::program::PhaseKind;
+use impactless::walk::{nominal_walk, Sample, WalkPlan};
+use rug::Rational;
+
+/// The figures' own sampling (1 ms) of the default walk.
+fn walk() -> (WalkPlan<f64>, Vec<Sample<f64>>) {
+    let input = WalkInput::default();
+    nominal_walk::<f64>(
+        &input.model,
+        &input.gait,
+        &Rational::from(figures::FIGURE_DT),
+    )
+    .unwrap()
+}
+
+/// A polyline: its stroke colour and its points in pixels.
+struct Line {
+    stroke: String,
+    width: String,
+    points: Vec<(f64, f64)>,
+}
+
+struct Svg {
+    lines: Vec<Line>,
+    /// Filled rectangles: fill, x, y, width, height.
+    rects: Vec<(String, f64, f64, f64, f64)>,
+    texts: Vec<String>,
+    triangles: Vec<String>,
+}
+
+fn parse(fig: &Figure) -> Svg {
+    let doc = roxmltree::Document::parse(&fig.svg)
+        .unwrap_or_else(|e| panic!("{} is not valid XML: {e}", fig.file));
+    assert_eq!(doc.root_element().tag_name().name(), "svg", "{}", fig.file);
+    let num = |n: &roxmltree::Node, a: &str| n.attribute(a).unwrap().parse::<f64>().unwrap();
+    let mut svg = Svg {
+        lines: vec![],
+        rects: vec![],
+        texts: vec![],
+        triangles: vec![],
+    };
+    for n in doc.descendants() {
+        match n.tag_name().name() {
+            "polyline" => svg.lines.push(Line {
+                stroke: n.attribute("stroke").unwrap_or("").to_string(),
+                width: n.attribute("stroke-width").unwrap_or("").to_string(),
+                points: n
+                    .attribute("points")
+                    .unwrap()
+                    .split_whitespace()
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect(),
+            }),
+            "rect" => svg.rects.push((
+                n.attribute("fill").unwrap_or("").to_string(),
+                num(&n, "x"),
+                num(&n, "y"),
+                num(&n, "width"),
+                num(&n, "height"),
+            )),
+            "text" => svg.texts.push(n.text().unwrap_or("").trim().to_string()),
+            "polygon" => svg
+                .triangles
+                .push(n.attribute("fill").unwrap_or("").to_string()),
+            _ => {}
+        }
+    }
+    svg
+}
+
+const TORQUE_COLOURS: [&str; 6] = [
+    "#D62728", "#FF7F0E", "#8C564B", "#1F77B4", "#17BECF", "#9467BD",
+];
+const SHADE: &str = "#E1E1E1";
+
+/// The data lines: stroke width 2 (axes, ticks and grid are thinner).
+fn data_lines<'a>(svg: &'a Svg, colour: &str) -> Vec<&'a Line> {
+    svg.lines
+        .iter()
+        .filter(|l| l.stroke == colour && l.width == "2")
+        .collect()
+}
+
+#[test]
+fn torque_figure_holds_six_series_over_the_whole_walk_inside_its_axes() {
+    let (plan, samples) = walk();
+    let fig = figures::torques(&plan, &samples).unwrap();
+    let svg = parse(&fig);
+    // Shaded double-support phases: one per DS phase, all of the plot's full height.
+    let ds: Vec<_> = plan
+        .timeline
+        .phases
+        .iter()
+        .filter(|p| p.kind == PhaseKind::Double)
+        .collect();
+    let shades: Vec<_> = svg
+        .rects
+        .iter()
+        .filter(|r| r.0 == SHADE && r.4 > 100.0)
+        .collect();
+    assert_eq!(shades.len(), ds.len(), "one shaded band per DS phase");
+    let (top, bottom) = (shades[0].2, shades[0].2 + shades[0].4);
+    let mut x_span = None;
+    for colour in TORQUE_COLOURS {
+        let lines = data_lines(&svg, colour);
+        assert_eq!(lines.len(), 1, "{colour}: one continuous series");
+        let pts = &lines[0].points;
+        assert_eq!(pts.len(), samples.len(), "{colour}: a point per sample");
+        let (x0, x1) = (pts[0].0, pts[pts.len() - 1].0);
+        // Every series spans the same pixels: the walk's whole time range.
+        assert_eq!(*x_span.get_or_insert((x0, x1)), (x0, x1), "{colour}");
+        // Nothing outside the axes (1 px: plotters rounds to whole pixels).
+        for p in pts {
+            assert!(
+                p.1 >= top - 1.0 && p.1 <= bottom + 1.0,
+                "{colour}: {p:?} off the axes"
+            );
+        }
+    }
+    // The axis range contains the data's min and max and is not much wider: the highest and
+    // lowest torque lie within the outer 10 % of the plot height (the figure pads by 6 %).
+    let all: Vec<f64> = TORQUE_COLOURS
+        .iter()
+        .flat_map(|c| data_lines(&svg, c)[0].points.iter().map(|p| p.1))
+        .collect();
+    let h = bottom - top;
+    let (hi, lo) = all
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(*y), b.max(*y)));
+    assert!(
+        hi - top < 0.1 * h && bottom - lo < 0.1 * h,
+        "{hi} {lo} in [{top}, {bottom}]"
+    );
+    // Independently: the largest torque of the samples is the highest point of the figure,
+    // in its own series at its own row.
+    let (j, i) = (0..6)
+        .flat_map(|j| (0..samples.len()).map(move |i| (j, i)))
+        .max_by(|a, b| samples[a.1].state.tau[a.0].total_cmp(&samples[b.1].state.tau[b.0]))
+        .unwrap();
+    assert_eq!(data_lines(&svg, TORQUE_COLOURS[j])[0].points[i].1, hi);
+    // Time axis: DS bands sit where their phase times map linearly onto the series' span.
+    let (x0, x1) = x_span.unwrap();
+    let t_end: f64 = impactless::Real::from_rational(&plan.timeline.end());
+    for (band, phase) in shades.iter().zip(&ds) {
+        let t0: f64 = impactless::Real::from_rational(&phase.start);
+        let expected = x0 + (x1 - x0) * t0 / t_end;
+        assert!(
+            (band.1 - expected).abs() <= 1.5,
+            "{}: {} vs {expected}",
+            phase.name(),
+            band.1
+        );
+    }
+    // Labelled: every phase with its standing leg, the axes with quantity and unit.
+    for p in &plan.timeline.phases {
+        let label = format!("{} {}", p.name(), p.standing.name());
+        assert!(svg.texts.contains(&label), "missing phase label {label}");
+    }
+    assert!(svg.texts.iter().any(|t| t == "time t (s)"));
+    assert!(svg.texts.iter().any(|t| t == "torque (N·m)"));
+    for name in ["tau_R1 (hip)", "tau_L3 (ankle)"] {
+        assert!(svg.texts.iter().any(|t| t == name), "legend {name}");
+    }
+}
+
+#[test]
+fn reaction_figure_has_three_panels_of_both_feet() {
+    let (plan, samples) = walk();
+    let svg = parse(&figures::reactions(&plan, &samples).unwrap());
+    // R and L series in each of F_x, F_y, M: three continuous lines per leg colour.
+    for colour in ["#D62728", "#1F77B4"] {
+        let lines = data_lines(&svg, colour);
+        assert_eq!(lines.len(), 3, "{colour}");
+        assert!(lines.iter().all(|l| l.points.len() == samples.len()));
+    }
+    let shades = svg
+        .rects
+        .iter()
+        .filter(|r| r.0 == SHADE && r.4 > 100.0)
+        .count();
+    assert_eq!(shades, 3 * 5, "five DS bands in each of three panels");
+    for unit in [
+        "horizontal force F_x (N)",
+        "vertical force F_y (N)",
+        "moment on the foot M (N·m)",
+    ] {
+        assert!(svg.texts.iter().any(|t| t == unit), "{unit}");
+    }
+}
+
+#[test]
+fn walk_figure_draws_a_biped_every_tenth_of_a_second_and_the_footprints() {
+    let (plan, samples) = walk();
+    let svg = parse(&figures::walk(&plan, &samples, figures::STICK_EVERY).unwrap());
+    // 3.4 s every 0.1 s: 35 figures, each with one R and one L leg (hip, knee, ankle, toe).
+    let legs = |c: &str| {
+        svg.lines
+            .iter()
+            .filter(|l| l.stroke == c && l.width == "1" && l.points.len() == 4)
+            .count()
+    };
+    assert_eq!(legs("#D62728"), 35);
+    assert_eq!(legs("#1F77B4"), 35);
+    // The footprints: the two start positions and one per step (K = 6), as the timeline's
+    // footprints say: 8, alternating legs from the right foot's at −0.175 m.
+    assert_eq!(svg.triangles.len(), 8);
+    let prints = figures::footprints(&plan, &samples);
+    let mut xs: Vec<f64> = prints.iter().map(|p| p.1).collect();
+    xs.sort_by(f64::total_cmp);
+    for (k, x) in xs.iter().enumerate() {
+        let expected = -0.175 + 0.25 * k as f64;
+        assert!(
+            (x - expected).abs() < 1e-9,
+            "footprint {k}: {x} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn cop_and_swing_and_drift_figures_hold_their_series() {
+    let (plan, samples) = walk();
+    let cop = parse(&figures::centre_of_pressure(&plan, &samples, Default::default()).unwrap());
+    // Each foot is loaded in several separate intervals (a gap where it swings).
+    assert!(data_lines(&cop, "#D62728").len() >= 3);
+    assert!(data_lines(&cop, "#1F77B4").len() >= 3);
+    assert!(cop
+        .texts
+        .iter()
+        .any(|t| t.contains("far ahead just after touchdown")));
+    let swing = parse(&figures::swing(&plan, &samples).unwrap());
+    // Height and position panels; each leg swings in K/2 = 3 of the 6 SS phases.
+    assert_eq!(data_lines(&swing, "#D62728").len(), 2 * 3);
+    assert_eq!(data_lines(&swing, "#1F77B4").len(), 2 * 3);
+    let input = WalkInput {
+        gait: impactless::program::GaitSpec {
+            steps: 2,
+            ..Default::default()
+        },
+        dt: "0.05".parse().unwrap(),
+        ..WalkInput::default()
+    };
+    let all = figures::all_figures(&input, 128).unwrap();
+    let names: Vec<&str> = all.iter().map(|f| f.file).collect();
+    assert_eq!(
+        names,
+        [
+            "torques.svg",
+            "reactions.svg",
+            "walk.svg",
+            "swing.svg",
+            "cop.svg",
+            "drift.svg"
+        ]
+    );
+    let drift = parse(all.last().unwrap());
+    // Five groups (y, ẏ, ÿ, τ, λ), each one line over every row of the 0.05 s walk.
+    let rows = impactless::walk::sample_times(
+        &impactless::program::Timeline::new(&input.gait),
+        input.dt.rational(),
+    )
+    .len();
+    let groups: Vec<&Line> = svg_lines_with_points(&drift, rows);
+    assert_eq!(groups.len(), 5, "one line per column group");
+}
+
+fn svg_lines_with_points(svg: &Svg, n: usize) -> Vec<&Line> {
+    svg.lines
+        .iter()
+        .filter(|l| l.width == "2" && l.points.len() == n)
+        .collect()
+}
