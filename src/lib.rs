@@ -23,6 +23,7 @@
 //! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
 //! | bad input against a failed computation | [`failure`] |
+//! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 //! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
@@ -32,6 +33,7 @@ pub mod conditioning;
 pub mod config;
 pub mod failure;
 pub mod feasibility;
+pub mod figures;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;

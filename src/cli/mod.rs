@@ -8,6 +8,7 @@ mod compare_cmd;
 mod config_cmd;
 mod drift_cmd;
 mod output;
+mod plot_cmd;
 mod walk_cmd;
 
 use crate::config::{InputOptions, Precision};
@@ -39,6 +40,19 @@ pub enum Command {
     Compare(CompareArgs),
     /// Print a golden file's text (256-bit reference, 30 digits) for the compiled-in defaults.
     Golden(GoldenArgs),
+    /// Figures of the walk as SVG: torques (Fig. 4), reactions (Fig. 5), the walking pattern
+    /// (Fig. 2), swing ankle, centre of pressure, f64 drift.
+    Plot(PlotArgs),
+}
+
+/// `impactless plot`.
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Directory the SVG files are written to (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    pub out: PathBuf,
 }
 
 /// `impactless golden`.
@@ -181,6 +195,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Drift(args) => drift_cmd::run(&args),
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Golden(args) => golden_cmd(&args),
+        Command::Plot(args) => plot_cmd::run(&args),
     };
     exit_status(result)
 }
@@ -196,7 +211,7 @@ fn exit_status(result: Result<ExitCode, Failure>) -> ExitCode {
             }
             ExitCode::from(2)
         }
-        Err(e @ Failure::Computation(_)) => {
+        Err(e @ (Failure::Computation(_) | Failure::Drawing(_))) => {
             eprintln!("impactless: error: {e}");
             ExitCode::from(3)
         }
