@@ -4,26 +4,16 @@
 
 use impactless::program::GaitSpec;
 use proptest::prelude::*;
-use proptest::test_runner::{Config as PtConfig, TestCaseError, TestRunner};
+use proptest::test_runner::TestCaseError;
+use seeded::runner;
+
+#[path = "common/seeded.rs"]
+mod seeded;
 use std::cell::Cell;
 use std::ffi::OsString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 use std::process::ExitCode;
-
-fn runner(cases: u32) -> TestRunner {
-    TestRunner::new_with_rng(
-        PtConfig {
-            cases,
-            failure_persistence: None,
-            ..PtConfig::default()
-        },
-        proptest::test_runner::TestRng::from_seed(
-            proptest::test_runner::RngAlgorithm::ChaCha,
-            &[7; 32],
-        ),
-    )
-}
 
 fn scratch_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("impactless-{name}-{}", std::process::id()));

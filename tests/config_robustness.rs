@@ -11,7 +11,11 @@ use impactless::validation::validate;
 use impactless::walk::{nominal_walk, WalkPlan};
 use impactless::Real;
 use proptest::prelude::*;
-use proptest::test_runner::{Config as PtConfig, TestCaseError, TestRunner};
+use proptest::test_runner::TestCaseError;
+use seeded::runner;
+
+#[path = "common/seeded.rs"]
+mod seeded;
 use rug::Rational;
 use std::cell::Cell;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -465,20 +469,6 @@ fn arb_config_text() -> impl Strategy<Value = String> {
         1 => Just("# comment".to_string()),
     ];
     prop::collection::vec(line, 0..14).prop_map(|lines| lines.join("\n"))
-}
-
-fn runner(cases: u32) -> TestRunner {
-    TestRunner::new_with_rng(
-        PtConfig {
-            cases,
-            failure_persistence: None,
-            ..PtConfig::default()
-        },
-        proptest::test_runner::TestRng::from_seed(
-            proptest::test_runner::RngAlgorithm::ChaCha,
-            &[7; 32],
-        ),
-    )
 }
 
 /// Any text: the loader and the validation return, without panicking, either a config that
