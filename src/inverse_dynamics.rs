@@ -19,8 +19,22 @@ pub fn control_torques<S: Real>(
     ydd: &SVector<S, N>,
     managed_force: &SVector<S, N>,
 ) -> Result<Torques<S>, Singular> {
+    let d_c_bt = d_c.clone() * b_t.clone();
+    control_torques_projected(d_c, &d_c_bt, mass, h, ydd, managed_force)
+}
+
+/// Eq. (9) with D_cBᵀ given: the sample path passes the constant of spec/03 §3.4
+/// (`model::projected_input`) instead of forming the product (spec/04-numerics.md §4.5).
+pub fn control_torques_projected<S: Real>(
+    d_c: &SMatrix<S, K, N>,
+    d_c_bt: &SMatrix<S, K, K>,
+    mass: &SMatrix<S, N, N>,
+    h: &SVector<S, N>,
+    ydd: &SVector<S, N>,
+    managed_force: &SVector<S, N>,
+) -> Result<Torques<S>, Singular> {
     let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
-    Ok(Lu::new(d_c.clone() * b_t.clone())?.solve(&(d_c.clone() * rhs)))
+    Ok(Lu::new(d_c_bt.clone())?.solve(&(d_c.clone() * rhs)))
 }
 
 /// Eq. (6), corrected (erratum E6):

@@ -2,11 +2,14 @@
 //! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
 //! (spec/03-inverse-dynamics.md §5).
 
-use crate::inverse_dynamics::{control_torques, force_program, reaction_standing_leg};
+use crate::inverse_dynamics::{control_torques_projected, force_program, reaction_standing_leg};
 use crate::linalg::{Lu, Singular};
-use crate::model::{forces, input_matrix, mass_matrix, Leg, Model, ModelSpec, Reaction, Torques};
+use crate::model::{
+    forces_from, input_matrix, mass_matrix_from, projected_input, Leg, Model, ModelSpec, Reaction,
+    Torques,
+};
 use crate::program::{
-    complement, leg_rows, nominal_motion, program_targets, GaitSpec, KinematicsError,
+    complement_from, leg_rows, nominal_motion, program_targets, GaitSpec, KinematicsError,
     NominalMotion, PhaseKind, PhaseProgram, Timeline,
 };
 use crate::scalar::Real;
@@ -126,8 +129,8 @@ pub fn evaluate<S: Real>(
 ) -> Result<State<S>, WalkErrorCause> {
     let targets = program_targets(prog, t_local);
     let motion = nominal_motion(model, &targets).map_err(WalkErrorCause::Kinematics)?;
-    let mass = mass_matrix(model, &motion.y);
-    let h = forces(model, &motion.y, &motion.yd);
+    let mass = mass_matrix_from(model, &motion.trig);
+    let h = forces_from(model, &motion.trig, &motion.yd);
     let standing = prog.standing;
     let managed = standing.other();
     let lambda_b = match (prog.kind, lambda_b0) {
@@ -135,10 +138,11 @@ pub fn evaluate<S: Real>(
         _ => Reaction::<S>::zeros(),
     };
     let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
-    let d_c = complement(model, &motion.y, standing);
+    let d_c = complement_from(model, &motion.trig, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
     let b_t = input_matrix::<S>().transpose();
-    let tau = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
+    let d_c_bt = projected_input(standing);
+    let tau = control_torques_projected(&d_c, &d_c_bt, &mass, &h, &motion.ydd, &managed_force)
         .map_err(singular("D_c Bᵀ"))?;
     let applied = h + b_t * tau.clone() + managed_force;
     let mass_lu = Lu::new(mass).map_err(singular("M"))?;

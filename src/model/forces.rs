@@ -2,7 +2,7 @@
 //! derived by Lagrange, h = −Ṁẏ + ∂T/∂y − ∂V/∂y; and the printed Appendix h, kept literally
 //! as erratum E1/E2 (spec/errata.md) so that the suite can show it is wrong.
 
-use super::{leg_angles, Coords, Leg, Model, N, TH_T, X_H, Y_H};
+use super::{leg_angles, Coords, Leg, Model, Trig, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
 use nalgebra::SVector;
 
@@ -14,28 +14,31 @@ use nalgebra::SVector;
 /// h_i3 = −μ3 l1 θ̇1² sin(θ3 − θ1) − μ3 l2 θ̇2² sin(θ3 − θ2) − g μ3 sin θ3,
 /// h_T = g μ_T sin θ_T.
 pub fn forces<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coords<S>) -> SVector<S, N> {
+    forces_from(model, &Trig::new(y), yd)
+}
+
+/// h from the configuration's trigonometry (shared with M, C and D_c in the sample path;
+/// spec/04-numerics.md §4.5).
+pub fn forces_from<S: Real>(model: &Model<S>, trig: &Trig<S>, yd: &Coords<S>) -> SVector<S, N> {
     let mut h = SVector::<S, N>::zeros();
     let g = &model.g;
     let mu = [&model.mu1, &model.mu2, &model.mu3];
     let (l1, l2) = (&model.l1, &model.l2);
-    let (st, ct) = y[TH_T].sin_cos();
+    let (st, ct) = trig.trunk.clone();
     let wt2 = yd[TH_T].sq();
     h[X_H] = model.mu_t.clone() * wt2.clone() * st.clone();
     h[Y_H] = model.mu_t.clone() * wt2 * ct - model.mass.clone() * g.clone();
     for leg in Leg::BOTH {
         let idx = leg.angles();
-        let th = leg_angles(y, leg);
         let w2: [S; 3] = std::array::from_fn(|j| yd[idx[j]].sq());
         for j in 0..3 {
-            let (s, c) = th[j].sin_cos();
+            let (s, c) = trig.angle(leg, j).clone();
             h[X_H] += mu[j].clone() * w2[j].clone() * s.clone();
             h[Y_H] -= mu[j].clone() * w2[j].clone() * c;
             // Gravity −∂V/∂θ_ij = −g μ_j sin θ_ij.
             h[idx[j]] = -(g.clone() * mu[j].clone() * s);
         }
-        let s21 = (th[1].clone() - th[0].clone()).sin();
-        let s31 = (th[2].clone() - th[0].clone()).sin();
-        let s32 = (th[2].clone() - th[1].clone()).sin();
+        let [(s21, _), (s31, _), (s32, _)] = trig.diff[leg.index()].clone();
         let k12 = model.mu2.clone() * l1.clone();
         let k13 = model.mu3.clone() * l1.clone();
         let k23 = model.mu3.clone() * l2.clone();

@@ -1,6 +1,6 @@
 //! The mass matrix M(y) of Eq. (1), Appendix (with errata E4, E5): spec/01-model.md §3.
 
-use super::{leg_angles, Coords, Leg, Model, N, TH_T, X_H, Y_H};
+use super::{Coords, Leg, Model, Trig, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
 use nalgebra::SMatrix;
 
@@ -11,32 +11,35 @@ use nalgebra::SMatrix;
 /// μ3 l1 cos(θ3 − θ1), J2 + m3 l2², μ3 l2 cos(θ3 − θ2), J3; M_TT = J_T; legs and trunk are
 /// not coupled to each other.
 pub fn mass_matrix<S: Real>(model: &Model<S>, y: &Coords<S>) -> SMatrix<S, N, N> {
+    mass_matrix_from(model, &Trig::new(y))
+}
+
+/// M from the configuration's trigonometry (the sample path shares `trig` with h, C and D_c;
+/// spec/04-numerics.md §4.5).
+pub fn mass_matrix_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SMatrix<S, N, N> {
     let mut m = SMatrix::<S, N, N>::zeros();
     m[(X_H, X_H)] = model.mass.clone();
     m[(Y_H, Y_H)] = model.mass.clone();
     let mu = [&model.mu1, &model.mu2, &model.mu3];
     for leg in Leg::BOTH {
         let idx = leg.angles();
-        let th = leg_angles(y, leg);
         for j in 0..3 {
-            let (s, c) = th[j].sin_cos();
-            m[(X_H, idx[j])] = mu[j].clone() * c;
-            m[(Y_H, idx[j])] = mu[j].clone() * s;
+            let (s, c) = trig.angle(leg, j);
+            m[(X_H, idx[j])] = mu[j].clone() * c.clone();
+            m[(Y_H, idx[j])] = mu[j].clone() * s.clone();
         }
+        let [(_, c21), (_, c31), (_, c32)] = &trig.diff[leg.index()];
         let (l1, l2) = (&model.l1, &model.l2);
         m[(idx[0], idx[0])] = model.j1.clone() + (model.m2.clone() + model.m3.clone()) * l1.sq();
         m[(idx[1], idx[1])] = model.j2.clone() + model.m3.clone() * l2.sq();
         m[(idx[2], idx[2])] = model.j3.clone();
-        m[(idx[0], idx[1])] =
-            model.mu2.clone() * l1.clone() * (th[1].clone() - th[0].clone()).cos();
-        m[(idx[0], idx[2])] =
-            model.mu3.clone() * l1.clone() * (th[2].clone() - th[0].clone()).cos();
-        m[(idx[1], idx[2])] =
-            model.mu3.clone() * l2.clone() * (th[2].clone() - th[1].clone()).cos();
+        m[(idx[0], idx[1])] = model.mu2.clone() * l1.clone() * c21.clone();
+        m[(idx[0], idx[2])] = model.mu3.clone() * l1.clone() * c31.clone();
+        m[(idx[1], idx[2])] = model.mu3.clone() * l2.clone() * c32.clone();
     }
-    let (s, c) = y[TH_T].sin_cos();
-    m[(X_H, TH_T)] = model.mu_t.clone() * c;
-    m[(Y_H, TH_T)] = -(model.mu_t.clone() * s);
+    let (s, c) = &trig.trunk;
+    m[(X_H, TH_T)] = model.mu_t.clone() * c.clone();
+    m[(Y_H, TH_T)] = -(model.mu_t.clone() * s.clone());
     m[(TH_T, TH_T)] = model.j_t.clone();
     for i in 0..N {
         for j in 0..i {

@@ -7,12 +7,14 @@ mod input;
 mod kinematics;
 mod mass_matrix;
 mod params;
+mod trig;
 
-pub use forces::{forces, forces_printed_appendix, potential_gradient};
-pub use input::{input_matrix, joint_rates};
+pub use forces::{forces, forces_from, forces_printed_appendix, potential_gradient};
+pub use input::{input_matrix, joint_rates, projected_input};
 pub use kinematics::{ankle, knee, leg_angles, Leg, LEG_ANGLES, TH_T, X_H, Y_H};
-pub use mass_matrix::mass_matrix;
+pub use mass_matrix::{mass_matrix, mass_matrix_from};
 pub use params::{KneeBranch, Model, ModelSpec};
+pub use trig::{SinCos, Trig};
 
 /// Number of generalized coordinates of the "flying" biped, n = 9.
 pub const N: usize = 9;

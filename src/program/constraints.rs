@@ -5,7 +5,7 @@
 //! [ankle x, ankle y, θ_i3]. The roles (b) and (c) select leg rows (spec §2.2).
 
 use super::trajectories::ProgramTargets;
-use crate::model::{ankle, leg_angles, Coords, Leg, Model, N, TH_T, X_H, Y_H};
+use crate::model::{ankle, Coords, Leg, Model, Trig, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
@@ -40,6 +40,11 @@ pub fn constraint_residual<S: Real>(
 /// C = ∂φ/∂y (9×9). Leg rows: [1, 0, l1 cos θ1, l2 cos θ2, 0], [0, 1, l1 sin θ1, l2 sin θ2, 0],
 /// [0, 0, 0, 0, 1] in the columns (x_H, y_H, θ_i1, θ_i2, θ_i3).
 pub fn constraint_jacobian<S: Real>(model: &Model<S>, y: &Coords<S>) -> SMatrix<S, N, N> {
+    constraint_jacobian_from(model, &Trig::new(y))
+}
+
+/// C from the configuration's trigonometry (spec/04-numerics.md §4.5).
+pub fn constraint_jacobian_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SMatrix<S, N, N> {
     let mut c = SMatrix::<S, N, N>::zeros();
     c[(0, X_H)] = S::one();
     c[(1, Y_H)] = S::one();
@@ -47,9 +52,8 @@ pub fn constraint_jacobian<S: Real>(model: &Model<S>, y: &Coords<S>) -> SMatrix<
     for leg in Leg::BOTH {
         let r = leg_row0(leg);
         let idx = leg.angles();
-        let [t1, t2, _] = leg_angles(y, leg);
-        let (s1, c1) = t1.sin_cos();
-        let (s2, c2) = t2.sin_cos();
+        let (s1, c1) = trig.angle(leg, 0).clone();
+        let (s2, c2) = trig.angle(leg, 1).clone();
         c[(r, X_H)] = S::one();
         c[(r, idx[0])] = model.l1.clone() * c1;
         c[(r, idx[1])] = model.l2.clone() * c2;
@@ -74,13 +78,21 @@ pub fn velocity_products<S: Real>(
     y: &Coords<S>,
     yd: &Coords<S>,
 ) -> SVector<S, N> {
+    velocity_products_from(model, &Trig::new(y), yd)
+}
+
+/// Ċẏ from the configuration's trigonometry (spec/04-numerics.md §4.5).
+pub fn velocity_products_from<S: Real>(
+    model: &Model<S>,
+    trig: &Trig<S>,
+    yd: &Coords<S>,
+) -> SVector<S, N> {
     let mut v = SVector::<S, N>::zeros();
     for leg in Leg::BOTH {
         let r = leg_row0(leg);
         let idx = leg.angles();
-        let [t1, t2, _] = leg_angles(y, leg);
-        let (s1, c1) = t1.sin_cos();
-        let (s2, c2) = t2.sin_cos();
+        let (s1, c1) = trig.angle(leg, 0).clone();
+        let (s2, c2) = trig.angle(leg, 1).clone();
         let a1 = model.l1.clone() * yd[idx[0]].sq();
         let a2 = model.l2.clone() * yd[idx[1]].sq();
         v[r] = -(a1.clone() * s1 + a2.clone() * s2);
@@ -93,11 +105,19 @@ pub fn velocity_products<S: Real>(
 /// [−l2 cos θ_i2, −l2 sin θ_i2, e_{θi2}], then unit rows on the other leg's three angles and
 /// θ_T. D_c C_cᵀ = 0 and rank D_c = 6 (spec §2.2).
 pub fn complement<S: Real>(model: &Model<S>, y: &Coords<S>, standing: Leg) -> SMatrix<S, 6, N> {
+    complement_from(model, &Trig::new(y), standing)
+}
+
+/// D_c from the configuration's trigonometry (spec/04-numerics.md §4.5).
+pub fn complement_from<S: Real>(
+    model: &Model<S>,
+    trig: &Trig<S>,
+    standing: Leg,
+) -> SMatrix<S, 6, N> {
     let mut d = SMatrix::<S, 6, N>::zeros();
     let idx = standing.angles();
-    let [t1, t2, _] = leg_angles(y, standing);
-    let (s1, c1) = t1.sin_cos();
-    let (s2, c2) = t2.sin_cos();
+    let (s1, c1) = trig.angle(standing, 0).clone();
+    let (s2, c2) = trig.angle(standing, 1).clone();
     d[(0, X_H)] = -(model.l1.clone() * c1);
     d[(0, Y_H)] = -(model.l1.clone() * s1);
     d[(0, idx[0])] = S::one();

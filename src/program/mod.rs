@@ -10,9 +10,12 @@ mod phases;
 mod trajectories;
 
 pub use constraints::{
-    complement, constraint_jacobian, constraint_residual, leg_rows, velocity_products, ROWS_A,
+    complement, complement_from, constraint_jacobian, constraint_jacobian_from,
+    constraint_residual, leg_rows, velocity_products, velocity_products_from, ROWS_A,
 };
 pub use gait::{GaitSpec, Periods};
-pub use nominal::{inverse_kinematics, nominal_motion, KinematicsError, NominalMotion};
+pub use nominal::{
+    inverse_kinematics, nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
+};
 pub use phases::{Phase, PhaseKind, Timeline};
 pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

@@ -1,10 +1,13 @@
 //! The nominal motion y_n(t), ẏ_n(t), ÿ_n(t) (Sec. 3, Eq. 8; spec §2.7): closed-form
-//! two-link inverse kinematics (knee forward by default, or backward), then C ẏ = −∂φ/∂t and C ÿ = −c0.
+//! two-link inverse kinematics (knee forward by default, or backward), then C ẏ = −∂φ/∂t and C ÿ = −c0
+//! on the block structure of C (spec/04-numerics.md §4.5).
 
-use super::constraints::{constraint_jacobian, velocity_products};
+use super::constraints::{
+    constraint_jacobian, constraint_jacobian_from, velocity_products, velocity_products_from,
+};
 use super::trajectories::ProgramTargets;
 use crate::linalg::Lu;
-use crate::model::{Coords, KneeBranch, Leg, Model, N, TH_T, X_H, Y_H};
+use crate::model::{Coords, KneeBranch, Leg, Model, Trig, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector, Vector2};
 use std::fmt;
@@ -77,13 +80,15 @@ pub struct NominalMotion<S: Real> {
     pub c: SMatrix<S, N, N>,
     /// c0 = Ċẏ + ∂²φ/∂t² (all of φ̈ but Cÿ; erratum E9).
     pub c0: SVector<S, N>,
+    /// Sines and cosines of y_n, shared with M, h and D_c (spec/04-numerics.md §4.5).
+    pub trig: Trig<S>,
 }
 
-/// Solves the nine constraints (14), (15) for y_n and Eq. (8) for ẏ_n, ÿ_n.
-pub fn nominal_motion<S: Real>(
+/// y_n: the nine constraints (14), (15) solved in closed form (spec §2.5).
+fn nominal_configuration<S: Real>(
     model: &Model<S>,
     p: &ProgramTargets<S>,
-) -> Result<NominalMotion<S>, KinematicsError> {
+) -> Result<Coords<S>, KinematicsError> {
     let mut y = Coords::<S>::zeros();
     y[X_H] = p.hip_x.pos.clone();
     y[Y_H] = p.hip_y.clone();
@@ -96,13 +101,14 @@ pub fn nominal_motion<S: Real>(
         y[idx[1]] = t2;
         y[idx[2]] = p.foot_angle.clone();
     }
-    let c = constraint_jacobian(model, &y);
-    let lu = Lu::new(c.clone()).map_err(|_| KinematicsError::SingularJacobian)?;
+    Ok(y)
+}
 
-    // −∂φ/∂t: the program velocities (rows a: ẋ_Hn, 0, 0; legs: ankle velocity, 0).
+/// −∂φ/∂t and −∂²φ/∂t²: the program velocities and accelerations (rows a: ẋ_Hn, 0, 0;
+/// legs: ankle velocity, 0), in constraint-row order.
+fn program_rates<S: Real>(p: &ProgramTargets<S>) -> (SVector<S, N>, SVector<S, N>) {
     let mut rates = SVector::<S, N>::zeros();
     rates[0] = p.hip_x.vel.clone();
-    // −∂²φ/∂t²: the program accelerations, same layout.
     let mut accels = SVector::<S, N>::zeros();
     accels[0] = p.hip_x.acc.clone();
     for leg in Leg::BOTH {
@@ -113,10 +119,137 @@ pub fn nominal_motion<S: Real>(
         accels[r] = a.acc.x.clone();
         accels[r + 1] = a.acc.y.clone();
     }
+    (rates, accels)
+}
+
+/// One leg's 2×2 block G = [[l1 cos θ1, l2 cos θ2], [l1 sin θ1, l2 sin θ2]] of C (spec §2.4),
+/// factored exactly as the 9×9 partial-pivot LU of C factors it (spec/04-numerics.md §4.5).
+#[derive(Clone, Debug)]
+struct LegBlock<S: Real> {
+    /// The pivot is the sine row (|l1 sin θ1| > |l1 cos θ1|, the LU's row swap).
+    sine_pivot: bool,
+    /// Pivot u11 and its row's other entry u12 (first row of U).
+    u11: S,
+    u12: S,
+    /// Multiplier l21 and the Schur complement u22.
+    l21: S,
+    u22: S,
+}
+
+impl<S: Real> LegBlock<S> {
+    fn new(model: &Model<S>, trig: &Trig<S>, leg: Leg) -> Result<Self, KinematicsError> {
+        let (s1, c1) = trig.angle(leg, 0);
+        let (s2, c2) = trig.angle(leg, 1);
+        let (a, b) = (model.l1.clone() * c1.clone(), model.l2.clone() * c2.clone());
+        let (p, q) = (model.l1.clone() * s1.clone(), model.l2.clone() * s2.clone());
+        // Ties keep the cosine row (the LU takes the first row of largest magnitude).
+        let sine_pivot = p.abs() > a.abs();
+        let (u11, u12, low, low2) = if sine_pivot {
+            (p, q, a, b)
+        } else {
+            (a, b, p, q)
+        };
+        if u11.is_zero() {
+            return Err(KinematicsError::SingularJacobian);
+        }
+        let l21 = low * (S::one() / u11.clone());
+        let u22 = low2 - l21.clone() * u12.clone();
+        if u22.is_zero() {
+            return Err(KinematicsError::SingularJacobian);
+        }
+        Ok(LegBlock {
+            sine_pivot,
+            u11,
+            u12,
+            l21,
+            u22,
+        })
+    }
+
+    /// (θ̇1, θ̇2) from the ankle rows' right-hand sides with the hip's contribution removed
+    /// ((rx − ẋ_H), (ry − ẏ_H), as the LU's forward substitution forms them).
+    fn solve(&self, rx: S, ry: S) -> (S, S) {
+        let (z1, z2) = if self.sine_pivot { (ry, rx) } else { (rx, ry) };
+        let z2 = z2 - self.l21.clone() * z1.clone();
+        let w2 = z2 / self.u22.clone();
+        let w1 = (z1 - self.u12.clone() * w2.clone()) / self.u11.clone();
+        (w1, w2)
+    }
+}
+
+/// C x = r on the block structure of C (spec §2.4): the unit rows (a) give x_H, y_H, θ_T, the
+/// foot rows θ_i3, and each leg's 2×2 block its (θ_i1, θ_i2).
+fn solve_structured<S: Real>(blocks: &[LegBlock<S>; 2], r: &SVector<S, N>) -> Coords<S> {
+    // A unit row's unknown is its right-hand side. `+ 0` turns a −0 into +0, as the dense
+    // substitution's zero products do, so that printed output keeps its zeros unsigned.
+    let unit = |v: &S| v.clone() + S::zero();
+    let mut x = Coords::<S>::zeros();
+    x[X_H] = unit(&r[0]);
+    x[Y_H] = unit(&r[1]);
+    x[TH_T] = unit(&r[2]);
+    for leg in Leg::BOTH {
+        let row = 3 + 3 * leg.index();
+        let idx = leg.angles();
+        // The forward substitution removes the hip rows' right-hand sides (not yet normalized).
+        let rx = r[row].clone() - r[0].clone();
+        let ry = r[row + 1].clone() - r[1].clone();
+        let (w1, w2) = blocks[leg.index()].solve(rx, ry);
+        x[idx[0]] = w1;
+        x[idx[1]] = w2;
+        x[idx[2]] = unit(&r[row + 2]);
+    }
+    x
+}
+
+/// Solves the nine constraints (14), (15) for y_n and Eq. (8) for ẏ_n, ÿ_n, exploiting the
+/// block structure of C: two 2×2 leg blocks instead of a 9×9 LU (spec/04-numerics.md §4.5).
+/// [`nominal_motion_dense`] is the general path it is certified against.
+pub fn nominal_motion<S: Real>(
+    model: &Model<S>,
+    p: &ProgramTargets<S>,
+) -> Result<NominalMotion<S>, KinematicsError> {
+    let y = nominal_configuration(model, p)?;
+    let trig = Trig::new(&y);
+    let blocks = [
+        LegBlock::new(model, &trig, Leg::R)?,
+        LegBlock::new(model, &trig, Leg::L)?,
+    ];
+    let (rates, accels) = program_rates(p);
+    let yd = solve_structured(&blocks, &rates);
+    let c0 = velocity_products_from(model, &trig, &yd) - accels;
+    let ydd = solve_structured(&blocks, &(-c0.clone()));
+    let c = constraint_jacobian_from(model, &trig);
+    Ok(NominalMotion {
+        y,
+        yd,
+        ydd,
+        c,
+        c0,
+        trig,
+    })
+}
+
+/// As [`nominal_motion`], through the general 9×9 LU of C (Eq. 8 as written): the
+/// independent check of the structured solve (tests/certify_structure.rs).
+pub fn nominal_motion_dense<S: Real>(
+    model: &Model<S>,
+    p: &ProgramTargets<S>,
+) -> Result<NominalMotion<S>, KinematicsError> {
+    let y = nominal_configuration(model, p)?;
+    let c = constraint_jacobian(model, &y);
+    let lu = Lu::new(c.clone()).map_err(|_| KinematicsError::SingularJacobian)?;
+    let (rates, accels) = program_rates(p);
     let yd = lu.solve(&rates);
     let c0 = velocity_products(model, &y, &yd) - accels;
     let ydd = lu.solve(&(-c0.clone()));
-    Ok(NominalMotion { y, yd, ydd, c, c0 })
+    Ok(NominalMotion {
+        trig: Trig::new(&y),
+        y,
+        yd,
+        ydd,
+        c,
+        c0,
+    })
 }
 
 #[cfg(test)]
