@@ -60,7 +60,10 @@ fn kernels() {
         for _ in 0..n {
             f();
         }
-        eprintln!("{name:28} {:7.1} ns", start.elapsed().as_nanos() as f64 / n as f64);
+        eprintln!(
+            "{name:28} {:7.1} ns",
+            start.elapsed().as_nanos() as f64 / n as f64
+        );
     };
     let targets = program_targets(prog, &t);
     let motion = nominal_motion(model, &targets).unwrap();
@@ -98,7 +101,11 @@ fn kernels() {
         black_box(forces_from(model, black_box(&motion.trig), &motion.yd));
     });
     time("complement_from", &mut || {
-        black_box(complement_from(model, black_box(&motion.trig), prog.standing));
+        black_box(complement_from(
+            model,
+            black_box(&motion.trig),
+            prog.standing,
+        ));
     });
     time("control_torques_projected", &mut || {
         black_box(

@@ -3,7 +3,7 @@
 //! and the force program of the managed leg λ_bn (Eq. 19).
 
 use crate::linalg::{Lu, Singular};
-use crate::model::{Reaction, Torques, K, N};
+use crate::model::{Leg, Reaction, Torques, K, N};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
@@ -35,6 +35,45 @@ pub fn control_torques_projected<S: Real>(
 ) -> Result<Torques<S>, Singular> {
     let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
     Ok(Lu::new(d_c_bt.clone())?.solve(&(d_c.clone() * rhs)))
+}
+
+/// Eq. (9) on the structure of D_cBᵀ (spec/03 §3.4, spec/04-numerics.md §4.5): with
+/// w = D_c (M ÿ − h − C_bᵀλ_b), the rows of D_cBᵀ say τ_c1 − τ_c2 = w0, τ_c2 − τ_c3 = w1,
+/// τ_o1 − τ_o2 = w2, τ_o2 − τ_o3 = w3, τ_o3 = w4, τ_c1 + τ_o1 = w5 (c standing, o the other
+/// leg; τ_i = (hip, knee, ankle)), solved by substitution. The sums are taken in the order
+/// the pivoted 6×6 LU of [`control_torques`] takes them, so τ is the same to the last bit.
+pub fn nominal_torques<S: Real>(
+    standing: Leg,
+    d_c: &SMatrix<S, K, N>,
+    mass: &SMatrix<S, N, N>,
+    h: &SVector<S, N>,
+    ydd: &SVector<S, N>,
+    managed_force: &SVector<S, N>,
+) -> Torques<S> {
+    let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
+    let w = d_c.clone() * rhs;
+    let o3 = w[4].clone();
+    let o2 = w[3].clone() + o3.clone();
+    let o1 = w[2].clone() + o2.clone();
+    let c3 = match standing {
+        // The LU pivots the trunk row (w5) after the standing leg's rows: w5 − w0 − w1 − τ_o1.
+        Leg::R => w[5].clone() - w[0].clone() - w[1].clone() - o1.clone(),
+        // L standing: the trunk row is eliminated by all five others in τ order.
+        Leg::L => {
+            w[5].clone() - w[2].clone() - w[3].clone() - w[4].clone() - w[0].clone() - w[1].clone()
+        }
+    };
+    let c2 = w[1].clone() + c3.clone();
+    let c1 = w[0].clone() + c2.clone();
+    let (c, o) = (3 * standing.index(), 3 * standing.other().index());
+    let mut tau = Torques::<S>::zeros();
+    tau[c] = c1;
+    tau[c + 1] = c2;
+    tau[c + 2] = c3;
+    tau[o] = o1;
+    tau[o + 1] = o2;
+    tau[o + 2] = o3;
+    tau
 }
 
 /// Eq. (6), corrected (erratum E6):

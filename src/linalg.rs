@@ -31,16 +31,21 @@ pub struct Lu<S: Real, const N: usize> {
 
 impl<S: Real, const N: usize> Lu<S, N> {
     /// Factors `a` with partial (row) pivoting.
+    ///
+    /// Works on the column-major slice (entry (i, j) at i + j·N) rather than through
+    /// nalgebra's checked `(i, j)` indexing: the same operations in the same order, a third of
+    /// the time in f64 (spec/04-numerics.md §4.5).
     pub fn new(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
         }
+        let m = a.as_mut_slice();
         for k in 0..N {
             let mut pivot = k;
-            let mut best = a[(k, k)].abs();
+            let mut best = m[k + k * N].abs();
             for i in k + 1..N {
-                let v = a[(i, k)].abs();
+                let v = m[i + k * N].abs();
                 if v > best {
                     best = v;
                     pivot = i;
@@ -50,20 +55,22 @@ impl<S: Real, const N: usize> Lu<S, N> {
                 return Err(Singular { column: k });
             }
             if pivot != k {
-                a.swap_rows(k, pivot);
+                for j in 0..N {
+                    m.swap(k + j * N, pivot + j * N);
+                }
                 perm.swap(k, pivot);
             }
-            let inv = S::one() / a[(k, k)].clone();
+            let inv = S::one() / m[k + k * N].clone();
             for i in k + 1..N {
-                let f = a[(i, k)].clone() * inv.clone();
+                let f = m[i + k * N].clone() * inv.clone();
                 if f.is_zero() {
                     continue;
                 }
                 for j in k + 1..N {
-                    let d = f.clone() * a[(k, j)].clone();
-                    a[(i, j)] -= d;
+                    let d = f.clone() * m[k + j * N].clone();
+                    m[i + j * N] -= d;
                 }
-                a[(i, k)] = f;
+                m[i + k * N] = f;
             }
         }
         Ok(Lu { lu: a, perm })
@@ -72,19 +79,20 @@ impl<S: Real, const N: usize> Lu<S, N> {
     /// Solves A X = B for X.
     pub fn solve<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
-        for c in 0..K {
+        let lu = self.lu.as_slice();
+        for col in x.as_mut_slice().chunks_exact_mut(N) {
             for i in 0..N {
                 for k in 0..i {
-                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
-                    x[(i, c)] -= d;
+                    let d = lu[i + k * N].clone() * col[k].clone();
+                    col[i] -= d;
                 }
             }
             for i in (0..N).rev() {
                 for k in i + 1..N {
-                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
-                    x[(i, c)] -= d;
+                    let d = lu[i + k * N].clone() * col[k].clone();
+                    col[i] -= d;
                 }
-                x[(i, c)] = x[(i, c)].clone() / self.lu[(i, i)].clone();
+                col[i] = col[i].clone() / lu[i + i * N].clone();
             }
         }
         x

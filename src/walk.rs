@@ -2,11 +2,10 @@
 //! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
 //! (spec/03-inverse-dynamics.md §5).
 
-use crate::inverse_dynamics::{control_torques_projected, force_program, reaction_standing_leg};
+use crate::inverse_dynamics::{force_program, nominal_torques, reaction_standing_leg};
 use crate::linalg::{Lu, Singular};
 use crate::model::{
-    forces_from, input_matrix, mass_matrix_from, projected_input, Leg, Model, ModelSpec, Reaction,
-    Torques,
+    forces_from, input_matrix, mass_matrix_from, Leg, Model, ModelSpec, Reaction, Torques,
 };
 use crate::program::{
     complement_from, leg_rows, nominal_motion, program_targets, GaitSpec, KinematicsError,
@@ -141,9 +140,7 @@ pub fn evaluate<S: Real>(
     let d_c = complement_from(model, &motion.trig, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
     let b_t = input_matrix::<S>().transpose();
-    let d_c_bt = projected_input(standing);
-    let tau = control_torques_projected(&d_c, &d_c_bt, &mass, &h, &motion.ydd, &managed_force)
-        .map_err(singular("D_c Bᵀ"))?;
+    let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
     let applied = h + b_t * tau.clone() + managed_force;
     let mass_lu = Lu::new(mass).map_err(singular("M"))?;
     let c_c = leg_rows(&motion.c, standing);

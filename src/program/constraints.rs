@@ -68,7 +68,10 @@ pub fn constraint_jacobian_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SM
 /// The three rows of `c` (any 9-column matrix in constraint-row order) that belong to `leg`:
 /// C_c for the standing leg, C_b for the managed one (Eqs. 16, 18).
 pub fn leg_rows<S: Real>(c: &SMatrix<S, N, N>, leg: Leg) -> SMatrix<S, 3, N> {
-    c.fixed_rows::<3>(leg_row0(leg)).into_owned()
+    // Indexed copy: nalgebra's strided view iterator (`fixed_rows().into_owned()`) took a
+    // third of an f64 sample (spec/04-numerics.md §4.5).
+    let r = leg_row0(leg);
+    SMatrix::from_fn(|i, j| c[(r + i, j)].clone())
 }
 
 /// Ċẏ: the velocity-product part of φ̈ (spec §2.6, erratum E9). Leg rows
