@@ -3,11 +3,12 @@
 //! every term of Eqs. (6), (9), (19) is active). `cargo bench --bench sample`.
 
 use criterion::{criterion_group, Criterion};
+use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
 use impactless::scalar::Real;
-use impactless::walk::{evaluate, WalkPlan};
+use impactless::walk::WalkPlan;
 use rug::Rational;
 use std::hint::black_box;
 
@@ -67,7 +68,10 @@ fn main() {
         .and_then(|v| v.parse::<u64>().ok())
     {
         // SAMPLE_BITS=p: the same loop in MPFR at p bits.
-        match std::env::var("SAMPLE_BITS").ok().and_then(|v| v.parse::<u32>().ok()) {
+        match std::env::var("SAMPLE_BITS")
+            .ok()
+            .and_then(|v| v.parse::<u32>().ok())
+        {
             Some(bits) => with_precision(bits, || sample_loop::<Mp>(n)),
             None => sample_loop::<f64>(n),
         }

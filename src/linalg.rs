@@ -1,5 +1,5 @@
 //! Small dense linear algebra shared by both scalars: LU with partial pivoting on fixed-size
-//! matrices (spec/04-numerics.md §2). nalgebra's decompositions would need the full
+//! matrices (spec/04-numerics.md §4.3). nalgebra's decompositions would need the full
 //! `ComplexField` trait for the MPFR type; a 9×9 LU here is a few dozen lines, allocates
 //! nothing for f64, and was measured faster at 256 bits (issue 3).
 
@@ -34,7 +34,7 @@ impl<S: Real, const N: usize> Lu<S, N> {
     ///
     /// Works on the column-major slice (entry (i, j) at i + j·N) rather than through
     /// nalgebra's checked `(i, j)` indexing: the same operations in the same order, a third of
-    /// the time in f64 (spec/04-numerics.md §4.5).
+    /// the time in f64 (spec/04-numerics.md §4.6).
     pub fn new(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
@@ -101,6 +101,31 @@ impl<S: Real, const N: usize> Lu<S, N> {
     /// A⁻¹.
     pub fn inverse(&self) -> SMatrix<S, N, N> {
         self.solve(&SMatrix::<S, N, N>::identity())
+    }
+
+    /// The unit lower triangular factor L of PA = LU (for checks of the factorization).
+    pub fn lower(&self) -> SMatrix<S, N, N> {
+        SMatrix::<S, N, N>::from_fn(|i, j| match i.cmp(&j) {
+            std::cmp::Ordering::Greater => self.lu[(i, j)].clone(),
+            std::cmp::Ordering::Equal => S::one(),
+            std::cmp::Ordering::Less => S::zero(),
+        })
+    }
+
+    /// The upper triangular factor U of PA = LU.
+    pub fn upper(&self) -> SMatrix<S, N, N> {
+        SMatrix::<S, N, N>::from_fn(|i, j| {
+            if i <= j {
+                self.lu[(i, j)].clone()
+            } else {
+                S::zero()
+            }
+        })
+    }
+
+    /// The row permutation P of PA = LU: row i of PA is row `permutation()[i]` of A.
+    pub fn permutation(&self) -> [usize; N] {
+        self.perm
     }
 }
 

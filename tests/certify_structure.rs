@@ -1,5 +1,5 @@
 //! Certifies the structure-exploiting sample path against the dense general path it replaced
-//! (spec/04-numerics.md §4.5), at random states in f64 and at 256 bits.
+//! (spec/04-numerics.md §4.6), at random states in f64 and at 256 bits.
 //!
 //! Spec: spec/02-program-of-motion.md §2.2–2.4 (C, D_c, Eq. 8), spec/03-inverse-dynamics.md
 //! §3.4 (D_cBᵀ, Eq. 9).

@@ -3,7 +3,7 @@
 //! `certify_walk.rs`, `certify_program.rs` and `certify_inverse_dynamics.rs` certify for the
 //! default walk, measured by the same functions of `tests/common`.
 //!
-//! Spec: spec/02-program-of-motion.md §2.2 (D_c C_cᵀ = 0), §2.4–2.8 (φ, φ̇, φ̈, the swing
+//! Spec: spec/02-program-of-motion.md §2.3 (D_c C_cᵀ = 0), §2.4–2.8 (φ, φ̇, φ̈, the swing
 //! ankle at rest at its ends); spec/03-inverse-dynamics.md (continuity at the switches,
 //! momentum and work–energy balances, the force program (19) and λ_c of Eq. 6 at the ends of
 //! each double support).
@@ -36,7 +36,7 @@ use impactless::config::Sources;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::scalar::Decimal;
-use impactless::validation::{validate_spec, Checks};
+use impactless::validation::{validate_spec, Checks, Matrix};
 use impactless::walk::{nominal_walk, Sample, WalkPlan};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
@@ -148,8 +148,8 @@ impl Draw {
             h0: dec(550 + i64::from(self.h0), 3),
             h_a: dec(100 + i64::from(self.h_a), 3),
             steps: self.steps,
-            x_stance0: dec(x_stance, 6),
-            x_swing0: dec(x_stance - 1000 * s_mm, 6),
+            x_stance0: Some(dec(x_stance, 6)),
+            x_swing0: Some(dec(x_stance - 1000 * s_mm, 6)),
         };
         let v: Vec<Decimal> = TABLE1_MILLI
             .iter()
@@ -191,8 +191,8 @@ impl fmt::Debug for Draw {
         }
         writeln!(f, "steps = {}", g.steps)?;
         writeln!(f, "[pose]")?;
-        writeln!(f, "x_stance0 = {}", g.x_stance0)?;
-        writeln!(f, "x_swing0 = {}", g.x_swing0)?;
+        writeln!(f, "x_stance0 = {}", g.pose().stance)?;
+        writeln!(f, "x_swing0 = {}", g.pose().swing)?;
         writeln!(f, "[output]")?;
         writeln!(f, "dt = {DT}")
     }
@@ -212,13 +212,8 @@ struct Walk {
 
 impl Walk {
     /// κ₁ of `matrix` along the walk, as validation measured it.
-    fn kappa(&self, matrix: &str) -> f64 {
-        self.checks
-            .conditioning
-            .iter()
-            .find(|c| c.matrix == matrix)
-            .map(|c| c.worst)
-            .expect("validation reports the matrix")
+    fn kappa(&self, matrix: Matrix) -> f64 {
+        self.checks.conditioning[matrix].max
     }
 }
 
@@ -258,14 +253,18 @@ fn constraint_property(w: &Walk) -> Result<Vec<Measure>, String> {
         // the ≤ 2 m coordinates (certify_program's bound).
         measure("|φ| (m)", phi, 1e-14),
         // φ̇ and Cẏ + ∂φ/∂t are the residual of the LU solve C ẏ = −∂φ/∂t (partial pivoting,
-        // ‖C‖ ≤ 2): backward stable, ~γ₉ ‖C‖ |ẏ|, independent of κ(C) (measured 2e-16·peak
-        // for κ₁(C) from 24 to 113); certify_program's 1e-13 of the peak rate.
-        measure("|φ̇| / peak|ẏ|", phid / w.v_peak, 1e-13),
-        measure("|Cẏ + ∂φ/∂t| / peak|ẏ|", cyd / w.v_peak, 1e-13),
+        // ‖C‖ ≤ 2): backward stable, ~γ₉ ‖C‖ |ẏ|, hardly feeling κ(C) (measured 1.8e-16·peak
+        // for κ₁(C) from 24 to 113); bounded by the forward error ε κ₁(C) of the draw, as
+        // certify_program bounds it for the default walk.
+        measure("|φ̇| / peak|ẏ|", phid / w.v_peak, w.kappa(Matrix::C) * EPS),
+        measure(
+            "|Cẏ + ∂φ/∂t| / peak|ẏ|",
+            cyd / w.v_peak,
+            w.kappa(Matrix::C) * EPS,
+        ),
         // φ̈ is the residual of C ÿ = −c0 with c0 rebuilt here from the same ẏ: the same
-        // backward-error bound relative to the peak acceleration; a missing term of c0
-        // would show at O(1).
-        measure("|φ̈| / peak|ÿ|", phidd / w.a_peak, 1e-13),
+        // bound relative to the peak acceleration; a missing term of c0 would show at O(1).
+        measure("|φ̈| / peak|ÿ|", phidd / w.a_peak, w.kappa(Matrix::C) * EPS),
     ])
 }
 
@@ -274,8 +273,9 @@ fn momentum_property(w: &Walk) -> Result<Vec<Measure>, String> {
     let (linear, angular) = momentum_residual(&w.plan, &w.samples);
     // The joint torques cancel in the sums; what is left is the forward error of λ_c, which
     // goes through M⁻¹ (≤ κ₁(M) ε relative; τ through the constant D_c Bᵀ, κ₁ = 12). For
-    // the default walk κ₁(M) = 7.0e3, κ₁(M) ε ≈ 1.6e-12, the order of certify_walk's 1e-12.
-    let tol = w.kappa("M") * EPS;
+    // the default walk κ₁(M) = 7.0e3, κ₁(M) ε ≈ 1.6e-12 (certify_walk bounds the default walk
+    // tighter, by ε κ₁(C_c M⁻¹ C_cᵀ) ≈ 1.9e-13, measured there).
+    let tol = w.kappa(Matrix::M) * EPS;
     Ok(vec![
         measure("linear momentum (relative)", linear, tol),
         measure("angular momentum (relative)", angular, tol),
@@ -361,20 +361,21 @@ fn continuity_property(w: &Walk) -> Result<Vec<Measure>, String> {
 fn swing_property(w: &Walk) -> Result<Vec<Measure>, String> {
     let [pos, vel, acc] = swing_ankle_ends(&w.plan, &w.gait).map_err(|e| e.to_string())?;
     Ok(vec![
-        // The footprint is reached by the IK to a few ulps of the ≤ 2 m coordinates.
-        measure("swing ankle position error (m)", pos, 1e-14),
+        // The footprint is reached by the IK to a few ulps of the ≤ 2 m coordinates
+        // (measured 2 ε); 16 ε as in certify_program.
+        measure("swing ankle position error (m)", pos, 16.0 * EPS),
         // The program's end rates are exact zeros, so J_v ẏ and J_v ÿ + J̇ẏ are residuals of
         // the solves for ẏ, ÿ (backward stable, κ-free): a few ulps of the peaks
-        // (certify_program's 1e-14, with a floor of 1 m/s, 1 m/s²).
+        // (certify_program's 16 ε, with a floor of 1 m/s, 1 m/s²; measured ≤ 0.2 ε).
         measure(
             "swing ankle |velocity| / peak|ẏ|",
             vel / w.v_peak.max(1.0),
-            1e-14,
+            16.0 * EPS,
         ),
         measure(
             "swing ankle |acceleration| / peak|ÿ|",
             acc / w.a_peak.max(1.0),
-            1e-14,
+            16.0 * EPS,
         ),
     ])
 }
@@ -405,11 +406,12 @@ fn support_property(w: &Walk) -> Result<Vec<Measure>, String> {
             0.0,
         ),
         // λ_c(0) of Eq. (6) is a cancellation of O(m g) terms through M⁻¹ and the Schur
-        // complement: κ₁(M) ε of the peak reaction (the default walk's 1e-12 bound).
+        // complement: κ₁(M) ε of the peak reaction (certify_inverse_dynamics bounds the
+        // default walk by ε κ₁(C_c M⁻¹ C_cᵀ) measured at its touchdowns).
         measure(
             "landing leg |λ_c(0)| / peak|λ|",
             max(|t| t.landing_at_touchdown) / w.l_peak,
-            w.kappa("M") * EPS,
+            w.kappa(Matrix::M) * EPS,
         ),
     ])
 }
@@ -495,7 +497,7 @@ fn run(what: &str, cases: u32, properties: &[(&str, Property)]) -> Stats {
         let mut margin = 0.0f64;
         {
             let mut st = stats.borrow_mut();
-            let (km, kc) = (walk.kappa("M"), walk.kappa("C"));
+            let (km, kc) = (walk.kappa(Matrix::M), walk.kappa(Matrix::C));
             st.kappa_m = (st.kappa_m.0.min(km), st.kappa_m.1.max(km));
             st.kappa_c = (st.kappa_c.0.min(kc), st.kappa_c.1.max(kc));
         }

@@ -1,4 +1,4 @@
-//! The mass matrix M(y) of Eq. (1), Appendix (with errata E4, E5): spec/01-model.md §3.
+//! The mass matrix M(y) of Eq. (1), Appendix (with errata E4, E5): spec/01-model.md §1.4.
 
 use super::{Coords, Leg, Model, Trig, N, TH_T, X_H, Y_H};
 use crate::scalar::Real;
@@ -15,7 +15,7 @@ pub fn mass_matrix<S: Real>(model: &Model<S>, y: &Coords<S>) -> SMatrix<S, N, N>
 }
 
 /// M from the configuration's trigonometry (the sample path shares `trig` with h, C and D_c;
-/// spec/04-numerics.md §4.5).
+/// spec/04-numerics.md §4.6).
 pub fn mass_matrix_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SMatrix<S, N, N> {
     let mut m = SMatrix::<S, N, N>::zeros();
     m[(X_H, X_H)] = model.mass.clone();

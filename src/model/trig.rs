@@ -1,5 +1,5 @@
 //! The sines and cosines of one configuration, evaluated once per sample and shared by M, h,
-//! C, Ċẏ and D_c (spec/04-numerics.md §4.5).
+//! C, Ċẏ and D_c (spec/04-numerics.md §4.6).
 //!
 //! Every entry is the same call the kernels used to make themselves (`sin_cos` of the angle,
 //! or of the within-leg difference), so sharing changes no bit of any result.

@@ -43,7 +43,7 @@ pub fn constraint_jacobian<S: Real>(model: &Model<S>, y: &Coords<S>) -> SMatrix<
     constraint_jacobian_from(model, &Trig::new(y))
 }
 
-/// C from the configuration's trigonometry (spec/04-numerics.md §4.5).
+/// C from the configuration's trigonometry (spec/04-numerics.md §4.6).
 pub fn constraint_jacobian_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SMatrix<S, N, N> {
     let mut c = SMatrix::<S, N, N>::zeros();
     c[(0, X_H)] = S::one();
@@ -69,7 +69,7 @@ pub fn constraint_jacobian_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SM
 /// C_c for the standing leg, C_b for the managed one (Eqs. 16, 18).
 pub fn leg_rows<S: Real>(c: &SMatrix<S, N, N>, leg: Leg) -> SMatrix<S, 3, N> {
     // Indexed copy: nalgebra's strided view iterator (`fixed_rows().into_owned()`) took a
-    // third of an f64 sample (spec/04-numerics.md §4.5).
+    // third of an f64 sample (spec/04-numerics.md §4.6).
     let r = leg_row0(leg);
     SMatrix::from_fn(|i, j| c[(r + i, j)].clone())
 }
@@ -84,7 +84,7 @@ pub fn velocity_products<S: Real>(
     velocity_products_from(model, &Trig::new(y), yd)
 }
 
-/// Ċẏ from the configuration's trigonometry (spec/04-numerics.md §4.5).
+/// Ċẏ from the configuration's trigonometry (spec/04-numerics.md §4.6).
 pub fn velocity_products_from<S: Real>(
     model: &Model<S>,
     trig: &Trig<S>,
@@ -111,7 +111,7 @@ pub fn complement<S: Real>(model: &Model<S>, y: &Coords<S>, standing: Leg) -> SM
     complement_from(model, &Trig::new(y), standing)
 }
 
-/// D_c from the configuration's trigonometry (spec/04-numerics.md §4.5).
+/// D_c from the configuration's trigonometry (spec/04-numerics.md §4.6).
 pub fn complement_from<S: Real>(
     model: &Model<S>,
     trig: &Trig<S>,

@@ -13,9 +13,9 @@ pub use constraints::{
     complement, complement_from, constraint_jacobian, constraint_jacobian_from,
     constraint_residual, leg_rows, velocity_products, velocity_products_from, ROWS_A,
 };
-pub use gait::{GaitSpec, Periods};
+pub use gait::{GaitSpec, Periods, Pose};
 pub use nominal::{
     inverse_kinematics, nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
 };
-pub use phases::{Phase, PhaseKind, Timeline};
+pub use phases::{Instant, Layout, Phase, PhaseKind, Timeline};
 pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

@@ -1,6 +1,6 @@
-//! The nominal motion y_n(t), ẏ_n(t), ÿ_n(t) (Sec. 3, Eq. 8; spec §2.7): closed-form
+//! The nominal motion y_n(t), ẏ_n(t), ÿ_n(t) (Sec. 3, Eq. 8, spec/02-program-of-motion.md §2.4): closed-form
 //! two-link inverse kinematics (knee forward by default, or backward), then C ẏ = −∂φ/∂t and C ÿ = −c0
-//! on the block structure of C (spec/04-numerics.md §4.5).
+//! on the block structure of C (spec/04-numerics.md §4.6).
 
 use super::constraints::{
     constraint_jacobian, constraint_jacobian_from, velocity_products, velocity_products_from,
@@ -80,7 +80,7 @@ pub struct NominalMotion<S: Real> {
     pub c: SMatrix<S, N, N>,
     /// c0 = Ċẏ + ∂²φ/∂t² (all of φ̈ but Cÿ; erratum E9).
     pub c0: SVector<S, N>,
-    /// Sines and cosines of y_n, shared with M, h and D_c (spec/04-numerics.md §4.5).
+    /// Sines and cosines of y_n, shared with M, h and D_c (spec/04-numerics.md §4.6).
     pub trig: Trig<S>,
 }
 
@@ -123,7 +123,7 @@ fn program_rates<S: Real>(p: &ProgramTargets<S>) -> (SVector<S, N>, SVector<S, N
 }
 
 /// One leg's 2×2 block G = [[l1 cos θ1, l2 cos θ2], [l1 sin θ1, l2 sin θ2]] of C (spec §2.4),
-/// factored exactly as the 9×9 partial-pivot LU of C factors it (spec/04-numerics.md §4.5).
+/// factored exactly as the 9×9 partial-pivot LU of C factors it (spec/04-numerics.md §4.6).
 #[derive(Clone, Debug)]
 struct LegBlock<S: Real> {
     /// The pivot is the sine row (|l1 sin θ1| > |l1 cos θ1|, the LU's row swap).
@@ -202,7 +202,7 @@ fn solve_structured<S: Real>(blocks: &[LegBlock<S>; 2], r: &SVector<S, N>) -> Co
 }
 
 /// Solves the nine constraints (14), (15) for y_n and Eq. (8) for ẏ_n, ÿ_n, exploiting the
-/// block structure of C: two 2×2 leg blocks instead of a 9×9 LU (spec/04-numerics.md §4.5).
+/// block structure of C: two 2×2 leg blocks instead of a 9×9 LU (spec/04-numerics.md §4.6).
 /// [`nominal_motion_dense`] is the general path it is certified against.
 pub fn nominal_motion<S: Real>(
     model: &Model<S>,
