@@ -31,21 +31,16 @@ pub struct Lu<S: Real, const N: usize> {
 
 impl<S: Real, const N: usize> Lu<S, N> {
     /// Factors `a` with partial (row) pivoting.
-    ///
-    /// Works on the column-major slice (entry (i, j) at i + j·N) rather than through
-    /// nalgebra's checked `(i, j)` indexing: the same operations in the same order, a third of
-    /// the time in f64 (spec/04-numerics.md §4.6).
     pub fn new(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
         }
-        let m = a.as_mut_slice();
         for k in 0..N {
             let mut pivot = k;
-            let mut best = m[k + k * N].abs();
+            let mut best = a[(k, k)].abs();
             for i in k + 1..N {
-                let v = m[i + k * N].abs();
+                let v = a[(i, k)].abs();
                 if v > best {
                     best = v;
                     pivot = i;
@@ -55,22 +50,20 @@ impl<S: Real, const N: usize> Lu<S, N> {
                 return Err(Singular { column: k });
             }
             if pivot != k {
-                for j in 0..N {
-                    m.swap(k + j * N, pivot + j * N);
-                }
+                a.swap_rows(k, pivot);
                 perm.swap(k, pivot);
             }
-            let inv = S::one() / m[k + k * N].clone();
+            let inv = S::one() / a[(k, k)].clone();
             for i in k + 1..N {
-                let f = m[i + k * N].clone() * inv.clone();
+                let f = a[(i, k)].clone() * inv.clone();
                 if f.is_zero() {
                     continue;
                 }
                 for j in k + 1..N {
-                    let d = f.clone() * m[k + j * N].clone();
-                    m[i + j * N] -= d;
+                    let d = f.clone() * a[(k, j)].clone();
+                    a[(i, j)] -= d;
                 }
-                m[i + k * N] = f;
+                a[(i, k)] = f;
             }
         }
         Ok(Lu { lu: a, perm })
@@ -79,20 +72,19 @@ impl<S: Real, const N: usize> Lu<S, N> {
     /// Solves A X = B for X.
     pub fn solve<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
-        let lu = self.lu.as_slice();
-        for col in x.as_mut_slice().chunks_exact_mut(N) {
+        for c in 0..K {
             for i in 0..N {
                 for k in 0..i {
-                    let d = lu[i + k * N].clone() * col[k].clone();
-                    col[i] -= d;
+                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
+                    x[(i, c)] -= d;
                 }
             }
             for i in (0..N).rev() {
                 for k in i + 1..N {
-                    let d = lu[i + k * N].clone() * col[k].clone();
-                    col[i] -= d;
+                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
+                    x[(i, c)] -= d;
                 }
-                col[i] = col[i].clone() / lu[i + i * N].clone();
+                x[(i, c)] = x[(i, c)].clone() / self.lu[(i, i)].clone();
             }
         }
         x

@@ -1,4 +1,4 @@
-//! Certifies the walk against its goldens (golden/*.snap; spec/04-numerics.md §4.6).
+//! Certifies the walk against its goldens (golden/*.snap; spec/04-numerics.md §4.5).
 //!
 //! Each golden is the 256-bit MPFR reference printed to 30 digits, with a header giving the
 //! parameters and their fingerprint. MPFR is correctly rounded, so the reference must

@@ -1,8 +1,9 @@
 //! Certifies the structure-exploiting sample path against the dense general path it replaced
 //! (spec/04-numerics.md §4.6), at random states in f64 and at 256 bits.
 //!
-//! Spec: spec/02-program-of-motion.md §2.2–2.4 (C, D_c, Eq. 8), spec/03-inverse-dynamics.md
-//! §3.4 (D_cBᵀ, Eq. 9).
+//! Spec: spec/02-program-of-motion.md §2.4 (the blocks of C, Eq. 8);
+//! spec/02-program-of-motion.md §2.3 (D_c, Eq. 17);
+//! spec/03-inverse-dynamics.md §3.4 (D_cBᵀ, Eq. 9).
 //!
 //! Independent references:
 //! * Eq. (8) by the generic 9×9 LU of C (`nominal_motion_dense`) — the structured solve claims
