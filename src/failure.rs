@@ -25,6 +25,8 @@ pub enum Failure {
     /// The input passed validation and the computation still failed (exit status 3): not
     /// the user's input, a limit of the validation or of the implementation.
     Computation(WalkError),
+    /// A figure could not be drawn (a plotting-backend failure, exit status 3).
+    Drawing(String),
 }
 
 impl From<BadInput> for Failure {
@@ -47,6 +49,7 @@ impl fmt::Display for Failure {
                 f,
                 "computation failed: {e} (the input passed validation: not bad input)"
             ),
+            Failure::Drawing(e) => write!(f, "cannot draw the figure: {e} (not bad input)"),
         }
     }
 }

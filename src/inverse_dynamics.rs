@@ -4,9 +4,11 @@
 //! instant, [`evaluate`] (Eqs. 8 → 9 → 6 → 19).
 
 use crate::linalg::{Lu, Singular};
-use crate::model::{forces, input_matrix, mass_matrix, Model, Reaction, Torques, K, N};
+use crate::model::{
+    forces_from, input_matrix, mass_matrix_from, Leg, Model, Reaction, Torques, K, N,
+};
 use crate::program::{
-    complement, leg_rows, nominal_motion, program_targets, KinematicsError, NominalMotion,
+    complement_from, leg_rows, nominal_motion, program_targets, KinematicsError, NominalMotion,
     PhaseKind, PhaseProgram,
 };
 use crate::scalar::Real;
@@ -46,8 +48,8 @@ pub fn evaluate<S: Real>(
 ) -> Result<InverseDynamics<S>, WalkErrorCause> {
     let targets = program_targets(prog, t_local);
     let motion = nominal_motion(model, &targets).map_err(WalkErrorCause::Kinematics)?;
-    let mass = mass_matrix(model, &motion.y);
-    let h = forces(model, &motion.y, &motion.yd);
+    let mass = mass_matrix_from(model, &motion.trig);
+    let h = forces_from(model, &motion.trig, &motion.yd);
     let standing = prog.standing;
     let managed = standing.other();
     let lambda_b = match (prog.kind, lambda_b0) {
@@ -55,11 +57,10 @@ pub fn evaluate<S: Real>(
         _ => Reaction::<S>::zeros(),
     };
     let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
-    let d_c = complement(model, &motion.y, standing);
+    let d_c = complement_from(model, &motion.trig, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
     let b_t = input_matrix::<S>().transpose();
-    let tau = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
-        .map_err(singular("D_c Bᵀ"))?;
+    let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
     let applied = h + b_t * tau.clone() + managed_force;
     let mass_lu = Lu::new(mass).map_err(singular("M"))?;
     let c_c = leg_rows(&motion.c, standing);
@@ -91,8 +92,61 @@ pub fn control_torques<S: Real>(
     ydd: &SVector<S, N>,
     managed_force: &SVector<S, N>,
 ) -> Result<Torques<S>, Singular> {
+    let d_c_bt = d_c.clone() * b_t.clone();
+    control_torques_projected(d_c, &d_c_bt, mass, h, ydd, managed_force)
+}
+
+/// Eq. (9) with D_cBᵀ given: the sample path passes the constant of spec/03 §3.4
+/// (`model::projected_input`) instead of forming the product (spec/04-numerics.md §4.6).
+pub fn control_torques_projected<S: Real>(
+    d_c: &SMatrix<S, K, N>,
+    d_c_bt: &SMatrix<S, K, K>,
+    mass: &SMatrix<S, N, N>,
+    h: &SVector<S, N>,
+    ydd: &SVector<S, N>,
+    managed_force: &SVector<S, N>,
+) -> Result<Torques<S>, Singular> {
     let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
-    Ok(Lu::new(d_c.clone() * b_t.clone())?.solve(&(d_c.clone() * rhs)))
+    Ok(Lu::new(d_c_bt.clone())?.solve(&(d_c.clone() * rhs)))
+}
+
+/// Eq. (9) on the structure of D_cBᵀ (spec/03 §3.4, spec/04-numerics.md §4.6): with
+/// w = D_c (M ÿ − h − C_bᵀλ_b), the rows of D_cBᵀ say τ_c1 − τ_c2 = w0, τ_c2 − τ_c3 = w1,
+/// τ_o1 − τ_o2 = w2, τ_o2 − τ_o3 = w3, τ_o3 = w4, τ_c1 + τ_o1 = w5 (c standing, o the other
+/// leg; τ_i = (hip, knee, ankle)), solved by substitution. The sums are taken in the order
+/// the pivoted 6×6 LU of [`control_torques`] takes them, so τ is the same to the last bit.
+pub fn nominal_torques<S: Real>(
+    standing: Leg,
+    d_c: &SMatrix<S, K, N>,
+    mass: &SMatrix<S, N, N>,
+    h: &SVector<S, N>,
+    ydd: &SVector<S, N>,
+    managed_force: &SVector<S, N>,
+) -> Torques<S> {
+    let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
+    let w = d_c.clone() * rhs;
+    let o3 = w[4].clone();
+    let o2 = w[3].clone() + o3.clone();
+    let o1 = w[2].clone() + o2.clone();
+    let c3 = match standing {
+        // The LU pivots the trunk row (w5) after the standing leg's rows: w5 − w0 − w1 − τ_o1.
+        Leg::R => w[5].clone() - w[0].clone() - w[1].clone() - o1.clone(),
+        // L standing: the trunk row is eliminated by all five others in τ order.
+        Leg::L => {
+            w[5].clone() - w[2].clone() - w[3].clone() - w[4].clone() - w[0].clone() - w[1].clone()
+        }
+    };
+    let c2 = w[1].clone() + c3.clone();
+    let c1 = w[0].clone() + c2.clone();
+    let (c, o) = (3 * standing.index(), 3 * standing.other().index());
+    let mut tau = Torques::<S>::zeros();
+    tau[c] = c1;
+    tau[c + 1] = c2;
+    tau[c + 2] = c3;
+    tau[o] = o1;
+    tau[o + 1] = o2;
+    tau[o + 2] = o3;
+    tau
 }
 
 /// Eq. (6), corrected (erratum E6):

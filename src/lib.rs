@@ -23,6 +23,7 @@
 //! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
 //! | bad input against a failed computation | [`failure`] |
+//! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
@@ -35,6 +36,7 @@ pub mod config;
 pub mod failure;
 pub mod feasibility;
 pub mod feedback;
+pub mod figures;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;

@@ -9,6 +9,7 @@ mod config_cmd;
 mod drift_cmd;
 mod output;
 mod simulate_cmd;
+mod plot_cmd;
 mod walk_cmd;
 
 use crate::config::{InputOptions, Precision};
@@ -43,6 +44,9 @@ pub enum Command {
     /// The closed loop (Eqs. 10–13) on a simulated, perturbed biped: per-step summary of
     /// impulses, errors and reactions; the CSV with --out.
     Simulate(SimulateArgs),
+    /// Figures of the walk as SVG: torques (Fig. 4), reactions (Fig. 5), the walking pattern
+    /// (Fig. 2), swing ankle, centre of pressure, f64 drift.
+    Plot(PlotArgs),
 }
 
 /// `impactless simulate`.
@@ -72,6 +76,16 @@ pub struct SimulateArgs {
     /// dtau_*) to FILE (atomically).
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
+}
+
+/// `impactless plot`.
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Directory the SVG files are written to (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    pub out: PathBuf,
 }
 
 /// `impactless golden`.
@@ -215,6 +229,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Golden(args) => golden_cmd(&args),
         Command::Simulate(args) => simulate_cmd::run(&args),
+        Command::Plot(args) => plot_cmd::run(&args),
     };
     exit_status(result)
 }
@@ -230,7 +245,7 @@ fn exit_status(result: Result<ExitCode, Failure>) -> ExitCode {
             }
             ExitCode::from(2)
         }
-        Err(e @ Failure::Computation(_)) => {
+        Err(e @ (Failure::Computation(_) | Failure::Drawing(_))) => {
             eprintln!("impactless: error: {e}");
             ExitCode::from(3)
         }
