@@ -245,7 +245,7 @@ impl<'a, S: Real> Controller<'a, S> {
 
     /// The tables at `t_local` into phase `phase` (Eqs. 8, 9, 12, 13, 19; spec/06 §6.2), all
     /// evaluated on the nominal state (y_n, ẏ_n) of the controller's model. τ_n is computed by
-    /// the same function and inputs as the nominal walk's (`walk::evaluate`), so it is the
+    /// the same function and inputs as the nominal walk's (`inverse_dynamics::evaluate`), so it is the
     /// walk's τ_n to the last bit.
     pub fn tables(&self, phase: usize, t_local: &S) -> Result<Tables<S>, TablesError> {
         let plan = self.plan;

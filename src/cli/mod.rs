@@ -8,8 +8,8 @@ mod compare_cmd;
 mod config_cmd;
 mod drift_cmd;
 mod output;
-mod simulate_cmd;
 mod plot_cmd;
+mod simulate_cmd;
 mod walk_cmd;
 
 use crate::config::{InputOptions, Precision};
