@@ -5,12 +5,15 @@
 //! Everything is generic over [`Real`]; the tables are evaluated with the *controller's*
 //! model (the [`WalkPlan`]'s), which may differ from the plant's.
 
-use crate::inverse_dynamics::{control_torques, force_program};
+use crate::inverse_dynamics::{force_program, nominal_torques};
 use crate::linalg::{Lu, Singular};
-use crate::model::{forces, input_matrix, mass_matrix, Coords, Leg, Reaction, Torques, K, N};
+use crate::model::{
+    forces_from, input_matrix, mass_matrix_from, Coords, Leg, Reaction, Torques, K, N,
+};
 use crate::program::{
-    complement, constraint_jacobian, constraint_residual, leg_rows, nominal_motion,
-    program_targets, KinematicsError, NominalMotion, PhaseKind, ProgramTargets, ROWS_A,
+    complement, complement_from, constraint_jacobian, constraint_residual, leg_rows,
+    nominal_motion, program_targets, KinematicsError, NominalMotion, PhaseKind, ProgramTargets,
+    ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
 use crate::walk::WalkPlan;
@@ -253,12 +256,11 @@ impl<'a, S: Real> Controller<'a, S> {
         let model = &plan.model;
         let targets = program_targets(prog, t_local);
         let motion = nominal_motion(model, &targets).map_err(TablesError::Kinematics)?;
-        let y = &motion.y;
         let standing = prog.standing;
         let managed = standing.other();
-        let mass = mass_matrix(model, y);
-        let h = forces(model, y, &motion.yd);
-        let d_c = complement(model, y, standing);
+        let mass = mass_matrix_from(model, &motion.trig);
+        let h = forces_from(model, &motion.trig, &motion.yd);
+        let d_c = complement_from(model, &motion.trig, standing);
         let lambda_bn = match (
             prog.kind,
             plan.lambda_b0.get(phase).and_then(Option::as_ref),
@@ -268,10 +270,8 @@ impl<'a, S: Real> Controller<'a, S> {
         };
         let c_b = leg_rows(&motion.c, managed);
         let managed_force: SVector<S, N> = c_b.transpose() * lambda_bn.clone();
-        let b_t = input_matrix::<S>().transpose();
         let singular = |what| move |_: Singular| TablesError::Singular(what);
-        let tau_n = control_torques(&d_c, &b_t, &mass, &h, &motion.ydd, &managed_force)
-            .map_err(singular("D_c Bᵀ"))?;
+        let tau_n = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
         let inv = &self.inv_dbt[standing.index()];
         // G_p = (D_c Bᵀ)⁻¹ (D_c M) C⁻¹, with (D_c M) C⁻¹ = (C⁻ᵀ (D_c M)ᵀ)ᵀ: one 6-column solve.
         let dm = d_c.clone() * mass;

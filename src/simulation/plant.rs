@@ -6,10 +6,10 @@
 
 use crate::linalg::{Lu, Singular};
 use crate::model::{
-    ankle, forces, input_matrix, mass_matrix, Coords, Leg, Model, Reaction, Torques, K, N, TH_T,
-    X_H, Y_H,
+    forces, input_matrix, mass_matrix, Coords, Leg, Model, Reaction, Torques, K, N, TH_T, X_H, Y_H,
 };
-use crate::program::{constraint_jacobian, leg_rows, velocity_products, ROWS_A};
+use crate::model::{forces_from, mass_matrix_from, Trig};
+use crate::program::{constraint_jacobian_from, leg_rows, velocity_products_from, ROWS_A};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
@@ -51,12 +51,29 @@ pub fn foot_constraints<S: Real>(
     y: &Coords<S>,
     yd: &Coords<S>,
 ) -> [Option<FootConstraint<S>>; 2] {
-    let c = constraint_jacobian(model, y);
-    let v = velocity_products(model, y, yd);
+    foot_constraints_from(model, support, &Trig::new(y), y, yd)
+}
+
+/// [`foot_constraints`] with the configuration's trigonometry given.
+fn foot_constraints_from<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    trig: &Trig<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> [Option<FootConstraint<S>>; 2] {
+    let c = constraint_jacobian_from(model, trig);
+    let v = velocity_products_from(model, trig, yd);
     let half_pi = S::pi() / S::from_int(2);
     Leg::BOTH.map(|leg| {
         let x = support.feet[leg.index()].as_ref()?;
-        let a = ankle(model, y, leg);
+        // The ankle (as `model::ankle`, same operations) from the shared trigonometry.
+        let (s1, c1) = trig.angle(leg, 0).clone();
+        let (s2, c2) = trig.angle(leg, 1).clone();
+        let a = nalgebra::Vector2::new(
+            y[X_H].clone() + model.l1.clone() * s1 + model.l2.clone() * s2,
+            y[Y_H].clone() - model.l1.clone() * c1 - model.l2.clone() * c2,
+        );
         let r = ROWS_A + 3 * leg.index();
         Some(FootConstraint {
             leg,
@@ -197,10 +214,11 @@ pub fn respond<S: Real>(
     tau: &Torques<S>,
     dirs: Option<&SMatrix<S, K, 3>>,
 ) -> Result<Reply<S>, Singular> {
-    let mass = mass_matrix(model, y);
+    let trig = Trig::new(y);
+    let mass = mass_matrix_from(model, &trig);
     let b_t = input_matrix::<S>().transpose();
-    let force = forces(model, y, yd) + f_ext.clone() + b_t.clone() * tau.clone();
-    let rows = foot_constraints(model, support, y, yd);
+    let force = forces_from(model, &trig, yd) + f_ext.clone() + b_t.clone() * tau.clone();
+    let rows = foot_constraints_from(model, support, &trig, y, yd);
     let z3 = SVector::<S, 3>::zeros();
     let mut out = Reply {
         ydd: Coords::<S>::zeros(),
