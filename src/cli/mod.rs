@@ -9,6 +9,7 @@ mod config_cmd;
 mod drift_cmd;
 mod output;
 mod plot_cmd;
+mod report_cmd;
 mod walk_cmd;
 
 use crate::config::{InputOptions, Precision};
@@ -43,6 +44,26 @@ pub enum Command {
     /// Figures of the walk as SVG: torques (Fig. 4), reactions (Fig. 5), the walking pattern
     /// (Fig. 2), swing ankle, centre of pressure, f64 drift.
     Plot(PlotArgs),
+    /// The certificate of the model: every certified property measured now, with tolerance
+    /// and reason, as one self-contained HTML file and Markdown (exit 0 certified, 1 not).
+    Report(ReportArgs),
+}
+
+/// `impactless report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Directory certificate.html, certificate.md and the SVG figures are written to.
+    #[arg(long, value_name = "DIR", default_value = "certificate")]
+    pub out: PathBuf,
+    /// The h of Eq. (1) to certify: `derived`, or the paper's `printed-appendix` (erratum E1).
+    #[arg(
+        long,
+        value_name = "derived|printed-appendix",
+        default_value = "derived"
+    )]
+    pub forces: crate::certify::ForceLaw,
 }
 
 /// `impactless plot`.
@@ -196,6 +217,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Golden(args) => golden_cmd(&args),
         Command::Plot(args) => plot_cmd::run(&args),
+        Command::Report(args) => report_cmd::run(&args),
     };
     exit_status(result)
 }

@@ -1,0 +1,496 @@
+//! The certificate as Markdown (for a pull request, figures as the SVG files beside it) and as
+//! one self-contained HTML file (figures inline, no external resource: no script, font,
+//! stylesheet or image from elsewhere). The HTML is made from the Markdown by the small
+//! converter below, which knows only what the Markdown uses: headings, paragraphs, bullet
+//! lists, pipe tables, inline code, bold, and figure lines.
+
+use super::certificate::{Certificate, Property};
+use crate::program::PhaseKind;
+use std::fmt::Write as _;
+
+/// The section headings of the certificate, in order (both renderings).
+pub const SECTIONS: [&str; 10] = [
+    "Verdict",
+    "Parameters",
+    "Program of motion",
+    "Certified properties",
+    "Errata",
+    "Precision drift",
+    "Conditioning",
+    "Feasibility",
+    "Build",
+    "Figures",
+];
+
+/// Marks of a property's result (the HTML colours cells holding them).
+const PASS: &str = "certified";
+const FAIL: &str = "**FAILED**";
+
+fn sci(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// Escapes `|` so a text can sit in a pipe-table cell.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace('\n', " ")
+}
+
+fn property_row(i: usize, p: &Property) -> String {
+    format!(
+        "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+        i + 1,
+        cell(p.name),
+        p.spec,
+        sci(p.measured),
+        sci(p.tolerance),
+        cell(&p.at),
+        cell(&p.reason),
+        if p.pass { PASS } else { FAIL }
+    )
+}
+
+/// Shifts every Markdown heading of `text` down by `by` levels.
+fn demote(text: &str, by: usize) -> String {
+    text.lines()
+        .map(|l| {
+            if l.starts_with('#') {
+                format!("{}{l}", "#".repeat(by))
+            } else {
+                l.to_string()
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+        + "\n"
+}
+
+impl Certificate {
+    /// The one-line verdict.
+    pub fn verdict(&self) -> String {
+        let n = self.properties.len();
+        let failed = self.failed();
+        if failed.is_empty() {
+            format!("CERTIFIED: all {n} properties pass.")
+        } else {
+            format!(
+                "FAILED: {} of {n} properties did not pass: {}.",
+                failed.len(),
+                failed.iter().map(|p| p.name).collect::<Vec<_>>().join("; ")
+            )
+        }
+    }
+
+    /// The Markdown certificate; figures referenced as the SVG files written beside it.
+    pub fn markdown(&self) -> String {
+        let mut s = String::new();
+        let w = &mut s;
+        writeln!(w, "# Certificate of the impactless walk\n").unwrap();
+        writeln!(
+            w,
+            "Blajer & Schiehlen (1992), computed by impactless {} with h = {} (`--forces {}`). \
+             Every value below was measured when this report was made.\n",
+            env!("CARGO_PKG_VERSION"),
+            self.forces.describe(),
+            self.forces.name()
+        )
+        .unwrap();
+        writeln!(w, "## Verdict\n").unwrap();
+        writeln!(w, "**{}**\n", self.verdict()).unwrap();
+
+        writeln!(w, "## Parameters\n").unwrap();
+        writeln!(
+            w,
+            "Exact decimals as given (the reference reads them exactly). Fingerprint (SHA-256 of \
+             these lines, first 16 hex digits, as in the goldens): `{}`.\n",
+            self.fingerprint
+        )
+        .unwrap();
+        writeln!(w, "| | |\n|---|---|").unwrap();
+        for (k, v) in &self.parameters {
+            writeln!(w, "| {k} | `{}` |", cell(v)).unwrap();
+        }
+        writeln!(w).unwrap();
+
+        let pr = &self.program;
+        writeln!(w, "## Program of motion\n").unwrap();
+        writeln!(
+            w,
+            "Periods (exact): T0 = {} s (first and last step), T_s = {} s (single support), \
+             T_d = {} s (double support).\n",
+            pr.t0, pr.t_s, pr.t_d
+        )
+        .unwrap();
+        writeln!(
+            w,
+            "| phase | kind | start s | end s | standing leg |\n|---|---|---|---|---|"
+        )
+        .unwrap();
+        for p in &pr.phases {
+            let kind = match p.kind {
+                PhaseKind::Single => "single support",
+                PhaseKind::Double => "double support",
+            };
+            writeln!(
+                w,
+                "| {} | {kind} | {} | {} | {} |",
+                p.name,
+                p.start,
+                p.end,
+                p.standing.name()
+            )
+            .unwrap();
+        }
+        writeln!(w, "\nFootprints (ankle x, m):\n\n| foot | x m |\n|---|---|").unwrap();
+        for (leg, x) in &pr.footprints {
+            writeln!(w, "| {} | {x:.6} |", leg.name()).unwrap();
+        }
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Certified properties\n").unwrap();
+        writeln!(
+            w,
+            "Each property measured on this model and walk; residuals are relative unless the \
+             reason says otherwise; a property passes when measured ≤ tolerance.\n"
+        )
+        .unwrap();
+        writeln!(
+            w,
+            "| # | property | spec | measured | tolerance | worst at | why the tolerance | result |\n|---|---|---|---|---|---|---|---|"
+        )
+        .unwrap();
+        for (i, p) in self.properties.iter().enumerate() {
+            w.push_str(&property_row(i, p));
+        }
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Errata\n").unwrap();
+        writeln!(
+            w,
+            "The printed paper against the derivation, spec/errata.md as it is:\n"
+        )
+        .unwrap();
+        w.push_str(&demote(
+            self.errata
+                .trim_start_matches("# Errata: printed paper vs. derivation\n"),
+            2,
+        ));
+        writeln!(
+            w,
+            "\n### Printed against derived h at the probe state (erratum E1, E2; 256 bits)\n"
+        )
+        .unwrap();
+        let mut header = true;
+        for line in self.errata_h.lines() {
+            if let Some(c) = line.strip_prefix("# ") {
+                writeln!(w, "- {}", cell(c)).unwrap();
+                continue;
+            }
+            if header {
+                writeln!(w).unwrap();
+            }
+            let cells: Vec<&str> = line.split(',').collect();
+            writeln!(w, "| {} |", cells.join(" | ")).unwrap();
+            if header {
+                writeln!(w, "|{}", "---|".repeat(cells.len())).unwrap();
+                header = false;
+            }
+        }
+        writeln!(w).unwrap();
+
+        let d = &self.drift;
+        writeln!(w, "## Precision drift\n").unwrap();
+        writeln!(
+            w,
+            "f64 against the {}-bit MPFR reference: {} steps, dt = {} s, {} rows; relative to each \
+             column's peak.\n",
+            d.reference_bits, d.steps, d.dt, d.rows
+        )
+        .unwrap();
+        writeln!(
+            w,
+            "| group | worst | digits | column | at t s | phase |\n|---|---|---|---|---|---|"
+        )
+        .unwrap();
+        for g in &d.groups {
+            writeln!(
+                w,
+                "| {} | {} | {:.1} | {} | {} | {} |",
+                g.group,
+                sci(g.max_rel),
+                g.digits,
+                g.column,
+                g.t,
+                g.phase
+            )
+            .unwrap();
+        }
+        writeln!(w, "\nThe reference's own convergence (the ladder):\n\n| bits | against | worst relative difference | column |\n|---|---|---|---|").unwrap();
+        for r in &d.ladder {
+            let (v, c) = r.worst.as_ref().map_or(("—".into(), "—".into()), |c| {
+                (sci(c.max_rel), c.column.clone())
+            });
+            writeln!(w, "| {} | {} | {v} | {c} |", r.bits_low, r.bits_high).unwrap();
+        }
+        writeln!(w, "\nGrowth from the first to the last step:\n\n| step | starts s | worst f64 relative difference | abs(x_H error) at end m |\n|---|---|---|---|").unwrap();
+        for g in &d.growth {
+            writeln!(
+                w,
+                "| {} | {} | {} | {} |",
+                g.phase,
+                g.start,
+                g.worst.as_ref().map_or("—".into(), |c| sci(c.max_rel)),
+                sci(g.hip_x_abs_error_at_end)
+            )
+            .unwrap();
+        }
+        writeln!(w, "\nPer column:\n").unwrap();
+        w.push_str(&super::table::drift_markdown(&d.columns));
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Conditioning\n").unwrap();
+        writeln!(w, "κ₁ of the matrices solved at every sample, along the walk (an f64 solve loses about log10 κ digits).\n").unwrap();
+        writeln!(w, "| matrix | Eq. | min κ₁ | max κ₁ | at t s | phase | f64 digits at risk |\n|---|---|---|---|---|---|---|").unwrap();
+        for c in &d.conditioning {
+            writeln!(
+                w,
+                "| {} | ({}) | {} | {} | {} | {} | {:.1} |",
+                c.matrix,
+                c.matrix.equation(),
+                sci(c.min),
+                sci(c.max),
+                c.t,
+                c.phase,
+                c.max.log10()
+            )
+            .unwrap();
+        }
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Feasibility\n").unwrap();
+        writeln!(w, "Ground feasibility of the reactions (diagnostics, not certified properties: the paper's walk is not required to be feasible; spec/05-validation-and-feasibility.md §5.2).\n").unwrap();
+        w.push_str(&self.feasibility);
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Build\n\n| | |\n|---|---|").unwrap();
+        for (k, v) in &self.build {
+            writeln!(w, "| {k} | {} |", cell(v)).unwrap();
+        }
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Figures\n").unwrap();
+        for f in &self.figures {
+            writeln!(w, "![{}]({})\n", figure_caption(f.file), f.file).unwrap();
+        }
+        s
+    }
+
+    /// One self-contained HTML file: the Markdown's content, figures inline.
+    pub fn html(&self) -> String {
+        let md = self.markdown();
+        let figures: Vec<(&str, &str)> = self
+            .figures
+            .iter()
+            .map(|f| (f.file, f.svg.as_str()))
+            .collect();
+        let body = markdown_to_html(&md, &figures);
+        let status = if self.certified() { "pass" } else { "fail" };
+        format!(
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+             <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+             <title>impactless certificate: {}</title>\n<style>\n{CSS}</style>\n</head>\n\
+             <body class=\"{status}\">\n<main>\n{body}</main>\n</body>\n</html>\n",
+            escape(&self.verdict())
+        )
+    }
+}
+
+fn figure_caption(file: &str) -> &'static str {
+    match file {
+        "torques.svg" => "Nominal control torques (paper Fig. 4)",
+        "reactions.svg" => "Ground reactions (paper Fig. 5)",
+        "walk.svg" => "Walking pattern (paper Fig. 2)",
+        "swing.svg" => "Swing ankle per step",
+        "cop.svg" => "Centre of pressure",
+        "drift.svg" => "f64 drift against the MPFR reference",
+        _ => "Figure",
+    }
+}
+
+const CSS: &str = "body { font-family: sans-serif; margin: 0; color: #111; background: #fff; }
+main { max-width: 1200px; margin: 0 auto; padding: 1em 2em; }
+h1 { border-bottom: 2px solid #444; }
+h2 { border-bottom: 1px solid #bbb; margin-top: 2em; }
+table { border-collapse: collapse; margin: 0.6em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.2em 0.5em; vertical-align: top; text-align: left; }
+th { background: #eee; }
+code { font-family: monospace; background: #f4f4f4; overflow-wrap: anywhere; }
+td.pass { background: #d8f5d8; color: #0a5a0a; font-weight: bold; }
+td.fail, p.fail, strong.fail { background: #ffd6d6; color: #b00000; font-weight: bold; }
+p.verdict { font-size: 1.3em; padding: 0.5em; border: 2px solid; }
+body.pass p.verdict { background: #d8f5d8; color: #0a5a0a; }
+body.fail p.verdict { background: #ffd6d6; color: #b00000; }
+figure { margin: 1em 0; }
+figure svg { max-width: 100%; height: auto; border: 1px solid #ddd; }
+figcaption { font-style: italic; }
+";
+
+/// Escapes HTML text.
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// Inline Markdown: `code`, **bold**, escapes; everything else as text.
+fn inline(s: &str) -> String {
+    let mut out = String::new();
+    for (i, part) in s.split('`').enumerate() {
+        if i % 2 == 1 {
+            write!(out, "<code>{}</code>", escape(part)).unwrap();
+        } else {
+            for (j, b) in escape(part).split("**").enumerate() {
+                if j % 2 == 1 {
+                    let class = if b == "FAILED" { " class=\"fail\"" } else { "" };
+                    write!(out, "<strong{class}>{b}</strong>").unwrap();
+                } else {
+                    out.push_str(b);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The cells of a pipe-table row (`\|` is a literal bar).
+fn cells(line: &str) -> Vec<String> {
+    let inner = line.trim().trim_start_matches('|');
+    let inner = inner.strip_suffix('|').unwrap_or(inner);
+    let mut out = vec![String::new()];
+    let mut chars = inner.chars().peekable();
+    while let Some(c) = chars.next() {
+        match c {
+            '\\' if chars.peek() == Some(&'|') => {
+                out.last_mut().expect("one").push('|');
+                chars.next();
+            }
+            '|' => out.push(String::new()),
+            _ => out.last_mut().expect("one").push(c),
+        }
+    }
+    out.into_iter().map(|c| c.trim().to_string()).collect()
+}
+
+fn is_separator(line: &str) -> bool {
+    let t = line.trim();
+    t.starts_with('|') && t.chars().all(|c| matches!(c, '|' | '-' | ':' | ' '))
+}
+
+/// The HTML of the certificate's Markdown; `![caption](file)` lines become the inline SVG
+/// of `file` from `figures`.
+fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
+    let mut out = String::new();
+    let lines: Vec<&str> = md.lines().collect();
+    let mut i = 0;
+    let mut para: Vec<&str> = Vec::new();
+    let flush = |para: &mut Vec<&str>, out: &mut String| {
+        if para.is_empty() {
+            return;
+        }
+        let text = para.join(" ");
+        let class = if text.starts_with("**CERTIFIED") || text.starts_with("**FAILED:") {
+            " class=\"verdict\""
+        } else if text == FAIL {
+            " class=\"fail\""
+        } else {
+            ""
+        };
+        writeln!(out, "<p{class}>{}</p>", inline(&text)).unwrap();
+        para.clear();
+    };
+    while i < lines.len() {
+        let line = lines[i];
+        let t = line.trim();
+        if t.is_empty() {
+            flush(&mut para, &mut out);
+            i += 1;
+        } else if t.starts_with('#') {
+            flush(&mut para, &mut out);
+            let level = t.chars().take_while(|c| *c == '#').count().min(6);
+            let text = t[level..].trim();
+            writeln!(out, "<h{level}>{}</h{level}>", inline(text)).unwrap();
+            i += 1;
+        } else if let Some(rest) = t.strip_prefix("![") {
+            flush(&mut para, &mut out);
+            let (caption, file) = rest
+                .split_once("](")
+                .map(|(c, f)| (c, f.trim_end_matches(')')))
+                .unwrap_or((rest, ""));
+            match figures.iter().find(|(f, _)| *f == file) {
+                Some((_, svg)) => writeln!(
+                    out,
+                    "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>",
+                    inline_svg(svg),
+                    escape(caption)
+                )
+                .unwrap(),
+                None => writeln!(out, "<p>{}</p>", escape(caption)).unwrap(),
+            }
+            i += 1;
+        } else if t.starts_with("- ") {
+            flush(&mut para, &mut out);
+            out.push_str("<ul>\n");
+            while i < lines.len() && lines[i].trim().starts_with("- ") {
+                writeln!(out, "<li>{}</li>", inline(&lines[i].trim()[2..])).unwrap();
+                i += 1;
+            }
+            out.push_str("</ul>\n");
+        } else if t.starts_with('|') {
+            flush(&mut para, &mut out);
+            out.push_str("<table>\n");
+            let header = i + 1 < lines.len() && is_separator(lines[i + 1]);
+            if header {
+                out.push_str("<thead><tr>");
+                for c in cells(t) {
+                    write!(out, "<th>{}</th>", inline(&c)).unwrap();
+                }
+                out.push_str("</tr></thead>\n");
+                i += 2;
+            }
+            out.push_str("<tbody>\n");
+            while i < lines.len() && lines[i].trim().starts_with('|') {
+                out.push_str("<tr>");
+                for c in cells(lines[i]) {
+                    let class = match c.as_str() {
+                        PASS => " class=\"pass\"",
+                        FAIL => " class=\"fail\"",
+                        _ => "",
+                    };
+                    write!(out, "<td{class}>{}</td>", inline(&c)).unwrap();
+                }
+                out.push_str("</tr>\n");
+                i += 1;
+            }
+            out.push_str("</tbody>\n</table>\n");
+        } else {
+            para.push(t);
+            i += 1;
+        }
+    }
+    flush(&mut para, &mut out);
+    out
+}
+
+/// An SVG document as an element of the HTML: the namespace declaration is implied there.
+fn inline_svg(svg: &str) -> String {
+    let svg = svg.trim_start();
+    let svg = match svg.strip_prefix("<?xml") {
+        Some(rest) => rest.split_once("?>").map_or(rest, |(_, r)| r).trim_start(),
+        None => svg,
+    };
+    svg.replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1)
+}
