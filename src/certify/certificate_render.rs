@@ -2,7 +2,8 @@
 //! one self-contained HTML file (figures inline, no external resource: no script, font,
 //! stylesheet or image from elsewhere). The HTML is made from the Markdown by the small
 //! converter below, which knows only what the Markdown uses: headings, paragraphs, bullet
-//! lists, pipe tables, inline code, bold, and figure lines.
+//! lists, pipe tables, inline code, bold, and figure lines. The HTML is also well-formed XML
+//! (every element closed), so tests can parse it.
 
 use super::certificate::{Certificate, Property};
 use crate::program::PhaseKind;
@@ -109,7 +110,7 @@ impl Certificate {
             self.fingerprint
         )
         .unwrap();
-        writeln!(w, "| | |\n|---|---|").unwrap();
+        writeln!(w, "| parameters | exact values |\n|---|---|").unwrap();
         for (k, v) in &self.parameters {
             writeln!(w, "| {k} | `{}` |", cell(v)).unwrap();
         }
@@ -275,7 +276,7 @@ impl Certificate {
         w.push_str(&self.feasibility);
         writeln!(w).unwrap();
 
-        writeln!(w, "## Build\n\n| | |\n|---|---|").unwrap();
+        writeln!(w, "## Build\n\n| component | version |\n|---|---|").unwrap();
         for (k, v) in &self.build {
             writeln!(w, "| {k} | {} |", cell(v)).unwrap();
         }
@@ -299,8 +300,8 @@ impl Certificate {
         let body = markdown_to_html(&md, &figures);
         let status = if self.certified() { "pass" } else { "fail" };
         format!(
-            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-             <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n\
+            "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n\
+             <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"/>\n\
              <title>impactless certificate: {}</title>\n<style>\n{CSS}</style>\n</head>\n\
              <body class=\"{status}\">\n<main>\n{body}</main>\n</body>\n</html>\n",
             escape(&self.verdict())
