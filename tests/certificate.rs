@@ -34,10 +34,18 @@ const ENERGY: &str = "energy identity";
 #[test]
 fn every_property_of_the_default_model_is_certified_with_tolerance_and_reason() {
     let c = derived();
-    assert!(c.properties.len() >= 11, "{} properties", c.properties.len());
+    assert!(
+        c.properties.len() >= 11,
+        "{} properties",
+        c.properties.len()
+    );
     for p in &c.properties {
         eprintln!("{:.3e} <= {:.3e}: {}", p.measured, p.tolerance, p.name);
-        assert!(p.pass, "{} failed: {:e} > {:e}", p.name, p.measured, p.tolerance);
+        assert!(
+            p.pass,
+            "{} failed: {:e} > {:e}",
+            p.name, p.measured, p.tolerance
+        );
         assert!(p.measured.is_finite() && p.measured >= 0.0, "{}", p.name);
         assert!(p.tolerance.is_finite() && p.tolerance >= 0.0, "{}", p.name);
         assert!(p.reason.len() > 20, "{}: reason `{}`", p.name, p.reason);
@@ -98,7 +106,11 @@ fn printed_appendix_h_fails_the_energy_identity_and_only_it() {
     }
     assert!(p.verdict().starts_with("FAILED: 2 of"), "{}", p.verdict());
     let md = p.markdown();
-    assert_eq!(md.matches("**FAILED**").count(), 2, "one mark per failed property");
+    assert_eq!(
+        md.matches("**FAILED**").count(),
+        2,
+        "one mark per failed property"
+    );
     assert!(d.markdown().matches("**FAILED**").count() == 0);
     assert!(md.contains("printed Appendix h"));
 }
@@ -115,7 +127,12 @@ fn parse(html: &str) -> roxmltree::Document<'_> {
 fn headings(doc: &roxmltree::Document<'_>, tag: &str) -> Vec<String> {
     doc.descendants()
         .filter(|n| n.has_tag_name(tag))
-        .map(|n| n.descendants().filter(|t| t.is_text()).filter_map(|t| t.text()).collect::<String>())
+        .map(|n| {
+            n.descendants()
+                .filter(|t| t.is_text())
+                .filter_map(|t| t.text())
+                .collect::<String>()
+        })
         .collect()
 }
 
@@ -124,15 +141,25 @@ fn both_renderings_hold_every_section_and_figure_and_the_html_loads_nothing() {
     for c in [derived(), printed()] {
         let md = c.markdown();
         for s in SECTIONS {
-            assert!(md.contains(&format!("\n## {s}\n")), "markdown lacks `## {s}`");
+            assert!(
+                md.contains(&format!("\n## {s}\n")),
+                "markdown lacks `## {s}`"
+            );
         }
         for f in &c.figures {
-            assert!(md.contains(&format!("]({})", f.file)), "markdown lacks {}", f.file);
+            assert!(
+                md.contains(&format!("]({})", f.file)),
+                "markdown lacks {}",
+                f.file
+            );
         }
         let html = c.html();
         let doc = parse(&html);
         assert_eq!(headings(&doc, "h2"), SECTIONS, "h2 sections in order");
-        let svgs: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("svg")).collect();
+        let svgs: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("svg"))
+            .collect();
         assert_eq!(svgs.len(), 6, "six inline figures");
         for svg in &svgs {
             // Each figure is a real plot: many drawn elements.
@@ -163,10 +190,14 @@ fn both_renderings_hold_every_section_and_figure_and_the_html_loads_nothing() {
         let results: Vec<String> = doc
             .descendants()
             .filter(|n| {
-                n.has_tag_name("td")
-                    && matches!(n.attribute("class"), Some("pass") | Some("fail"))
+                n.has_tag_name("td") && matches!(n.attribute("class"), Some("pass") | Some("fail"))
             })
-            .map(|n| n.descendants().filter(|t| t.is_text()).filter_map(|t| t.text()).collect())
+            .map(|n| {
+                n.descendants()
+                    .filter(|t| t.is_text())
+                    .filter_map(|t| t.text())
+                    .collect()
+            })
             .collect();
         assert_eq!(results.len(), c.properties.len());
         let failed = results.iter().filter(|r| r.as_str() == "FAILED").count();
@@ -181,7 +212,11 @@ fn both_renderings_hold_every_section_and_figure_and_the_html_loads_nothing() {
             .descendants()
             .find(|n| n.has_tag_name("p") && n.attribute("class") == Some("verdict"))
             .expect("verdict paragraph");
-        let text: String = first_p.descendants().filter(|t| t.is_text()).filter_map(|t| t.text()).collect();
+        let text: String = first_p
+            .descendants()
+            .filter(|t| t.is_text())
+            .filter_map(|t| t.text())
+            .collect();
         assert_eq!(text, c.verdict());
     }
 }

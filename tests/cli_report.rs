@@ -1,0 +1,231 @@
+//! `impactless report` as a process: the files it writes, its exit status (0 certified, 1 a
+//! property failed, 2 bad input), and the HTML as headless Chromium renders it (no console
+//! message, a page that is not blank, the verdict visibly green or red).
+//!
+//! Chromium is Debian's `chromium` package; CI installs it (`.ci/ensure-chromium`). Without
+//! it the rendering test fails and says how to install it (it is a certified property of the
+//! report, not an optional extra).
+//!
+//! Short walks (K = 2, dt = 0.05 s) keep this file to a few seconds.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+const FIGURES: [&str; 6] = [
+    "torques.svg",
+    "reactions.svg",
+    "walk.svg",
+    "swing.svg",
+    "cop.svg",
+    "drift.svg",
+];
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("impactless-report-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn report(out: &Path, extra: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_impactless"))
+        .args(["report", "--steps", "2", "--dt", "0.05", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .expect("run impactless")
+}
+
+/// (directory, output) of the default and the printed-Appendix report, made once.
+fn made() -> &'static [(PathBuf, Output); 2] {
+    static MADE: OnceLock<[(PathBuf, Output); 2]> = OnceLock::new();
+    MADE.get_or_init(|| {
+        let d = scratch("derived");
+        let p = scratch("printed");
+        let od = report(&d, &[]);
+        let op = report(&p, &["--forces", "printed-appendix"]);
+        [(d, od), (p, op)]
+    })
+}
+
+#[test]
+fn report_writes_html_markdown_and_figures_and_exits_by_the_verdict() {
+    let [(d, od), (p, op)] = made();
+    assert_eq!(
+        od.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&od.stderr)
+    );
+    assert_eq!(
+        op.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&op.stderr)
+    );
+    for (dir, out) in [(d, od), (p, op)] {
+        // Not a terminal: nothing on standard error, nothing on standard output.
+        assert!(
+            out.stderr.is_empty(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(out.stdout.is_empty());
+        for f in ["certificate.html", "certificate.md"]
+            .iter()
+            .chain(&FIGURES)
+        {
+            let bytes = std::fs::read(dir.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+            assert!(bytes.len() > 1000, "{f}: {} bytes", bytes.len());
+        }
+        // The Markdown references the SVG files written beside it.
+        let md = std::fs::read_to_string(dir.join("certificate.md")).unwrap();
+        for f in FIGURES {
+            assert!(md.contains(&format!("]({f})")), "{f}");
+        }
+    }
+    let md = std::fs::read_to_string(p.join("certificate.md")).unwrap();
+    assert!(md.contains("**FAILED: 2 of"), "printed-appendix verdict");
+    assert!(md.contains("| **FAILED** |"));
+    let md = std::fs::read_to_string(d.join("certificate.md")).unwrap();
+    assert!(md.contains("**CERTIFIED: all"));
+    assert!(!md.contains("FAILED"));
+}
+
+#[test]
+fn report_refuses_bad_input_with_exit_2_and_writes_nothing() {
+    let dir = scratch("bad");
+    for args in [
+        &["--forces", "newtonian"][..],
+        &["--dt", "-1"][..],
+        &["--steps", "1"][..],
+    ] {
+        let out = report(&dir, args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.starts_with("impactless: error: "), "{err}");
+        assert!(!dir.exists(), "{args:?} left {}", dir.display());
+    }
+    let out = report(&dir, &["--forces", "newtonian"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("derived") && err.contains("printed-appendix"),
+        "{err}"
+    );
+}
+
+/// Runs headless Chromium on `page`: (console lines, the screenshot's RGBA rows).
+fn chromium(page: &Path, shot: &Path) -> (Vec<String>, png::OutputInfo, Vec<u8>) {
+    let out = Command::new("chromium")
+        .args([
+            "--headless",
+            "--disable-gpu",
+            "--no-sandbox",
+            "--hide-scrollbars",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--window-size=1280,900",
+        ])
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot run chromium ({e}): install it with `bash .ci/ensure-chromium` (Debian's chromium package)")
+        });
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Chromium logs every console message (console.error, uncaught exceptions, failed
+    // loads reported by the page) as `…:CONSOLE:…` lines.
+    let console = String::from_utf8_lossy(&out.stderr)
+        .lines()
+        .filter(|l| l.contains(":CONSOLE"))
+        .map(str::to_string)
+        .collect();
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(shot).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    (console, info, buf)
+}
+
+/// Share of pixels (RGB or RGBA rows) in the rows `rows` for which `pred(r, g, b)` holds.
+fn share(
+    info: &png::OutputInfo,
+    buf: &[u8],
+    rows: std::ops::Range<u32>,
+    pred: impl Fn(u8, u8, u8) -> bool,
+) -> f64 {
+    let channels = info.color_type.samples();
+    assert!(
+        channels >= 3 && info.bit_depth == png::BitDepth::Eight,
+        "{:?}",
+        info.color_type
+    );
+    let (mut hit, mut all) = (0usize, 0usize);
+    for y in rows {
+        let row = &buf[y as usize * info.line_size..(y as usize + 1) * info.line_size];
+        for px in row.chunks(channels) {
+            all += 1;
+            hit += usize::from(pred(px[0], px[1], px[2]));
+        }
+    }
+    hit as f64 / all as f64
+}
+
+/// The verdict's colours (CSS of the report): red text on pink for FAILED, green on pale
+/// green for CERTIFIED; "near" allows for antialiasing.
+fn reddish(r: u8, g: u8, b: u8) -> bool {
+    r > 150 && g < 80 && b < 80
+}
+fn greenish(r: u8, g: u8, b: u8) -> bool {
+    g > 70 && r < 60 && b < 60
+}
+
+#[test]
+fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() {
+    let [(d, _), (p, _)] = made();
+    // The detector works: a page with a console error and an uncaught exception is caught.
+    let bad_dir = scratch("chromium-bad");
+    std::fs::create_dir_all(&bad_dir).unwrap();
+    let bad = bad_dir.join("bad.html");
+    std::fs::write(
+        &bad,
+        "<!DOCTYPE html><html><body><p>x</p><script>console.error('boom'); no_such_fn();</script></body></html>",
+    )
+    .unwrap();
+    let (console, info, buf) = chromium(&bad, &bad_dir.join("bad.png"));
+    assert!(
+        console.len() >= 2,
+        "console messages of the bad page: {console:?}"
+    );
+    // An almost empty page is almost all white: the blank-page check below would catch it.
+    let white = |r: u8, g: u8, b: u8| r > 245 && g > 245 && b > 245;
+    assert!(share(&info, &buf, 0..info.height, white) > 0.99);
+
+    for (dir, certified) in [(d, true), (p, false)] {
+        let (console, info, buf) = chromium(&dir.join("certificate.html"), &dir.join("shot.png"));
+        assert!(console.is_empty(), "console messages: {console:?}");
+        assert_eq!((info.width, info.height), (1280, 900));
+        // Not blank: text, tables and rules cover a few percent of the first screen.
+        let ink = 1.0 - share(&info, &buf, 0..info.height, white);
+        assert!(ink > 0.03, "only {ink:.4} of the page is not white");
+        // The verdict box sits near the top (below the title and one paragraph): red for a
+        // failed report, green for a certified one, and never the other colour there.
+        let top = 0..320;
+        let (red, green) = (
+            share(&info, &buf, top.clone(), reddish),
+            share(&info, &buf, top, greenish),
+        );
+        eprintln!("certified {certified}: ink {ink:.3}, verdict red {red:.4}, green {green:.4}");
+        if certified {
+            assert!(green > 0.002 && red == 0.0, "green {green}, red {red}");
+        } else {
+            assert!(red > 0.002 && green == 0.0, "green {green}, red {red}");
+        }
+    }
+}
