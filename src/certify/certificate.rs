@@ -605,7 +605,8 @@ fn properties(
 }
 
 /// τ, λ of the walk for the chosen law: the walk's own for the derived h; for another law
-/// Eqs. (9), (6) with that h, λ_b of Eq. (19) from the law's λ_b0 (spec/03-inverse-dynamics.md §3.4).
+/// τ and λ_c of that h, and the force program of the managed leg from that law's λ_b0
+/// (spec/03-inverse-dynamics.md §3.6).
 struct LawDynamics {
     h: Coords<f64>,
     tau: crate::model::Torques<f64>,
@@ -827,7 +828,7 @@ fn program_differences(input: &WalkInput) -> Result<(f64, String), WalkError> {
         let mut rows = Vec::new();
         for (p, (phase, prog)) in timeline.phases.iter().zip(&programs).enumerate() {
             for q in [(1, 4), (1, 2), (3, 4)] {
-                let t = Rational::from(&phase.duration * Rational::from(q));
+                let t = &phase.duration * Rational::from(q);
                 let motion_at = |t: &Rational| {
                     nominal_motion(&model, &program_targets(prog, &Mp::from_rational(t))).map_err(
                         |e| WalkError {
