@@ -187,7 +187,10 @@ impl Certificate {
         let mut header = true;
         for line in self.errata_h.lines() {
             if let Some(c) = line.strip_prefix("# ") {
-                writeln!(w, "- {}", cell(c)).unwrap();
+                // The golden's regenerate/update commands are for the compiled-in defaults.
+                if !c.starts_with("regenerate:") && !c.starts_with("update:") {
+                    writeln!(w, "- {}", cell(c)).unwrap();
+                }
                 continue;
             }
             if header {
