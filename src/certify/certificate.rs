@@ -207,7 +207,10 @@ pub fn certificate_with_progress(
     let input = walk_input(opts)?;
     let stage = Stages::new(show_progress);
     stage.set("drift against the MPFR reference (64…512 bits)");
-    let drift = drift_report(&input, CERTIFICATE_BITS, show_progress)?;
+    // The drift report draws its own bars (one per precision); the spinner waits meanwhile.
+    let drift = stage
+        .0
+        .suspend(|| drift_report(&input, CERTIFICATE_BITS, show_progress))?;
     stage.set("figures");
     let figures = all_figures(&input, CERTIFICATE_BITS).map_err(|e| match e {
         PlotError::Walk(e) => Failure::Computation(e),

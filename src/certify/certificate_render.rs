@@ -5,7 +5,7 @@
 //! lists, pipe tables, inline code, bold, and figure lines. The HTML is also well-formed XML
 //! (every element closed), so tests can parse it.
 
-use super::certificate::{Certificate, Property};
+use super::certificate::{Certificate, ForceLaw, Property};
 use crate::program::PhaseKind;
 use std::fmt::Write as _;
 
@@ -99,6 +99,15 @@ impl Certificate {
             self.forces.name()
         )
         .unwrap();
+        if self.forces != ForceLaw::Derived {
+            writeln!(
+                w,
+                "Properties that involve h use this h (τ and λ recomputed from it by Eqs. (9), (6) \
+                 and the force program (19)); the drift, feasibility and figures are of the \
+                 library's walk, which uses the derived h.\n"
+            )
+            .unwrap();
+        }
         writeln!(w, "## Verdict\n").unwrap();
         writeln!(w, "**{}**\n", self.verdict()).unwrap();
 
