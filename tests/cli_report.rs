@@ -198,7 +198,24 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
         "<!DOCTYPE html><html><body><p>x</p><script>console.error('boom'); no_such_fn();</script></body></html>",
     )
     .unwrap();
-    let (console, info, buf) = chromium(&bad, &bad_dir.join("bad.png"));
+    // The three pages render in parallel (Chromium is mostly waiting on its own start-up).
+    let pages = [
+        (bad.clone(), bad_dir.join("bad.png")),
+        (d.join("certificate.html"), d.join("shot.png")),
+        (p.join("certificate.html"), p.join("shot.png")),
+    ];
+    let mut shots = std::thread::scope(|s| {
+        let handles: Vec<_> = pages
+            .iter()
+            .map(|(page, shot)| s.spawn(move || chromium(page, shot)))
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| h.join().unwrap())
+            .collect::<Vec<_>>()
+    })
+    .into_iter();
+    let (console, info, buf) = shots.next().unwrap();
     assert!(
         console.len() >= 2,
         "console messages of the bad page: {console:?}"
@@ -207,8 +224,8 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
     let white = |r: u8, g: u8, b: u8| r > 245 && g > 245 && b > 245;
     assert!(share(&info, &buf, 0..info.height, white) > 0.99);
 
-    for (dir, certified) in [(d, true), (p, false)] {
-        let (console, info, buf) = chromium(&dir.join("certificate.html"), &dir.join("shot.png"));
+    for certified in [true, false] {
+        let (console, info, buf) = shots.next().unwrap();
         assert!(console.is_empty(), "console messages: {console:?}");
         assert_eq!((info.width, info.height), (1280, 900));
         // Not blank: text, tables and rules cover a few percent of the first screen.
