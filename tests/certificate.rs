@@ -228,3 +228,19 @@ fn the_certificate_is_deterministic() {
     assert_eq!(again.markdown(), derived().markdown());
     assert_eq!(again.html(), derived().html());
 }
+
+#[test]
+fn the_fingerprint_names_the_model_certified() {
+    // Same parameters, another h: another model, another fingerprint; the parameter lines
+    // differ only in `forces`.
+    let (d, p) = (derived(), printed());
+    assert_ne!(d.fingerprint, p.fingerprint);
+    let differ: Vec<&str> = d
+        .parameters
+        .iter()
+        .zip(&p.parameters)
+        .filter(|(a, b)| a != b)
+        .map(|(a, _)| a.0)
+        .collect();
+    assert_eq!(differ, ["forces"]);
+}

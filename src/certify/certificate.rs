@@ -150,7 +150,7 @@ pub struct Program {
 /// The certificate.
 pub struct Certificate {
     pub forces: ForceLaw,
-    /// `key: value` parameter lines (model, gait, pose, foot, sampling, precision).
+    /// `key: value` parameter lines (model, gait, pose, foot, sampling, forces, precision).
     pub parameters: Vec<(&'static str, String)>,
     /// First 16 hex digits of SHA-256 over the parameter lines (as the goldens').
     pub fingerprint: String,
@@ -233,7 +233,7 @@ pub fn certificate_with_progress(
     stage.set("errata");
     let errata_h = render(Golden::Errata, &input.model, &input.gait)?;
     stage.finish();
-    let parameters = parameter_lines(&input);
+    let parameters = parameter_lines(&input, forces);
     Ok(Certificate {
         forces,
         fingerprint: fingerprint(&parameters),
@@ -274,7 +274,7 @@ impl Stages {
 }
 
 /// The parameters the certificate is of, as exact decimals.
-fn parameter_lines(input: &WalkInput) -> Vec<(&'static str, String)> {
+fn parameter_lines(input: &WalkInput, forces: ForceLaw) -> Vec<(&'static str, String)> {
     let join = |e: Vec<(&'static str, Decimal)>| {
         e.iter()
             .map(|(k, v)| format!("{k}={v}"))
@@ -300,6 +300,8 @@ fn parameter_lines(input: &WalkInput) -> Vec<(&'static str, String)> {
             ),
         ),
         ("sampling", format!("dt={}", input.dt)),
+        // The h of Eq. (1) is part of the model certified.
+        ("forces", forces.name().to_string()),
         (
             "precision",
             format!("f64 against MPFR {CERTIFICATE_BITS} bits (ladder to 512)"),
