@@ -9,8 +9,8 @@ mod config_cmd;
 mod drift_cmd;
 mod output;
 mod plot_cmd;
-mod simulate_cmd;
 mod report_cmd;
+mod simulate_cmd;
 mod walk_cmd;
 
 use crate::config::{InputOptions, Precision};
