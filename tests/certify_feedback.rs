@@ -8,7 +8,8 @@
 //!   accelerations and not λ_b),
 //! * K_c = K_p = 0 and Δλ_b = 0 ⇒ Δτ = 0 exactly.
 //!
-//! One generic body, run in f64 and at 256 bits. Tolerances: c·κ·ε with κ the 1-norm
+//! One generic body, run in f64 and at 256 bits, at 7 chosen and 40 seeded random instants
+//! covering every phase. Tolerances: c·κ·ε with κ the 1-norm
 //! condition numbers of the saddle-point matrix and of C measured in the same run.
 
 use impactless::feedback::{correction, program_errors, program_rows, tables, GainSpec, Tables};
@@ -78,11 +79,23 @@ struct Worst {
     bound_ratio: f64,
 }
 
+/// The fixed instants and 40 seeded random ones, spread over all 11 phases of the default walk.
+fn instants() -> Vec<(usize, i32, i32)> {
+    let mut rng = impactless::simulation::NoiseSource::new(10);
+    let mut out = INSTANTS.to_vec();
+    for i in 0..40 {
+        // |N(0,1)| folded into (0, 1): a fraction of the phase, in thousandths.
+        let u = (rng.gaussian().abs() * 300.0) as i32 % 999 + 1;
+        out.push((i % 11, u, 1000));
+    }
+    out
+}
+
 fn certify<S: Real>() -> Worst {
     let plan = WalkPlan::<S>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
     let eps = S::epsilon().to_f64();
     let mut w = Worst::default();
-    for (p, num, den) in INSTANTS {
+    for (p, num, den) in instants() {
         let prog = &plan.programs[p];
         let t = prog.duration.clone() * S::from_int(num) / S::from_int(den);
         let tab = tables(&plan, p, &t).unwrap();
@@ -113,7 +126,6 @@ fn certify<S: Real>() -> Worst {
             saddle_condition(&plan, p, &tab),
             condition1(&m.c).unwrap().to_f64(),
         );
-        eprintln!("phase {p}: κ₁(saddle) = {k_sp:.3e}, κ₁(C) = {k_c:.3e}");
         let kappa = k_sp + k_c;
         // First-order forward-error bound of the backward-stable solves behind Y, S_b (saddle
         // point) and C⁻¹: (κ(saddle) + κ(C))·ε. Measured residuals are ~ε, 1e-3 of it.
