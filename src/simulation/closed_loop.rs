@@ -483,17 +483,7 @@ pub fn simulate<S: Real>(
             y_nominal: tab.motion.y.clone(),
         })
     };
-    rec.sample(
-        0.0,
-        0,
-        tab.kind,
-        tab.standing,
-        &x.y,
-        &x.yd,
-        &tab.motion.y,
-        &tab.motion.yd,
-        &ev,
-    );
+    rec.sample(0.0, 0, tab.kind, tab.standing, &x.y, &tab.motion.y, &ev);
     emit(sink, &t, 0, &x, &tab, &ev);
 
     'phases: for (p, phase) in timeline.phases.iter().enumerate() {
@@ -563,17 +553,7 @@ pub fn simulate<S: Real>(
                     }
                 };
                 let tf = secs(&t);
-                rec.sample(
-                    tf,
-                    p,
-                    tab.kind,
-                    tab.standing,
-                    &x.y,
-                    &x.yd,
-                    &tab.motion.y,
-                    &tab.motion.yd,
-                    &ev,
-                );
+                rec.sample(tf, p, tab.kind, tab.standing, &x.y, &tab.motion.y, &ev);
                 if let Some(why) = fallen(&x, &ev) {
                     emit(sink, &t, p, &x, &tab, &ev);
                     rec.fall(tf, why.to_string());
@@ -633,17 +613,7 @@ pub fn simulate<S: Real>(
                 break;
             }
         };
-        rec.sample(
-            tf,
-            p + 1,
-            tab.kind,
-            tab.standing,
-            &x.y,
-            &x.yd,
-            &tab.motion.y,
-            &tab.motion.yd,
-            &ev,
-        );
+        rec.sample(tf, p + 1, tab.kind, tab.standing, &x.y, &tab.motion.y, &ev);
         emit(sink, &t, p + 1, &x, &tab, &ev);
     }
     Ok(rec.outcome())

@@ -208,9 +208,7 @@ impl Recorder {
         kind: PhaseKind,
         standing: Leg,
         y: &Coords<S>,
-        _yd: &Coords<S>,
         y_n: &Coords<S>,
-        _yd_n: &Coords<S>,
         ev: &Eval<S>,
     ) {
         let st = &mut self.out.steps[self.step_of[phase]];
