@@ -25,6 +25,8 @@
 //! | bad input against a failed computation | [`failure`] |
 //! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
+//! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
+//! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 //! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
 pub mod certify;
@@ -33,6 +35,7 @@ pub mod conditioning;
 pub mod config;
 pub mod failure;
 pub mod feasibility;
+pub mod feedback;
 pub mod figures;
 pub mod inverse_dynamics;
 pub mod linalg;
@@ -42,6 +45,7 @@ pub mod reference;
 pub mod report;
 pub mod sample;
 pub mod scalar;
+pub mod simulation;
 pub mod validation;
 pub mod walk;
 

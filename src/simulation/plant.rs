@@ -1,0 +1,338 @@
+//! The plant: the biped of Eq. (1) under the material constraints of its current support
+//! (spec/06-feedback-and-simulation.md §6.7), with its own parameters, driven by τ and an
+//! optional external force. Forward dynamics from the saddle-point system of spec/03 §3.9,
+//! with Baumgarte stabilisation of the material constraints; the plastic impact of a
+//! landing foot (§6.10). Generic over [`Real`].
+
+use crate::linalg::{Lu, Singular};
+use crate::model::{
+    forces, input_matrix, mass_matrix, Coords, Leg, Model, Reaction, Torques, K, N, TH_T, X_H, Y_H,
+};
+use crate::model::{forces_from, mass_matrix_from, Trig};
+use crate::program::{constraint_jacobian_from, leg_rows, velocity_products_from, ROWS_A};
+use crate::scalar::Real;
+use nalgebra::{SMatrix, SVector};
+
+/// Which feet are fixed to the ground, and where (the ground is y = 0; a fixed foot is flat,
+/// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Support<S: Real> {
+    pub feet: [Option<S>; 2],
+}
+
+impl<S: Real> Support<S> {
+    /// Only `leg` on the ground at `x`.
+    pub fn single(leg: Leg, x: S) -> Self {
+        let mut feet = [None, None];
+        feet[leg.index()] = Some(x);
+        Support { feet }
+    }
+    /// Whether `leg` is fixed.
+    pub fn holds(&self, leg: Leg) -> bool {
+        self.feet[leg.index()].is_some()
+    }
+}
+
+/// The material constraint of a fixed foot (spec/06 §6.7): φ_i = [A_x − x_fp, A_y, θ_i3 − π/2]
+/// with its Jacobian C_i (the leg rows of Eq. (16)/(18)) and velocity products c_i0.
+#[derive(Clone, Debug)]
+pub struct FootConstraint<S: Real> {
+    pub leg: Leg,
+    pub phi: SVector<S, 3>,
+    pub c: SMatrix<S, 3, N>,
+    pub c0: SVector<S, 3>,
+}
+
+/// The constraints of every fixed foot at (y, ẏ), per leg (`None` for a free foot; an array,
+/// so the per-sample f64 path allocates nothing).
+pub fn foot_constraints<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> [Option<FootConstraint<S>>; 2] {
+    foot_constraints_from(model, support, &Trig::new(y), y, yd)
+}
+
+/// [`foot_constraints`] with the configuration's trigonometry given.
+fn foot_constraints_from<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    trig: &Trig<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> [Option<FootConstraint<S>>; 2] {
+    let c = constraint_jacobian_from(model, trig);
+    let v = velocity_products_from(model, trig, yd);
+    let half_pi = S::pi() / S::from_int(2);
+    Leg::BOTH.map(|leg| {
+        let x = support.feet[leg.index()].as_ref()?;
+        // The ankle (as `model::ankle`, same operations) from the shared trigonometry.
+        let (s1, c1) = trig.angle(leg, 0).clone();
+        let (s2, c2) = trig.angle(leg, 1).clone();
+        let a = nalgebra::Vector2::new(
+            y[X_H].clone() + model.l1.clone() * s1 + model.l2.clone() * s2,
+            y[Y_H].clone() - model.l1.clone() * c1 - model.l2.clone() * c2,
+        );
+        let r = ROWS_A + 3 * leg.index();
+        Some(FootConstraint {
+            leg,
+            phi: SVector::<S, 3>::new(
+                a.x.clone() - x.clone(),
+                a.y.clone(),
+                y[leg.angles()[2]].clone() - half_pi.clone(),
+            ),
+            c: leg_rows(&c, leg),
+            c0: v.fixed_rows::<3>(r).into_owned(),
+        })
+    })
+}
+
+/// The plant's response at one state, affine in τ (spec/06 §6.7):
+/// ÿ = ÿ₀ + Y τ, λ_i = λ_i0 + S_i τ for every fixed foot i (zero for a free foot).
+#[derive(Clone, Debug)]
+pub struct Response<S: Real> {
+    pub ydd0: Coords<S>,
+    /// Y = ∂ÿ/∂τ (9×6).
+    pub ydd_tau: SMatrix<S, N, K>,
+    pub lambda0: [Reaction<S>; 2],
+    /// S_i = ∂λ_i/∂τ (3×6); S_b is that of the managed leg.
+    pub lambda_tau: [SMatrix<S, 3, K>; 2],
+    /// The material-constraint residuals φ_i, C_i ẏ (for the drift report), per leg.
+    pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
+}
+
+impl<S: Real> Response<S> {
+    /// ÿ and both reactions for the torques τ.
+    pub fn at(&self, tau: &Torques<S>) -> (Coords<S>, [Reaction<S>; 2]) {
+        let ydd = self.ydd0.clone() + self.ydd_tau.clone() * tau.clone();
+        let lam = |i: usize| self.lambda0[i].clone() + self.lambda_tau[i].clone() * tau.clone();
+        (ydd, [lam(0), lam(1)])
+    }
+}
+
+/// Solves the saddle-point system of spec/03 §3.9 for D = 9 + 3·(fixed feet) unknowns and
+/// R right-hand sides (spec/06 §6.7): column 0 is the state's own
+/// [M −C_iᵀ…; C_i 0 …] [ÿ; λ_i…] = [f; −c_i0 − 2α C_i ẏ − α² φ_i …], the others are
+/// directions [g_j; 0] (sensitivities).
+fn saddle<S: Real, const D: usize, const R: usize>(
+    mass: &SMatrix<S, N, N>,
+    top: &SMatrix<S, N, R>,
+    rows: &[Option<FootConstraint<S>>; 2],
+    yd: &Coords<S>,
+    alpha: &S,
+) -> Result<SMatrix<S, D, R>, Singular> {
+    let mut a = SMatrix::<S, D, D>::zeros();
+    let mut b = SMatrix::<S, D, R>::zeros();
+    a.fixed_view_mut::<N, N>(0, 0).copy_from(mass);
+    b.fixed_view_mut::<N, R>(0, 0).copy_from(top);
+    let two_alpha = S::from_int(2) * alpha.clone();
+    let alpha2 = alpha.sq();
+    for (j, fc) in rows.iter().flatten().enumerate() {
+        let r = N + 3 * j;
+        a.fixed_view_mut::<N, 3>(0, r)
+            .copy_from(&(-fc.c.transpose()));
+        a.fixed_view_mut::<3, N>(r, 0).copy_from(&fc.c);
+        let v = fc.c.clone() * yd.clone();
+        let rhs = -(fc.c0.clone() + v * two_alpha.clone() + fc.phi.clone() * alpha2.clone());
+        b.fixed_view_mut::<3, 1>(r, 0).copy_from(&rhs);
+    }
+    Ok(Lu::new(a)?.solve(&b))
+}
+
+/// Forward dynamics of the plant at (y, ẏ) with support `support`, external generalized
+/// force `f_ext` and Baumgarte rate α (1/s) on the material constraints (spec/06 §6.7).
+pub fn forward_dynamics<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    f_ext: &Coords<S>,
+    alpha: &S,
+) -> Result<Response<S>, Singular> {
+    let mass = mass_matrix(model, y);
+    let mut top = SMatrix::<S, N, 7>::zeros();
+    top.set_column(0, &(forces(model, y, yd) + f_ext.clone()));
+    top.fixed_view_mut::<N, K>(0, 1)
+        .copy_from(&input_matrix::<S>().transpose());
+    let rows = foot_constraints(model, support, y, yd);
+    let mut out = Response {
+        ydd0: Coords::<S>::zeros(),
+        ydd_tau: SMatrix::<S, N, K>::zeros(),
+        lambda0: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
+        lambda_tau: [SMatrix::<S, 3, K>::zeros(), SMatrix::<S, 3, K>::zeros()],
+        drift: [
+            (SVector::<S, 3>::zeros(), SVector::<S, 3>::zeros()),
+            (SVector::<S, 3>::zeros(), SVector::<S, 3>::zeros()),
+        ],
+    };
+    macro_rules! unpack {
+        ($x:expr) => {{
+            let x = $x;
+            out.ydd0 = x.fixed_view::<N, 1>(0, 0).into_owned();
+            out.ydd_tau = x.fixed_view::<N, K>(0, 1).into_owned();
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                let i = fc.leg.index();
+                out.lambda0[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
+                out.lambda_tau[i] = x.fixed_view::<3, K>(N + 3 * j, 1).into_owned();
+            }
+        }};
+    }
+    match rows.iter().flatten().count() {
+        0 => unpack!(saddle::<S, 9, 7>(&mass, &top, &rows, yd, alpha)?),
+        1 => unpack!(saddle::<S, 12, 7>(&mass, &top, &rows, yd, alpha)?),
+        _ => unpack!(saddle::<S, 15, 7>(&mass, &top, &rows, yd, alpha)?),
+    }
+    for fc in rows.iter().flatten() {
+        out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());
+    }
+    Ok(out)
+}
+
+/// The plant's response to given torques τ and, optionally, to three torque directions
+/// (spec/06 §6.5): ÿ, λ for τ, and ∂ÿ/∂v, ∂λ_i/∂v for τ + G v (G = `dirs`, 6×3: the force
+/// loop's G_f; zero when `dirs` is `None`). A cheaper [`forward_dynamics`] (4 or 1
+/// right-hand sides instead of 7) for the closed loop.
+#[derive(Clone, Debug)]
+pub struct Reply<S: Real> {
+    pub ydd: Coords<S>,
+    pub lambda: [Reaction<S>; 2],
+    pub ydd_dirs: SMatrix<S, N, 3>,
+    pub lambda_dirs: [SMatrix<S, 3, 3>; 2],
+    pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
+}
+
+/// See [`Reply`].
+#[allow(clippy::too_many_arguments)]
+pub fn respond<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+    f_ext: &Coords<S>,
+    alpha: &S,
+    tau: &Torques<S>,
+    dirs: Option<&SMatrix<S, K, 3>>,
+) -> Result<Reply<S>, Singular> {
+    let trig = Trig::new(y);
+    let mass = mass_matrix_from(model, &trig);
+    let b_t = input_matrix::<S>().transpose();
+    let force = forces_from(model, &trig, yd) + f_ext.clone() + b_t.clone() * tau.clone();
+    let rows = foot_constraints_from(model, support, &trig, y, yd);
+    let z3 = SVector::<S, 3>::zeros();
+    let mut out = Reply {
+        ydd: Coords::<S>::zeros(),
+        lambda: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
+        ydd_dirs: SMatrix::<S, N, 3>::zeros(),
+        lambda_dirs: [SMatrix::<S, 3, 3>::zeros(), SMatrix::<S, 3, 3>::zeros()],
+        drift: [(z3.clone(), z3.clone()), (z3.clone(), z3)],
+    };
+    macro_rules! unpack {
+        ($x:expr, $dirs:expr) => {{
+            let x = $x;
+            out.ydd = x.fixed_view::<N, 1>(0, 0).into_owned();
+            if $dirs {
+                out.ydd_dirs = x.fixed_view::<N, 3>(0, 1).into_owned();
+            }
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                let i = fc.leg.index();
+                out.lambda[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
+                if $dirs {
+                    out.lambda_dirs[i] = x.fixed_view::<3, 3>(N + 3 * j, 1).into_owned();
+                }
+            }
+        }};
+    }
+    let feet = rows.iter().flatten().count();
+    match dirs {
+        Some(g) => {
+            let mut top = SMatrix::<S, N, 4>::zeros();
+            top.set_column(0, &force);
+            top.fixed_view_mut::<N, 3>(0, 1)
+                .copy_from(&(b_t * g.clone()));
+            match feet {
+                0 => unpack!(saddle::<S, 9, 4>(&mass, &top, &rows, yd, alpha)?, true),
+                1 => unpack!(saddle::<S, 12, 4>(&mass, &top, &rows, yd, alpha)?, true),
+                _ => unpack!(saddle::<S, 15, 4>(&mass, &top, &rows, yd, alpha)?, true),
+            }
+        }
+        None => match feet {
+            0 => unpack!(saddle::<S, 9, 1>(&mass, &force, &rows, yd, alpha)?, false),
+            1 => unpack!(saddle::<S, 12, 1>(&mass, &force, &rows, yd, alpha)?, false),
+            _ => unpack!(saddle::<S, 15, 1>(&mass, &force, &rows, yd, alpha)?, false),
+        },
+    }
+    for fc in rows.iter().flatten() {
+        out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());
+    }
+    Ok(out)
+}
+
+/// The generalized force of a force (F_x, F_y) at the trunk centre of mass
+/// H + c_T (sin θ_T, cos θ_T) (spec/06 §6.7): J_vᵀ F.
+pub fn trunk_force<S: Real>(model: &Model<S>, y: &Coords<S>, fx: &S, fy: &S) -> Coords<S> {
+    let (s, c) = y[TH_T].sin_cos();
+    let mut f = Coords::<S>::zeros();
+    f[X_H] = fx.clone();
+    f[Y_H] = fy.clone();
+    f[TH_T] = model.c_t.clone() * (c * fx.clone() - s * fy.clone());
+    f
+}
+
+/// Potential energy V = g [m y_H − Σ_i (μ1 cos θ_i1 + μ2 cos θ_i2 + μ3 cos θ_i3) + μ_T cos θ_T]
+/// (spec/01-model.md §1.3; its gradient is `model::potential_gradient`).
+pub fn potential_energy<S: Real>(model: &Model<S>, y: &Coords<S>) -> S {
+    let mut v = model.mass.clone() * y[Y_H].clone() + model.mu_t.clone() * y[TH_T].cos();
+    let mu = [&model.mu1, &model.mu2, &model.mu3];
+    for leg in Leg::BOTH {
+        for (j, &col) in leg.angles().iter().enumerate() {
+            v -= mu[j].clone() * y[col].cos();
+        }
+    }
+    v * model.g.clone()
+}
+
+/// Mechanical energy ½ ẏᵀ M ẏ + V.
+pub fn mechanical_energy<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coords<S>) -> S {
+    let t = (mass_matrix(model, y) * yd.clone()).dot(yd) / S::from_int(2);
+    t + potential_energy(model, y)
+}
+
+/// A plastic impact (spec/06 §6.10): the impulses Λ_i on every foot of `support` that make
+/// C_i ẏ⁺ = 0 for all of them, from M (ẏ⁺ − ẏ⁻) = Σ C_iᵀ Λ_i. Returns ẏ⁺ and Λ per leg
+/// (zero for a free foot), N·s, N·s, N·m·s.
+pub fn plastic_impact<S: Real>(
+    model: &Model<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> Result<(Coords<S>, [Reaction<S>; 2]), Singular> {
+    let mass = mass_matrix(model, y);
+    let rows = foot_constraints(model, support, y, yd);
+    let momentum = mass.clone() * yd.clone();
+    macro_rules! solve {
+        ($d:literal) => {{
+            let mut a = SMatrix::<S, $d, $d>::zeros();
+            let mut b = SVector::<S, $d>::zeros();
+            a.fixed_view_mut::<N, N>(0, 0).copy_from(&mass);
+            b.fixed_rows_mut::<N>(0).copy_from(&momentum);
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                let r = N + 3 * j;
+                a.fixed_view_mut::<N, 3>(0, r)
+                    .copy_from(&(-fc.c.transpose()));
+                a.fixed_view_mut::<3, N>(r, 0).copy_from(&fc.c);
+            }
+            let x = Lu::new(a)?.solve(&b);
+            let mut imp = [Reaction::<S>::zeros(), Reaction::<S>::zeros()];
+            for (j, fc) in rows.iter().flatten().enumerate() {
+                imp[fc.leg.index()] = x.fixed_rows::<3>(N + 3 * j).into_owned();
+            }
+            (x.fixed_rows::<N>(0).into_owned(), imp)
+        }};
+    }
+    Ok(match rows.iter().flatten().count() {
+        0 => (yd.clone(), [Reaction::<S>::zeros(), Reaction::<S>::zeros()]),
+        1 => solve!(12),
+        _ => solve!(15),
+    })
+}
