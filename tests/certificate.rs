@@ -160,7 +160,11 @@ fn both_renderings_hold_every_section_and_figure_and_the_html_loads_nothing() {
             .descendants()
             .filter(|n| n.has_tag_name("svg"))
             .collect();
-        assert_eq!(svgs.len(), 6, "six inline figures");
+        assert_eq!(
+            svgs.len(),
+            7,
+            "seven inline figures (Figs. 2, 4, 5, swing, CoP, drift, closed loop)"
+        );
         for svg in &svgs {
             // Each figure is a real plot: many drawn elements.
             assert!(svg.descendants().filter(|n| n.is_element()).count() > 50);

@@ -261,10 +261,11 @@ fn cop_and_swing_and_drift_figures_hold_their_series() {
             "walk.svg",
             "swing.svg",
             "cop.svg",
-            "drift.svg"
+            "drift.svg",
+            "closed_loop.svg"
         ]
     );
-    let drift = parse(all.last().unwrap());
+    let drift = parse(&all[5]);
     // Five groups (y, ẏ, ÿ, τ, λ), each one line over every row of the 0.05 s walk.
     let rows = impactless::walk::sample_times(
         &impactless::program::Timeline::new(&input.gait),
@@ -280,4 +281,78 @@ fn svg_lines_with_points(svg: &Svg, n: usize) -> Vec<&Line> {
         .iter()
         .filter(|l| l.width == "2" && l.points.len() == n)
         .collect()
+}
+
+/// The closed-loop figure (spec/06-feedback-and-simulation.md) against the runs it shows, computed
+/// here through the library's simulation: |φ*| with feedback over the whole walk, without it until
+/// the fall, and a marker per touchdown of each run.
+#[test]
+fn closed_loop_figure_shows_both_runs_and_every_touchdown() {
+    use impactless::simulation::Setup;
+    let (plan, _) = walk();
+    let setup = Setup {
+        perturbation: figures::CLOSED_LOOP_SCENARIO.perturbation(),
+        ..Setup::default()
+    };
+    let with = figures::loop_trace(&setup).unwrap();
+    let without = figures::loop_trace(&Setup {
+        feedback: false,
+        ..setup
+    })
+    .unwrap();
+    assert!(
+        with.outcome.fell.is_none(),
+        "with feedback the offset biped walks"
+    );
+    assert!(
+        without.outcome.fell.is_some(),
+        "without it, it falls (README table)"
+    );
+    let svg = parse(
+        &figures::closed_loop(&plan, figures::CLOSED_LOOP_SCENARIO.name(), &with, &without)
+            .unwrap(),
+    );
+    let phi = |c: &str| {
+        data_lines(&svg, c)
+            .into_iter()
+            .max_by_key(|l| l.points.len())
+            .unwrap()
+            .points
+            .clone()
+    };
+    let (on, off) = (phi("#1F77B4"), phi("#D62728"));
+    assert_eq!(on.len(), with.phi.len(), "a point per row with feedback");
+    assert_eq!(
+        off.len(),
+        without.phi.len(),
+        "a point per row until the fall"
+    );
+    // The run that falls stops earlier on the time axis.
+    assert!(off.last().unwrap().0 < on.last().unwrap().0);
+    // Both start at the same |φ*| (same perturbed start); with feedback it ends far lower
+    // (higher pixel y): the decay the figure is for.
+    assert_eq!(on[0].1, off[0].1);
+    assert!(on.last().unwrap().1 > off.last().unwrap().1 + 100.0);
+    let touchdowns = |o: &impactless::simulation::Outcome| {
+        o.steps.iter().filter(|s| s.touchdown.is_some()).count()
+    };
+    let circles = roxmltree::Document::parse(&svg_text(&plan, &with, &without))
+        .unwrap()
+        .descendants()
+        .filter(|n| n.has_tag_name("circle"))
+        .count();
+    assert_eq!(
+        circles,
+        touchdowns(&with.outcome) + touchdowns(&without.outcome)
+    );
+}
+
+fn svg_text(
+    plan: &WalkPlan<f64>,
+    with: &figures::LoopTrace,
+    without: &figures::LoopTrace,
+) -> String {
+    figures::closed_loop(plan, figures::CLOSED_LOOP_SCENARIO.name(), with, without)
+        .unwrap()
+        .svg
 }

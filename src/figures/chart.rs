@@ -11,6 +11,9 @@ pub const COLOR_R: RGBColor = RGBColor(214, 39, 40);
 /// Colour of the left leg in every figure.
 pub const COLOR_L: RGBColor = RGBColor(31, 119, 180);
 
+/// Series with at most this many points are events (one per touchdown): drawn with markers.
+const MARKED_POINTS: usize = 40;
+
 /// Width of the legend column, px.
 const LEGEND_W: u32 = 250;
 
@@ -41,6 +44,9 @@ pub struct Panel {
     pub y_desc: String,
     pub series: Vec<Series>,
     pub log: bool,
+    /// A fixed y range (values outside are clipped by the caller, which says so in the title);
+    /// `None`: the data's own range.
+    pub range: Option<(f64, f64)>,
 }
 
 /// (min, max) of finite values; (0, 1) for none.
@@ -141,7 +147,7 @@ fn draw_panel<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     let t0 = axis.phases.first().map_or(0.0, |p| p.start);
     let t1 = axis.phases.last().map_or(1.0, |p| p.end);
-    let (y0, y1) = range.unwrap_or_else(|| y_range(panel));
+    let (y0, y1) = panel.range.or(range).unwrap_or_else(|| y_range(panel));
     let mut builder = ChartBuilder::on(area);
     builder
         .caption(&panel.title, ("sans-serif", 18))
@@ -164,7 +170,13 @@ fn draw_panel<DB: DrawingBackend>(
         shade(&mut chart, axis, y0, y1)?;
         for s in &panel.series {
             for run in runs(&s.points) {
-                chart.draw_series(LineSeries::new(run, s.color.stroke_width(2)))?;
+                chart.draw_series(LineSeries::new(run.clone(), s.color.stroke_width(2)))?;
+                // A series of a few events (a point per touchdown) shows its points.
+                if s.points.len() <= MARKED_POINTS {
+                    chart.draw_series(
+                        run.into_iter().map(|p| Circle::new(p, 4, s.color.filled())),
+                    )?;
+                }
             }
         }
     } else {

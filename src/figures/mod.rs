@@ -79,6 +79,7 @@ pub fn torques(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure, 
         y_desc: "torque (N·m)".into(),
         series,
         log: false,
+        range: None,
     };
     Ok(Figure {
         file: "torques.svg",
@@ -119,6 +120,7 @@ pub fn reactions(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure
                 })
                 .collect(),
             log: false,
+            range: None,
         })
         .collect::<Vec<_>>();
     Ok(Figure {
@@ -347,6 +349,7 @@ pub fn swing(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure, Fi
             })
             .collect(),
         log: false,
+        range: None,
     };
     let panels = [
         panel(
@@ -418,6 +421,7 @@ pub fn centre_of_pressure(
         y_desc: "CoP ahead of the ankle d (m)".into(),
         series,
         log: false,
+        range: None,
     };
     Ok(Figure {
         file: "cop.svg",
@@ -495,6 +499,7 @@ pub fn drift(
         y_desc: "relative difference".into(),
         series,
         log: true,
+        range: None,
     };
     Ok(Figure {
         file: "drift.svg",
@@ -508,10 +513,113 @@ pub fn drift(
     })
 }
 
+/// One closed-loop run for the closed-loop figure: the |φ*| of every row and the outcome.
+pub struct LoopTrace {
+    /// (t, max |φ*|) per output row, s and m or rad.
+    pub phi: Vec<(f64, f64)>,
+    pub outcome: crate::simulation::summary::Outcome,
+}
+
+/// Runs `setup` in f64 and keeps what the closed-loop figure shows.
+pub fn loop_trace(setup: &crate::simulation::Setup) -> Result<LoopTrace, crate::failure::Failure> {
+    let mut phi = Vec::new();
+    let outcome =
+        crate::simulation::simulate::<f64>(setup, &mut |row| phi.push((row.t, row.phi_star)))
+            .map_err(|e| crate::failure::Failure::Drawing(e.to_string()))?;
+    Ok(LoopTrace { phi, outcome })
+}
+
+/// The closed loop (spec/06-feedback-and-simulation.md): |φ*| against time with and without
+/// the feedback of Eq. (11), log scale, and the vertical impulse of every touchdown. `scenario`
+/// names the perturbation both runs share.
+pub fn closed_loop(
+    plan: &WalkPlan<f64>,
+    scenario: &str,
+    with: &LoopTrace,
+    without: &LoopTrace,
+) -> Result<Figure, FigureError> {
+    let runs = [
+        ("feedback", COLOR_L, with),
+        ("no feedback", COLOR_R, without),
+    ];
+    // Zero φ* (exactly on the program) would be −∞ on the log scale: drawn at the floor.
+    let positive: Vec<f64> = runs
+        .iter()
+        .flat_map(|r| r.2.phi.iter().map(|p| p.1))
+        .filter(|v| *v > 0.0 && v.is_finite())
+        .collect();
+    let (lo, hi) = chart::min_max(&positive);
+    let floor = lo / 2.0;
+    let phi_panel = Panel {
+        title: format!(
+            "Closed loop, scenario `{scenario}`: program error |φ*| (Eq. 10), with and without \
+             the feedback of Eq. (11)"
+        ),
+        y_desc: "max |φ*| (m or rad)".into(),
+        series: runs
+            .iter()
+            .map(|(label, color, r)| Series {
+                label: format!("|φ*|, {label}{}", fell(&r.outcome)),
+                color: *color,
+                points: r.phi.iter().map(|(t, v)| (*t, v.max(floor))).collect(),
+            })
+            .collect(),
+        log: true,
+        range: Some((floor, hi * 2.0)),
+    };
+    let impulses: Vec<Vec<(f64, f64)>> = runs
+        .iter()
+        .map(|r| {
+            r.2.outcome
+                .steps
+                .iter()
+                .filter_map(|s| s.touchdown.as_ref())
+                .map(|td| (td.t, td.impulse[1].abs()))
+                .collect()
+        })
+        .collect();
+    let all: Vec<f64> = impulses
+        .iter()
+        .flatten()
+        .map(|p| p.1)
+        .filter(|v| *v > 0.0)
+        .collect();
+    let (ilo, ihi) = chart::min_max(&all);
+    let impulse_panel = Panel {
+        title: "Vertical impulse |Λ_y| of each touchdown (plastic impact; 0 = impactless)".into(),
+        y_desc: "touchdown impulse |Λ_y| (N·s)".into(),
+        series: runs
+            .iter()
+            .zip(impulses)
+            .map(|((label, color, _), points)| Series {
+                label: format!("|Λ_y|, {label}"),
+                color: *color,
+                points,
+            })
+            .collect(),
+        log: true,
+        range: Some((ilo / 2.0, ihi * 2.0)),
+    };
+    Ok(Figure {
+        file: "closed_loop.svg",
+        svg: chart::time_figure(&time_axis(plan), &[phi_panel, impulse_panel], 1100, 800)?,
+    })
+}
+
+fn fell(o: &crate::simulation::summary::Outcome) -> String {
+    o.fell
+        .as_ref()
+        .map_or(String::new(), |f| format!(", falls {:.2} s", f.t))
+}
+
 /// Sampling interval of the figures' walk, s: 1 ms resolves the first milliseconds after a
 /// touchdown (the centre of pressure) and makes smooth curves; the drift figure uses the
 /// caller's sampling (its reference runs in MPFR).
 pub const FIGURE_DT: (i64, i64) = (1, 1000);
+
+/// The scenario of the closed-loop figure: the offset start (hip 1 cm, trunk 2°), whose decay
+/// the feedback is for.
+pub const CLOSED_LOOP_SCENARIO: crate::simulation::Scenario = crate::simulation::Scenario::Offset;
 
 /// Interval between the stick figures of Fig. 2, s.
 pub const STICK_EVERY: f64 = 0.1;
@@ -541,6 +649,24 @@ pub fn all_figures(input: &WalkInput, reference_bits: u32) -> Result<Vec<Figure>
         evaluate_all(&plan, &times).map(|s| Table::from_samples(&s, &names, reference_bits))
     })?;
     figures.push(drift(&plan, &f64_table, &reference, reference_bits)?);
+    let setup = crate::simulation::Setup {
+        model: model.clone(),
+        gait: gait.clone(),
+        perturbation: CLOSED_LOOP_SCENARIO.perturbation(),
+        ..Default::default()
+    };
+    let with = loop_trace(&setup).map_err(|e| FigureError(e.to_string()))?;
+    let without = loop_trace(&crate::simulation::Setup {
+        feedback: false,
+        ..setup
+    })
+    .map_err(|e| FigureError(e.to_string()))?;
+    figures.push(closed_loop(
+        &plan,
+        CLOSED_LOOP_SCENARIO.name(),
+        &with,
+        &without,
+    )?);
     Ok(figures)
 }
 
