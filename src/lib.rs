@@ -25,12 +25,14 @@
 //! | bad input against a failed computation | [`failure`] |
 //! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
+//! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
 //! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
 pub mod certify;
 pub mod cli;
 pub mod conditioning;
 pub mod config;
+pub mod export;
 pub mod failure;
 pub mod feasibility;
 pub mod figures;

@@ -7,6 +7,7 @@
 mod compare_cmd;
 mod config_cmd;
 mod drift_cmd;
+mod export_cmd;
 mod output;
 mod plot_cmd;
 mod walk_cmd;
@@ -43,6 +44,39 @@ pub enum Command {
     /// Figures of the walk as SVG: torques (Fig. 4), reactions (Fig. 5), the walking pattern
     /// (Fig. 2), swing ankle, centre of pressure, f64 drift.
     Plot(PlotArgs),
+    /// The model as URDF or MJCF, for Pinocchio, MuJoCo, Drake (joint coordinates:
+    /// spec/07-interoperability.md).
+    Export(ExportArgs),
+    /// The crate's M(y) and h(ẏ, y) of Eq. (1) at the states of a CSV file (for peer checks).
+    Dynamics(DynamicsArgs),
+}
+
+/// `impactless export`.
+#[derive(Args, Debug)]
+pub struct ExportArgs {
+    /// `urdf` or `mjcf`.
+    #[arg(long, value_name = "urdf|mjcf")]
+    pub format: crate::export::Format,
+    /// Read the model from a TOML file (`impactless config --default` prints one).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+/// `impactless dynamics`.
+#[derive(Args, Debug)]
+pub struct DynamicsArgs {
+    /// CSV of states: header `x_H,...,th_T,d_x_H,...,d_th_T`, one y, ẏ per line.
+    #[arg(long, value_name = "FILE")]
+    pub states: PathBuf,
+    /// Read the model from a TOML file.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `impactless plot`.
@@ -142,6 +176,11 @@ pub struct WalkArgs {
     /// of the CSV.
     #[arg(long, conflicts_with = "summary")]
     pub feasibility: bool,
+    /// `absolute` (the paper's y) or `joint` (the exported model's joint coordinates and
+    /// ankle wrenches; README "Joint-coordinate CSV").
+    #[arg(long, value_name = "absolute|joint", default_value = "absolute",
+          conflicts_with_all = ["summary", "feasibility"])]
+    pub coordinates: crate::export::Coordinates,
 }
 
 fn golden_cmd(args: &GoldenArgs) -> Result<ExitCode, Failure> {
@@ -196,6 +235,8 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Golden(args) => golden_cmd(&args),
         Command::Plot(args) => plot_cmd::run(&args),
+        Command::Export(args) => export_cmd::run(&args),
+        Command::Dynamics(args) => export_cmd::run_dynamics(&args),
     };
     exit_status(result)
 }

@@ -12,6 +12,8 @@ pub fn run(args: &WalkArgs) -> Result<ExitCode, Failure> {
         WalkOutput::Feasibility
     } else if args.summary {
         WalkOutput::Summary
+    } else if args.coordinates == crate::export::Coordinates::Joint {
+        WalkOutput::JointCsv
     } else {
         WalkOutput::Csv
     };

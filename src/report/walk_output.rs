@@ -19,6 +19,8 @@ use std::io::Write;
 pub enum WalkOutput {
     /// Every sample (README "CSV columns").
     Csv,
+    /// Every sample in the exported model's joint coordinates (README "Joint-coordinate CSV").
+    JointCsv,
     /// The per-phase table, the validation measurements, the feasibility verdicts.
     Summary,
     /// The ground-feasibility report.
@@ -33,7 +35,7 @@ pub fn walk_output(
     precision: Precision,
 ) -> Result<Vec<u8>, Failure> {
     let (input, checks) = walk_input_checked(opts)?;
-    if what != WalkOutput::Csv {
+    if !matches!(what, WalkOutput::Csv | WalkOutput::JointCsv) {
         let max_rows = opts.max_rows();
         let phases = input.gait.phase_count();
         let instants = instant_bound(checks.rows, phases);
@@ -112,6 +114,8 @@ pub fn render_walk<S: Real>(
     let foot = FootExtent::of(&input.foot);
     match what {
         WalkOutput::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
+        WalkOutput::JointCsv => crate::export::write_joint_csv(&mut buf, &plan, &samples)
+            .expect("writing to memory"),
         WalkOutput::Summary => {
             write_summary(&mut buf, &phase_summaries(&plan, &samples)).expect("writing to memory");
             write_checks(&mut buf, checks).expect("writing to memory");
