@@ -33,7 +33,10 @@ pub fn dynamics_header() -> Vec<String> {
 /// §1.4) and h(ẏ, y) (§1.5) in f64, each number in its shortest round-trip text.
 pub fn dynamics_at_states(spec: &ModelSpec, text: &str, source: &str) -> Result<String, BadInput> {
     let model = spec.to_model::<f64>();
-    let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
     let expected = states_header().join(",");
     match lines.next() {
         Some((_, h)) if h.trim() == expected => {}
@@ -57,9 +60,16 @@ pub fn dynamics_at_states(spec: &ModelSpec, text: &str, source: &str) -> Result<
             )));
         }
         for (slot, f) in v.iter_mut().zip(&fields) {
-            *slot = f.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
-                BadInput(format!("{source} line {}: `{f}` is not a finite number", n + 1))
-            })?;
+            *slot = f
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| {
+                    BadInput(format!(
+                        "{source} line {}: `{f}` is not a finite number",
+                        n + 1
+                    ))
+                })?;
         }
         let y = Coords::from_column_slice(&v[..N]);
         let yd = Coords::from_column_slice(&v[N..]);
@@ -95,7 +105,10 @@ mod tests {
         assert_eq!(rows[0], dynamics_header().join(","));
         let v: Vec<f64> = rows[1].split(',').map(|f| f.parse().unwrap()).collect();
         let model = spec.to_model::<f64>();
-        let (yv, ydv) = (Coords::from_column_slice(&y), Coords::from_column_slice(&yd));
+        let (yv, ydv) = (
+            Coords::from_column_slice(&y),
+            Coords::from_column_slice(&yd),
+        );
         let m = mass_matrix(&model, &yv);
         let h = forces(&model, &yv, &ydv);
         // The same f64 computation printed round-trip: equal bit for bit.
@@ -109,7 +122,10 @@ mod tests {
         let spec = ModelSpec::default();
         let header = states_header().join(",");
         let e = dynamics_at_states(&spec, "x,y\n", "s.csv").unwrap_err();
-        assert!(e.0.starts_with("s.csv: the first line must be the header"), "{e}");
+        assert!(
+            e.0.starts_with("s.csv: the first line must be the header"),
+            "{e}"
+        );
         let e = dynamics_at_states(&spec, &format!("{header}\n1,2\n"), "s.csv").unwrap_err();
         assert_eq!(e.0, "s.csv line 2: 2 values, expected 18");
         let nan = vec!["NaN"; 18].join(",");

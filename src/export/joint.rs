@@ -16,14 +16,27 @@ use std::str::FromStr;
 /// R and of L. Both exported files use these names; look joints up by name in a tool (a
 /// loader may order them differently).
 pub const JOINT_NAMES: [&str; N] = [
-    "hip_x", "hip_z", "trunk_angle", "R_hip", "R_knee", "R_ankle", "L_hip", "L_knee", "L_ankle",
+    "hip_x",
+    "hip_z",
+    "trunk_angle",
+    "R_hip",
+    "R_knee",
+    "R_ankle",
+    "L_hip",
+    "L_knee",
+    "L_ankle",
 ];
 /// The ankle frames (URDF links, MJCF sites), R then L: origin at the ankle, on the foot.
 pub const ANKLE_FRAMES: [&str; 2] = ["R_ankle_frame", "L_ankle_frame"];
 /// The ground wrench on each foot at its ankle frame's origin, world-aligned axes: force x,
 /// force z, moment about y (= −M, the paper's moment being counter-clockwise, i.e. about −y).
 pub const WRENCH_NAMES: [&str; 6] = [
-    "fx_R_ankle", "fz_R_ankle", "my_R_ankle", "fx_L_ankle", "fz_L_ankle", "my_L_ankle",
+    "fx_R_ankle",
+    "fz_R_ankle",
+    "my_R_ankle",
+    "fx_L_ankle",
+    "fz_L_ankle",
+    "my_L_ankle",
 ];
 /// Number of values of a sample in joint coordinates: q, v, a, τ (nine each), two wrenches.
 pub const JOINT_COLUMNS: usize = 4 * N + 6;
@@ -143,7 +156,10 @@ pub fn joint_values<S: Real>(st: &InverseDynamics<S>) -> [S; JOINT_COLUMNS] {
     let m = &st.motion;
     let tau = joint_torques(&st.tau);
     let groups = [to_joint(&m.y), to_joint(&m.yd), to_joint(&m.ydd), tau];
-    let wrenches = [ankle_wrench(&st.reactions[0]), ankle_wrench(&st.reactions[1])];
+    let wrenches = [
+        ankle_wrench(&st.reactions[0]),
+        ankle_wrench(&st.reactions[1]),
+    ];
     std::array::from_fn(|i| {
         if i < 4 * N {
             groups[i / N][i % N].clone()
@@ -161,7 +177,11 @@ pub fn write_joint_csv<S: Real>(
     plan: &WalkPlan<S>,
     samples: &[Sample<S>],
 ) -> io::Result<()> {
-    writeln!(out, "t,phase,standing_leg,{}", joint_column_names().join(","))?;
+    writeln!(
+        out,
+        "t,phase,standing_leg,{}",
+        joint_column_names().join(",")
+    )?;
     let mut line = String::with_capacity(1024);
     for s in samples {
         line.clear();

@@ -39,7 +39,11 @@ pub fn mjcf(spec: &ModelSpec) -> Result<String, BadInput> {
         w,
         r#"  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>"#
     );
-    let _ = writeln!(w, r#"  <option gravity="0 0 {}"/>"#, text(&-spec.g.rational().clone()));
+    let _ = writeln!(
+        w,
+        r#"  <option gravity="0 0 {}"/>"#,
+        text(&-spec.g.rational().clone())
+    );
     let _ = writeln!(w, "  <worldbody>");
     write_body(w, &bodies, 0, 2);
     let _ = writeln!(w, "  </worldbody>");
@@ -51,12 +55,29 @@ pub fn mjcf(spec: &ModelSpec) -> Result<String, BadInput> {
 fn write_body(w: &mut String, bodies: &[Body], i: usize, depth: usize) {
     let b = &bodies[i];
     let pad = "  ".repeat(depth);
-    let _ = writeln!(w, r#"{pad}<body name="{}" pos="0 0 {}">"#, b.name, text(&b.origin_z));
+    let _ = writeln!(
+        w,
+        r#"{pad}<body name="{}" pos="0 0 {}">"#,
+        b.name,
+        text(&b.origin_z)
+    );
     if b.parent.is_none() {
-        let _ = writeln!(w, r#"{pad}  <joint name="{}" type="slide" axis="1 0 0"/>"#, SLIDES[0]);
-        let _ = writeln!(w, r#"{pad}  <joint name="{}" type="slide" axis="0 0 1"/>"#, SLIDES[1]);
+        let _ = writeln!(
+            w,
+            r#"{pad}  <joint name="{}" type="slide" axis="1 0 0"/>"#,
+            SLIDES[0]
+        );
+        let _ = writeln!(
+            w,
+            r#"{pad}  <joint name="{}" type="slide" axis="0 0 1"/>"#,
+            SLIDES[1]
+        );
     }
-    let _ = writeln!(w, r#"{pad}  <joint name="{}" type="hinge" axis="0 -1 0"/>"#, b.joint);
+    let _ = writeln!(
+        w,
+        r#"{pad}  <joint name="{}" type="hinge" axis="0 -1 0"/>"#,
+        b.joint
+    );
     let inertia = text(&b.inertia);
     let _ = writeln!(
         w,
@@ -71,7 +92,11 @@ fn write_body(w: &mut String, bodies: &[Body], i: usize, depth: usize) {
         text(&b.drawn)
     );
     if let Some(leg) = b.name.strip_suffix("_foot") {
-        let frame = if leg == "R" { ANKLE_FRAMES[0] } else { ANKLE_FRAMES[1] };
+        let frame = if leg == "R" {
+            ANKLE_FRAMES[0]
+        } else {
+            ANKLE_FRAMES[1]
+        };
         let _ = writeln!(w, r#"{pad}  <site name="{frame}" pos="0 0 0"/>"#);
     }
     for (j, c) in bodies.iter().enumerate() {

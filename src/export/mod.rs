@@ -16,9 +16,8 @@ mod urdf;
 
 pub use dynamics::{dynamics_at_states, dynamics_header};
 pub use joint::{
-    ankle_wrench, from_joint, joint_column_names, joint_map, joint_torques, joint_values,
-    to_joint, write_joint_csv, Coordinates, ANKLE_FRAMES, JOINT_COLUMNS, JOINT_NAMES,
-    WRENCH_NAMES,
+    ankle_wrench, from_joint, joint_column_names, joint_map, joint_torques, joint_values, to_joint,
+    write_joint_csv, Coordinates, ANKLE_FRAMES, JOINT_COLUMNS, JOINT_NAMES, WRENCH_NAMES,
 };
 pub use mjcf::mjcf;
 pub use urdf::urdf;

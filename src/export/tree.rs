@@ -38,9 +38,8 @@ pub fn text(q: &Rational) -> String {
 /// The seven bodies in tree order: trunk, then thigh, shank, foot of R, then of L.
 pub fn bodies(spec: &ModelSpec) -> Vec<Body> {
     let q = |d: &Decimal| d.rational().clone();
-    let about_com = |j: &Decimal, m: &Decimal, c: &Decimal| {
-        q(j) - Rational::from(q(m) * q(c)) * q(c)
-    };
+    let about_com =
+        |j: &Decimal, m: &Decimal, c: &Decimal| q(j) - Rational::from(q(m) * q(c)) * q(c);
     let mut out = vec![Body {
         name: "trunk".into(),
         parent: None,
@@ -51,12 +50,39 @@ pub fn bodies(spec: &ModelSpec) -> Vec<Body> {
         inertia: about_com(&spec.j_t, &spec.m_t, &spec.c_t),
         drawn: q(&spec.c_t) * 2u32,
     }];
-    let joints = [["R_hip", "R_knee", "R_ankle"], ["L_hip", "L_knee", "L_ankle"]];
+    let joints = [
+        ["R_hip", "R_knee", "R_ankle"],
+        ["L_hip", "L_knee", "L_ankle"],
+    ];
     for (leg, names) in ["R", "L"].into_iter().zip(joints) {
         let links = [
-            ("thigh", "trunk".to_string(), Rational::new(), &spec.m1, &spec.j1, &spec.c1, q(&spec.l1)),
-            ("shank", format!("{leg}_thigh"), -q(&spec.l1), &spec.m2, &spec.j2, &spec.c2, q(&spec.l2)),
-            ("foot", format!("{leg}_shank"), -q(&spec.l2), &spec.m3, &spec.j3, &spec.c3, q(&spec.c3) * 2u32),
+            (
+                "thigh",
+                "trunk".to_string(),
+                Rational::new(),
+                &spec.m1,
+                &spec.j1,
+                &spec.c1,
+                q(&spec.l1),
+            ),
+            (
+                "shank",
+                format!("{leg}_thigh"),
+                -q(&spec.l1),
+                &spec.m2,
+                &spec.j2,
+                &spec.c2,
+                q(&spec.l2),
+            ),
+            (
+                "foot",
+                format!("{leg}_shank"),
+                -q(&spec.l2),
+                &spec.m3,
+                &spec.j3,
+                &spec.c3,
+                q(&spec.c3) * 2u32,
+            ),
         ];
         for ((link, parent, origin_z, m, j, c, drawn), joint) in links.into_iter().zip(names) {
             out.push(Body {
@@ -73,4 +99,3 @@ pub fn bodies(spec: &ModelSpec) -> Vec<Body> {
     }
     out
 }
-

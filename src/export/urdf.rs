@@ -36,7 +36,10 @@ pub fn urdf(spec: &ModelSpec) -> String {
     let slide = |w: &mut String, name: &str, parent: &str, child: &str, axis: &str| {
         let _ = writeln!(w, r#"  <joint name="{name}" type="prismatic">"#);
         let _ = writeln!(w, r#"    <parent link="{parent}"/><child link="{child}"/>"#);
-        let _ = writeln!(w, r#"    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="{axis}"/>"#);
+        let _ = writeln!(
+            w,
+            r#"    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="{axis}"/>"#
+        );
         let _ = writeln!(w, "    {WIDE_LIMIT}\n  </joint>");
     };
     slide(w, SLIDES[0], "ground", "hip_x_link", "1 0 0");
@@ -45,7 +48,11 @@ pub fn urdf(spec: &ModelSpec) -> String {
         let inertia = text(&b.inertia);
         let _ = writeln!(w, r#"  <link name="{}">"#, b.name);
         let _ = writeln!(w, "    <inertial>");
-        let _ = writeln!(w, r#"      <origin xyz="0 0 {}" rpy="0 0 0"/>"#, text(&b.com_z));
+        let _ = writeln!(
+            w,
+            r#"      <origin xyz="0 0 {}" rpy="0 0 0"/>"#,
+            text(&b.com_z)
+        );
         let _ = writeln!(w, r#"      <mass value="{}"/>"#, text(&b.mass));
         let _ = writeln!(
             w,
@@ -66,7 +73,11 @@ pub fn urdf(spec: &ModelSpec) -> String {
         let _ = writeln!(w, "  </link>");
         let parent = b.parent.as_deref().unwrap_or("hip_z_link");
         let _ = writeln!(w, r#"  <joint name="{}" type="revolute">"#, b.joint);
-        let _ = writeln!(w, r#"    <parent link="{parent}"/><child link="{}"/>"#, b.name);
+        let _ = writeln!(
+            w,
+            r#"    <parent link="{parent}"/><child link="{}"/>"#,
+            b.name
+        );
         let _ = writeln!(
             w,
             r#"    <origin xyz="0 0 {}" rpy="0 0 0"/><axis xyz="0 -1 0"/>"#,
@@ -77,11 +88,16 @@ pub fn urdf(spec: &ModelSpec) -> String {
     for (leg, frame) in ["R", "L"].into_iter().zip(ANKLE_FRAMES) {
         let _ = writeln!(w, r#"  <link name="{frame}"/>"#);
         let _ = writeln!(w, r#"  <joint name="{frame}_fixed" type="fixed">"#);
-        let _ = writeln!(w, r#"    <parent link="{leg}_foot"/><child link="{frame}"/>"#);
+        let _ = writeln!(
+            w,
+            r#"    <parent link="{leg}_foot"/><child link="{frame}"/>"#
+        );
         let _ = writeln!(w, r#"    <origin xyz="0 0 0" rpy="0 0 0"/>"#);
         let _ = writeln!(w, "  </joint>");
     }
     let _ = writeln!(w, "</robot>");
-    debug_assert!(JOINT_NAMES.iter().all(|j| s.contains(&format!("name=\"{j}\""))));
+    debug_assert!(JOINT_NAMES
+        .iter()
+        .all(|j| s.contains(&format!("name=\"{j}\""))));
     s
 }

@@ -114,8 +114,9 @@ pub fn render_walk<S: Real>(
     let foot = FootExtent::of(&input.foot);
     match what {
         WalkOutput::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
-        WalkOutput::JointCsv => crate::export::write_joint_csv(&mut buf, &plan, &samples)
-            .expect("writing to memory"),
+        WalkOutput::JointCsv => {
+            crate::export::write_joint_csv(&mut buf, &plan, &samples).expect("writing to memory")
+        }
         WalkOutput::Summary => {
             write_summary(&mut buf, &phase_summaries(&plan, &samples)).expect("writing to memory");
             write_checks(&mut buf, checks).expect("writing to memory");
