@@ -109,9 +109,11 @@ fn urdf_tree_puts_the_ankles_where_the_crate_does() {
 
 #[test]
 fn both_files_carry_the_exact_decimals_of_the_config() {
-    let mut spec = ModelSpec::default();
-    spec.m1 = "5.31".parse().unwrap();
-    spec.g = "9.80665".parse().unwrap();
+    let spec = ModelSpec {
+        m1: "5.31".parse().unwrap(),
+        g: "9.80665".parse().unwrap(),
+        ..ModelSpec::default()
+    };
     let u = urdf(&spec);
     let m = mjcf(&spec).unwrap();
     roxmltree::Document::parse(&m).expect("the MJCF is well-formed XML");
@@ -137,8 +139,10 @@ fn both_files_carry_the_exact_decimals_of_the_config() {
 
 #[test]
 fn mjcf_refuses_a_zero_inertia_about_the_centre_of_mass() {
-    let mut spec = ModelSpec::default();
-    spec.j3 = "0.00125".parse().unwrap(); // = m3 c3² = 0.5 · 0.05²
+    let spec = ModelSpec {
+        j3: "0.00125".parse().unwrap(), // = m3 c3² = 0.5 · 0.05²
+        ..ModelSpec::default()
+    };
     let e = mjcf(&spec).unwrap_err();
     assert!(e.0.contains("R_foot has J - m c^2 = 0"), "{e}");
     assert!(

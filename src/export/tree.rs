@@ -38,8 +38,7 @@ pub fn text(q: &Rational) -> String {
 /// The seven bodies in tree order: trunk, then thigh, shank, foot of R, then of L.
 pub fn bodies(spec: &ModelSpec) -> Vec<Body> {
     let q = |d: &Decimal| d.rational().clone();
-    let about_com =
-        |j: &Decimal, m: &Decimal, c: &Decimal| q(j) - Rational::from(q(m) * q(c)) * q(c);
+    let about_com = |j: &Decimal, m: &Decimal, c: &Decimal| q(j) - q(m) * q(c) * q(c);
     let mut out = vec![Body {
         name: "trunk".into(),
         parent: None,
