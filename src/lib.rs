@@ -40,6 +40,8 @@ pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;
 pub mod program;
+#[cfg(feature = "python")]
+mod python;
 pub mod reference;
 pub mod report;
 pub mod sample;

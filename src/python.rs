@@ -1,0 +1,209 @@
+//! The Python package `impactless` (feature `python`; `pip install .` builds it with maturin,
+//! README "Python package"). Each function resolves its input exactly as the command line does
+//! and calls the same library function; bad input raises `ValueError` with the command line's
+//! one-line messages (one line per problem), a failed computation `RuntimeError`.
+
+use crate::certify::{compare_file, drift::drift_of};
+use crate::config::{InputOptions, Precision};
+use crate::export::{export as export_model, Coordinates, Format};
+use crate::failure::{BadInput, Failure};
+use crate::report::{walk_output, WalkOutput};
+use crate::scalar::Decimal;
+use numpy::PyArray1;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+
+fn py_err(e: Failure) -> PyErr {
+    match e {
+        Failure::BadInput(b) => PyValueError::new_err(b.0),
+        other => PyRuntimeError::new_err(other.to_string()),
+    }
+}
+
+fn bad(e: BadInput) -> PyErr {
+    PyValueError::new_err(e.0)
+}
+
+/// The text of a Python value (`str()`): `0.01` for the float 0.01, so a float argument is
+/// read as the decimal it prints as, never as its binary value.
+fn text_of(v: &Bound<'_, PyAny>) -> PyResult<String> {
+    Ok(v.str()?.to_string())
+}
+
+fn options(
+    config: Option<PathBuf>,
+    steps: Option<u32>,
+    dt: Option<&Bound<'_, PyAny>>,
+) -> PyResult<InputOptions> {
+    let dt = match dt {
+        None => None,
+        Some(v) => {
+            let t = text_of(v)?;
+            Some(
+                t.parse::<Decimal>()
+                    .map_err(|e| PyValueError::new_err(format!("dt: {e}")))?,
+            )
+        }
+    };
+    Ok(InputOptions {
+        config,
+        steps,
+        dt,
+        max_rows: None,
+    })
+}
+
+fn precision_of(v: &Bound<'_, PyAny>) -> PyResult<Precision> {
+    let t = text_of(v)?;
+    t.parse::<Precision>()
+        .map_err(|e| PyValueError::new_err(format!("precision: {e}")))
+}
+
+/// The nominal impactless walk as columns.
+///
+/// Arguments: ``config`` a TOML file (``impactless config --default`` prints one), ``steps``
+/// the number of steps K (default 6), ``dt`` the sampling interval in s as an exact decimal
+/// (a float is read as the decimal it prints as; default 0.01), ``precision`` ``"f64"`` or
+/// MPFR bits (e.g. 256), ``coordinates`` ``"absolute"`` (the paper's y) or ``"joint"`` (the
+/// exported model's joint coordinates, README "Joint-coordinate CSV").
+///
+/// Returns a dict of the CSV's columns (README "CSV columns"): ``t`` in s, ``x_H``, ``y_H`` in
+/// m, angles in rad, ``d_*`` per s, ``dd_*`` per s², ``tau_*`` in N·m, ``F_*`` in N, ``M_*`` in
+/// N·m, each a float64 numpy array; ``phase`` and ``standing_leg`` arrays of strings. With MPFR
+/// precision also ``text``: a dict of the same numeric columns as arrays of the exact decimal
+/// text the CSV prints.
+#[pyfunction]
+#[pyo3(signature = (config=None, steps=None, dt=None, precision=None, coordinates="absolute"))]
+fn walk<'py>(
+    py: Python<'py>,
+    config: Option<PathBuf>,
+    steps: Option<u32>,
+    dt: Option<&Bound<'py, PyAny>>,
+    precision: Option<&Bound<'py, PyAny>>,
+    coordinates: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = options(config, steps, dt)?;
+    let precision = match precision {
+        None => Precision::F64,
+        Some(p) => precision_of(p)?,
+    };
+    let what = match coordinates.parse::<Coordinates>() {
+        Ok(Coordinates::Absolute) => WalkOutput::Csv,
+        Ok(Coordinates::Joint) => WalkOutput::JointCsv,
+        Err(e) => return Err(PyValueError::new_err(format!("coordinates: {e}"))),
+    };
+    let bytes = py
+        .allow_threads(|| walk_output(&opts, what, precision))
+        .map_err(py_err)?;
+    let text = String::from_utf8(bytes).expect("the CSV is UTF-8");
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().expect("a header line").split(',').collect();
+    let mut columns: Vec<Vec<&str>> = vec![Vec::new(); header.len()];
+    for line in lines {
+        for (col, field) in columns.iter_mut().zip(line.split(',')) {
+            col.push(field);
+        }
+    }
+    let numpy = py.import("numpy")?;
+    let out = PyDict::new(py);
+    let exact = PyDict::new(py);
+    for (name, col) in header.iter().zip(&columns) {
+        if matches!(*name, "phase" | "standing_leg") {
+            out.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
+            continue;
+        }
+        // The CSV's text is loss-free: f64 parses back to the same value, MPFR text to its
+        // nearest f64.
+        let values: Vec<f64> = col
+            .iter()
+            .map(|s| s.parse::<f64>().expect("the CSV prints numbers"))
+            .collect();
+        out.set_item(*name, PyArray1::from_vec(py, values))?;
+        if precision != Precision::F64 {
+            exact.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
+        }
+    }
+    if precision != Precision::F64 {
+        out.set_item("text", exact)?;
+    }
+    Ok(out)
+}
+
+/// The model as URDF or MJCF text (``format`` ``"urdf"`` or ``"mjcf"``), from ``config`` (a
+/// TOML file) or Table 1. Lengths in m, masses in kg, inertias about the centres of mass in
+/// kg·m² (spec/07-interoperability.md).
+#[pyfunction]
+#[pyo3(signature = (format="urdf", config=None))]
+fn export(format: &str, config: Option<PathBuf>) -> PyResult<String> {
+    let format = format
+        .parse::<Format>()
+        .map_err(|e| PyValueError::new_err(format!("format: {e}")))?;
+    let opts = InputOptions {
+        config,
+        ..InputOptions::default()
+    };
+    export_model(&opts, format).map_err(bad)
+}
+
+/// The precision-drift report of f64 against MPFR with ``precision`` bits (default 256), as
+/// the dict of ``impactless drift --json``. ``config``, ``steps``, ``dt`` as in :func:`walk`.
+#[pyfunction]
+#[pyo3(signature = (config=None, steps=None, dt=None, precision=256))]
+fn drift<'py>(
+    py: Python<'py>,
+    config: Option<PathBuf>,
+    steps: Option<u32>,
+    dt: Option<&Bound<'py, PyAny>>,
+    precision: u32,
+) -> PyResult<Bound<'py, PyAny>> {
+    use crate::reference::{MAX_PRECISION, MIN_PRECISION};
+    if !(MIN_PRECISION..=MAX_PRECISION).contains(&precision) {
+        return Err(PyValueError::new_err(format!(
+            "precision: expected a number of bits from {MIN_PRECISION} to {MAX_PRECISION}, got `{precision}`"
+        )));
+    }
+    let opts = options(config, steps, dt)?;
+    let report = py
+        .allow_threads(|| drift_of(&opts, precision, false))
+        .map_err(py_err)?;
+    py.import("json")?.call_method1("loads", (report.json(),))
+}
+
+/// Certifies the walk CSV ``file`` of another implementation against this reference in
+/// ``against`` arithmetic (``"f64"`` or bits, default 256) with tolerance ``tol`` relative to
+/// each column's peak; the dict of ``impactless compare --json`` (``pass`` is the verdict).
+#[pyfunction]
+#[pyo3(signature = (file, config=None, steps=None, dt=None, against=None, tol=1e-9))]
+fn compare<'py>(
+    py: Python<'py>,
+    file: PathBuf,
+    config: Option<PathBuf>,
+    steps: Option<u32>,
+    dt: Option<&Bound<'py, PyAny>>,
+    against: Option<&Bound<'py, PyAny>>,
+    tol: f64,
+) -> PyResult<Bound<'py, PyAny>> {
+    let opts = options(config, steps, dt)?;
+    let against = match against {
+        None => Precision::Bits(crate::reference::DEFAULT_PRECISION),
+        Some(a) => precision_of(a)?,
+    };
+    let report = py
+        .allow_threads(|| compare_file(&file, &opts, against, tol))
+        .map_err(py_err)?;
+    py.import("json")?.call_method1("loads", (report.json(),))
+}
+
+/// The certified numerical reference for the impactless walk of Blajer & Schiehlen (1992):
+/// ``walk``, ``export``, ``drift``, ``compare``.
+#[pymodule]
+fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(walk, m)?)?;
+    m.add_function(wrap_pyfunction!(export, m)?)?;
+    m.add_function(wrap_pyfunction!(drift, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,84 @@
+"""The Python package (`pip install .`, README "Python package"): the same walk, files,
+reports and error messages as the command line. `impactless` is imported at module level: a
+package that is not installed fails the run (.ci/peers installs it)."""
+
+import json
+
+import impactless
+import numpy as np
+import pytest
+
+from peers import read_csv
+
+
+def test_the_default_walk_has_351_rows_and_the_clis_values(run):
+    w = impactless.walk()
+    assert len(w["t"]) == 351
+    header, rows = read_csv(run("walk"))
+    for k, name in enumerate(header):
+        col = [r[k] for r in rows]
+        if name in ("phase", "standing_leg"):
+            assert list(w[name]) == col and w[name].dtype.kind == "U"
+        else:
+            # The CSV's f64 text is round-trip: the same doubles, bit for bit.
+            np.testing.assert_array_equal(w[name], np.array([float(x) for x in col]))
+    assert "text" not in w
+
+
+def test_mpfr_precision_gives_the_exact_decimal_text_too(run):
+    w = impactless.walk(steps=2, dt="0.1", precision=256)
+    header, rows = read_csv(run("walk", "--steps", 2, "--dt", "0.1", "--precision", 256))
+    k = header.index("tau_L2")
+    assert list(w["text"]["tau_L2"]) == [r[k] for r in rows]
+    assert len(w["text"]["tau_L2"][5]) > 70  # 79 significant digits at 256 bits
+    np.testing.assert_array_equal(w["tau_L2"], [float(r[k]) for r in rows])
+
+
+def test_a_float_dt_is_read_as_the_decimal_it_prints_as(run):
+    w = impactless.walk(steps=2, dt=0.05)
+    _, rows = read_csv(run("walk", "--steps", 2, "--dt", "0.05"))
+    assert len(w["t"]) == len(rows)
+    assert w["t"][3] == float(rows[3][0])
+
+
+def test_joint_coordinates_and_export_match_the_cli(run):
+    w = impactless.walk(coordinates="joint")
+    assert "q_trunk_angle" in w and len(w["my_L_ankle"]) == 351
+    assert impactless.export("mjcf") == run("export", "--format", "mjcf")
+    assert impactless.export() == run("export", "--format", "urdf")
+
+
+def test_drift_and_compare_are_the_json_reports(run, tmp_path):
+    d = impactless.drift(steps=2, dt="0.1")
+    assert d == json.loads(run("drift", "--steps", 2, "--dt", "0.1", "--json"))
+    csv = tmp_path / "w.csv"
+    csv.write_text(run("walk", "--steps", 2, "--dt", "0.1"))
+    c = impactless.compare(str(csv), steps=2, dt="0.1")
+    assert c["pass"] is True and c["rows"] == 17
+    bad = tmp_path / "bad.csv"
+    bad.write_text(run("walk", "--steps", 2, "--dt", "0.1").replace(",SS0,L,0,0.55,", ",SS0,L,0,0.56,", 1))
+    assert impactless.compare(str(bad), steps=2, dt="0.1")["pass"] is False
+
+
+def test_errors_raise_with_the_command_lines_one_line_messages(binary):
+    import subprocess
+    cli = subprocess.run([str(binary), "walk", "--steps", "1"], capture_output=True, text=True)
+    message = cli.stderr.strip().removeprefix("impactless: error: ")
+    with pytest.raises(ValueError) as e:
+        impactless.walk(steps=1)
+    assert str(e.value) == message
+    with pytest.raises(ValueError, match="expected `urdf` or `mjcf`, got `sdf`"):
+        impactless.export("sdf")
+    with pytest.raises(ValueError, match="precision"):
+        impactless.walk(precision="f32")
+
+
+def test_the_fig4_example_draws_the_torques(tmp_path):
+    import pathlib
+    import subprocess
+    import sys
+    script = pathlib.Path(__file__).with_name("example_fig4.py")
+    out = tmp_path / "fig4.png"
+    done = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 10_000
