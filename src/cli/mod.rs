@@ -44,7 +44,7 @@ pub enum Command {
     /// Figures of the walk as SVG: torques (Fig. 4), reactions (Fig. 5), the walking pattern
     /// (Fig. 2), swing ankle, centre of pressure, f64 drift.
     Plot(PlotArgs),
-    /// The model as URDF or MJCF, for Pinocchio, MuJoCo, Drake (joint coordinates:
+    /// The model as URDF or MJCF, for Pinocchio, MuJoCo and other tools (joint coordinates:
     /// spec/07-interoperability.md).
     Export(ExportArgs),
     /// The crate's M(y) and h(ẏ, y) of Eq. (1) at the states of a CSV file (for peer checks).

@@ -1,5 +1,5 @@
-//! Interoperability (spec/07-interoperability.md): the biped as a URDF (Pinocchio, Drake, ROS)
-//! and an MJCF (MuJoCo) file, the map between the crate's coordinates y and the exported
+//! Interoperability (spec/07-interoperability.md): the biped as a URDF (tested with
+//! Pinocchio) and an MJCF (MuJoCo) file, the map between the crate's coordinates y and the exported
 //! joint coordinates q, the walk in joint coordinates, and the crate's M and h at given
 //! states for peer tools to check against.
 //!
@@ -30,7 +30,7 @@ use std::str::FromStr;
 /// A file format of `impactless export`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
-    /// URDF (Pinocchio's `buildModelFromUrdf`, Drake, ROS).
+    /// URDF (tested with Pinocchio's `buildModelFromUrdf`).
     Urdf,
     /// MJCF (MuJoCo's `MjModel.from_xml_string`).
     Mjcf,
