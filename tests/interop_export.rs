@@ -104,6 +104,7 @@ fn urdf_tree_puts_the_ankles_where_the_crate_does() {
         assert!((phi - th3).abs() < 1e-15, "{l}: {phi} vs {th3}");
     }
     let back = from_joint(&q);
+    // Up to four rounded sums of angles below 2 rad: a few ulps.
     assert!((back - y).amax() < 1e-15);
 }
 

@@ -79,7 +79,8 @@ def peers(files):
 def test_both_files_load_with_the_configs_exact_decimals_and_no_collision(files, peers):
     urdf, mjcf = files
     pin_model, mj_model = peers["pinocchio"].model, peers["mujoco"].model
-    # Total mass 2 (m1 + m2 + m3) + m_T = 30.9 kg, in both (no geometry adds any).
+    # Total mass 2 (m1 + m2 + m3) + m_T = 30.9 kg, in both (no geometry adds any); a sum of
+    # seven to twelve f64 decimals: 1e-12 is ~300 ulps of 30.9, a lost foot is 0.5.
     assert abs(sum(i.mass for i in pin_model.inertias) - 30.9) < 1e-12
     assert abs(mj_model.body_mass.sum() - 30.9) < 1e-12
     # The exact decimals: masses as in Table 1, J_c = J − m c² (0.08 − 5.3·0.07² = 0.05403).
