@@ -27,12 +27,14 @@
 //! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
+//! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
 //! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
 pub mod certify;
 pub mod cli;
 pub mod conditioning;
 pub mod config;
+pub mod export;
 pub mod failure;
 pub mod feasibility;
 pub mod feedback;
@@ -41,6 +43,8 @@ pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;
 pub mod program;
+#[cfg(feature = "python")]
+mod python;
 pub mod reference;
 pub mod report;
 pub mod sample;
