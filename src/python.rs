@@ -98,6 +98,13 @@ fn walk<'py>(
         .allow_threads(|| walk_output(&opts, what, precision))
         .map_err(py_err)?;
     let text = String::from_utf8(bytes).expect("the CSV is UTF-8");
+    csv_columns(py, &text, precision != Precision::F64)
+}
+
+/// The columns of a CSV the library wrote, as the dict `walk` and `simulate` return: float64
+/// arrays, `phase` and `standing_leg` as strings, and with `exact` also `text`, the exact
+/// decimal text of every numeric column.
+fn csv_columns<'py>(py: Python<'py>, text: &str, exact: bool) -> PyResult<Bound<'py, PyDict>> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("a header line").split(',').collect();
     let mut columns: Vec<Vec<&str>> = vec![Vec::new(); header.len()];
@@ -108,7 +115,7 @@ fn walk<'py>(
     }
     let numpy = py.import("numpy")?;
     let out = PyDict::new(py);
-    let exact = PyDict::new(py);
+    let texts = PyDict::new(py);
     for (name, col) in header.iter().zip(&columns) {
         if matches!(*name, "phase" | "standing_leg") {
             out.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
@@ -121,14 +128,80 @@ fn walk<'py>(
             .map(|s| s.parse::<f64>().expect("the CSV prints numbers"))
             .collect();
         out.set_item(*name, PyArray1::from_vec(py, values))?;
-        if precision != Precision::F64 {
-            exact.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
+        if exact {
+            texts.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
         }
     }
-    if precision != Precision::F64 {
-        out.set_item("text", exact)?;
+    if exact {
+        out.set_item("text", texts)?;
     }
     Ok(out)
+}
+
+/// The closed loop (README "Closed loop"): the feedback law of Eqs. (10)–(13) on a simulated
+/// biped, as ``impactless simulate``.
+///
+/// Arguments: ``scenario`` ``"nominal"``, ``"offset"``, ``"mass"``, ``"push"`` or ``"noise"``
+/// (default: the config's ``[perturbation]``, else nominal), ``feedback`` (``False``: τ_n only),
+/// ``step`` the integrator step bound in s (exact decimal, default 0.004), ``seed`` of the
+/// measurement noise, ``config``, ``steps``, ``dt``, ``precision`` as in :func:`walk`.
+///
+/// Returns a dict: ``summary``, the per-step summary of ``impactless simulate --json``
+/// (touchdown impulses in N·s and N·m·s, gaps in m and rad, ``fell``, …), and ``columns``, the
+/// rows as :func:`walk` returns them (the plant's y, ẏ, ÿ, the τ applied in N·m, the reactions
+/// in N and N·m) plus ``phi_star`` (m or rad), ``dlam_*`` (N, N·m) and ``dtau_*`` (N·m).
+#[pyfunction]
+#[pyo3(signature = (scenario=None, feedback=true, config=None, steps=None, dt=None, step=None, precision=None, seed=None))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    scenario: Option<String>,
+    feedback: bool,
+    config: Option<PathBuf>,
+    steps: Option<u32>,
+    dt: Option<&Bound<'py, PyAny>>,
+    step: Option<&Bound<'py, PyAny>>,
+    precision: Option<&Bound<'py, PyAny>>,
+    seed: Option<u64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use crate::simulation::command::{simulate_output, SimulateOptions};
+    let input = options(config, steps, dt)?;
+    let step = match step {
+        None => None,
+        Some(v) => Some(
+            text_of(v)?
+                .parse::<Decimal>()
+                .map_err(|e| PyValueError::new_err(format!("step: {e}")))?,
+        ),
+    };
+    let precision = match precision {
+        None => Precision::F64,
+        Some(p) => precision_of(p)?,
+    };
+    let opts = SimulateOptions {
+        input,
+        scenario,
+        no_feedback: !feedback,
+        step,
+        precision: Some(precision),
+        seed,
+        json: true,
+    };
+    let out = py
+        .allow_threads(|| simulate_output(&opts))
+        .map_err(py_err)?;
+    let summary = String::from_utf8(out.summary).expect("the summary is UTF-8");
+    let csv = String::from_utf8(out.csv).expect("the CSV is UTF-8");
+    let result = PyDict::new(py);
+    result.set_item(
+        "summary",
+        py.import("json")?.call_method1("loads", (summary,))?,
+    )?;
+    result.set_item(
+        "columns",
+        csv_columns(py, &csv, precision != Precision::F64)?,
+    )?;
+    Ok(result)
 }
 
 /// The model as URDF or MJCF text (``format`` ``"urdf"`` or ``"mjcf"``), from ``config`` (a
@@ -197,7 +270,7 @@ fn compare<'py>(
 }
 
 /// The certified numerical reference for the impactless walk of Blajer & Schiehlen (1992):
-/// ``walk``, ``export``, ``drift``, ``compare``.
+/// ``walk``, ``export``, ``drift``, ``compare``, ``simulate``.
 #[pymodule]
 fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -205,5 +278,6 @@ fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(export, m)?)?;
     m.add_function(wrap_pyfunction!(drift, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate, m)?)?;
     Ok(())
 }

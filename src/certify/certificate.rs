@@ -163,6 +163,9 @@ pub struct Certificate {
     pub drift: DriftReport,
     /// The feasibility verdicts and per-phase table (Markdown).
     pub feasibility: String,
+    /// Every named scenario of the closed loop with and without feedback (README "Closed
+    /// loop", spec/06-feedback-and-simulation.md): measured results, not certified properties.
+    pub closed_loop: Vec<crate::simulation::output::ScenarioRun>,
     /// (what, value) of the build.
     pub build: Vec<(&'static str, String)>,
     pub figures: Vec<Figure>,
@@ -230,6 +233,11 @@ pub fn certificate_with_progress(
     write_verdicts(&mut text, &report).expect("memory");
     text.push(b'\n');
     write_table(&mut text, &report).expect("memory");
+    stage.set("closed loop: every scenario with and without feedback");
+    let (config, _) = crate::config::resolve_config(opts)?;
+    let closed_loop =
+        crate::simulation::output::scenario_table(&input.model, &input.gait, &config.feedback)
+            .map_err(|e| Failure::Drawing(e.to_string()))?;
     stage.set("errata");
     let errata_h = render(Golden::Errata, &input.model, &input.gait)?;
     stage.finish();
@@ -244,6 +252,7 @@ pub fn certificate_with_progress(
         errata_h,
         drift,
         feasibility: String::from_utf8(text).expect("UTF-8"),
+        closed_loop,
         build: build(),
         figures,
     })

@@ -10,7 +10,7 @@ use crate::program::PhaseKind;
 use std::fmt::Write as _;
 
 /// The section headings of the certificate, in order (both renderings).
-pub const SECTIONS: [&str; 10] = [
+pub const SECTIONS: [&str; 11] = [
     "Verdict",
     "Parameters",
     "Program of motion",
@@ -19,6 +19,7 @@ pub const SECTIONS: [&str; 10] = [
     "Precision drift",
     "Conditioning",
     "Feasibility",
+    "Closed loop",
     "Build",
     "Figures",
 ];
@@ -288,6 +289,29 @@ impl Certificate {
         w.push_str(&self.feasibility);
         writeln!(w).unwrap();
 
+        writeln!(w, "## Closed loop\n").unwrap();
+        writeln!(w, "The feedback law of Eqs. (10)–(13) on the simulated biped of this model, every scenario with and without feedback (f64, RK4 step ≤ 4 ms; spec/06-feedback-and-simulation.md). Measured results, not certified properties.\n").unwrap();
+        writeln!(w, "| scenario | feedback | fell | max touchdown impulse N·s | decay to 1 % s | min F_y N | max abs(F_x)/F_y | max abs(y − y_n) |\n|---|---|---|---|---|---|---|---|").unwrap();
+        for r in &self.closed_loop {
+            let o = &r.outcome;
+            writeln!(
+                w,
+                "| {} | {} | {} | {} | {} | {:.3} | {:.3} | {} |",
+                r.scenario.name(),
+                if r.feedback { "on" } else { "off" },
+                o.fell
+                    .as_ref()
+                    .map_or("no".to_string(), |f| format!("yes, t = {:.3} s", f.t)),
+                sci(o.max_impulse),
+                o.decay_time.map_or("—".to_string(), |d| format!("{d:.3}")),
+                o.min_fy,
+                o.max_friction,
+                sci(o.max_y_error)
+            )
+            .unwrap();
+        }
+        writeln!(w).unwrap();
+
         writeln!(w, "## Build\n\n| component | version |\n|---|---|").unwrap();
         for (k, v) in &self.build {
             writeln!(w, "| {k} | {} |", cell(v)).unwrap();
@@ -329,6 +353,7 @@ fn figure_caption(file: &str) -> &'static str {
         "swing.svg" => "Swing ankle per step",
         "cop.svg" => "Centre of pressure",
         "drift.svg" => "f64 drift against the MPFR reference",
+        "closed_loop.svg" => "The closed loop, scenario offset, with and without feedback",
         _ => "Figure",
     }
 }

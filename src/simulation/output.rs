@@ -3,6 +3,7 @@
 //! JSON. Everything is computed into memory first, so a failure never leaves a partial file.
 
 use super::closed_loop::{simulate, Row, Setup, SimError};
+use super::scenario::Scenario;
 use super::summary::{write_markdown, Outcome};
 use crate::program::Timeline;
 use crate::reference::{with_precision, Mp};
@@ -96,4 +97,46 @@ pub fn summary_text(scenario: &str, outcome: &Outcome, json: bool) -> String {
         .expect("writing to memory");
         String::from_utf8(out).expect("the summary is UTF-8")
     }
+}
+
+/// One row of the scenario table: a named scenario with or without feedback, and what it
+/// measured (README "Closed loop", the certificate's closed-loop section).
+#[derive(Clone, Debug)]
+pub struct ScenarioRun {
+    pub scenario: Scenario,
+    pub feedback: bool,
+    pub outcome: Outcome,
+}
+
+/// Every named scenario with and without feedback, in f64, on `model` and `gait` with `gains`
+/// and the default step, output interval and seed of [`Setup::default`].
+pub fn scenario_table(
+    model: &crate::model::ModelSpec,
+    gait: &crate::program::GaitSpec,
+    gains: &crate::feedback::GainSpec,
+) -> Result<Vec<ScenarioRun>, SimError> {
+    use rayon::prelude::*;
+    let runs: Vec<(Scenario, bool)> = Scenario::ALL
+        .into_iter()
+        .flat_map(|s| [(s, true), (s, false)])
+        .collect();
+    // The runs are independent: both cores, in table order.
+    runs.into_par_iter()
+        .map(|(scenario, feedback)| {
+            let setup = Setup {
+                model: model.clone(),
+                gait: gait.clone(),
+                gains: gains.clone(),
+                feedback,
+                perturbation: scenario.perturbation(),
+                ..Setup::default()
+            };
+            let outcome = simulate::<f64>(&setup, &mut |_| {})?;
+            Ok(ScenarioRun {
+                scenario,
+                feedback,
+                outcome,
+            })
+        })
+        .collect()
 }

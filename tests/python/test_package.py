@@ -82,3 +82,18 @@ def test_the_fig4_example_draws_the_torques(tmp_path):
     done = subprocess.run([sys.executable, str(script), str(out)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and out.stat().st_size > 10_000
+
+
+def test_simulate_is_the_cli_closed_loop(run):
+    # The offset scenario (hip 1 cm, trunk 2°): with feedback the biped walks and |φ*| decays,
+    # without it it falls (README "Closed loop"); the same summary as `impactless simulate --json`.
+    on = impactless.simulate(scenario="offset")
+    off = impactless.simulate(scenario="offset", feedback=False)
+    assert on["summary"] == json.loads(run("simulate", "--scenario", "offset", "--json"))
+    assert on["summary"]["fell"] is None
+    assert off["summary"]["fell"] is not None
+    phi = on["columns"]["phi_star"]
+    assert phi[0] > 1e-2 and phi[-1] < 1e-2 * phi[0]
+    assert list(on["columns"]["phase"][:1]) == ["SS0"]
+    with pytest.raises(ValueError, match="unknown scenario"):
+        impactless.simulate(scenario="sideways")
