@@ -1,5 +1,5 @@
-//! Criterion benchmarks (issue 3 targets): one sample and the full default walk, in f64 and
-//! at 256 bits, and the drift report. `cargo bench --bench walk`.
+//! Criterion benchmarks (issues 3 and 11): one sample and the full default walk in f64 (at
+//! 100 Hz and 1 kHz), at 256 and 1024 bits, and the drift report. `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use impactless::certify::drift_report;
@@ -37,6 +37,11 @@ fn benches(c: &mut Criterion) {
     c.bench_function("walk_default_f64", |b| {
         b.iter(|| nominal_walk::<f64>(&ModelSpec::default(), &GaitSpec::default(), &dt).unwrap())
     });
+    // The default walk at 1 kHz (3 411 samples), no output.
+    let khz = Rational::from((1, 1000));
+    c.bench_function("walk_default_1khz_f64", |b| {
+        b.iter(|| nominal_walk::<f64>(&ModelSpec::default(), &GaitSpec::default(), &khz).unwrap())
+    });
     c.bench_function("walk_default_256bit", |b| {
         b.iter(|| {
             with_precision(256, || {
@@ -44,6 +49,16 @@ fn benches(c: &mut Criterion) {
             })
         })
     });
+    let mut g = c.benchmark_group("reference");
+    g.sample_size(10);
+    g.bench_function("walk_default_1024bit", |b| {
+        b.iter(|| {
+            with_precision(1024, || {
+                nominal_walk::<Mp>(&ModelSpec::default(), &GaitSpec::default(), &dt).unwrap()
+            })
+        })
+    });
+    g.finish();
     let input = WalkInput::default();
     let mut g = c.benchmark_group("report");
     g.sample_size(10);
