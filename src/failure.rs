@@ -33,6 +33,13 @@ impl From<BadInput> for Failure {
     }
 }
 
+impl From<std::io::Error> for Failure {
+    /// A write to the output failed (the command line names the output in its message).
+    fn from(e: std::io::Error) -> Self {
+        Failure::BadInput(BadInput(format!("cannot write the output: {e}")))
+    }
+}
+
 impl From<WalkError> for Failure {
     fn from(e: WalkError) -> Self {
         Failure::Computation(e)

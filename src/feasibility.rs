@@ -34,13 +34,15 @@
 //! excursion boundaries and "within" times are refined by bisection to [`BISECTION_TOL`].
 
 use crate::model::Leg;
+use crate::model::Reaction;
 use crate::program::PhaseKind;
+use crate::program::Timeline;
 use crate::scalar::{Decimal, Real};
-use crate::walk::{evaluate_all, sample_times, SampleTime, WalkError, WalkPlan};
+use crate::walk::{stream_samples, SampleTime, SampleTimes, WalkError, WalkPlan};
 use rug::Rational;
-use std::collections::BTreeMap;
 use std::fmt;
 use std::io::{self, Write};
+use std::iter::Peekable;
 
 /// A foot is loaded when F_y exceeds this fraction of the body weight m g. 1e-9 m g is
 /// ~3e-7 N for Table 1: a thousand times the rounding noise of F_y at the instant of
@@ -278,49 +280,101 @@ pub fn instant_bound(rows: u64, phases: u64) -> u64 {
 }
 
 /// The evaluation instants: the walk's sample times at `dt` plus the zoom grids and probes,
-/// per phase in increasing local time, without duplicates.
-fn instants<S: Real>(plan: &WalkPlan<S>, dt: &Rational) -> Vec<SampleTime> {
-    let mut per_phase: Vec<BTreeMap<Rational, Rational>> =
-        vec![BTreeMap::new(); plan.timeline.phases.len()];
-    for st in sample_times(&plan.timeline, dt) {
-        per_phase[st.phase].insert(st.local, st.t);
+/// per phase in increasing local time, without duplicates; generated one at a time (the
+/// walk's rows are never all held).
+struct Instants<'a> {
+    timeline: &'a Timeline,
+    dt: Rational,
+    /// The phase being generated.
+    phase: usize,
+    grid: Peekable<SampleTimes<'a>>,
+    /// The zoom and probe instants of the phase, increasing, without duplicates.
+    extra: Peekable<std::vec::IntoIter<Rational>>,
+}
+
+impl<'a> Instants<'a> {
+    fn new(timeline: &'a Timeline, dt: &Rational) -> Self {
+        Instants {
+            timeline,
+            dt: dt.clone(),
+            phase: 0,
+            grid: SampleTimes::phase(timeline, dt, 0).peekable(),
+            extra: zoom_locals(timeline, 0).into_iter().peekable(),
+        }
     }
+}
+
+/// The zoom grids and probes of phase `p` (local times), increasing, without duplicates.
+fn zoom_locals(timeline: &Timeline, p: usize) -> Vec<Rational> {
+    let Some(phase) = timeline.phases.get(p) else {
+        return Vec::new();
+    };
     let step = Rational::from(ZOOM_STEP);
     let window = Rational::from_f64(ZOOM_WINDOW).expect("finite");
-    for (p, phase) in plan.timeline.phases.iter().enumerate() {
-        let dur = &phase.duration;
-        let w = if Rational::from(&window * 2u32) < *dur {
-            window.clone()
-        } else {
-            Rational::from(dur / 2u32)
-        };
-        let mut locals = Vec::new();
-        let mut k = Rational::from(&step);
-        while k <= w {
-            locals.push(k.clone());
-            locals.push(Rational::from(dur - &k));
-            k += &step;
-        }
-        for probe in TOUCHDOWN_PROBES {
-            let q = Rational::from_f64(probe).expect("finite");
-            if q < *dur {
-                locals.push(Rational::from(dur - &q));
-                locals.push(q);
-            }
-        }
-        for local in locals {
-            let t = Rational::from(&phase.start + &local);
-            per_phase[p].insert(local, t);
+    let dur = &phase.duration;
+    let w = if Rational::from(&window * 2u32) < *dur {
+        window.clone()
+    } else {
+        Rational::from(dur / 2u32)
+    };
+    let mut locals = Vec::new();
+    let mut k = Rational::from(&step);
+    while k <= w {
+        locals.push(k.clone());
+        locals.push(Rational::from(dur - &k));
+        k += &step;
+    }
+    for probe in TOUCHDOWN_PROBES {
+        let q = Rational::from_f64(probe).expect("finite");
+        if q < *dur {
+            locals.push(Rational::from(dur - &q));
+            locals.push(q);
         }
     }
-    per_phase
-        .into_iter()
-        .enumerate()
-        .flat_map(|(phase, m)| {
-            m.into_iter()
-                .map(move |(local, t)| SampleTime { phase, t, local })
-        })
-        .collect()
+    locals.sort_unstable();
+    locals.dedup();
+    locals
+}
+
+impl Iterator for Instants<'_> {
+    type Item = SampleTime;
+
+    fn next(&mut self) -> Option<SampleTime> {
+        loop {
+            let phase = self.timeline.phases.get(self.phase)?;
+            let take_grid = match (self.grid.peek(), self.extra.peek()) {
+                (None, None) => {
+                    self.phase += 1;
+                    self.grid = SampleTimes::phase(self.timeline, &self.dt, self.phase).peekable();
+                    self.extra = zoom_locals(self.timeline, self.phase)
+                        .into_iter()
+                        .peekable();
+                    continue;
+                }
+                (Some(_), None) => true,
+                (None, Some(_)) => false,
+                (Some(g), Some(x)) => match g.local.cmp(x) {
+                    std::cmp::Ordering::Less => true,
+                    std::cmp::Ordering::Greater => false,
+                    std::cmp::Ordering::Equal => {
+                        // The same instant: once.
+                        self.extra.next();
+                        true
+                    }
+                },
+            };
+            if take_grid {
+                return self.grid.next();
+            }
+            let local = self.extra.next().expect("peeked");
+            let t = Rational::from(&phase.start + &local);
+            return Some(SampleTime {
+                phase: self.phase,
+                t,
+                local,
+            });
+        }
+    }
 }
 
 /// One evaluated instant of one foot.
@@ -391,242 +445,409 @@ fn bisect<S: Real>(
 }
 
 /// The feasibility report of `plan`, sampled at the walk's instants for `dt` plus the fine
-/// windows near every switch (see the module documentation).
+/// windows near every switch (see the module documentation). The instants stream through
+/// one phase at a time: memory does not grow with the number of rows.
 pub fn feasibility<S: Real>(
     plan: &WalkPlan<S>,
     dt: &Rational,
     foot: FootExtent,
 ) -> Result<FeasibilityReport, WalkError> {
-    let times = instants(plan, dt);
-    let samples = evaluate_all(plan, &times)?;
     let weight = (plan.model.mass.clone() * plan.model.g.clone()).to_f64();
     let threshold = LOAD_FRACTION * weight;
-    let phase_start: Vec<f64> = plan
-        .timeline
-        .phases
-        .iter()
-        .map(|p| f64::from_rational(&p.start))
-        .collect();
-
-    // Points per (phase, leg), in time order.
-    let mut series: BTreeMap<(usize, usize), Vec<Point>> = BTreeMap::new();
-    for (st, s) in times.iter().zip(&samples) {
-        for leg in Leg::BOTH {
-            if role_of(plan, st.phase, leg).is_none() {
-                continue;
-            }
-            let r = &s.state.reactions[leg.index()];
-            series
-                .entry((st.phase, leg.index()))
-                .or_default()
-                .push(Point {
-                    local: f64::from_rational(&st.local),
-                    t: f64::from_rational(&st.t),
-                    fx: r[0].to_f64(),
-                    fy: r[1].to_f64(),
-                    m: r[2].to_f64(),
-                });
-        }
-    }
-
-    let mut feet = Vec::new();
-    let mut excursions = Vec::new();
-    for (&(p, li), pts) in &series {
-        let leg = Leg::BOTH[li];
-        let role = role_of(plan, p, leg).expect("loaded");
-        let phase = &plan.timeline.phases[p];
-        let mut fp = FootPhase {
-            phase: phase.name(),
-            phase_index: p,
-            leg,
-            role,
-            start: phase_start[p],
-            end: f64::from_rational(&phase.end()),
-            min_fy: Extreme {
-                value: f64::INFINITY,
-                t: 0.0,
-            },
-            max_friction: None,
-            cop_min: None,
-            cop_max: None,
-            instants: pts.len(),
-            unloaded: 0,
-        };
-        for pt in pts {
-            if pt.fy < fp.min_fy.value {
-                fp.min_fy = Extreme {
-                    value: pt.fy,
-                    t: pt.t,
-                };
-            }
-            if !pt.loaded(threshold) {
-                fp.unloaded += 1;
-                continue;
-            }
-            let fr = pt.fx.abs() / pt.fy;
-            let cop = pt.cop();
-            let e = |value| Some(Extreme { value, t: pt.t });
-            if fp.max_friction.map_or(true, |x| fr > x.value) {
-                fp.max_friction = e(fr);
-            }
-            if fp.cop_min.map_or(true, |x| cop < x.value) {
-                fp.cop_min = e(cop);
-            }
-            if fp.cop_max.map_or(true, |x| cop > x.value) {
-                fp.cop_max = e(cop);
-            }
-        }
-        feet.push(fp);
-        if foot.is_given() {
-            excursions.extend(foot_excursions(plan, p, leg, role, pts, foot, threshold)?);
-        }
-    }
-
-    let mut touchdowns = Vec::new();
-    for (p, phase) in plan.timeline.phases.iter().enumerate() {
-        if phase.kind != PhaseKind::Double {
-            continue;
-        }
-        let leg = phase.standing;
-        let dur = f64::from_rational(&phase.duration);
-        let mut probes = Vec::new();
-        for after in TOUCHDOWN_PROBES.into_iter().filter(|&a| a < dur) {
-            let pt = point_at(plan, p, leg, after)?;
-            let loaded = pt.loaded(threshold);
-            probes.push(Probe {
-                after,
-                fx: pt.fx,
-                fy: pt.fy,
-                m: pt.m,
-                cop: loaded.then(|| pt.cop()),
-                friction: loaded.then(|| pt.fx.abs() / pt.fy),
-            });
-        }
-        let pts = &series[&(p, leg.index())];
-        let mut within = Vec::new();
-        for d in WITHIN {
-            let name = format!("abs(CoP) <= {d} m");
-            let inside = move |pt: &Point| pt.loaded(threshold) && pt.cop().abs() <= d;
-            within.push((name, settle_time(plan, p, leg, pts, &inside)?));
-        }
-        if let Some(toe) = foot.toe {
-            let inside = move |pt: &Point| pt.loaded(threshold) && pt.cop() <= toe;
-            let name = format!("CoP behind the toe (<= {toe} m)");
-            within.push((name, settle_time(plan, p, leg, pts, &inside)?));
-        }
-        touchdowns.push(Touchdown {
-            phase: phase.name(),
-            leg,
-            t: phase_start[p],
-            probes,
-            within,
-        });
-    }
-
+    let mut acc = Accumulator {
+        plan,
+        foot,
+        threshold,
+        current: None,
+        feet: Vec::new(),
+        excursions: Vec::new(),
+        touchdowns: Vec::new(),
+        instants: 0,
+    };
+    stream_samples(plan, Instants::new(&plan.timeline, dt), |st, s| {
+        acc.add(st, &s.state.reactions)
+    })?;
+    acc.close_phase()?;
     Ok(FeasibilityReport {
-        feet,
-        touchdowns,
-        excursions,
+        feet: acc.feet,
+        touchdowns: acc.touchdowns,
+        excursions: acc.excursions,
         foot,
         load_threshold: threshold,
         weight,
-        instants: times.len(),
+        instants: acc.instants,
     })
 }
 
-/// Time after the phase start from which `inside` holds at every later sample of the phase
-/// (refined by bisection at the last crossing); `None` if it does not hold at the phase end.
-fn settle_time<S: Real>(
-    plan: &WalkPlan<S>,
-    p: usize,
-    leg: Leg,
-    pts: &[Point],
-    inside: &dyn Fn(&Point) -> bool,
-) -> Result<Option<f64>, WalkError> {
-    let Some(last_out) = pts.iter().rposition(|pt| !inside(pt)) else {
-        return Ok(Some(0.0));
-    };
-    if last_out + 1 == pts.len() {
-        return Ok(None);
-    }
-    let (a, b) = (pts[last_out].local, pts[last_out + 1].local);
-    Ok(Some(bisect(plan, p, leg, a, b, inside)?))
-}
-
-/// The intervals of the phase during which the CoP of a loaded `leg` is outside the foot.
-fn foot_excursions<S: Real>(
-    plan: &WalkPlan<S>,
-    p: usize,
-    leg: Leg,
-    role: Role,
-    pts: &[Point],
+/// The report under construction: the closed phases, and the phase being streamed.
+struct Accumulator<'a, S: Real> {
+    plan: &'a WalkPlan<S>,
     foot: FootExtent,
     threshold: f64,
-) -> Result<Vec<Excursion>, WalkError> {
-    let start = f64::from_rational(&plan.timeline.phases[p].start);
-    let side_of = |pt: &Point| {
-        if pt.loaded(threshold) {
+    current: Option<PhaseTrack>,
+    feet: Vec<FootPhase>,
+    excursions: Vec<Excursion>,
+    touchdowns: Vec<Touchdown>,
+    instants: usize,
+}
+
+/// The loaded feet of the phase being streamed (by leg index).
+struct PhaseTrack {
+    p: usize,
+    feet: [Option<FootTrack>; 2],
+}
+
+/// One loaded foot of one phase, as its points stream by.
+struct FootTrack {
+    leg: Leg,
+    role: Role,
+    fp: FootPhase,
+    excursions: ExcursionTrack,
+    /// The "within" criteria of a touchdown (the standing foot of a DS phase).
+    within: Vec<(String, Settle)>,
+}
+
+/// Where the CoP must be for a [`Settle`] criterion.
+#[derive(Clone, Copy)]
+enum Inside {
+    /// |CoP| ≤ d.
+    Within(f64),
+    /// CoP ≤ toe.
+    BehindToe(f64),
+}
+
+impl Inside {
+    fn holds(self, pt: &Point, threshold: f64) -> bool {
+        pt.loaded(threshold)
+            && match self {
+                Inside::Within(d) => pt.cop().abs() <= d,
+                Inside::BehindToe(toe) => pt.cop() <= toe,
+            }
+    }
+}
+
+/// The streaming form of [`settle_time`]: the last point outside and the one after it.
+struct Settle {
+    inside: Inside,
+    last_out: Option<f64>,
+    after: Option<f64>,
+}
+
+impl Settle {
+    fn new(inside: Inside) -> Self {
+        Settle {
+            inside,
+            last_out: None,
+            after: None,
+        }
+    }
+    fn add(&mut self, pt: &Point, threshold: f64) {
+        if !self.inside.holds(pt, threshold) {
+            self.last_out = Some(pt.local);
+            self.after = None;
+        } else if self.last_out.is_some() && self.after.is_none() {
+            self.after = Some(pt.local);
+        }
+    }
+    /// As [`settle_time`] over the points seen.
+    fn finish<S: Real>(
+        &self,
+        plan: &WalkPlan<S>,
+        p: usize,
+        leg: Leg,
+        threshold: f64,
+    ) -> Result<Option<f64>, WalkError> {
+        let inside = self.inside;
+        match (self.last_out, self.after) {
+            (None, _) => Ok(Some(0.0)),
+            (Some(_), None) => Ok(None),
+            (Some(a), Some(b)) => Ok(Some(bisect(plan, p, leg, a, b, &|pt| {
+                inside.holds(pt, threshold)
+            })?)),
+        }
+    }
+}
+
+/// The streaming form of [`foot_excursions`]: the previous point and the open excursion.
+#[derive(Default)]
+struct ExcursionTrack {
+    prev: Option<Point>,
+    run: Option<Run>,
+    out: Vec<Excursion>,
+}
+
+/// An excursion being followed: its side, start, last point and farthest CoP.
+struct Run {
+    side: Side,
+    start: f64,
+    last: Point,
+    extreme: Extreme,
+}
+
+impl<S: Real> Accumulator<'_, S> {
+    /// Takes the reactions at one instant.
+    fn add(&mut self, st: &SampleTime, reactions: &[Reaction<S>; 2]) -> Result<(), WalkError> {
+        if self.current.as_ref().is_some_and(|c| c.p != st.phase) {
+            self.close_phase()?;
+        }
+        if self.current.is_none() {
+            self.current = Some(self.open_phase(st.phase));
+        }
+        self.instants += 1;
+        let (plan, foot, threshold) = (self.plan, self.foot, self.threshold);
+        let track = self.current.as_mut().expect("opened");
+        for (li, slot) in track.feet.iter_mut().enumerate() {
+            let Some(ft) = slot else { continue };
+            let r = &reactions[li];
+            let pt = Point {
+                local: f64::from_rational(&st.local),
+                t: f64::from_rational(&st.t),
+                fx: r[0].to_f64(),
+                fy: r[1].to_f64(),
+                m: r[2].to_f64(),
+            };
+            ft.add(plan, track.p, &pt, foot, threshold)?;
+        }
+        Ok(())
+    }
+
+    fn open_phase(&self, p: usize) -> PhaseTrack {
+        let phase = &self.plan.timeline.phases[p];
+        let feet = Leg::BOTH.map(|leg| {
+            let role = role_of(self.plan, p, leg)?;
+            let mut within = Vec::new();
+            if phase.kind == PhaseKind::Double && leg == phase.standing {
+                for d in WITHIN {
+                    within.push((format!("abs(CoP) <= {d} m"), Settle::new(Inside::Within(d))));
+                }
+                if let Some(toe) = self.foot.toe {
+                    within.push((
+                        format!("CoP behind the toe (<= {toe} m)"),
+                        Settle::new(Inside::BehindToe(toe)),
+                    ));
+                }
+            }
+            Some(FootTrack {
+                leg,
+                role,
+                fp: FootPhase {
+                    phase: phase.name(),
+                    phase_index: p,
+                    leg,
+                    role,
+                    start: f64::from_rational(&phase.start),
+                    end: f64::from_rational(&phase.end()),
+                    min_fy: Extreme {
+                        value: f64::INFINITY,
+                        t: 0.0,
+                    },
+                    max_friction: None,
+                    cop_min: None,
+                    cop_max: None,
+                    instants: 0,
+                    unloaded: 0,
+                },
+                excursions: ExcursionTrack::default(),
+                within,
+            })
+        });
+        PhaseTrack { p, feet }
+    }
+
+    /// Ends the phase being streamed: its feet, excursions and touchdown go to the report.
+    fn close_phase(&mut self) -> Result<(), WalkError> {
+        let Some(track) = self.current.take() else {
+            return Ok(());
+        };
+        let (plan, p) = (self.plan, track.p);
+        let phase = &plan.timeline.phases[p];
+        let mut within = Vec::new();
+        for ft in track.feet.into_iter().flatten() {
+            let FootTrack {
+                leg,
+                role,
+                fp,
+                mut excursions,
+                within: settles,
+            } = ft;
+            self.feet.push(fp);
+            if self.foot.is_given() {
+                excursions.close(plan, p, leg, role, None, self.foot, self.threshold)?;
+                self.excursions.extend(excursions.out);
+            }
+            for (name, settle) in settles {
+                within.push((name, settle.finish(plan, p, leg, self.threshold)?));
+            }
+        }
+        if phase.kind == PhaseKind::Double {
+            let leg = phase.standing;
+            let dur = f64::from_rational(&phase.duration);
+            let mut probes = Vec::new();
+            for after in TOUCHDOWN_PROBES.into_iter().filter(|&a| a < dur) {
+                let pt = point_at(plan, p, leg, after)?;
+                let loaded = pt.loaded(self.threshold);
+                probes.push(Probe {
+                    after,
+                    fx: pt.fx,
+                    fy: pt.fy,
+                    m: pt.m,
+                    cop: loaded.then(|| pt.cop()),
+                    friction: loaded.then(|| pt.fx.abs() / pt.fy),
+                });
+            }
+            self.touchdowns.push(Touchdown {
+                phase: phase.name(),
+                leg,
+                t: f64::from_rational(&phase.start),
+                probes,
+                within,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl FootTrack {
+    fn add<S: Real>(
+        &mut self,
+        plan: &WalkPlan<S>,
+        p: usize,
+        pt: &Point,
+        foot: FootExtent,
+        threshold: f64,
+    ) -> Result<(), WalkError> {
+        let fp = &mut self.fp;
+        fp.instants += 1;
+        for (_, settle) in &mut self.within {
+            settle.add(pt, threshold);
+        }
+        if foot.is_given() {
+            self.excursions
+                .add(plan, p, self.leg, self.role, pt, foot, threshold)?;
+        }
+        if pt.fy < fp.min_fy.value {
+            fp.min_fy = Extreme {
+                value: pt.fy,
+                t: pt.t,
+            };
+        }
+        if !pt.loaded(threshold) {
+            fp.unloaded += 1;
+            return Ok(());
+        }
+        let fr = pt.fx.abs() / pt.fy;
+        let cop = pt.cop();
+        let e = |value| Some(Extreme { value, t: pt.t });
+        if fp.max_friction.map_or(true, |x| fr > x.value) {
+            fp.max_friction = e(fr);
+        }
+        if fp.cop_min.map_or(true, |x| cop < x.value) {
+            fp.cop_min = e(cop);
+        }
+        if fp.cop_max.map_or(true, |x| cop > x.value) {
+            fp.cop_max = e(cop);
+        }
+        Ok(())
+    }
+}
+
+impl ExcursionTrack {
+    /// Takes the next point of the phase (as the loop of [`foot_excursions`] does).
+    #[allow(clippy::too_many_arguments)]
+    fn add<S: Real>(
+        &mut self,
+        plan: &WalkPlan<S>,
+        p: usize,
+        leg: Leg,
+        role: Role,
+        pt: &Point,
+        foot: FootExtent,
+        threshold: f64,
+    ) -> Result<(), WalkError> {
+        let side = if pt.loaded(threshold) {
             foot.outside(pt.cop())
         } else {
             None
-        }
-    };
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < pts.len() {
-        let Some(side) = side_of(&pts[i]) else {
-            i += 1;
-            continue;
         };
-        let mut j = i;
-        let mut extreme = Extreme {
-            value: pts[i].cop(),
-            t: pts[i].t,
-        };
-        while j + 1 < pts.len() && side_of(&pts[j + 1]) == Some(side) {
-            j += 1;
-            let c = pts[j].cop();
-            let farther = match side {
-                Side::AheadOfToe => c > extreme.value,
-                Side::BehindHeel => c < extreme.value,
-            };
-            if farther {
-                extreme = Extreme {
-                    value: c,
-                    t: pts[j].t,
+        if let Some(run) = &mut self.run {
+            if side == Some(run.side) {
+                let c = pt.cop();
+                let farther = match run.side {
+                    Side::AheadOfToe => c > run.extreme.value,
+                    Side::BehindHeel => c < run.extreme.value,
                 };
+                if farther {
+                    run.extreme = Extreme { value: c, t: pt.t };
+                }
+                run.last = *pt;
+                self.prev = Some(*pt);
+                return Ok(());
             }
+            self.close(plan, p, leg, role, Some(pt), foot, threshold)?;
         }
-        let out_side =
-            move |pt: &Point| pt.loaded(threshold) && foot.outside(pt.cop()) == Some(side);
-        // Start: the previous sample is inside (bisect) or unloaded/none (the excursion starts
-        // as soon as the foot is loaded, i.e. at that sample).
-        let t0 = if i > 0 && pts[i - 1].loaded(threshold) {
-            start + bisect(plan, p, leg, pts[i - 1].local, pts[i].local, &out_side)?
-        } else if i > 0 {
-            pts[i - 1].t
-        } else {
-            pts[i].t
+        if let Some(side) = side {
+            let start = f64::from_rational(&plan.timeline.phases[p].start);
+            let out_side =
+                move |q: &Point| q.loaded(threshold) && foot.outside(q.cop()) == Some(side);
+            // The previous point inside: bisect; unloaded: the excursion starts with the
+            // load, at that point; none: at this one.
+            let t0 = match self.prev {
+                Some(prev) if prev.loaded(threshold) => {
+                    start + bisect(plan, p, leg, prev.local, pt.local, &out_side)?
+                }
+                Some(prev) => prev.t,
+                None => pt.t,
+            };
+            self.run = Some(Run {
+                side,
+                start: t0,
+                last: *pt,
+                extreme: Extreme {
+                    value: pt.cop(),
+                    t: pt.t,
+                },
+            });
+        }
+        self.prev = Some(*pt);
+        Ok(())
+    }
+
+    /// Ends the open excursion, if any, before `next` (`None`: at the phase end).
+    #[allow(clippy::too_many_arguments)]
+    fn close<S: Real>(
+        &mut self,
+        plan: &WalkPlan<S>,
+        p: usize,
+        leg: Leg,
+        role: Role,
+        next: Option<&Point>,
+        foot: FootExtent,
+        threshold: f64,
+    ) -> Result<(), WalkError> {
+        let Some(run) = self.run.take() else {
+            return Ok(());
         };
-        let t1 = if j + 1 < pts.len() && pts[j + 1].loaded(threshold) {
-            start + bisect(plan, p, leg, pts[j + 1].local, pts[j].local, &out_side)?
-        } else if j + 1 < pts.len() {
-            pts[j + 1].t
-        } else {
-            pts[j].t
+        let start = f64::from_rational(&plan.timeline.phases[p].start);
+        let side = run.side;
+        let out_side = move |q: &Point| q.loaded(threshold) && foot.outside(q.cop()) == Some(side);
+        let t1 = match next {
+            Some(nx) if nx.loaded(threshold) => {
+                start + bisect(plan, p, leg, nx.local, run.last.local, &out_side)?
+            }
+            Some(nx) => nx.t,
+            None => run.last.t,
         };
-        out.push(Excursion {
+        self.out.push(Excursion {
             phase: plan.timeline.phases[p].name(),
             leg,
             role,
             side,
-            start: t0,
+            start: run.start,
             end: t1,
-            extreme,
+            extreme: run.extreme,
         });
-        i = j + 1;
+        Ok(())
     }
-    Ok(out)
 }
 
 /// Four significant digits (tables).
@@ -837,5 +1058,349 @@ impl fmt::Display for FeasibilityReport {
         let mut buf = Vec::new();
         write_report(&mut buf, self).map_err(|_| fmt::Error)?;
         f.write_str(&String::from_utf8_lossy(&buf))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The streaming report against the batch computation it replaced (all instants
+    //! evaluated first, then each foot's points walked through as slices): the same
+    //! report, field for field.
+    use super::*;
+    use crate::walk::{evaluate_all, sample_times};
+    use std::collections::BTreeMap;
+
+    /// The evaluation instants: the walk's sample times at `dt` plus the zoom grids and probes,
+    /// per phase in increasing local time, without duplicates.
+    fn batch_instants<S: Real>(plan: &WalkPlan<S>, dt: &Rational) -> Vec<SampleTime> {
+        let mut per_phase: Vec<BTreeMap<Rational, Rational>> =
+            vec![BTreeMap::new(); plan.timeline.phases.len()];
+        for st in sample_times(&plan.timeline, dt) {
+            per_phase[st.phase].insert(st.local, st.t);
+        }
+        let step = Rational::from(ZOOM_STEP);
+        let window = Rational::from_f64(ZOOM_WINDOW).expect("finite");
+        for (p, phase) in plan.timeline.phases.iter().enumerate() {
+            let dur = &phase.duration;
+            let w = if Rational::from(&window * 2u32) < *dur {
+                window.clone()
+            } else {
+                Rational::from(dur / 2u32)
+            };
+            let mut locals = Vec::new();
+            let mut k = Rational::from(&step);
+            while k <= w {
+                locals.push(k.clone());
+                locals.push(Rational::from(dur - &k));
+                k += &step;
+            }
+            for probe in TOUCHDOWN_PROBES {
+                let q = Rational::from_f64(probe).expect("finite");
+                if q < *dur {
+                    locals.push(Rational::from(dur - &q));
+                    locals.push(q);
+                }
+            }
+            for local in locals {
+                let t = Rational::from(&phase.start + &local);
+                per_phase[p].insert(local, t);
+            }
+        }
+        per_phase
+            .into_iter()
+            .enumerate()
+            .flat_map(|(phase, m)| {
+                m.into_iter()
+                    .map(move |(local, t)| SampleTime { phase, t, local })
+            })
+            .collect()
+    }
+
+    /// The feasibility report of `plan`, sampled at the walk's instants for `dt` plus the fine
+    /// windows near every switch (see the module documentation).
+    fn batch_feasibility<S: Real>(
+        plan: &WalkPlan<S>,
+        dt: &Rational,
+        foot: FootExtent,
+    ) -> Result<FeasibilityReport, WalkError> {
+        let times = batch_instants(plan, dt);
+        let samples = evaluate_all(plan, &times)?;
+        let weight = (plan.model.mass.clone() * plan.model.g.clone()).to_f64();
+        let threshold = LOAD_FRACTION * weight;
+        let phase_start: Vec<f64> = plan
+            .timeline
+            .phases
+            .iter()
+            .map(|p| f64::from_rational(&p.start))
+            .collect();
+
+        // Points per (phase, leg), in time order.
+        let mut series: BTreeMap<(usize, usize), Vec<Point>> = BTreeMap::new();
+        for (st, s) in times.iter().zip(&samples) {
+            for leg in Leg::BOTH {
+                if role_of(plan, st.phase, leg).is_none() {
+                    continue;
+                }
+                let r = &s.state.reactions[leg.index()];
+                series
+                    .entry((st.phase, leg.index()))
+                    .or_default()
+                    .push(Point {
+                        local: f64::from_rational(&st.local),
+                        t: f64::from_rational(&st.t),
+                        fx: r[0].to_f64(),
+                        fy: r[1].to_f64(),
+                        m: r[2].to_f64(),
+                    });
+            }
+        }
+
+        let mut feet = Vec::new();
+        let mut excursions = Vec::new();
+        for (&(p, li), pts) in &series {
+            let leg = Leg::BOTH[li];
+            let role = role_of(plan, p, leg).expect("loaded");
+            let phase = &plan.timeline.phases[p];
+            let mut fp = FootPhase {
+                phase: phase.name(),
+                phase_index: p,
+                leg,
+                role,
+                start: phase_start[p],
+                end: f64::from_rational(&phase.end()),
+                min_fy: Extreme {
+                    value: f64::INFINITY,
+                    t: 0.0,
+                },
+                max_friction: None,
+                cop_min: None,
+                cop_max: None,
+                instants: pts.len(),
+                unloaded: 0,
+            };
+            for pt in pts {
+                if pt.fy < fp.min_fy.value {
+                    fp.min_fy = Extreme {
+                        value: pt.fy,
+                        t: pt.t,
+                    };
+                }
+                if !pt.loaded(threshold) {
+                    fp.unloaded += 1;
+                    continue;
+                }
+                let fr = pt.fx.abs() / pt.fy;
+                let cop = pt.cop();
+                let e = |value| Some(Extreme { value, t: pt.t });
+                if fp.max_friction.map_or(true, |x| fr > x.value) {
+                    fp.max_friction = e(fr);
+                }
+                if fp.cop_min.map_or(true, |x| cop < x.value) {
+                    fp.cop_min = e(cop);
+                }
+                if fp.cop_max.map_or(true, |x| cop > x.value) {
+                    fp.cop_max = e(cop);
+                }
+            }
+            feet.push(fp);
+            if foot.is_given() {
+                excursions.extend(foot_excursions(plan, p, leg, role, pts, foot, threshold)?);
+            }
+        }
+
+        let mut touchdowns = Vec::new();
+        for (p, phase) in plan.timeline.phases.iter().enumerate() {
+            if phase.kind != PhaseKind::Double {
+                continue;
+            }
+            let leg = phase.standing;
+            let dur = f64::from_rational(&phase.duration);
+            let mut probes = Vec::new();
+            for after in TOUCHDOWN_PROBES.into_iter().filter(|&a| a < dur) {
+                let pt = point_at(plan, p, leg, after)?;
+                let loaded = pt.loaded(threshold);
+                probes.push(Probe {
+                    after,
+                    fx: pt.fx,
+                    fy: pt.fy,
+                    m: pt.m,
+                    cop: loaded.then(|| pt.cop()),
+                    friction: loaded.then(|| pt.fx.abs() / pt.fy),
+                });
+            }
+            let pts = &series[&(p, leg.index())];
+            let mut within = Vec::new();
+            for d in WITHIN {
+                let name = format!("abs(CoP) <= {d} m");
+                let inside = move |pt: &Point| pt.loaded(threshold) && pt.cop().abs() <= d;
+                within.push((name, settle_time(plan, p, leg, pts, &inside)?));
+            }
+            if let Some(toe) = foot.toe {
+                let inside = move |pt: &Point| pt.loaded(threshold) && pt.cop() <= toe;
+                let name = format!("CoP behind the toe (<= {toe} m)");
+                within.push((name, settle_time(plan, p, leg, pts, &inside)?));
+            }
+            touchdowns.push(Touchdown {
+                phase: phase.name(),
+                leg,
+                t: phase_start[p],
+                probes,
+                within,
+            });
+        }
+
+        Ok(FeasibilityReport {
+            feet,
+            touchdowns,
+            excursions,
+            foot,
+            load_threshold: threshold,
+            weight,
+            instants: times.len(),
+        })
+    }
+
+    /// Time after the phase start from which `inside` holds at every later sample of the phase
+    /// (refined by bisection at the last crossing); `None` if it does not hold at the phase end.
+    fn settle_time<S: Real>(
+        plan: &WalkPlan<S>,
+        p: usize,
+        leg: Leg,
+        pts: &[Point],
+        inside: &dyn Fn(&Point) -> bool,
+    ) -> Result<Option<f64>, WalkError> {
+        let Some(last_out) = pts.iter().rposition(|pt| !inside(pt)) else {
+            return Ok(Some(0.0));
+        };
+        if last_out + 1 == pts.len() {
+            return Ok(None);
+        }
+        let (a, b) = (pts[last_out].local, pts[last_out + 1].local);
+        Ok(Some(bisect(plan, p, leg, a, b, inside)?))
+    }
+
+    /// The intervals of the phase during which the CoP of a loaded `leg` is outside the foot.
+    fn foot_excursions<S: Real>(
+        plan: &WalkPlan<S>,
+        p: usize,
+        leg: Leg,
+        role: Role,
+        pts: &[Point],
+        foot: FootExtent,
+        threshold: f64,
+    ) -> Result<Vec<Excursion>, WalkError> {
+        let start = f64::from_rational(&plan.timeline.phases[p].start);
+        let side_of = |pt: &Point| {
+            if pt.loaded(threshold) {
+                foot.outside(pt.cop())
+            } else {
+                None
+            }
+        };
+        let mut out = Vec::new();
+        let mut i = 0;
+        while i < pts.len() {
+            let Some(side) = side_of(&pts[i]) else {
+                i += 1;
+                continue;
+            };
+            let mut j = i;
+            let mut extreme = Extreme {
+                value: pts[i].cop(),
+                t: pts[i].t,
+            };
+            while j + 1 < pts.len() && side_of(&pts[j + 1]) == Some(side) {
+                j += 1;
+                let c = pts[j].cop();
+                let farther = match side {
+                    Side::AheadOfToe => c > extreme.value,
+                    Side::BehindHeel => c < extreme.value,
+                };
+                if farther {
+                    extreme = Extreme {
+                        value: c,
+                        t: pts[j].t,
+                    };
+                }
+            }
+            let out_side =
+                move |pt: &Point| pt.loaded(threshold) && foot.outside(pt.cop()) == Some(side);
+            // Start: the previous sample is inside (bisect) or unloaded/none (the excursion starts
+            // as soon as the foot is loaded, i.e. at that sample).
+            let t0 = if i > 0 && pts[i - 1].loaded(threshold) {
+                start + bisect(plan, p, leg, pts[i - 1].local, pts[i].local, &out_side)?
+            } else if i > 0 {
+                pts[i - 1].t
+            } else {
+                pts[i].t
+            };
+            let t1 = if j + 1 < pts.len() && pts[j + 1].loaded(threshold) {
+                start + bisect(plan, p, leg, pts[j + 1].local, pts[j].local, &out_side)?
+            } else if j + 1 < pts.len() {
+                pts[j + 1].t
+            } else {
+                pts[j].t
+            };
+            out.push(Excursion {
+                phase: plan.timeline.phases[p].name(),
+                leg,
+                role,
+                side,
+                start: t0,
+                end: t1,
+                extreme,
+            });
+            i = j + 1;
+        }
+        Ok(out)
+    }
+
+    fn both(dt: &str, foot: FootExtent, steps: u32) {
+        let gait = crate::program::GaitSpec {
+            steps,
+            ..Default::default()
+        };
+        let plan = WalkPlan::<f64>::new(&crate::model::ModelSpec::default(), &gait).unwrap();
+        let dt: Rational = dt.parse::<Decimal>().unwrap().rational().clone();
+        let streamed = feasibility(&plan, &dt, foot).unwrap();
+        let batch = batch_feasibility(&plan, &dt, foot).unwrap();
+        assert_eq!(streamed, batch);
+        assert!(!streamed.feet.is_empty() && !streamed.touchdowns.is_empty());
+        if foot.is_given() {
+            assert!(
+                !streamed.excursions.is_empty(),
+                "the foot case has excursions"
+            );
+        }
+    }
+
+    #[test]
+    fn streaming_report_equals_the_batch_report() {
+        let foot = FootExtent {
+            heel: Some(0.05),
+            toe: Some(0.15),
+        };
+        both("0.01", FootExtent::default(), 6);
+        both("0.01", foot, 6);
+        // Rows across several chunks, the zoom grids merged with a grid that hits them.
+        both("0.0005", foot, 3);
+        both("0.0037", foot, 2);
+        // A heel only and a toe only: excursions on one side.
+        both(
+            "0.01",
+            FootExtent {
+                heel: Some(0.02),
+                toe: None,
+            },
+            3,
+        );
+        both(
+            "0.01",
+            FootExtent {
+                heel: None,
+                toe: Some(0.05),
+            },
+            3,
+        );
     }
 }

@@ -55,6 +55,10 @@ pub trait Real:
     fn to_f64(&self) -> f64;
     /// Text with enough significant digits that nothing is lost in print.
     fn to_text(&self) -> String;
+    /// Appends [`Real::to_text`] to `out` (f64 formats in place, without a new string).
+    fn push_text(&self, out: &mut String) {
+        out.push_str(&self.to_text());
+    }
 
     /// What a new thread must be told to compute in the same arithmetic (the working
     /// precision for MPFR; nothing for f64).
@@ -128,6 +132,10 @@ impl Real for f64 {
     fn to_text(&self) -> String {
         // `{}` of f64 is the shortest text that round-trips.
         format!("{self}")
+    }
+    fn push_text(&self, out: &mut String) {
+        use std::fmt::Write;
+        write!(out, "{self}").expect("writing to a String");
     }
 }
 

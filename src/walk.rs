@@ -101,15 +101,7 @@ pub struct SampleTime {
 /// switch two rows with the same t, the left limit (old phase at its end) first, then the
 /// right limit (new phase at t* = 0). A grid time on a switch is not repeated.
 pub fn sample_times(timeline: &Timeline, dt: &Rational) -> Vec<SampleTime> {
-    let mut rows = Vec::new();
-    for_each_sample_time(timeline, dt, |phase, t, local| {
-        rows.push(SampleTime {
-            phase,
-            t: t.clone(),
-            local: local.clone(),
-        })
-    });
-    rows
+    SampleTimes::new(timeline, dt).collect()
 }
 
 /// Calls `f(phase, t, t_local)` for every instant [`sample_times`] produces, in the same
@@ -119,21 +111,100 @@ pub fn for_each_sample_time(
     dt: &Rational,
     mut f: impl FnMut(usize, &Rational, &Rational),
 ) {
-    for (p, phase) in timeline.phases.iter().enumerate() {
-        let end = phase.end();
-        f(p, &phase.start, &Rational::new());
-        // First grid index strictly after the start.
-        let mut i = Integer::from(Rational::from(&phase.start / dt).floor_ref()) + 1u32;
-        loop {
-            let t = Rational::from(dt * &i);
-            if t >= end {
-                break;
-            }
-            let local = Rational::from(&t - &phase.start);
-            f(p, &t, &local);
-            i += 1u32;
+    for st in SampleTimes::new(timeline, dt) {
+        f(st.phase, &st.t, &st.local);
+    }
+}
+
+/// The instants of [`sample_times`], one at a time (a walk's rows are never all held).
+#[derive(Clone, Debug)]
+pub struct SampleTimes<'a> {
+    timeline: &'a Timeline,
+    dt: Rational,
+    /// The phase being sampled, and where in it.
+    phase: usize,
+    stage: Stage,
+    /// The next grid index (grid stage).
+    next: Integer,
+    /// End of the current phase (grid stage).
+    end: Rational,
+    /// Only this phase (for [`SampleTimes::phase`]).
+    only: Option<usize>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Stage {
+    Start,
+    Grid,
+    End,
+}
+
+impl<'a> SampleTimes<'a> {
+    /// Every row of the walk.
+    pub fn new(timeline: &'a Timeline, dt: &Rational) -> Self {
+        SampleTimes {
+            timeline,
+            dt: dt.clone(),
+            phase: 0,
+            stage: Stage::Start,
+            next: Integer::new(),
+            end: Rational::new(),
+            only: None,
         }
-        f(p, &end, &phase.duration);
+    }
+
+    /// The rows of phase `phase` only (the same instants, in the same order).
+    pub fn phase(timeline: &'a Timeline, dt: &Rational, phase: usize) -> Self {
+        SampleTimes {
+            phase,
+            only: Some(phase),
+            ..Self::new(timeline, dt)
+        }
+    }
+}
+
+impl Iterator for SampleTimes<'_> {
+    type Item = SampleTime;
+
+    fn next(&mut self) -> Option<SampleTime> {
+        if self.only.is_some_and(|p| p != self.phase) {
+            return None;
+        }
+        let p = self.phase;
+        let phase = self.timeline.phases.get(p)?;
+        match self.stage {
+            Stage::Start => {
+                self.stage = Stage::Grid;
+                self.end = phase.end();
+                // First grid index strictly after the start.
+                self.next =
+                    Integer::from(Rational::from(&phase.start / &self.dt).floor_ref()) + 1u32;
+                Some(SampleTime {
+                    phase: p,
+                    t: phase.start.clone(),
+                    local: Rational::new(),
+                })
+            }
+            Stage::Grid => {
+                let t = Rational::from(&self.dt * &self.next);
+                if t >= self.end {
+                    self.stage = Stage::End;
+                    return self.next();
+                }
+                self.next += 1u32;
+                let local = Rational::from(&t - &phase.start);
+                Some(SampleTime { phase: p, t, local })
+            }
+            Stage::End => {
+                self.stage = Stage::Start;
+                self.phase += 1;
+                Some(SampleTime {
+                    phase: p,
+                    t: std::mem::take(&mut self.end),
+                    local: phase.duration.clone(),
+                })
+            }
+        }
     }
 }
 
@@ -180,7 +251,8 @@ pub fn evaluate_all_with_progress<S: Real>(
         .collect()
 }
 
-/// The nominal walk for `spec`, `gait`, sampled every `dt` (plus switch rows).
+/// The nominal walk for `spec`, `gait`, sampled every `dt` (plus switch rows), all samples
+/// held (tests and small walks; the commands stream with [`stream_samples`]).
 pub fn nominal_walk<S: Real>(
     spec: &ModelSpec,
     gait: &GaitSpec,
@@ -190,6 +262,69 @@ pub fn nominal_walk<S: Real>(
     let times = sample_times(&plan.timeline, dt);
     let samples = evaluate_all(&plan, &times)?;
     Ok((plan, samples))
+}
+
+/// Most samples evaluated together (one parallel chunk).
+pub const CHUNK: usize = 1024;
+
+/// Memory a chunk of samples may take, bytes (high precisions take fewer samples a chunk).
+const CHUNK_BYTES: usize = 8 << 20;
+
+/// Values held by one [`Sample`] (y, ẏ, ÿ, C, c0, τ, λ, t, t*), for the chunk size.
+const SAMPLE_VALUES: usize = 3 * 9 + 81 + 9 + 6 + 6 + 2;
+
+/// Samples per chunk in the arithmetic S: [`CHUNK`], or fewer so that a chunk stays within
+/// [`CHUNK_BYTES`] (an MPFR value takes its limbs plus about 32 bytes); at least two per
+/// worker thread.
+pub fn chunk_len<S: Real>() -> usize {
+    let per_value = S::bits() as usize / 8 + 32;
+    let fit = CHUNK_BYTES / (SAMPLE_VALUES * per_value);
+    fit.clamp(2 * rayon::current_num_threads(), CHUNK)
+}
+
+/// Evaluates the samples at `times` and hands them to `sink` in order, without holding the
+/// walk: chunks of [`chunk_len`] instants are evaluated in parallel, and while `sink` takes
+/// one chunk the next is computed (at most two chunks are alive). The first error, of the
+/// evaluation or of `sink`, stops the stream.
+pub fn stream_samples<S, E>(
+    plan: &WalkPlan<S>,
+    times: impl Iterator<Item = SampleTime>,
+    mut sink: impl FnMut(&SampleTime, &Sample<S>) -> Result<(), E> + Send,
+) -> Result<(), E>
+where
+    S: Real,
+    E: From<WalkError> + Send,
+{
+    let ctx = S::context();
+    let n = chunk_len::<S>();
+    let mut times = times.fuse();
+    let mut pending: Option<(Vec<SampleTime>, Vec<Sample<S>>)> = None;
+    loop {
+        let next: Vec<SampleTime> = times.by_ref().take(n).collect();
+        let done = pending.take();
+        let (sunk, computed) = rayon::join(
+            || {
+                S::in_context(ctx, || match &done {
+                    Some((ts, ss)) => ts.iter().zip(ss).try_for_each(|(t, s)| sink(t, s)),
+                    None => Ok(()),
+                })
+            },
+            || {
+                S::in_context(ctx, || {
+                    if next.is_empty() {
+                        Ok(None)
+                    } else {
+                        evaluate_all(plan, &next).map(Some)
+                    }
+                })
+            },
+        );
+        sunk?;
+        match computed? {
+            Some(samples) => pending = Some((next, samples)),
+            None => return Ok(()),
+        }
+    }
 }
 
 #[cfg(test)]

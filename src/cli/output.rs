@@ -1,44 +1,362 @@
-//! Writing results: everything is computed first, then written in one go; a file is written
-//! to a temporary sibling and renamed, so an error never leaves a half-written file. A place
-//! that cannot be written is the user's to fix (bad input).
+//! Where results go (README "--out"): standard output, or `--out FILE`.
+//!
+//! - A regular file, or a path that does not exist yet, is written to a temporary sibling
+//!   (`.<name prefix>~<pid>-<n>.tmp`, at most 56 bytes, so it fits wherever the target's own
+//!   name does) and renamed over the target when everything is written: an error or a
+//!   signal never leaves a half-written file. A symbolic link to a regular file replaces
+//!   the file it points to; the link stays.
+//! - An existing target that is not a regular file (a device such as `/dev/null` or
+//!   `/dev/full`, a FIFO, a socket, a terminal, `/dev/stdout`) cannot be replaced
+//!   atomically; it is opened and written in place, as standard output is.
+//! - SIGINT, SIGTERM and SIGHUP while a temporary file exists remove it before the process
+//!   dies of the signal ([`cleanup`]); SIGKILL cannot be caught and leaves it.
+//! - A closed pipe on standard output (`impactless walk | head -1`) is the reader's
+//!   choice, not an error: writing stops quietly and the status is that of the command
+//!   as if it had finished (0 for `walk`).
+//! - Any other write error (`/dev/full`: no space left on device) is reported with the
+//!   target's name; a place that cannot be written is the user's to fix (exit status 2).
 
-use crate::failure::BadInput;
-use std::fs;
-use std::io::Write;
-use std::path::Path;
+use crate::failure::{BadInput, Failure};
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
-/// Writes `bytes` to `path` atomically, or to standard output when `path` is `None`.
-pub fn emit(path: Option<&Path>, bytes: &[u8]) -> Result<(), BadInput> {
-    match path {
-        None => {
-            let mut out = std::io::stdout().lock();
-            out.write_all(bytes)
-                .and_then(|_| out.flush())
-                .map_err(|e| BadInput(format!("cannot write to standard output: {e}")))
+/// Buffer between the formatting and the system calls.
+const BUFFER: usize = 1 << 16;
+
+/// Bytes of the target's name kept in the temporary name (for the user who finds one).
+const TEMP_PREFIX: usize = 32;
+
+/// The destination of one command's output.
+pub struct Output {
+    sink: BufWriter<Sink>,
+    /// The name used in messages.
+    name: String,
+    /// Where the temporary file is renamed to (atomic targets only).
+    rename: Option<(cleanup::TempFile, PathBuf)>,
+    /// The first error of a write (kind and text), whatever the writer made of it.
+    error: Option<(io::ErrorKind, String)>,
+}
+
+enum Sink {
+    Stdout(io::Stdout),
+    File(File),
+}
+
+impl Write for Sink {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match self {
+            Sink::Stdout(s) => s.write(buf),
+            Sink::File(f) => f.write(buf),
         }
-        Some(path) => {
-            let name = path
-                .file_name()
-                .ok_or_else(|| BadInput(format!("`{}` is not a file name", path.display())))?;
-            let dir = path
-                .parent()
-                .filter(|p| !p.as_os_str().is_empty())
-                .unwrap_or(Path::new("."));
-            let tmp = dir.join(format!(
-                ".{}.tmp-{}",
-                name.to_string_lossy(),
-                std::process::id()
-            ));
-            let write = || -> std::io::Result<()> {
-                let mut f = fs::File::create(&tmp)?;
-                f.write_all(bytes)?;
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        match self {
+            Sink::Stdout(s) => s.flush(),
+            Sink::File(f) => f.flush(),
+        }
+    }
+}
+
+/// How a write ended.
+enum Ended {
+    /// Everything written.
+    Done,
+    /// The reader closed the pipe: stop quietly.
+    Closed,
+}
+
+impl Output {
+    /// Opens standard output (`None`) or `path` (see the module documentation).
+    pub fn open(path: Option<&Path>) -> Result<Output, BadInput> {
+        let Some(path) = path else {
+            return Ok(Output {
+                sink: BufWriter::with_capacity(BUFFER, Sink::Stdout(io::stdout())),
+                name: "standard output".into(),
+                rename: None,
+                error: None,
+            });
+        };
+        let name = format!("`{}`", path.display());
+        let cannot = |e: io::Error| BadInput(format!("cannot write {name}: {e}"));
+        match fs::metadata(path) {
+            Ok(meta) if meta.is_dir() => {
+                Err(BadInput(format!("cannot write {name}: it is a directory")))
+            }
+            Ok(meta) if !meta.is_file() => {
+                // A device, FIFO, socket or terminal: written in place (no truncation: a
+                // device ignores it and a FIFO has nothing to truncate).
+                let file = OpenOptions::new().write(true).open(path).map_err(cannot)?;
+                Ok(Output {
+                    sink: BufWriter::with_capacity(BUFFER, Sink::File(file)),
+                    name,
+                    rename: None,
+                    error: None,
+                })
+            }
+            Ok(_) => {
+                // A regular file, perhaps through symbolic links: replace the file itself.
+                let target = fs::canonicalize(path).map_err(cannot)?;
+                Self::atomic(&target, name)
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Self::atomic(path, name),
+            Err(e) => Err(cannot(e)),
+        }
+    }
+
+    /// A temporary sibling of `target`, renamed over it by [`Output::finish`].
+    fn atomic(target: &Path, name: String) -> Result<Output, BadInput> {
+        let file_name = target
+            .file_name()
+            .ok_or_else(|| BadInput(format!("cannot write {name}: it does not name a file")))?;
+        let dir = target
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let tmp = dir.join(temp_name(&file_name.to_string_lossy()));
+        let file = OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(|e| {
+                BadInput(format!(
+                    "cannot write {name}: cannot create a file in `{}`: {e}",
+                    dir.display()
+                ))
+            })?;
+        let guard = cleanup::TempFile::new(tmp);
+        Ok(Output {
+            sink: BufWriter::with_capacity(BUFFER, Sink::File(file)),
+            name,
+            rename: Some((guard, target.to_path_buf())),
+            error: None,
+        })
+    }
+
+    /// Flushes, and for an atomic target syncs and renames the temporary file over it.
+    fn finish(mut self) -> io::Result<()> {
+        self.sink.flush()?;
+        if let Some((guard, target)) = self.rename.take() {
+            if let Sink::File(f) = self.sink.get_ref() {
                 f.sync_all()?;
-                fs::rename(&tmp, path)
-            };
-            write().map_err(|e| {
-                let _ = fs::remove_file(&tmp);
-                BadInput(format!("cannot write `{}`: {e}", path.display()))
-            })
+            }
+            guard.rename_to(&target)?;
         }
+        Ok(())
+    }
+}
+
+impl Output {
+    fn record<T>(&mut self, r: io::Result<T>) -> io::Result<T> {
+        if let Err(e) = &r {
+            self.error.get_or_insert_with(|| (e.kind(), e.to_string()));
+        }
+        r
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        let r = self.sink.write(buf);
+        self.record(r)
+    }
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        let r = self.sink.write_all(buf);
+        self.record(r)
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        let r = self.sink.flush();
+        self.record(r)
+    }
+}
+
+/// A short temporary name for a file named `name`: a dot, at most [`TEMP_PREFIX`] bytes of
+/// the name, the process id and a counter (several outputs of one process never collide).
+fn temp_name(name: &str) -> String {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let mut end = name.len().min(TEMP_PREFIX);
+    while !name.is_char_boundary(end) {
+        end -= 1;
+    }
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    format!(".{}~{}-{n}.tmp", &name[..end], std::process::id())
+}
+
+/// The first io error of an output, as the user sees it; `None` for a closed pipe.
+fn write_failure(name: &str, e: &(io::ErrorKind, String)) -> Option<BadInput> {
+    (e.0 != io::ErrorKind::BrokenPipe).then(|| BadInput(format!("cannot write {name}: {}", e.1)))
+}
+
+/// Opens `path` (standard output when `None`), lets `write` fill it, and finishes it (see
+/// the module documentation). An error of `write` that came from the output itself is
+/// reported as a write error of the target (or, for a closed pipe, not at all); any other
+/// error is returned as it is, and an atomic target is left untouched.
+pub fn write_with(
+    path: Option<&Path>,
+    write: impl FnOnce(&mut Output) -> Result<(), Failure>,
+) -> Result<(), Failure> {
+    let mut out = Output::open(path)?;
+    let result = write(&mut out);
+    let ended = match (result, out.error.take()) {
+        (_, Some(e)) => match write_failure(&out.name, &e) {
+            Some(bad) => return Err(bad.into()),
+            None => Ended::Closed,
+        },
+        (Err(e), None) => return Err(e),
+        (Ok(()), None) => Ended::Done,
+    };
+    match ended {
+        Ended::Closed => Ok(()),
+        Ended::Done => {
+            let name = out.name.clone();
+            out.finish()
+                .or_else(|e| match write_failure(&name, &(e.kind(), e.to_string())) {
+                    Some(bad) => Err(bad.into()),
+                    None => Ok(()),
+                })
+        }
+    }
+}
+
+/// Writes `bytes` to `path` (standard output when `None`), see [`write_with`].
+pub fn emit(path: Option<&Path>, bytes: &[u8]) -> Result<(), Failure> {
+    write_with(path, |out| out.write_all(bytes).map_err(|e| io_failure(&e)))
+}
+
+/// A write error inside a command's writer, for [`write_with`] to replace by its own message.
+pub fn io_failure(e: &io::Error) -> Failure {
+    BadInput(format!("cannot write: {e}")).into()
+}
+
+/// Removal of the temporary file on SIGINT, SIGTERM and SIGHUP (README "What a killed run
+/// leaves"). The path of the one registered temporary file is kept in a static as a C
+/// string; the handler, which may only make async-signal-safe calls, unlinks it and dies of
+/// the signal with its default action (so the parent sees the signal, as without handler).
+pub mod cleanup {
+    use std::ffi::CString;
+    use std::fs;
+    use std::io;
+    use std::path::{Path, PathBuf};
+    use std::ptr;
+    use std::sync::atomic::{AtomicPtr, Ordering};
+    use std::sync::Once;
+
+    /// The temporary file the handler removes (null: none).
+    static TEMP: AtomicPtr<libc::c_char> = AtomicPtr::new(ptr::null_mut());
+
+    /// A temporary file removed when dropped (unless renamed) or when a signal ends the
+    /// process.
+    pub struct TempFile {
+        path: PathBuf,
+        /// Our registration in [`TEMP`] (null when another one held the slot).
+        c_path: *mut libc::c_char,
+    }
+
+    // The raw pointer is only a token for the static slot.
+    unsafe impl Send for TempFile {}
+
+    impl TempFile {
+        /// Registers `path` (already created) for removal.
+        pub fn new(path: PathBuf) -> TempFile {
+            install_handlers();
+            let c_path = CString::new(path.as_os_str().as_encoded_bytes())
+                .map(CString::into_raw)
+                .unwrap_or(ptr::null_mut());
+            // One slot: a second output of the same process (in-process tests) is still
+            // removed on every error, only not by the signal handler.
+            let registered = !c_path.is_null()
+                && TEMP
+                    .compare_exchange(ptr::null_mut(), c_path, Ordering::SeqCst, Ordering::SeqCst)
+                    .is_ok();
+            let c_path = if registered {
+                c_path
+            } else {
+                if !c_path.is_null() {
+                    // SAFETY: made by `CString::into_raw` above and not shared.
+                    drop(unsafe { CString::from_raw(c_path) });
+                }
+                ptr::null_mut()
+            };
+            TempFile { path, c_path }
+        }
+
+        /// Renames the file to `target` (then nothing is removed).
+        pub fn rename_to(mut self, target: &Path) -> io::Result<()> {
+            self.unregister();
+            let result = fs::rename(&self.path, target);
+            if result.is_ok() {
+                self.path = PathBuf::new();
+            }
+            result
+        }
+
+        /// Takes our path out of the handler's slot (a handler that already took it is
+        /// ending the process anyway).
+        fn unregister(&mut self) {
+            if self.c_path.is_null() {
+                return;
+            }
+            if TEMP
+                .compare_exchange(
+                    self.c_path,
+                    ptr::null_mut(),
+                    Ordering::SeqCst,
+                    Ordering::SeqCst,
+                )
+                .is_ok()
+            {
+                // SAFETY: made by `CString::into_raw` in `new`, no longer reachable by the
+                // handler.
+                drop(unsafe { CString::from_raw(self.c_path) });
+            }
+            self.c_path = ptr::null_mut();
+        }
+    }
+
+    impl Drop for TempFile {
+        fn drop(&mut self) {
+            self.unregister();
+            if !self.path.as_os_str().is_empty() {
+                let _ = fs::remove_file(&self.path);
+            }
+        }
+    }
+
+    extern "C" fn on_signal(signal: libc::c_int) {
+        let p = TEMP.swap(ptr::null_mut(), Ordering::SeqCst);
+        // SAFETY: unlink and raise are async-signal-safe; `p` is a valid C string leaked by
+        // `TempFile::new` (never freed while in the slot). SA_RESETHAND has restored the
+        // default action, so the raised signal ends the process once the handler returns.
+        unsafe {
+            if !p.is_null() {
+                libc::unlink(p);
+            }
+            libc::raise(signal);
+        }
+    }
+
+    fn install_handlers() {
+        static ONCE: Once = Once::new();
+        ONCE.call_once(|| {
+            for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+                // SAFETY: a plain sigaction with a handler that makes only async-signal-safe
+                // calls; a signal the parent had ignored (e.g. SIGINT of a background job)
+                // stays ignored.
+                unsafe {
+                    let mut old: libc::sigaction = std::mem::zeroed();
+                    if libc::sigaction(signal, ptr::null(), &mut old) == 0
+                        && old.sa_sigaction == libc::SIG_IGN
+                    {
+                        continue;
+                    }
+                    let mut action: libc::sigaction = std::mem::zeroed();
+                    action.sa_sigaction = on_signal as extern "C" fn(libc::c_int) as usize;
+                    action.sa_flags = libc::SA_RESETHAND;
+                    libc::sigemptyset(&mut action.sa_mask);
+                    libc::sigaction(signal, &action, ptr::null_mut());
+                }
+            }
+        });
     }
 }

@@ -1,12 +1,13 @@
 //! `impactless walk`.
 
-use super::output::emit;
+use super::output::write_with;
 use super::WalkArgs;
 use crate::failure::Failure;
-use crate::report::{walk_output, WalkOutput};
+use crate::report::{WalkJob, WalkOutput};
 use std::process::ExitCode;
 
-/// Runs `impactless walk`.
+/// Runs `impactless walk`: validation first (nothing is opened for a refused input), then
+/// the walk streams into the output.
 pub fn run(args: &WalkArgs) -> Result<ExitCode, Failure> {
     let what = if args.feasibility {
         WalkOutput::Feasibility
@@ -15,7 +16,7 @@ pub fn run(args: &WalkArgs) -> Result<ExitCode, Failure> {
     } else {
         WalkOutput::Csv
     };
-    let bytes = walk_output(&args.opts.input(), what, args.precision)?;
-    emit(args.out.as_deref(), &bytes)?;
+    let job = WalkJob::prepare(&args.opts.input(), what, args.precision)?;
+    write_with(args.out.as_deref(), |out| job.write(out))?;
     Ok(ExitCode::SUCCESS)
 }

@@ -4,6 +4,7 @@
 use crate::sample::{column_names, values};
 use crate::scalar::Real;
 use crate::walk::{Sample, WalkPlan};
+use std::fmt::Write as _;
 use std::io::{self, Write};
 
 /// The header line (without newline).
@@ -19,7 +20,13 @@ pub fn write_csv<S: Real>(
     plan: &WalkPlan<S>,
     samples: &[Sample<S>],
 ) -> io::Result<()> {
-    write_csv_with(out, plan, samples, &S::to_text)
+    writeln!(out, "{}", csv_header())?;
+    let mut line = String::with_capacity(1024);
+    for s in samples {
+        csv_row(&mut line, plan, s, &S::push_text);
+        out.write_all(line.as_bytes())?;
+    }
+    Ok(())
 }
 
 /// As [`write_csv`], with numbers printed by `text` (goldens print 30 digits).
@@ -32,18 +39,30 @@ pub fn write_csv_with<S: Real>(
     writeln!(out, "{}", csv_header())?;
     let mut line = String::with_capacity(1024);
     for s in samples {
-        line.clear();
-        let phase = &plan.timeline.phases[s.phase];
-        line.push_str(&text(&s.t));
-        line.push(',');
-        line.push_str(&phase.name());
-        line.push(',');
-        line.push_str(phase.standing.name());
-        for v in values(&s.state) {
-            line.push(',');
-            line.push_str(&text(v));
-        }
-        writeln!(out, "{line}")?;
+        csv_row(&mut line, plan, s, &|v, out| out.push_str(&text(v)));
+        out.write_all(line.as_bytes())?;
     }
     Ok(())
+}
+
+/// One row of the CSV, with its newline, into `line` (cleared first; reused from row to
+/// row so that a streamed walk formats without allocating per row in f64).
+pub fn csv_row<S: Real>(
+    line: &mut String,
+    plan: &WalkPlan<S>,
+    s: &Sample<S>,
+    text: &dyn Fn(&S, &mut String),
+) {
+    line.clear();
+    let phase = &plan.timeline.phases[s.phase];
+    text(&s.t, line);
+    line.push(',');
+    write!(line, "{phase}").expect("writing to a String");
+    line.push(',');
+    line.push_str(phase.standing.name());
+    for v in values(&s.state) {
+        line.push(',');
+        text(v, line);
+    }
+    line.push('\n');
 }

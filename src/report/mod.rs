@@ -6,6 +6,6 @@ pub mod golden;
 mod summary;
 mod walk_output;
 
-pub use csv::{csv_header, write_csv, write_csv_with};
-pub use summary::{phase_summaries, write_summary, PhaseSummary};
-pub use walk_output::{render_walk, walk_output, WalkOutput};
+pub use csv::{csv_header, csv_row, write_csv, write_csv_with};
+pub use summary::{phase_summaries, write_summary, PhaseSummaries, PhaseSummary};
+pub use walk_output::{render_walk, walk_output, WalkJob, WalkOutput};

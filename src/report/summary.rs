@@ -27,21 +27,38 @@ fn max_into<S: Real>(slot: &mut S, v: S) {
 
 /// One summary per phase, from the samples (which include both ends of every phase).
 pub fn phase_summaries<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> Vec<PhaseSummary<S>> {
-    let mut out: Vec<PhaseSummary<S>> = plan
-        .timeline
-        .phases
-        .iter()
-        .map(|p| PhaseSummary {
-            name: p.name(),
-            start: S::from_rational(&p.start),
-            end: S::from_rational(&p.end()),
-            standing: p.standing.name(),
-            peak_tau: std::array::from_fn(|_| S::zero()),
-            peak_fy: [S::zero(), S::zero()],
-        })
-        .collect();
+    let mut acc = PhaseSummaries::new(plan);
     for s in samples {
-        let sum = &mut out[s.phase];
+        acc.add(s);
+    }
+    acc.finish()
+}
+
+/// [`phase_summaries`] one sample at a time (a streamed walk).
+pub struct PhaseSummaries<S: Real>(Vec<PhaseSummary<S>>);
+
+impl<S: Real> PhaseSummaries<S> {
+    /// Every phase of `plan`, nothing seen yet.
+    pub fn new(plan: &WalkPlan<S>) -> Self {
+        PhaseSummaries(
+            plan.timeline
+                .phases
+                .iter()
+                .map(|p| PhaseSummary {
+                    name: p.name(),
+                    start: S::from_rational(&p.start),
+                    end: S::from_rational(&p.end()),
+                    standing: p.standing.name(),
+                    peak_tau: std::array::from_fn(|_| S::zero()),
+                    peak_fy: [S::zero(), S::zero()],
+                })
+                .collect(),
+        )
+    }
+
+    /// Takes one sample into its phase's peaks.
+    pub fn add(&mut self, s: &Sample<S>) {
+        let sum = &mut self.0[s.phase];
         for j in 0..6 {
             max_into(&mut sum.peak_tau[j], s.state.tau[j].abs());
         }
@@ -49,7 +66,11 @@ pub fn phase_summaries<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> Ve
             max_into(&mut sum.peak_fy[leg], s.state.reactions[leg][1].clone());
         }
     }
-    out
+
+    /// The summaries.
+    pub fn finish(self) -> Vec<PhaseSummary<S>> {
+        self.0
+    }
 }
 
 /// Writes the summary as a Markdown table (numbers to 6 significant digits: a table for

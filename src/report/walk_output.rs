@@ -1,7 +1,7 @@
 //! What `impactless walk` prints (README "impactless walk"): the CSV, the per-phase summary
 //! with the validation measurements and the feasibility verdicts, or the feasibility report.
 
-use super::{phase_summaries, write_csv, write_summary};
+use super::{csv_header, csv_row, write_summary, PhaseSummaries};
 use crate::config::{walk_input_checked, InputOptions, Precision, WalkInput};
 use crate::failure::{BadInput, Failure};
 use crate::feasibility::{
@@ -11,7 +11,7 @@ use crate::reference::{with_precision, Mp};
 use crate::sample::values;
 use crate::scalar::Real;
 use crate::validation::{Checks, REACH_MARGIN};
-use crate::walk::{nominal_walk, Sample, WalkPlan};
+use crate::walk::{stream_samples, Sample, SampleTimes, WalkPlan};
 use std::io::Write;
 
 /// The output of `impactless walk`.
@@ -26,45 +26,80 @@ pub enum WalkOutput {
 }
 
 /// `impactless walk`: resolves and validates the input, computes the walk in `precision`
-/// and renders `what`.
+/// and renders `what` into memory (see [`WalkJob`] for the streamed form).
 pub fn walk_output(
     opts: &InputOptions,
     what: WalkOutput,
     precision: Precision,
 ) -> Result<Vec<u8>, Failure> {
-    let (input, checks) = walk_input_checked(opts)?;
-    if what != WalkOutput::Csv {
-        let max_rows = opts.max_rows();
-        let phases = input.gait.phase_count();
-        let instants = instant_bound(checks.rows, phases);
-        if instants > max_rows {
-            return Err(BadInput(format!(
-                "the feasibility diagnostics would evaluate about {instants} instants ({phases} phases), \
-                 over the limit of {max_rows}; use fewer steps or raise the limit with --max-rows"
-            ))
-            .into());
+    let job = WalkJob::prepare(opts, what, precision)?;
+    let mut buf = Vec::new();
+    job.write(&mut buf)?;
+    Ok(buf)
+}
+
+/// A validated `impactless walk`: everything that can be refused has been (so the output
+/// can be opened), and [`WalkJob::write`] streams the result.
+pub struct WalkJob {
+    input: WalkInput,
+    checks: Checks,
+    what: WalkOutput,
+    precision: Precision,
+}
+
+impl WalkJob {
+    /// Resolves and validates the input, and the instants the diagnostics would evaluate.
+    pub fn prepare(
+        opts: &InputOptions,
+        what: WalkOutput,
+        precision: Precision,
+    ) -> Result<WalkJob, Failure> {
+        let (input, checks) = walk_input_checked(opts)?;
+        if what != WalkOutput::Csv {
+            let max_rows = opts.max_rows();
+            let phases = input.gait.phase_count();
+            let instants = instant_bound(checks.rows, phases);
+            if instants > max_rows {
+                return Err(BadInput(format!(
+                    "the feasibility diagnostics would evaluate about {instants} instants ({phases} phases), \
+                     over the limit of {max_rows}; use fewer steps or raise the limit with --max-rows"
+                ))
+                .into());
+            }
         }
+        Ok(WalkJob {
+            input,
+            checks,
+            what,
+            precision,
+        })
     }
-    match precision {
-        Precision::F64 => render_walk::<f64>(&input, &checks, what),
-        Precision::Bits(bits) => with_precision(bits, || render_walk::<Mp>(&input, &checks, what)),
+
+    /// Computes the walk and writes the output to `out` as it goes: the walk is never held
+    /// whole (memory does not grow with the number of rows).
+    pub fn write(&self, out: &mut (dyn Write + Send)) -> Result<(), Failure> {
+        let (input, checks, what) = (&self.input, &self.checks, self.what);
+        match self.precision {
+            Precision::F64 => render_walk::<f64>(input, checks, what, out),
+            Precision::Bits(bits) => {
+                with_precision(bits, || render_walk::<Mp>(input, checks, what, out))
+            }
+        }
     }
 }
 
-/// Refuses a walk with a value f64 (or the MPFR exponent range) cannot represent: no NaN or
-/// infinity ever reaches the output.
-fn check_finite<S: Real>(plan: &WalkPlan<S>, samples: &[Sample<S>]) -> Result<(), BadInput> {
-    for s in samples {
-        if !values(&s.state).all(|v| v.to_f64().is_finite()) {
-            return Err(BadInput(format!(
-                "the walk reaches a value out of the floating-point range at t = {} s ({}); \
-                 the parameters are too extreme to compute",
-                s.t.to_f64(),
-                plan.timeline.phases[s.phase].name()
-            )));
-        }
+/// Refuses a sample with a value f64 (or the MPFR exponent range) cannot represent: no NaN
+/// or infinity ever reaches the output.
+fn check_finite<S: Real>(plan: &WalkPlan<S>, s: &Sample<S>) -> Result<(), BadInput> {
+    if values(&s.state).all(|v| v.to_f64().is_finite()) {
+        return Ok(());
     }
-    Ok(())
+    Err(BadInput(format!(
+        "the walk reaches a value out of the floating-point range at t = {} s ({}); \
+         the parameters are too extreme to compute",
+        s.t.to_f64(),
+        plan.timeline.phases[s.phase].name()
+    )))
 }
 
 /// The validation measurements, as a section of the summary.
@@ -100,31 +135,49 @@ fn write_checks(out: &mut dyn Write, checks: &Checks) -> std::io::Result<()> {
     Ok(())
 }
 
-/// Computes the walk of `input` in S and renders `what`.
+/// Computes the walk of `input` in S and writes `what` to `out`, streaming the samples.
 pub fn render_walk<S: Real>(
     input: &WalkInput,
     checks: &Checks,
     what: WalkOutput,
-) -> Result<Vec<u8>, Failure> {
-    let (plan, samples) = nominal_walk::<S>(&input.model, &input.gait, input.dt.rational())?;
-    check_finite(&plan, &samples)?;
-    let mut buf = Vec::new();
+    out: &mut (dyn Write + Send),
+) -> Result<(), Failure> {
+    let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
+    let dt = input.dt.rational();
+    let times = SampleTimes::new(&plan.timeline, dt);
     let foot = FootExtent::of(&input.foot);
     match what {
-        WalkOutput::Csv => write_csv(&mut buf, &plan, &samples).expect("writing to memory"),
+        WalkOutput::Csv => {
+            writeln!(out, "{}", csv_header())?;
+            let mut line = String::with_capacity(1024);
+            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                check_finite(&plan, s)?;
+                csv_row(&mut line, &plan, s, &S::push_text);
+                Ok(out.write_all(line.as_bytes())?)
+            })?;
+        }
         WalkOutput::Summary => {
-            write_summary(&mut buf, &phase_summaries(&plan, &samples)).expect("writing to memory");
-            write_checks(&mut buf, checks).expect("writing to memory");
-            let report = feasibility(&plan, input.dt.rational(), foot)?;
-            writeln!(buf, "\n## Feasibility (ground reactions)\n").expect("writing to memory");
-            write_verdicts(&mut buf, &report).expect("writing to memory");
-            writeln!(buf).expect("writing to memory");
-            write_table(&mut buf, &report).expect("writing to memory");
+            let mut peaks = PhaseSummaries::new(&plan);
+            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                check_finite(&plan, s)?;
+                peaks.add(s);
+                Ok(())
+            })?;
+            let report = feasibility(&plan, dt, foot)?;
+            write_summary(out, &peaks.finish())?;
+            write_checks(out, checks)?;
+            writeln!(out, "\n## Feasibility (ground reactions)\n")?;
+            write_verdicts(out, &report)?;
+            writeln!(out)?;
+            write_table(out, &report)?;
         }
         WalkOutput::Feasibility => {
-            let report = feasibility(&plan, input.dt.rational(), foot)?;
-            write_report(&mut buf, &report).expect("writing to memory");
+            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                Ok(check_finite(&plan, s)?)
+            })?;
+            let report = feasibility(&plan, dt, foot)?;
+            write_report(out, &report)?;
         }
     }
-    Ok(buf)
+    Ok(())
 }
