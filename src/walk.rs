@@ -237,15 +237,9 @@ pub fn evaluate_all_with_progress<S: Real>(
         .par_iter()
         .map(|st| {
             S::in_context(ctx, || {
-                let t_local = S::from_rational(&st.local);
-                let state = plan.state(st.phase, &t_local)?;
+                let sample = evaluate_one(plan, st)?;
                 tick();
-                Ok(Sample {
-                    phase: st.phase,
-                    t: S::from_rational(&st.t),
-                    t_local,
-                    state,
-                })
+                Ok(sample)
             })
         })
         .collect()
@@ -268,7 +262,7 @@ pub fn nominal_walk<S: Real>(
 pub const CHUNK: usize = 1024;
 
 /// Memory a chunk of samples may take, bytes (high precisions take fewer samples a chunk).
-const CHUNK_BYTES: usize = 8 << 20;
+pub const CHUNK_BYTES: usize = 8 << 20;
 
 /// Values held by one [`Sample`] (y, ẏ, ÿ, C, c0, τ, λ, t, t*), for the chunk size.
 const SAMPLE_VALUES: usize = 3 * 9 + 81 + 9 + 6 + 6 + 2;
@@ -277,8 +271,13 @@ const SAMPLE_VALUES: usize = 3 * 9 + 81 + 9 + 6 + 6 + 2;
 /// [`CHUNK_BYTES`] (an MPFR value takes its limbs plus about 32 bytes); at least two per
 /// worker thread.
 pub fn chunk_len<S: Real>() -> usize {
-    let per_value = S::bits() as usize / 8 + 32;
-    let fit = CHUNK_BYTES / (SAMPLE_VALUES * per_value);
+    chunk_len_for(S::bits(), SAMPLE_VALUES)
+}
+
+/// Items per chunk when each holds `values` numbers of `bits` bits (see [`chunk_len`]).
+pub fn chunk_len_for(bits: u32, values: usize) -> usize {
+    let per_value = bits as usize / 8 + 32;
+    let fit = CHUNK_BYTES / (values.max(1) * per_value);
     fit.clamp(2 * rayon::current_num_threads(), CHUNK)
 }
 
@@ -295,27 +294,56 @@ where
     S: Real,
     E: From<WalkError> + Send,
 {
+    stream_tagged(plan, times.map(|t| (t, ())), |_| 0, |st, _, s| sink(st, s))
+}
+
+/// As [`stream_samples`], with a value carried along with each instant (a row of a CSV
+/// being compared) and handed to `sink` with its sample. A chunk also ends when the
+/// `weight`s (bytes) of its values reach the chunk's memory budget.
+pub fn stream_tagged<S, T, E>(
+    plan: &WalkPlan<S>,
+    items: impl Iterator<Item = (SampleTime, T)>,
+    weight: impl Fn(&T) -> usize,
+    mut sink: impl FnMut(&SampleTime, T, &Sample<S>) -> Result<(), E> + Send,
+) -> Result<(), E>
+where
+    S: Real,
+    T: Send + Sync,
+    E: From<WalkError> + Send,
+{
     let ctx = S::context();
     let n = chunk_len::<S>();
-    let mut times = times.fuse();
-    let mut pending: Option<(Vec<SampleTime>, Vec<Sample<S>>)> = None;
+    let mut items = items.fuse();
+    let mut pending: Option<(Vec<(SampleTime, T)>, Vec<Sample<S>>)> = None;
     loop {
-        let next: Vec<SampleTime> = times.by_ref().take(n).collect();
+        let mut next: Vec<(SampleTime, T)> = Vec::with_capacity(n);
+        let mut bytes = 0;
+        while next.len() < n && bytes < CHUNK_BYTES {
+            let Some(item) = items.next() else { break };
+            bytes += weight(&item.1);
+            next.push(item);
+        }
         let done = pending.take();
         let (sunk, computed) = rayon::join(
             || {
-                S::in_context(ctx, || match &done {
-                    Some((ts, ss)) => ts.iter().zip(ss).try_for_each(|(t, s)| sink(t, s)),
+                S::in_context(ctx, || match done {
+                    Some((items, samples)) => items
+                        .into_iter()
+                        .zip(&samples)
+                        .try_for_each(|((st, tag), s)| sink(&st, tag, s)),
                     None => Ok(()),
                 })
             },
             || {
                 S::in_context(ctx, || {
                     if next.is_empty() {
-                        Ok(None)
-                    } else {
-                        evaluate_all(plan, &next).map(Some)
+                        return Ok(None);
                     }
+                    // Each worker computes in the caller's context (MPFR precision).
+                    next.par_iter()
+                        .map(|(st, _)| S::in_context(ctx, || evaluate_one(plan, st)))
+                        .collect::<Result<Vec<_>, _>>()
+                        .map(Some)
                 })
             },
         );
@@ -325,6 +353,18 @@ where
             None => return Ok(()),
         }
     }
+}
+
+/// The sample at one instant (in the calling thread's arithmetic context).
+fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S>, WalkError> {
+    let t_local = S::from_rational(&st.local);
+    let state = plan.state(st.phase, &t_local)?;
+    Ok(Sample {
+        phase: st.phase,
+        t: S::from_rational(&st.t),
+        t_local,
+        state,
+    })
 }
 
 #[cfg(test)]

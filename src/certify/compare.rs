@@ -1,92 +1,253 @@
 //! Certifies another implementation's walk CSV against this reference (`impactless
 //! compare`): the CSV is parsed as exact decimals, the reference is computed at the file's
 //! own instants, and every column must agree within a tolerance relative to its peak.
+//!
+//! The file is streamed: rows are read, evaluated in parallel chunks and folded into the
+//! per-column drift ([`DriftAccumulator`]), so memory does not grow with the file. Every
+//! read is bounded while reading ([`MAX_LINE_BYTES`] a line, `--max-rows` rows), whatever
+//! the file is (a pipe, a device, a FIFO).
 
-use super::table::{column_drift, drift_markdown, worst, ColumnDrift, Lift, Table};
-use crate::config::{Precision, WalkInput};
+use super::table::{drift_markdown, sci3, worst, ColumnDrift, DriftAccumulator, DriftRow, Lift};
+use crate::config::{Precision, WalkInput, MAX_ROWS};
 use crate::failure::{BadInput, Failure};
-use crate::reference::{with_precision, Mp, DEFAULT_PRECISION};
-use crate::sample::{column_names, COLUMNS};
-use crate::scalar::{Decimal, Real};
-use crate::walk::{evaluate_all, SampleTime, WalkError, WalkPlan};
+use crate::program::Timeline;
+use crate::reference::{with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION};
+use crate::sample::{column_names, values as values_of, COLUMNS};
+use crate::scalar::{quote_number, Decimal, DecimalLimits, Real};
+use crate::walk::{chunk_len_for, stream_tagged, SampleTime, WalkPlan};
 use rug::{Float, Rational};
 use serde::Serialize;
+use std::collections::HashMap;
+use std::fmt;
+use std::io::{BufRead, Read};
 
 /// How far (s) a row's t may lie outside its phase and still mean the phase's end: far above
 /// any print rounding (an f64 t of 100 s is within 1.5e-14 of its value), far below any real
 /// sampling interval.
 const SWITCH_SLACK: (i32, i32) = (1, 1_000_000_000);
 
-/// A parsed user CSV: the rows' times and their 39 values as exact decimals.
-struct UserCsv {
-    times: Vec<SampleTime>,
-    values: Vec<Vec<Decimal>>,
+/// Longest line of a CSV read (a resource limit, applied while reading): a row of the walk
+/// at the largest precision, 42 fields of ⌈65536·log10 2⌉ + 1 digits, is about 830 kB.
+pub const MAX_LINE_BYTES: usize = 4 << 20;
+
+/// The limits of a number in a CSV: what `impactless walk` prints at any precision.
+fn number_limits() -> DecimalLimits {
+    DecimalLimits::for_bits(MAX_PRECISION)
 }
 
-fn parse_csv(text: &str, input: &WalkInput, path: &str) -> Result<UserCsv, BadInput> {
-    let err = |line: usize, msg: String| BadInput(format!("{path}:{line}: {msg}"));
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let (_, header) = lines.next().ok_or_else(|| {
-        err(
-            1,
-            "empty file: expected the header of `impactless walk`".into(),
-        )
-    })?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |name: &str| cols.iter().position(|c| *c == name);
-    let names = column_names();
-    let mut missing: Vec<&str> = ["t", "phase"]
-        .into_iter()
-        .filter(|n| find(n).is_none())
-        .collect();
-    missing.extend(
-        names
-            .iter()
-            .map(String::as_str)
-            .filter(|n| find(n).is_none()),
-    );
-    if !missing.is_empty() {
-        return Err(err(1, format!("missing column(s): {}", missing.join(", "))));
+/// A walk CSV read row by row: the header's columns, then each row's instant and values.
+struct CsvRows<'a, R: BufRead> {
+    reader: R,
+    path: &'a str,
+    /// The physical line last read (1-based).
+    line: usize,
+    buf: Vec<u8>,
+    fields: usize,
+    t_col: usize,
+    phase_col: usize,
+    leg_col: Option<usize>,
+    value_cols: Vec<usize>,
+    names: Vec<String>,
+    timeline: &'a Timeline,
+    phases: HashMap<String, usize>,
+    steps: u32,
+    rows: u64,
+    max_rows: u64,
+    /// Largest magnitude a value may have: f64's, which every value of a walk is within
+    /// (`walk` refuses a walk that leaves it).
+    largest: Rational,
+}
+
+impl<'a, R: BufRead> CsvRows<'a, R> {
+    fn err(&self, line: usize, msg: impl fmt::Display) -> BadInput {
+        BadInput(format!("{}:{line}: {msg}", self.path))
     }
-    let t_col = find("t").expect("checked");
-    let phase_col = find("phase").expect("checked");
-    let leg_col = find("standing_leg");
-    let value_cols: Vec<usize> = names.iter().map(|n| find(n).expect("checked")).collect();
-    let timeline = crate::program::Timeline::new(&input.gait);
-    let mut out = UserCsv {
-        times: Vec::new(),
-        values: Vec::new(),
-    };
-    for (i, line) in lines {
-        let n = i + 1;
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-        if fields.len() != cols.len() {
-            return Err(err(
+
+    /// The next line that is not blank, without its line end; `None` at the end of the file.
+    /// Reads at most [`MAX_LINE_BYTES`] + 1 bytes a line, whatever the file is.
+    fn next_line(&mut self) -> Result<Option<String>, BadInput> {
+        loop {
+            self.buf.clear();
+            let n = (&mut self.reader)
+                .take(MAX_LINE_BYTES as u64 + 1)
+                .read_until(b'\n', &mut self.buf)
+                .map_err(|e| BadInput(format!("cannot read `{}`: {e}", self.path)))?;
+            if n == 0 {
+                return Ok(None);
+            }
+            self.line += 1;
+            if self.buf.last() == Some(&b'\n') {
+                self.buf.pop();
+                if self.buf.last() == Some(&b'\r') {
+                    self.buf.pop();
+                }
+            } else if self.buf.len() > MAX_LINE_BYTES {
+                return Err(self.err(
+                    self.line,
+                    format!(
+                        "the line is longer than {MAX_LINE_BYTES} bytes \
+                         (a row of `impactless walk` at 65536 bits has about 830 000)"
+                    ),
+                ));
+            }
+            let bytes = std::mem::take(&mut self.buf);
+            let mut text = String::from_utf8(bytes).map_err(|e| {
+                let at = e.utf8_error().valid_up_to() + 1;
+                self.err(self.line, format!("not UTF-8 text (byte {at} of the line)"))
+            })?;
+            if self.line == 1 && text.starts_with('\u{feff}') {
+                // A byte-order mark (spreadsheets write one): not part of the first column.
+                text.drain(..'\u{feff}'.len_utf8());
+            }
+            if !text.trim().is_empty() {
+                return Ok(Some(text));
+            }
+        }
+    }
+
+    /// Reads the header: every column of `impactless walk` once (`standing_leg` optional),
+    /// and no other. Every problem of the header is reported, one line each.
+    fn open(
+        reader: R,
+        path: &'a str,
+        input: &WalkInput,
+        timeline: &'a Timeline,
+        max_rows: u64,
+    ) -> Result<Self, BadInput> {
+        let mut rows = CsvRows {
+            reader,
+            path,
+            line: 0,
+            buf: Vec::new(),
+            fields: 0,
+            t_col: 0,
+            phase_col: 0,
+            leg_col: None,
+            value_cols: Vec::new(),
+            names: column_names(),
+            timeline,
+            phases: timeline
+                .phases
+                .iter()
+                .enumerate()
+                .map(|(i, p)| (p.name(), i))
+                .collect(),
+            steps: input.gait.steps,
+            rows: 0,
+            max_rows,
+            largest: Rational::from_f64(f64::MAX).expect("finite"),
+        };
+        let header = rows
+            .next_line()?
+            .ok_or_else(|| rows.err(1, "empty file: expected the header of `impactless walk`"))?;
+        let line = rows.line;
+        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        let known: Vec<&str> = ["t", "phase", "standing_leg"]
+            .into_iter()
+            .chain(rows.names.iter().map(String::as_str))
+            .collect();
+        let mut problems = Vec::new();
+        let mut at: HashMap<&str, usize> = HashMap::new();
+        for (i, c) in cols.iter().enumerate() {
+            if !known.contains(c) {
+                problems.push(rows.err(
+                    line,
+                    format!(
+                        "unknown column {} (field {}); the columns are those of `impactless walk`: \
+                         t, phase, standing_leg, {} … {}",
+                        quote_number(c),
+                        i + 1,
+                        known[3],
+                        known[known.len() - 1]
+                    ),
+                ));
+            } else if let Some(&first) = at.get(c) {
+                problems.push(rows.err(
+                    line,
+                    format!(
+                        "column `{c}` appears twice (fields {} and {})",
+                        first + 1,
+                        i + 1
+                    ),
+                ));
+            } else {
+                at.insert(c, i);
+            }
+        }
+        let missing: Vec<&str> = known
+            .iter()
+            .filter(|n| **n != "standing_leg" && !at.contains_key(*n))
+            .copied()
+            .collect();
+        if !missing.is_empty() {
+            problems.push(rows.err(line, format!("missing column(s): {}", missing.join(", "))));
+        }
+        if !problems.is_empty() {
+            let lines: Vec<String> = problems.into_iter().map(|p| p.0).collect();
+            return Err(BadInput(lines.join("\n")));
+        }
+        rows.fields = cols.len();
+        rows.t_col = at["t"];
+        rows.phase_col = at["phase"];
+        rows.leg_col = at.get("standing_leg").copied();
+        rows.value_cols = rows.names.iter().map(|n| at[n.as_str()]).collect();
+        Ok(rows)
+    }
+
+    /// A value of column `name` on line `n`: a decimal within the limits and f64's range.
+    fn value(&self, n: usize, name: &str, field: &str) -> Result<Decimal, BadInput> {
+        let d = Decimal::parse_within(field, number_limits())
+            .map_err(|e| self.err(n, format!("column {name}: {e}")))?;
+        if d.rational().cmp_abs(&self.largest) == std::cmp::Ordering::Greater {
+            return Err(self.err(
                 n,
-                format!("{} fields, the header has {}", fields.len(), cols.len()),
+                format!(
+                    "column {name}: {} is beyond the range of f64 (|x| ≤ {:e}), \
+                     which every value of a walk is within",
+                    quote_number(d.text()),
+                    f64::MAX
+                ),
             ));
         }
-        let t: Decimal = fields[t_col]
-            .parse()
-            .map_err(|e| err(n, format!("column t: {e}")))?;
-        let name = fields[phase_col];
-        let (p, phase) = timeline
-            .phases
-            .iter()
-            .enumerate()
-            .find(|(_, ph)| ph.name() == name)
-            .ok_or_else(|| {
-                err(
-                    n,
-                    format!(
-                        "phase `{name}` is not on this walk (SS0 … SS{})",
-                        input.gait.steps - 1
-                    ),
-                )
-            })?;
+        Ok(d)
+    }
+
+    /// The next row: its instant on the walk and its 39 values.
+    fn next_row(&mut self) -> Result<Option<(SampleTime, Vec<Decimal>)>, BadInput> {
+        let Some(line) = self.next_line()? else {
+            return Ok(None);
+        };
+        let n = self.line;
+        self.rows += 1;
+        if self.rows > self.max_rows {
+            return Err(self.err(
+                n,
+                format!(
+                    "more than {} data rows, over the row limit; raise it with --max-rows",
+                    self.max_rows
+                ),
+            ));
+        }
+        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        if fields.len() != self.fields {
+            return Err(self.err(
+                n,
+                format!("{} fields, the header has {}", fields.len(), self.fields),
+            ));
+        }
+        let t = self.value(n, "t", fields[self.t_col])?;
+        let name = fields[self.phase_col];
+        let p = *self.phases.get(name).ok_or_else(|| {
+            self.err(
+                n,
+                format!(
+                    "phase {} is not on this walk (SS0 … SS{})",
+                    quote_number(name),
+                    self.steps - 1
+                ),
+            )
+        })?;
+        let phase = &self.timeline.phases[p];
         // A time printed at finite precision may sit a rounding outside its phase (0.6 at
         // 256 bits prints as 0.6000…035); within SWITCH_SLACK of an end it means that end.
         let mut local = Rational::from(t.rational() - &phase.start);
@@ -97,57 +258,102 @@ fn parse_csv(text: &str, input: &WalkInput, path: &str) -> Result<UserCsv, BadIn
             local = phase.duration.clone();
         }
         if local < 0 || local > phase.duration {
-            return Err(err(
+            return Err(self.err(
                 n,
                 format!(
-                    "t = {t} is not in phase {name} [{}, {}] s of this walk",
+                    "t = {} is not in phase {name} [{}, {}] s of this walk",
+                    quote_number(t.text()),
                     Decimal::from_rational(phase.start.clone()),
                     Decimal::from_rational(phase.end())
                 ),
             ));
         }
-        if let Some(c) = leg_col {
+        if let Some(c) = self.leg_col {
             if fields[c] != phase.standing.name() {
-                return Err(err(
+                return Err(self.err(
                     n,
                     format!(
-                        "standing_leg `{}` but phase {name} stands on {}",
-                        fields[c],
+                        "standing_leg {} but phase {name} stands on {}",
+                        quote_number(fields[c]),
                         phase.standing.name()
                     ),
                 ));
             }
         }
         let mut row = Vec::with_capacity(COLUMNS);
-        for (k, c) in value_cols.iter().enumerate() {
-            row.push(
-                fields[*c]
-                    .parse::<Decimal>()
-                    .map_err(|e| err(n, format!("column {}: {e}", names[k])))?,
-            );
+        for (k, c) in self.value_cols.iter().enumerate() {
+            row.push(self.value(n, &self.names[k], fields[*c])?);
         }
-        out.times.push(SampleTime {
+        let time = SampleTime {
             phase: p,
             t: t.rational().clone(),
             local,
-        });
-        out.values.push(row);
+        };
+        Ok(Some((time, row)))
     }
-    if out.times.is_empty() {
-        return Err(err(2, "no data rows".into()));
-    }
-    Ok(out)
 }
 
-fn reference_table<S: Real + Lift>(
+/// A chunk of rows lifted to the working precision: run, reference, t, phase index.
+type Lifted = Vec<(Vec<Float>, Vec<Float>, f64, usize)>;
+
+/// Streams the rows of `csv` through the reference in S and accumulates the drift at `hold`
+/// bits; returns the columns and the number of rows.
+fn compare_rows<S: Real + Lift, R: BufRead>(
+    csv: &mut CsvRows<'_, R>,
     input: &WalkInput,
-    times: &[SampleTime],
-    bits: u32,
-) -> Result<Table, WalkError> {
+    hold: u32,
+) -> Result<(Vec<ColumnDrift>, u64), Failure> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
-    let samples = evaluate_all(&plan, times)?;
     let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
-    Ok(Table::from_samples(&samples, &names, bits))
+    let mut acc = DriftAccumulator::new(hold, S::bits());
+    // Rows lifted to `hold` bits, handed to the accumulator a chunk at a time.
+    let chunk = chunk_len_for(hold, 2 * COLUMNS);
+    let mut lifted: Lifted = Vec::with_capacity(chunk);
+    let flush = |acc: &mut DriftAccumulator, lifted: &mut Lifted| {
+        let rows: Vec<DriftRow<'_>> = lifted
+            .iter()
+            .map(|(run, reference, t, p)| DriftRow {
+                run,
+                reference,
+                t: *t,
+                phase: &names[*p],
+            })
+            .collect();
+        acc.add_rows(&rows);
+        lifted.clear();
+    };
+    let mut bad: Option<BadInput> = None;
+    let items = std::iter::from_fn(|| match csv.next_row() {
+        Ok(row) => row,
+        Err(e) => {
+            bad = Some(e);
+            None
+        }
+    });
+    // A row's decimals (text and exact value) take about three times its digits.
+    let weight = |values: &Vec<Decimal>| values.iter().map(|d| 3 * d.text().len()).sum();
+    stream_tagged(
+        &plan,
+        items,
+        weight,
+        |_, values, sample| -> Result<(), Failure> {
+            let run: Vec<Float> = values
+                .iter()
+                .map(|d| Float::with_val(hold, d.rational()))
+                .collect();
+            let reference: Vec<Float> = values_of(&sample.state).map(|v| v.lift(hold)).collect();
+            lifted.push((run, reference, sample.t.to_f64(), sample.phase));
+            if lifted.len() >= chunk {
+                flush(&mut acc, &mut lifted);
+            }
+            Ok(())
+        },
+    )?;
+    if let Some(e) = bad {
+        return Err(e.into());
+    }
+    flush(&mut acc, &mut lifted);
+    Ok((acc.finish(), csv.rows))
 }
 
 /// The compare report (JSON keys: README "compare JSON").
@@ -172,44 +378,39 @@ pub fn compare(
     against: Precision,
     tol: f64,
 ) -> Result<CompareReport, Failure> {
+    compare_reader(text.as_bytes(), path, input, against, tol, MAX_ROWS)
+}
+
+/// As [`compare`], reading the CSV from `reader` row by row (memory does not grow with the
+/// file), refusing a file of more than `max_rows` data rows.
+pub fn compare_reader<R: BufRead>(
+    reader: R,
+    path: &str,
+    input: &WalkInput,
+    against: Precision,
+    tol: f64,
+    max_rows: u64,
+) -> Result<CompareReport, Failure> {
     check_tolerance(tol)?;
-    let user = parse_csv(text, input, path)?;
+    let timeline = Timeline::new(&input.gait);
+    let mut csv = CsvRows::open(reader, path, input, &timeline, max_rows)?;
     // The user's decimals are held at ≥ 256 bits, so rounding them adds nothing visible.
-    let (bits, reference) = match against {
-        Precision::F64 => (
-            DEFAULT_PRECISION,
-            reference_table::<f64>(input, &user.times, DEFAULT_PRECISION)?,
-        ),
+    let (columns, rows) = match against {
+        Precision::F64 => compare_rows::<f64, R>(&mut csv, input, DEFAULT_PRECISION)?,
         Precision::Bits(b) => {
             let hold = b.max(DEFAULT_PRECISION);
-            (
-                hold,
-                with_precision(b, || reference_table::<Mp>(input, &user.times, hold))?,
-            )
+            with_precision(b, || compare_rows::<Mp, R>(&mut csv, input, hold))?
         }
     };
-    let run = Table {
-        bits,
-        source_bits: bits,
-        t: reference.t.clone(),
-        phase: reference.phase.clone(),
-        rows: user
-            .values
-            .iter()
-            .map(|r| {
-                r.iter()
-                    .map(|d| Float::with_val(bits, d.rational()))
-                    .collect()
-            })
-            .collect(),
-    };
-    let columns = column_drift(&run, &reference, None);
+    if rows == 0 {
+        return Err(BadInput(format!("{path}:2: no data rows")).into());
+    }
     let w = worst(&columns).cloned();
     let pass = columns.iter().all(|c| c.max_rel <= tol);
     Ok(CompareReport {
         file: path.to_string(),
         against: against.to_string(),
-        rows: user.times.len(),
+        rows: rows as usize,
         tol,
         pass,
         worst: w,
@@ -233,12 +434,12 @@ impl CompareReport {
     pub fn verdict(&self) -> String {
         match &self.worst {
             Some(w) => format!(
-                "{}: worst column {} at t = {} s ({}): {:.3e} relative to its peak (tol {:.1e}, {:.1} digits)",
+                "{}: worst column {} at t = {} s ({}): {} relative to its peak (tol {:.1e}, {:.1} digits)",
                 if self.pass { "AGREES" } else { "DIFFERS" },
                 w.column,
                 w.t,
                 w.phase,
-                w.max_rel,
+                sci3(w.max_rel, &w.exact_rel),
                 self.tol,
                 w.digits
             ),
@@ -264,7 +465,8 @@ impl CompareReport {
     }
 }
 
-/// `impactless compare`: resolves the input, reads the CSV at `file` and compares it.
+/// `impactless compare`: resolves the input, reads the CSV at `file` (streamed, at most
+/// `--max-rows` rows) and compares it.
 pub fn compare_file(
     file: &std::path::Path,
     opts: &crate::config::InputOptions,
@@ -274,7 +476,8 @@ pub fn compare_file(
     check_tolerance(tol)?;
     let input = crate::config::walk_input(opts)?;
     let path = file.display().to_string();
-    let text = std::fs::read_to_string(file)
-        .map_err(|e| BadInput(format!("cannot read `{path}`: {e}")))?;
-    compare(&text, &path, &input, against, tol)
+    let f =
+        std::fs::File::open(file).map_err(|e| BadInput(format!("cannot read `{path}`: {e}")))?;
+    let reader = std::io::BufReader::with_capacity(1 << 16, f);
+    compare_reader(reader, &path, &input, against, tol, opts.max_rows())
 }

@@ -3,10 +3,12 @@
 //! (the ladder), the conditioning along the walk, and the growth from the first to the last
 //! step.
 
-use super::table::{column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table};
+use super::table::{
+    column_drift, drift_markdown, group_worst, sci3, worst, ColumnDrift, Lift, Table,
+};
 use crate::conditioning::{walk_conditioning, WalkConditioning};
 use crate::config::WalkInput;
-use crate::reference::{with_precision, Mp};
+use crate::reference::{with_precision, Mp, MAX_PRECISION};
 use crate::sample::Group;
 use crate::scalar::Real;
 use crate::walk::{
@@ -95,6 +97,18 @@ fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
     bar
 }
 
+/// The precisions the reference is run at: 64, 113, `bits` and twice `bits`, the last
+/// limited to [`MAX_PRECISION`] (the precision every run is clamped to, so the labels say
+/// what was computed), increasing, without repeats.
+pub fn ladder(bits: u32) -> Vec<u32> {
+    let top = bits.saturating_mul(2).min(MAX_PRECISION).max(bits);
+    let mut v = vec![64, 113, bits, top];
+    v.retain(|b| *b <= top);
+    v.sort_unstable();
+    v.dedup();
+    v
+}
+
 /// Computes the report.
 pub fn drift_report(
     input: &WalkInput,
@@ -103,13 +117,7 @@ pub fn drift_report(
 ) -> Result<DriftReport, WalkError> {
     let timeline = crate::program::Timeline::new(&input.gait);
     let times = sample_times(&timeline, input.dt.rational());
-    let ladder_bits: Vec<u32> = {
-        let mut v = vec![64, 113, bits, 2 * bits];
-        v.retain(|b| *b <= 2 * bits);
-        v.sort_unstable();
-        v.dedup();
-        v
-    };
+    let ladder_bits = ladder(bits);
     let top = *ladder_bits.last().expect("non-empty ladder");
     let Run {
         plan: plan64,
@@ -182,8 +190,12 @@ pub fn drift_report(
 fn fmt_worst(w: &Option<ColumnDrift>) -> String {
     match w {
         Some(c) => format!(
-            "{:.3e} ({:.1} digits) in {} at t = {} s ({})",
-            c.max_rel, c.digits, c.column, c.t, c.phase
+            "{} ({:.1} digits) in {} at t = {} s ({})",
+            sci3(c.max_rel, &c.exact_rel),
+            c.digits,
+            c.column,
+            c.t,
+            c.phase
         ),
         None => "—".into(),
     }
@@ -256,4 +268,19 @@ pub fn drift_of(
 ) -> Result<DriftReport, crate::failure::Failure> {
     let input = crate::config::walk_input(opts)?;
     Ok(drift_report(&input, bits, show_progress)?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ladder_names_the_precisions_it_computes() {
+        assert_eq!(ladder(256), [64, 113, 256, 512]);
+        assert_eq!(ladder(53), [53, 64, 106]);
+        assert_eq!(ladder(100), [64, 100, 113, 200]);
+        // Twice 40000 bits is beyond the largest precision: the top rung is 65536.
+        assert_eq!(ladder(40_000), [64, 113, 40_000, MAX_PRECISION]);
+        assert_eq!(ladder(MAX_PRECISION), [64, 113, MAX_PRECISION]);
+    }
 }

@@ -8,4 +8,7 @@ pub mod table;
 
 pub use compare::{check_tolerance, compare, compare_file, CompareReport};
 pub use drift::{drift_report, DriftReport, Rung, StepDrift};
-pub use table::{column_drift, drift_markdown, group_worst, worst, ColumnDrift, Lift, Table};
+pub use table::{
+    column_drift, drift_markdown, group_worst, sci3, worst, ColumnDrift, DriftAccumulator,
+    DriftRow, Lift, Table,
+};

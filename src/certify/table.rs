@@ -72,7 +72,8 @@ pub struct ColumnDrift {
     pub group: Group,
     /// max |value − reference| over the rows.
     pub max_abs: f64,
-    /// max |value − reference| / peak.
+    /// max |value − reference| / peak (saturated at the largest f64: a difference beyond
+    /// it is no closer to agreeing).
     pub max_rel: f64,
     /// max |reference| over the rows (the column's peak magnitude).
     pub peak: f64,
@@ -81,68 +82,161 @@ pub struct ColumnDrift {
     pub phase: String,
     /// Digits of agreement, −log10(max_rel) (capped at the reference's digits when exact).
     pub digits: f64,
+    /// max_abs and max_rel at the working precision: below f64's range at high precision
+    /// (2^−2048 ≈ 1e−617), where the f64 fields underflow to 0.
+    #[serde(skip)]
+    pub exact_abs: Float,
+    #[serde(skip)]
+    pub exact_rel: Float,
 }
 
-/// Per-column drift of `run` against `reference` (same rows, in the same order).
+/// One row of two runs: the run's values, the reference's, and where the row is.
+pub struct DriftRow<'a> {
+    pub run: &'a [Float],
+    pub reference: &'a [Float],
+    pub t: f64,
+    pub phase: &'a str,
+}
+
+/// The per-column drift, row by row (a streamed comparison never holds the rows).
+pub struct DriftAccumulator {
+    bits: u32,
+    /// The digits reported for an exact agreement.
+    cap: f64,
+    columns: Vec<ColumnAcc>,
+    /// (t, phase) of the first row: where a column without any difference is reported.
+    first: Option<(f64, String)>,
+}
+
+struct ColumnAcc {
+    peak: Float,
+    worst: Float,
+    at: Option<(f64, String)>,
+}
+
+impl DriftAccumulator {
+    /// Differences formed at `bits` (≥ both runs' precisions) against a reference computed
+    /// at `reference_bits`.
+    pub fn new(bits: u32, reference_bits: u32) -> Self {
+        DriftAccumulator {
+            bits,
+            cap: f64::from(reference_bits) * std::f64::consts::LOG10_2,
+            columns: (0..COLUMNS)
+                .map(|_| ColumnAcc {
+                    peak: Float::new(bits),
+                    worst: Float::new(bits),
+                    at: None,
+                })
+                .collect(),
+            first: None,
+        }
+    }
+
+    /// Takes rows in order (the columns in parallel; every Float has an explicit precision).
+    pub fn add_rows(&mut self, rows: &[DriftRow<'_>]) {
+        if self.first.is_none() {
+            self.first = rows.first().map(|r| (r.t, r.phase.to_string()));
+        }
+        let bits = self.bits;
+        self.columns
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, acc)| {
+                for row in rows {
+                    let a = Float::with_val(bits, row.reference[c].abs_ref());
+                    if a > acc.peak {
+                        acc.peak = a;
+                    }
+                    let d = Float::with_val(bits, &row.run[c] - &row.reference[c]).abs();
+                    if d > acc.worst {
+                        acc.worst = d;
+                        acc.at = Some((row.t, row.phase.to_string()));
+                    }
+                }
+            });
+    }
+
+    /// The drift of every column, in column order.
+    pub fn finish(self) -> Vec<ColumnDrift> {
+        let names = column_names();
+        let (bits, cap) = (self.bits, self.cap);
+        let first = self.first.unwrap_or((0.0, String::new()));
+        self.columns
+            .into_iter()
+            .enumerate()
+            .map(|(c, acc)| {
+                let rel = if acc.peak.is_zero() {
+                    acc.worst.clone()
+                } else {
+                    Float::with_val(bits, &acc.worst / &acc.peak)
+                };
+                let digits = if rel.is_zero() {
+                    cap
+                } else {
+                    (-rel.clone().log10()).to_f64().min(cap)
+                };
+                let (t, phase) = acc.at.unwrap_or_else(|| first.clone());
+                ColumnDrift {
+                    column: names[c].clone(),
+                    group: Group::of(c),
+                    max_abs: acc.worst.to_f64().min(f64::MAX),
+                    max_rel: rel.to_f64().min(f64::MAX),
+                    peak: acc.peak.to_f64(),
+                    t,
+                    phase,
+                    digits,
+                    exact_abs: acc.worst,
+                    exact_rel: rel,
+                }
+            })
+            .collect()
+    }
+}
+
+/// Per-column drift of `run` against `reference` (same rows, in the same order), over
+/// `rows` (all when `None`).
 ///
 /// A column whose reference peak is 0 (e.g. y_H's rate) is measured absolutely.
 pub fn column_drift(run: &Table, reference: &Table, rows: Option<&[usize]>) -> Vec<ColumnDrift> {
     let bits = run.bits.max(reference.bits);
-    let names = column_names();
     let all: Vec<usize> = (0..reference.rows.len()).collect();
     let rows = rows.unwrap_or(&all);
-    // An exact agreement is reported as all the digits the reference carries.
-    let cap = f64::from(reference.source_bits) * std::f64::consts::LOG10_2;
-    (0..COLUMNS)
-        .into_par_iter()
-        .map(|c| {
-            let mut peak = Float::new(bits);
-            for r in rows {
-                let a = Float::with_val(bits, reference.rows[*r][c].abs_ref());
-                if a > peak {
-                    peak = a;
-                }
-            }
-            let mut worst = Float::new(bits);
-            let mut at = rows.first().copied().unwrap_or(0);
-            for r in rows {
-                let d = Float::with_val(bits, &run.rows[*r][c] - &reference.rows[*r][c]).abs();
-                if d > worst {
-                    worst = d;
-                    at = *r;
-                }
-            }
-            let max_abs = worst.to_f64();
-            let rel = if peak.is_zero() {
-                worst.clone()
-            } else {
-                Float::with_val(bits, &worst / &peak)
-            };
-            let max_rel = rel.to_f64();
-            let digits = if rel.is_zero() {
-                cap
-            } else {
-                (-rel.log10()).to_f64().min(cap)
-            };
-            ColumnDrift {
-                column: names[c].clone(),
-                group: Group::of(c),
-                max_abs,
-                max_rel,
-                peak: peak.to_f64(),
-                t: reference.t.get(at).copied().unwrap_or(0.0),
-                phase: reference.phase.get(at).cloned().unwrap_or_default(),
-                digits,
-            }
+    let mut acc = DriftAccumulator::new(bits, reference.source_bits);
+    let rows: Vec<DriftRow<'_>> = rows
+        .iter()
+        .map(|&r| DriftRow {
+            run: &run.rows[r],
+            reference: &reference.rows[r],
+            t: reference.t[r],
+            phase: &reference.phase[r],
         })
-        .collect()
+        .collect();
+    acc.add_rows(&rows);
+    acc.finish()
 }
 
-/// The worst column (largest relative drift).
+/// The worst column: the largest relative drift. Of columns equal in f64 (to 16 digits, as
+/// the mirror-image columns of the symmetric walk are), the last, as the reports always
+/// named; where the f64 values underflow (0 or subnormal: relative differences below
+/// 1e−308, at 2048 bits and more) the exact values decide, so that the column named is the
+/// worst one and not merely the last.
 pub fn worst(columns: &[ColumnDrift]) -> Option<&ColumnDrift> {
-    columns
-        .iter()
-        .max_by(|a, b| a.max_rel.total_cmp(&b.max_rel))
+    let mut best: Option<&ColumnDrift> = None;
+    for c in columns {
+        let better = match best {
+            None => true,
+            Some(b) => match c.max_rel.total_cmp(&b.max_rel) {
+                std::cmp::Ordering::Greater => true,
+                std::cmp::Ordering::Less => false,
+                std::cmp::Ordering::Equal if c.max_rel.is_normal() => true,
+                std::cmp::Ordering::Equal => c.exact_rel >= b.exact_rel,
+            },
+        };
+        if better {
+            best = Some(c);
+        }
+    }
+    best
 }
 
 /// The worst column of each group, in group order.
@@ -162,13 +256,30 @@ pub fn group_worst(columns: &[ColumnDrift]) -> Vec<ColumnDrift> {
         .collect()
 }
 
+/// `x` as `{:.3e}` prints it; a value that underflows f64 (f64 `shown` is 0 or subnormal
+/// while the exact one is not) in the same form from its MPFR value.
+pub fn sci3(shown: f64, exact: &Float) -> String {
+    if shown.is_normal() || exact.is_zero() {
+        return format!("{shown:.3e}");
+    }
+    // rug prints "1.517e-2466"; `{:.3e}` prints "1.517e-75": the same form.
+    let text = exact.to_string_radix(10, Some(4));
+    text.replace("e+", "e")
+}
+
 /// Markdown table of column drifts.
 pub fn drift_markdown(columns: &[ColumnDrift]) -> String {
     let mut s = String::from("| column | max abs diff | peak | max rel diff | digits | at t s | phase |\n|---|---|---|---|---|---|---|\n");
     for c in columns {
         s.push_str(&format!(
-            "| {} | {:.3e} | {:.6e} | {:.3e} | {:.1} | {} | {} |\n",
-            c.column, c.max_abs, c.peak, c.max_rel, c.digits, c.t, c.phase
+            "| {} | {} | {:.6e} | {} | {:.1} | {} | {} |\n",
+            c.column,
+            sci3(c.max_abs, &c.exact_abs),
+            c.peak,
+            sci3(c.max_rel, &c.exact_rel),
+            c.digits,
+            c.t,
+            c.phase
         ));
     }
     s

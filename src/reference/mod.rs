@@ -3,4 +3,7 @@
 
 mod mp;
 
-pub use mp::{precision, with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION, MIN_PRECISION};
+pub use mp::{
+    precision, significant_digits, with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION,
+    MIN_PRECISION,
+};
