@@ -55,7 +55,7 @@ pub struct DriftArgs {
     pub opts: WalkOptions,
     /// Precision of the reference, in bits.
     #[arg(long, value_name = "BITS", default_value_t = crate::reference::DEFAULT_PRECISION,
-          value_parser = clap::value_parser!(u32).range(i64::from(crate::reference::MIN_PRECISION)..=i64::from(crate::reference::MAX_PRECISION)))]
+          allow_negative_numbers = true, value_parser = reference_bits)]
     pub precision: u32,
     /// JSON instead of Markdown.
     #[arg(long)]
@@ -70,10 +70,15 @@ pub struct CompareArgs {
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Reference arithmetic: `f64` or MPFR bits.
-    #[arg(long, value_name = "f64|BITS", default_value = "256")]
+    #[arg(
+        long,
+        value_name = "f64|BITS",
+        default_value = "256",
+        allow_negative_numbers = true
+    )]
     pub against: Precision,
     /// Largest accepted difference, relative to each column's peak.
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true, value_parser = tolerance)]
     pub tol: f64,
     /// JSON instead of Markdown.
     #[arg(long)]
@@ -84,17 +89,18 @@ pub struct CompareArgs {
 #[derive(Args, Debug, Clone)]
 pub struct WalkOptions {
     /// Number of steps K (SS phases), at least 2 [default: 6].
-    #[arg(long, value_name = "K")]
+    #[arg(long, value_name = "K", allow_negative_numbers = true, value_parser = steps)]
     pub steps: Option<u32>,
     /// Sampling interval in seconds (an exact decimal) [default: 0.01].
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
     pub dt: Option<Decimal>,
     /// Read the model, gait and output settings from a TOML file (`impactless config
     /// --default` prints one); --steps and --dt override it.
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
-    /// Refuse walks with more rows than this (a resource limit) [default: 5000000].
-    #[arg(long, value_name = "ROWS")]
+    /// Refuse walks (and `compare` files) with more rows than this (a resource limit)
+    /// [default: 5000000].
+    #[arg(long, value_name = "ROWS", allow_negative_numbers = true, value_parser = max_rows)]
     pub max_rows: Option<u64>,
 }
 
@@ -116,7 +122,12 @@ pub struct WalkArgs {
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Arithmetic: `f64` or MPFR bits (e.g. 256).
-    #[arg(long, value_name = "f64|BITS", default_value = "f64")]
+    #[arg(
+        long,
+        value_name = "f64|BITS",
+        default_value = "f64",
+        allow_negative_numbers = true
+    )]
     pub precision: Precision,
     /// Write the CSV to FILE (atomically) instead of standard output.
     #[arg(long, value_name = "FILE")]
@@ -128,6 +139,84 @@ pub struct WalkArgs {
     /// of the CSV.
     #[arg(long, conflicts_with = "summary")]
     pub feasibility: bool,
+}
+
+/// A whole number from text, for the messages of the value parsers below: the number, or
+/// why it is none (negative, fractional, not a number, too large).
+fn whole(s: &str, max: u64) -> Result<u64, &'static str> {
+    let t = s.trim();
+    if t.starts_with('-') && t[1..].bytes().all(|b| b.is_ascii_digit()) && t.len() > 1 {
+        return Err("it is negative");
+    }
+    match t.parse::<u64>() {
+        Ok(n) if n <= max => Ok(n),
+        Ok(_) => Err("it is too large"),
+        Err(_) if t.parse::<f64>().is_ok() => Err("it is not a whole number"),
+        Err(_) => Err("it is not a number"),
+    }
+}
+
+/// `--steps K`: a whole number (validation says why 0 and 1 do not walk).
+fn steps(s: &str) -> Result<u32, String> {
+    whole(s, u64::from(u32::MAX))
+        .map(|n| n as u32)
+        .map_err(|why| {
+            format!(
+                "{why}: the number of steps is a whole number from 2 to {}",
+                u32::MAX
+            )
+        })
+}
+
+/// `--max-rows ROWS`: a whole number of rows, at least 1.
+fn max_rows(s: &str) -> Result<u64, String> {
+    match whole(s, u64::MAX) {
+        Ok(0) => Err("the row limit must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(why) => Err(format!(
+            "{why}: the row limit is a whole number of rows, at least 1"
+        )),
+    }
+}
+
+/// `drift --precision BITS`: the MPFR reference's bits (f64 is what drift measures).
+fn reference_bits(s: &str) -> Result<u32, String> {
+    use crate::reference::{MAX_PRECISION, MIN_PRECISION};
+    match whole(s, u64::from(u32::MAX)) {
+        Ok(b) if (u64::from(MIN_PRECISION)..=u64::from(MAX_PRECISION)).contains(&b) => Ok(b as u32),
+        _ => Err(format!(
+            "the reference's precision is a number of bits from {MIN_PRECISION} to {MAX_PRECISION} \
+             (drift measures f64 against it)"
+        )),
+    }
+}
+
+/// `compare --tol REL`: a finite non-negative number.
+fn tolerance(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
+        _ => Err(
+            "the tolerance is a finite non-negative number (relative to each column's peak)".into(),
+        ),
+    }
+}
+
+/// clap's error message as one line: its first paragraph (the problem, with what it lists,
+/// such as the missing argument), without the usage and tips that follow.
+fn one_line(text: &str) -> String {
+    let first = text
+        .split("\n\n")
+        .next()
+        .unwrap_or("invalid arguments")
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let first = first.trim_start_matches("error: ").to_string();
+    if first.is_empty() {
+        "invalid arguments".into()
+    } else {
+        first
+    }
 }
 
 fn golden_cmd(args: &GoldenArgs) -> Result<ExitCode, Failure> {
@@ -155,23 +244,22 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Ok(cli) => cli,
         Err(e) => {
             use clap::error::ErrorKind;
-            if matches!(
-                e.kind(),
-                ErrorKind::DisplayHelp
-                    | ErrorKind::DisplayVersion
-                    | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
-            ) {
-                let _ = e.print();
-                return ExitCode::SUCCESS;
+            match e.kind() {
+                ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+                    // Asked for: standard output, success (a closed pipe is not an error).
+                    let _ = e.print();
+                    return ExitCode::SUCCESS;
+                }
+                ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+                | ErrorKind::MissingSubcommand => {
+                    // `impactless` alone: nothing was asked, so it is not a success.
+                    say(
+                        "a command is required: walk, config, drift, compare or golden \
+                         (`impactless --help` describes them)",
+                    );
+                }
+                _ => say(&one_line(&e.to_string())),
             }
-            // clap's message spans several lines (usage, hints); the contract is one line.
-            let text = e.to_string();
-            let first = text
-                .lines()
-                .next()
-                .unwrap_or("invalid arguments")
-                .trim_start_matches("error: ");
-            eprintln!("impactless: error: {first}");
             return ExitCode::from(2);
         }
     };
@@ -185,6 +273,13 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
     exit_status(result)
 }
 
+/// One line on standard error, `impactless: error: …` (a closed standard error is not
+/// worth a panic).
+fn say(line: &str) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr(), "impactless: error: {line}");
+}
+
 /// The exit-status contract: prints a failure on standard error and gives its status.
 fn exit_status(result: Result<ExitCode, Failure>) -> ExitCode {
     match result {
@@ -192,12 +287,12 @@ fn exit_status(result: Result<ExitCode, Failure>) -> ExitCode {
         Err(Failure::BadInput(e)) => {
             // One line per problem (validation reports all of them).
             for line in e.0.lines().filter(|l| !l.trim().is_empty()) {
-                eprintln!("impactless: error: {line}");
+                say(line);
             }
             ExitCode::from(2)
         }
         Err(e @ Failure::Computation(_)) => {
-            eprintln!("impactless: error: {e}");
+            say(&e.to_string());
             ExitCode::from(3)
         }
     }

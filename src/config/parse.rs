@@ -6,6 +6,7 @@ use super::{Config, Source};
 use crate::model::KneeBranch;
 use crate::scalar::Decimal;
 use std::fmt;
+use std::io::Read;
 use std::path::Path;
 use toml_edit::{ImDocument, Item, TableLike, Value};
 
@@ -74,13 +75,17 @@ pub fn load(path: &Path) -> Result<Config, ConfigErrors> {
     if meta.is_dir() {
         return Err(fail("is a directory, not a configuration file".into()));
     }
-    if meta.len() > MAX_FILE_BYTES {
+    // Bounded while reading, not by the reported size: a pipe, a FIFO or /dev/zero reports
+    // none (or a wrong one).
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| fail(format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(fail(format!(
-            "the file has {} bytes, over the limit of {MAX_FILE_BYTES} for a configuration file",
-            meta.len()
+            "the file has more than {MAX_FILE_BYTES} bytes, the limit for a configuration file"
         )));
     }
-    let bytes = std::fs::read(path).map_err(|e| fail(format!("cannot read the file: {e}")))?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let offset = e.utf8_error().valid_up_to();
         let line = 1 + e.as_bytes()[..offset]
@@ -370,14 +375,22 @@ impl Parser<'_> {
 fn quoted_hint(item: &Item) -> String {
     match item.as_value() {
         Some(Value::String(s)) if s.value().trim().parse::<Decimal>().is_ok() => {
-            format!(
-                " \"{}\"; write the number without quotes",
-                s.value().escape_debug()
-            )
+            format!(" {}; write the number without quotes", quoted(s.value()))
         }
-        Some(Value::String(s)) => format!(" \"{}\"", s.value().escape_debug()),
+        Some(Value::String(s)) => format!(" {}", quoted(s.value())),
         _ => String::new(),
     }
+}
+
+/// A string value in a message, quoted and escaped; only its start when long.
+fn quoted(value: &str) -> String {
+    const SHOWN: usize = 48;
+    let escaped = value.escape_debug().to_string();
+    if escaped.chars().count() <= SHOWN {
+        return format!("\"{escaped}\"");
+    }
+    let head: String = escaped.chars().take(SHOWN / 2).collect();
+    format!("\"{head}…\" ({} characters)", value.chars().count())
 }
 
 /// Message for a key that is not in `section`.

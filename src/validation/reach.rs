@@ -84,14 +84,88 @@ pub(super) fn check_rows(
             .last()
             .map(|p| p.end())
             .unwrap_or_default();
-        return Err(vec![format!(
-            "{}: the walk ({} s) would have about {rows} rows, over the limit of {max_rows}; \
-             use a larger dt or raise the limit with --max-rows",
-            sources.describe("dt", dt),
-            f64::from_rational(&end)
+        return Err(vec![row_limit_message(
+            gait, dt, sources, &rows, max_rows, &end,
         )]);
     }
     Ok(rows.to_u64().unwrap_or(u64::MAX))
+}
+
+/// The message for a walk over the row limit, blaming what makes it long: the settings,
+/// away from their defaults, that give more rows (a smaller dt or v0; more steps; longer
+/// s, s0, s_d), or the limit itself when none does (a lowered --max-rows).
+fn row_limit_message(
+    gait: &GaitSpec,
+    dt: &Decimal,
+    sources: &Sources,
+    rows: &Integer,
+    max_rows: u64,
+    end: &Rational,
+) -> String {
+    use crate::config::{Source, DEFAULT_DT};
+    let d = GaitSpec::default();
+    let default_dt: Decimal = DEFAULT_DT.parse().expect("literal");
+    let set = |key: &str| *sources.get(key) != Source::Default;
+    // (key, value, pushes the rows up, advice)
+    let candidates: [(&str, &Decimal, bool, &str); 5] = [
+        (
+            "dt",
+            dt,
+            dt.rational() < default_dt.rational(),
+            "a larger dt",
+        ),
+        (
+            "v0",
+            &gait.v0,
+            gait.v0.rational() < d.v0.rational(),
+            "a larger v0",
+        ),
+        (
+            "s",
+            &gait.s,
+            gait.s.rational() > d.s.rational(),
+            "a shorter s",
+        ),
+        (
+            "s0",
+            &gait.s0,
+            gait.s0.rational() > d.s0.rational(),
+            "a shorter s0",
+        ),
+        (
+            "s_d",
+            &gait.s_d,
+            gait.s_d.rational() > d.s_d.rational(),
+            "a shorter s_d",
+        ),
+    ];
+    let mut blamed: Vec<String> = Vec::new();
+    let mut advice: Vec<&str> = Vec::new();
+    for (key, value, longer, what) in candidates {
+        if longer && set(key) {
+            blamed.push(sources.describe(key, value));
+            advice.push(what);
+        }
+    }
+    if gait.steps > d.steps && set("steps") {
+        blamed.push(sources.describe("steps", &gait.steps));
+        advice.push("fewer steps");
+    }
+    let length = format!(
+        "the walk ({} s) would have about {rows} rows, over the limit of {max_rows}",
+        f64::from_rational(end)
+    );
+    if blamed.is_empty() {
+        return format!(
+            "--max-rows {max_rows}: {length} (at {}); raise the limit",
+            sources.describe("dt", dt)
+        );
+    }
+    format!(
+        "{}: {length}; use {} or raise the limit with --max-rows",
+        blamed.join(", "),
+        advice.join(" or ")
+    )
 }
 
 /// The hip–ankle distance of both legs, from the program of motion (hip (x_Hn, h0), ankle
