@@ -56,6 +56,8 @@ struct CsvRows<'a, R: BufRead> {
     /// Largest magnitude a value may have: f64's, which every value of a walk is within
     /// (`walk` refuses a walk that leaves it).
     largest: Rational,
+    /// [`number_limits`], computed once (it counts the digits of 2^65536).
+    limits: DecimalLimits,
 }
 
 impl<'a, R: BufRead> CsvRows<'a, R> {
@@ -136,6 +138,7 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
             rows: 0,
             max_rows,
             largest: Rational::from_f64(f64::MAX).expect("finite"),
+            limits: number_limits(),
         };
         let header = rows
             .next_line()?
@@ -196,7 +199,7 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
 
     /// A value of column `name` on line `n`: a decimal within the limits and f64's range.
     fn value(&self, n: usize, name: &str, field: &str) -> Result<Decimal, BadInput> {
-        let d = Decimal::parse_within(field, number_limits())
+        let d = Decimal::parse_within(field, self.limits)
             .map_err(|e| self.err(n, format!("column {name}: {e}")))?;
         if d.rational().cmp_abs(&self.largest) == std::cmp::Ordering::Greater {
             return Err(self.err(

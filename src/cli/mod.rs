@@ -92,7 +92,7 @@ pub struct WalkOptions {
     #[arg(long, value_name = "K", allow_negative_numbers = true, value_parser = steps)]
     pub steps: Option<u32>,
     /// Sampling interval in seconds (an exact decimal) [default: 0.01].
-    #[arg(long, value_name = "SECONDS", allow_negative_numbers = true)]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub dt: Option<Decimal>,
     /// Read the model, gait and output settings from a TOML file (`impactless config
     /// --default` prints one); --steps and --dt override it.
@@ -211,12 +211,34 @@ fn one_line(text: &str) -> String {
         .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ");
-    let first = first.trim_start_matches("error: ").to_string();
+    let first = shorten_quoted(first.trim_start_matches("error: "));
     if first.is_empty() {
         "invalid arguments".into()
     } else {
         first
     }
+}
+
+/// clap quotes the offending value whole, `'…'`: a long one is cut to its start and length.
+fn shorten_quoted(text: &str) -> String {
+    const SHOWN: usize = 24;
+    let parts: Vec<&str> = text.split('\'').collect();
+    let mut out = String::new();
+    for (i, part) in parts.iter().enumerate() {
+        if i > 0 {
+            out.push('\'');
+        }
+        // Odd parts are inside quotes (when the quotes pair up).
+        let n = part.chars().count();
+        if i % 2 == 1 && i + 1 < parts.len() && n > 2 * SHOWN {
+            let head: String = part.chars().take(SHOWN).collect();
+            out.push_str(&format!("{head}…' ({n} characters)"));
+            // The closing quote was written with the length.
+            continue;
+        }
+        out.push_str(part);
+    }
+    out.replace("characters)'", "characters)")
 }
 
 fn golden_cmd(args: &GoldenArgs) -> Result<ExitCode, Failure> {

@@ -83,7 +83,7 @@ pub fn load(path: &Path) -> Result<Config, ConfigErrors> {
         .map_err(|e| fail(format!("cannot read the file: {e}")))?;
     if bytes.len() as u64 > MAX_FILE_BYTES {
         return Err(fail(format!(
-            "the file has more than {MAX_FILE_BYTES} bytes, the limit for a configuration file"
+            "the file has more than {MAX_FILE_BYTES} bytes, over the limit for a configuration file"
         )));
     }
     let text = String::from_utf8(bytes).map_err(|e| {

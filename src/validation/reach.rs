@@ -71,6 +71,14 @@ pub(super) fn check_rows(
     sources: &Sources,
 ) -> Result<u64, Vec<String>> {
     let phases = gait.phase_count();
+    if phases.saturating_mul(2) > max_rows
+        && *sources.get("steps") == crate::config::Source::Default
+    {
+        return Err(vec![format!(
+            "--max-rows {max_rows}: the walk would have {phases} phases of at least 2 rows each, \
+             over the limit of {max_rows} rows; raise the limit"
+        )]);
+    }
     if phases.saturating_mul(2) > max_rows {
         return Err(vec![format!(
             "{}: the walk would have {phases} phases of at least 2 rows each, over the limit of \

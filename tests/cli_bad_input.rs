@@ -1,0 +1,1276 @@
+//! The bad-input suite (issue 9): the binary run on hostile and edge inputs — command-line
+//! flags, configuration files, CSV files for `compare`, output targets (device nodes made
+//! with mknod, FIFOs, sockets, long names, read-only directories, a closed pipe), signals
+//! while writing and runs under a memory limit. Every case asserts the exit status (README
+//! "Exit status"), a single `impactless: error: …` line naming the flag, key, file and line
+//! where there is one, no panic or backtrace, and no stray file in its directory.
+//!
+//! Tests run as root here: device nodes are made with mknod (a case fails if it cannot
+//! make one), and the read-only directory is tested by running the binary as `nobody`.
+
+use std::fs;
+use std::io::{Read, Write};
+use std::os::unix::fs::{FileTypeExt, PermissionsExt};
+use std::os::unix::process::{CommandExt, ExitStatusExt};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_impactless");
+
+/// A fresh directory for one case.
+fn scratch(name: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let d = std::env::temp_dir().join(format!(
+        "impactless-bad-{}-{}-{name}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    ));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The names in `dir`.
+fn listing(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn mknod(path: &Path, major: u32, minor: u32) {
+    let c = std::ffi::CString::new(path.as_os_str().as_encoded_bytes()).unwrap();
+    // SAFETY: a plain mknod(2) call on a path we own.
+    let rc = unsafe {
+        libc::mknod(
+            c.as_ptr(),
+            libc::S_IFCHR | 0o666,
+            libc::makedev(major, minor),
+        )
+    };
+    assert_eq!(
+        rc,
+        0,
+        "mknod {} failed: {} (this suite needs to make device nodes)",
+        path.display(),
+        std::io::Error::last_os_error()
+    );
+}
+
+fn mkfifo(path: &Path) {
+    let c = std::ffi::CString::new(path.as_os_str().as_encoded_bytes()).unwrap();
+    // SAFETY: a plain mkfifo(3) call on a path we own.
+    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o666) }, 0, "mkfifo");
+}
+
+/// What a case expects.
+#[derive(Clone, Copy)]
+enum Expect {
+    /// Exit status 0 and nothing on standard error.
+    Success,
+    /// Exit status `code`, one error line containing every fragment.
+    Error(i32, &'static [&'static str]),
+}
+
+/// Runs the binary in `dir` and checks the outcome (status, the one line, no panic, no stray
+/// file: the directory holds exactly `before` plus `creates`).
+fn check(name: &str, dir: &Path, mut cmd: Command, expect: Expect, creates: &[&str]) -> Output {
+    let before = listing(dir);
+    let out = cmd.current_dir(dir).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !err.contains("panicked") && !err.to_lowercase().contains("backtrace"),
+        "{name}: panic or backtrace: {err}"
+    );
+    match expect {
+        Expect::Success => {
+            assert!(out.status.success(), "{name}: {:?}: {err}", out.status);
+            assert!(err.is_empty(), "{name}: stderr not empty: {err}");
+        }
+        Expect::Error(code, fragments) => {
+            assert_eq!(out.status.code(), Some(code), "{name}: {err}");
+            let lines: Vec<&str> = err.lines().collect();
+            assert_eq!(lines.len(), 1, "{name}: one line expected: {err}");
+            let line = lines[0];
+            assert!(line.starts_with("impactless: error: "), "{name}: {line}");
+            assert!(
+                line.len() < 600,
+                "{name}: the line is {} bytes long",
+                line.len()
+            );
+            for f in fragments {
+                assert!(line.contains(f), "{name}: `{line}` should contain `{f}`");
+            }
+        }
+    }
+    let mut after_expected = before.clone();
+    after_expected.extend(creates.iter().map(|s| s.to_string()));
+    after_expected.sort();
+    after_expected.dedup();
+    assert_eq!(
+        listing(dir),
+        after_expected,
+        "{name}: stray or missing file"
+    );
+    out
+}
+
+fn bin(args: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.args(args).stdin(Stdio::null());
+    c
+}
+
+/// `bin(args)` with the case's own `--out`, so nothing floods the test output.
+fn walk_out(args: &[&str]) -> Command {
+    let mut v = vec!["walk"];
+    v.extend_from_slice(args);
+    v.extend_from_slice(&["--out", "out.csv"]);
+    bin(&v)
+}
+
+#[test]
+fn command_line_flags() {
+    let long_dt = format!("0.{}1", "0".repeat(20_000));
+    let long_garbage = format!("x{}", "9".repeat(20_000));
+    let cases: Vec<(&str, Vec<&str>, Expect)> = vec![
+        (
+            "no command",
+            vec![],
+            Expect::Error(2, &["a command is required", "walk"]),
+        ),
+        (
+            "unknown command",
+            vec!["strut"],
+            Expect::Error(2, &["unrecognized subcommand", "strut"]),
+        ),
+        (
+            "unknown flag",
+            vec!["walk", "--bogus"],
+            Expect::Error(2, &["--bogus"]),
+        ),
+        (
+            "steps negative",
+            vec!["walk", "--steps", "-3"],
+            Expect::Error(2, &["--steps", "negative", "from 2 to 4294967295"]),
+        ),
+        (
+            "steps=negative",
+            vec!["walk", "--steps=-3"],
+            Expect::Error(2, &["--steps", "negative", "from 2 to"]),
+        ),
+        (
+            "steps fractional",
+            vec!["walk", "--steps", "1.5"],
+            Expect::Error(2, &["--steps", "not a whole number"]),
+        ),
+        (
+            "steps text",
+            vec!["walk", "--steps", "abc"],
+            Expect::Error(2, &["--steps", "not a number"]),
+        ),
+        (
+            "steps too large",
+            vec!["walk", "--steps", "99999999999"],
+            Expect::Error(2, &["--steps", "too large"]),
+        ),
+        (
+            "steps empty",
+            vec!["walk", "--steps", ""],
+            Expect::Error(2, &["--steps"]),
+        ),
+        (
+            "steps 1",
+            vec!["walk", "--steps", "1"],
+            Expect::Error(2, &["--steps 1: a walk needs at least 2 steps"]),
+        ),
+        (
+            "steps 0",
+            vec!["walk", "--steps", "0"],
+            Expect::Error(2, &["--steps 0"]),
+        ),
+        (
+            "steps huge",
+            vec!["walk", "--steps", "4294967295"],
+            Expect::Error(2, &["--steps 4294967295", "phases", "--max-rows"]),
+        ),
+        (
+            "steps many",
+            vec!["walk", "--steps", "100000"],
+            Expect::Error(2, &["--steps 100000", "fewer steps", "--max-rows"]),
+        ),
+        (
+            "dt negative",
+            vec!["walk", "--dt", "-0.01"],
+            Expect::Error(2, &["--dt -0.01", "positive"]),
+        ),
+        (
+            "dt negative exp",
+            vec!["walk", "--dt", "-1e-3"],
+            Expect::Error(2, &["--dt -1e-3", "positive"]),
+        ),
+        (
+            "dt zero",
+            vec!["walk", "--dt", "0"],
+            Expect::Error(2, &["--dt 0", "positive"]),
+        ),
+        (
+            "dt text",
+            vec!["walk", "--dt", "abc"],
+            Expect::Error(2, &["--dt", "`abc` is not a decimal number"]),
+        ),
+        (
+            "dt nan",
+            vec!["walk", "--dt", "nan"],
+            Expect::Error(2, &["--dt", "not a decimal number"]),
+        ),
+        (
+            "dt hex",
+            vec!["walk", "--dt", "0x10"],
+            Expect::Error(2, &["--dt", "not a decimal number"]),
+        ),
+        (
+            "dt tiny magnitude",
+            vec!["walk", "--dt", "1e-9999"],
+            Expect::Error(2, &["--dt", "out of the supported range"]),
+        ),
+        (
+            "dt 20000 digits",
+            vec!["walk", "--dt", &long_dt],
+            Expect::Error(
+                2,
+                &["--dt", "(20003 characters)", "out of the supported range"],
+            ),
+        ),
+        (
+            "dt 20000 garbage",
+            vec!["walk", "--dt", &long_garbage],
+            Expect::Error(2, &["--dt", "(20001 characters)", "not a decimal"]),
+        ),
+        (
+            "dt too fine",
+            vec!["walk", "--dt", "0.0000001"],
+            Expect::Error(2, &["--dt 0.0000001", "rows", "larger dt", "--max-rows"]),
+        ),
+        (
+            "max-rows negative",
+            vec!["walk", "--max-rows", "-1"],
+            Expect::Error(2, &["--max-rows", "negative"]),
+        ),
+        (
+            "max-rows zero",
+            vec!["walk", "--max-rows", "0"],
+            Expect::Error(2, &["--max-rows", "at least 1"]),
+        ),
+        (
+            "max-rows low",
+            vec!["walk", "--max-rows", "30"],
+            Expect::Error(2, &["--max-rows 30", "363 rows", "raise the limit"]),
+        ),
+        (
+            "max-rows below the phases",
+            vec!["walk", "--max-rows", "10"],
+            Expect::Error(2, &["--max-rows 10", "11 phases", "raise the limit"]),
+        ),
+        (
+            "precision negative",
+            vec!["walk", "--precision", "-1"],
+            Expect::Error(2, &["--precision", "53 to 65536"]),
+        ),
+        (
+            "precision 52",
+            vec!["walk", "--precision", "52"],
+            Expect::Error(2, &["--precision", "53 to 65536"]),
+        ),
+        (
+            "precision 65537",
+            vec!["walk", "--precision", "65537"],
+            Expect::Error(2, &["--precision", "53 to 65536"]),
+        ),
+        (
+            "precision f32",
+            vec!["walk", "--precision", "f32"],
+            Expect::Error(2, &["--precision", "`f32`"]),
+        ),
+        (
+            "summary and feasibility",
+            vec!["walk", "--summary", "--feasibility"],
+            Expect::Error(2, &["--summary", "--feasibility"]),
+        ),
+        (
+            "drift precision f64",
+            vec!["drift", "--precision", "f64"],
+            Expect::Error(2, &["--precision", "bits from 53 to 65536"]),
+        ),
+        (
+            "drift precision 40",
+            vec!["drift", "--precision", "40"],
+            Expect::Error(2, &["--precision", "bits from 53 to 65536"]),
+        ),
+        (
+            "compare without file",
+            vec!["compare"],
+            Expect::Error(2, &["required", "<FILE>"]),
+        ),
+        (
+            "golden without name",
+            vec!["golden"],
+            Expect::Error(2, &["required", "<NAME>"]),
+        ),
+        (
+            "golden unknown",
+            vec!["golden", "bogus"],
+            Expect::Error(2, &["no golden `bogus`", "default-walk"]),
+        ),
+        (
+            "config without --default",
+            vec!["config"],
+            Expect::Error(2, &["nothing to do", "--default"]),
+        ),
+        (
+            "compare tol negative",
+            vec!["compare", "x.csv", "--tol", "-1"],
+            Expect::Error(2, &["--tol", "non-negative"]),
+        ),
+        (
+            "compare tol nan",
+            vec!["compare", "x.csv", "--tol", "nan"],
+            Expect::Error(2, &["--tol", "finite"]),
+        ),
+        (
+            "compare against f32",
+            vec!["compare", "x.csv", "--against", "f32"],
+            Expect::Error(2, &["--against", "`f32`"]),
+        ),
+        (
+            "missing config",
+            vec!["walk", "--config", "missing.toml"],
+            Expect::Error(2, &["missing.toml", "cannot read"]),
+        ),
+        (
+            "compare missing file",
+            vec!["compare", "missing.csv"],
+            Expect::Error(2, &["missing.csv", "cannot read"]),
+        ),
+    ];
+    let dir = scratch("flags");
+    for (name, args, expect) in cases {
+        let mut v: Vec<&str> = args.clone();
+        if v.first() == Some(&"walk") {
+            v.extend_from_slice(&["--out", "out.csv"]);
+        }
+        check(name, &dir, bin(&v), expect, &[]);
+    }
+}
+
+/// Writes `text` to `dir/name`.
+fn file(dir: &Path, name: &str, text: impl AsRef<[u8]>) {
+    fs::write(dir.join(name), text).unwrap();
+}
+
+#[test]
+fn configuration_files() {
+    let dir = scratch("config");
+    let big = format!("# padding\n{}", "#".repeat(3 << 20));
+    let many_digits = format!("[model]\nm1 = 5.{}\n", "3".repeat(20_000));
+    let five_zeros = format!("[model]\nm1 = 5.3{}\n", "0".repeat(5000));
+    let cases: Vec<(&str, Vec<u8>, Expect)> = vec![
+        (
+            "negative mass",
+            b"[model]\nm1 = -5.3\n".to_vec(),
+            Expect::Error(2, &["my.toml:2: m1 = -5.3", "positive"]),
+        ),
+        (
+            "unknown key",
+            b"[model]\nj2 = 1\n".to_vec(),
+            Expect::Error(2, &["my.toml:2", "j2", "unknown key", "J2"]),
+        ),
+        (
+            "nan",
+            b"[model]\ng = nan\n".to_vec(),
+            Expect::Error(2, &["my.toml:2", "g", "not a number"]),
+        ),
+        (
+            "quoted number",
+            b"[model]\nm2 = \"2.25\"\n".to_vec(),
+            Expect::Error(2, &["my.toml:2", "m2", "without quotes"]),
+        ),
+        (
+            "syntax",
+            b"[model\nm1 = 1\n".to_vec(),
+            Expect::Error(2, &["my.toml:1", "TOML syntax error"]),
+        ),
+        (
+            "duplicate key",
+            b"[model]\nm1 = 5\nm1 = 6\n".to_vec(),
+            Expect::Error(2, &["my.toml:3"]),
+        ),
+        (
+            "not UTF-8",
+            b"[model]\nm1 = 5.3 # \xff\xfe\n".to_vec(),
+            Expect::Error(2, &["my.toml:2", "not UTF-8"]),
+        ),
+        (
+            "feedback key",
+            b"[feedback]\nkp = 1\n".to_vec(),
+            Expect::Error(2, &["my.toml:2", "kp"]),
+        ),
+        (
+            "folded knee",
+            b"[gait]\nh_A = 0.5\n".to_vec(),
+            Expect::Error(2, &["fold completely", "h_A = 0.5"]),
+        ),
+        (
+            "slow walk",
+            b"[gait]\nv0 = 1e-12\n".to_vec(),
+            Expect::Error(2, &["my.toml:2: v0 = 1e-12", "larger v0", "--max-rows"]),
+        ),
+        (
+            "long steps",
+            b"[gait]\ns = 1e12\n".to_vec(),
+            Expect::Error(2, &["my.toml:2: s = 1e12", "rows"]),
+        ),
+        (
+            "3 MB file",
+            big.into_bytes(),
+            Expect::Error(2, &["my.toml", "more than 1048576 bytes"]),
+        ),
+        (
+            "20000 digits",
+            many_digits.into_bytes(),
+            Expect::Error(
+                2,
+                &[
+                    "my.toml:2",
+                    "m1",
+                    "(20002 characters)",
+                    "significant digits",
+                ],
+            ),
+        ),
+        (
+            "5000 zeros are 5.3",
+            five_zeros.into_bytes(),
+            Expect::Success,
+        ),
+        (
+            "byte-order mark",
+            b"\xef\xbb\xbf[gait]\nsteps = 2\n".to_vec(),
+            Expect::Success,
+        ),
+        ("empty file", Vec::new(), Expect::Success),
+    ];
+    for (name, text, expect) in cases {
+        file(&dir, "my.toml", &text);
+        let creates: &[&str] = match expect {
+            Expect::Success => &["out.csv"],
+            Expect::Error(..) => &[],
+        };
+        check(
+            name,
+            &dir,
+            walk_out(&["--config", "my.toml", "--dt", "0.1"]),
+            expect,
+            creates,
+        );
+        let _ = fs::remove_file(dir.join("out.csv"));
+    }
+    // Configuration files that are not regular files: read with the same bound.
+    let special = scratch("config-special");
+    fs::create_dir(special.join("adir")).unwrap();
+    check(
+        "config directory",
+        &special,
+        walk_out(&["--config", "adir"]),
+        Expect::Error(2, &["adir", "is a directory"]),
+        &[],
+    );
+    mknod(&special.join("zero"), 1, 5);
+    check(
+        "config /dev/zero",
+        &special,
+        walk_out(&["--config", "zero"]),
+        Expect::Error(2, &["zero", "more than 1048576 bytes"]),
+        &[],
+    );
+    // 3 MB through a pipe (standard input).
+    let mut cmd = walk_out(&["--config", "/dev/stdin"]);
+    cmd.stdin(Stdio::piped())
+        .stderr(Stdio::piped())
+        .stdout(Stdio::piped());
+    let mut child = cmd.current_dir(&special).spawn().unwrap();
+    let mut stdin = child.stdin.take().unwrap();
+    let feeder = std::thread::spawn(move || {
+        let _ = stdin.write_all(&vec![b'#'; 3 << 20]);
+    });
+    let out = child.wait_with_output().unwrap();
+    feeder.join().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "config pipe: {err}");
+    assert!(
+        err.contains("/dev/stdin") && err.contains("more than 1048576 bytes"),
+        "{err}"
+    );
+    // 3 MB through a FIFO.
+    mkfifo(&special.join("fifo.toml"));
+    let fifo = special.join("fifo.toml");
+    let feeder = std::thread::spawn(move || {
+        if let Ok(mut f) = fs::OpenOptions::new().write(true).open(fifo) {
+            let _ = f.write_all(&vec![b'#'; 3 << 20]);
+        }
+    });
+    check(
+        "config FIFO",
+        &special,
+        walk_out(&["--config", "fifo.toml"]),
+        Expect::Error(2, &["fifo.toml", "more than 1048576 bytes"]),
+        &[],
+    );
+    feeder.join().unwrap();
+}
+
+/// The small walk the CSV cases use, and its CSV.
+const SMALL: [&str; 4] = ["--steps", "2", "--dt", "0.3"];
+
+fn small_csv(dir: &Path) -> String {
+    let mut args = vec!["walk"];
+    args.extend_from_slice(&SMALL);
+    let out = bin(&args).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    file(dir, "good.csv", &text);
+    text
+}
+
+fn compare_cmd(file: &str, extra: &[&str]) -> Command {
+    let mut args = vec!["compare", file];
+    args.extend_from_slice(&SMALL);
+    args.extend_from_slice(&["--against", "f64"]);
+    args.extend_from_slice(extra);
+    let mut c = bin(&args);
+    c.stdout(Stdio::null());
+    c
+}
+
+#[test]
+fn csv_files_for_compare() {
+    let dir = scratch("csv");
+    let good = small_csv(&dir);
+    let lines: Vec<&str> = good.lines().collect();
+    let with = |f: &dyn Fn(usize, &str) -> String| -> String {
+        lines
+            .iter()
+            .enumerate()
+            .map(|(i, l)| f(i, l) + "\n")
+            .collect()
+    };
+    let rows = lines.len() - 1;
+    let tripled = format!("{}\n{}", lines[0], lines[1..].repeat(3).join("\n"));
+    let (limit_below, limit_at) = ((3 * rows - 1).to_string(), (3 * rows).to_string());
+    let header_only = format!("{}\n", lines[0]);
+    let cases: Vec<(&str, Vec<u8>, Vec<&str>, Expect)> = vec![
+        ("good", good.clone().into_bytes(), vec![], Expect::Success),
+        (
+            "byte-order mark",
+            format!("\u{feff}{good}").into_bytes(),
+            vec![],
+            Expect::Success,
+        ),
+        (
+            "CRLF",
+            good.replace('\n', "\r\n").into_bytes(),
+            vec![],
+            Expect::Success,
+        ),
+        (
+            "blank lines",
+            good.replace('\n', "\n\n").into_bytes(),
+            vec![],
+            Expect::Success,
+        ),
+        (
+            "duplicate column",
+            with(&|i, l| {
+                if i == 0 {
+                    format!("{l},x_H")
+                } else {
+                    format!("{l},999")
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(
+                2,
+                &["x.csv:1", "column `x_H` appears twice (fields 4 and 43)"],
+            ),
+        ),
+        (
+            "unknown column",
+            with(&|i, l| {
+                if i == 0 {
+                    format!("{l},foo")
+                } else {
+                    format!("{l},1")
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:1", "unknown column `foo` (field 43)"]),
+        ),
+        (
+            "missing column",
+            with(&|_, l| l.rsplit_once(',').unwrap().0.to_string()).into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:1", "missing column(s): M_L"]),
+        ),
+        (
+            "not UTF-8",
+            {
+                let mut b = with(&|i, l| {
+                    if i == 2 {
+                        format!("{l}\u{1}")
+                    } else {
+                        l.to_string()
+                    }
+                })
+                .into_bytes();
+                let p = b.iter().position(|&c| c == 1).unwrap();
+                b[p] = 0xff;
+                b
+            },
+            vec![],
+            Expect::Error(2, &["x.csv:3", "not UTF-8"]),
+        ),
+        (
+            "truncated row",
+            with(&|i, l| {
+                if i == 2 {
+                    l.split(',').take(6).collect::<Vec<_>>().join(",")
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:3", "6 fields, the header has 42"]),
+        ),
+        (
+            "malformed number",
+            with(&|i, l| {
+                if i == 2 {
+                    let mut f: Vec<&str> = l.split(',').collect();
+                    f[3] = "abc";
+                    f.join(",")
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:3", "column x_H", "`abc`"]),
+        ),
+        (
+            "1e999",
+            with(&|i, l| {
+                if i == 2 {
+                    let mut f: Vec<&str> = l.split(',').collect();
+                    f[3] = "1e999";
+                    f.join(",")
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(
+                2,
+                &[
+                    "x.csv:3",
+                    "column x_H",
+                    "`1e999`",
+                    "beyond the range of f64",
+                ],
+            ),
+        ),
+        (
+            "45000-digit value",
+            with(&|i, l| {
+                if i == 2 {
+                    let mut f: Vec<String> = l.split(',').map(String::from).collect();
+                    f[3] = format!("1.{}", "7".repeat(45_000));
+                    f.join(",")
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(
+                2,
+                &[
+                    "x.csv:3",
+                    "column x_H",
+                    "(45002 characters)",
+                    "significant digits",
+                ],
+            ),
+        ),
+        (
+            "phase off the walk",
+            with(&|i, l| {
+                if i == 2 {
+                    l.replacen("SS0", "SS9", 1)
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:3", "phase `SS9` is not on this walk"]),
+        ),
+        (
+            "t outside its phase",
+            with(&|i, l| {
+                if i == 2 {
+                    let mut f: Vec<&str> = l.split(',').collect();
+                    f[0] = "2.5";
+                    f.join(",")
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:3", "t = `2.5` is not in phase SS0"]),
+        ),
+        (
+            "wrong standing leg",
+            with(&|i, l| {
+                if i == 2 {
+                    l.replacen(",L,", ",R,", 1)
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(
+                2,
+                &["x.csv:3", "standing_leg `R` but phase SS0 stands on L"],
+            ),
+        ),
+        (
+            "empty file",
+            Vec::new(),
+            vec![],
+            Expect::Error(2, &["x.csv:1", "empty file"]),
+        ),
+        (
+            "header only",
+            header_only.into_bytes(),
+            vec![],
+            Expect::Error(2, &["x.csv:2", "no data rows"]),
+        ),
+        // Three copies of the rows (any instants may be compared): over the limit by one,
+        // and at it.
+        (
+            "row limit",
+            tripled.clone().into_bytes(),
+            vec!["--max-rows", &limit_below],
+            Expect::Error(
+                2,
+                &["x.csv:", "data rows, over the row limit", "--max-rows"],
+            ),
+        ),
+        (
+            "row limit exact",
+            tripled.clone().into_bytes(),
+            vec!["--max-rows", &limit_at],
+            Expect::Success,
+        ),
+        (
+            "5 MB line",
+            vec![b'1'; 5 << 20],
+            vec![],
+            Expect::Error(2, &["x.csv:1", "longer than 4194304 bytes"]),
+        ),
+        (
+            "perturbed",
+            with(&|i, l| {
+                if i == 3 {
+                    let mut f: Vec<String> = l.split(',').map(String::from).collect();
+                    f[30] = format!("{}", f[30].parse::<f64>().unwrap() * 1.001 + 1e-3);
+                    f.join(",")
+                } else {
+                    l.to_string()
+                }
+            })
+            .into_bytes(),
+            vec![],
+            Expect::Error(1, &[]),
+        ),
+    ];
+    for (name, bytes, extra, expect) in cases {
+        file(&dir, "x.csv", &bytes);
+        match expect {
+            Expect::Error(1, _) => {
+                // DIFFERS: status 1, the verdict on standard error, no "error:".
+                let out = check_status(&dir, compare_cmd("x.csv", &extra));
+                assert_eq!(out.status.code(), Some(1), "{name}");
+                let err = String::from_utf8_lossy(&out.stderr);
+                assert!(
+                    err.starts_with("DIFFERS: worst column tau_R1"),
+                    "{name}: {err}"
+                );
+            }
+            Expect::Success => {
+                let out = check_status(&dir, compare_cmd("x.csv", &extra));
+                assert!(
+                    out.status.success(),
+                    "{name}: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                );
+                assert!(
+                    String::from_utf8_lossy(&out.stderr).starts_with("AGREES"),
+                    "{name}"
+                );
+            }
+            Expect::Error(..) => {
+                check(name, &dir, compare_cmd("x.csv", &extra), expect, &[]);
+            }
+        }
+    }
+    // Not regular files: a directory, /dev/zero (no line end, ever), a FIFO.
+    fs::create_dir(dir.join("adir")).unwrap();
+    check(
+        "compare a directory",
+        &dir,
+        compare_cmd("adir", &[]),
+        Expect::Error(2, &["adir", "cannot read"]),
+        &[],
+    );
+    mknod(&dir.join("zero"), 1, 5);
+    check(
+        "compare /dev/zero",
+        &dir,
+        compare_cmd("zero", &[]),
+        Expect::Error(2, &["zero:1", "longer than 4194304 bytes"]),
+        &[],
+    );
+    mkfifo(&dir.join("pipe.csv"));
+    let fifo = dir.join("pipe.csv");
+    let text = good.clone();
+    let feeder = std::thread::spawn(move || {
+        let mut f = fs::OpenOptions::new().write(true).open(fifo).unwrap();
+        f.write_all(text.as_bytes()).unwrap();
+    });
+    let out = check_status(&dir, compare_cmd("pipe.csv", &[]));
+    feeder.join().unwrap();
+    assert!(
+        out.status.success(),
+        "FIFO: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// Runs without the one-line check (for the success and DIFFERS cases), still no panic.
+fn check_status(dir: &Path, mut cmd: Command) -> Output {
+    let out = cmd.current_dir(dir).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    out
+}
+
+/// `compare` reads what `walk` writes, at any precision (issue 9 item 4: 8192 bits failed).
+#[test]
+fn compare_reads_high_precision_output() {
+    let dir = scratch("precision");
+    for (bits, steps, dt) in [("8192", "2", "0.3"), ("65536", "2", "0.7")] {
+        let out = bin(&[
+            "walk",
+            "--precision",
+            bits,
+            "--steps",
+            steps,
+            "--dt",
+            dt,
+            "--out",
+            "q.csv",
+        ])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let mut c = bin(&[
+            "compare",
+            "q.csv",
+            "--steps",
+            steps,
+            "--dt",
+            dt,
+            "--against",
+            "f64",
+        ]);
+        c.stdout(Stdio::null());
+        let out = check_status(&dir, c);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            out.status.success() && err.starts_with("AGREES"),
+            "{bits} bits: {err}"
+        );
+    }
+}
+
+#[test]
+fn output_targets() {
+    let dir = scratch("targets");
+    let expected = {
+        let out = bin(&["walk"]).output().unwrap();
+        out.stdout
+    };
+    // A device that discards: written in place, still a device.
+    mknod(&dir.join("null"), 1, 3);
+    check(
+        "--out null device",
+        &dir,
+        bin(&["walk", "--out", "null"]),
+        Expect::Success,
+        &[],
+    );
+    assert!(fs::metadata(dir.join("null"))
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    // A full device: the error names it; still a device.
+    mknod(&dir.join("full"), 1, 7);
+    check(
+        "--out full device",
+        &dir,
+        bin(&["walk", "--out", "full"]),
+        Expect::Error(2, &["cannot write `full`", "No space left on device"]),
+        &[],
+    );
+    assert!(fs::metadata(dir.join("full"))
+        .unwrap()
+        .file_type()
+        .is_char_device());
+    // Standard output onto the full device.
+    let mut c = bin(&["walk"]);
+    c.stdout(
+        fs::OpenOptions::new()
+            .write(true)
+            .open(dir.join("full"))
+            .unwrap(),
+    );
+    check(
+        "stdout full device",
+        &dir,
+        c,
+        Expect::Error(
+            2,
+            &["cannot write standard output", "No space left on device"],
+        ),
+        &[],
+    );
+    let mut c = bin(&["config", "--default"]);
+    c.stdout(
+        fs::OpenOptions::new()
+            .write(true)
+            .open(dir.join("full"))
+            .unwrap(),
+    );
+    check(
+        "config stdout full",
+        &dir,
+        c,
+        Expect::Error(2, &["standard output", "No space left"]),
+        &[],
+    );
+    // A FIFO with a reader: written in place, the reader gets the whole CSV.
+    mkfifo(&dir.join("fifo"));
+    let fifo = dir.join("fifo");
+    let reader = std::thread::spawn(move || {
+        let mut v = Vec::new();
+        fs::File::open(fifo).unwrap().read_to_end(&mut v).unwrap();
+        v
+    });
+    check(
+        "--out FIFO",
+        &dir,
+        bin(&["walk", "--out", "fifo"]),
+        Expect::Success,
+        &[],
+    );
+    assert_eq!(
+        reader.join().unwrap(),
+        expected,
+        "the FIFO's reader gets the CSV"
+    );
+    // A socket cannot be opened for writing.
+    let _sock = std::os::unix::net::UnixListener::bind(dir.join("sock")).unwrap();
+    check(
+        "--out socket",
+        &dir,
+        bin(&["walk", "--out", "sock"]),
+        Expect::Error(2, &["cannot write `sock`"]),
+        &[],
+    );
+    // /dev/stdout: the pipe to this test, written in place; the link stays.
+    let out = check(
+        "--out /dev/stdout",
+        &dir,
+        {
+            let mut c = bin(&["walk", "--out", "/dev/stdout"]);
+            c.stdout(Stdio::piped());
+            c
+        },
+        Expect::Success,
+        &[],
+    );
+    assert_eq!(out.stdout, expected);
+    assert!(fs::symlink_metadata("/dev/stdout")
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    // A directory.
+    fs::create_dir(dir.join("adir")).unwrap();
+    check(
+        "--out directory",
+        &dir,
+        bin(&["walk", "--out", "adir"]),
+        Expect::Error(2, &["cannot write `adir`", "directory"]),
+        &[],
+    );
+    // No such directory.
+    check(
+        "--out missing directory",
+        &dir,
+        bin(&["walk", "--out", "nowhere/x.csv"]),
+        Expect::Error(2, &["nowhere/x.csv", "No such file or directory"]),
+        &[],
+    );
+    // Names of 255 bytes (NAME_MAX) work; 256 bytes are refused, nothing left.
+    let n255 = format!("{}.csv", "a".repeat(251));
+    check(
+        "--out 255-byte name",
+        &dir,
+        bin(&["walk", "--steps", "2", "--out", &n255]),
+        Expect::Success,
+        &[&n255],
+    );
+    let n256 = format!("{}.csv", "b".repeat(252));
+    check(
+        "--out 256-byte name",
+        &dir,
+        bin(&["walk", "--steps", "2", "--out", &n256]),
+        Expect::Error(2, &["File name too long"]),
+        &[],
+    );
+    // A symbolic link to a regular file: the file is replaced, the link stays.
+    file(&dir, "real.csv", "old");
+    std::os::unix::fs::symlink("real.csv", dir.join("link.csv")).unwrap();
+    check(
+        "--out symlink",
+        &dir,
+        bin(&["walk", "--out", "link.csv"]),
+        Expect::Success,
+        &[],
+    );
+    assert!(fs::symlink_metadata(dir.join("link.csv"))
+        .unwrap()
+        .file_type()
+        .is_symlink());
+    assert_eq!(fs::read(dir.join("real.csv")).unwrap(), expected);
+    // An existing file: replaced whole on success, untouched on an error.
+    file(&dir, "keep.csv", "previous");
+    check(
+        "--out existing, bad input",
+        &dir,
+        bin(&["walk", "--dt", "0", "--out", "keep.csv"]),
+        Expect::Error(2, &["--dt 0"]),
+        &[],
+    );
+    assert_eq!(fs::read(dir.join("keep.csv")).unwrap(), b"previous");
+    check(
+        "--out existing",
+        &dir,
+        bin(&["walk", "--out", "keep.csv"]),
+        Expect::Success,
+        &[],
+    );
+    assert_eq!(fs::read(dir.join("keep.csv")).unwrap(), expected);
+    // A read-only directory (as an unprivileged user: root writes anywhere).
+    let ro = scratch("readonly");
+    fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
+    let mut c = bin(&["walk", "--out", ro.join("x.csv").to_str().unwrap()]);
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    if unsafe { libc::geteuid() } == 0 {
+        unsafe {
+            c.pre_exec(|| {
+                if libc::setgid(65534) != 0 || libc::setuid(65534) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                Ok(())
+            });
+        }
+    } else {
+        fs::set_permissions(&ro, fs::Permissions::from_mode(0o555)).unwrap();
+    }
+    check(
+        "--out read-only directory",
+        &ro,
+        c,
+        Expect::Error(
+            2,
+            &["x.csv", "cannot create a file in", "Permission denied"],
+        ),
+        &[],
+    );
+}
+
+#[test]
+fn closed_pipe_stops_quietly() {
+    for args in [
+        vec!["walk"],
+        vec!["walk", "--precision", "113"],
+        vec!["config", "--default"],
+        vec!["golden", "long-walk"],
+    ] {
+        let mut child = bin(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let mut stdout = child.stdout.take().unwrap();
+        let mut first = [0u8; 16];
+        stdout.read_exact(&mut first).unwrap();
+        drop(stdout);
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(0), "{args:?}");
+        assert!(
+            out.stderr.is_empty(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+/// A signal while the output is written removes the temporary file: nothing is left.
+#[test]
+fn signals_during_writing_leave_nothing() {
+    for (signal, name) in [
+        (libc::SIGINT, "SIGINT"),
+        (libc::SIGTERM, "SIGTERM"),
+        (libc::SIGHUP, "SIGHUP"),
+    ] {
+        let dir = scratch(name);
+        let mut child = bin(&["walk", "--dt", "0.00001", "--out", "x.csv"])
+            .current_dir(&dir)
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        let start = Instant::now();
+        let tmp = loop {
+            if let Some(t) = listing(&dir).into_iter().find(|n| n.ends_with(".tmp")) {
+                break t;
+            }
+            assert!(
+                start.elapsed() < Duration::from_secs(20),
+                "{name}: no temporary file"
+            );
+            std::thread::sleep(Duration::from_millis(1));
+        };
+        assert!(tmp.starts_with(".x.csv~"), "{tmp}");
+        // SAFETY: a signal to our own child.
+        assert_eq!(unsafe { libc::kill(child.id() as i32, signal) }, 0);
+        let status = child.wait().unwrap();
+        assert_eq!(status.signal(), Some(signal), "{name}: dies of the signal");
+        assert_eq!(listing(&dir), Vec::<String>::new(), "{name}: stray file");
+        let mut err = String::new();
+        child
+            .stderr
+            .take()
+            .unwrap()
+            .read_to_string(&mut err)
+            .unwrap();
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+/// Runs `args` under an address-space limit of `kib` KiB (`ulimit -v`).
+fn limited(dir: &Path, kib: u64, args: &[&str]) -> Command {
+    let mut line = format!("ulimit -v {kib} && exec '{BIN}'");
+    for a in args {
+        line.push_str(&format!(" '{a}'"));
+    }
+    let mut c = Command::new("sh");
+    c.arg("-c").arg(line).current_dir(dir).stdin(Stdio::null());
+    c
+}
+
+/// Streaming keeps memory bounded: walks whose samples alone would take ~400 MB run under
+/// a 200 MB address-space limit (the batch implementation aborted there with exit 134).
+#[test]
+fn long_walks_run_in_bounded_memory() {
+    let dir = scratch("memory");
+    let cases: Vec<(&str, Vec<&str>, &[&str])> = vec![
+        (
+            "walk 340k rows",
+            vec!["walk", "--dt", "0.00001", "--out", "x.csv"],
+            &["x.csv"],
+        ),
+        (
+            "walk --summary 34k rows",
+            vec!["walk", "--dt", "0.0001", "--summary", "--out", "s.txt"],
+            &["s.txt"],
+        ),
+        (
+            "walk --feasibility 34k rows",
+            vec!["walk", "--dt", "0.0001", "--feasibility", "--out", "f.txt"],
+            &["f.txt"],
+        ),
+    ];
+    for (name, args, creates) in cases {
+        check(
+            name,
+            &dir,
+            limited(&dir, 200_000, &args),
+            Expect::Success,
+            creates,
+        );
+    }
+    let rows = fs::read_to_string(dir.join("x.csv"))
+        .unwrap()
+        .lines()
+        .count();
+    assert_eq!(rows, 340_012, "header + 340 001 grid rows + 10 switch rows");
+    // compare streams a 34k-row file under the same limit (the batch reader took 25–40
+    // times the file's 18 MB).
+    check(
+        "walk 34k rows",
+        &dir,
+        limited(&dir, 200_000, &["walk", "--dt", "0.0001", "--out", "y.csv"]),
+        Expect::Success,
+        &["y.csv"],
+    );
+    let mut c = limited(
+        &dir,
+        200_000,
+        &["compare", "y.csv", "--dt", "0.0001", "--against", "f64"],
+    );
+    c.stdout(Stdio::null());
+    let out = check_status(&dir, c);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
