@@ -314,7 +314,7 @@ where
     let ctx = S::context();
     let n = chunk_len::<S>();
     let mut items = items.fuse();
-    let mut pending: Option<(Vec<(SampleTime, T)>, Vec<Sample<S>>)> = None;
+    let mut pending: Option<Chunk<S, T>> = None;
     loop {
         let mut next: Vec<(SampleTime, T)> = Vec::with_capacity(n);
         let mut bytes = 0;
@@ -354,6 +354,9 @@ where
         }
     }
 }
+
+/// A chunk of instants (with their values) and their samples.
+type Chunk<S, T> = (Vec<(SampleTime, T)>, Vec<Sample<S>>);
 
 /// The sample at one instant (in the calling thread's arithmetic context).
 fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S>, WalkError> {
