@@ -19,6 +19,19 @@ use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_impactless");
 
+/// Removes the directories of a test that passed (a failed one keeps them to look at).
+struct Cleanup(Vec<PathBuf>);
+
+impl Drop for Cleanup {
+    fn drop(&mut self) {
+        if !std::thread::panicking() {
+            for d in &self.0 {
+                let _ = fs::remove_dir_all(d);
+            }
+        }
+    }
+}
+
 /// A fresh directory for one case.
 fn scratch(name: &str) -> PathBuf {
     static N: AtomicUsize = AtomicUsize::new(0);
@@ -358,6 +371,7 @@ fn command_line_flags() {
         ),
     ];
     let dir = scratch("flags");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
     for (name, args, expect) in cases {
         let mut v: Vec<&str> = args.clone();
         if v.first() == Some(&"walk") {
@@ -375,6 +389,7 @@ fn file(dir: &Path, name: &str, text: impl AsRef<[u8]>) {
 #[test]
 fn configuration_files() {
     let dir = scratch("config");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
     let big = format!("# padding\n{}", "#".repeat(3 << 20));
     let many_digits = format!("[model]\nm1 = 5.{}\n", "3".repeat(20_000));
     let five_zeros = format!("[model]\nm1 = 5.3{}\n", "0".repeat(5000));
@@ -481,6 +496,7 @@ fn configuration_files() {
     }
     // Configuration files that are not regular files: read with the same bound.
     let special = scratch("config-special");
+    let _cleanup_special = Cleanup(vec![special.clone()]);
     fs::create_dir(special.join("adir")).unwrap();
     check(
         "config directory",
@@ -559,6 +575,7 @@ fn compare_cmd(file: &str, extra: &[&str]) -> Command {
 #[test]
 fn csv_files_for_compare() {
     let dir = scratch("csv");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
     let good = small_csv(&dir);
     let lines: Vec<&str> = good.lines().collect();
     let with = |f: &dyn Fn(usize, &str) -> String| -> String {
@@ -889,6 +906,7 @@ fn check_status(dir: &Path, mut cmd: Command) -> Output {
 #[test]
 fn compare_reads_high_precision_output() {
     let dir = scratch("precision");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
     for (bits, steps, dt) in [("8192", "2", "0.3"), ("65536", "2", "0.7")] {
         let out = bin(&[
             "walk",
@@ -932,6 +950,7 @@ fn compare_reads_high_precision_output() {
 #[test]
 fn output_targets() {
     let dir = scratch("targets");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
     let expected = {
         let out = bin(&["walk"]).output().unwrap();
         out.stdout
@@ -1109,6 +1128,7 @@ fn output_targets() {
     assert_eq!(fs::read(dir.join("keep.csv")).unwrap(), expected);
     // A read-only directory (as an unprivileged user: root writes anywhere).
     let ro = scratch("readonly");
+    let _cleanup_ro = Cleanup(vec![ro.clone()]);
     fs::set_permissions(&ro, fs::Permissions::from_mode(0o755)).unwrap();
     let mut c = bin(&["walk", "--out", ro.join("x.csv").to_str().unwrap()]);
     // SAFETY: only async-signal-safe calls between fork and exec.
@@ -1172,6 +1192,7 @@ fn signals_during_writing_leave_nothing() {
         (libc::SIGHUP, "SIGHUP"),
     ] {
         let dir = scratch(name);
+        let _cleanup = Cleanup(vec![dir.clone()]);
         let mut child = bin(&["walk", "--dt", "0.00001", "--out", "x.csv"])
             .current_dir(&dir)
             .stderr(Stdio::piped())
@@ -1221,6 +1242,7 @@ fn limited(dir: &Path, kib: u64, args: &[&str]) -> Command {
 #[test]
 fn long_walks_run_in_bounded_memory() {
     let dir = scratch("memory");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
     let cases: Vec<(&str, Vec<&str>, &[&str])> = vec![
         (
             "walk 340k rows",
