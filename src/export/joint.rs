@@ -9,7 +9,6 @@ use crate::scalar::Real;
 use crate::walk::{Sample, WalkPlan};
 use nalgebra::SMatrix;
 use std::fmt;
-use std::io::{self, Write};
 use std::str::FromStr;
 
 /// Joint names in the order of q: the base slides, the trunk hinge, then hip, knee, ankle of
@@ -170,34 +169,26 @@ pub fn joint_values<S: Real>(st: &InverseDynamics<S>) -> [S; JOINT_COLUMNS] {
     })
 }
 
-/// The walk CSV in joint coordinates: `t,phase,standing_leg`, then [`joint_column_names`];
-/// numbers in the scalar's loss-free text, as in the absolute CSV.
-pub fn write_joint_csv<S: Real>(
-    out: &mut dyn Write,
-    plan: &WalkPlan<S>,
-    samples: &[Sample<S>],
-) -> io::Result<()> {
-    writeln!(
-        out,
-        "t,phase,standing_leg,{}",
-        joint_column_names().join(",")
-    )?;
-    let mut line = String::with_capacity(1024);
-    for s in samples {
-        line.clear();
-        let phase = &plan.timeline.phases[s.phase];
-        line.push_str(&s.t.to_text());
+/// The header line of the joint-coordinate CSV (without newline).
+pub fn joint_csv_header() -> String {
+    format!("t,phase,standing_leg,{}", joint_column_names().join(","))
+}
+
+/// One row of the joint-coordinate CSV, with its newline, into `line` (cleared first; reused
+/// from row to row as the streamed walk's `csv_row` is).
+pub fn joint_csv_row<S: Real>(line: &mut String, plan: &WalkPlan<S>, s: &Sample<S>) {
+    line.clear();
+    let phase = &plan.timeline.phases[s.phase];
+    s.t.push_text(line);
+    line.push(',');
+    line.push_str(&phase.name());
+    line.push(',');
+    line.push_str(phase.standing.name());
+    for v in joint_values(&s.state) {
         line.push(',');
-        line.push_str(&phase.name());
-        line.push(',');
-        line.push_str(phase.standing.name());
-        for v in joint_values(&s.state) {
-            line.push(',');
-            line.push_str(&v.to_text());
-        }
-        writeln!(out, "{line}")?;
+        v.push_text(line);
     }
-    Ok(())
+    line.push('\n');
 }
 
 #[cfg(test)]
