@@ -28,6 +28,7 @@
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 //! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
+//! | progress bars of long runs (stderr, terminals only) | [`progress`] |
 //! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
 pub mod certify;
@@ -43,6 +44,7 @@ pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;
 pub mod program;
+pub mod progress;
 #[cfg(feature = "python")]
 mod python;
 pub mod reference;

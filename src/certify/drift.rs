@@ -83,18 +83,7 @@ fn run_at<S: Real + Lift>(
 }
 
 fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
-    if !show {
-        return indicatif::ProgressBar::hidden();
-    }
-    // indicatif draws on stderr only when it is a terminal.
-    let bar = indicatif::ProgressBar::new(n as u64);
-    bar.set_message(format!("{bits}-bit walk"));
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} samples ({eta})")
-            .expect("static template")
-            .progress_chars("=> "),
-    );
-    bar
+    crate::progress::bar(n as u64, show, format!("{bits}-bit walk"), "samples")
 }
 
 /// The precisions the reference is run at: 64, 113, `bits` and twice `bits`, the last

@@ -115,17 +115,21 @@ impl Output {
             .filter(|p| !p.as_os_str().is_empty())
             .unwrap_or(Path::new("."));
         let tmp = dir.join(temp_name(&file_name.to_string_lossy()));
-        let file = OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-            .map_err(|e| {
-                BadInput(format!(
+        // Registered before it is created: a signal between the two finds the name (unlink
+        // of a file not yet there is harmless), never a created file it does not know.
+        let guard = cleanup::TempFile::new(tmp.clone());
+        let file = match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+            Ok(file) => file,
+            Err(e) => {
+                // Not ours (create_new failed): nothing to remove.
+                guard.disarm();
+                return Err(BadInput(format!(
                     "cannot write {name}: cannot create a file in `{}`: {e}",
                     dir.display()
                 ))
-            })?;
-        let guard = cleanup::TempFile::new(tmp);
+                .into());
+            }
+        };
         Ok(Output {
             sink: BufWriter::with_capacity(BUFFER, Sink::File(file)),
             name,
@@ -257,7 +261,7 @@ pub mod cleanup {
     unsafe impl Send for TempFile {}
 
     impl TempFile {
-        /// Registers `path` (already created) for removal.
+        /// Registers `path` for removal (before the file is created: see `Output::open`).
         pub fn new(path: PathBuf) -> TempFile {
             install_handlers();
             let c_path = CString::new(path.as_os_str().as_encoded_bytes())
@@ -279,6 +283,12 @@ pub mod cleanup {
                 ptr::null_mut()
             };
             TempFile { path, c_path }
+        }
+
+        /// Forgets the path: nothing is removed (the file was never created by us).
+        pub fn disarm(mut self) {
+            self.unregister();
+            self.path = PathBuf::new();
         }
 
         /// Renames the file to `target` (then nothing is removed).

@@ -19,6 +19,9 @@ pub fn run(args: &WalkArgs) -> Result<ExitCode, Failure> {
         WalkOutput::Csv
     };
     let job = WalkJob::prepare(&args.opts.input(), what, args.precision)?;
-    write_with(args.out.as_deref(), |out| job.write(out))?;
+    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    write_with(args.out.as_deref(), |out| {
+        job.write_with_progress(out, show)
+    })?;
     Ok(ExitCode::SUCCESS)
 }

@@ -80,13 +80,30 @@ impl WalkJob {
     /// Computes the walk and writes the output to `out` as it goes: the walk is never held
     /// whole (memory does not grow with the number of rows).
     pub fn write(&self, out: &mut (dyn Write + Send)) -> Result<(), Failure> {
+        self.write_with_progress(out, false)
+    }
+
+    /// As [`WalkJob::write`], with a bar over the rows on standard error when `show` (and it is
+    /// a terminal).
+    pub fn write_with_progress(
+        &self,
+        out: &mut (dyn Write + Send),
+        show: bool,
+    ) -> Result<(), Failure> {
         let (input, checks, what) = (&self.input, &self.checks, self.what);
-        match self.precision {
-            Precision::F64 => render_walk::<f64>(input, checks, what, out),
+        let label = match self.precision {
+            Precision::F64 => "f64 walk".to_string(),
+            Precision::Bits(b) => format!("{b}-bit walk"),
+        };
+        let bar = crate::progress::bar(checks.rows, show, label, "rows");
+        let result = match self.precision {
+            Precision::F64 => render::<f64>(input, checks, what, out, &bar),
             Precision::Bits(bits) => {
-                with_precision(bits, || render_walk::<Mp>(input, checks, what, out))
+                with_precision(bits, || render::<Mp>(input, checks, what, out, &bar))
             }
-        }
+        };
+        bar.finish_and_clear();
+        result
     }
 }
 
@@ -144,6 +161,16 @@ pub fn render_walk<S: Real>(
     what: WalkOutput,
     out: &mut (dyn Write + Send),
 ) -> Result<(), Failure> {
+    render::<S>(input, checks, what, out, &indicatif::ProgressBar::hidden())
+}
+
+fn render<S: Real>(
+    input: &WalkInput,
+    checks: &Checks,
+    what: WalkOutput,
+    out: &mut (dyn Write + Send),
+    bar: &indicatif::ProgressBar,
+) -> Result<(), Failure> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
     let dt = input.dt.rational();
     let times = SampleTimes::new(&plan.timeline, dt);
@@ -153,6 +180,7 @@ pub fn render_walk<S: Real>(
             writeln!(out, "{}", csv_header())?;
             let mut line = String::with_capacity(1024);
             stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                bar.inc(1);
                 check_finite(&plan, s)?;
                 csv_row(&mut line, &plan, s, &S::push_text);
                 Ok(out.write_all(line.as_bytes())?)
@@ -162,6 +190,7 @@ pub fn render_walk<S: Real>(
             writeln!(out, "{}", crate::export::joint_csv_header())?;
             let mut line = String::with_capacity(1024);
             stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                bar.inc(1);
                 check_finite(&plan, s)?;
                 crate::export::joint_csv_row(&mut line, &plan, s);
                 Ok(out.write_all(line.as_bytes())?)
@@ -170,6 +199,7 @@ pub fn render_walk<S: Real>(
         WalkOutput::Summary => {
             let mut peaks = PhaseSummaries::new(&plan);
             stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                bar.inc(1);
                 check_finite(&plan, s)?;
                 peaks.add(s);
                 Ok(())
@@ -184,6 +214,7 @@ pub fn render_walk<S: Real>(
         }
         WalkOutput::Feasibility => {
             stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+                bar.inc(1);
                 Ok(check_finite(&plan, s)?)
             })?;
             let report = feasibility(&plan, dt, foot)?;

@@ -2,8 +2,8 @@
 //! configuration (with its `[feedback]` and `[perturbation]` sections), apply the scenario and
 //! the flags, run the closed loop in the requested arithmetic, render the summary and the CSV.
 
-use super::closed_loop::Setup;
-use super::output::{run, summary_text};
+use super::closed_loop::{validate_setup, Setup};
+use super::output::{run_streaming, summary_text};
 use super::scenario::{Perturbation, Scenario};
 use crate::config::{resolve_config, InputOptions, Precision};
 use crate::failure::{BadInput, Failure};
@@ -32,11 +32,25 @@ pub struct SimulateOutput {
     pub csv: Vec<u8>,
 }
 
+/// Runs `impactless simulate` and collects its results in memory (the Python package; the
+/// command line streams with [`simulate_to`]).
+pub fn simulate_output(opts: &SimulateOptions) -> Result<SimulateOutput, Failure> {
+    let mut csv = Vec::new();
+    let summary = simulate_to(opts, Some(&mut csv), false)?;
+    Ok(SimulateOutput { summary, csv })
+}
+
 /// Runs `impactless simulate`: bad configuration, gains, scenario or perturbation is
 /// [`Failure::BadInput`] (one line per problem), a failed computation [`Failure::Computation`];
-/// a fall is a result (in the summary), not a failure.
-pub fn simulate_output(opts: &SimulateOptions) -> Result<SimulateOutput, Failure> {
-    let (config, _checks) = resolve_config(&opts.input)?;
+/// a fall is a result (in the summary), not a failure. The CSV rows stream to `csv` (when
+/// given) as the closed loop produces them; a bar over the rows shows on standard error when
+/// `show_progress` (and it is a terminal). Returns the summary (Markdown or JSON).
+pub fn simulate_to(
+    opts: &SimulateOptions,
+    csv: Option<&mut dyn std::io::Write>,
+    show_progress: bool,
+) -> Result<Vec<u8>, Failure> {
+    let (config, checks) = resolve_config(&opts.input)?;
     let (name, perturbation) = match &opts.scenario {
         Some(text) => {
             let sc = Scenario::parse(text).map_err(|e| BadInput(e.0))?;
@@ -59,13 +73,14 @@ pub fn simulate_output(opts: &SimulateOptions) -> Result<SimulateOutput, Failure
         seed: opts.seed.unwrap_or(defaults.seed),
         baumgarte: defaults.baumgarte,
     };
+    validate_setup(&setup)?;
     let bits = match opts.precision.unwrap_or(Precision::F64) {
         Precision::F64 => None,
         Precision::Bits(b) => Some(b),
     };
-    let result = run(&setup, bits)?;
-    Ok(SimulateOutput {
-        summary: summary_text(&name, &result.outcome, opts.json).into_bytes(),
-        csv: result.csv.into_bytes(),
-    })
+    let label = format!("closed loop `{name}`");
+    let bar = crate::progress::bar(checks.rows, show_progress, label, "rows");
+    let outcome = run_streaming(&setup, bits, csv, &bar);
+    bar.finish_and_clear();
+    Ok(summary_text(&name, &outcome?, opts.json).into_bytes())
 }

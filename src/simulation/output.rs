@@ -53,24 +53,62 @@ pub struct Run {
     pub outcome: Outcome,
 }
 
-fn run_in<S: Real>(setup: &Setup) -> Result<Run, SimError> {
+fn run_in<S: Real>(
+    setup: &Setup,
+    mut csv: Option<&mut dyn std::io::Write>,
+    bar: &indicatif::ProgressBar,
+) -> Result<Outcome, crate::failure::Failure> {
     let names: Vec<String> = Timeline::new(&setup.gait)
         .phases
         .iter()
         .map(|p| p.name())
         .collect();
-    let mut csv = header();
-    csv.push('\n');
-    let outcome = simulate::<S>(setup, &mut |row| push_row(&mut csv, &names, row))?;
-    Ok(Run { csv, outcome })
+    let mut line = header();
+    line.push('\n');
+    let mut written: std::io::Result<()> = match csv.as_mut() {
+        Some(w) => w.write_all(line.as_bytes()),
+        None => Ok(()),
+    };
+    let outcome = simulate::<S>(setup, &mut |row| {
+        bar.inc(1);
+        if let (Some(w), Ok(())) = (csv.as_mut(), &written) {
+            line.clear();
+            push_row(&mut line, &names, row);
+            written = w.write_all(line.as_bytes());
+        }
+    })?;
+    written?;
+    Ok(outcome)
+}
+
+/// Runs `setup` in f64 or at `bits` bits, streaming the CSV rows to `csv` as they are produced
+/// (memory does not grow with the number of rows), ticking `bar` once per row; returns the
+/// summary.
+pub fn run_streaming(
+    setup: &Setup,
+    bits: Bits,
+    csv: Option<&mut dyn std::io::Write>,
+    bar: &indicatif::ProgressBar,
+) -> Result<Outcome, crate::failure::Failure> {
+    match bits {
+        None => run_in::<f64>(setup, csv, bar),
+        Some(b) => with_precision(b, || run_in::<Mp>(setup, csv, bar)),
+    }
 }
 
 /// Runs `setup` in f64 or at `bits` bits and collects the CSV and the summary.
-pub fn run(setup: &Setup, bits: Bits) -> Result<Run, SimError> {
-    match bits {
-        None => run_in::<f64>(setup),
-        Some(b) => with_precision(b, || run_in::<Mp>(setup)),
-    }
+pub fn run(setup: &Setup, bits: Bits) -> Result<Run, crate::failure::Failure> {
+    let mut csv = Vec::new();
+    let outcome = run_streaming(
+        setup,
+        bits,
+        Some(&mut csv),
+        &indicatif::ProgressBar::hidden(),
+    )?;
+    Ok(Run {
+        csv: String::from_utf8(csv).expect("the CSV is UTF-8"),
+        outcome,
+    })
 }
 
 #[derive(Serialize)]
