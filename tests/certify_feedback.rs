@@ -244,47 +244,8 @@ fn program_rows_are_a_and_b1() {
 // The per-evaluation f64 path of the closed loop allocates nothing (HELPERS: fixed-size
 // nalgebra throughout): a counting global allocator, counting only on a thread that asks.
 
-mod counting {
-    use std::alloc::{GlobalAlloc, Layout, System};
-    use std::cell::Cell;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-
-    pub struct Counting;
-    pub static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-    thread_local! {
-        pub static COUNTING: Cell<bool> = const { Cell::new(false) };
-    }
-    fn note() {
-        if COUNTING.try_with(Cell::get).unwrap_or(false) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-    }
-    unsafe impl GlobalAlloc for Counting {
-        unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-            note();
-            System.alloc(layout)
-        }
-        unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-            note();
-            System.alloc_zeroed(layout)
-        }
-        unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-            note();
-            System.realloc(ptr, layout, new_size)
-        }
-        unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-            System.dealloc(ptr, layout)
-        }
-    }
-    /// Allocations made by `f` on this thread.
-    pub fn allocations_in<R>(f: impl FnOnce() -> R) -> (usize, R) {
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
-        COUNTING.with(|c| c.set(true));
-        let r = std::hint::black_box(f());
-        COUNTING.with(|c| c.set(false));
-        (ALLOCATIONS.load(Ordering::Relaxed) - before, r)
-    }
-}
+#[path = "common/counting.rs"]
+mod counting;
 
 #[global_allocator]
 static GLOBAL: counting::Counting = counting::Counting;
