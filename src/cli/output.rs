@@ -126,8 +126,7 @@ impl Output {
                 return Err(BadInput(format!(
                     "cannot write {name}: cannot create a file in `{}`: {e}",
                     dir.display()
-                ))
-                .into());
+                )));
             }
         };
         Ok(Output {
