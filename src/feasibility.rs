@@ -1078,29 +1078,10 @@ mod tests {
         for st in sample_times(&plan.timeline, dt) {
             per_phase[st.phase].insert(st.local, st.t);
         }
-        let step = Rational::from(ZOOM_STEP);
-        let window = Rational::from_f64(ZOOM_WINDOW).expect("finite");
+        // The same zoom grids and probes as the streamed report: what this test certifies
+        // is the streaming (order, merging, per-phase state), not the choice of instants.
         for (p, phase) in plan.timeline.phases.iter().enumerate() {
-            let dur = &phase.duration;
-            let w = if Rational::from(&window * 2u32) < *dur {
-                window.clone()
-            } else {
-                Rational::from(dur / 2u32)
-            };
-            let mut locals = Vec::new();
-            let mut k = Rational::from(&step);
-            while k <= w {
-                locals.push(k.clone());
-                locals.push(Rational::from(dur - &k));
-                k += &step;
-            }
-            for probe in TOUCHDOWN_PROBES {
-                let q = Rational::from_f64(probe).expect("finite");
-                if q < *dur {
-                    locals.push(Rational::from(dur - &q));
-                    locals.push(q);
-                }
-            }
+            let locals = zoom_locals(&plan.timeline, p);
             for local in locals {
                 let t = Rational::from(&phase.start + &local);
                 per_phase[p].insert(local, t);
