@@ -585,6 +585,19 @@ fn csv_files_for_compare() {
             .map(|(i, l)| f(i, l) + "\n")
             .collect()
     };
+    // The file with field `col` of its third line (the second data row) replaced by `value`.
+    let field = |col: usize, value: &str| -> Vec<u8> {
+        with(&|i, l| {
+            if i == 2 {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f[col] = value;
+                f.join(",")
+            } else {
+                l.to_string()
+            }
+        })
+        .into_bytes()
+    };
     let rows = lines.len() - 1;
     let tripled = format!("{}\n{}", lines[0], lines[1..].repeat(3).join("\n"));
     let (limit_below, limit_at) = ((3 * rows - 1).to_string(), (3 * rows).to_string());
@@ -677,31 +690,13 @@ fn csv_files_for_compare() {
         ),
         (
             "malformed number",
-            with(&|i, l| {
-                if i == 2 {
-                    let mut f: Vec<&str> = l.split(',').collect();
-                    f[3] = "abc";
-                    f.join(",")
-                } else {
-                    l.to_string()
-                }
-            })
-            .into_bytes(),
+            field(3, "abc"),
             vec![],
             Expect::Error(2, &["x.csv:3", "column x_H", "`abc`"]),
         ),
         (
             "1e999",
-            with(&|i, l| {
-                if i == 2 {
-                    let mut f: Vec<&str> = l.split(',').collect();
-                    f[3] = "1e999";
-                    f.join(",")
-                } else {
-                    l.to_string()
-                }
-            })
-            .into_bytes(),
+            field(3, "1e999"),
             vec![],
             Expect::Error(
                 2,
@@ -715,16 +710,7 @@ fn csv_files_for_compare() {
         ),
         (
             "45000-digit value",
-            with(&|i, l| {
-                if i == 2 {
-                    let mut f: Vec<String> = l.split(',').map(String::from).collect();
-                    f[3] = format!("1.{}", "7".repeat(45_000));
-                    f.join(",")
-                } else {
-                    l.to_string()
-                }
-            })
-            .into_bytes(),
+            field(3, &format!("1.{}", "7".repeat(45_000))),
             vec![],
             Expect::Error(
                 2,
@@ -751,16 +737,7 @@ fn csv_files_for_compare() {
         ),
         (
             "t outside its phase",
-            with(&|i, l| {
-                if i == 2 {
-                    let mut f: Vec<&str> = l.split(',').collect();
-                    f[0] = "2.5";
-                    f.join(",")
-                } else {
-                    l.to_string()
-                }
-            })
-            .into_bytes(),
+            field(0, "2.5"),
             vec![],
             Expect::Error(2, &["x.csv:3", "t = `2.5` is not in phase SS0"]),
         ),
