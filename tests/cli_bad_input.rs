@@ -369,6 +369,46 @@ fn command_line_flags() {
             vec!["compare", "missing.csv"],
             Expect::Error(2, &["missing.csv", "cannot read"]),
         ),
+        (
+            "simulate step negative",
+            vec!["simulate", "--step", "-1"],
+            Expect::Error(2, &["--step", "must be in (0, 0.05]"]),
+        ),
+        (
+            "simulate step huge",
+            vec!["simulate", "--step", "1e9"],
+            Expect::Error(2, &["--step", "must be in (0, 0.05]"]),
+        ),
+        (
+            "simulate seed negative",
+            vec!["simulate", "--seed", "-5"],
+            Expect::Error(2, &["--seed", "negative", "noise seed"]),
+        ),
+        (
+            "simulate unknown scenario",
+            vec!["simulate", "--scenario", "sideways", "--out", "sim.csv"],
+            Expect::Error(2, &["unknown scenario `sideways`"]),
+        ),
+        (
+            "plot a walk too long to draw",
+            vec!["plot", "--steps", "500", "--out", "figs"],
+            Expect::Error(2, &["1 ms", "over the limit of 200000"]),
+        ),
+        (
+            "report a walk too long to draw",
+            vec!["report", "--steps", "500", "--out", "cert"],
+            Expect::Error(2, &["1 ms", "over the limit of 200000"]),
+        ),
+        (
+            "dynamics states from /dev/zero",
+            vec!["dynamics", "--states", "/dev/zero"],
+            Expect::Error(2, &["/dev/zero", "over the limit for a states file"]),
+        ),
+        (
+            "export unknown format",
+            vec!["export", "--format", "stl"],
+            Expect::Error(2, &["--format", "`stl`"]),
+        ),
     ];
     let dir = scratch("flags");
     let _cleanup_dir = Cleanup(vec![dir.clone()]);

@@ -208,6 +208,7 @@ pub fn certificate_with_progress(
     show_progress: bool,
 ) -> Result<Certificate, Failure> {
     let input = walk_input(opts)?;
+    crate::figures::check_size(&input)?;
     let stage = Stages::new(show_progress);
     stage.set("drift against the MPFR reference (64…512 bits)");
     // The drift report draws its own bars (one per precision); the spinner waits meanwhile.

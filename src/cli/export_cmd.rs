@@ -3,8 +3,8 @@
 use super::output::emit;
 use super::{DynamicsArgs, ExportArgs};
 use crate::config::{walk_input, InputOptions};
-use crate::export::{dynamics_at_states, export};
-use crate::failure::{BadInput, Failure};
+use crate::export::{dynamics_of_file, export};
+use crate::failure::Failure;
 use std::process::ExitCode;
 
 /// Runs `impactless export`: the model as URDF or MJCF.
@@ -25,10 +25,7 @@ pub fn run_dynamics(args: &DynamicsArgs) -> Result<ExitCode, Failure> {
         ..InputOptions::default()
     };
     let input = walk_input(&opts)?;
-    let source = args.states.display().to_string();
-    let text = std::fs::read_to_string(&args.states)
-        .map_err(|e| BadInput(format!("cannot read `{source}`: {e}")))?;
-    let out = dynamics_at_states(&input.model, &text, &source)?;
+    let out = dynamics_of_file(&input.model, &args.states)?;
     emit(args.out.as_deref(), out.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }

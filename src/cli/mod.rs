@@ -88,13 +88,13 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub no_feedback: bool,
     /// Largest integrator step in seconds, an exact decimal [default: 0.004].
-    #[arg(long, value_name = "SECONDS")]
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     pub step: Option<Decimal>,
     /// Arithmetic: `f64` or MPFR bits (e.g. 256).
     #[arg(long, value_name = "f64|BITS", default_value = "f64")]
     pub precision: Precision,
     /// Seed of the measurement noise [default: 1].
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", allow_negative_numbers = true, value_parser = seed)]
     pub seed: Option<u64>,
     /// The summary as JSON instead of Markdown.
     #[arg(long)]
@@ -273,6 +273,16 @@ fn steps(s: &str) -> Result<u32, String> {
                 u32::MAX
             )
         })
+}
+
+/// `simulate --seed N`: any whole number from 0 to 2^64 − 1.
+fn seed(s: &str) -> Result<u64, String> {
+    whole(s, u64::MAX).map_err(|why| {
+        format!(
+            "{why}: the noise seed is a whole number from 0 to {}",
+            u64::MAX
+        )
+    })
 }
 
 /// `--max-rows ROWS`: a whole number of rows, at least 1.

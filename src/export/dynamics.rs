@@ -28,6 +28,29 @@ pub fn dynamics_header() -> Vec<String> {
     cols
 }
 
+/// Largest states file `impactless dynamics` reads (a resource limit: 16 MiB is some 35 000
+/// states, whose output of M and h is about 80 MB).
+pub const MAX_STATES_BYTES: u64 = 16 << 20;
+
+/// Reads the states file `path` — at most [`MAX_STATES_BYTES`], bounded while reading (a device
+/// or pipe is read only that far) — and returns [`dynamics_at_states`] of it.
+pub fn dynamics_of_file(spec: &ModelSpec, path: &std::path::Path) -> Result<String, BadInput> {
+    use std::io::Read;
+    let source = path.display().to_string();
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_STATES_BYTES + 1).read_to_end(&mut bytes))
+        .map_err(|e| BadInput(format!("cannot read `{source}`: {e}")))?;
+    if bytes.len() as u64 > MAX_STATES_BYTES {
+        return Err(BadInput(format!(
+            "{source}: the file has more than {MAX_STATES_BYTES} bytes, over the limit for a states file"
+        )));
+    }
+    let text = String::from_utf8(bytes)
+        .map_err(|e| BadInput(format!("{source}: not UTF-8 text ({e})")))?;
+    dynamics_at_states(spec, &text, &source)
+}
+
 /// Reads `text`, a CSV of states (header `x_H,…,th_T,d_x_H,…,d_th_T`, one state y, ẏ per
 /// line, finite decimal numbers), and returns the CSV of each state with M(y) (spec/01-model.md
 /// §1.4) and h(ẏ, y) (§1.5) in f64, each number in its shortest round-trip text.

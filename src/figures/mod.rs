@@ -621,6 +621,24 @@ pub const FIGURE_DT: (i64, i64) = (1, 1000);
 /// the feedback is for.
 pub const CLOSED_LOOP_SCENARIO: crate::simulation::Scenario = crate::simulation::Scenario::Offset;
 
+/// Largest number of samples of the figures' 1 ms walk (a resource limit: every figure holds
+/// its walk's samples; 200 000 is a walk of 200 s, 100 steps, and figures far wider than a
+/// screen).
+pub const MAX_FIGURE_SAMPLES: u64 = 200_000;
+
+/// Refuses a walk too long to draw: its 1 ms sampling must stay within [`MAX_FIGURE_SAMPLES`].
+pub fn check_size(input: &WalkInput) -> Result<(), crate::failure::BadInput> {
+    let rows = crate::validation::row_count(&input.gait, &rug::Rational::from(FIGURE_DT));
+    if rows > MAX_FIGURE_SAMPLES {
+        return Err(crate::failure::BadInput(format!(
+            "the figures sample the walk every 1 ms: {rows} samples ({} steps), over the limit of \
+             {MAX_FIGURE_SAMPLES}; draw a walk of fewer steps",
+            input.gait.steps
+        )));
+    }
+    Ok(())
+}
+
 /// Interval between the stick figures of Fig. 2, s.
 pub const STICK_EVERY: f64 = 0.1;
 
@@ -705,6 +723,7 @@ impl From<FigureError> for PlotError {
 pub fn plot_of(opts: &crate::config::InputOptions) -> Result<Vec<Figure>, crate::failure::Failure> {
     use crate::failure::Failure;
     let input = crate::config::walk_input(opts)?;
+    check_size(&input)?;
     all_figures(&input, crate::reference::DEFAULT_PRECISION).map_err(|e| match e {
         PlotError::Walk(e) => Failure::Computation(e),
         PlotError::Figure(e) => Failure::Drawing(e.0),

@@ -314,9 +314,12 @@ pub const MAX_STEPS: f64 = 1e7;
 /// Checks a setup before any computation (one line per problem).
 pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     let mut problems = Vec::new();
-    let step = setup.step.to_f64();
+    let mut step = setup.step.to_f64();
     if !(step > 0.0 && step <= 0.05) {
         problems.push(format!("--step {} s must be in (0, 0.05]", setup.step));
+        // One message per cause: the checks of step-dependent bounds below would only repeat
+        // this one, so they see no step at all.
+        step = 0.0;
     }
     let dt = setup.dt.to_f64();
     if dt.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
