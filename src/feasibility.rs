@@ -38,7 +38,7 @@ use crate::model::Reaction;
 use crate::program::PhaseKind;
 use crate::program::Timeline;
 use crate::scalar::{Decimal, Real};
-use crate::walk::{stream_samples, SampleTime, SampleTimes, WalkError, WalkPlan};
+use crate::walk::{stream_tagged, Sample, SampleTime, SampleTimes, WalkError, WalkPlan};
 use rug::Rational;
 use std::fmt;
 use std::io::{self, Write};
@@ -337,9 +337,10 @@ fn zoom_locals(timeline: &Timeline, p: usize) -> Vec<Rational> {
 }
 
 impl Iterator for Instants<'_> {
-    type Item = SampleTime;
+    /// The instant, and whether it is one of the walk's own rows (a [`SampleTimes`] instant).
+    type Item = (SampleTime, bool);
 
-    fn next(&mut self) -> Option<SampleTime> {
+    fn next(&mut self) -> Option<(SampleTime, bool)> {
         loop {
             let phase = self.timeline.phases.get(self.phase)?;
             let take_grid = match (self.grid.peek(), self.extra.peek()) {
@@ -364,15 +365,18 @@ impl Iterator for Instants<'_> {
                 },
             };
             if take_grid {
-                return self.grid.next();
+                return self.grid.next().map(|st| (st, true));
             }
             let local = self.extra.next().expect("peeked");
             let t = Rational::from(&phase.start + &local);
-            return Some(SampleTime {
-                phase: self.phase,
-                t,
-                local,
-            });
+            return Some((
+                SampleTime {
+                    phase: self.phase,
+                    t,
+                    local,
+                },
+                false,
+            ));
         }
     }
 }
@@ -452,6 +456,22 @@ pub fn feasibility<S: Real>(
     dt: &Rational,
     foot: FootExtent,
 ) -> Result<FeasibilityReport, WalkError> {
+    feasibility_with_rows(plan, dt, foot, |_, _| Ok(()))
+}
+
+/// [`feasibility`], handing each of the walk's own samples (its rows at `dt`, in order) to
+/// `row` as it streams by: a caller that needs both the rows and the report (the summary)
+/// evaluates every instant once.
+pub fn feasibility_with_rows<S, E>(
+    plan: &WalkPlan<S>,
+    dt: &Rational,
+    foot: FootExtent,
+    mut row: impl FnMut(&SampleTime, &Sample<S>) -> Result<(), E> + Send,
+) -> Result<FeasibilityReport, E>
+where
+    S: Real,
+    E: From<WalkError> + Send,
+{
     let weight = (plan.model.mass.clone() * plan.model.g.clone()).to_f64();
     let threshold = LOAD_FRACTION * weight;
     let mut acc = Accumulator {
@@ -464,9 +484,17 @@ pub fn feasibility<S: Real>(
         touchdowns: Vec::new(),
         instants: 0,
     };
-    stream_samples(plan, Instants::new(&plan.timeline, dt), |st, s| {
-        acc.add(st, &s.state.reactions)
-    })?;
+    stream_tagged(
+        plan,
+        Instants::new(&plan.timeline, dt),
+        |_| 0,
+        |st, is_row, s| -> Result<(), E> {
+            if is_row {
+                row(st, s)?;
+            }
+            Ok(acc.add(st, &s.state.reactions)?)
+        },
+    )?;
     acc.close_phase()?;
     Ok(FeasibilityReport {
         feet: acc.feet,
@@ -495,6 +523,9 @@ struct Accumulator<'a, S: Real> {
 struct PhaseTrack {
     p: usize,
     feet: [Option<FootTrack>; 2],
+    /// In double support, the touchdown probes of the standing foot (the zoom grid streams
+    /// them): each probe time, its exact instant, and the point once seen.
+    probes: Vec<(f64, Rational, Option<Point>)>,
 }
 
 /// One loaded foot of one phase, as its points stream by.
@@ -606,6 +637,11 @@ impl<S: Real> Accumulator<'_, S> {
                 fy: r[1].to_f64(),
                 m: r[2].to_f64(),
             };
+            if ft.leg == plan.timeline.phases[track.p].standing {
+                if let Some(probe) = track.probes.iter_mut().find(|(_, q, _)| *q == st.local) {
+                    probe.2 = Some(pt);
+                }
+            }
             ft.add(plan, track.p, &pt, foot, threshold)?;
         }
         Ok(())
@@ -651,7 +687,16 @@ impl<S: Real> Accumulator<'_, S> {
                 within,
             })
         });
-        PhaseTrack { p, feet }
+        let mut probes = Vec::new();
+        if phase.kind == PhaseKind::Double {
+            for after in TOUCHDOWN_PROBES {
+                let q = Rational::from_f64(after).expect("finite");
+                if q < phase.duration {
+                    probes.push((after, q, None));
+                }
+            }
+        }
+        PhaseTrack { p, feet, probes }
     }
 
     /// Ends the phase being streamed: its feet, excursions and touchdown go to the report.
@@ -684,7 +729,17 @@ impl<S: Real> Accumulator<'_, S> {
             let dur = f64::from_rational(&phase.duration);
             let mut probes = Vec::new();
             for after in TOUCHDOWN_PROBES.into_iter().filter(|&a| a < dur) {
-                let pt = point_at(plan, p, leg, after)?;
+                // The zoom grid has evaluated every probe (the same instant, so the same
+                // point); evaluate only one it did not reach.
+                let seen = track
+                    .probes
+                    .iter()
+                    .find(|pr| pr.0 == after)
+                    .and_then(|pr| pr.2);
+                let pt = match seen {
+                    Some(pt) => pt,
+                    None => point_at(plan, p, leg, after)?,
+                };
                 let loaded = pt.loaded(self.threshold);
                 probes.push(Probe {
                     after,

@@ -84,8 +84,16 @@ pub trait Real:
 
 impl Real for f64 {
     fn from_rational(q: &Rational) -> Self {
-        // One correct rounding (to nearest) from the exact rational; rug's `Rational::to_f64`
-        // truncates, so round through a 53-bit MPFR float instead.
+        // One correct rounding (to nearest) from the exact rational. When numerator and
+        // denominator are exact in f64 (|n|, d ≤ 2^53), the IEEE quotient n/d is that
+        // rounding (the sample times at a decimal dt: no MPFR on the f64 path); otherwise
+        // round through a 53-bit MPFR float (rug's `Rational::to_f64` truncates).
+        const EXACT: u64 = 1 << f64::MANTISSA_DIGITS;
+        if let (Some(n), Some(d)) = (q.numer().to_i64(), q.denom().to_u64()) {
+            if n.unsigned_abs() <= EXACT && d <= EXACT {
+                return n as f64 / d as f64;
+            }
+        }
         rug::Float::with_val(53, q).to_f64()
     }
     fn from_int(n: i32) -> Self {
@@ -386,6 +394,48 @@ pub(crate) fn dec(s: &str) -> Decimal {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// The reference rounding: the exact rational to nearest at 53 bits by MPFR.
+    fn mpfr_rounding(q: &Rational) -> f64 {
+        rug::Float::with_val(53, q).to_f64()
+    }
+
+    proptest! {
+        /// The f64 fast path (exact numerator and denominator, IEEE division) is the correct
+        /// rounding MPFR gives, on both sides of the 2^53 limit where it hands over to MPFR.
+        #[test]
+        fn f64_from_rational_rounds_as_mpfr(
+            n in -(1i64 << 54)..(1i64 << 54),
+            d in 1u64..(1u64 << 54),
+            near in -4i64..4,
+        ) {
+            let limit = 1i64 << 53;
+            for (n, d) in [(n, d), (limit + near, d), (n, (limit + near).unsigned_abs().max(1))] {
+                let q = Rational::from((n, d));
+                prop_assert_eq!(f64::from_rational(&q).to_bits(), mpfr_rounding(&q).to_bits());
+            }
+        }
+    }
+
+    #[test]
+    fn f64_from_rational_halfway_cases_and_zero() {
+        // (2^53 + 1)/1 is halfway between two f64: past the fast path, MPFR rounds to even;
+        // 1/3 and 2^53/3 stay on it. Zero is +0 on both.
+        for q in [
+            Rational::from(((1i64 << 53) + 1, 1)),
+            Rational::from((1, 3)),
+            Rational::from((1i64 << 53, 3)),
+            Rational::from((-7, 400)),
+            Rational::new(),
+        ] {
+            assert_eq!(
+                f64::from_rational(&q).to_bits(),
+                mpfr_rounding(&q).to_bits(),
+                "{q}"
+            );
+        }
+    }
 
     #[test]
     fn decimal_parses_exactly() {

@@ -327,28 +327,37 @@ where
         let (sunk, computed) = rayon::join(
             || {
                 S::in_context(ctx, || match done {
-                    Some((items, samples)) => items
-                        .into_iter()
-                        .zip(&samples)
-                        .try_for_each(|((st, tag), s)| sink(&st, tag, s)),
+                    // In order; the first instant that failed ends the stream.
+                    Some((items, samples)) => {
+                        items
+                            .into_iter()
+                            .zip(&samples)
+                            .try_for_each(|((st, tag), s)| match s {
+                                Ok(s) => sink(&st, tag, s),
+                                Err(e) => Err(E::from(e.clone())),
+                            })
+                    }
                     None => Ok(()),
                 })
             },
             || {
                 S::in_context(ctx, || {
                     if next.is_empty() {
-                        return Ok(None);
+                        return None;
                     }
-                    // Each worker computes in the caller's context (MPFR precision).
-                    next.par_iter()
-                        .map(|(st, _)| S::in_context(ctx, || evaluate_one(plan, st)))
-                        .collect::<Result<Vec<_>, _>>()
-                        .map(Some)
+                    // Each worker computes in the caller's context (MPFR precision). An
+                    // indexed collect writes each sample once, in place (collecting into a
+                    // `Result<Vec>` would go through linked lists and copy every sample).
+                    Some(
+                        next.par_iter()
+                            .map(|(st, _)| S::in_context(ctx, || evaluate_one(plan, st)))
+                            .collect::<Vec<_>>(),
+                    )
                 })
             },
         );
         sunk?;
-        match computed? {
+        match computed {
             Some(samples) => pending = Some((next, samples)),
             None => return Ok(()),
         }
@@ -356,7 +365,7 @@ where
 }
 
 /// A chunk of instants (with their values) and their samples.
-type Chunk<S, T> = (Vec<(SampleTime, T)>, Vec<Sample<S>>);
+type Chunk<S, T> = (Vec<(SampleTime, T)>, Vec<Result<Sample<S>, WalkError>>);
 
 /// The sample at one instant (in the calling thread's arithmetic context).
 fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S>, WalkError> {

@@ -5,7 +5,7 @@ use super::{csv_header, csv_row, write_summary, PhaseSummaries};
 use crate::config::{walk_input_checked, InputOptions, Precision, WalkInput};
 use crate::failure::{BadInput, Failure};
 use crate::feasibility::{
-    feasibility, instant_bound, write_report, write_table, write_verdicts, FootExtent,
+    feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts, FootExtent,
 };
 use crate::reference::{with_precision, Mp};
 use crate::sample::values;
@@ -197,14 +197,14 @@ fn render<S: Real>(
             })?;
         }
         WalkOutput::Summary => {
+            // The diagnostics' instants include the walk's rows: one stream serves both.
             let mut peaks = PhaseSummaries::new(&plan);
-            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+            let report = feasibility_with_rows(&plan, dt, foot, |_, s| -> Result<(), Failure> {
                 bar.inc(1);
                 check_finite(&plan, s)?;
                 peaks.add(s);
                 Ok(())
             })?;
-            let report = feasibility(&plan, dt, foot)?;
             write_summary(out, &peaks.finish())?;
             write_checks(out, checks)?;
             writeln!(out, "\n## Feasibility (ground reactions)\n")?;
@@ -213,11 +213,10 @@ fn render<S: Real>(
             write_table(out, &report)?;
         }
         WalkOutput::Feasibility => {
-            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
+            let report = feasibility_with_rows(&plan, dt, foot, |_, s| -> Result<(), Failure> {
                 bar.inc(1);
                 Ok(check_finite(&plan, s)?)
             })?;
-            let report = feasibility(&plan, dt, foot)?;
             write_report(out, &report)?;
         }
     }
