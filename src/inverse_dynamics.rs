@@ -3,7 +3,7 @@
 //! and the force program of the managed leg λ_bn (Eq. 19), and the whole pipeline at one
 //! instant, [`evaluate`] (Eqs. 8 → 9 → 6 → 19).
 
-use crate::linalg::{Lu, Singular};
+use crate::linalg::{mul, tr_mul, Lu, Singular};
 use crate::model::{
     forces_from, input_matrix, mass_matrix_from, Leg, Model, Reaction, Torques, K, N,
 };
@@ -56,12 +56,18 @@ pub fn evaluate<S: Real>(
         (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
         _ => Reaction::<S>::zeros(),
     };
-    let managed_force: SVector<S, 9> = leg_rows(&motion.c, managed).transpose() * lambda_b.clone();
+    let managed_force: SVector<S, 9> = tr_mul(&leg_rows(&motion.c, managed), &lambda_b);
     let d_c = complement_from(model, &motion.trig, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
-    let b_t = input_matrix::<S>().transpose();
     let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
-    let applied = h + b_t * tau.clone() + managed_force;
+    // h + Bᵀτ + C_bᵀλ_b, summed left to right in place.
+    let mut applied = h;
+    for (a, v) in applied.iter_mut().zip(tr_mul(&input_matrix::<S>(), &tau).iter()) {
+        a.add_assign_ref(v);
+    }
+    for (a, v) in applied.iter_mut().zip(managed_force.iter()) {
+        a.add_assign_ref(v);
+    }
     let mass_lu = Lu::new(mass).map_err(singular("M"))?;
     let c_c = leg_rows(&motion.c, standing);
     let c_c0 = motion
@@ -123,8 +129,7 @@ pub fn nominal_torques<S: Real>(
     ydd: &SVector<S, N>,
     managed_force: &SVector<S, N>,
 ) -> Torques<S> {
-    let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
-    let w = d_c.clone() * rhs;
+    let w = mul(d_c, &dynamic_residual(mass, h, ydd, managed_force));
     let o3 = w[4].clone();
     let o2 = w[3].clone() + o3.clone();
     let o1 = w[2].clone() + o2.clone();
@@ -149,6 +154,22 @@ pub fn nominal_torques<S: Real>(
     tau
 }
 
+/// M ÿ − h − C_bᵀλ_b (the bracket of Eq. 9), in place with the roundings of
+/// `mass * ydd - h - managed_force`.
+fn dynamic_residual<S: Real>(
+    mass: &SMatrix<S, N, N>,
+    h: &SVector<S, N>,
+    ydd: &SVector<S, N>,
+    managed_force: &SVector<S, N>,
+) -> SVector<S, N> {
+    let mut r = mul(mass, ydd);
+    for ((v, h), f) in r.iter_mut().zip(h.iter()).zip(managed_force.iter()) {
+        v.sub_assign_ref(h);
+        v.sub_assign_ref(f);
+    }
+    r
+}
+
 /// Eq. (6), corrected (erratum E6):
 /// λ_c = −(C_c M⁻¹ C_cᵀ)⁻¹ [c_c0 + C_c M⁻¹ (h + Bᵀτ + C_bᵀλ_b)].
 ///
@@ -164,8 +185,12 @@ pub fn reaction_standing_leg<S: Real>(
     rhs.fixed_columns_mut::<3>(0).copy_from(&c_c.transpose());
     rhs.set_column(3, applied);
     let x = mass_lu.solve(&rhs);
-    let g = c_c.clone() * x.fixed_columns::<3>(0);
-    let b = c_c0.clone() + c_c.clone() * x.column(3);
+    let g = mul(c_c, &x.fixed_columns::<3>(0));
+    // c_c0 + C_c M⁻¹ applied (the sum commutes exactly).
+    let mut b = mul(c_c, &x.column(3));
+    for (v, c0) in b.iter_mut().zip(c_c0.iter()) {
+        v.add_assign_ref(c0);
+    }
     Ok(-Lu::new(g)?.solve(&b))
 }
 

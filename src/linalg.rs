@@ -4,7 +4,7 @@
 //! nothing for f64, and was measured faster at 256 bits (issue 3).
 
 use crate::scalar::Real;
-use nalgebra::SMatrix;
+use nalgebra::{Const, Matrix, RawStorage, SMatrix};
 use std::fmt;
 
 /// A matrix that cannot be factored: a pivot was exactly zero.
@@ -38,15 +38,12 @@ impl<S: Real, const N: usize> Lu<S, N> {
         }
         for k in 0..N {
             let mut pivot = k;
-            let mut best = a[(k, k)].abs();
             for i in k + 1..N {
-                let v = a[(i, k)].abs();
-                if v > best {
-                    best = v;
+                if a[(i, k)].abs_gt(&a[(pivot, k)]) {
                     pivot = i;
                 }
             }
-            if best.is_zero() {
+            if a[(pivot, k)].is_zero() {
                 return Err(Singular { column: k });
             }
             if pivot != k {
@@ -54,16 +51,20 @@ impl<S: Real, const N: usize> Lu<S, N> {
                 perm.swap(k, pivot);
             }
             let inv = S::one() / a[(k, k)].clone();
+            let m = a.as_mut_slice();
             for i in k + 1..N {
-                let f = a[(i, k)].clone() * inv.clone();
+                // l_ik = a_ik · (1/a_kk), then a_ij −= l_ik a_kj in place, with the roundings
+                // of `a_ij -= f * a_kj` (spec/04-numerics.md §4.1). A zero multiplier leaves
+                // a_ik as it was (its sign included: the goldens print signed zeros).
+                let f = m[at::<N>(i, k)].mul_ref(&inv);
                 if f.is_zero() {
                     continue;
                 }
+                m[at::<N>(i, k)] = f;
                 for j in k + 1..N {
-                    let d = f.clone() * a[(k, j)].clone();
-                    a[(i, j)] -= d;
+                    let (target, f, akj) = three(m, at::<N>(i, j), at::<N>(i, k), at::<N>(k, j));
+                    target.sub_mul(f, akj);
                 }
-                a[(i, k)] = f;
             }
         }
         Ok(Lu { lu: a, perm })
@@ -72,19 +73,22 @@ impl<S: Real, const N: usize> Lu<S, N> {
     /// Solves A X = B for X.
     pub fn solve<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
+        let lu = &self.lu;
+        let v = x.as_mut_slice();
         for c in 0..K {
+            let col = &mut v[c * N..(c + 1) * N];
             for i in 0..N {
-                for k in 0..i {
-                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
-                    x[(i, c)] -= d;
+                let (done, rest) = col.split_at_mut(i);
+                for (k, xk) in done.iter().enumerate() {
+                    rest[0].sub_mul(&lu[(i, k)], xk);
                 }
             }
             for i in (0..N).rev() {
-                for k in i + 1..N {
-                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
-                    x[(i, c)] -= d;
+                let (head, tail) = col.split_at_mut(i + 1);
+                for (k, xk) in tail.iter().enumerate() {
+                    head[i].sub_mul(&lu[(i, i + 1 + k)], xk);
                 }
-                x[(i, c)] = x[(i, c)].clone() / self.lu[(i, i)].clone();
+                head[i].div_assign_ref(&lu[(i, i)]);
             }
         }
         x
@@ -119,6 +123,74 @@ impl<S: Real, const N: usize> Lu<S, N> {
     pub fn permutation(&self) -> [usize; N] {
         self.perm
     }
+}
+
+/// Index of element (i, j) in the column-major storage of an N-row matrix.
+fn at<const N: usize>(i: usize, j: usize) -> usize {
+    j * N + i
+}
+
+/// One element mutably and two others shared, from distinct indices of `m`.
+fn three<S>(m: &mut [S], target: usize, a: usize, b: usize) -> (&mut S, &S, &S) {
+    assert!(target != a && target != b, "aliased elements");
+    let (lo, hi) = m.split_at_mut(target);
+    let (t, hi) = hi.split_first_mut().expect("in range");
+    let get = |idx: usize| -> &S {
+        if idx < target {
+            &lo[idx]
+        } else {
+            &hi[idx - target - 1]
+        }
+    };
+    let (x, y) = (get(a), get(b));
+    (t, x, y)
+}
+
+/// A · B with nalgebra's roundings (its `*` of fixed-size matrices: c_ij = a_i0 b_0j, then
+/// c_ij += a_ik b_kj for k = 1, 2, …, each product rounded before the sum), so bitwise equal
+/// to `a * b`, without the operand copies that `*` makes for a non-`Copy` scalar
+/// (spec/04-numerics.md §4.1). Works on views (`fixed_columns`, `column`) as on matrices.
+pub fn mul<S, const R: usize, const K: usize, const C: usize, SA, SB>(
+    a: &Matrix<S, Const<R>, Const<K>, SA>,
+    b: &Matrix<S, Const<K>, Const<C>, SB>,
+) -> SMatrix<S, R, C>
+where
+    S: Real,
+    SA: RawStorage<S, Const<R>, Const<K>>,
+    SB: RawStorage<S, Const<K>, Const<C>>,
+{
+    SMatrix::from_fn(|i, j| {
+        if K == 0 {
+            return S::zero();
+        }
+        let mut acc = a[(i, 0)].mul_ref(&b[(0, j)]);
+        for k in 1..K {
+            acc.add_mul(&a[(i, k)], &b[(k, j)]);
+        }
+        acc
+    })
+}
+
+/// Aᵀ · B, bitwise as `a.transpose() * b` (see [`mul`]), without forming Aᵀ.
+pub fn tr_mul<S, const K: usize, const R: usize, const C: usize, SA, SB>(
+    a: &Matrix<S, Const<K>, Const<R>, SA>,
+    b: &Matrix<S, Const<K>, Const<C>, SB>,
+) -> SMatrix<S, R, C>
+where
+    S: Real,
+    SA: RawStorage<S, Const<K>, Const<R>>,
+    SB: RawStorage<S, Const<K>, Const<C>>,
+{
+    SMatrix::from_fn(|i, j| {
+        if K == 0 {
+            return S::zero();
+        }
+        let mut acc = a[(0, i)].mul_ref(&b[(0, j)]);
+        for k in 1..K {
+            acc.add_mul(&a[(k, i)], &b[(k, j)]);
+        }
+        acc
+    })
 }
 
 /// Solves A X = B (LU with partial pivoting).

@@ -72,6 +72,44 @@ pub trait Real:
     fn sq(&self) -> Self {
         self.clone() * self.clone()
     }
+    /// `self · rhs`, as `self.clone() * rhs.clone()` to the last bit.
+    ///
+    /// This and the other by-reference operations below exist for the MPFR reference path
+    /// (spec/04-numerics.md §4.1): the by-value operators make every operand a fresh copy,
+    /// which `Mp` overrides with in-place MPFR calls. Each keeps the rounding of the
+    /// by-value expression it names (no fused multiply-add), so results are bitwise
+    /// unchanged.
+    fn mul_ref(&self, rhs: &Self) -> Self {
+        self.clone() * rhs.clone()
+    }
+    /// `self += a · b`: the product rounded, then the sum (as `*self += a * b`).
+    fn add_mul(&mut self, a: &Self, b: &Self) {
+        *self += a.clone() * b.clone();
+    }
+    /// `self −= a · b`: the product rounded, then the difference (as `*self -= a * b`).
+    fn sub_mul(&mut self, a: &Self, b: &Self) {
+        *self -= a.clone() * b.clone();
+    }
+    /// `self += rhs`.
+    fn add_assign_ref(&mut self, rhs: &Self) {
+        *self += rhs.clone();
+    }
+    /// `self −= rhs`.
+    fn sub_assign_ref(&mut self, rhs: &Self) {
+        *self -= rhs.clone();
+    }
+    /// `self ·= rhs`.
+    fn mul_assign_ref(&mut self, rhs: &Self) {
+        *self *= rhs.clone();
+    }
+    /// `self /= rhs`.
+    fn div_assign_ref(&mut self, rhs: &Self) {
+        *self /= rhs.clone();
+    }
+    /// |self| > |other| (false if either is NaN, as the comparison of `abs()` values).
+    fn abs_gt(&self, other: &Self) -> bool {
+        self.abs() > other.abs()
+    }
     /// (sin, cos) of `self`.
     fn sin_cos(&self) -> (Self, Self) {
         (self.sin(), self.cos())

@@ -8,7 +8,7 @@
 use crate::scalar::Real;
 use num_traits::{One, Zero};
 use rug::float::Constant;
-use rug::{Float, Rational};
+use rug::{Assign, Float, Rational};
 use std::cell::Cell;
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -103,7 +103,62 @@ impl One for Mp {
     }
 }
 
+thread_local! {
+    /// The rounded product of [`Real::add_mul`] / [`Real::sub_mul`], kept between calls so
+    /// that they allocate nothing.
+    static PRODUCT: std::cell::RefCell<Float> = std::cell::RefCell::new(Float::new(MIN_PRECISION));
+}
+
+/// Runs `f` with this thread's product scratch at precision `bits`.
+fn with_product<R>(bits: u32, f: impl FnOnce(&mut Float) -> R) -> R {
+    PRODUCT.with(|cell| {
+        let mut scratch = cell.borrow_mut();
+        if scratch.prec() != bits {
+            scratch.set_prec(bits);
+        }
+        f(&mut scratch)
+    })
+}
+
 impl Real for Mp {
+    fn mul_ref(&self, rhs: &Mp) -> Mp {
+        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
+        Mp(Float::with_val(self.0.prec(), &self.0 * &rhs.0))
+    }
+    fn add_mul(&mut self, a: &Mp, b: &Mp) {
+        debug_assert!(a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(), "MPFR precisions mixed");
+        // Two roundings, as `self + a * b` by value (rug's `+= &a * &b` would fuse them).
+        with_product(a.0.prec(), |p| {
+            p.assign(&a.0 * &b.0);
+            self.0 += &*p;
+        });
+    }
+    fn sub_mul(&mut self, a: &Mp, b: &Mp) {
+        debug_assert!(a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(), "MPFR precisions mixed");
+        with_product(a.0.prec(), |p| {
+            p.assign(&a.0 * &b.0);
+            self.0 -= &*p;
+        });
+    }
+    fn add_assign_ref(&mut self, rhs: &Mp) {
+        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
+        self.0 += &rhs.0;
+    }
+    fn sub_assign_ref(&mut self, rhs: &Mp) {
+        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
+        self.0 -= &rhs.0;
+    }
+    fn mul_assign_ref(&mut self, rhs: &Mp) {
+        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
+        self.0 *= &rhs.0;
+    }
+    fn div_assign_ref(&mut self, rhs: &Mp) {
+        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
+        self.0 /= &rhs.0;
+    }
+    fn abs_gt(&self, other: &Mp) -> bool {
+        self.0.cmp_abs(&other.0) == Some(std::cmp::Ordering::Greater)
+    }
     fn from_rational(q: &Rational) -> Mp {
         Mp(Float::with_val(precision(), q))
     }
