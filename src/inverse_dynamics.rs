@@ -62,7 +62,10 @@ pub fn evaluate<S: Real>(
     let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
     // h + Bᵀτ + C_bᵀλ_b, summed left to right in place.
     let mut applied = h;
-    for (a, v) in applied.iter_mut().zip(tr_mul(&input_matrix::<S>(), &tau).iter()) {
+    for (a, v) in applied
+        .iter_mut()
+        .zip(tr_mul(&input_matrix::<S>(), &tau).iter())
+    {
         a.add_assign_ref(v);
     }
     for (a, v) in applied.iter_mut().zip(managed_force.iter()) {

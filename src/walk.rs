@@ -311,10 +311,68 @@ where
     T: Send + Sync,
     E: From<WalkError> + Send,
 {
+    pipeline::<S, T, _, E>(
+        items,
+        weight,
+        chunk_len::<S>(),
+        |st| evaluate_one(plan, st),
+        |st, tag, s| match s {
+            Ok(s) => sink(&st, tag, &s),
+            Err(e) => Err(E::from(e)),
+        },
+    )
+}
+
+/// As [`stream_samples`], with each sample turned into `U` by `render` in the worker that
+/// computed it (a CSV line: the formatting runs on every core, not in the writer), and the
+/// `U`s handed to `sink` in order.
+pub fn stream_rendered<S, U, E>(
+    plan: &WalkPlan<S>,
+    times: impl Iterator<Item = SampleTime>,
+    render: impl Fn(&Sample<S>) -> Result<U, E> + Sync,
+    mut sink: impl FnMut(U) -> Result<(), E> + Send,
+) -> Result<(), E>
+where
+    S: Real,
+    U: Send,
+    E: From<WalkError> + Send,
+{
+    pipeline::<S, (), _, E>(
+        times.map(|t| (t, ())),
+        |_| 0,
+        chunk_len::<S>(),
+        |st| {
+            evaluate_one(plan, st)
+                .map_err(E::from)
+                .and_then(|s| render(&s))
+        },
+        |_, _, r| sink(r?),
+    )
+}
+
+/// A chunk of instants (with their tags) and their results.
+type Chunk<T, R> = (Vec<(SampleTime, T)>, Vec<R>);
+
+/// The streaming pipeline: chunks of up to `n` items (fewer when the `weight`s of their
+/// tags reach [`CHUNK_BYTES`]) are worked on in parallel by `work`, in the caller's
+/// arithmetic context, and their results handed to `sink` in order; while `sink` takes one
+/// chunk the next is computed (at most two chunks are alive).
+fn pipeline<S, T, R, E>(
+    items: impl Iterator<Item = (SampleTime, T)>,
+    weight: impl Fn(&T) -> usize,
+    n: usize,
+    work: impl Fn(&SampleTime) -> R + Sync,
+    mut sink: impl FnMut(SampleTime, T, R) -> Result<(), E> + Send,
+) -> Result<(), E>
+where
+    S: Real,
+    T: Send + Sync,
+    R: Send,
+    E: Send,
+{
     let ctx = S::context();
-    let n = chunk_len::<S>();
     let mut items = items.fuse();
-    let mut pending: Option<Chunk<S, T>> = None;
+    let mut pending: Option<Chunk<T, R>> = None;
     loop {
         let mut next: Vec<(SampleTime, T)> = Vec::with_capacity(n);
         let mut bytes = 0;
@@ -327,16 +385,10 @@ where
         let (sunk, computed) = rayon::join(
             || {
                 S::in_context(ctx, || match done {
-                    // In order; the first instant that failed ends the stream.
-                    Some((items, samples)) => {
-                        items
-                            .into_iter()
-                            .zip(&samples)
-                            .try_for_each(|((st, tag), s)| match s {
-                                Ok(s) => sink(&st, tag, s),
-                                Err(e) => Err(E::from(e.clone())),
-                            })
-                    }
+                    Some((items, results)) => items
+                        .into_iter()
+                        .zip(results)
+                        .try_for_each(|((st, tag), r)| sink(st, tag, r)),
                     None => Ok(()),
                 })
             },
@@ -346,11 +398,11 @@ where
                         return None;
                     }
                     // Each worker computes in the caller's context (MPFR precision). An
-                    // indexed collect writes each sample once, in place (collecting into a
+                    // indexed collect writes each result once, in place (collecting into a
                     // `Result<Vec>` would go through linked lists and copy every sample).
                     Some(
                         next.par_iter()
-                            .map(|(st, _)| S::in_context(ctx, || evaluate_one(plan, st)))
+                            .map(|(st, _)| S::in_context(ctx, || work(st)))
                             .collect::<Vec<_>>(),
                     )
                 })
@@ -358,14 +410,11 @@ where
         );
         sunk?;
         match computed {
-            Some(samples) => pending = Some((next, samples)),
+            Some(results) => pending = Some((next, results)),
             None => return Ok(()),
         }
     }
 }
-
-/// A chunk of instants (with their values) and their samples.
-type Chunk<S, T> = (Vec<(SampleTime, T)>, Vec<Result<Sample<S>, WalkError>>);
 
 /// The sample at one instant (in the calling thread's arithmetic context).
 fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S>, WalkError> {

@@ -126,7 +126,10 @@ impl Real for Mp {
         Mp(Float::with_val(self.0.prec(), &self.0 * &rhs.0))
     }
     fn add_mul(&mut self, a: &Mp, b: &Mp) {
-        debug_assert!(a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(), "MPFR precisions mixed");
+        debug_assert!(
+            a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(),
+            "MPFR precisions mixed"
+        );
         // Two roundings, as `self + a * b` by value (rug's `+= &a * &b` would fuse them).
         with_product(a.0.prec(), |p| {
             p.assign(&a.0 * &b.0);
@@ -134,7 +137,10 @@ impl Real for Mp {
         });
     }
     fn sub_mul(&mut self, a: &Mp, b: &Mp) {
-        debug_assert!(a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(), "MPFR precisions mixed");
+        debug_assert!(
+            a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(),
+            "MPFR precisions mixed"
+        );
         with_product(a.0.prec(), |p| {
             p.assign(&a.0 * &b.0);
             self.0 -= &*p;

@@ -11,7 +11,7 @@ use crate::reference::{with_precision, Mp};
 use crate::sample::values;
 use crate::scalar::Real;
 use crate::validation::{Checks, REACH_MARGIN};
-use crate::walk::{stream_samples, Sample, SampleTimes, WalkPlan};
+use crate::walk::{stream_rendered, Sample, SampleTimes, WalkPlan};
 use std::io::Write;
 
 /// The output of `impactless walk`.
@@ -107,6 +107,10 @@ impl WalkJob {
     }
 }
 
+/// Capacity of a CSV line: an f64 row is about 700 bytes (39 numbers of up to ~20
+/// characters); longer MPFR rows grow it once.
+const LINE: usize = 1024;
+
 /// Refuses a sample with a value f64 (or the MPFR exponent range) cannot represent: no NaN
 /// or infinity ever reaches the output.
 fn check_finite<S: Real>(plan: &WalkPlan<S>, s: &Sample<S>) -> Result<(), BadInput> {
@@ -178,21 +182,28 @@ fn render<S: Real>(
     match what {
         WalkOutput::Csv => {
             writeln!(out, "{}", csv_header())?;
-            let mut line = String::with_capacity(1024);
-            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
-                bar.inc(1);
+            // Lines are formatted where their samples are computed (every core).
+            let render = |s: &Sample<S>| -> Result<String, Failure> {
                 check_finite(&plan, s)?;
+                let mut line = String::with_capacity(LINE);
                 csv_row(&mut line, &plan, s, &S::push_text);
+                Ok(line)
+            };
+            stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
+                bar.inc(1);
                 Ok(out.write_all(line.as_bytes())?)
             })?;
         }
         WalkOutput::JointCsv => {
             writeln!(out, "{}", crate::export::joint_csv_header())?;
-            let mut line = String::with_capacity(1024);
-            stream_samples(&plan, times, |_, s| -> Result<(), Failure> {
-                bar.inc(1);
+            let render = |s: &Sample<S>| -> Result<String, Failure> {
                 check_finite(&plan, s)?;
+                let mut line = String::with_capacity(LINE);
                 crate::export::joint_csv_row(&mut line, &plan, s);
+                Ok(line)
+            };
+            stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
+                bar.inc(1);
                 Ok(out.write_all(line.as_bytes())?)
             })?;
         }

@@ -6,7 +6,7 @@ use crate::config::Sources;
 use crate::model::{Leg, ModelSpec};
 use crate::program::{program_targets, GaitSpec, Layout, PhaseProgram, Timeline};
 use crate::scalar::{Decimal, Real};
-use crate::walk::for_each_sample_time;
+use rayon::prelude::*;
 use rug::{Integer, Rational};
 
 /// Margin of the reach at both singular ends, as a fraction of l1 + l2: the hip–ankle distance
@@ -26,6 +26,9 @@ pub const REACH_MARGIN: f64 = 0.01;
 /// only the output rows missed excursions beyond full reach at dt = 0.2 s
 /// (tests/validation_messages.rs).
 pub const REACH_GRID: u32 = 1024;
+
+/// Instants per parallel chunk of [`check_reach`] (memory stays bounded for any length).
+const REACH_CHUNK: usize = 4096;
 
 /// The extremes of the hip–ankle distance over the instants checked.
 #[derive(Clone, Debug, PartialEq)]
@@ -201,34 +204,90 @@ pub fn check_reach(
         fold: (l1 - l2).abs(),
         instants: 0,
     };
-    let mut visit = |p: usize, t: &Rational, local: &Rational| {
-        reach.instants += 1;
-        let targets = program_targets(&programs[p], &f64::from_rational(local));
-        for leg in Leg::BOTH {
+    // The distances are computed in parallel chunks and reduced in order, so the extremes
+    // (and which instant is named for a tie or a NaN) are those of a sequential scan. The
+    // instants travel as indices: their rationals are formed by the worker that needs them.
+    let local = |at: &At| -> Rational {
+        match *at {
+            At::Start(_) => Rational::new(),
+            At::Sample(p, n) => Rational::from(dt * Integer::from(n)) - &timeline.phases[p].start,
+            At::End(p) => timeline.phases[p].duration.clone(),
+            At::Grid(p, j) => &timeline.phases[p].duration * Rational::from((j, REACH_GRID)),
+        }
+    };
+    let distance = |at: &At| {
+        let targets = program_targets(&programs[at.phase()], &f64::from_rational(&local(at)));
+        Leg::BOTH.map(|leg| {
             let a = &targets.ankle[leg.index()].pos;
-            let r = (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y);
-            // A NaN distance counts as the worst.
-            if r.is_nan() || r > reach.max {
-                reach.max = r;
-                reach.max_leg = leg;
-                reach.max_at = timeline.instant(p, t);
-            }
-            if r.is_nan() || r < reach.min {
-                reach.min = r;
-                reach.min_leg = leg;
-                reach.min_at = timeline.instant(p, t);
+            (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y)
+        })
+    };
+    let mut reduce = |chunk: &[At]| {
+        let rs: Vec<[f64; 2]> = chunk.par_iter().map(distance).collect();
+        for (at, r) in chunk.iter().zip(rs) {
+            reach.instants += 1;
+            let p = at.phase();
+            let instant =
+                || timeline.instant(p, &Rational::from(&timeline.phases[p].start + &local(at)));
+            for leg in Leg::BOTH {
+                let r = r[leg.index()];
+                // A NaN distance counts as the worst.
+                if r.is_nan() || r > reach.max {
+                    reach.max = r;
+                    reach.max_leg = leg;
+                    reach.max_at = instant();
+                }
+                if r.is_nan() || r < reach.min {
+                    reach.min = r;
+                    reach.min_leg = leg;
+                    reach.min_at = instant();
+                }
             }
         }
     };
-    for_each_sample_time(timeline, dt, &mut visit);
-    for (p, phase) in timeline.phases.iter().enumerate() {
-        for j in 1..REACH_GRID {
-            let local = &phase.duration * Rational::from((j, REACH_GRID));
-            let t = Rational::from(&phase.start + &local);
-            visit(p, &t, &local);
+    // The sample instants (those of `SampleTimes`: each phase's start, the multiples of dt
+    // strictly inside it, its end), then the grid of every phase.
+    let samples = timeline.phases.iter().enumerate().flat_map(|(p, phase)| {
+        let first = Integer::from(Rational::from(&phase.start / dt).floor_ref()) + 1u32;
+        let last = Integer::from(Rational::from(&phase.end() / dt).ceil_ref()) - 1u32;
+        let (first, last) = (
+            first.to_u64().unwrap_or(u64::MAX),
+            last.to_u64().unwrap_or(0),
+        );
+        std::iter::once(At::Start(p))
+            .chain((first..=last).map(move |n| At::Sample(p, n)))
+            .chain(std::iter::once(At::End(p)))
+    });
+    let grid =
+        (0..timeline.phases.len()).flat_map(|p| (1..REACH_GRID).map(move |j| At::Grid(p, j)));
+    let mut chunk = Vec::with_capacity(REACH_CHUNK);
+    for at in samples.chain(grid) {
+        chunk.push(at);
+        if chunk.len() == REACH_CHUNK {
+            reduce(&chunk);
+            chunk.clear();
         }
     }
+    reduce(&chunk);
     reach
+}
+
+/// An instant of [`check_reach`]: phase p's start, its sample n·dt, its end, or the j-th
+/// point of its grid.
+#[derive(Clone, Copy)]
+enum At {
+    Start(usize),
+    Sample(usize, u64),
+    End(usize),
+    Grid(usize, u32),
+}
+
+impl At {
+    fn phase(&self) -> usize {
+        match *self {
+            At::Start(p) | At::Sample(p, _) | At::End(p) | At::Grid(p, _) => p,
+        }
+    }
 }
 
 /// The messages for a reach outside the margins.
