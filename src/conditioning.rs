@@ -3,9 +3,9 @@
 //! used by validation and by the drift report. An f64 solve loses about log10 κ of its digits,
 //! which is what the drift report's f64-vs-reference columns show.
 
-use crate::linalg::{condition1, Lu};
-use crate::model::{input_matrix, mass_matrix, Coords, Leg, Model, N};
-use crate::program::{complement, leg_rows, Instant};
+use crate::linalg::{condition1, mul, norm1, Lu};
+use crate::model::{mass_matrix_from, projected_input, Coords, Leg, Model, Trig, N};
+use crate::program::{leg_rows, Instant};
 use crate::scalar::Real;
 use crate::walk::{Sample, WalkPlan};
 use nalgebra::SMatrix;
@@ -75,16 +75,44 @@ pub fn matrix_conditioning<S: Real>(
     c: &SMatrix<S, N, N>,
     standing: Leg,
 ) -> [Option<S>; 4] {
-    let d_bt = complement(model, y, standing) * input_matrix::<S>().transpose();
-    let mass = mass_matrix(model, y);
+    conditioning_at(
+        model,
+        &Trig::new(y),
+        c,
+        standing,
+        projected_input_conditioning(standing),
+    )
+}
+
+/// κ₁ of D_c Bᵀ with `standing` leg. D_c Bᵀ is the constant integer matrix of spec/03 §3.4
+/// ([`projected_input`]): the product formed from D_c at any configuration differs from it
+/// only in the signs of zero entries, which no step of κ₁ sees (pivots and norms take
+/// magnitudes), so this is its κ₁ at every instant, to the bit (tests/certify_structure.rs).
+pub fn projected_input_conditioning<S: Real>(standing: Leg) -> Option<S> {
+    condition1(&projected_input::<S>(standing))
+}
+
+/// [`matrix_conditioning`] from the configuration's trigonometry and the κ₁ of D_c Bᵀ
+/// ([`projected_input_conditioning`], one per standing leg): M is factored once for both its
+/// κ₁ and C_c M⁻¹ C_cᵀ.
+pub fn conditioning_at<S: Real>(
+    model: &Model<S>,
+    trig: &Trig<S>,
+    c: &SMatrix<S, N, N>,
+    standing: Leg,
+    projected_input: Option<S>,
+) -> [Option<S>; 4] {
+    let mass = mass_matrix_from(model, trig);
     let c_c = leg_rows(c, standing);
-    let g = Lu::new(mass.clone())
-        .ok()
-        .map(|lu| c_c.clone() * lu.solve(&c_c.transpose()));
+    let mass_lu = Lu::new(mass.clone()).ok();
+    let kappa_mass = mass_lu
+        .as_ref()
+        .map(|lu| norm1(&mass) * norm1(&lu.inverse()));
+    let g = mass_lu.map(|lu| mul(&c_c, &lu.solve(&c_c.transpose())));
     [
         condition1(c),
-        condition1(&d_bt),
-        condition1(&mass),
+        projected_input,
+        kappa_mass,
         g.and_then(|g| condition1(&g)),
     ]
 }

@@ -275,3 +275,64 @@ fn reconstruction_check_rejects_a_wrong_factor() {
     eprintln!("reconstruction ratio: true factors {ok:.3e}, L off in one entry {bad:.3e}");
     assert!(bad > 10.0, "wrong L accepted: {bad}");
 }
+
+/// Bitwise identity of two scalars: the same value and, for zeros, the same sign (1/±0 is
+/// ±∞).
+fn identical<S: Real>(a: &S, b: &S) -> bool {
+    a == b && (S::one() / a.clone() > S::zero()) == (S::one() / b.clone() > S::zero())
+}
+
+/// `linalg::mul` and `tr_mul` (the sample path's in-place products) give nalgebra's `*`
+/// to the last bit, signed zeros included (the goldens print them), for entries drawn from
+/// {0, −0, ±1, random}: the products keep nalgebra's order of roundings.
+fn products_are_nalgebras<S: Real>(entries: &[(u8, f64)]) -> Result<f64, TestCaseError> {
+    let pick = |k: usize| -> S {
+        let (kind, x) = entries[k % entries.len()];
+        match kind % 4 {
+            0 => S::zero(),
+            1 => -S::zero(),
+            2 => lift::<S>(x.signum()),
+            _ => lift::<S>(x),
+        }
+    };
+    let a = SMatrix::<S, 6, 9>::from_fn(|i, j| pick(9 * i + j));
+    let b = SMatrix::<S, 9, 4>::from_fn(|i, j| pick(54 + 4 * i + j));
+    let c = SMatrix::<S, 6, 4>::from_fn(|i, j| pick(90 + 4 * i + j));
+    let (fast, nalgebra) = (impactless::linalg::mul(&a, &b), a.clone() * b.clone());
+    let (fast_t, nalgebra_t) = (
+        impactless::linalg::tr_mul(&a, &c),
+        a.transpose() * c.clone(),
+    );
+    for (x, y) in fast
+        .iter()
+        .zip(nalgebra.iter())
+        .chain(fast_t.iter().zip(nalgebra_t.iter()))
+    {
+        prop_assert!(identical(x, y), "{x:?} vs {y:?}");
+    }
+    Ok(0.0)
+}
+
+#[test]
+fn in_place_products_are_nalgebras_to_the_bit() {
+    let entries = proptest::collection::vec((0u8..4, -10.0f64..10.0), 1..130);
+    for_all("products f64", 512, entries.clone(), |e| {
+        products_are_nalgebras::<f64>(&e)
+    });
+    with_precision(256, || {
+        for_all("products 256 bits", 64, entries, |e| {
+            products_are_nalgebras::<Mp>(&e)
+        })
+    });
+}
+
+#[test]
+fn the_bitwise_check_sees_a_signed_zero() {
+    // `identical` is not value equality: 0 and −0 differ, as do 1 and 1 + ε.
+    assert!(!identical(&0.0f64, &-0.0));
+    assert!(identical(&-0.0f64, &-0.0));
+    assert!(!identical(&1.0f64, &(1.0 + f64::EPSILON)));
+    with_precision(256, || {
+        assert!(!identical(&Mp::from_int(0), &-Mp::from_int(0)))
+    });
+}

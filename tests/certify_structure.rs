@@ -16,10 +16,14 @@
 mod common;
 
 use common::*;
+use impactless::conditioning::{
+    conditioning_at, matrix_conditioning, projected_input_conditioning,
+};
 use impactless::inverse_dynamics::{control_torques, nominal_torques};
 use impactless::linalg::{condition1, Lu};
 use impactless::model::{
-    forces_from, input_matrix, mass_matrix_from, projected_input, Leg, Model, ModelSpec, Trig, N,
+    forces_from, input_matrix, mass_matrix, mass_matrix_from, projected_input, Leg, Model,
+    ModelSpec, Trig, N,
 };
 use impactless::program::{
     complement, complement_from, leg_rows, nominal_motion, nominal_motion_dense, ProgramTargets,
@@ -243,6 +247,53 @@ fn substitution_torques_reproduce_the_lu_at_256_bits() {
     with_precision(256, || {
         substitution_torques_are_the_lu_torques::<Mp>(40, 32)
     });
+}
+
+/// The conditioning check's fast form (κ₁ of D_c Bᵀ once per standing leg, M factored once,
+/// the shared trigonometry) gives the κ₁ of the definition: every matrix formed at the
+/// configuration and factored on its own (spec/05 §5.1).
+fn fast_conditioning_is_the_definition<S: Real>(states: usize, seed: u64) {
+    let model: Model<S> = ModelSpec::default().to_model::<S>();
+    let mut g = Lcg(seed);
+    let b_t = input_matrix::<S>().transpose();
+    let per_leg = Leg::BOTH.map(projected_input_conditioning::<S>);
+    for k in 0..states {
+        let p = random_targets::<S>(&mut g);
+        let s = nominal_motion(&model, &p).unwrap();
+        for standing in Leg::BOTH {
+            let mass = mass_matrix(&model, &s.y);
+            let c_c = leg_rows(&s.c, standing);
+            let g = Lu::new(mass.clone()).unwrap().solve(&c_c.transpose());
+            let definition = [
+                condition1(&s.c),
+                condition1(&(complement(&model, &s.y, standing) * b_t.clone())),
+                condition1(&mass),
+                condition1(&(c_c.clone() * g)),
+            ];
+            let fast = conditioning_at(
+                &model,
+                &s.trig,
+                &s.c,
+                standing,
+                per_leg[standing.index()].clone(),
+            );
+            assert_eq!(fast, definition, "state {k}, {standing:?}");
+            assert_eq!(
+                matrix_conditioning(&model, &s.y, &s.c, standing),
+                definition
+            );
+        }
+    }
+}
+
+#[test]
+fn fast_conditioning_is_the_definition_in_f64() {
+    fast_conditioning_is_the_definition::<f64>(1000, 51);
+}
+
+#[test]
+fn fast_conditioning_is_the_definition_at_256_bits() {
+    with_precision(256, || fast_conditioning_is_the_definition::<Mp>(20, 52));
 }
 
 #[test]

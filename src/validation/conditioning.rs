@@ -3,8 +3,8 @@
 //! the drift report uses too), against the limit set by the digits an f64 solve keeps.
 
 use super::{Instant, Matrix, WalkConditioning};
-use crate::conditioning::matrix_conditioning;
-use crate::model::{Model, ModelSpec};
+use crate::conditioning::{conditioning_at, projected_input_conditioning};
+use crate::model::{Leg, Model, ModelSpec};
 use crate::program::{nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline};
 use crate::scalar::Real;
 use crate::walk::sample_times;
@@ -34,6 +34,7 @@ pub fn check_conditioning(
     let model: Model<f64> = spec.to_model();
     let programs: Vec<PhaseProgram<f64>> = timeline.programs(gait);
     let times = sample_times(timeline, dt);
+    let projected_input = Leg::BOTH.map(projected_input_conditioning::<f64>);
     let per_instant: Vec<[Option<f64>; 4]> = times
         .par_iter()
         .map(|st| {
@@ -41,7 +42,8 @@ pub fn check_conditioning(
             let targets = program_targets(prog, &f64::from_rational(&st.local));
             // Out of reach or C singular: every matrix counts as singular there.
             nominal_motion(&model, &targets).map_or([None; 4], |motion| {
-                matrix_conditioning(&model, &motion.y, &motion.c, prog.standing)
+                let dbt = projected_input[prog.standing.index()];
+                conditioning_at(&model, &motion.trig, &motion.c, prog.standing, dbt)
             })
         })
         .collect();
