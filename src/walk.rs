@@ -287,7 +287,7 @@ pub fn chunk_len_for(bits: u32, values: usize) -> usize {
 /// evaluation or of `sink`, stops the stream.
 pub fn stream_samples<S, E>(
     plan: &WalkPlan<S>,
-    times: impl Iterator<Item = SampleTime>,
+    times: impl Iterator<Item = SampleTime> + Send,
     mut sink: impl FnMut(&SampleTime, &Sample<S>) -> Result<(), E> + Send,
 ) -> Result<(), E>
 where
@@ -302,8 +302,8 @@ where
 /// `weight`s (bytes) of its values reach the chunk's memory budget.
 pub fn stream_tagged<S, T, E>(
     plan: &WalkPlan<S>,
-    items: impl Iterator<Item = (SampleTime, T)>,
-    weight: impl Fn(&T) -> usize,
+    items: impl Iterator<Item = (SampleTime, T)> + Send,
+    weight: impl Fn(&T) -> usize + Send,
     mut sink: impl FnMut(&SampleTime, T, &Sample<S>) -> Result<(), E> + Send,
 ) -> Result<(), E>
 where
@@ -328,7 +328,7 @@ where
 /// `U`s handed to `sink` in order.
 pub fn stream_rendered<S, U, E>(
     plan: &WalkPlan<S>,
-    times: impl Iterator<Item = SampleTime>,
+    times: impl Iterator<Item = SampleTime> + Send,
     render: impl Fn(&Sample<S>) -> Result<U, E> + Sync,
     mut sink: impl FnMut(U) -> Result<(), E> + Send,
 ) -> Result<(), E>
@@ -358,8 +358,8 @@ type Chunk<T, R> = (Vec<(SampleTime, T)>, Vec<R>);
 /// arithmetic context, and their results handed to `sink` in order; while `sink` takes one
 /// chunk the next is computed (at most two chunks are alive).
 fn pipeline<S, T, R, E>(
-    items: impl Iterator<Item = (SampleTime, T)>,
-    weight: impl Fn(&T) -> usize,
+    items: impl Iterator<Item = (SampleTime, T)> + Send,
+    weight: impl Fn(&T) -> usize + Send,
     n: usize,
     work: impl Fn(&SampleTime) -> R + Sync,
     mut sink: impl FnMut(SampleTime, T, R) -> Result<(), E> + Send,
@@ -372,24 +372,34 @@ where
 {
     let ctx = S::context();
     let mut items = items.fuse();
-    let mut pending: Option<Chunk<T, R>> = None;
-    loop {
-        let mut next: Vec<(SampleTime, T)> = Vec::with_capacity(n);
+    let mut take_chunk = move || {
+        let mut chunk: Vec<(SampleTime, T)> = Vec::with_capacity(n);
         let mut bytes = 0;
-        while next.len() < n && bytes < CHUNK_BYTES {
+        while chunk.len() < n && bytes < CHUNK_BYTES {
             let Some(item) = items.next() else { break };
             bytes += weight(&item.1);
-            next.push(item);
+            chunk.push(item);
         }
+        chunk
+    };
+    let mut next = take_chunk();
+    let mut pending: Option<Chunk<T, R>> = None;
+    loop {
         let done = pending.take();
-        let (sunk, computed) = rayon::join(
+        // While the workers compute `next`, one thread hands the previous chunk to `sink`
+        // and then gathers the chunk after `next` (the instants' rationals, a CSV's rows).
+        let ((sunk, following), computed) = rayon::join(
             || {
-                S::in_context(ctx, || match done {
-                    Some((items, results)) => items
-                        .into_iter()
-                        .zip(results)
-                        .try_for_each(|((st, tag), r)| sink(st, tag, r)),
-                    None => Ok(()),
+                S::in_context(ctx, || {
+                    let sunk = match done {
+                        Some((items, results)) => items
+                            .into_iter()
+                            .zip(results)
+                            .try_for_each(|((st, tag), r)| sink(st, tag, r)),
+                        None => Ok(()),
+                    };
+                    let following = if sunk.is_ok() { take_chunk() } else { Vec::new() };
+                    (sunk, following)
                 })
             },
             || {
@@ -410,7 +420,7 @@ where
         );
         sunk?;
         match computed {
-            Some(results) => pending = Some((next, results)),
+            Some(results) => pending = Some((std::mem::replace(&mut next, following), results)),
             None => return Ok(()),
         }
     }

@@ -301,7 +301,7 @@ type Lifted = Vec<(Vec<Float>, Vec<Float>, f64, usize)>;
 
 /// Streams the rows of `csv` through the reference in S and accumulates the drift at `hold`
 /// bits; returns the columns and the number of rows.
-fn compare_rows<S: Real + Lift, R: BufRead>(
+fn compare_rows<S: Real + Lift, R: BufRead + Send>(
     csv: &mut CsvRows<'_, R>,
     input: &WalkInput,
     hold: u32,
@@ -386,7 +386,7 @@ pub fn compare(
 
 /// As [`compare`], reading the CSV from `reader` row by row (memory does not grow with the
 /// file), refusing a file of more than `max_rows` data rows.
-pub fn compare_reader<R: BufRead>(
+pub fn compare_reader<R: BufRead + Send>(
     reader: R,
     path: &str,
     input: &WalkInput,
