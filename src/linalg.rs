@@ -4,7 +4,7 @@
 //! nothing for f64, and was measured faster at 256 bits (issue 3).
 
 use crate::scalar::Real;
-use nalgebra::{Const, Matrix, RawStorage, SMatrix};
+use nalgebra::{Const, Matrix, SMatrix, Storage};
 use std::fmt;
 
 /// A matrix that cannot be factored: a pivot was exactly zero.
@@ -30,8 +30,27 @@ pub struct Lu<S: Real, const N: usize> {
 }
 
 impl<S: Real, const N: usize> Lu<S, N> {
-    /// Factors `a` with partial (row) pivoting.
-    pub fn new(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
+    /// Factors `a` with partial (row) pivoting, in the form the scalar computes fastest
+    /// ([`Real::IN_PLACE`]): both forms perform the same operations in the same order.
+    pub fn new(a: SMatrix<S, N, N>) -> Result<Self, Singular> {
+        if S::IN_PLACE {
+            Self::new_in_place(a)
+        } else {
+            Self::new_by_value(a)
+        }
+    }
+
+    /// Solves A X = B for X (in the scalar's fastest form, as [`Lu::new`]).
+    pub fn solve<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
+        if S::IN_PLACE {
+            self.solve_in_place(b)
+        } else {
+            self.solve_by_value(b)
+        }
+    }
+
+    /// [`Lu::new`] with in-place arithmetic (the form for MPFR: no operand copies).
+    pub fn new_in_place(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
@@ -52,26 +71,36 @@ impl<S: Real, const N: usize> Lu<S, N> {
             }
             let inv = S::one() / a[(k, k)].clone();
             let m = a.as_mut_slice();
+            // The multipliers l_ik = a_ik · (1/a_kk) of column k, stored in place; a zero
+            // multiplier leaves a_ik as it was (its sign included: the goldens print signed
+            // zeros) and its row is not updated.
+            let mut active = [false; N];
             for i in k + 1..N {
-                // l_ik = a_ik · (1/a_kk), then a_ij −= l_ik a_kj in place, with the roundings
-                // of `a_ij -= f * a_kj` (spec/04-numerics.md §4.1). A zero multiplier leaves
-                // a_ik as it was (its sign included: the goldens print signed zeros).
-                let f = m[at::<N>(i, k)].mul_ref(&inv);
-                if f.is_zero() {
-                    continue;
+                let f = m[k * N + i].mul_ref(&inv);
+                if !f.is_zero() {
+                    m[k * N + i] = f;
+                    active[i] = true;
                 }
-                m[at::<N>(i, k)] = f;
-                for j in k + 1..N {
-                    let (target, f, akj) = three(m, at::<N>(i, j), at::<N>(i, k), at::<N>(k, j));
-                    target.sub_mul(f, akj);
+            }
+            // a_ij −= l_ik a_kj with the roundings of `a_ij -= f * a_kj`, column by column
+            // (each entry is updated once per k, so the order of the entries does not matter).
+            let (left, right) = m.split_at_mut((k + 1) * N);
+            let multipliers = &left[k * N..];
+            for col in right.chunks_exact_mut(N) {
+                let (upper, lower) = col.split_at_mut(k + 1);
+                let akj = &upper[k];
+                for i in k + 1..N {
+                    if active[i] {
+                        lower[i - k - 1].sub_mul(&multipliers[i], akj);
+                    }
                 }
             }
         }
         Ok(Lu { lu: a, perm })
     }
 
-    /// Solves A X = B for X.
-    pub fn solve<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
+    /// [`Lu::solve`] with in-place arithmetic.
+    pub fn solve_in_place<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
         let lu = &self.lu;
         let v = x.as_mut_slice();
@@ -89,6 +118,66 @@ impl<S: Real, const N: usize> Lu<S, N> {
                     head[i].sub_mul(&lu[(i, i + 1 + k)], xk);
                 }
                 head[i].div_assign_ref(&lu[(i, i)]);
+            }
+        }
+        x
+    }
+
+    /// [`Lu::new`] with by-value arithmetic (the form for f64).
+    pub fn new_by_value(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
+        let mut perm = [0usize; N];
+        for (i, p) in perm.iter_mut().enumerate() {
+            *p = i;
+        }
+        for k in 0..N {
+            let mut pivot = k;
+            let mut best = a[(k, k)].abs();
+            for i in k + 1..N {
+                let v = a[(i, k)].abs();
+                if v > best {
+                    best = v;
+                    pivot = i;
+                }
+            }
+            if best.is_zero() {
+                return Err(Singular { column: k });
+            }
+            if pivot != k {
+                a.swap_rows(k, pivot);
+                perm.swap(k, pivot);
+            }
+            let inv = S::one() / a[(k, k)].clone();
+            for i in k + 1..N {
+                let f = a[(i, k)].clone() * inv.clone();
+                if f.is_zero() {
+                    continue;
+                }
+                for j in k + 1..N {
+                    let d = f.clone() * a[(k, j)].clone();
+                    a[(i, j)] -= d;
+                }
+                a[(i, k)] = f;
+            }
+        }
+        Ok(Lu { lu: a, perm })
+    }
+
+    /// [`Lu::solve`] with by-value arithmetic (the form for f64).
+    pub fn solve_by_value<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
+        let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
+        for c in 0..K {
+            for i in 0..N {
+                for k in 0..i {
+                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
+                    x[(i, c)] -= d;
+                }
+            }
+            for i in (0..N).rev() {
+                for k in i + 1..N {
+                    let d = self.lu[(i, k)].clone() * x[(k, c)].clone();
+                    x[(i, c)] -= d;
+                }
+                x[(i, c)] = x[(i, c)].clone() / self.lu[(i, i)].clone();
             }
         }
         x
@@ -125,39 +214,53 @@ impl<S: Real, const N: usize> Lu<S, N> {
     }
 }
 
-/// Index of element (i, j) in the column-major storage of an N-row matrix.
-fn at<const N: usize>(i: usize, j: usize) -> usize {
-    j * N + i
-}
-
-/// One element mutably and two others shared, from distinct indices of `m`.
-fn three<S>(m: &mut [S], target: usize, a: usize, b: usize) -> (&mut S, &S, &S) {
-    assert!(target != a && target != b, "aliased elements");
-    let (lo, hi) = m.split_at_mut(target);
-    let (t, hi) = hi.split_first_mut().expect("in range");
-    let get = |idx: usize| -> &S {
-        if idx < target {
-            &lo[idx]
-        } else {
-            &hi[idx - target - 1]
-        }
-    };
-    let (x, y) = (get(a), get(b));
-    (t, x, y)
-}
-
-/// A · B with nalgebra's roundings (its `*` of fixed-size matrices: c_ij = a_i0 b_0j, then
-/// c_ij += a_ik b_kj for k = 1, 2, …, each product rounded before the sum), so bitwise equal
-/// to `a * b`, without the operand copies that `*` makes for a non-`Copy` scalar
-/// (spec/04-numerics.md §4.1). Works on views (`fixed_columns`, `column`) as on matrices.
+/// A · B, bitwise as nalgebra's `a * b`: for an [`Real::IN_PLACE`] scalar by
+/// [`mul_in_place`] (no operand copies), otherwise by `*` itself.
 pub fn mul<S, const R: usize, const K: usize, const C: usize, SA, SB>(
     a: &Matrix<S, Const<R>, Const<K>, SA>,
     b: &Matrix<S, Const<K>, Const<C>, SB>,
 ) -> SMatrix<S, R, C>
 where
     S: Real,
-    SA: RawStorage<S, Const<R>, Const<K>>,
-    SB: RawStorage<S, Const<K>, Const<C>>,
+    SA: Storage<S, Const<R>, Const<K>>,
+    SB: Storage<S, Const<K>, Const<C>>,
+{
+    if S::IN_PLACE {
+        mul_in_place(a, b)
+    } else {
+        a * b
+    }
+}
+
+/// Aᵀ · B, bitwise as `a.transpose() * b` (see [`mul`]).
+pub fn tr_mul<S, const K: usize, const R: usize, const C: usize, SA, SB>(
+    a: &Matrix<S, Const<K>, Const<R>, SA>,
+    b: &Matrix<S, Const<K>, Const<C>, SB>,
+) -> SMatrix<S, R, C>
+where
+    S: Real,
+    SA: Storage<S, Const<K>, Const<R>>,
+    SB: Storage<S, Const<K>, Const<C>>,
+{
+    if S::IN_PLACE {
+        tr_mul_in_place(a, b)
+    } else {
+        a.transpose() * b
+    }
+}
+
+/// A · B with nalgebra's roundings (its `*` of fixed-size matrices: c_ij = a_i0 b_0j, then
+/// c_ij += a_ik b_kj for k = 1, 2, …, each product rounded before the sum), so bitwise equal
+/// to `a * b`, without the operand copies that `*` makes for a non-`Copy` scalar
+/// (spec/04-numerics.md §4.6). Works on views (`fixed_columns`, `column`) as on matrices.
+pub fn mul_in_place<S, const R: usize, const K: usize, const C: usize, SA, SB>(
+    a: &Matrix<S, Const<R>, Const<K>, SA>,
+    b: &Matrix<S, Const<K>, Const<C>, SB>,
+) -> SMatrix<S, R, C>
+where
+    S: Real,
+    SA: Storage<S, Const<R>, Const<K>>,
+    SB: Storage<S, Const<K>, Const<C>>,
 {
     SMatrix::from_fn(|i, j| {
         if K == 0 {
@@ -171,15 +274,15 @@ where
     })
 }
 
-/// Aᵀ · B, bitwise as `a.transpose() * b` (see [`mul`]), without forming Aᵀ.
-pub fn tr_mul<S, const K: usize, const R: usize, const C: usize, SA, SB>(
+/// Aᵀ · B as [`mul_in_place`] computes `a.transpose() * b`, without forming Aᵀ.
+pub fn tr_mul_in_place<S, const K: usize, const R: usize, const C: usize, SA, SB>(
     a: &Matrix<S, Const<K>, Const<R>, SA>,
     b: &Matrix<S, Const<K>, Const<C>, SB>,
 ) -> SMatrix<S, R, C>
 where
     S: Real,
-    SA: RawStorage<S, Const<K>, Const<R>>,
-    SB: RawStorage<S, Const<K>, Const<C>>,
+    SA: Storage<S, Const<K>, Const<R>>,
+    SB: Storage<S, Const<K>, Const<C>>,
 {
     SMatrix::from_fn(|i, j| {
         if K == 0 {

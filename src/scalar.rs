@@ -72,6 +72,12 @@ pub trait Real:
     fn sq(&self) -> Self {
         self.clone() * self.clone()
     }
+    /// Whether the by-reference operations below are cheaper than the by-value operators
+    /// (true for MPFR, whose copies allocate; false for f64, whose by-value loops the compiler
+    /// optimises best). Kernels with an in-place form (`linalg`) pick it by this; both
+    /// forms give the same bits, and tests run both in both scalars.
+    const IN_PLACE: bool = false;
+
     /// `self · rhs`, as `self.clone() * rhs.clone()` to the last bit.
     ///
     /// This and the other by-reference operations below exist for the MPFR reference path

@@ -398,7 +398,11 @@ where
                             .try_for_each(|((st, tag), r)| sink(st, tag, r)),
                         None => Ok(()),
                     };
-                    let following = if sunk.is_ok() { take_chunk() } else { Vec::new() };
+                    let following = if sunk.is_ok() {
+                        take_chunk()
+                    } else {
+                        Vec::new()
+                    };
                     (sunk, following)
                 })
             },

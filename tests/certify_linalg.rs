@@ -27,7 +27,7 @@
 mod common;
 
 use common::for_all;
-use impactless::linalg::{condition1, norm1, Lu};
+use impactless::linalg::{condition1, mul_in_place, norm1, tr_mul_in_place, Lu};
 use impactless::reference::{with_precision, Mp};
 use impactless::Real;
 use nalgebra::{SMatrix, SVector};
@@ -282,7 +282,7 @@ fn identical<S: Real>(a: &S, b: &S) -> bool {
     a == b && (S::one() / a.clone() > S::zero()) == (S::one() / b.clone() > S::zero())
 }
 
-/// `linalg::mul` and `tr_mul` (the sample path's in-place products) give nalgebra's `*`
+/// `linalg::mul_in_place` and `tr_mul_in_place` (the reference path's products) give nalgebra's `*`
 /// to the last bit, signed zeros included (the goldens print them), for entries drawn from
 /// {0, −0, ±1, random}: the products keep nalgebra's order of roundings.
 fn products_are_nalgebras<S: Real>(entries: &[(u8, f64)]) -> Result<f64, TestCaseError> {
@@ -298,11 +298,8 @@ fn products_are_nalgebras<S: Real>(entries: &[(u8, f64)]) -> Result<f64, TestCas
     let a = SMatrix::<S, 6, 9>::from_fn(|i, j| pick(9 * i + j));
     let b = SMatrix::<S, 9, 4>::from_fn(|i, j| pick(54 + 4 * i + j));
     let c = SMatrix::<S, 6, 4>::from_fn(|i, j| pick(90 + 4 * i + j));
-    let (fast, nalgebra) = (impactless::linalg::mul(&a, &b), a.clone() * b.clone());
-    let (fast_t, nalgebra_t) = (
-        impactless::linalg::tr_mul(&a, &c),
-        a.transpose() * c.clone(),
-    );
+    let (fast, nalgebra) = (mul_in_place(&a, &b), a.clone() * b.clone());
+    let (fast_t, nalgebra_t) = (tr_mul_in_place(&a, &c), a.transpose() * c.clone());
     for (x, y) in fast
         .iter()
         .zip(nalgebra.iter())
@@ -334,5 +331,60 @@ fn the_bitwise_check_sees_a_signed_zero() {
     assert!(!identical(&1.0f64, &(1.0 + f64::EPSILON)));
     with_precision(256, || {
         assert!(!identical(&Mp::from_int(0), &-Mp::from_int(0)))
+    });
+}
+
+/// The two forms of the LU (`new_in_place`/`solve_in_place` for MPFR, `new_by_value`/
+/// `solve_by_value` for f64) give the same bits, signed zeros included, in both scalars:
+/// random 9×9 matrices with exact zeros, negative zeros and ±1 entries (pivoting on ties
+/// and zero multipliers) and four right-hand sides.
+fn lu_forms_agree<S: Real>(entries: &[(u8, f64)]) -> Result<f64, TestCaseError> {
+    let pick = |k: usize| -> S {
+        let (kind, x) = entries[k % entries.len()];
+        match kind % 5 {
+            0 => S::zero(),
+            1 => -S::zero(),
+            2 => lift::<S>(x.signum()),
+            _ => lift::<S>(x),
+        }
+    };
+    let a = SMatrix::<S, 9, 9>::from_fn(|i, j| pick(9 * i + j + 7));
+    let b = SMatrix::<S, 9, 4>::from_fn(|i, j| pick(4 * i + j + 3));
+    match (Lu::new_in_place(a.clone()), Lu::new_by_value(a)) {
+        (Ok(x), Ok(y)) => {
+            let (lx, ly) = (x.lower(), y.lower());
+            let (ux, uy) = (x.upper(), y.upper());
+            prop_assert_eq!(x.permutation(), y.permutation());
+            let (sx, sy) = (x.solve_in_place(&b), y.solve_by_value(&b));
+            for (p, q) in lx
+                .iter()
+                .zip(ly.iter())
+                .chain(ux.iter().zip(uy.iter()))
+                .chain(sx.iter().zip(sy.iter()))
+            {
+                prop_assert!(identical(p, q), "{p:?} vs {q:?}");
+            }
+        }
+        (Err(x), Err(y)) => prop_assert_eq!(x, y),
+        (x, y) => prop_assert!(
+            false,
+            "one form factored, the other not: {:?} {:?}",
+            x.is_ok(),
+            y.is_ok()
+        ),
+    }
+    Ok(0.0)
+}
+
+#[test]
+fn in_place_and_by_value_lu_agree_to_the_bit() {
+    let entries = proptest::collection::vec((0u8..5, -10.0f64..10.0), 1..100);
+    for_all("LU forms f64", 512, entries.clone(), |e| {
+        lu_forms_agree::<f64>(&e)
+    });
+    with_precision(256, || {
+        for_all("LU forms 256 bits", 64, entries, |e| {
+            lu_forms_agree::<Mp>(&e)
+        })
     });
 }

@@ -121,6 +121,7 @@ fn with_product<R>(bits: u32, f: impl FnOnce(&mut Float) -> R) -> R {
 }
 
 impl Real for Mp {
+    const IN_PLACE: bool = true;
     fn mul_ref(&self, rhs: &Mp) -> Mp {
         debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
         Mp(Float::with_val(self.0.prec(), &self.0 * &rhs.0))
