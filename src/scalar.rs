@@ -132,10 +132,9 @@ impl Real for f64 {
         // denominator are exact in f64 (|n|, d ≤ 2^53), the IEEE quotient n/d is that
         // rounding (the sample times at a decimal dt: no MPFR on the f64 path); otherwise
         // round through a 53-bit MPFR float (rug's `Rational::to_f64` truncates).
-        const EXACT: u64 = 1 << f64::MANTISSA_DIGITS;
-        if let (Some(n), Some(d)) = (q.numer().to_i64(), q.denom().to_u64()) {
-            if n.unsigned_abs() <= EXACT && d <= EXACT {
-                return n as f64 / d as f64;
+        if let (Some(n), Some(d)) = (q.numer().to_i128(), q.denom().to_i128()) {
+            if let Some(x) = f64_of_fraction(n, d) {
+                return x;
             }
         }
         rug::Float::with_val(53, q).to_f64()
@@ -306,6 +305,14 @@ fn short_exact_decimal(x: f64) -> bool {
     let k = (-e) as u32;
     // 5^26 > 10^18: beyond that the expansion is longer whatever m is.
     k <= 25 && u128::from(m) * 5u128.pow(k) < 1_000_000_000_000_000_000u128
+}
+
+/// n/d correctly rounded to f64 when n and d are exact in f64 (|n|, d ≤ 2^53, d > 0): one
+/// IEEE division of exact operands is the correct rounding of the quotient, whether or not
+/// the fraction is in lowest terms (spec/04-numerics.md §4.2). `None` otherwise.
+pub fn f64_of_fraction(n: i128, d: i128) -> Option<f64> {
+    const EXACT: u128 = 1 << f64::MANTISSA_DIGITS;
+    (d > 0 && n.unsigned_abs() <= EXACT && d.unsigned_abs() <= EXACT).then(|| n as f64 / d as f64)
 }
 
 /// An exact decimal number, as written by the user (e.g. `"5.3"`, `"-1.75e-2"`).
@@ -646,6 +653,24 @@ mod tests {
                 let q = Rational::from((n, d));
                 prop_assert_eq!(f64::from_rational(&q).to_bits(), mpfr_rounding(&q).to_bits());
             }
+        }
+    }
+
+    proptest! {
+        /// An unreduced fraction rounds as its value (the reach check's times are formed
+        /// without reducing), and out-of-range operands are refused.
+        #[test]
+        fn f64_of_a_fraction_is_the_rounding_of_its_value(
+            n in -(1i64 << 40)..(1i64 << 40),
+            d in 1i64..(1i64 << 40),
+            k in 1i64..(1i64 << 12),
+        ) {
+            let value = mpfr_rounding(&Rational::from((n, d)));
+            let scaled = f64_of_fraction(i128::from(n) * i128::from(k), i128::from(d) * i128::from(k));
+            prop_assert_eq!(scaled.map(f64::to_bits), Some(value.to_bits()));
+            prop_assert_eq!(f64_of_fraction((1i128 << 53) + 1, 3), None);
+            prop_assert_eq!(f64_of_fraction(1, (1i128 << 53) + 1), None);
+            prop_assert_eq!(f64_of_fraction(1, 0), None);
         }
     }
 

@@ -5,7 +5,7 @@ use super::Instant;
 use crate::config::Sources;
 use crate::model::{Leg, ModelSpec};
 use crate::program::{program_targets, GaitSpec, Layout, PhaseProgram, Timeline};
-use crate::scalar::{Decimal, Real};
+use crate::scalar::{f64_of_fraction, Decimal, Real};
 use rayon::prelude::*;
 use rug::{Integer, Rational};
 
@@ -215,8 +215,38 @@ pub fn check_reach(
             At::Grid(p, j) => &timeline.phases[p].duration * Rational::from((j, REACH_GRID)),
         }
     };
+    // The same local times in f64, from small integer fractions where they fit (the correct
+    // rounding of the same value, without forming a rational: most of this check's cost).
+    let small = |q: &Rational| Some((q.numer().to_i128()?, q.denom().to_i128()?));
+    let dt_frac = small(dt);
+    let phase_fracs: Vec<_> = timeline
+        .phases
+        .iter()
+        .map(|ph| (small(&ph.start), small(&ph.duration)))
+        .collect();
+    let local_f64 = |at: &At| -> f64 {
+        let fast = match *at {
+            At::Start(_) => Some(0.0),
+            At::Sample(p, n) => dt_frac.zip(phase_fracs[p].0).and_then(|((a, b), (c, d))| {
+                // n·a/b − c/d = (n·a·d − c·b)/(b·d)
+                let num = i128::from(n)
+                    .checked_mul(a)?
+                    .checked_mul(d)?
+                    .checked_sub(c.checked_mul(b)?)?;
+                f64_of_fraction(num, b.checked_mul(d)?)
+            }),
+            At::End(_) => None,
+            At::Grid(p, j) => phase_fracs[p].1.and_then(|(a, b)| {
+                f64_of_fraction(
+                    a.checked_mul(i128::from(j))?,
+                    b.checked_mul(i128::from(REACH_GRID))?,
+                )
+            }),
+        };
+        fast.unwrap_or_else(|| f64::from_rational(&local(at)))
+    };
     let distance = |at: &At| {
-        let targets = program_targets(&programs[at.phase()], &f64::from_rational(&local(at)));
+        let targets = program_targets(&programs[at.phase()], &local_f64(at));
         Leg::BOTH.map(|leg| {
             let a = &targets.ankle[leg.index()].pos;
             (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y)
