@@ -60,17 +60,7 @@ pub fn evaluate<S: Real>(
     let d_c = complement_from(model, &motion.trig, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
     let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
-    // h + Bᵀτ + C_bᵀλ_b, summed left to right in place.
-    let mut applied = h;
-    for (a, v) in applied
-        .iter_mut()
-        .zip(tr_mul(&input_matrix::<S>(), &tau).iter())
-    {
-        a.add_assign_ref(v);
-    }
-    for (a, v) in applied.iter_mut().zip(managed_force.iter()) {
-        a.add_assign_ref(v);
-    }
+    let applied = applied_forces(h, &tau, &managed_force);
     let mass_lu = Lu::new(mass).map_err(singular("M"))?;
     let c_c = leg_rows(&motion.c, standing);
     let c_c0 = motion
@@ -157,14 +147,40 @@ pub fn nominal_torques<S: Real>(
     tau
 }
 
-/// M ÿ − h − C_bᵀλ_b (the bracket of Eq. 9), in place with the roundings of
-/// `mass * ydd - h - managed_force`.
+/// h + Bᵀτ + C_bᵀλ_b (the forces of Eq. 6), summed left to right; in place for an
+/// [`Real::IN_PLACE`] scalar, with the roundings of `h + b_t * tau + managed_force`.
+fn applied_forces<S: Real>(
+    h: SVector<S, N>,
+    tau: &Torques<S>,
+    managed_force: &SVector<S, N>,
+) -> SVector<S, N> {
+    if !S::IN_PLACE {
+        return h + input_matrix::<S>().transpose() * tau + managed_force;
+    }
+    let mut applied = h;
+    for (a, v) in applied
+        .iter_mut()
+        .zip(tr_mul(&input_matrix::<S>(), tau).iter())
+    {
+        a.add_assign_ref(v);
+    }
+    for (a, v) in applied.iter_mut().zip(managed_force.iter()) {
+        a.add_assign_ref(v);
+    }
+    applied
+}
+
+/// M ÿ − h − C_bᵀλ_b (the bracket of Eq. 9); in place for an [`Real::IN_PLACE`] scalar,
+/// with the roundings of `mass * ydd - h - managed_force`.
 fn dynamic_residual<S: Real>(
     mass: &SMatrix<S, N, N>,
     h: &SVector<S, N>,
     ydd: &SVector<S, N>,
     managed_force: &SVector<S, N>,
 ) -> SVector<S, N> {
+    if !S::IN_PLACE {
+        return mass * ydd - h - managed_force;
+    }
     let mut r = mul(mass, ydd);
     for ((v, h), f) in r.iter_mut().zip(h.iter()).zip(managed_force.iter()) {
         v.sub_assign_ref(h);
