@@ -262,16 +262,7 @@ where
     SA: Storage<S, Const<R>, Const<K>>,
     SB: Storage<S, Const<K>, Const<C>>,
 {
-    SMatrix::from_fn(|i, j| {
-        if K == 0 {
-            return S::zero();
-        }
-        let mut acc = a[(i, 0)].mul_ref(&b[(0, j)]);
-        for k in 1..K {
-            acc.add_mul(&a[(i, k)], &b[(k, j)]);
-        }
-        acc
-    })
+    product::<S, R, K, C>(|i, k| &a[(i, k)], |k, j| &b[(k, j)])
 }
 
 /// Aᵀ · B as [`mul_in_place`] computes `a.transpose() * b`, without forming Aᵀ.
@@ -284,13 +275,22 @@ where
     SA: Storage<S, Const<K>, Const<R>>,
     SB: Storage<S, Const<K>, Const<C>>,
 {
+    product::<S, R, K, C>(|i, k| &a[(k, i)], |k, j| &b[(k, j)])
+}
+
+/// The R×C product of the R×K `a` and the K×C `b`, given by their entries, in nalgebra's
+/// order of roundings (see [`mul_in_place`]).
+fn product<'m, S: Real + 'm, const R: usize, const K: usize, const C: usize>(
+    a: impl Fn(usize, usize) -> &'m S,
+    b: impl Fn(usize, usize) -> &'m S,
+) -> SMatrix<S, R, C> {
     SMatrix::from_fn(|i, j| {
         if K == 0 {
             return S::zero();
         }
-        let mut acc = a[(0, i)].mul_ref(&b[(0, j)]);
+        let mut acc = a(i, 0).mul_ref(b(0, j));
         for k in 1..K {
-            acc.add_mul(&a[(k, i)], &b[(k, j)]);
+            acc.add_mul(a(i, k), b(k, j));
         }
         acc
     })

@@ -198,7 +198,7 @@ impl Real for f64 {
 /// to even: 1394865425023536.25 prints as …536.3 and …536.2). Such an `x` is the midpoint
 /// of two n-digit decimals with n ≥ 16 (their spacing must fit in one ulp, 2⁻⁵²|x|), so its
 /// exact decimal expansion has at most 18 significant digits: those `x` (see
-/// [`short_exact_decimal`]), and non-finite values, go to `{}` itself.
+/// `short_exact_decimal`), and non-finite values, go to `{}` itself.
 pub fn push_shortest(out: &mut String, x: f64) {
     if !x.is_finite() || short_exact_decimal(x) {
         use std::fmt::Write;

@@ -282,19 +282,23 @@ fn identical<S: Real>(a: &S, b: &S) -> bool {
     a == b && (S::one() / a.clone() > S::zero()) == (S::one() / b.clone() > S::zero())
 }
 
+/// Entry k of a test matrix from the drawn (kind, value) pairs: 0, −0, the value's sign (±1)
+/// or the value (kinds 3 and 4: random entries twice as often).
+fn entry<S: Real>(entries: &[(u8, f64)], k: usize) -> S {
+    let (kind, x) = entries[k % entries.len()];
+    match kind {
+        0 => S::zero(),
+        1 => -S::zero(),
+        2 => lift::<S>(x.signum()),
+        _ => lift::<S>(x),
+    }
+}
+
 /// `linalg::mul_in_place` and `tr_mul_in_place` (the reference path's products) give nalgebra's `*`
 /// to the last bit, signed zeros included (the goldens print them), for entries drawn from
 /// {0, −0, ±1, random}: the products keep nalgebra's order of roundings.
 fn products_are_nalgebras<S: Real>(entries: &[(u8, f64)]) -> Result<f64, TestCaseError> {
-    let pick = |k: usize| -> S {
-        let (kind, x) = entries[k % entries.len()];
-        match kind % 4 {
-            0 => S::zero(),
-            1 => -S::zero(),
-            2 => lift::<S>(x.signum()),
-            _ => lift::<S>(x),
-        }
-    };
+    let pick = |k: usize| -> S { entry(entries, k) };
     let a = SMatrix::<S, 6, 9>::from_fn(|i, j| pick(9 * i + j));
     let b = SMatrix::<S, 9, 4>::from_fn(|i, j| pick(54 + 4 * i + j));
     let c = SMatrix::<S, 6, 4>::from_fn(|i, j| pick(90 + 4 * i + j));
@@ -339,15 +343,7 @@ fn the_bitwise_check_sees_a_signed_zero() {
 /// random 9×9 matrices with exact zeros, negative zeros and ±1 entries (pivoting on ties
 /// and zero multipliers) and four right-hand sides.
 fn lu_forms_agree<S: Real>(entries: &[(u8, f64)]) -> Result<f64, TestCaseError> {
-    let pick = |k: usize| -> S {
-        let (kind, x) = entries[k % entries.len()];
-        match kind % 5 {
-            0 => S::zero(),
-            1 => -S::zero(),
-            2 => lift::<S>(x.signum()),
-            _ => lift::<S>(x),
-        }
-    };
+    let pick = |k: usize| -> S { entry(entries, k) };
     let a = SMatrix::<S, 9, 9>::from_fn(|i, j| pick(9 * i + j + 7));
     let b = SMatrix::<S, 9, 4>::from_fn(|i, j| pick(4 * i + j + 3));
     match (Lu::new_in_place(a.clone()), Lu::new_by_value(a)) {
