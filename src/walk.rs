@@ -283,7 +283,8 @@ pub fn chunk_len_for(bits: u32, values: usize) -> usize {
 
 /// Evaluates the samples at `times` and hands them to `sink` in order, without holding the
 /// walk: chunks of [`chunk_len`] instants are evaluated in parallel, and while `sink` takes
-/// one chunk the next is computed (at most two chunks are alive). The first error, of the
+/// one chunk the next is computed (at most two chunks of samples and three of instants are
+/// alive). The first error, of the
 /// evaluation or of `sink`, stops the stream.
 pub fn stream_samples<S, E>(
     plan: &WalkPlan<S>,
@@ -356,7 +357,8 @@ type Chunk<T, R> = (Vec<(SampleTime, T)>, Vec<R>);
 /// The streaming pipeline: chunks of up to `n` items (fewer when the `weight`s of their
 /// tags reach [`CHUNK_BYTES`]) are worked on in parallel by `work`, in the caller's
 /// arithmetic context, and their results handed to `sink` in order; while `sink` takes one
-/// chunk the next is computed (at most two chunks are alive).
+/// chunk and the chunk after next is gathered, the next is computed (at most two chunks of
+/// results and three of items are alive).
 fn pipeline<S, T, R, E>(
     items: impl Iterator<Item = (SampleTime, T)> + Send,
     weight: impl Fn(&T) -> usize + Send,
