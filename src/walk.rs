@@ -284,8 +284,7 @@ pub fn chunk_len_for(bits: u32, values: usize) -> usize {
 /// Evaluates the samples at `times` and hands them to `sink` in order, without holding the
 /// walk: chunks of [`chunk_len`] instants are evaluated in parallel, and while `sink` takes
 /// one chunk the next is computed (at most two chunks of samples and three of instants are
-/// alive). The first error, of the
-/// evaluation or of `sink`, stops the stream.
+/// alive). The first error, of the evaluation or of `sink`, stops the stream.
 pub fn stream_samples<S, E>(
     plan: &WalkPlan<S>,
     times: impl Iterator<Item = SampleTime> + Send,
