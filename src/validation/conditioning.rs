@@ -2,12 +2,11 @@
 //! four matrices solved at every sample, reduced by [`WalkConditioning::along`] (the reduction
 //! the drift report uses too), against the limit set by the digits an f64 solve keeps.
 
+use super::instants::{At, Instants};
 use super::{Instant, Matrix, WalkConditioning};
 use crate::conditioning::{conditioning_at, projected_input_conditioning};
 use crate::model::{Leg, Model, ModelSpec};
 use crate::program::{nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline};
-use crate::scalar::Real;
-use crate::walk::sample_times;
 use rayon::prelude::*;
 use rug::Rational;
 
@@ -33,13 +32,14 @@ pub fn check_conditioning(
 ) -> (WalkConditioning, usize) {
     let model: Model<f64> = spec.to_model();
     let programs: Vec<PhaseProgram<f64>> = timeline.programs(gait);
-    let times = sample_times(timeline, dt);
+    let instants = Instants::new(timeline, dt, 1);
+    let times: Vec<At> = instants.samples().collect();
     let projected_input = Leg::BOTH.map(projected_input_conditioning::<f64>);
     let per_instant: Vec<[Option<f64>; 4]> = times
         .par_iter()
-        .map(|st| {
-            let prog = &programs[st.phase];
-            let targets = program_targets(prog, &f64::from_rational(&st.local));
+        .map(|at| {
+            let prog = &programs[at.phase()];
+            let targets = program_targets(prog, &instants.local_f64(at));
             // Out of reach or C singular: every matrix counts as singular there.
             nominal_motion(&model, &targets).map_or([None; 4], |motion| {
                 let dbt = projected_input[prog.standing.index()];
@@ -50,7 +50,7 @@ pub fn check_conditioning(
     let along = times
         .iter()
         .zip(per_instant)
-        .map(|(st, k)| (move || timeline.instant(st.phase, &st.t), k));
+        .map(|(at, k)| (|| instants.instant(at), k));
     (WalkConditioning::along(along), times.len())
 }
 

@@ -18,6 +18,7 @@
 //!    digits. The worst κ₁ of each matrix and where it occurs are returned in [`Checks`].
 
 pub mod conditioning;
+mod instants;
 pub mod parameters;
 pub mod reach;
 

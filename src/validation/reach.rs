@@ -1,11 +1,12 @@
 //! Stage 2 of validation (spec/05-validation-and-feasibility.md §5.1): resources (the number of
 //! rows) and kinematic reach, the hip–ankle distance of both legs along the program of motion.
 
+use super::instants::{At, Instants};
 use super::Instant;
 use crate::config::Sources;
 use crate::model::{Leg, ModelSpec};
 use crate::program::{program_targets, GaitSpec, Layout, PhaseProgram, Timeline};
-use crate::scalar::{f64_of_fraction, Decimal, Real};
+use crate::scalar::{Decimal, Real};
 use rayon::prelude::*;
 use rug::{Integer, Rational};
 
@@ -205,48 +206,10 @@ pub fn check_reach(
         instants: 0,
     };
     // The distances are computed in parallel chunks and reduced in order, so the extremes
-    // (and which instant is named for a tie or a NaN) are those of a sequential scan. The
-    // instants travel as indices: their rationals are formed by the worker that needs them.
-    let local = |at: &At| -> Rational {
-        match *at {
-            At::Start(_) => Rational::new(),
-            At::Sample(p, n) => Rational::from(dt * Integer::from(n)) - &timeline.phases[p].start,
-            At::End(p) => timeline.phases[p].duration.clone(),
-            At::Grid(p, j) => &timeline.phases[p].duration * Rational::from((j, REACH_GRID)),
-        }
-    };
-    // The same local times in f64, from small integer fractions where they fit (the correct
-    // rounding of the same value, without forming a rational: most of this check's cost).
-    let small = |q: &Rational| Some((q.numer().to_i128()?, q.denom().to_i128()?));
-    let dt_frac = small(dt);
-    let phase_fracs: Vec<_> = timeline
-        .phases
-        .iter()
-        .map(|ph| (small(&ph.start), small(&ph.duration)))
-        .collect();
-    let local_f64 = |at: &At| -> f64 {
-        let fast = match *at {
-            At::Start(_) => Some(0.0),
-            At::Sample(p, n) => dt_frac.zip(phase_fracs[p].0).and_then(|((a, b), (c, d))| {
-                // n·a/b − c/d = (n·a·d − c·b)/(b·d)
-                let num = i128::from(n)
-                    .checked_mul(a)?
-                    .checked_mul(d)?
-                    .checked_sub(c.checked_mul(b)?)?;
-                f64_of_fraction(num, b.checked_mul(d)?)
-            }),
-            At::End(_) => None,
-            At::Grid(p, j) => phase_fracs[p].1.and_then(|(a, b)| {
-                f64_of_fraction(
-                    a.checked_mul(i128::from(j))?,
-                    b.checked_mul(i128::from(REACH_GRID))?,
-                )
-            }),
-        };
-        fast.unwrap_or_else(|| f64::from_rational(&local(at)))
-    };
+    // (and which instant is named for a tie or a NaN) are those of a sequential scan.
+    let instants = Instants::new(timeline, dt, REACH_GRID);
     let distance = |at: &At| {
-        let targets = program_targets(&programs[at.phase()], &local_f64(at));
+        let targets = program_targets(&programs[at.phase()], &instants.local_f64(at));
         Leg::BOTH.map(|leg| {
             let a = &targets.ankle[leg.index()].pos;
             (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y)
@@ -256,40 +219,24 @@ pub fn check_reach(
         let rs: Vec<[f64; 2]> = chunk.par_iter().map(distance).collect();
         for (at, r) in chunk.iter().zip(rs) {
             reach.instants += 1;
-            let p = at.phase();
-            let instant =
-                || timeline.instant(p, &Rational::from(&timeline.phases[p].start + &local(at)));
             for leg in Leg::BOTH {
                 let r = r[leg.index()];
                 // A NaN distance counts as the worst.
                 if r.is_nan() || r > reach.max {
                     reach.max = r;
                     reach.max_leg = leg;
-                    reach.max_at = instant();
+                    reach.max_at = instants.instant(at);
                 }
                 if r.is_nan() || r < reach.min {
                     reach.min = r;
                     reach.min_leg = leg;
-                    reach.min_at = instant();
+                    reach.min_at = instants.instant(at);
                 }
             }
         }
     };
-    // The sample instants (those of `SampleTimes`: each phase's start, the multiples of dt
-    // strictly inside it, its end), then the grid of every phase.
-    let samples = timeline.phases.iter().enumerate().flat_map(|(p, phase)| {
-        let first = Integer::from(Rational::from(&phase.start / dt).floor_ref()) + 1u32;
-        let last = Integer::from(Rational::from(&phase.end() / dt).ceil_ref()) - 1u32;
-        let (first, last) = (
-            first.to_u64().unwrap_or(u64::MAX),
-            last.to_u64().unwrap_or(0),
-        );
-        std::iter::once(At::Start(p))
-            .chain((first..=last).map(move |n| At::Sample(p, n)))
-            .chain(std::iter::once(At::End(p)))
-    });
-    let grid =
-        (0..timeline.phases.len()).flat_map(|p| (1..REACH_GRID).map(move |j| At::Grid(p, j)));
+    // The sample instants, then the grid of every phase.
+    let (samples, grid) = (instants.samples(), instants.grid());
     let mut chunk = Vec::with_capacity(REACH_CHUNK);
     for at in samples.chain(grid) {
         chunk.push(at);
@@ -300,24 +247,6 @@ pub fn check_reach(
     }
     reduce(&chunk);
     reach
-}
-
-/// An instant of [`check_reach`]: phase p's start, its sample n·dt, its end, or the j-th
-/// point of its grid.
-#[derive(Clone, Copy)]
-enum At {
-    Start(usize),
-    Sample(usize, u64),
-    End(usize),
-    Grid(usize, u32),
-}
-
-impl At {
-    fn phase(&self) -> usize {
-        match *self {
-            At::Start(p) | At::Sample(p, _) | At::End(p) | At::Grid(p, _) => p,
-        }
-    }
 }
 
 /// The messages for a reach outside the margins.
