@@ -132,3 +132,54 @@ impl<'a> Instants<'a> {
         self.timeline.instant(p, &t)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::program::GaitSpec;
+    use crate::walk::SampleTimes;
+
+    #[test]
+    fn the_samples_are_the_walks_sample_times_and_round_as_their_rationals() {
+        // The walk's own instants (an independent generator, by rational arithmetic) for
+        // steps that divide the phases, that do not, and that exceed them; each f64 local
+        // time is the correct rounding of the exact one.
+        let timeline = Timeline::new(&GaitSpec::default());
+        for dt in [
+            (1, 100),
+            (7, 10_000),
+            (3, 10),
+            (1, 3),
+            (123_456, 1_000_000),
+            (2, 1),
+        ] {
+            let dt = Rational::from(dt);
+            let instants = Instants::new(&timeline, &dt, 1024);
+            let ours: Vec<At> = instants.samples().collect();
+            let walk: Vec<_> = SampleTimes::new(&timeline, &dt).collect();
+            assert_eq!(ours.len(), walk.len(), "dt {dt}");
+            for (at, st) in ours.iter().zip(&walk) {
+                assert_eq!(at.phase(), st.phase, "dt {dt}");
+                assert_eq!(instants.local(at), st.local, "dt {dt}");
+                assert_eq!(
+                    instants.local_f64(at).to_bits(),
+                    f64::from_rational(&st.local).to_bits(),
+                    "dt {dt}"
+                );
+                assert_eq!(instants.instant(at), timeline.instant(st.phase, &st.t));
+            }
+        }
+        // The grid points: j/1024 of each phase, rounded as their rationals.
+        let dt = Rational::from((1, 100));
+        let instants = Instants::new(&timeline, &dt, 1024);
+        let grid: Vec<At> = instants.grid().collect();
+        assert_eq!(grid.len(), timeline.phases.len() * 1023);
+        for at in grid.iter().step_by(97) {
+            let exact = instants.local(at);
+            assert_eq!(
+                instants.local_f64(at).to_bits(),
+                f64::from_rational(&exact).to_bits()
+            );
+        }
+    }
+}
