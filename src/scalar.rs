@@ -177,6 +177,7 @@ impl Real for f64 {
     }
     type Context = ();
     fn context() {}
+    #[inline(always)]
     fn in_context<R>(_: (), f: impl FnOnce() -> R) -> R {
         f()
     }
