@@ -523,8 +523,9 @@ struct Accumulator<'a, S: Real> {
 struct PhaseTrack {
     p: usize,
     feet: [Option<FootTrack>; 2],
-    /// In double support, the touchdown probes of the standing foot (the zoom grid streams
-    /// them): each probe time, its exact instant, and the point once seen.
+    /// In double support, the touchdown probes inside the phase (the filter of the zoom
+    /// grid, which streams them): each probe time, its exact instant, and the standing
+    /// foot's point once seen.
     probes: Vec<(f64, Rational, Option<Point>)>,
 }
 
@@ -726,16 +727,10 @@ impl<S: Real> Accumulator<'_, S> {
         }
         if phase.kind == PhaseKind::Double {
             let leg = phase.standing;
-            let dur = f64::from_rational(&phase.duration);
             let mut probes = Vec::new();
-            for after in TOUCHDOWN_PROBES.into_iter().filter(|&a| a < dur) {
-                // The zoom grid has evaluated every probe (the same instant, so the same
-                // point); evaluate only one it did not reach.
-                let seen = track
-                    .probes
-                    .iter()
-                    .find(|pr| pr.0 == after)
-                    .and_then(|pr| pr.2);
+            for &(after, _, seen) in &track.probes {
+                // The zoom grid streams every probe inside the phase (the same instant, so
+                // the same point); one it did not would be evaluated here.
                 let pt = match seen {
                     Some(pt) => pt,
                     None => point_at(plan, p, leg, after)?,

@@ -92,21 +92,8 @@ pub fn control_torques<S: Real>(
     managed_force: &SVector<S, N>,
 ) -> Result<Torques<S>, Singular> {
     let d_c_bt = d_c.clone() * b_t.clone();
-    control_torques_projected(d_c, &d_c_bt, mass, h, ydd, managed_force)
-}
-
-/// Eq. (9) with D_cBᵀ given: the sample path passes the constant of spec/03 §3.4
-/// (`model::projected_input`) instead of forming the product (spec/04-numerics.md §4.6).
-pub fn control_torques_projected<S: Real>(
-    d_c: &SMatrix<S, K, N>,
-    d_c_bt: &SMatrix<S, K, K>,
-    mass: &SMatrix<S, N, N>,
-    h: &SVector<S, N>,
-    ydd: &SVector<S, N>,
-    managed_force: &SVector<S, N>,
-) -> Result<Torques<S>, Singular> {
-    let rhs = mass.clone() * ydd.clone() - h.clone() - managed_force.clone();
-    Ok(Lu::new(d_c_bt.clone())?.solve(&(d_c.clone() * rhs)))
+    let w = mul(d_c, &dynamic_residual(mass, h, ydd, managed_force));
+    Ok(Lu::new(d_c_bt)?.solve(&w))
 }
 
 /// Eq. (9) on the structure of D_cBᵀ (spec/03 §3.4, spec/04-numerics.md §4.6): with
