@@ -104,10 +104,6 @@ pub trait Real:
     fn sub_assign_ref(&mut self, rhs: &Self) {
         *self -= rhs.clone();
     }
-    /// `self ·= rhs`.
-    fn mul_assign_ref(&mut self, rhs: &Self) {
-        *self *= rhs.clone();
-    }
     /// `self /= rhs`.
     fn div_assign_ref(&mut self, rhs: &Self) {
         *self /= rhs.clone();

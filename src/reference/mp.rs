@@ -155,10 +155,6 @@ impl Real for Mp {
         debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
         self.0 -= &rhs.0;
     }
-    fn mul_assign_ref(&mut self, rhs: &Mp) {
-        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
-        self.0 *= &rhs.0;
-    }
     fn div_assign_ref(&mut self, rhs: &Mp) {
         debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
         self.0 /= &rhs.0;
