@@ -29,7 +29,7 @@ pub const REACH_MARGIN: f64 = 0.01;
 pub const REACH_GRID: u32 = 1024;
 
 /// Instants per parallel chunk of [`check_reach`]: memory stays bounded for any length (a
-/// chunk is 64 kB of indices and distances), and at ~0.2 µs an instant a chunk is ~1 ms of
+/// chunk is about 160 kB of indices and distances), and at ~0.2 µs an instant it is ~1 ms of
 /// work, a thousand times rayon's cost of splitting it.
 const REACH_CHUNK: usize = 4096;
 
