@@ -270,6 +270,7 @@ fn closed_loop_evaluation_allocates_nothing_in_f64() {
             let y = tab.motion.y + SVector::<f64, N>::repeat(1e-3);
             let (phi, dphi) = program_errors(&plan, &tab, &y, &tab.motion.yd);
             let z = Reaction::<f64>::zeros();
+            // α = 20/s below is the default Baumgarte rate; what is counted does not depend on it.
             let tau = tab.tau_n
                 + motion_correction(&tab, &gains, &phi, &dphi)
                 + force_correction(&tab, &gains, &z, &z);
