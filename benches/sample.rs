@@ -21,7 +21,7 @@ fn one_sample<S: Real>(c: &mut Criterion, name: &str, phase: usize, t_local: (i3
             evaluate(
                 &plan.model,
                 &plan.programs[phase],
-                plan.lambda_b0[phase].as_ref(),
+                plan.managed(phase),
                 black_box(&t),
             )
             .unwrap()
@@ -52,7 +52,7 @@ fn sample_loop<S: Real>(n: u64) {
             evaluate(
                 &plan.model,
                 &plan.programs[1],
-                plan.lambda_b0[1].as_ref(),
+                plan.managed(1),
                 black_box(&t),
             )
             .unwrap(),

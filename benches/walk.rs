@@ -22,7 +22,7 @@ fn per_sample<S: Real>(c: &mut Criterion, name: &str) {
             evaluate(
                 &plan.model,
                 &plan.programs[1],
-                plan.lambda_b0[1].as_ref(),
+                plan.managed(1),
                 black_box(&t),
             )
             .unwrap()

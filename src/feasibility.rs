@@ -97,6 +97,17 @@ impl FootExtent {
     pub fn is_given(&self) -> bool {
         self.heel.is_some() || self.toe.is_some()
     }
+    /// Whether feet with these loads (F_y, M at each ankle) can carry their sum: each F_y ≥ 0
+    /// and Σ M within [−heel, toe] · Σ F_y (some CoP on every sole gives the same wrench;
+    /// spec/05 §5.2). A side not given is unbounded.
+    pub fn carries(&self, loads: &[(f64, f64)]) -> bool {
+        let fy: f64 = loads.iter().map(|l| l.0).sum();
+        let m: f64 = loads.iter().map(|l| l.1).sum();
+        loads.iter().all(|l| l.0 >= 0.0)
+            && self.heel.map_or(true, |h| m >= -h * fy)
+            && self.toe.map_or(true, |t| m <= t * fy)
+    }
+
     /// The side of the foot the CoP `d` (relative to the ankle) has left, if any.
     pub fn outside(&self, d: f64) -> Option<Side> {
         if self.toe.is_some_and(|toe| d > toe) {
@@ -152,6 +163,11 @@ pub struct FootPhase {
     /// Smallest and largest CoP relative to the ankle over the loaded instants, m.
     pub cop_min: Option<Extreme>,
     pub cop_max: Option<Extreme>,
+    /// The CoP at the first and at the last loaded instant of the phase, m (a landing foot's
+    /// first CoP after touchdown; a trailing foot's last before lift-off; a standing foot's at
+    /// lift-off, which is the whole-body ZMP there).
+    pub first_loaded: Option<Extreme>,
+    pub last_loaded: Option<Extreme>,
     /// Instants evaluated, and how many of them were unloaded (F_y ≤ the load threshold).
     pub instants: usize,
     pub unloaded: usize,
@@ -217,6 +233,52 @@ pub struct Excursion {
     pub end: f64,
     /// The farthest CoP of the interval, relative to the ankle, m.
     pub extreme: Extreme,
+    /// What puts the CoP there.
+    pub cause: Cause,
+    /// The final part of the interval during which the feet together cannot carry the ground
+    /// wrench with the loads they are given (the sum of the moments at the ankles is outside
+    /// [−heel, toe] times the total F_y, spec/05 §5.2), s: the whole interval in single
+    /// support; at lift-off the time the ZMP forces the CoP off the foot; 0 otherwise. To the
+    /// sampling of the report (0.1 ms near the switches).
+    pub forced: f64,
+}
+
+/// Why a CoP is outside its foot (spec/05-validation-and-feasibility.md §5.2).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cause {
+    /// Single support: the one foot carries everything, its CoP is the whole-body ZMP, which
+    /// the motion alone fixes.
+    Motion,
+    /// The standing foot of a double support up to lift-off: there it carries everything and
+    /// its CoP must reach the ZMP, which is outside the foot whatever the force program (how
+    /// long before lift-off it leaves the foot is the program's: [`Excursion::forced`]).
+    LiftoffZmp,
+    /// Double support otherwise: how the force program shares the load between the feet.
+    ForceProgram,
+}
+
+impl Cause {
+    /// Every cause, in report order.
+    pub const ALL: [Cause; 3] = [Cause::ForceProgram, Cause::LiftoffZmp, Cause::Motion];
+
+    /// The cause of an excursion of a foot with `role` in a phase of `kind`, which runs to the
+    /// phase's end (`to_end`) or not.
+    pub fn of(kind: PhaseKind, role: Role, to_end: bool) -> Cause {
+        match (kind, role, to_end) {
+            (PhaseKind::Single, ..) => Cause::Motion,
+            (PhaseKind::Double, Role::Standing, true) => Cause::LiftoffZmp,
+            _ => Cause::ForceProgram,
+        }
+    }
+
+    /// A few words for the report.
+    pub fn name(self) -> &'static str {
+        match self {
+            Cause::Motion => "single support: the CoP is the ZMP (the motion's)",
+            Cause::LiftoffZmp => "up to lift-off, where the landing foot's CoP must reach the ZMP",
+            Cause::ForceProgram => "double support, at touchdown or while the load moves",
+        }
+    }
 }
 
 impl Excursion {
@@ -249,6 +311,23 @@ impl FeasibilityReport {
             .filter(|f| f.min_fy.value < -self.load_threshold)
             .collect()
     }
+    /// Time with a CoP off its foot, s, by [`Cause`] in the order of [`Cause::ALL`]: the force
+    /// program's (double support, less what the lift-off ZMP forces), the lift-off ZMP's
+    /// ([`Excursion::forced`] in double support), the motion's (single support).
+    pub fn time_outside_by_cause(&self) -> [f64; 3] {
+        let mut out = [0.0; 3];
+        for e in &self.excursions {
+            match e.cause {
+                Cause::Motion => out[2] += e.duration(),
+                _ => {
+                    out[0] += e.duration() - e.forced;
+                    out[1] += e.forced;
+                }
+            }
+        }
+        out
+    }
+
     /// The largest friction ratio over the walk.
     pub fn max_friction(&self) -> Option<(&FootPhase, Extreme)> {
         self.feet
@@ -400,6 +479,19 @@ impl Point {
     }
 }
 
+/// [`Excursion::forced`] of an excursion of a phase that ends at `end`, given the last instant
+/// at which the feet could carry their loads.
+fn forced_part(e: &Excursion, end: f64, last_carried: Option<f64>) -> f64 {
+    if e.end != end {
+        return 0.0;
+    }
+    match last_carried {
+        Some(t) if t >= e.end => 0.0,
+        Some(t) => e.end - t.max(e.start),
+        None => e.duration(),
+    }
+}
+
 /// Evaluates the reaction of `leg` at `local` seconds into phase `p`.
 fn point_at<S: Real>(
     plan: &WalkPlan<S>,
@@ -527,6 +619,9 @@ struct PhaseTrack {
     /// grid, which streams them): each probe time, its exact instant, and the standing
     /// foot's point once seen.
     probes: Vec<(f64, Rational, Option<Point>)>,
+    /// The walk time of the last instant at which the loaded feet could carry the ground
+    /// wrench with their loads (see [`Excursion::forced`]).
+    last_carried: Option<f64>,
 }
 
 /// One loaded foot of one phase, as its points stream by.
@@ -628,6 +723,16 @@ impl<S: Real> Accumulator<'_, S> {
         self.instants += 1;
         let (plan, foot, threshold) = (self.plan, self.foot, self.threshold);
         let track = self.current.as_mut().expect("opened");
+        let loads: Vec<(f64, f64)> = track
+            .feet
+            .iter()
+            .zip(reactions)
+            .filter(|(ft, _)| ft.is_some())
+            .map(|(_, r)| (r[1].to_f64(), r[2].to_f64()))
+            .collect();
+        if foot.carries(&loads) {
+            track.last_carried = Some(f64::from_rational(&st.t));
+        }
         for (li, slot) in track.feet.iter_mut().enumerate() {
             let Some(ft) = slot else { continue };
             let r = &reactions[li];
@@ -681,6 +786,8 @@ impl<S: Real> Accumulator<'_, S> {
                     max_friction: None,
                     cop_min: None,
                     cop_max: None,
+                    first_loaded: None,
+                    last_loaded: None,
                     instants: 0,
                     unloaded: 0,
                 },
@@ -697,7 +804,12 @@ impl<S: Real> Accumulator<'_, S> {
                 }
             }
         }
-        PhaseTrack { p, feet, probes }
+        PhaseTrack {
+            p,
+            feet,
+            probes,
+            last_carried: None,
+        }
     }
 
     /// Ends the phase being streamed: its feet, excursions and touchdown go to the report.
@@ -716,9 +828,13 @@ impl<S: Real> Accumulator<'_, S> {
                 mut excursions,
                 within: settles,
             } = ft;
+            let end = fp.end;
             self.feet.push(fp);
             if self.foot.is_given() {
                 excursions.close(plan, p, leg, role, None, self.foot, self.threshold)?;
+                for e in &mut excursions.out {
+                    e.forced = forced_part(e, end, track.last_carried);
+                }
                 self.excursions.extend(excursions.out);
             }
             for (name, settle) in settles {
@@ -797,6 +913,10 @@ impl FootTrack {
         if fp.cop_max.map_or(true, |x| cop > x.value) {
             fp.cop_max = e(cop);
         }
+        if fp.first_loaded.is_none() {
+            fp.first_loaded = e(cop);
+        }
+        fp.last_loaded = e(cop);
         Ok(())
     }
 }
@@ -895,6 +1015,8 @@ impl ExcursionTrack {
             start: run.start,
             end: t1,
             extreme: run.extreme,
+            cause: Cause::of(plan.timeline.phases[p].kind, role, next.is_none()),
+            forced: 0.0,
         });
         Ok(())
     }
@@ -1006,6 +1128,55 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
             r.excursions.len(),
             g4(total * 1e3)
         )?;
+        if !r.excursions.is_empty() {
+            let [program, liftoff, motion] = r.time_outside_by_cause();
+            writeln!(
+                out,
+                "- Why: {} ms in {}; {} ms in double support with loads that no sharing of the moments between the feet could carry (before lift-off: the ZMP is off the landing foot and the trailing foot too lightly loaded to help; the motion's, lengthened by a slow unloading); {} ms in double support that another sharing of the moments could avoid (the force program's).",
+                g4(motion * 1e3),
+                Cause::Motion.name(),
+                g4(liftoff * 1e3),
+                g4(program * 1e3),
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The load transfer of every double support: where each foot's CoP is as it takes or gives
+/// up the load, and the whole-body ZMP at lift-off (the standing foot's CoP there).
+pub fn write_transfers(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()> {
+    writeln!(
+        out,
+        "| phase | landing foot | first loaded after touchdown ms | its CoP m | trailing foot | last loaded before lift-off ms | its CoP m | ZMP at lift-off from the landing ankle m |"
+    )?;
+    writeln!(out, "|{}", "---|".repeat(8))?;
+    let ms = |x: f64| format!("{:.3}", x * 1e3);
+    for landing in r.feet.iter().filter(|f| f.role == Role::Standing) {
+        let Some(trailing) = r
+            .feet
+            .iter()
+            .find(|f| f.phase_index == landing.phase_index && f.role == Role::Managed)
+        else {
+            continue;
+        };
+        let (first, first_cop) = landing.first_loaded.map_or(("-".into(), "-".into()), |e| {
+            (ms(e.t - landing.start), g4(e.value))
+        });
+        let (last, last_cop) = trailing.last_loaded.map_or(("-".into(), "-".into()), |e| {
+            (ms(trailing.end - e.t), g4(e.value))
+        });
+        let zmp = landing
+            .last_loaded
+            .filter(|e| e.t == landing.end)
+            .map_or("-".into(), |e| g4(e.value));
+        writeln!(
+            out,
+            "| {} | {} | {first} | {first_cop} | {} | {last} | {last_cop} | {zmp} |",
+            landing.phase,
+            landing.leg.name(),
+            trailing.leg.name(),
+        )?;
     }
     Ok(())
 }
@@ -1071,6 +1242,10 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
             )?;
         }
     }
+    writeln!(out)?;
+    writeln!(out, "## Load transfer in double support")?;
+    writeln!(out)?;
+    write_transfers(out, r)?;
     if r.foot.is_given() {
         writeln!(out)?;
         writeln!(out, "## Centre of pressure outside the foot")?;
@@ -1206,6 +1381,8 @@ mod tests {
                 max_friction: None,
                 cop_min: None,
                 cop_max: None,
+                first_loaded: None,
+                last_loaded: None,
                 instants: pts.len(),
                 unloaded: 0,
             };
@@ -1233,9 +1410,30 @@ mod tests {
                     fp.cop_max = e(cop);
                 }
             }
+            let loaded = || pts.iter().filter(|pt| pt.loaded(threshold));
+            let at = |pt: &Point| Extreme {
+                value: pt.cop(),
+                t: pt.t,
+            };
+            fp.first_loaded = loaded().next().map(at);
+            fp.last_loaded = loaded().last().map(at);
+            let end = fp.end;
             feet.push(fp);
             if foot.is_given() {
-                excursions.extend(foot_excursions(plan, p, leg, role, pts, foot, threshold)?);
+                // The last instant of the phase at which its loaded feet carry their loads.
+                let carried = |i: usize| {
+                    let loads: Vec<(f64, f64)> = Leg::BOTH
+                        .iter()
+                        .filter_map(|l| series.get(&(p, l.index())))
+                        .map(|q| (q[i].fy, q[i].m))
+                        .collect();
+                    foot.carries(&loads)
+                };
+                let last_carried = (0..pts.len()).rev().find(|&i| carried(i)).map(|i| pts[i].t);
+                for mut e in foot_excursions(plan, p, leg, role, pts, foot, threshold)? {
+                    e.forced = forced_part(&e, end, last_carried);
+                    excursions.push(e);
+                }
             }
         }
 
@@ -1380,6 +1578,8 @@ mod tests {
                 start: t0,
                 end: t1,
                 extreme,
+                cause: Cause::of(plan.timeline.phases[p].kind, role, j + 1 == pts.len()),
+                forced: 0.0,
             });
             i = j + 1;
         }

@@ -5,7 +5,7 @@
 //! Everything is generic over [`Real`]; the tables are evaluated with the *controller's*
 //! model (the [`WalkPlan`]'s), which may differ from the plant's.
 
-use crate::inverse_dynamics::{force_program, nominal_torques};
+use crate::inverse_dynamics::{nominal_torques, whole_body_wrench};
 use crate::linalg::{Lu, Singular};
 use crate::model::{
     forces_from, input_matrix, mass_matrix_from, Coords, Leg, Reaction, Torques, K, N,
@@ -261,16 +261,19 @@ impl<'a, S: Real> Controller<'a, S> {
         let mass = mass_matrix_from(model, &motion.trig);
         let h = forces_from(model, &motion.trig, &motion.yd);
         let d_c = complement_from(model, &motion.trig, standing);
-        let lambda_bn = match (
-            prog.kind,
-            plan.lambda_b0.get(phase).and_then(Option::as_ref),
-        ) {
-            (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
-            _ => Reaction::<S>::zeros(),
-        };
+        let singular = |what| move |_: Singular| TablesError::Singular(what);
+        let lambda_bn = plan.managed(phase).reaction(t_local, &prog.duration, || {
+            let c_c = leg_rows(&motion.c, standing);
+            let c_c0 = motion
+                .c0
+                .fixed_rows::<3>(3 + 3 * standing.index())
+                .into_owned();
+            let lu = Lu::new(mass.clone()).map_err(singular("M"))?;
+            whole_body_wrench(standing, &d_c, &mass, &lu, &h, &motion.ydd, &c_c, &c_c0)
+                .map_err(singular("C_c M⁻¹ C_cᵀ"))
+        })?;
         let c_b = leg_rows(&motion.c, managed);
         let managed_force: SVector<S, N> = c_b.transpose() * lambda_bn.clone();
-        let singular = |what| move |_: Singular| TablesError::Singular(what);
         let tau_n = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
         let inv = &self.inv_dbt[standing.index()];
         // G_p = (D_c Bᵀ)⁻¹ (D_c M) C⁻¹, with (D_c M) C⁻¹ = (C⁻ᵀ (D_c M)ᵀ)ᵀ: one 6-column solve.

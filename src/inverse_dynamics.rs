@@ -1,8 +1,10 @@
 //! Inverse dynamics of the constrained biped (Sec. 3; spec/03-inverse-dynamics.md):
 //! the nominal control τ_n (Eq. 9), the reactions of the standing leg λ_c (Eq. 6, erratum E6)
-//! and the force program of the managed leg λ_bn (Eq. 19), and the whole pipeline at one
-//! instant, [`evaluate`] (Eqs. 8 → 9 → 6 → 19).
+//! and the force program of the managed leg λ_bn (Eq. 19 or the ZMP blend,
+//! [`crate::force_program`]), and the whole pipeline at one instant, [`evaluate`]
+//! (Eqs. 8 → 19 → 9 → 6).
 
+use crate::force_program::ManagedProgram;
 use crate::linalg::{mul, tr_mul, Lu, Singular};
 use crate::model::{
     forces_from, input_matrix, mass_matrix_from, Leg, Model, Reaction, Torques, K, N,
@@ -33,6 +35,9 @@ pub enum WalkErrorCause {
     Kinematics(KinematicsError),
     /// A matrix of Eq. (6) or (9) is singular.
     Singular(&'static str),
+    /// The ZMP blend's whole-body wrench does not push the body up (F_y ≤ 0) at this end of a
+    /// double support (`"touchdown"` or `"lift-off"`): the ZMP is undefined there.
+    NoZmp(&'static str),
 }
 
 /// The inverse dynamics at `t_local` into a phase: the nominal motion (Eq. 8), then τ_n
@@ -43,7 +48,7 @@ pub enum WalkErrorCause {
 pub fn evaluate<S: Real>(
     model: &Model<S>,
     prog: &PhaseProgram<S>,
-    lambda_b0: Option<&Reaction<S>>,
+    program: ManagedProgram<'_, S>,
     t_local: &S,
 ) -> Result<InverseDynamics<S>, WalkErrorCause> {
     let targets = program_targets(prog, t_local);
@@ -52,21 +57,33 @@ pub fn evaluate<S: Real>(
     let h = forces_from(model, &motion.trig, &motion.yd);
     let standing = prog.standing;
     let managed = standing.other();
-    let lambda_b = match (prog.kind, lambda_b0) {
-        (PhaseKind::Double, Some(l0)) => force_program(l0, t_local, &prog.duration),
-        _ => Reaction::<S>::zeros(),
-    };
-    let managed_force: SVector<S, 9> = tr_mul(&leg_rows(&motion.c, managed), &lambda_b);
     let d_c = complement_from(model, &motion.trig, standing);
     let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
-    let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
-    let applied = applied_forces(h, &tau, &managed_force);
-    let mass_lu = Lu::new(mass).map_err(singular("M"))?;
     let c_c = leg_rows(&motion.c, standing);
     let c_c0 = motion
         .c0
         .fixed_rows::<3>(3 + 3 * standing.index())
         .into_owned();
+    // The blend factors M to find the whole-body wrench; Eq. (6) below reuses that factor.
+    let mut factored = None;
+    let program = match prog.kind {
+        PhaseKind::Double => program,
+        PhaseKind::Single => ManagedProgram::None,
+    };
+    let lambda_b = program.reaction(t_local, &prog.duration, || {
+        let lu = Lu::new(mass.clone()).map_err(singular("M"))?;
+        let w = whole_body_wrench(standing, &d_c, &mass, &lu, &h, &motion.ydd, &c_c, &c_c0)
+            .map_err(singular("C_c M⁻¹ C_cᵀ"));
+        factored = Some(lu);
+        w
+    })?;
+    let managed_force: SVector<S, 9> = tr_mul(&leg_rows(&motion.c, managed), &lambda_b);
+    let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
+    let applied = applied_forces(h, &tau, &managed_force);
+    let mass_lu = match factored {
+        Some(lu) => lu,
+        None => Lu::new(mass).map_err(singular("M"))?,
+    };
     let lambda_c =
         reaction_standing_leg(&mass_lu, &c_c, &c_c0, &applied).map_err(singular("C_c M⁻¹ C_cᵀ"))?;
     let mut reactions = [Reaction::<S>::zeros(), Reaction::<S>::zeros()];
@@ -200,9 +217,22 @@ pub fn reaction_standing_leg<S: Real>(
     Ok(-Lu::new(g)?.solve(&b))
 }
 
-/// Eq. (19): λ_bn(t*) = (λ_b0/2)(1 + cos(π t*/T_d)). Smooth, equal to λ_b0 at t* = 0 and
-/// exactly 0 with zero slope at t* = T_d (the cosine of π is −1 in every precision).
-pub fn force_program<S: Real>(lambda_b0: &Reaction<S>, t: &S, t_d: &S) -> Reaction<S> {
-    let w = (S::one() + (S::pi() * t.clone() / t_d.clone()).cos()) / S::from_int(2);
-    lambda_b0.map(|v| v * w.clone())
+/// The whole-body ground wrench W_c of the nominal motion at the standing ankle: Eq. (6)
+/// with λ_b = 0 (and τ from Eq. (9) with λ_b = 0), i.e. the reaction the standing foot would
+/// need if it carried everything (spec/03 §3.13). Every λ_b gives λ_c = W_c − T λ_b.
+#[allow(clippy::too_many_arguments)]
+pub fn whole_body_wrench<S: Real>(
+    standing: Leg,
+    d_c: &SMatrix<S, K, N>,
+    mass: &SMatrix<S, N, N>,
+    mass_lu: &Lu<S, N>,
+    h: &SVector<S, N>,
+    ydd: &SVector<S, N>,
+    c_c: &SMatrix<S, 3, N>,
+    c_c0: &SVector<S, 3>,
+) -> Result<Reaction<S>, Singular> {
+    let none = SVector::<S, N>::zeros();
+    let tau = nominal_torques(standing, d_c, mass, h, ydd, &none);
+    let applied = applied_forces(h.clone(), &tau, &none);
+    reaction_standing_leg(mass_lu, c_c, c_c0, &applied)
 }

@@ -14,6 +14,7 @@
 //! | M(y), h(ẏ, y), B, kinematics (Eq. 1, Appendix) | [`model`] |
 //! | constraints, program of motion, nominal motion (Eqs. 2, 8, 14–18) | [`program`] |
 //! | τ_n (Eq. 9), λ_c (Eq. 6), λ_bn (Eq. 19), the pipeline at one instant (Eqs. 8 → 9 → 6 → 19) | [`inverse_dynamics`] |
+//! | the managed leg's force program: Eq. (19) or the ZMP blend | [`force_program`] |
 //! | the whole walk | [`walk`] |
 //! | the 39 values of a sample: names, groups, order | [`sample`] |
 //! | MPFR reference scalar | [`reference`](mod@reference) |
@@ -40,6 +41,7 @@ pub mod failure;
 pub mod feasibility;
 pub mod feedback;
 pub mod figures;
+pub mod force_program;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;

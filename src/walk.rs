@@ -2,6 +2,9 @@
 //! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
 //! (spec/03-inverse-dynamics.md §3.6; samples: spec/02-program-of-motion.md §2.9).
 
+use crate::force_program::{
+    zmp_offset, BlendPhase, ForceProgramKind, ForceProgramSpec, ManagedProgram,
+};
 pub use crate::inverse_dynamics::WalkErrorCause;
 use crate::inverse_dynamics::{evaluate, InverseDynamics};
 use crate::model::{Leg, Model, ModelSpec, Reaction};
@@ -27,6 +30,11 @@ impl fmt::Display for WalkError {
         match &self.cause {
             WalkErrorCause::Kinematics(e) => write!(f, "{e}"),
             WalkErrorCause::Singular(what) => write!(f, "{what} is singular"),
+            WalkErrorCause::NoZmp(end) => write!(
+                f,
+                "the ground does not push the whole body up (F_y ≤ 0) at {end}: the zmp-blend \
+                 force program needs a zero-moment point there (force_program = \"paper\" has none)"
+            ),
         }
     }
 }
@@ -39,33 +47,85 @@ pub struct WalkPlan<S: Real> {
     pub model: Model<S>,
     pub timeline: Timeline,
     pub programs: Vec<PhaseProgram<S>>,
-    /// λ_b0 of each phase (Some for double support).
+    /// λ_b0 of each phase (Some for double support): the managed foot's reaction at touchdown.
     pub lambda_b0: Vec<Option<Reaction<S>>>,
+    /// The ZMP blend's constants of each phase (Some for double support under
+    /// `force_program = "zmp-blend"`; spec/03 §3.13).
+    pub blend: Vec<Option<BlendPhase<S>>>,
 }
 
 impl<S: Real> WalkPlan<S> {
     /// Lays out the walk and computes every λ_b0 (Eq. 6 at the end of each SS phase that
-    /// precedes a DS phase). The gait must be valid (K ≥ 2, v0 > 0).
+    /// precedes a DS phase) and, for the ZMP blend, each DS phase's constants (spec/03
+    /// §3.13). The gait must be valid (K ≥ 2, v0 > 0).
     pub fn new(spec: &ModelSpec, gait: &GaitSpec) -> Result<Self, WalkError> {
         let model = spec.to_model::<S>();
         let timeline = Timeline::new(gait);
         let programs = timeline.programs::<S>(gait);
+        let n = programs.len();
         let mut plan = WalkPlan {
             model,
             timeline,
             programs,
-            lambda_b0: Vec::new(),
+            lambda_b0: vec![None; n],
+            blend: vec![None; n],
         };
-        let mut lambda_b0 = vec![None; plan.programs.len()];
-        for (i, phase) in plan.timeline.phases.iter().enumerate() {
-            if phase.kind == PhaseKind::Double {
-                let prev = &plan.programs[i - 1];
-                let end = plan.state(i - 1, &prev.duration)?;
-                lambda_b0[i] = Some(end.reactions[prev.standing.index()].clone());
+        for i in 0..n {
+            if plan.timeline.phases[i].kind != PhaseKind::Double {
+                continue;
             }
+            let prev = &plan.programs[i - 1];
+            let end = plan.state(i - 1, &prev.duration)?;
+            let lambda_b0 = end.reactions[prev.standing.index()].clone();
+            if gait.force.kind == ForceProgramKind::ZmpBlend {
+                plan.blend[i] = Some(plan.blend_phase(i, &gait.force, &lambda_b0)?);
+            }
+            plan.lambda_b0[i] = Some(lambda_b0);
         }
-        plan.lambda_b0 = lambda_b0;
         Ok(plan)
+    }
+
+    /// The ZMP blend's constants of DS phase `i`: the whole-body wrench at touchdown is λ_b0
+    /// (the trailing foot carries everything), at lift-off it is Eq. (6) with λ_b = 0.
+    fn blend_phase(
+        &self,
+        i: usize,
+        spec: &ForceProgramSpec,
+        lambda_b0: &Reaction<S>,
+    ) -> Result<BlendPhase<S>, WalkError> {
+        let prog = &self.programs[i];
+        let (c, b) = (prog.standing, prog.standing.other());
+        let liftoff = evaluate(&self.model, prog, ManagedProgram::None, &prog.duration)
+            .map_err(|cause| self.error(i, &prog.duration, cause))?;
+        let (x_c, x_b) = (
+            prog.ankles[c.index()].clone(),
+            prog.ankles[b.index()].clone(),
+        );
+        if zmp_offset(lambda_b0).is_none() {
+            return Err(self.error(i, &S::zero(), WalkErrorCause::NoZmp("touchdown")));
+        }
+        BlendPhase::new(spec, x_c, x_b, lambda_b0, &liftoff.reactions[c.index()])
+            .ok_or_else(|| self.error(i, &prog.duration, WalkErrorCause::NoZmp("lift-off")))
+    }
+
+    /// The force program of phase `phase` (none in single support).
+    pub fn managed(&self, phase: usize) -> ManagedProgram<'_, S> {
+        match (
+            self.blend.get(phase).and_then(Option::as_ref),
+            self.lambda_b0.get(phase).and_then(Option::as_ref),
+        ) {
+            (Some(b), _) => ManagedProgram::ZmpBlend(b),
+            (None, Some(l0)) => ManagedProgram::Paper(l0),
+            (None, None) => ManagedProgram::None,
+        }
+    }
+
+    fn error(&self, phase: usize, t_local: &S, cause: WalkErrorCause) -> WalkError {
+        WalkError {
+            phase: self.timeline.phases[phase].name(),
+            t: (S::from_rational(&self.timeline.phases[phase].start) + t_local.clone()).to_f64(),
+            cause,
+        }
     }
 
     /// The leg under constraints (c) in phase `phase`.
@@ -75,14 +135,13 @@ impl<S: Real> WalkPlan<S> {
 
     /// The inverse dynamics at time `t_local` into phase `phase` (an index into the timeline).
     pub fn state(&self, phase: usize, t_local: &S) -> Result<InverseDynamics<S>, WalkError> {
-        let prog = &self.programs[phase];
-        let err = |cause| WalkError {
-            phase: self.timeline.phases[phase].name(),
-            t: (S::from_rational(&self.timeline.phases[phase].start) + t_local.clone()).to_f64(),
-            cause,
-        };
-        let lambda_b0 = self.lambda_b0.get(phase).and_then(Option::as_ref);
-        evaluate(&self.model, prog, lambda_b0, t_local).map_err(err)
+        evaluate(
+            &self.model,
+            &self.programs[phase],
+            self.managed(phase),
+            t_local,
+        )
+        .map_err(|cause| self.error(phase, t_local, cause))
     }
 }
 

@@ -9,6 +9,7 @@
 //! on, so the test harness's own threads and output do not interfere.
 
 use counting::allocations_in;
+use impactless::force_program::ForceProgramKind;
 use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
@@ -31,15 +32,25 @@ fn allocation_counter_sees_allocations() {
 
 #[test]
 fn per_sample_f64_evaluation_allocates_nothing() {
-    // The plan (timeline, per-phase constants, λ_b0) is built once, outside the count.
-    let plan = WalkPlan::<f64>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+    for kind in ForceProgramKind::ALL {
+        let mut gait = GaitSpec::default();
+        gait.force.kind = kind;
+        samples_allocate_nothing(&gait);
+    }
+}
+
+/// Every phase of the walk of `gait`, at five instants each (both ends included).
+fn samples_allocate_nothing(gait: &GaitSpec) {
+    // The plan (timeline, per-phase constants, λ_b0, the blend's δ) is built once, outside the
+    // count.
+    let plan = WalkPlan::<f64>::new(&ModelSpec::default(), gait).unwrap();
     let mut total = 0;
     let mut evaluated = 0;
     for (i, prog) in plan.programs.iter().enumerate() {
-        let lambda_b0 = plan.lambda_b0[i].as_ref();
+        let program = plan.managed(i);
         for k in 0..=4 {
             let t = prog.duration * f64::from(k) / 4.0;
-            let (n, state) = allocations_in(|| evaluate::<f64>(&plan.model, prog, lambda_b0, &t));
+            let (n, state) = allocations_in(|| evaluate::<f64>(&plan.model, prog, program, &t));
             let state = state.expect("sample evaluates");
             black_box(&state);
             assert_eq!(n, 0, "phase {i}, t* = {t}: evaluate allocated {n} times");
@@ -54,5 +65,8 @@ fn per_sample_f64_evaluation_allocates_nothing() {
             evaluated += 1;
         }
     }
-    eprintln!("{evaluated} samples evaluated, {total} allocations");
+    eprintln!(
+        "{}: {evaluated} samples evaluated, {total} allocations",
+        gait.force.kind.name()
+    );
 }

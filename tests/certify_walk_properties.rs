@@ -12,7 +12,9 @@
 //! exact decimal texts: v0 ∈ [0.3, 0.8] m/s, s ∈ [0.15, 0.35] m (1 mm steps), s_d =
 //! 20 … 60 % of s, s0 ∈ [0.08, 0.2] m, h0 ∈ [0.45, 0.62] m, h_A ∈ [0.02, 0.12] m, K ∈ 2..=4,
 //! the start pose x_stance0 = (s − s_d)/2, x_swing0 = x_stance0 − s; every Table 1 value
-//! (not g, which the paper does not give) times its own factor n/100, n ∈ 70..=130. A failing
+//! (not g, which the paper does not give) times its own factor n/100, n ∈ 70..=130; the force
+//! program Eq. (19) or the ZMP blend (spec/03 §3.13: cosine or smoothstep of s^p, p ∈ 1..=4,
+//! landing CoP −0.05 … 0.1 m, lift-off CoP −0.05 … 0.15 m). A failing
 //! case prints as a config file (`impactless walk --config FILE` reproduces it).
 //!
 //! **Infeasible draws** (J < m c², the knee straightening or folding, …) are not filtered
@@ -33,6 +35,7 @@ mod common;
 
 use common::*;
 use impactless::config::Sources;
+use impactless::force_program::{BlendShape, ForceProgramKind, ForceProgramSpec};
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::scalar::Decimal;
@@ -98,6 +101,17 @@ struct Draw {
     steps: u32,
     /// Table 1 value k times (100 + model[k]) / 100.
     model: [i32; 14],
+    /// `None`: the paper's force program (Eq. 19); else the ZMP blend (spec/03 §3.13).
+    blend: Option<Blend>,
+}
+
+/// A ZMP-blend force program: the smoothstep of s^power (power 0: the cosine), the landing CoP
+/// and the lift-off CoP in mm ahead of the ankle.
+#[derive(Clone, Copy, Debug)]
+struct Blend {
+    power: u32,
+    landing_mm: i64,
+    liftoff_mm: i64,
 }
 
 fn arb_draw() -> impl Strategy<Value = Draw> {
@@ -105,8 +119,9 @@ fn arb_draw() -> impl Strategy<Value = Draw> {
         (-200i32..=300, -100i32..=100, -20i32..=20, -70i32..=50),
         (-100i32..=70, -80i32..=20, 2u32..=4),
         proptest::array::uniform14(-30i32..=30),
+        proptest::option::of((0u32..=4, -50i64..=100, -50i64..=150)),
     )
-        .prop_map(|((v0, s, s_d, s0), (h0, h_a, steps), model)| Draw {
+        .prop_map(|((v0, s, s_d, s0), (h0, h_a, steps), model, blend)| Draw {
             v0,
             s,
             s_d,
@@ -115,6 +130,11 @@ fn arb_draw() -> impl Strategy<Value = Draw> {
             h_a,
             steps,
             model,
+            blend: blend.map(|(power, landing_mm, liftoff_mm)| Blend {
+                power,
+                landing_mm,
+                liftoff_mm,
+            }),
         })
 }
 
@@ -150,6 +170,21 @@ impl Draw {
             steps: self.steps,
             x_stance0: Some(dec(x_stance, 6)),
             x_swing0: Some(dec(x_stance - 1000 * s_mm, 6)),
+            force: match self.blend {
+                None => ForceProgramSpec::default(),
+                Some(b) => ForceProgramSpec {
+                    kind: ForceProgramKind::ZmpBlend,
+                    alpha: if b.power == 0 {
+                        BlendShape::Cosine
+                    } else {
+                        BlendShape::Smoothstep
+                    },
+                    alpha_power: b.power.max(1),
+                    landing_cop: dec(b.landing_mm, 3),
+                    // −50 mm stands for "left out" (a constant CoP separation).
+                    liftoff_cop: (b.liftoff_mm > -50).then(|| dec(b.liftoff_mm, 3)),
+                },
+            },
         };
         let v: Vec<Decimal> = TABLE1_MILLI
             .iter()
@@ -190,6 +225,15 @@ impl fmt::Debug for Draw {
             writeln!(f, "{k} = {v}")?;
         }
         writeln!(f, "steps = {}", g.steps)?;
+        if g.force.kind == ForceProgramKind::ZmpBlend {
+            writeln!(f, "force_program = \"zmp-blend\"")?;
+            writeln!(f, "alpha = \"{}\"", g.force.alpha.name())?;
+            writeln!(f, "alpha_power = {}", g.force.alpha_power)?;
+            writeln!(f, "landing_cop = {}", g.force.landing_cop)?;
+            if let Some(cop) = &g.force.liftoff_cop {
+                writeln!(f, "liftoff_cop = {cop}")?;
+            }
+        }
         writeln!(f, "[pose]")?;
         writeln!(f, "x_stance0 = {}", g.pose().stance)?;
         writeln!(f, "x_swing0 = {}", g.pose().swing)?;
@@ -391,19 +435,27 @@ fn support_property(w: &Walk) -> Result<Vec<Measure>, String> {
         ));
     }
     let max = |f: fn(&SupportTransfer) -> f64| transfers.iter().map(f).fold(0.0, f64::max);
+    // Eq. (19) at t* = 0: cos 0 = 1 exactly, λ_b(0) = λ_b0 bit for bit. The blend's λ_b(0) is
+    // the whole-body wrench of the DS formulas at t* = 0 against λ_c of the SS formulas at
+    // its end: the same reaction through two evaluations, κ₁(M) ε of the peak reaction apart
+    // (the landing leg's bound below).
+    let start_tolerance = match w.gait.force.kind {
+        ForceProgramKind::Paper => 0.0,
+        ForceProgramKind::ZmpBlend => w.kappa(Matrix::M) * EPS * w.l_peak,
+    };
     Ok(vec![
         // Eq. (19) at t* = T_d: cos(π T_d/T_d) rounds to −1 (π(1 ± ε) is within cos's flat
-        // bottom), so 1 + cos is an exact 0: no tolerance.
+        // bottom), so 1 + cos is an exact 0; the blend's 1 − α(1) is an exact 0 too (spec/03
+        // §3.13): no tolerance.
         measure(
             "managed leg |λ_b| at lift-off (N)",
             max(|t| t.managed_at_liftoff.amax()),
             0.0,
         ),
-        // At t* = 0, cos 0 = 1 exactly: λ_b(0) = λ_b0 bit for bit.
         measure(
             "managed leg |λ_b(0) − λ_b0| (N)",
             max(|t| t.managed_at_start_minus_b0.amax()),
-            0.0,
+            start_tolerance,
         ),
         // λ_c(0) of Eq. (6) is a cancellation of O(m g) terms through M⁻¹ and the Schur
         // complement: κ₁(M) ε of the peak reaction (certify_inverse_dynamics bounds the

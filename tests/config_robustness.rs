@@ -3,7 +3,8 @@
 //! property tests over arbitrary config text (no panic; every case ends in a valid walk or a
 //! clear error). The argument-vector tests are in tests/cli_args.rs.
 
-use impactless::config::{self, default_toml, Config, KeyKind, Source, PARAMS};
+use impactless::config::{self, default_toml, Config, KeyKind, Slot, Source, PARAMS};
+use impactless::force_program::{BlendShape, ForceProgramKind};
 use impactless::model::{ankle, KneeBranch, Leg, Model};
 use impactless::program::program_targets;
 use impactless::reference::{with_precision, Mp};
@@ -185,7 +186,15 @@ fn every_key_is_accepted_in_its_section() {
         }
         let value = match k.kind() {
             KeyKind::Integer => "3".to_string(),
-            KeyKind::Knee => "\"backward\"".to_string(),
+            // A spelling other than the default's, so that a choice stored elsewhere shows.
+            KeyKind::Choice => match k.slot {
+                Slot::Choice(choice) => {
+                    let default = k.value_text(&Config::default()).unwrap();
+                    let other = choice.names().map(|n| format!("\"{n}\""));
+                    other.into_iter().find(|n| *n != default).unwrap()
+                }
+                _ => unreachable!("{k:?} is a choice"),
+            },
             // The default pose (footprints s apart), the rest their defaults or 0.1.
             _ => k
                 .effective(&Config::default())
@@ -196,6 +205,9 @@ fn every_key_is_accepted_in_its_section() {
     let c = parse(&text).unwrap();
     assert_eq!(c.gait.steps, 3);
     assert_eq!(c.model.knee, KneeBranch::Backward);
+    assert_eq!(c.gait.force.kind, ForceProgramKind::ZmpBlend);
+    assert_eq!(c.gait.force.alpha, BlendShape::Cosine);
+    assert_eq!(c.gait.force.alpha_power, 3);
     assert!(c.foot.heel.is_some() && c.foot.toe.is_some());
     assert!(c.gait.x_stance0.is_some() && c.gait.x_swing0.is_some());
     // Inline tables and dotted keys are the same TOML.

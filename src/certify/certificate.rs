@@ -655,11 +655,7 @@ fn law_dynamics(
                 state: end,
             };
             let l0 = law_dynamics(plan, &at_end, law)?.reactions[managed.index()];
-            crate::inverse_dynamics::force_program(
-                &l0,
-                &s.t_local,
-                &plan.programs[s.phase].duration,
-            )
+            crate::force_program::cosine_law(&l0, &s.t_local, &plan.programs[s.phase].duration)
         }
         None => Reaction::zeros(),
     };

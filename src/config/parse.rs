@@ -3,7 +3,6 @@
 
 use super::table::{param, Param, Section, Slot, PARAMS};
 use super::{Config, Source};
-use crate::model::KneeBranch;
 use crate::scalar::Decimal;
 use std::fmt;
 use std::io::Read;
@@ -310,22 +309,35 @@ impl Parser<'_> {
                     )),
                 }
             }
-            Slot::Knee => match item.as_value() {
-                Some(Value::String(s)) => {
-                    self.config.model.knee = match s.value().as_str() {
-                        "forward" => KneeBranch::Forward,
-                        "backward" => KneeBranch::Backward,
-                        other => {
-                            return Err(format!(
-                                "expected \"forward\" or \"backward\", found \"{}\"",
-                                other.escape_debug()
-                            ))
-                        }
-                    };
+            Slot::Whole(_, set) => match item.as_value() {
+                Some(Value::Integer(i)) => {
+                    let v = *i.value();
+                    *set(&mut self.config) = u32::try_from(v).map_err(|_| {
+                        format!("{v} is not a possible value (a whole number, at least 0)")
+                    })?;
                     Ok(())
                 }
                 _ => Err(format!(
-                    "expected \"forward\" or \"backward\", found {}",
+                    "expected a whole number, found {}{}",
+                    type_name(item),
+                    quoted_hint(item)
+                )),
+            },
+            Slot::Choice(choice) => match item.as_value() {
+                Some(Value::String(s)) => match choice.index(s.value()) {
+                    Some(i) => {
+                        (choice.set)(&mut self.config, i);
+                        Ok(())
+                    }
+                    None => Err(format!(
+                        "expected {}, found \"{}\"",
+                        choice.listed(),
+                        s.value().escape_debug()
+                    )),
+                },
+                _ => Err(format!(
+                    "expected {}, found {}",
+                    choice.listed(),
                     type_name(item)
                 )),
             },

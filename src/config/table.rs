@@ -4,7 +4,8 @@
 //! relations between keys are the named rules of `crate::validation::parameters`.
 
 use super::Config;
-use crate::model::ModelSpec;
+use crate::force_program::{BlendShape, ForceProgramKind};
+use crate::model::{KneeBranch, ModelSpec};
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
 use std::fmt;
@@ -97,8 +98,41 @@ pub enum Slot {
     ),
     /// The number of steps K, a whole number.
     Steps,
-    /// The knee branch, `"forward"` or `"backward"`.
-    Knee,
+    /// Another whole number.
+    Whole(fn(&Config) -> u32, fn(&mut Config) -> &mut u32),
+    /// One of a fixed set of spellings (a string in the file).
+    Choice(&'static Choice),
+}
+
+/// A key whose value is one of a fixed set of strings: the spellings, and where the index of
+/// the one in effect is read and stored.
+pub struct Choice {
+    /// The spelling of index i (`None` past the last): the enum's own `name`.
+    pub name: fn(usize) -> Option<&'static str>,
+    pub get: fn(&Config) -> usize,
+    pub set: fn(&mut Config, usize),
+}
+
+impl Choice {
+    /// The spellings, in the order of their indices.
+    pub fn names(&self) -> impl Iterator<Item = &'static str> + '_ {
+        (0..).map_while(self.name)
+    }
+
+    /// The index of the spelling `text`.
+    pub fn index(&self, text: &str) -> Option<usize> {
+        self.names().position(|n| n == text)
+    }
+
+    /// `"a" or "b"`, `"a", "b" or "c"`: the spellings for messages.
+    pub fn listed(&self) -> String {
+        let quoted: Vec<String> = self.names().map(|n| format!("\"{n}\"")).collect();
+        match quoted.split_last() {
+            Some((last, [])) => last.clone(),
+            Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+            None => String::new(),
+        }
+    }
 }
 
 /// What a key holds (the kinds of [`Slot`], without the accessors).
@@ -108,7 +142,7 @@ pub enum KeyKind {
     Derived,
     OptionalNumber,
     Integer,
-    Knee,
+    Choice,
 }
 
 /// The sign a value must have on its own (spec/05-validation-and-feasibility.md §5.1).
@@ -191,8 +225,8 @@ impl Param {
             Slot::Number(..) => KeyKind::Number,
             Slot::Derived(..) => KeyKind::Derived,
             Slot::Optional(..) => KeyKind::OptionalNumber,
-            Slot::Steps => KeyKind::Integer,
-            Slot::Knee => KeyKind::Knee,
+            Slot::Steps | Slot::Whole(..) => KeyKind::Integer,
+            Slot::Choice(_) => KeyKind::Choice,
         }
     }
 
@@ -202,7 +236,16 @@ impl Param {
         match self.slot {
             Slot::Number(get, _) => Some(get(c)),
             Slot::Derived(get, ..) | Slot::Optional(get, ..) => get(c).as_ref(),
-            Slot::Steps | Slot::Knee => None,
+            Slot::Steps | Slot::Whole(..) | Slot::Choice(_) => None,
+        }
+    }
+
+    /// The whole number in effect (`steps` and the other whole-number keys).
+    pub fn whole(&self, c: &Config) -> Option<u32> {
+        match self.slot {
+            Slot::Steps => Some(c.gait.steps),
+            Slot::Whole(get, _) => Some(get(c)),
+            _ => None,
         }
     }
 
@@ -219,7 +262,9 @@ impl Param {
         match self.slot {
             Slot::Number(_, set) => *set(c) = d,
             Slot::Derived(_, set, _) | Slot::Optional(_, set, _) => *set(c) = Some(d),
-            Slot::Steps | Slot::Knee => unreachable!("{} is not a decimal key", self.key),
+            Slot::Steps | Slot::Whole(..) | Slot::Choice(_) => {
+                unreachable!("{} is not a decimal key", self.key)
+            }
         }
     }
 
@@ -227,7 +272,8 @@ impl Param {
     pub fn value_text(&self, c: &Config) -> Option<String> {
         match self.slot {
             Slot::Steps => Some(c.gait.steps.to_string()),
-            Slot::Knee => Some(format!("\"{}\"", c.model.knee.name())),
+            Slot::Whole(get, _) => Some(get(c).to_string()),
+            Slot::Choice(choice) => (choice.name)((choice.get)(c)).map(|n| format!("\"{n}\"")),
             _ => self.number(c).map(|d| d.text().to_string()),
         }
     }
@@ -284,7 +330,7 @@ pub const PARAMS: &[Param] = &[
         .non_negative("the distance from the hip to the trunk centre of mass"),
     number!(Model, "g", "m/s^2", "gravity (not in the paper)", model.g).positive("gravity"),
     Param::new(Section::Model, "knee", "",
-        "knee branch: \"forward\" (theta1 > theta2, the paper's) or \"backward\"", Slot::Knee),
+        "knee branch: \"forward\" (theta1 > theta2, the paper's) or \"backward\"", Slot::Choice(&KNEE)),
     number!(Gait, "s", "m", "step length (distance between footprints)", gait.s),
     number!(Gait, "s0", "m", "hip travel of the first (and of the last) step", gait.s0)
         .positive("the first-step hip travel").why(", so that T0 = 2 s0/v0 > 0"),
@@ -297,6 +343,20 @@ pub const PARAMS: &[Param] = &[
         .non_negative("the swing-ankle lift").why("; the ankle would go below the ground"),
     Param::new(Section::Gait, "steps", "", "number of steps K (single-support phases), at least 2",
         Slot::Steps).at_least(2, "a walk needs at least 2 steps (a start step and a stop step)"),
+    Param::new(Section::Gait, "force_program", "",
+        "double support: \"paper\" (Eq. 19) or \"zmp-blend\" (splits the ground wrench; spec/03 3.13)",
+        Slot::Choice(&FORCE_PROGRAM)),
+    Param::new(Section::Gait, "alpha", "",
+        "zmp-blend: load-transfer blend, \"cosine\" or \"smoothstep\" (of s^alpha_power)",
+        Slot::Choice(&ALPHA)),
+    Param::new(Section::Gait, "alpha_power", "", "zmp-blend: p of the smoothstep's u = s^p, at least 1",
+        Slot::Whole(|c| c.gait.force.alpha_power, |c| &mut c.gait.force.alpha_power))
+        .at_least(1, "the smoothstep's power must be at least 1 (alpha' = 0 at both ends)"),
+    number!(Gait, "landing_cop", "m", "zmp-blend: landing foot's CoP at touchdown, ahead of its ankle",
+        gait.force.landing_cop),
+    optional!(Gait, "liftoff_cop", "m",
+        "zmp-blend: trailing foot's CoP at lift-off, ahead of its ankle (left out: constant CoP separation)",
+        gait.force.liftoff_cop, "0.06"),
     derived!(Pose, "x_stance0", "m", "standing (L) ankle x at t = 0, relative to the hip",
         gait.x_stance0, |c| c.gait.pose().stance),
     derived!(Pose, "x_swing0", "m", "first swing (R) ankle x at t = 0, relative to the hip",
@@ -331,6 +391,52 @@ pub const PARAMS: &[Param] = &[
         .non_negative("a noise standard deviation"),
 ];
 
+/// `[model] knee`.
+static KNEE: Choice = Choice {
+    name: |i| KneeBranch::ALL.get(i).map(|k| k.name()),
+    get: |c| {
+        KneeBranch::ALL
+            .iter()
+            .position(|k| *k == c.model.knee)
+            .unwrap_or(0)
+    },
+    set: |c, i| c.model.knee = KneeBranch::ALL[i],
+};
+
+/// `[gait] force_program`.
+static FORCE_PROGRAM: Choice = Choice {
+    name: |i| ForceProgramKind::ALL.get(i).map(|k| k.name()),
+    get: |c| {
+        ForceProgramKind::ALL
+            .iter()
+            .position(|k| *k == c.gait.force.kind)
+            .unwrap_or(0)
+    },
+    set: |c, i| c.gait.force.kind = ForceProgramKind::ALL[i],
+};
+
+/// `[gait] alpha`.
+static ALPHA: Choice = Choice {
+    name: |i| BlendShape::ALL.get(i).map(|k| k.name()),
+    get: |c| {
+        BlendShape::ALL
+            .iter()
+            .position(|k| *k == c.gait.force.alpha)
+            .unwrap_or(0)
+    },
+    set: |c, i| c.gait.force.alpha = BlendShape::ALL[i],
+};
+
+/// The `[gait]` keys of the force program: not part of [`GaitSpec::entries`] (the motion's
+/// keys), reported by [`crate::force_program::ForceProgramSpec::words`] instead.
+pub const FORCE_PROGRAM_KEYS: [&str; 5] = [
+    "force_program",
+    "alpha",
+    "alpha_power",
+    "landing_cop",
+    "liftoff_cop",
+];
+
 /// Mid-walk, t_end / 2, exactly (0 for a gait without a timeline: v0 = 0 is refused anyway).
 fn mid_walk(c: &Config) -> Decimal {
     if *c.gait.v0.rational() == 0 {
@@ -362,7 +468,7 @@ impl Config {
 fn entries(c: &Config, sections: &[Section]) -> Vec<(&'static str, Decimal)> {
     PARAMS
         .iter()
-        .filter(|p| sections.contains(&p.section))
+        .filter(|p| sections.contains(&p.section) && !FORCE_PROGRAM_KEYS.contains(&p.key))
         .filter_map(|p| p.effective(c).map(|d| (p.key, d)))
         .collect()
 }
@@ -379,7 +485,8 @@ impl ModelSpec {
 }
 
 impl GaitSpec {
-    /// (name, value) of the `[gait]` decimals and the start pose in effect, in table order.
+    /// (name, value) of the `[gait]` decimals of the motion (not the force program's) and the
+    /// start pose in effect, in table order.
     pub fn entries(&self) -> Vec<(&'static str, Decimal)> {
         let c = Config {
             gait: self.clone(),
@@ -408,12 +515,12 @@ mod tests {
         let mut c = Config::default();
         for (i, p) in PARAMS.iter().enumerate() {
             match p.kind() {
-                KeyKind::Integer | KeyKind::Knee => assert!(p.value_text(&c).is_some(), "{p:?}"),
+                KeyKind::Integer | KeyKind::Choice => assert!(p.value_text(&c).is_some(), "{p:?}"),
                 _ => p.set_number(&mut c, mark(i)),
             }
         }
         for (i, p) in PARAMS.iter().enumerate() {
-            if !matches!(p.kind(), KeyKind::Integer | KeyKind::Knee) {
+            if !matches!(p.kind(), KeyKind::Integer | KeyKind::Choice) {
                 assert_eq!(p.number(&c), Some(&mark(i)), "{p:?}");
                 assert_eq!(p.effective(&c), Some(mark(i)), "{p:?}");
             }

@@ -39,6 +39,8 @@ pub enum KneeBranch {
 }
 
 impl KneeBranch {
+    /// Both branches, in the order of their spellings.
+    pub const ALL: [KneeBranch; 2] = [KneeBranch::Forward, KneeBranch::Backward];
     /// `forward` or `backward` (the config-file spelling).
     pub fn name(self) -> &'static str {
         match self {

@@ -1,5 +1,6 @@
 //! Gait parameters (Sec. 4 of the paper) and the start pose (spec/02-program-of-motion.md §2.6).
 
+use crate::force_program::ForceProgramSpec;
 use crate::scalar::{dec, Decimal};
 use rug::{Integer, Rational};
 
@@ -25,6 +26,8 @@ pub struct GaitSpec {
     pub x_stance0: Option<Decimal>,
     /// Ankle x of the first swing (R) leg at t = 0, relative to the hip, m; `None`: derived.
     pub x_swing0: Option<Decimal>,
+    /// The managed leg's force program in double support (Eq. 19 or the ZMP blend).
+    pub force: ForceProgramSpec,
 }
 
 impl Default for GaitSpec {
@@ -40,6 +43,7 @@ impl Default for GaitSpec {
             steps: 6,
             x_stance0: None,
             x_swing0: None,
+            force: ForceProgramSpec::default(),
         }
     }
 }

@@ -231,8 +231,10 @@ fn rule_problem(c: &Config, p: &crate::config::Param) -> Option<String> {
     };
     match p.rule {
         Rule::Free => None,
-        Rule::AtLeast(n, message) => (c.gait.steps < n)
-            .then(|| format!("{}: {message}", sources.describe(p.key, &c.gait.steps))),
+        Rule::AtLeast(n, message) => {
+            let v = p.whole(c)?;
+            (v < n).then(|| format!("{}: {message}", sources.describe(p.key, &v)))
+        }
         Rule::Positive(what) => {
             let d = p.number(c)?;
             (!positive(d)).then(|| {
