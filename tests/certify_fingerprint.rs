@@ -7,7 +7,8 @@
 //! Each parameter is moved by the smallest step a user would write, 1e-9 in its last digit, so
 //! the test also shows the fingerprint sees the exact decimal, not a rounded f64 of it.
 
-use impactless::config::{Config, KeyKind, Param, Section, PARAMS};
+use impactless::config::{Config, KeyKind, Param, Section, FORCE_PROGRAM_KEYS, PARAMS};
+use impactless::force_program::{BlendShape, ForceProgramKind};
 use impactless::model::{KneeBranch, ModelSpec};
 use impactless::program::GaitSpec;
 use impactless::report::golden::{fingerprint, parameter_lines, Golden};
@@ -23,6 +24,7 @@ fn decimal_keys() -> Vec<&'static Param> {
         .iter()
         .filter(|p| matches!(p.section, Section::Model | Section::Gait | Section::Pose))
         .filter(|p| matches!(p.kind(), KeyKind::Number | KeyKind::Derived))
+        .filter(|p| !FORCE_PROGRAM_KEYS.contains(&p.key))
         .collect()
 }
 
@@ -191,4 +193,59 @@ fn fingerprint_ignores_what_the_golden_does_not_read() {
         };
         assert_eq!(fp(golden, &m0, &g0), fp(golden, &m0, &g), "{golden:?}");
     }
+}
+
+#[test]
+fn force_program_keys_change_the_blend_goldens_fingerprint_and_no_other() {
+    // The force program's keys (spec/03 §3.13) are no part of the paper's walk: its goldens'
+    // fingerprints must not see them (every paper golden predates them), and the blend
+    // golden's must see each one.
+    let (m0, g0) = (ModelSpec::default(), GaitSpec::default());
+    let mut variants: Vec<(&str, GaitSpec)> = Vec::new();
+    let mut g = g0.clone();
+    g.force.alpha = BlendShape::Cosine;
+    variants.push(("alpha", g));
+    let mut g = g0.clone();
+    g.force.alpha_power = 4;
+    variants.push(("alpha_power", g));
+    let mut g = g0.clone();
+    g.force.landing_cop = nudged(&g0.force.landing_cop);
+    variants.push(("landing_cop", g));
+    let mut g = g0.clone();
+    g.force.liftoff_cop = Some("0.06".parse().unwrap());
+    variants.push(("liftoff_cop", g));
+    let keys: Vec<&str> = variants.iter().map(|(k, _)| *k).collect();
+    assert_eq!(
+        keys,
+        FORCE_PROGRAM_KEYS[1..],
+        "every force-program key has a variant"
+    );
+    for (key, g) in &variants {
+        for golden in Golden::ALL
+            .into_iter()
+            .filter(|g| *g != Golden::ZmpBlendWalk)
+        {
+            assert_eq!(
+                fp(golden, &m0, &g0),
+                fp(golden, &m0, g),
+                "{key}: {golden:?}"
+            );
+        }
+        assert_ne!(
+            fp(Golden::ZmpBlendWalk, &m0, &g0),
+            fp(Golden::ZmpBlendWalk, &m0, g),
+            "{key}"
+        );
+    }
+    // force_program itself: the default walk's lines with the blend are the blend golden's.
+    let mut blend = g0.clone();
+    blend.force.kind = ForceProgramKind::ZmpBlend;
+    assert_ne!(
+        fp(Golden::DefaultWalk, &m0, &g0),
+        fp(Golden::DefaultWalk, &m0, &blend)
+    );
+    assert_eq!(
+        fp(Golden::DefaultWalk, &m0, &blend),
+        fp(Golden::ZmpBlendWalk, &m0, &g0)
+    );
 }

@@ -155,6 +155,16 @@ fn f64_long_walk_matches_golden_within_drift_bound() {
 }
 
 #[test]
+fn zmp_blend_walk_matches_golden_exactly() {
+    check(Golden::ZmpBlendWalk);
+}
+
+#[test]
+fn f64_zmp_blend_walk_matches_golden_within_drift_bound() {
+    f64_matches_golden(Golden::ZmpBlendWalk);
+}
+
+#[test]
 fn describe_change_names_the_parameter_and_the_group() {
     let old = "# impactless golden: x\n# model: m1=5.3 m2=2.25\n# fingerprint: aa\nt,phase,x_H,tau_R1\n0,SS0,1.5,2.0\n0.1,SS0,1.6,2.5\n";
     let new = "# impactless golden: x\n# model: m1=5.31 m2=2.25\n# fingerprint: bb\nt,phase,x_H,tau_R1\n0,SS0,1.5,2.0\n0.1,SS0,1.6,2.75\n";

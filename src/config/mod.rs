@@ -36,7 +36,7 @@ mod table;
 pub use default_file::default_toml;
 pub use parse::{load, parse, ConfigError, ConfigErrors, MAX_FILE_BYTES};
 pub use sources::{Source, Sources};
-pub use table::{param, KeyKind, Param, Rule, Section, Slot, PARAMS};
+pub use table::{param, Choice, KeyKind, Param, Rule, Section, Slot, FORCE_PROGRAM_KEYS, PARAMS};
 
 use crate::feasibility::FootSpec;
 use crate::feedback::GainSpec;

@@ -8,6 +8,7 @@
 
 use super::csv::write_csv_with;
 use super::summary::{phase_summaries, write_summary};
+use crate::force_program::ForceProgramKind;
 use crate::model::{forces, forces_printed_appendix, mass_matrix, Coords, Leg, ModelSpec};
 use crate::program::{complement, velocity_products, GaitSpec};
 use crate::reference::{with_precision, Mp};
@@ -38,16 +39,19 @@ pub enum Golden {
     ModelMatrices,
     /// Printed (Appendix) against derived h at a fixed state.
     Errata,
+    /// K = 6, dt = 0.01, with the ZMP-blend force program (spec/03 §3.13) and its defaults.
+    ZmpBlendWalk,
 }
 
 impl Golden {
-    pub const ALL: [Golden; 6] = [
+    pub const ALL: [Golden; 7] = [
         Golden::DefaultWalk,
         Golden::ShortestWalk,
         Golden::LongWalk,
         Golden::Summary,
         Golden::ModelMatrices,
         Golden::Errata,
+        Golden::ZmpBlendWalk,
     ];
 
     /// File stem under `golden/` and the argument of `impactless golden`.
@@ -59,6 +63,7 @@ impl Golden {
             Golden::Summary => "summary",
             Golden::ModelMatrices => "model-matrices",
             Golden::Errata => "errata",
+            Golden::ZmpBlendWalk => "zmp-blend-walk",
         }
     }
 
@@ -70,24 +75,28 @@ impl Golden {
     /// (steps, dt) of a walk golden.
     fn sampling(self) -> (u32, &'static str) {
         match self {
-            Golden::DefaultWalk | Golden::Summary | Golden::ModelMatrices | Golden::Errata => {
-                (6, "0.01")
-            }
+            Golden::DefaultWalk
+            | Golden::Summary
+            | Golden::ModelMatrices
+            | Golden::Errata
+            | Golden::ZmpBlendWalk => (6, "0.01"),
             Golden::ShortestWalk => (2, "0.01"),
             Golden::LongWalk => (40, "0.1"),
         }
     }
 
-    /// The gait of this golden: `gait` with its steps, and its dt.
+    /// The gait of this golden: `gait` with its steps (and, for the blend golden, the
+    /// ZMP-blend force program), and its dt.
     pub fn walk_of(self, gait: &GaitSpec) -> (GaitSpec, crate::scalar::Decimal) {
         let (steps, dt) = self.sampling();
-        (
-            GaitSpec {
-                steps,
-                ..gait.clone()
-            },
-            dec(dt),
-        )
+        let mut gait = GaitSpec {
+            steps,
+            ..gait.clone()
+        };
+        if self == Golden::ZmpBlendWalk {
+            gait.force.kind = ForceProgramKind::ZmpBlend;
+        }
+        (gait, dec(dt))
     }
 }
 
@@ -110,6 +119,7 @@ pub fn parameter_lines(
         .map(|(k, v)| format!("{k}={v}"))
         .collect();
     g.push(format!("steps={}", gait.steps));
+    g.extend(gait.force.words());
     vec![
         ("model", m.join(" ")),
         ("gait", g.join(" ")),
@@ -160,7 +170,7 @@ fn body(golden: Golden, model: &ModelSpec, gait: &GaitSpec) -> Result<String, Wa
     let (gait, dt) = golden.walk_of(gait);
     let mut out = Vec::new();
     match golden {
-        Golden::DefaultWalk | Golden::ShortestWalk | Golden::LongWalk => {
+        Golden::DefaultWalk | Golden::ShortestWalk | Golden::LongWalk | Golden::ZmpBlendWalk => {
             let (plan, samples) = nominal_walk::<Mp>(model, &gait, dt.rational())?;
             write_csv_with(&mut out, &plan, &samples, &g30).expect("memory");
         }
