@@ -35,12 +35,15 @@ mod common;
 
 use common::*;
 use impactless::config::Sources;
-use impactless::force_program::{BlendShape, ForceProgramKind, ForceProgramSpec};
+use impactless::force_program::{BlendShape, ForceProgramKind, ForceProgramSpec, ManagedProgram};
+use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
+use impactless::program::PhaseKind;
 use impactless::scalar::Decimal;
 use impactless::validation::{validate_spec, Checks, Matrix};
 use impactless::walk::{nominal_walk, Sample, WalkPlan};
+use nalgebra::Vector3;
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 use std::cell::RefCell;
@@ -468,7 +471,44 @@ fn support_property(w: &Walk) -> Result<Vec<Measure>, String> {
     ])
 }
 
-const ALL: [(&str, Property); 7] = [
+/// The standing foot carries the whole-body wrench less the managed one, λ_c = W_c − T λ_b, and
+/// under the blend each foot its share of the force: F_b = (1 − α)F, F_c = αF (spec/03 §3.13).
+fn force_program_property(w: &Walk) -> Result<Vec<Measure>, String> {
+    let (mut identity, mut share) = (0.0f64, 0.0f64);
+    for s in &w.samples {
+        let prog = &w.plan.programs[s.phase];
+        if prog.kind != PhaseKind::Double {
+            continue;
+        }
+        let (c, b) = (prog.standing.index(), prog.standing.other().index());
+        let whole = evaluate(&w.plan.model, prog, ManagedProgram::None, &s.t_local)
+            .map_err(|e| format!("{e:?}"))?
+            .reactions[c];
+        let (lc, lb) = (s.state.reactions[c], s.state.reactions[b]);
+        let lever = prog.ankles[b] - prog.ankles[c];
+        let t_lb = Vector3::new(lb[0], lb[1], lb[2] + lever * lb[1]);
+        identity = identity.max((lc - (whole - t_lb)).amax() / w.l_peak);
+        if w.gait.force.kind == ForceProgramKind::ZmpBlend {
+            // α from the crate is what the program used; the split must follow from it.
+            let blend = w.plan.blend[s.phase].as_ref().ok_or("no blend constants")?;
+            let (alpha, _) = blend.at(&s.t_local, &prog.duration);
+            for k in 0..2 {
+                share = share
+                    .max((lb[k] - (1.0 - alpha) * whole[k]).abs() / w.l_peak)
+                    .max((lc[k] - alpha * whole[k]).abs() / w.l_peak);
+            }
+        }
+    }
+    // Both through Eq. (6)'s M⁻¹: the forward error κ₁(M) ε of the peak reaction, doubled for
+    // the two solves compared (the support property's bound).
+    let tol = 2.0 * w.kappa(Matrix::M) * EPS;
+    Ok(vec![
+        measure("|λ_c − (W_c − T λ_b)| / peak|λ|", identity, tol),
+        measure("blend split |F_i − share·F| / peak|λ|", share, tol),
+    ])
+}
+
+const ALL: [(&str, Property); 8] = [
     ("D_c C_cᵀ = 0", complement_property),
     ("φ = φ̇ = φ̈ = 0", constraint_property),
     ("momentum balance", momentum_property),
@@ -476,6 +516,7 @@ const ALL: [(&str, Property); 7] = [
     ("continuity at the switches", continuity_property),
     ("swing ankle at rest at its ends", swing_property),
     ("support transfer in DS", support_property),
+    ("force program", force_program_property),
 ];
 
 /// Why validation rejected a draw, in a few words (one message → one reason).
@@ -661,6 +702,11 @@ fn random_walks_swing_ankle_at_rest_at_liftoff_and_touchdown() {
 #[test]
 fn random_walks_managed_leg_unloads_and_landing_leg_loads_from_zero() {
     run("support transfer on random walks", CASES, &ALL[6..7]);
+}
+
+#[test]
+fn random_walks_share_the_whole_body_wrench_between_the_feet() {
+    run("force program on random walks", CASES, &ALL[7..8]);
 }
 
 #[test]
