@@ -11,10 +11,10 @@
 
 use super::drift::{drift_report, DriftReport};
 use crate::conditioning::{matrix_conditioning, Matrix};
-use crate::config::{walk_input, InputOptions, WalkInput};
+use crate::config::{InputOptions, WalkInput};
 use crate::failure::Failure;
 use crate::feasibility::{feasibility, write_table, write_verdicts, FootExtent};
-use crate::figures::{all_figures, footprints, Figure, PlotError};
+use crate::figures::{all_figures, footprints, Figure, FigureInput};
 use crate::inverse_dynamics::{control_torques, reaction_standing_leg};
 use crate::linalg::Lu;
 use crate::model::{
@@ -207,19 +207,46 @@ pub fn certificate_with_progress(
     forces: ForceLaw,
     show_progress: bool,
 ) -> Result<Certificate, Failure> {
-    let input = walk_input(opts)?;
-    crate::figures::check_size(&input)?;
+    let input = crate::figures::prepare(opts)?;
+    check_report_size(&input)?;
+    certificate_of(&input, forces, show_progress)
+}
+
+/// Most rows of a report's walk at its `--dt` (a resource limit: the drift ladder and the
+/// properties hold every row, ≈ 26 kB a row at 512 bits; README "impactless report").
+pub const MAX_REPORT_ROWS: u64 = 10_000;
+
+/// Refuses a walk whose rows at `--dt` exceed [`MAX_REPORT_ROWS`] (before anything is
+/// computed).
+pub fn check_report_size(input: &FigureInput) -> Result<(), crate::failure::BadInput> {
+    let walk = &input.walk;
+    let rows = crate::validation::row_count(&walk.gait, walk.dt.rational());
+    if rows > MAX_REPORT_ROWS {
+        return Err(crate::failure::BadInput(format!(
+            "the report holds every row of its walk: dt = {} s gives {rows} rows ({} steps), \
+             over the report's limit of {MAX_REPORT_ROWS}; take a larger --dt or fewer steps",
+            walk.dt, walk.gait.steps
+        )));
+    }
+    Ok(())
+}
+
+/// The certificate of `input` ([`crate::figures::prepare`], [`check_report_size`]) for
+/// `forces`; the closed loop (table and figure) with the input's `[feedback]` gains.
+pub fn certificate_of(
+    prepared: &FigureInput,
+    forces: ForceLaw,
+    show_progress: bool,
+) -> Result<Certificate, Failure> {
+    let input = &prepared.walk;
     let stage = Stages::new(show_progress);
     stage.set("drift against the MPFR reference (64…512 bits)");
     // The drift report draws its own bars (one per precision); the spinner waits meanwhile.
     let drift = stage
         .0
-        .suspend(|| drift_report(&input, CERTIFICATE_BITS, show_progress))?;
+        .suspend(|| drift_report(input, CERTIFICATE_BITS, show_progress))?;
     stage.set("figures");
-    let figures = all_figures(&input, CERTIFICATE_BITS).map_err(|e| match e {
-        PlotError::Walk(e) => Failure::Computation(e),
-        PlotError::Figure(e) => Failure::Drawing(e.0),
-    })?;
+    let figures = all_figures(input, &prepared.gains, CERTIFICATE_BITS)?;
     stage.set("walk, program and properties");
     let times = sample_times(
         &crate::program::Timeline::new(&input.gait),
@@ -227,7 +254,7 @@ pub fn certificate_with_progress(
     );
     let plan = WalkPlan::<f64>::new(&input.model, &input.gait)?;
     let samples = evaluate_all(&plan, &times)?;
-    let properties = properties(&input, &plan, &samples, &drift, forces)?;
+    let properties = properties(input, &plan, &samples, &drift, forces)?;
     stage.set("feasibility");
     let report = feasibility(&plan, input.dt.rational(), FootExtent::of(&input.foot))?;
     let mut text = Vec::new();
@@ -235,14 +262,13 @@ pub fn certificate_with_progress(
     text.push(b'\n');
     write_table(&mut text, &report).expect("memory");
     stage.set("closed loop: every scenario with and without feedback");
-    let (config, _) = crate::config::resolve_config(opts)?;
     let closed_loop =
-        crate::simulation::output::scenario_table(&input.model, &input.gait, &config.feedback)
+        crate::simulation::output::scenario_table(&input.model, &input.gait, &prepared.gains)
             .map_err(|e| Failure::Drawing(e.to_string()))?;
     stage.set("errata");
     let errata_h = render(Golden::Errata, &input.model, &input.gait)?;
     stage.finish();
-    let parameters = parameter_lines(&input, forces);
+    let parameters = parameter_lines(input, forces);
     Ok(Certificate {
         forces,
         fingerprint: fingerprint(&parameters),

@@ -46,8 +46,9 @@ pub enum Command {
     /// The closed loop (Eqs. 10–13) on a simulated, perturbed biped: per-step summary of
     /// impulses, errors and reactions; the CSV with --out.
     Simulate(SimulateArgs),
-    /// Figures of the walk as SVG: torques (Fig. 4), reactions (Fig. 5), the walking pattern
-    /// (Fig. 2), swing ankle, centre of pressure, f64 drift.
+    /// Figures of the walk as SVG: torques.svg (Fig. 4), reactions.svg (Fig. 5), walk.svg
+    /// (Fig. 2), swing.svg, cop.svg (centre of pressure), drift.svg (f64 drift),
+    /// closed_loop.svg.
     Plot(PlotArgs),
     /// The certificate of the model: every certified property measured now, with tolerance
     /// and reason, as one self-contained HTML file and Markdown (exit 0 certified, 1 not).
@@ -249,15 +250,19 @@ pub struct WalkArgs {
 }
 
 /// A whole number from text, for the messages of the value parsers below: the number, or
-/// why it is none (negative, fractional, not a number, too large).
+/// why it is none (negative, fractional, not a number, out of range).
 fn whole(s: &str, max: u64) -> Result<u64, &'static str> {
     let t = s.trim();
     if t.starts_with('-') && t[1..].bytes().all(|b| b.is_ascii_digit()) && t.len() > 1 {
         return Err("it is negative");
     }
+    let unsigned = t.strip_prefix('+').unwrap_or(t);
+    let digits = !unsigned.is_empty() && unsigned.bytes().all(|b| b.is_ascii_digit());
     match t.parse::<u64>() {
         Ok(n) if n <= max => Ok(n),
-        Ok(_) => Err("it is too large"),
+        // Digits only, beyond the range (also beyond u64): out of range, not fractional.
+        Ok(_) => Err("it is out of range"),
+        Err(_) if digits => Err("it is out of range"),
         Err(_) if t.parse::<f64>().is_ok() => Err("it is not a whole number"),
         Err(_) => Err("it is not a number"),
     }
@@ -316,6 +321,23 @@ fn tolerance(s: &str) -> Result<f64, String> {
             "the tolerance is a finite non-negative number (relative to each column's peak)".into(),
         ),
     }
+}
+
+/// The message for `impactless` without a command: every command clap knows, in the order
+/// of `impactless --help`.
+fn missing_command() -> String {
+    use clap::CommandFactory;
+    let cli = Cli::command();
+    let names: Vec<&str> = cli
+        .get_subcommands()
+        .map(|c| c.get_name())
+        .filter(|n| *n != "help")
+        .collect();
+    let list = match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => names.join(""),
+    };
+    format!("a command is required: {list} (`impactless --help` describes them)")
 }
 
 /// clap's error message as one line: its first paragraph (the problem, with what it lists,
@@ -392,10 +414,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
                 ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
                 | ErrorKind::MissingSubcommand => {
                     // `impactless` alone: nothing was asked, so it is not a success.
-                    say(
-                        "a command is required: walk, config, drift, compare or golden \
-                         (`impactless --help` describes them)",
-                    );
+                    say(&missing_command());
                 }
                 _ => say(&one_line(&e.to_string())),
             }

@@ -139,14 +139,28 @@ impl Output {
 
     /// Flushes, and for an atomic target syncs and renames the temporary file over it.
     fn finish(mut self) -> io::Result<()> {
+        self.settle()?;
+        self.rename()
+    }
+
+    /// Flushes, and for an atomic target syncs the temporary file (everything is on disk
+    /// but the rename).
+    fn settle(&mut self) -> io::Result<()> {
         self.sink.flush()?;
-        if let Some((guard, target)) = self.rename.take() {
+        if self.rename.is_some() {
             if let Sink::File(f) = self.sink.get_ref() {
                 f.sync_all()?;
             }
-            guard.rename_to(&target)?;
         }
         Ok(())
+    }
+
+    /// Renames the temporary file of an atomic target over it (nothing for a device).
+    fn rename(mut self) -> io::Result<()> {
+        match self.rename.take() {
+            Some((guard, target)) => guard.rename_to(&target),
+            None => Ok(()),
+        }
     }
 }
 
@@ -232,6 +246,99 @@ pub fn io_failure(e: &io::Error) -> Failure {
     BadInput(format!("cannot write: {e}")).into()
 }
 
+/// The files of `plot` and `report` (README "impactless plot"): written into one directory
+/// as a set that cannot disagree. [`FileSet::open`] checks the directory and every target
+/// before anything is computed (a regular file where the directory should be, a directory
+/// where a file should be, a place that cannot be written: refused, exit 2) and opens a
+/// temporary file for each; [`FileSet::write`] fills one, on disk but not in place;
+/// [`FileSet::commit`] renames them all over their targets with the signal handler
+/// holding SIGINT, SIGTERM and SIGHUP until the last rename. An error, a signal or a failed
+/// computation before the commit leaves the directory as it was (a directory created for the
+/// set is removed again).
+pub struct FileSet {
+    dir: PathBuf,
+    /// Whether [`FileSet::open`] created `dir` (then an unfinished set removes it).
+    created: bool,
+    /// (file name, its output), in the order of the names.
+    files: Vec<(&'static str, Output)>,
+    committed: bool,
+}
+
+impl FileSet {
+    /// Checks `dir` (created if missing) and opens a temporary file for each of `names`.
+    pub fn open(dir: &Path, names: &[&'static str]) -> Result<FileSet, Failure> {
+        let shown = dir.display();
+        let created = match fs::metadata(dir) {
+            Ok(meta) if meta.is_dir() => false,
+            Ok(_) => {
+                return Err(BadInput(format!(
+                    "cannot write into `{shown}`: it is a file, not a directory (--out names \
+                     the directory the files are written to)"
+                ))
+                .into())
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {
+                fs::create_dir_all(dir)
+                    .map_err(|e| BadInput(format!("cannot create the directory `{shown}`: {e}")))?;
+                true
+            }
+            Err(e) => return Err(BadInput(format!("cannot write into `{shown}`: {e}")).into()),
+        };
+        let mut set = FileSet {
+            dir: dir.to_path_buf(),
+            created,
+            files: Vec::with_capacity(names.len()),
+            committed: false,
+        };
+        for name in names {
+            let out = Output::open(Some(&dir.join(name)))?;
+            set.files.push((name, out));
+        }
+        Ok(set)
+    }
+
+    /// Writes `bytes` as the whole of `name` (one of the names the set was opened with) and
+    /// settles it on disk; it replaces its target at [`FileSet::commit`].
+    pub fn write(&mut self, name: &str, bytes: &[u8]) -> Result<(), Failure> {
+        let (_, out) = self
+            .files
+            .iter_mut()
+            .find(|(n, _)| *n == name)
+            .unwrap_or_else(|| panic!("`{name}` is not a file of the set"));
+        let written = out.write_all(bytes).and_then(|()| out.settle());
+        written.map_err(|e| {
+            let e = out.error.take().unwrap_or((e.kind(), e.to_string()));
+            write_failure(&out.name, &e)
+                .unwrap_or_else(|| BadInput(format!("cannot write {}: {}", out.name, e.1)))
+                .into()
+        })
+    }
+
+    /// Puts every file in place (see the type's documentation).
+    pub fn commit(mut self) -> Result<(), Failure> {
+        self.committed = true;
+        let files = std::mem::take(&mut self.files);
+        cleanup::holding_signals(|| {
+            for (_, out) in files {
+                let name = out.name.clone();
+                out.rename()
+                    .map_err(|e| BadInput(format!("cannot write {name}: {e}")))?;
+            }
+            Ok(())
+        })
+    }
+}
+
+impl Drop for FileSet {
+    fn drop(&mut self) {
+        // The temporary files go first; then the directory, if it was ours and is empty.
+        self.files.clear();
+        if self.created && !self.committed {
+            let _ = fs::remove_dir(&self.dir);
+        }
+    }
+}
+
 /// Removal of the temporary file on SIGINT, SIGTERM and SIGHUP (README "What a killed run
 /// leaves"). The path of the one registered temporary file is kept in a static as a C
 /// string; the handler, which may only make async-signal-safe calls, unlinks it and dies of
@@ -242,11 +349,21 @@ pub mod cleanup {
     use std::io;
     use std::path::{Path, PathBuf};
     use std::ptr;
-    use std::sync::atomic::{AtomicPtr, Ordering};
+    use std::sync::atomic::{AtomicBool, AtomicI32, AtomicPtr, Ordering};
     use std::sync::Once;
 
-    /// The temporary file the handler removes (null: none).
-    static TEMP: AtomicPtr<libc::c_char> = AtomicPtr::new(ptr::null_mut());
+    /// Temporary files at once the handler knows of (a `plot`/`report` set has nine).
+    const SLOTS: usize = 16;
+
+    /// The temporary files the handler removes (null: a free slot).
+    static TEMP: [AtomicPtr<libc::c_char>; SLOTS] =
+        [const { AtomicPtr::new(ptr::null_mut()) }; SLOTS];
+
+    /// Set while [`holding_signals`] runs: the handler then only records the signal.
+    static HOLDING: AtomicBool = AtomicBool::new(false);
+
+    /// The signal that arrived while holding (0: none).
+    static HELD: AtomicI32 = AtomicI32::new(0);
 
     /// A temporary file removed when dropped (unless renamed) or when a signal ends the
     /// process.
@@ -266,12 +383,18 @@ pub mod cleanup {
             let c_path = CString::new(path.as_os_str().as_encoded_bytes())
                 .map(CString::into_raw)
                 .unwrap_or(ptr::null_mut());
-            // One slot: a second output of the same process (in-process tests) is still
-            // removed on every error, only not by the signal handler.
+            // A free slot; with all taken (more outputs at once than a command opens) the
+            // file is still removed on every error, only not by the signal handler.
             let registered = !c_path.is_null()
-                && TEMP
-                    .compare_exchange(ptr::null_mut(), c_path, Ordering::SeqCst, Ordering::SeqCst)
-                    .is_ok();
+                && TEMP.iter().any(|slot| {
+                    slot.compare_exchange(
+                        ptr::null_mut(),
+                        c_path,
+                        Ordering::SeqCst,
+                        Ordering::SeqCst,
+                    )
+                    .is_ok()
+                });
             let c_path = if registered {
                 c_path
             } else {
@@ -306,15 +429,16 @@ pub mod cleanup {
             if self.c_path.is_null() {
                 return;
             }
-            if TEMP
-                .compare_exchange(
+            let freed = TEMP.iter().any(|slot| {
+                slot.compare_exchange(
                     self.c_path,
                     ptr::null_mut(),
                     Ordering::SeqCst,
                     Ordering::SeqCst,
                 )
                 .is_ok()
-            {
+            });
+            if freed {
                 // SAFETY: made by `CString::into_raw` in `new`, no longer reachable by the
                 // handler.
                 drop(unsafe { CString::from_raw(self.c_path) });
@@ -333,15 +457,42 @@ pub mod cleanup {
     }
 
     extern "C" fn on_signal(signal: libc::c_int) {
-        let p = TEMP.swap(ptr::null_mut(), Ordering::SeqCst);
-        // SAFETY: unlink and raise are async-signal-safe; `p` is a valid C string leaked by
-        // `TempFile::new` (never freed while in the slot). SA_RESETHAND has restored the
-        // default action, so the raised signal ends the process once the handler returns.
-        unsafe {
+        if HOLDING.load(Ordering::SeqCst) {
+            // Renaming a set into place: the signal is acted on when the last is renamed.
+            HELD.store(signal, Ordering::SeqCst);
+            return;
+        }
+        die(signal);
+    }
+
+    /// Removes every registered temporary file and dies of `signal` (async-signal-safe).
+    fn die(signal: libc::c_int) {
+        for slot in &TEMP {
+            let p = slot.swap(ptr::null_mut(), Ordering::SeqCst);
+            // SAFETY: unlink is async-signal-safe; `p` is a valid C string leaked by
+            // `TempFile::new` (never freed while in the slot).
             if !p.is_null() {
-                libc::unlink(p);
+                unsafe { libc::unlink(p) };
             }
-            libc::raise(signal);
+        }
+        // SAFETY: raise is async-signal-safe. SA_RESETHAND has restored the default action
+        // (or the handler was never installed for it), so the signal ends the process.
+        unsafe { libc::raise(signal) };
+    }
+
+    /// Runs `f` (the renames of a set) with SIGINT, SIGTERM and SIGHUP held: one that
+    /// arrives meanwhile ends the process only after `f`, with nothing left behind.
+    pub fn holding_signals<R>(f: impl FnOnce() -> R) -> R {
+        install_handlers();
+        HOLDING.store(true, Ordering::SeqCst);
+        let r = f();
+        HOLDING.store(false, Ordering::SeqCst);
+        match HELD.swap(0, Ordering::SeqCst) {
+            0 => r,
+            signal => {
+                die(signal);
+                r
+            }
         }
     }
 

@@ -1,22 +1,23 @@
 //! `impactless plot`.
 
-use super::output::emit;
+use super::output::FileSet;
 use super::PlotArgs;
-use crate::failure::{BadInput, Failure};
-use crate::figures::plot_of;
+use crate::failure::Failure;
+use crate::figures::{plot_of, FILES};
 use std::process::ExitCode;
 
-/// Runs `impactless plot`: every figure, each file written whole (temporary file, rename).
+/// Runs `impactless plot`: every figure, written as one set (README "impactless plot"):
+/// the directory and every target checked before the walk is computed, the files renamed
+/// into place together.
 pub fn run(args: &PlotArgs) -> Result<ExitCode, Failure> {
-    let figures = plot_of(&args.opts.input())?;
-    std::fs::create_dir_all(&args.out).map_err(|e| {
-        BadInput(format!(
-            "cannot create the directory `{}`: {e}",
-            args.out.display()
-        ))
-    })?;
+    let input = args.opts.input();
+    // Bad input is reported before the directory is touched.
+    let prepared = crate::figures::prepare(&input)?;
+    let mut set = FileSet::open(&args.out, &FILES)?;
+    let figures = plot_of(&prepared)?;
     for f in &figures {
-        emit(Some(&args.out.join(f.file)), f.svg.as_bytes())?;
+        set.write(f.file, f.svg.as_bytes())?;
     }
+    set.commit()?;
     Ok(ExitCode::SUCCESS)
 }

@@ -10,7 +10,6 @@
 
 mod chart;
 
-use crate::certify::Table;
 use crate::config::WalkInput;
 use crate::model::{ankle, knee, Leg, Model};
 use crate::program::PhaseKind;
@@ -431,21 +430,15 @@ pub fn centre_of_pressure(
 
 /// |f64 − reference| per column group against time, relative to each column's peak, log scale
 /// (the per-row view of `impactless drift`). An exactly equal row is drawn at the floor.
+/// `rows` holds, per drawn point, its t and the |f64 − reference| of every column (the
+/// largest of the rows the point stands for, [`DriftPoints`]); `peaks` the reference's peak
+/// |value| of every column over the walk.
 pub fn drift(
     plan: &WalkPlan<f64>,
-    f64_table: &Table,
-    reference: &Table,
+    rows: &[(f64, Vec<f64>)],
+    peaks: &[f64],
     reference_bits: u32,
 ) -> Result<Figure, FigureError> {
-    let peaks: Vec<f64> = (0..COLUMNS)
-        .map(|c| {
-            reference
-                .rows
-                .iter()
-                .map(|r| r[c].to_f64().abs())
-                .fold(0.0, f64::max)
-        })
-        .collect();
     let groups = [
         (Group::Y, "y", RGBColor(31, 119, 180)),
         (Group::Yd, "ẏ", RGBColor(44, 160, 44)),
@@ -453,22 +446,15 @@ pub fn drift(
         (Group::Tau, "τ", RGBColor(214, 39, 40)),
         (Group::Lambda, "λ", RGBColor(148, 103, 189)),
     ];
-    let t = &reference.t;
     let mut all = Vec::new();
     let raw: Vec<Vec<f64>> = groups
         .iter()
         .map(|(g, _, _)| {
-            (0..reference.rows.len())
-                .map(|i| {
+            rows.iter()
+                .map(|(_, diffs)| {
                     g.columns()
                         .filter(|&c| peaks[c] > 0.0)
-                        .map(|c| {
-                            let d = rug::Float::with_val(
-                                reference.bits,
-                                &f64_table.rows[i][c] - &reference.rows[i][c],
-                            );
-                            d.abs().to_f64() / peaks[c]
-                        })
+                        .map(|c| diffs[c] / peaks[c])
                         .fold(0.0, f64::max)
                 })
                 .inspect(|&v| all.push(v))
@@ -488,7 +474,11 @@ pub fn drift(
         .map(|((_, label, color), v)| Series {
             label: format!("{label} (worst column of the group)"),
             color: *color,
-            points: t.iter().zip(v).map(|(t, v)| (*t, v.max(floor))).collect(),
+            points: rows
+                .iter()
+                .zip(v)
+                .map(|((t, _), v)| (*t, v.max(floor)))
+                .collect(),
         })
         .collect();
     let panel = Panel {
@@ -642,14 +632,249 @@ pub fn check_size(input: &WalkInput) -> Result<(), crate::failure::BadInput> {
 /// Interval between the stick figures of Fig. 2, s.
 pub const STICK_EVERY: f64 = 0.1;
 
-/// Every figure of the walk `input` (which must have passed validation); the drift figure at
-/// the input's sampling against the MPFR reference at `reference_bits`.
-pub fn all_figures(input: &WalkInput, reference_bits: u32) -> Result<Vec<Figure>, PlotError> {
+/// The files of `impactless plot`, in the order [`all_figures`] draws them.
+pub const FILES: [&str; 7] = [
+    "torques.svg",
+    "reactions.svg",
+    "walk.svg",
+    "swing.svg",
+    "cop.svg",
+    "drift.svg",
+    "closed_loop.svg",
+];
+
+/// Walks of at most this many samples are drawn with every sample; longer ones are thinned
+/// ([`Thinning`], [`DriftPoints`]) to a fixed number of time buckets, so that what the
+/// figures hold does not grow with the walk or with `--dt` (a resource bound: README
+/// "impactless plot"). 4096 points are about four per pixel of a figure 1100 px wide.
+pub const MAX_POINTS: u64 = 4096;
+
+/// Time buckets of a thinned walk: each keeps its samples with the first, last, smallest
+/// and largest value of every plotted quantity ([`QUANTITIES`]), so every extreme is drawn.
+pub const BUCKETS: usize = 1024;
+
+/// Plotted quantities of a sample the thinning keeps the extremes of: τ (6), the reactions
+/// (6), the hip (2), both ankles (4), the centre of pressure under each foot (2).
+pub const QUANTITIES: usize = 20;
+
+/// The bucket of time `t` on the axis `[t0, t1]`.
+fn bucket(t: f64, (t0, t1): (f64, f64)) -> usize {
+    let u = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
+    ((u * BUCKETS as f64) as usize).min(BUCKETS - 1)
+}
+
+/// The samples of the figures' 1 ms walk that are drawn, taken one at a time: all of them
+/// for a walk of at most [`MAX_POINTS`] samples; otherwise, in every one of [`BUCKETS`]
+/// time buckets, the samples holding the first, last, smallest and largest value of each of
+/// the [`QUANTITIES`], and always every phase's first and last sample and every stick-figure
+/// instant (Fig. 2, the footprints and the phase bands need them). At most
+/// (2 + 2·[`QUANTITIES`])·[`BUCKETS`] samples plus the phases' and the stick figures'.
+pub struct Thinning<'a> {
+    plan: &'a WalkPlan<f64>,
+    /// The time axis when thinning, `None` to keep every sample.
+    axis: Option<(f64, f64)>,
+    /// Threshold of a loaded foot for the centre of pressure, N.
+    loaded: f64,
+    kept: Vec<Sample<f64>>,
+    /// The current bucket and its candidates: (sequence number, sample) forced in, and per
+    /// slot (first, last, min and max of each quantity) the sequence number, value, sample.
+    current: usize,
+    forced: Vec<(u64, Sample<f64>)>,
+    slots: Vec<Option<(u64, f64, Sample<f64>)>>,
+    seq: u64,
+}
+
+impl<'a> Thinning<'a> {
+    /// For the walk of `plan` sampled into at most `samples` samples.
+    pub fn new(plan: &'a WalkPlan<f64>, samples: u64) -> Thinning<'a> {
+        let end = plan.timeline.phases.last().map_or(0.0, |p| {
+            <f64 as crate::scalar::Real>::from_rational(&p.end())
+        });
+        Thinning {
+            plan,
+            axis: (samples > MAX_POINTS).then_some((0.0, end)),
+            loaded: crate::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g,
+            kept: Vec::new(),
+            current: 0,
+            forced: Vec::new(),
+            slots: vec![None; 2 + 2 * QUANTITIES],
+            seq: 0,
+        }
+    }
+
+    /// The plotted quantities of `s` (NaN: not drawn, e.g. the CoP of an unloaded foot).
+    fn quantities(&self, s: &Sample<f64>) -> [f64; QUANTITIES] {
+        let mut q = [f64::NAN; QUANTITIES];
+        let st = &s.state;
+        q[..6].copy_from_slice(st.tau.as_slice());
+        for leg in Leg::BOTH {
+            let r = &st.reactions[leg.index()];
+            let i = leg.index();
+            q[6 + 3 * i..9 + 3 * i].copy_from_slice(r.as_slice());
+            let a = ankle(&self.plan.model, &st.motion.y, leg);
+            q[14 + 2 * i] = a.x;
+            q[15 + 2 * i] = a.y;
+            if r[1] > self.loaded {
+                q[18 + i] = r[2] / r[1];
+            }
+        }
+        q[12] = st.motion.y[0];
+        q[13] = st.motion.y[1];
+        q
+    }
+
+    /// Takes the next sample of the walk (in time order).
+    pub fn add(&mut self, s: &Sample<f64>) {
+        let Some(axis) = self.axis else {
+            self.kept.push(s.clone());
+            return;
+        };
+        let b = bucket(s.t, axis);
+        if b != self.current {
+            self.flush();
+            self.current = b;
+        }
+        let seq = self.seq;
+        self.seq += 1;
+        let phase = &self.plan.timeline.phases[s.phase];
+        let end = <f64 as crate::scalar::Real>::from_rational(&phase.duration);
+        let k = (s.t / STICK_EVERY).round();
+        if s.t_local == 0.0 || s.t_local == end || (s.t - k * STICK_EVERY).abs() < 1e-9 {
+            self.forced.push((seq, s.clone()));
+        }
+        let q = self.quantities(s);
+        let mut offer = |slot: usize, v: f64, better: fn(f64, f64) -> bool| {
+            let take = match &self.slots[slot] {
+                None => true,
+                Some((_, old, _)) => better(v, *old),
+            };
+            if take {
+                self.slots[slot] = Some((seq, v, s.clone()));
+            }
+        };
+        // First (never replaced) and last (always replaced).
+        offer(0, 0.0, |_, _| false);
+        offer(1, 0.0, |_, _| true);
+        for (i, v) in q.iter().enumerate().filter(|(_, v)| !v.is_nan()) {
+            offer(2 + 2 * i, *v, |v, old| v < old);
+            offer(3 + 2 * i, *v, |v, old| v > old);
+        }
+    }
+
+    /// Moves the current bucket's candidates, in time order, to the kept samples.
+    fn flush(&mut self) {
+        let mut bucket: Vec<(u64, Sample<f64>)> = std::mem::take(&mut self.forced);
+        bucket.extend(
+            self.slots
+                .iter_mut()
+                .filter_map(|s| s.take().map(|(n, _, s)| (n, s))),
+        );
+        bucket.sort_by_key(|(n, _)| *n);
+        bucket.dedup_by_key(|(n, _)| *n);
+        self.kept.extend(bucket.into_iter().map(|(_, s)| s));
+    }
+
+    /// The samples to draw.
+    pub fn finish(mut self) -> Vec<Sample<f64>> {
+        self.flush();
+        self.kept
+    }
+}
+
+/// The drift figure's rows, taken one at a time: per row its t and |f64 − reference| of every
+/// column, all rows of a walk of at most [`MAX_POINTS`] rows, otherwise per time bucket the
+/// largest difference of each column over its rows (at the bucket's first t; the figure
+/// divides by the column's peak, which commutes with the maximum); and the reference's peak
+/// |value| of every column.
+pub struct DriftPoints {
+    axis: Option<(f64, f64)>,
+    /// The bucket of the last row (thinned walks).
+    current: Option<usize>,
+    pub rows: Vec<(f64, Vec<f64>)>,
+    pub peaks: Vec<f64>,
+}
+
+impl DriftPoints {
+    /// For a walk of at most `rows` rows ending at `end` s.
+    pub fn new(rows: u64, end: f64) -> DriftPoints {
+        DriftPoints {
+            axis: (rows > MAX_POINTS).then_some((0.0, end)),
+            current: None,
+            rows: Vec::new(),
+            peaks: vec![0.0; COLUMNS],
+        }
+    }
+
+    /// Takes the next row: its t, the reference's values and the differences, per column.
+    pub fn add(&mut self, t: f64, reference: &[f64], diffs: Vec<f64>) {
+        for (p, r) in self.peaks.iter_mut().zip(reference) {
+            *p = p.max(r.abs());
+        }
+        let b = self.axis.map(|axis| bucket(t, axis));
+        match self.rows.last_mut() {
+            Some((_, last)) if b.is_some() && b == self.current => {
+                for (m, d) in last.iter_mut().zip(&diffs) {
+                    *m = m.max(*d);
+                }
+            }
+            _ => self.rows.push((t, diffs)),
+        }
+        self.current = b;
+    }
+}
+
+/// The walk a plot or a report draws, resolved and validated once: the walk input and the
+/// gains of its `[feedback]` section (the closed-loop figure's, as the report's table's).
+pub struct FigureInput {
+    pub walk: WalkInput,
+    pub gains: crate::feedback::GainSpec,
+}
+
+/// Resolves and validates `opts` (as every walk command does) and refuses a walk too long to
+/// draw ([`check_size`]): everything `plot` and `report` check before computing.
+pub fn prepare(
+    opts: &crate::config::InputOptions,
+) -> Result<FigureInput, crate::failure::BadInput> {
+    let (config, _) = crate::config::resolve_config(opts)?;
+    let walk = WalkInput {
+        model: config.model,
+        gait: config.gait,
+        dt: config.dt,
+        foot: config.foot,
+    };
+    check_size(&walk)?;
+    Ok(FigureInput {
+        walk,
+        gains: config.feedback,
+    })
+}
+
+/// Every figure of the walk `input` (which must have passed validation), the closed loop with
+/// `gains`; the drift figure at the input's sampling against the MPFR reference at
+/// `reference_bits`. Both walks are streamed ([`Thinning`], [`DriftPoints`]): the memory
+/// does not grow with the walk or with `--dt`.
+pub fn all_figures(
+    input: &WalkInput,
+    gains: &crate::feedback::GainSpec,
+    reference_bits: u32,
+) -> Result<Vec<Figure>, PlotError> {
     use crate::reference::{with_precision, Mp};
-    use crate::walk::{evaluate_all, nominal_walk, sample_times};
+    use crate::scalar::Real;
+    use crate::walk::{stream_samples, SampleTimes};
     let (model, gait, dt) = (&input.model, &input.gait, input.dt.rational());
     let fine = rug::Rational::from(FIGURE_DT);
-    let (plan, samples) = nominal_walk::<f64>(model, gait, &fine)?;
+    let plan = WalkPlan::<f64>::new(model, gait)?;
+    let bound = |dt: &rug::Rational| {
+        crate::validation::row_count(gait, dt)
+            .to_u64()
+            .unwrap_or(u64::MAX)
+    };
+    let mut thinning = Thinning::new(&plan, bound(&fine));
+    stream_samples(&plan, SampleTimes::new(&plan.timeline, &fine), |_, s| {
+        thinning.add(s);
+        Ok::<(), PlotError>(())
+    })?;
+    let samples = thinning.finish();
     let foot = crate::feasibility::FootExtent::of(&input.foot);
     let mut figures = vec![
         torques(&plan, &samples)?,
@@ -658,18 +883,39 @@ pub fn all_figures(input: &WalkInput, reference_bits: u32) -> Result<Vec<Figure>
         swing(&plan, &samples)?,
         centre_of_pressure(&plan, &samples, foot)?,
     ];
-    let times = sample_times(&plan.timeline, dt);
-    let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
-    let coarse = evaluate_all(&plan, &times)?;
-    let f64_table = Table::from_samples(&coarse, &names, reference_bits);
-    let reference = with_precision(reference_bits, || {
-        let plan = WalkPlan::<Mp>::new(model, gait)?;
-        evaluate_all(&plan, &times).map(|s| Table::from_samples(&s, &names, reference_bits))
+    drop(samples);
+    let end = plan
+        .timeline
+        .phases
+        .last()
+        .map_or(0.0, |p| f64::from_rational(&p.end()));
+    let mut points = DriftPoints::new(bound(dt), end);
+    with_precision(reference_bits, || {
+        let reference = WalkPlan::<Mp>::new(model, gait)?;
+        stream_samples(&reference, SampleTimes::new(&plan.timeline, dt), |st, r| {
+            let local = f64::from_rational(&st.local);
+            let s = plan.state(st.phase, &local).map_err(PlotError::Walk)?;
+            let exact: Vec<f64> = crate::sample::values(&r.state)
+                .map(|v| v.to_f64())
+                .collect();
+            let diffs = crate::sample::values(&s)
+                .zip(crate::sample::values(&r.state))
+                .map(|(a, b)| {
+                    let a = rug::Float::with_val(reference_bits, *a);
+                    rug::Float::with_val(reference_bits, &a - &b.0)
+                        .abs()
+                        .to_f64()
+                })
+                .collect();
+            points.add(r.t.to_f64(), &exact, diffs);
+            Ok::<(), PlotError>(())
+        })
     })?;
-    figures.push(drift(&plan, &f64_table, &reference, reference_bits)?);
+    figures.push(drift(&plan, &points.rows, &points.peaks, reference_bits)?);
     let setup = crate::simulation::Setup {
         model: model.clone(),
         gait: gait.clone(),
+        gains: gains.clone(),
         perturbation: CLOSED_LOOP_SCENARIO.perturbation(),
         ..Default::default()
     };
@@ -712,20 +958,27 @@ impl From<crate::walk::WalkError> for PlotError {
     }
 }
 
+impl From<PlotError> for crate::failure::Failure {
+    fn from(e: PlotError) -> Self {
+        match e {
+            PlotError::Walk(e) => crate::failure::Failure::Computation(e),
+            PlotError::Figure(e) => crate::failure::Failure::Drawing(e.0),
+        }
+    }
+}
+
 impl From<FigureError> for PlotError {
     fn from(e: FigureError) -> Self {
         PlotError::Figure(e)
     }
 }
 
-/// Resolves and validates `opts` (as every walk command does), then draws every figure
-/// against the 256-bit reference.
-pub fn plot_of(opts: &crate::config::InputOptions) -> Result<Vec<Figure>, crate::failure::Failure> {
-    use crate::failure::Failure;
-    let input = crate::config::walk_input(opts)?;
-    check_size(&input)?;
-    all_figures(&input, crate::reference::DEFAULT_PRECISION).map_err(|e| match e {
-        PlotError::Walk(e) => Failure::Computation(e),
-        PlotError::Figure(e) => Failure::Drawing(e.0),
-    })
+/// Draws every figure of `input` ([`prepare`]) against the 256-bit reference.
+pub fn plot_of(input: &FigureInput) -> Result<Vec<Figure>, crate::failure::Failure> {
+    all_figures(
+        &input.walk,
+        &input.gains,
+        crate::reference::DEFAULT_PRECISION,
+    )
+    .map_err(Into::into)
 }
