@@ -189,7 +189,30 @@ fn command_line_flags() {
         (
             "steps too large",
             vec!["walk", "--steps", "99999999999"],
-            Expect::Error(2, &["--steps", "too large"]),
+            Expect::Error(2, &["--steps", "out of range", "from 2 to 4294967295"]),
+        ),
+        (
+            "steps beyond u64",
+            vec!["walk", "--steps", "99999999999999999999999999"],
+            Expect::Error(2, &["--steps", "out of range", "from 2 to 4294967295"]),
+        ),
+        (
+            "steps at the top of the range (accepted by the parser, refused by the row limit)",
+            vec!["walk", "--steps", "4294967295"],
+            Expect::Error(2, &["--steps 4294967295"]),
+        ),
+        (
+            "seed at the top of its range",
+            vec!["simulate", "--steps", "2", "--seed", "18446744073709551615"],
+            Expect::Success,
+        ),
+        (
+            "seed beyond u64",
+            vec!["simulate", "--seed", "18446744073709551616"],
+            Expect::Error(
+                2,
+                &["--seed", "out of range", "from 0 to 18446744073709551615"],
+            ),
         ),
         (
             "steps empty",
@@ -400,6 +423,16 @@ fn command_line_flags() {
             Expect::Error(2, &["1 ms", "over the limit of 200000"]),
         ),
         (
+            "report a walk of too many rows (the limit is checked before computing)",
+            vec!["report", "--dt", "0.0001", "--out", "cert"],
+            Expect::Error(2, &["34023 rows", "report's limit of 5000", "--dt"]),
+        ),
+        (
+            "report --dt 0.00001 (was 3.7 GB after 90 s)",
+            vec!["report", "--dt", "0.00001", "--out", "cert"],
+            Expect::Error(2, &["report's limit of 5000"]),
+        ),
+        (
             "dynamics states from /dev/zero",
             vec!["dynamics", "--states", "/dev/zero"],
             Expect::Error(2, &["/dev/zero", "over the limit for a states file"]),
@@ -419,6 +452,38 @@ fn command_line_flags() {
         }
         check(name, &dir, bin(&v), expect, &[]);
     }
+}
+
+/// `impactless` alone names every command clap knows, exactly those, in the order of
+/// `impactless --help` (the message is built from clap's list; this reads the list from the
+/// help text, where a new command shows up by itself).
+#[test]
+fn the_missing_command_message_lists_every_command() {
+    let help = bin(&["--help"]).output().unwrap();
+    let help = String::from_utf8(help.stdout).unwrap();
+    let commands: Vec<&str> = help
+        .split("Commands:\n")
+        .nth(1)
+        .expect("a Commands section")
+        .lines()
+        .take_while(|l| !l.trim().is_empty())
+        .filter(|l| l.starts_with("  ") && !l.starts_with("   "))
+        .filter_map(|l| l.split_whitespace().next())
+        .filter(|c| *c != "help")
+        .collect();
+    assert_eq!(commands.len(), 10, "{help}");
+    let out = bin(&[]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    let listed = err
+        .trim_end()
+        .strip_prefix("impactless: error: a command is required: ")
+        .and_then(|l| l.split(" (").next())
+        .unwrap_or_else(|| panic!("{err}"));
+    let (rest, last) = listed.rsplit_once(" or ").expect("`… or last`");
+    let mut named: Vec<&str> = rest.split(", ").collect();
+    named.push(last);
+    assert_eq!(named, commands);
 }
 
 /// Writes `text` to `dir/name`.
@@ -1173,6 +1238,101 @@ fn output_targets() {
     );
 }
 
+/// The files of `plot` and `report` are a set (README "impactless plot"): `--out` naming a
+/// file, or a target that is a directory, is refused before anything is computed; a run
+/// killed while computing leaves the directory as it was; a run that finishes writes every
+/// file, each of them named in `plot --help`.
+#[test]
+fn plot_and_report_write_their_files_as_a_set() {
+    let dir = scratch("sets");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
+    file(&dir, "f", "previous");
+    for cmd in ["plot", "report"] {
+        let start = Instant::now();
+        check(
+            &format!("{cmd} --out a regular file"),
+            &dir,
+            bin(&[cmd, "--out", "f"]),
+            Expect::Error(2, &["`f`", "it is a file, not a directory"]),
+            &[],
+        );
+        // Refused before the walk is computed (the default report takes seconds).
+        assert!(start.elapsed() < Duration::from_millis(1500), "{cmd}");
+        assert_eq!(fs::read(dir.join("f")).unwrap(), b"previous");
+    }
+    // A target that is a directory: refused first, nothing else written.
+    let taken = dir.join("taken");
+    fs::create_dir_all(taken.join("drift.svg")).unwrap();
+    check(
+        "plot with a directory where drift.svg goes",
+        &taken,
+        bin(&["plot", "--out", "."]),
+        Expect::Error(2, &["drift.svg", "it is a directory"]),
+        &[],
+    );
+    check(
+        "report with a directory where drift.svg goes",
+        &taken,
+        bin(&["report", "--out", "."]),
+        Expect::Error(2, &["drift.svg", "it is a directory"]),
+        &[],
+    );
+    // Bad input: no directory is made.
+    check(
+        "plot bad input",
+        &dir,
+        bin(&["plot", "--dt", "0", "--out", "new"]),
+        Expect::Error(2, &["--dt 0"]),
+        &[],
+    );
+    // Killed while computing: the previous figure stays, no temporary file, no new figure.
+    let old = dir.join("old");
+    fs::create_dir_all(&old).unwrap();
+    file(&old, "torques.svg", "old");
+    let mut child = bin(&["plot", "--steps", "40", "--out", "."])
+        .current_dir(&old)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while listing(&old).iter().filter(|n| n.ends_with(".tmp")).count() < 7 {
+        assert!(
+            start.elapsed() < Duration::from_secs(20),
+            "no temporary files"
+        );
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    // SAFETY: a signal to our own child.
+    assert_eq!(unsafe { libc::kill(child.id() as i32, libc::SIGTERM) }, 0);
+    let status = child.wait().unwrap();
+    assert_eq!(status.signal(), Some(libc::SIGTERM), "dies of the signal");
+    assert_eq!(listing(&old), ["torques.svg"], "the directory as it was");
+    assert_eq!(fs::read(old.join("torques.svg")).unwrap(), b"old");
+    // A finished plot: the whole set, every file named in the help.
+    let out = check(
+        "plot the shortest walk",
+        &old,
+        bin(&["plot", "--steps", "2", "--dt", "0.05", "--out", "."]),
+        Expect::Success,
+        &[
+            "torques.svg",
+            "reactions.svg",
+            "walk.svg",
+            "swing.svg",
+            "cop.svg",
+            "drift.svg",
+            "closed_loop.svg",
+        ],
+    );
+    assert!(out.stdout.is_empty());
+    assert_ne!(fs::read(old.join("torques.svg")).unwrap(), b"old");
+    let help = bin(&["plot", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&help.stdout).into_owned();
+    for name in listing(&old) {
+        assert!(help.contains(&name), "`plot --help` does not name {name}");
+    }
+}
+
 #[test]
 fn closed_pipe_stops_quietly() {
     for args in [
@@ -1312,4 +1472,88 @@ fn long_walks_run_in_bounded_memory() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// Runs the binary with `args` in `dir` and returns its exit status and peak resident set in
+/// KiB: the child's `VmHWM` (/proc/PID/status, the kernel's high-water mark of its resident
+/// memory), read every 5 ms until it exits, not a timing. (`wait4`'s `ru_maxrss` would not
+/// do: it keeps the high-water mark of the forked copy of this test process.) The mark only
+/// rises, so a read misses at most what the last 5 ms add.
+fn peak_rss(dir: &Path, args: &[&str]) -> (Option<i32>, u64) {
+    let mut child = bin(args)
+        .current_dir(dir)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    loop {
+        if let Ok(text) = fs::read_to_string(&status_file) {
+            let hwm = text
+                .lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok());
+            peak = peak.max(hwm.unwrap_or(0));
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            return (status.code(), peak);
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+/// Peak memory of `plot` and `report` does not grow with `--dt` or the walk (issue 25 items 1,
+/// 2, 9): the figures stream their walks and keep at most 1024 time buckets of samples, the
+/// report refuses more than 5000 rows before computing. Each bound is 64 MB: the default
+/// `plot` peaks at 15 MB and `report` at 28 MB here; before the thinning `plot --dt 0.0005`
+/// took 150 MB and `plot --steps 60` 124 MB (and `--dt 0.000001` 11.5 GB, growing).
+#[test]
+fn plot_and_report_run_in_bounded_memory() {
+    let dir = scratch("plot-memory");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
+    const BOUND_KIB: u64 = 64 * 1024;
+    for args in [
+        // 6801 rows at --dt: the drift figure thinned.
+        &["plot", "--dt", "0.0005", "--out", "a"][..],
+        // 60 steps, 25 000 samples at 1 ms: every figure thinned.
+        &["plot", "--steps", "60", "--out", "b"],
+        &["report", "--steps", "2", "--out", "c"],
+        // Refused before computing: its memory is that of validation.
+        &["report", "--dt", "0.00001", "--out", "d"],
+    ] {
+        let (code, kib) = peak_rss(&dir, args);
+        let refused = args.contains(&"0.00001");
+        assert_eq!(code, Some(if refused { 2 } else { 0 }), "{args:?}");
+        assert!(
+            kib < BOUND_KIB,
+            "{args:?}: peak resident memory {kib} KiB over {BOUND_KIB}"
+        );
+    }
+}
+
+/// The default commands run under a 100 MB address-space limit (issue 25 item 18: `plot`
+/// aborted there, its 19 MB resident beside glibc's 64 MB reservation per malloc arena; under
+/// a limit the binary keeps to one arena).
+#[test]
+fn default_commands_run_under_a_100_mb_address_space_limit() {
+    let dir = scratch("ulimit");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
+    for (args, creates) in [
+        (&["plot", "--out", "p"][..], &["p"][..]),
+        (&["report", "--out", "r"], &["r"]),
+        (&["walk", "--out", "w.csv"], &["w.csv"]),
+        (&["simulate", "--out", "s.csv"], &["s.csv"]),
+        (&["drift", "--json"], &[]),
+    ] {
+        let mut c = limited(&dir, 100_000, args);
+        c.stdout(Stdio::null());
+        check(
+            &format!("{args:?} under 100 MB"),
+            &dir,
+            c,
+            Expect::Success,
+            creates,
+        );
+    }
 }

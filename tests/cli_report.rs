@@ -12,13 +12,14 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-const FIGURES: [&str; 6] = [
+const FIGURES: [&str; 7] = [
     "torques.svg",
     "reactions.svg",
     "walk.svg",
     "swing.svg",
     "cop.svg",
     "drift.svg",
+    "closed_loop.svg",
 ];
 
 fn scratch(name: &str) -> PathBuf {
@@ -63,14 +64,36 @@ fn report_writes_html_markdown_and_figures_and_exits_by_the_verdict() {
         "{}",
         String::from_utf8_lossy(&op.stderr)
     );
+    // Certified, not a terminal: nothing on standard error.
+    assert!(
+        od.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&od.stderr)
+    );
+    // Not certified: the verdict and where the certificate is, one line on standard error.
+    let err = String::from_utf8_lossy(&op.stderr);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.starts_with("impactless: FAILED: 2 of "), "{err}");
+    let html = p.join("certificate.html");
+    assert!(
+        err.trim_end().ends_with(&format!("`{}`", html.display())),
+        "{err}"
+    );
     for (dir, out) in [(d, od), (p, op)] {
-        // Not a terminal: nothing on standard error, nothing on standard output.
-        assert!(
-            out.stderr.is_empty(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        // Nothing on standard output.
         assert!(out.stdout.is_empty());
+        let mut written: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        written.sort();
+        let mut expected: Vec<String> = FIGURES
+            .iter()
+            .chain(&["certificate.html", "certificate.md"])
+            .map(|s| s.to_string())
+            .collect();
+        expected.sort();
+        assert_eq!(written, expected, "exactly the set, no temporary file");
         for f in ["certificate.html", "certificate.md"]
             .iter()
             .chain(&FIGURES)
@@ -245,4 +268,32 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
             assert!(red > 0.002 && green == 0.0, "green {green}, red {red}");
         }
     }
+}
+
+/// The report's row limit (issue 25 item 2) on both sides, checked before anything is
+/// computed: a walk at the limit is accepted, one row more refused, naming the limit.
+#[test]
+fn the_report_row_limit_holds_on_both_sides() {
+    use impactless::certify::certificate::{check_report_size, MAX_REPORT_ROWS};
+    use impactless::config::InputOptions;
+    use impactless::validation::row_count;
+    let at = |dt: &str| {
+        let input = impactless::figures::prepare(&InputOptions {
+            dt: Some(dt.parse().unwrap()),
+            ..Default::default()
+        })
+        .unwrap();
+        let rows = row_count(&input.walk.gait, input.walk.dt.rational());
+        (rows, check_report_size(&input))
+    };
+    // 0.00069 s: 4954 rows; 0.00068 s: 5026 (the default walk, 3.4 s).
+    let (below, ok) = at("0.00069");
+    let (above, refused) = at("0.00068");
+    assert!(
+        below <= MAX_REPORT_ROWS && above > MAX_REPORT_ROWS,
+        "{below} {above}"
+    );
+    assert!(ok.is_ok());
+    let e = refused.unwrap_err().0;
+    assert!(e.contains("report's limit of 5000"), "{e}");
 }

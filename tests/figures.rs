@@ -251,7 +251,7 @@ fn cop_and_swing_and_drift_figures_hold_their_series() {
         dt: "0.05".parse().unwrap(),
         ..WalkInput::default()
     };
-    let all = figures::all_figures(&input, 128).unwrap();
+    let all = figures::all_figures(&input, &Default::default(), 128).unwrap();
     let names: Vec<&str> = all.iter().map(|f| f.file).collect();
     assert_eq!(
         names,
@@ -355,4 +355,114 @@ fn svg_text(
     figures::closed_loop(plan, figures::CLOSED_LOOP_SCENARIO.name(), with, without)
         .unwrap()
         .svg
+}
+
+/// A walk of more than [`figures::MAX_POINTS`] samples is thinned ([`figures::Thinning`]): at
+/// most the stated bound of samples, in time order, every phase's first and last sample and
+/// every stick-figure instant, and in every time bucket the extremes of each plotted
+/// quantity (here τ and the hip, checked bucket by bucket against the whole walk); a walk of
+/// at most that many keeps every sample.
+#[test]
+fn long_walks_are_thinned_keeping_every_extreme() {
+    use figures::{Thinning, BUCKETS, MAX_POINTS, QUANTITIES};
+    let gait = impactless::program::GaitSpec {
+        steps: 24,
+        ..Default::default()
+    };
+    let (plan, all) = nominal_walk::<f64>(
+        &Default::default(),
+        &gait,
+        &Rational::from(figures::FIGURE_DT),
+    )
+    .unwrap();
+    assert!(all.len() as u64 > 2 * MAX_POINTS, "{} samples", all.len());
+    let mut thinning = Thinning::new(&plan, all.len() as u64);
+    for s in &all {
+        thinning.add(s);
+    }
+    let kept = thinning.finish();
+    let sticks = all
+        .iter()
+        .filter(|s| {
+            (s.t / figures::STICK_EVERY - (s.t / figures::STICK_EVERY).round()).abs() < 1e-7
+        })
+        .count();
+    let bound = (2 + 2 * QUANTITIES) * BUCKETS + 2 * plan.timeline.phases.len() + sticks;
+    assert!(
+        kept.len() <= bound && kept.len() < all.len() / 2,
+        "{} kept",
+        kept.len()
+    );
+    // A subsequence of the walk, in order.
+    let mut rest = all.iter();
+    for k in &kept {
+        assert!(
+            rest.any(|s| s.t == k.t && s.phase == k.phase && s.t_local == k.t_local),
+            "out of order at t = {}",
+            k.t
+        );
+    }
+    let boundaries = |v: &[Sample<f64>]| v.iter().filter(|s| s.t_local == 0.0).count();
+    assert_eq!(boundaries(&kept), boundaries(&all), "every phase start");
+    assert_eq!(
+        kept.last().unwrap().t,
+        all.last().unwrap().t,
+        "the last sample"
+    );
+    let end = all.last().unwrap().t;
+    let bucket = |t: f64| ((t / end * BUCKETS as f64) as usize).min(BUCKETS - 1);
+    let quantity = |s: &Sample<f64>, q: usize| {
+        if q < 6 {
+            s.state.tau[q]
+        } else {
+            s.state.motion.y[q - 6]
+        }
+    };
+    for q in 0..8 {
+        let extremes = |v: &[Sample<f64>]| {
+            let mut e = vec![(f64::INFINITY, f64::NEG_INFINITY); BUCKETS];
+            for s in v {
+                let b = &mut e[bucket(s.t)];
+                let x = quantity(s, q);
+                *b = (b.0.min(x), b.1.max(x));
+            }
+            e
+        };
+        assert_eq!(extremes(&kept), extremes(&all), "quantity {q}");
+    }
+    // A short walk: every sample.
+    let mut thinning = Thinning::new(&plan, MAX_POINTS);
+    for s in &all[..100] {
+        thinning.add(s);
+    }
+    assert_eq!(thinning.finish().len(), 100);
+}
+
+/// The drift figure's rows ([`figures::DriftPoints`]): every row of a walk of at most
+/// [`figures::MAX_POINTS`] rows; beyond, at most [`figures::BUCKETS`] rows holding each
+/// column's largest difference over its bucket, so the overall largest survives; the peaks are
+/// those of every row.
+#[test]
+fn drift_points_keep_every_column_maximum() {
+    use figures::{DriftPoints, BUCKETS, MAX_POINTS};
+    use impactless::sample::COLUMNS;
+    let rows = 3 * MAX_POINTS as usize;
+    // A deterministic, irregular sequence of differences.
+    let value = |i: usize, c: usize| (((i * 7919 + c * 104_729) % 1009) as f64).powi(3);
+    for (n, thinned) in [(MAX_POINTS as usize, false), (rows, true)] {
+        let mut points = DriftPoints::new(n as u64, 10.0);
+        for i in 0..n {
+            let t = 10.0 * i as f64 / (n - 1) as f64;
+            let reference: Vec<f64> = (0..COLUMNS).map(|c| -value(i + 1, c)).collect();
+            points.add(t, &reference, (0..COLUMNS).map(|c| value(i, c)).collect());
+        }
+        assert_eq!(points.rows.len(), if thinned { BUCKETS } else { n });
+        for c in 0..COLUMNS {
+            let max = (0..n).map(|i| value(i, c)).fold(0.0, f64::max);
+            let kept = points.rows.iter().map(|r| r.1[c]).fold(0.0, f64::max);
+            assert_eq!(kept, max, "column {c}");
+            let peak = (0..n).map(|i| value(i + 1, c)).fold(0.0, f64::max);
+            assert_eq!(points.peaks[c], peak);
+        }
+    }
 }

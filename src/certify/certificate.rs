@@ -212,9 +212,10 @@ pub fn certificate_with_progress(
     certificate_of(&input, forces, show_progress)
 }
 
-/// Most rows of a report's walk at its `--dt` (a resource limit: the drift ladder and the
-/// properties hold every row, ≈ 26 kB a row at 512 bits; README "impactless report").
-pub const MAX_REPORT_ROWS: u64 = 10_000;
+/// Most rows of a report's walk at its `--dt` (a resource limit: the drift ladder, up to 512
+/// bits, and the properties hold every row, ≈ 41 kB a row measured; README "impactless
+/// report"). The default walk has 351 rows, at dt = 0.001 s 3411.
+pub const MAX_REPORT_ROWS: u64 = 5_000;
 
 /// Refuses a walk whose rows at `--dt` exceed [`MAX_REPORT_ROWS`] (before anything is
 /// computed).
