@@ -1215,6 +1215,22 @@ fn output_targets() {
     let mut c = bin(&["walk", "--out", ro.join("x.csv").to_str().unwrap()]);
     // SAFETY: only async-signal-safe calls between fork and exec.
     if unsafe { libc::geteuid() } == 0 {
+        // `nobody` runs a copy of the binary in the scratch directory: the checkout (and its
+        // target/) may live where `nobody` cannot go, e.g. under root's 0700 home.
+        if !traversable_by_all(&ro) {
+            eprintln!(
+                "SKIPPED: --out read-only directory: `{}` is not traversable by every user, so \
+                 `nobody` cannot run a binary there (set TMPDIR to a world-readable directory)",
+                ro.display()
+            );
+            return;
+        }
+        let exe = ro.join("impactless");
+        fs::copy(BIN, &exe).unwrap();
+        fs::set_permissions(&exe, fs::Permissions::from_mode(0o755)).unwrap();
+        c = Command::new(&exe);
+        c.args(["walk", "--out", ro.join("x.csv").to_str().unwrap()])
+            .stdin(Stdio::null());
         unsafe {
             c.pre_exec(|| {
                 if libc::setgid(65534) != 0 || libc::setuid(65534) != 0 {
@@ -1236,6 +1252,14 @@ fn output_targets() {
         ),
         &[],
     );
+}
+
+/// Whether every user may traverse `dir` and each directory above it (mode o+x).
+fn traversable_by_all(dir: &Path) -> bool {
+    dir.ancestors().all(|d| {
+        d.as_os_str().is_empty()
+            || fs::metadata(d).is_ok_and(|m| m.permissions().mode() & 0o001 != 0)
+    })
 }
 
 /// The files of `plot` and `report` are a set (README "impactless plot"): `--out` naming a
