@@ -138,6 +138,40 @@ fn both_files_carry_the_exact_decimals_of_the_config() {
     }
 }
 
+/// A link drawn to zero length (c_T = 0, c3 = 0: its centre of mass on its joint) is a ball
+/// in both files: MuJoCo refuses a capsule whose `fromto` points coincide ("fromto points too
+/// close in geom"; the MuJoCo and Pinocchio loads of such models: tests/python). Every other
+/// geom keeps two distinct points.
+#[test]
+fn links_of_zero_drawn_length_are_balls_not_degenerate_capsules() {
+    for (spec, balls) in [
+        (ModelSpec::default(), 0),
+        (
+            ModelSpec {
+                c_t: "0".parse().unwrap(),
+                ..ModelSpec::default()
+            },
+            1,
+        ),
+        (
+            ModelSpec {
+                c3: "0".parse().unwrap(),
+                ..ModelSpec::default()
+            },
+            2,
+        ),
+    ] {
+        let m = mjcf(&spec).unwrap();
+        roxmltree::Document::parse(&m).expect("the MJCF is well-formed XML");
+        assert_eq!(m.matches(r#"<geom type="sphere""#).count(), balls);
+        assert_eq!(m.matches(r#"<geom type="capsule""#).count(), 7 - balls);
+        assert!(!m.contains(r#"fromto="0 0 0 0 0 0""#));
+        let u = urdf(&spec);
+        assert_eq!(u.matches("<sphere ").count(), balls);
+        assert!(!u.contains(r#"length="0""#));
+    }
+}
+
 #[test]
 fn mjcf_refuses_a_zero_inertia_about_the_centre_of_mass() {
     let spec = ModelSpec {

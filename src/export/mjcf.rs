@@ -86,11 +86,20 @@ fn write_body(w: &mut String, bodies: &[Body], i: usize, depth: usize) {
         text(&b.mass)
     );
     let sign = if b.com_z < 0 { "-" } else { "" };
-    let _ = writeln!(
-        w,
-        r#"{pad}  <geom type="capsule" fromto="0 0 0 0 0 {sign}{}" size="0.02" contype="0" conaffinity="0"/>"#,
-        text(&b.drawn)
-    );
+    if b.drawn == 0 {
+        // A link drawn to zero length (c_T = 0 or c3 = 0): MuJoCo refuses a capsule whose
+        // fromto points coincide, so the link is drawn as a ball at its joint.
+        let _ = writeln!(
+            w,
+            r#"{pad}  <geom type="sphere" pos="0 0 0" size="0.02" contype="0" conaffinity="0"/>"#
+        );
+    } else {
+        let _ = writeln!(
+            w,
+            r#"{pad}  <geom type="capsule" fromto="0 0 0 0 0 {sign}{}" size="0.02" contype="0" conaffinity="0"/>"#,
+            text(&b.drawn)
+        );
+    }
     if let Some(leg) = b.name.strip_suffix("_foot") {
         let frame = if leg == "R" {
             ANKLE_FRAMES[0]

@@ -64,11 +64,17 @@ pub fn urdf(spec: &ModelSpec) -> String {
         let half = text(&(b.drawn.clone() / 2u32));
         let _ = writeln!(w, "    <visual>");
         let _ = writeln!(w, r#"      <origin xyz="0 0 {sign}{half}" rpy="0 0 0"/>"#);
-        let _ = writeln!(
-            w,
-            r#"      <geometry><cylinder radius="0.02" length="{}"/></geometry>"#,
-            text(&b.drawn)
-        );
+        if b.drawn == 0 {
+            // A link drawn to zero length (c_T = 0 or c3 = 0): a ball, not a cylinder of
+            // length 0 (as in the MJCF).
+            let _ = writeln!(w, r#"      <geometry><sphere radius="0.02"/></geometry>"#);
+        } else {
+            let _ = writeln!(
+                w,
+                r#"      <geometry><cylinder radius="0.02" length="{}"/></geometry>"#,
+                text(&b.drawn)
+            );
+        }
         let _ = writeln!(w, "    </visual>");
         let _ = writeln!(w, "  </link>");
         let parent = b.parent.as_deref().unwrap_or("hip_z_link");

@@ -190,3 +190,29 @@ def test_a_model_change_is_carried_by_the_export_and_the_crate(run, tmp_path, pe
           f"unchanged export: M {stale_m:.2e}, bias {stale_h:.2e}, replay {stale:.2e}")
     assert worst_m <= TOL_MATRICES and worst_h <= TOL_MATRICES and worst <= TOL_REPLAY
     assert stale_m > 1e-4 and stale_h > 1e-4 and stale > 1e-4
+
+
+def odd_config(run, tmp_path, key, value):
+    text = run("config", "--default")
+    changed, count = re.subn(rf"(?m)^{key} = [0-9.]+", f"{key} = {value}", text)
+    assert count == 1, f"the default config has one `{key} = …` line"
+    path = tmp_path / f"{key}.toml"
+    path.write_text(changed)
+    return path
+
+
+# Odd models validation accepts: a centre of mass on its joint (a link drawn to zero length,
+# which MuJoCo refused as a capsule: "fromto points too close in geom").
+ODD_MODELS = [("cT", "0"), ("c3", "0"), ("c1", "0"), ("c2", "0")]
+
+
+@pytest.mark.parametrize("key,value", ODD_MODELS)
+def test_odd_models_load_in_both_peers_and_agree_with_the_crate(run, tmp_path, key, value):
+    config = odd_config(run, tmp_path, key, value)
+    urdf = run("export", "--format", "urdf", "--config", config)
+    mjcf = run("export", "--format", "mjcf", "--config", config)
+    y, yd = random_states(np.random.default_rng(7), 8)
+    ms, hs = crate_dynamics(run, tmp_path, y, yd, config)
+    for peer in (Pinocchio(urdf, G), MuJoCo(mjcf)):
+        worst_m, worst_h = matrix_errors(peer, ms, hs, y, yd)
+        assert worst_m <= TOL_MATRICES and worst_h <= TOL_MATRICES, (key, value, worst_m, worst_h)
