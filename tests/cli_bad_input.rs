@@ -599,6 +599,25 @@ fn configuration_files() {
         );
         let _ = fs::remove_file(dir.join("out.csv"));
     }
+    // Odd models export files their tools load (issue 25 item 6; the loads: tests/python): a
+    // centre of mass on its joint is drawn as a ball, never a capsule of zero length.
+    for key in ["cT", "c3"] {
+        file(&dir, "odd.toml", format!("[model]\n{key} = 0\n"));
+        check(
+            &format!("export mjcf with {key} = 0"),
+            &dir,
+            bin(&[
+                "export", "--format", "mjcf", "--config", "odd.toml", "--out", "odd.xml",
+            ]),
+            Expect::Success,
+            &["odd.xml"],
+        );
+        let xml = fs::read_to_string(dir.join("odd.xml")).unwrap();
+        assert!(xml.contains(r#"<geom type="sphere""#), "{key}");
+        assert!(!xml.contains(r#"fromto="0 0 0 0 0 0""#), "{key}");
+        fs::remove_file(dir.join("odd.xml")).unwrap();
+    }
+    fs::remove_file(dir.join("odd.toml")).unwrap();
     // Configuration files that are not regular files: read with the same bound.
     let special = scratch("config-special");
     let _cleanup_special = Cleanup(vec![special.clone()]);
