@@ -1306,20 +1306,11 @@ fn plot_and_report_write_their_files_as_a_set() {
     // A target that is a directory: refused first, nothing else written.
     let taken = dir.join("taken");
     fs::create_dir_all(taken.join("drift.svg")).unwrap();
-    check(
-        "plot with a directory where drift.svg goes",
-        &taken,
-        bin(&["plot", "--out", "."]),
-        Expect::Error(2, &["drift.svg", "it is a directory"]),
-        &[],
-    );
-    check(
-        "report with a directory where drift.svg goes",
-        &taken,
-        bin(&["report", "--out", "."]),
-        Expect::Error(2, &["drift.svg", "it is a directory"]),
-        &[],
-    );
+    for cmd in ["plot", "report"] {
+        let what = format!("{cmd} with a directory where drift.svg goes");
+        let expect = Expect::Error(2, &["drift.svg", "it is a directory"]);
+        check(&what, &taken, bin(&[cmd, "--out", "."]), expect, &[]);
+    }
     // Bad input: no directory is made.
     check(
         "plot bad input",
@@ -1357,15 +1348,7 @@ fn plot_and_report_write_their_files_as_a_set() {
         &old,
         bin(&["plot", "--steps", "2", "--dt", "0.05", "--out", "."]),
         Expect::Success,
-        &[
-            "torques.svg",
-            "reactions.svg",
-            "walk.svg",
-            "swing.svg",
-            "cop.svg",
-            "drift.svg",
-            "closed_loop.svg",
-        ],
+        &impactless::figures::FILES,
     );
     assert!(out.stdout.is_empty());
     assert_ne!(fs::read(old.join("torques.svg")).unwrap(), b"old");

@@ -12,15 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-const FIGURES: [&str; 7] = [
-    "torques.svg",
-    "reactions.svg",
-    "walk.svg",
-    "swing.svg",
-    "cop.svg",
-    "drift.svg",
-    "closed_loop.svg",
-];
+/// The figures `plot` writes, which the report writes too.
+const FIGURES: [&str; 7] = impactless::figures::FILES;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("impactless-report-{name}-{}", std::process::id()));

@@ -253,18 +253,8 @@ fn cop_and_swing_and_drift_figures_hold_their_series() {
     };
     let all = figures::all_figures(&input, &Default::default(), 128).unwrap();
     let names: Vec<&str> = all.iter().map(|f| f.file).collect();
-    assert_eq!(
-        names,
-        [
-            "torques.svg",
-            "reactions.svg",
-            "walk.svg",
-            "swing.svg",
-            "cop.svg",
-            "drift.svg",
-            "closed_loop.svg"
-        ]
-    );
+    // Exactly the files `plot` and `report` open before computing, in that order.
+    assert_eq!(names, figures::FILES);
     let drift = parse(&all[5]);
     // Five groups (y, ẏ, ÿ, τ, λ), each one line over every row of the 0.05 s walk.
     let rows = impactless::walk::sample_times(
