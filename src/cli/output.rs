@@ -8,8 +8,10 @@
 //! - An existing target that is not a regular file (a device such as `/dev/null` or
 //!   `/dev/full`, a FIFO, a socket, a terminal, `/dev/stdout`) cannot be replaced
 //!   atomically; it is opened and written in place, as standard output is.
-//! - SIGINT, SIGTERM and SIGHUP while a temporary file exists remove it before the process
-//!   dies of the signal ([`cleanup`]); SIGKILL cannot be caught and leaves it.
+//! - SIGINT, SIGTERM and SIGHUP while temporary files exist remove them before the process
+//!   dies of the signal ([`cleanup`]); SIGKILL cannot be caught and leaves them.
+//! - `plot` and `report` write several files as one set ([`FileSet`]): every target checked
+//!   and opened before anything is computed, all renamed into place together.
 //! - A closed pipe on standard output (`impactless walk | head -1`) is the reader's
 //!   choice, not an error: writing stops quietly and the status is that of the command
 //!   as if it had finished (0 for `walk`).
@@ -339,10 +341,12 @@ impl Drop for FileSet {
     }
 }
 
-/// Removal of the temporary file on SIGINT, SIGTERM and SIGHUP (README "What a killed run
-/// leaves"). The path of the one registered temporary file is kept in a static as a C
-/// string; the handler, which may only make async-signal-safe calls, unlinks it and dies of
-/// the signal with its default action (so the parent sees the signal, as without handler).
+/// Removal of the temporary files on SIGINT, SIGTERM and SIGHUP (README "What a killed run
+/// leaves"). The paths of the registered temporary files (up to 16 at once) are kept in
+/// static slots as C strings; the handler, which may only make async-signal-safe calls,
+/// unlinks them and dies of the signal with its default action (so the parent sees the
+/// signal, as without handler) — or, while a set is renamed into place
+/// (`holding_signals`), records the signal for the end of the renames.
 pub mod cleanup {
     use std::ffi::CString;
     use std::fs;
