@@ -456,3 +456,44 @@ fn drift_points_keep_every_column_maximum() {
         }
     }
 }
+
+/// The closed-loop figure runs the config's `[feedback]` gains, the gains of the report's
+/// closed-loop table (issue 17: it ran the default gains beside a table of the configured
+/// ones): a config with ω = 8 draws the figure of runs with ω = 8, and not the default one.
+#[test]
+fn the_closed_loop_figure_runs_the_configured_gains() {
+    use impactless::simulation::Setup;
+    let dir = std::env::temp_dir().join(format!("impactless-figures-gains-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = dir.join("slow.toml");
+    std::fs::write(&config, "[feedback]\nomega = 8\n[gait]\nsteps = 2\n").unwrap();
+    let input = figures::prepare(&impactless::config::InputOptions {
+        config: Some(config),
+        dt: Some("0.05".parse().unwrap()),
+        ..Default::default()
+    })
+    .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_ne!(input.gains, Default::default(), "the file's gains are read");
+    let drawn = figures::all_figures(&input.walk, &input.gains, 64).unwrap();
+    let plan = WalkPlan::<f64>::new(&input.walk.model, &input.walk.gait).unwrap();
+    let figure_of = |gains: &impactless::feedback::GainSpec| {
+        let setup = Setup {
+            gait: input.walk.gait.clone(),
+            gains: gains.clone(),
+            perturbation: figures::CLOSED_LOOP_SCENARIO.perturbation(),
+            ..Setup::default()
+        };
+        let with = figures::loop_trace(&setup).unwrap();
+        let without = figures::loop_trace(&Setup {
+            feedback: false,
+            ..setup
+        })
+        .unwrap();
+        figures::closed_loop(&plan, figures::CLOSED_LOOP_SCENARIO.name(), &with, &without)
+            .unwrap()
+            .svg
+    };
+    assert_eq!(drawn[6].svg, figure_of(&input.gains));
+    assert_ne!(drawn[6].svg, figure_of(&Default::default()));
+}
