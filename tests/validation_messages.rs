@@ -565,3 +565,45 @@ fn config_default_prints_a_file_that_walks_like_the_defaults() {
     assert!(text.contains("| SS1 | 1 | 1.75 |"), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// What the conditioning limit promises (spec/05 §5.1, README "Validation"): an f64 solve keeps
+/// 6 digits of each solved system's solution as a whole, not of every component relative to
+/// its own peak. At g = 1e12 (accepted: the matrices do not involve g) the reactions keep 14
+/// digits relative to their largest component, F_y ≈ m g, while F_x, eleven orders smaller
+/// (in single support m ẍ_G, independent of g), keeps 2.9 relative to its own peak (issue 25 item 7); at
+/// the paper's g both hold. Both sides of the 10⁻⁶ of 6 digits.
+#[test]
+fn the_six_digits_are_those_of_each_solved_system_as_a_whole() {
+    use impactless::certify::drift_report;
+    use impactless::sample::Group;
+    for (g, per_column) in [("9.81", true), ("1e12", false)] {
+        let text = format!("[model]\ng = {g}\n[gait]\nsteps = 2\n[output]\ndt = 0.05\n");
+        checks(&text);
+        let c = cfg(&text);
+        let input = config::WalkInput {
+            model: c.model,
+            gait: c.gait,
+            dt: c.dt,
+            foot: c.foot,
+        };
+        let report = drift_report(&input, 256, false).unwrap();
+        let lambda: Vec<_> = report
+            .columns
+            .iter()
+            .filter(|c| c.group == Group::Lambda)
+            .collect();
+        let largest = lambda.iter().map(|c| c.peak).fold(0.0, f64::max);
+        let worst_abs = lambda.iter().map(|c| c.max_abs).fold(0.0, f64::max);
+        assert!(
+            worst_abs / largest <= 1e-6,
+            "g = {g}: {worst_abs} of {largest}"
+        );
+        let fx = lambda.iter().find(|c| c.column == "F_Rx").unwrap();
+        assert_eq!(
+            fx.max_rel <= 1e-6,
+            per_column,
+            "g = {g}: F_Rx {}",
+            fx.max_rel
+        );
+    }
+}
