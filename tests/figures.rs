@@ -280,16 +280,10 @@ fn svg_lines_with_points(svg: &Svg, n: usize) -> Vec<&Line> {
 fn closed_loop_figure_shows_both_runs_and_every_touchdown() {
     use impactless::simulation::Setup;
     let (plan, _) = walk();
-    let setup = Setup {
+    let (with, without) = both_runs(Setup {
         perturbation: figures::CLOSED_LOOP_SCENARIO.perturbation(),
         ..Setup::default()
-    };
-    let with = figures::loop_trace(&setup).unwrap();
-    let without = figures::loop_trace(&Setup {
-        feedback: false,
-        ..setup
-    })
-    .unwrap();
+    });
     assert!(
         with.outcome.fell.is_none(),
         "with feedback the offset biped walks"
@@ -478,22 +472,27 @@ fn the_closed_loop_figure_runs_the_configured_gains() {
     let drawn = figures::all_figures(&input.walk, &input.gains, 64).unwrap();
     let plan = WalkPlan::<f64>::new(&input.walk.model, &input.walk.gait).unwrap();
     let figure_of = |gains: &impactless::feedback::GainSpec| {
-        let setup = Setup {
+        let (with, without) = both_runs(Setup {
             gait: input.walk.gait.clone(),
             gains: gains.clone(),
             perturbation: figures::CLOSED_LOOP_SCENARIO.perturbation(),
             ..Setup::default()
-        };
-        let with = figures::loop_trace(&setup).unwrap();
-        let without = figures::loop_trace(&Setup {
-            feedback: false,
-            ..setup
-        })
-        .unwrap();
+        });
         figures::closed_loop(&plan, figures::CLOSED_LOOP_SCENARIO.name(), &with, &without)
             .unwrap()
             .svg
     };
     assert_eq!(drawn[6].svg, figure_of(&input.gains));
     assert_ne!(drawn[6].svg, figure_of(&Default::default()));
+}
+
+/// The runs of `setup` with and without the feedback.
+fn both_runs(setup: impactless::simulation::Setup) -> (figures::LoopTrace, figures::LoopTrace) {
+    let with = figures::loop_trace(&setup).unwrap();
+    let without = figures::loop_trace(&impactless::simulation::Setup {
+        feedback: false,
+        ..setup
+    })
+    .unwrap();
+    (with, without)
 }
