@@ -432,3 +432,24 @@ fn blend_is_smooth_at_the_switches_where_the_motion_is() {
         }
     });
 }
+
+#[test]
+fn printed_appendix_certificate_is_refused_for_the_blend_only() {
+    use impactless::certify::certificate::{check_law_and_program, ForceLaw};
+    use impactless::config::WalkInput;
+    let paper = WalkInput::default();
+    let zmp = WalkInput {
+        gait: blend(BlendShape::Smoothstep, 3, "0.05", None),
+        ..WalkInput::default()
+    };
+    for law in ForceLaw::ALL {
+        assert!(check_law_and_program(&paper, law).is_ok(), "{law:?}");
+    }
+    assert!(check_law_and_program(&zmp, ForceLaw::Derived).is_ok());
+    let e = check_law_and_program(&zmp, ForceLaw::PrintedAppendix).unwrap_err();
+    assert!(
+        e.0.contains("zmp-blend") && e.0.contains("Eq. 19"),
+        "{}",
+        e.0
+    );
+}

@@ -14,6 +14,7 @@ use std::sync::OnceLock;
 
 /// The figures `plot` writes, which the report writes too.
 const FIGURES: [&str; 7] = impactless::figures::FILES;
+const CERTIFICATE_FIGURES: [&str; 1] = impactless::certify::certificate::CERTIFICATE_FIGURES;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("impactless-report-{name}-{}", std::process::id()));
@@ -82,6 +83,7 @@ fn report_writes_html_markdown_and_figures_and_exits_by_the_verdict() {
         written.sort();
         let mut expected: Vec<String> = FIGURES
             .iter()
+            .chain(&CERTIFICATE_FIGURES)
             .chain(&["certificate.html", "certificate.md"])
             .map(|s| s.to_string())
             .collect();

@@ -163,6 +163,8 @@ pub struct Certificate {
     pub drift: DriftReport,
     /// The feasibility verdicts and per-phase table (Markdown).
     pub feasibility: String,
+    /// Both force programs side by side on this walk (Markdown table; spec/03 §3.13).
+    pub force_programs: String,
     /// Every named scenario of the closed loop with and without feedback (README "Closed
     /// loop", spec/06-feedback-and-simulation.md): measured results, not certified properties.
     pub closed_loop: Vec<crate::simulation::output::ScenarioRun>,
@@ -209,7 +211,26 @@ pub fn certificate_with_progress(
 ) -> Result<Certificate, Failure> {
     let input = crate::figures::prepare(opts)?;
     check_report_size(&input)?;
+    check_law_and_program(&input.walk, forces)?;
     certificate_of(&input, forces, show_progress)
+}
+
+/// Refuses the printed Appendix h with the ZMP blend: that certificate re-derives the paper's
+/// force program (Eq. 19) under the printed law, and the blend has no printed counterpart.
+pub fn check_law_and_program(
+    input: &WalkInput,
+    forces: ForceLaw,
+) -> Result<(), crate::failure::BadInput> {
+    if forces != ForceLaw::Derived
+        && input.gait.force.kind == crate::force_program::ForceProgramKind::ZmpBlend
+    {
+        return Err(crate::failure::BadInput(format!(
+            "the certificate of the {} h re-derives the paper's force program (Eq. 19) under that law; \
+             it is not defined for force_program = \"zmp-blend\" (certify the blend with the derived h)",
+            forces.name()
+        )));
+    }
+    Ok(())
 }
 
 /// Most rows of a report's walk at its `--dt` (a resource limit: the drift ladder, up to 512
@@ -262,6 +283,10 @@ pub fn certificate_of(
     write_verdicts(&mut text, &report).expect("memory");
     text.push(b'\n');
     write_table(&mut text, &report).expect("memory");
+    stage.set("force programs side by side");
+    let (force_programs, cop_figure) = force_programs(input)?;
+    let mut figures = figures;
+    figures.push(cop_figure);
     stage.set("closed loop: every scenario with and without feedback");
     let closed_loop =
         crate::simulation::output::scenario_table(&input.model, &input.gait, &prepared.gains)
@@ -280,10 +305,105 @@ pub fn certificate_of(
         errata_h,
         drift,
         feasibility: String::from_utf8(text).expect("UTF-8"),
+        force_programs,
         closed_loop,
         build: build(),
         figures,
     })
+}
+
+/// The figures of the certificate beyond `impactless plot`'s ([`crate::figures::FILES`]).
+pub const CERTIFICATE_FIGURES: [&str; 1] = ["cop_programs.svg"];
+
+/// The example foot of the force-program comparison when the input gives none, m (README
+/// "Ground feasibility").
+pub const EXAMPLE_FOOT: (f64, f64) = (0.05, 0.15);
+
+/// Both force programs on the walk of `input` (spec/03 §3.13): a Markdown table of what the
+/// feasibility report measures for each, and the CoP figure of both. The foot is the input's,
+/// or [`EXAMPLE_FOOT`].
+fn force_programs(input: &WalkInput) -> Result<(String, crate::figures::Figure), Failure> {
+    use crate::force_program::ForceProgramKind;
+    use crate::walk::{stream_samples, SampleTimes};
+    let given = FootExtent::of(&input.foot);
+    let foot = if given.is_given() {
+        given
+    } else {
+        FootExtent {
+            heel: Some(EXAMPLE_FOOT.0),
+            toe: Some(EXAMPLE_FOOT.1),
+        }
+    };
+    let mut md = format!(
+        "The paper's Eq. (19) against the ZMP blend ({}), on this walk with a foot {} m behind and {} m ahead of the ankle{}. Landing CoP: at the first loaded instant after touchdown; trailing CoP: at the last before lift-off (m ahead of the ankle).\n\n",
+        {
+            let mut g = input.gait.force.clone();
+            g.kind = ForceProgramKind::ZmpBlend;
+            g.words()[1..].join(", ")
+        },
+        foot.heel.unwrap_or(0.0),
+        foot.toe.unwrap_or(0.0),
+        if given.is_given() { "" } else { " (an example: the input gives none)" }
+    );
+    md.push_str("| force program | landing CoP 1 µs after touchdown | first loaded landing CoP | trailing CoP at lift-off | CoP off the foot in double support ms | of it, with loads no moment sharing carries ms | in single support ms (the CoP is the ZMP) | min F_y N | max abs(F_x)/F_y |\n|---|---|---|---|---|---|---|---|---|\n");
+    let fine = rug::Rational::from(crate::figures::FIGURE_DT);
+    let mut walks = Vec::new();
+    for kind in ForceProgramKind::ALL {
+        let mut gait = input.gait.clone();
+        gait.force.kind = kind;
+        let plan = WalkPlan::<f64>::new(&input.model, &gait)?;
+        let r = feasibility(&plan, input.dt.rational(), foot)?;
+        let td = r.touchdowns.first();
+        let probe = td
+            .and_then(|t| t.probes.iter().find(|p| p.after == 1e-6))
+            .and_then(|p| p.cop)
+            .map_or("unloaded".into(), |c| format!("{c:.4}"));
+        let first = |role| {
+            r.feet
+                .iter()
+                .find(|f| f.role == role && f.phase.starts_with("DS"))
+        };
+        let landing = first(crate::feasibility::Role::Standing)
+            .and_then(|f| f.first_loaded)
+            .map_or("-".into(), |e| format!("{:.4}", e.value));
+        let trailing = first(crate::feasibility::Role::Managed)
+            .and_then(|f| f.last_loaded)
+            .map_or("-".into(), |e| format!("{:.4}", e.value));
+        let [program, forced, motion] = r.time_outside_by_cause();
+        let min_fy = r
+            .feet
+            .iter()
+            .map(|f| f.min_fy.value)
+            .fold(f64::INFINITY, f64::min);
+        let friction = r.max_friction().map_or(0.0, |(_, e)| e.value);
+        md.push_str(&format!(
+            "| {} | {probe} | {landing} | {trailing} | {:.1} | {:.1} | {:.1} | {min_fy:.3e} | {friction:.4} |\n",
+            kind.name(),
+            (program + forced) * 1e3,
+            forced * 1e3,
+            motion * 1e3,
+        ));
+        let bound = crate::validation::row_count(&gait, &fine)
+            .to_u64()
+            .unwrap_or(u64::MAX);
+        let mut thinning = crate::figures::Thinning::new(&plan, bound);
+        stream_samples(&plan, SampleTimes::new(&plan.timeline, &fine), |_, s| {
+            thinning.add(s);
+            Ok::<(), WalkError>(())
+        })?;
+        let samples = thinning.finish();
+        walks.push((kind.name(), plan, samples));
+    }
+    md.push_str("\nIn single support the standing foot's CoP is the whole-body ZMP whatever the program; before lift-off the landing foot's must reach it (spec/03 §3.13, spec/05 §5.2; `walk --feasibility` gives every excursion).\n");
+    let figure = crate::figures::force_programs_cop(
+        &walks
+            .iter()
+            .map(|(n, p, s)| (*n, p, s.as_slice()))
+            .collect::<Vec<_>>(),
+        foot,
+    )
+    .map_err(|e| Failure::Drawing(e.to_string()))?;
+    Ok((md, figure))
 }
 
 /// A spinner naming the stage in progress (hidden when not asked for).

@@ -10,7 +10,7 @@ use crate::program::PhaseKind;
 use std::fmt::Write as _;
 
 /// The section headings of the certificate, in order (both renderings).
-pub const SECTIONS: [&str; 11] = [
+pub const SECTIONS: [&str; 12] = [
     "Verdict",
     "Parameters",
     "Program of motion",
@@ -19,6 +19,7 @@ pub const SECTIONS: [&str; 11] = [
     "Precision drift",
     "Conditioning",
     "Feasibility",
+    "Force programs",
     "Closed loop",
     "Build",
     "Figures",
@@ -287,6 +288,10 @@ impl Certificate {
         writeln!(w, "## Feasibility\n").unwrap();
         writeln!(w, "Ground feasibility of the reactions (diagnostics, not certified properties: the paper's walk is not required to be feasible; spec/05-validation-and-feasibility.md §5.2).\n").unwrap();
         w.push_str(&self.feasibility);
+        writeln!(w).unwrap();
+
+        writeln!(w, "## Force programs\n").unwrap();
+        w.push_str(&self.force_programs);
         writeln!(w).unwrap();
 
         writeln!(w, "## Closed loop\n").unwrap();

@@ -2,7 +2,9 @@
 
 use super::output::FileSet;
 use super::ReportArgs;
-use crate::certify::certificate::{certificate_of, check_report_size};
+use crate::certify::certificate::{
+    certificate_of, check_law_and_program, check_report_size, CERTIFICATE_FIGURES,
+};
 use crate::failure::Failure;
 use std::io::IsTerminal;
 use std::process::ExitCode;
@@ -14,8 +16,10 @@ pub fn run(args: &ReportArgs) -> Result<ExitCode, Failure> {
     let input = args.opts.input();
     let prepared = crate::figures::prepare(&input)?;
     check_report_size(&prepared)?;
+    check_law_and_program(&prepared.walk, args.forces)?;
     let files: Vec<&'static str> = crate::figures::FILES
         .into_iter()
+        .chain(CERTIFICATE_FIGURES)
         .chain(["certificate.md", "certificate.html"])
         .collect();
     let mut set = FileSet::open(&args.out, &files)?;

@@ -377,6 +377,41 @@ pub fn centre_of_pressure(
     samples: &[Sample<f64>],
     foot: crate::feasibility::FootExtent,
 ) -> Result<Figure, FigureError> {
+    let (panel, lo, hi) = cop_panel(plan, samples, foot, "");
+    Ok(Figure {
+        file: "cop.svg",
+        svg: chart::time_figure_with_range(&time_axis(plan), &[panel], 1100, 560, Some((lo, hi)))?,
+    })
+}
+
+/// The centre of pressure of both force programs (spec/03 §3.13) one above the other, on the
+/// scale of [`centre_of_pressure`]: `walks` holds each program's name, plan and samples (the
+/// same timeline).
+pub fn force_programs_cop(
+    walks: &[(&str, &WalkPlan<f64>, &[Sample<f64>])],
+    foot: crate::feasibility::FootExtent,
+) -> Result<Figure, FigureError> {
+    let mut panels = Vec::new();
+    let mut range = (0.0, 0.0);
+    for (name, plan, samples) in walks {
+        let (panel, lo, hi) = cop_panel(plan, samples, foot, &format!("{name}: "));
+        panels.push(panel);
+        range = (lo, hi);
+    }
+    let axis = time_axis(walks.first().ok_or(FigureError("no walk".into()))?.1);
+    Ok(Figure {
+        file: "cop_programs.svg",
+        svg: chart::time_figure_with_range(&axis, &panels, 1100, 900, Some(range))?,
+    })
+}
+
+/// The CoP panel of one walk, and its clipped range.
+fn cop_panel(
+    plan: &WalkPlan<f64>,
+    samples: &[Sample<f64>],
+    foot: crate::feasibility::FootExtent,
+    prefix: &str,
+) -> (Panel, f64, f64) {
     let threshold = crate::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g;
     let lo = -foot.heel.unwrap_or(0.15) - 0.15;
     let hi = foot.toe.unwrap_or(0.15) + 0.15;
@@ -411,21 +446,26 @@ pub fn centre_of_pressure(
             });
         }
     }
-    let panel = Panel {
-        title: format!(
+    let title = if prefix.is_empty() {
+        format!(
             "CoP d = M / F_y ahead of the ankle, clipped to [{lo:.2}, {hi:.2}] m; \
              it spans {:.2} … {:.2} m (far ahead just after touchdown)",
             off_scale.0, off_scale.1
-        ),
+        )
+    } else {
+        format!(
+            "{prefix}CoP ahead of the ankle, clipped to [{lo:.2}, {hi:.2}] m; spans {:.2} … {:.2} m",
+            off_scale.0, off_scale.1
+        )
+    };
+    let panel = Panel {
+        title,
         y_desc: "CoP ahead of the ankle d (m)".into(),
         series,
         log: false,
         range: None,
     };
-    Ok(Figure {
-        file: "cop.svg",
-        svg: chart::time_figure_with_range(&time_axis(plan), &[panel], 1100, 560, Some((lo, hi)))?,
-    })
+    (panel, lo, hi)
 }
 
 /// |f64 − reference| per column group against time, relative to each column's peak, log scale
