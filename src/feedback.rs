@@ -16,6 +16,7 @@ use crate::program::{
     ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
+use rug::Rational;
 use crate::walk::WalkPlan;
 use nalgebra::{SMatrix, SVector};
 use std::fmt;
@@ -78,64 +79,101 @@ impl Default for GainSpec {
     }
 }
 
-/// Why a gain set is refused.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct GainError(pub String);
+/// RK4's stability limit on the negative real axis: |R(−x)| ≤ 1 exactly for 0 ≤ x ≤ this,
+/// R(z) = 1 + z + z²/2 + z³/6 + z⁴/24 (the real root of x³ − 4x² + 12x − 24 = 0; spec/06 §6.6).
+pub const RK4_REAL_LIMIT: f64 = 2.785_293_563_405_281;
 
-impl fmt::Display for GainError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
+/// Names a key where it was set, with its value (`my.toml:4: K_f = -0.99`, `K_f = 0.5 (default)`).
+pub type Describe<'a> = &'a dyn Fn(&str, &Decimal) -> String;
+
+/// The plain naming of a key, `feedback.K_f = -0.99`, for gains built in code.
+pub fn plain_describe(section: &'static str) -> impl Fn(&str, &Decimal) -> String {
+    move |key, value| format!("{section}.{key} = {value}")
 }
 
-impl std::error::Error for GainError {}
-
 impl GainSpec {
-    /// Checks the stability conditions of spec/06 §6.6: ω ≥ 0, K_f0 ≥ 0, and K_f > −1
-    /// (exact loop) or |K_f| < 1 (delayed loop), and ω·h, K_f0·h small enough for the
-    /// integrator step `h` (ω h ≤ 1, K_f0 h ≤ 1).
-    pub fn validate(&self, step: f64) -> Result<(), GainError> {
-        let (w, kf, kf0) = (self.omega.to_f64(), self.k_f.to_f64(), self.k_f0.to_f64());
+    /// The gains' own conditions of spec/06 §6.6, without the step, one message per problem:
+    /// `force_delay` ∈ {0, 1}, K_f > −1 (exact loop) or |K_f| < 1 (delayed loop), and with
+    /// `signs` also ω ≥ 0, K_f0 ≥ 0 (the parameter table's sign rules check those for a file).
+    pub fn problems(&self, describe: Describe<'_>, signs: bool) -> Vec<String> {
+        let mut out = Vec::new();
         let delay = self.force_delay.rational();
-        if *delay != 0 && *delay != 1 {
-            return Err(GainError(format!(
-                "feedback.force_delay = {} must be 0 (exact) or 1 (one sample delayed)",
-                self.force_delay
-            )));
+        if *delay != 0 && *delay != 1 && (signs || *delay > 0) {
+            out.push(format!(
+                "{}: must be 0 (exact) or 1 (one sample delayed)",
+                describe("force_delay", &self.force_delay)
+            ));
         }
-        if w < 0.0 {
-            return Err(GainError(format!(
-                "feedback.omega = {} must be ≥ 0",
-                self.omega
-            )));
+        if signs && *self.omega.rational() < 0 {
+            out.push(format!("{}: must be ≥ 0", describe("omega", &self.omega)));
         }
-        if kf0 < 0.0 {
-            return Err(GainError(format!(
-                "feedback.K_f0 = {} must be ≥ 0",
-                self.k_f0
-            )));
+        if signs && *self.k_f0.rational() < 0 {
+            out.push(format!("{}: must be ≥ 0", describe("K_f0", &self.k_f0)));
         }
-        match self.measurement() {
-            Measurement::Exact if kf <= -1.0 => {
-                return Err(GainError(format!(
-                    "feedback.K_f = {} must be > -1 (the exact force loop divides by 1 + K_f)",
-                    self.k_f
-                )))
-            }
-            Measurement::Delayed if kf.abs() >= 1.0 => {
-                return Err(GainError(format!(
-                    "feedback.K_f = {} must satisfy |K_f| < 1 with a delayed measurement",
-                    self.k_f
-                )))
-            }
+        let kf = self.k_f.rational();
+        // With a force_delay that is neither 0 nor 1, K_f is held to the exact loop's (the
+        // weaker) condition: one message per mistake.
+        let delay_ok = *delay == 0 || *delay == 1;
+        match if delay_ok { self.measurement() } else { Measurement::Exact } {
+            Measurement::Exact if *kf <= -1 => out.push(format!(
+                "{}: must be > -1 (the exact force loop divides by 1 + K_f)",
+                describe("K_f", &self.k_f)
+            )),
+            Measurement::Delayed if *kf <= -1 || *kf >= 1 => out.push(format!(
+                "{}: must satisfy |K_f| < 1 with a delayed measurement",
+                describe("K_f", &self.k_f)
+            )),
             _ => {}
         }
-        if w * step > 1.0 || kf0 * step > 1.0 {
-            return Err(GainError(format!(
-                "feedback gains too fast for the step {step} s: need omega·h ≤ 1 and K_f0·h ≤ 1"
-            )));
+        out
+    }
+
+    /// The conditions that involve the integrator's largest step `h` (spec/06 §6.6), exactly:
+    /// ω h ≤ 1 (the program errors' double eigenvalue −ω inside RK4's region with margin) and
+    /// the force integral's rate times h within RK4's real-axis limit — the rate is
+    /// K_f0/(1 + K_f) with the exact loop ((1 + K_f) e + K_f0 ∫e = e_ff, §6.4), so
+    /// K_f0 h ≤ [`RK4_REAL_LIMIT`]·(1 + K_f); K_f0 h ≤ 1 with the delayed loop (§6.5). `step`
+    /// says where h comes from. Assumes [`GainSpec::problems`] found nothing.
+    pub fn step_problems(&self, h: &Rational, step: &str, describe: Describe<'_>) -> Vec<String> {
+        let mut out = Vec::new();
+        let hf = f64::from_rational(h);
+        if Rational::from(self.omega.rational() * h) > 1 {
+            out.push(format!(
+                "{}: too fast for the integrator's largest step h = {hf:.6} s ({step}): \
+                 need omega·h ≤ 1 (omega·h = {:.4})",
+                describe("omega", &self.omega),
+                self.omega.to_f64() * hf
+            ));
         }
-        Ok(())
+        let kf0_h = Rational::from(self.k_f0.rational() * h);
+        match self.measurement() {
+            Measurement::Exact => {
+                let one_kf = Rational::from(self.k_f.rational() + 1u32);
+                let limit = Rational::from_f64(RK4_REAL_LIMIT).expect("finite") * &one_kf;
+                if kf0_h > limit {
+                    out.push(format!(
+                        "{} with {}: the force integral's rate K_f0/(1 + K_f) = {:.6} /s times \
+                         the integrator's largest step h = {hf:.6} s ({step}) is {:.4}, beyond \
+                         RK4's stability limit {RK4_REAL_LIMIT:.4}: raise K_f, lower K_f0 or the step",
+                        describe("K_f0", &self.k_f0),
+                        describe("K_f", &self.k_f),
+                        f64::from_rational(&Rational::from(self.k_f0.rational() / &one_kf)),
+                        f64::from_rational(&Rational::from(&kf0_h / &one_kf)),
+                    ));
+                }
+            }
+            Measurement::Delayed => {
+                if kf0_h > 1 {
+                    out.push(format!(
+                        "{}: too fast for the integrator's largest step h = {hf:.6} s ({step}) \
+                         with a delayed measurement: need K_f0·h ≤ 1 (K_f0·h = {:.4})",
+                        describe("K_f0", &self.k_f0),
+                        f64::from_rational(&kf0_h)
+                    ));
+                }
+            }
+        }
+        out
     }
 
     /// The gains in the scalar type.

@@ -33,6 +33,10 @@ pub enum WalkErrorCause {
     Kinematics(KinematicsError),
     /// A matrix of Eq. (6) or (9) is singular.
     Singular(&'static str),
+    /// A value left the floating-point range (a numerical blow-up; the text names what).
+    NonFinite(&'static str),
+    /// The caller asked the computation to stop ([`crate::progress::Cancel`]).
+    Interrupted,
 }
 
 /// The inverse dynamics at `t_local` into a phase: the nominal motion (Eq. 8), then τ_n

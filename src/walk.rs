@@ -27,6 +27,11 @@ impl fmt::Display for WalkError {
         match &self.cause {
             WalkErrorCause::Kinematics(e) => write!(f, "{e}"),
             WalkErrorCause::Singular(what) => write!(f, "{what} is singular"),
+            WalkErrorCause::NonFinite(what) => write!(
+                f,
+                "{what} left the floating-point range (a numerical blow-up, not a fall)"
+            ),
+            WalkErrorCause::Interrupted => f.write_str("interrupted"),
         }
     }
 }

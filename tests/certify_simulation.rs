@@ -235,7 +235,7 @@ fn delayed_force_measurement_is_stable_too() {
     let dl = |o: &Outcome| {
         o.steps
             .iter()
-            .map(|s| s.max_delta_lambda)
+            .filter_map(|s| s.max_delta_lambda)
             .fold(0.0, f64::max)
     };
     eprintln!(
@@ -278,7 +278,8 @@ fn feedforward_alone_diverges_even_without_perturbation() {
     );
     assert!(o.fell.is_some() || o.max_y_error > 1e-2);
     // The first step is still close to the program: the divergence is growth, not a bug.
-    assert!(o.steps[0].max_y_error < 1e-4, "{}", o.steps[0].max_y_error);
+    let first = o.steps[0].max_y_error.expect("the first step is measured");
+    assert!(first < 1e-4, "{first}");
 }
 
 #[test]

@@ -11,7 +11,7 @@
 
 use super::drift::{drift_report, DriftReport};
 use crate::conditioning::{matrix_conditioning, Matrix};
-use crate::config::{walk_input, InputOptions, WalkInput};
+use crate::config::{InputOptions, WalkInput};
 use crate::failure::Failure;
 use crate::feasibility::{feasibility, write_table, write_verdicts, FootExtent};
 use crate::figures::{all_figures, footprints, Figure, PlotError};
@@ -207,7 +207,15 @@ pub fn certificate_with_progress(
     forces: ForceLaw,
     show_progress: bool,
 ) -> Result<Certificate, Failure> {
-    let input = walk_input(opts)?;
+    // The closed-loop section reads the file's gains: check them with the rest, up front.
+    let (config, _) = crate::config::resolve_walk(
+        opts,
+        crate::validation::Scope::ClosedLoop {
+            feedback: true,
+            perturbation: false,
+        },
+    )?;
+    let input = WalkInput::of(&config);
     crate::figures::check_size(&input)?;
     let stage = Stages::new(show_progress);
     stage.set("drift against the MPFR reference (64…512 bits)");
@@ -235,7 +243,6 @@ pub fn certificate_with_progress(
     text.push(b'\n');
     write_table(&mut text, &report).expect("memory");
     stage.set("closed loop: every scenario with and without feedback");
-    let (config, _) = crate::config::resolve_config(opts)?;
     let closed_loop =
         crate::simulation::output::scenario_table(&input.model, &input.gait, &config.feedback)
             .map_err(|e| Failure::Drawing(e.to_string()))?;

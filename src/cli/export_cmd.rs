@@ -2,7 +2,7 @@
 
 use super::output::emit;
 use super::{DynamicsArgs, ExportArgs};
-use crate::config::{walk_input, InputOptions};
+use crate::config::{model_input, InputOptions};
 use crate::export::{dynamics_of_file, export};
 use crate::failure::Failure;
 use std::process::ExitCode;
@@ -24,8 +24,9 @@ pub fn run_dynamics(args: &DynamicsArgs) -> Result<ExitCode, Failure> {
         config: args.config.clone(),
         ..InputOptions::default()
     };
-    let input = walk_input(&opts)?;
-    let out = dynamics_of_file(&input.model, &args.states)?;
+    // The states are given: only the model is read, so only the model is checked.
+    let model = model_input(&opts)?;
+    let out = dynamics_of_file(&model, &args.states)?;
     emit(args.out.as_deref(), out.as_bytes())?;
     Ok(ExitCode::SUCCESS)
 }

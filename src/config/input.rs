@@ -7,7 +7,7 @@ use crate::feasibility::FootSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
-use crate::validation::{validate, Checks};
+use crate::validation::{validate_scope, Checks, Scope};
 use std::fmt;
 use std::path::PathBuf;
 
@@ -93,6 +93,18 @@ impl Default for WalkInput {
     }
 }
 
+impl WalkInput {
+    /// The walk part of a configuration.
+    pub fn of(config: &Config) -> WalkInput {
+        WalkInput {
+            model: config.model.clone(),
+            gait: config.gait.clone(),
+            dt: config.dt.clone(),
+            foot: config.foot.clone(),
+        }
+    }
+}
+
 /// Resolves the options to a validated walk input: the defaults, then the `config` file,
 /// then `steps`/`dt`; then every check of [`crate::validation`] (all problems, one line
 /// each).
@@ -102,7 +114,7 @@ pub fn walk_input(opts: &InputOptions) -> Result<WalkInput, BadInput> {
 
 /// As [`walk_input`], also returning what validation measured (reach, conditioning).
 pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), BadInput> {
-    let (config, checks) = resolve_config(opts)?;
+    let (config, checks) = resolve_walk(opts, Scope::Walk)?;
     let Config {
         model,
         gait,
@@ -125,6 +137,24 @@ pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), Ba
 /// `impactless simulate` reads): the defaults, then the `config` file, then `steps`/`dt`; then
 /// every check of [`crate::validation`].
 pub fn resolve_config(opts: &InputOptions) -> Result<(Config, Checks), BadInput> {
+    resolve_walk(opts, Scope::ALL)
+}
+
+/// As [`resolve_config`], checking what `scope` reads (a walk scope, not [`Scope::Model`]).
+pub fn resolve_walk(opts: &InputOptions, scope: Scope) -> Result<(Config, Checks), BadInput> {
+    let (config, checks) = resolve_scope(opts, scope)?;
+    Ok((config, checks.expect("a walk scope measures the walk")))
+}
+
+/// The model of the resolved input, with only the model's own checks (stage 1 of `[model]`):
+/// what `impactless dynamics` and `impactless export` read.
+pub fn model_input(opts: &InputOptions) -> Result<ModelSpec, BadInput> {
+    resolve_scope(opts, Scope::Model).map(|(config, _)| config.model)
+}
+
+/// The defaults, then the `config` file, then `steps`/`dt`; then the checks of
+/// [`crate::validation`] for what `scope` reads.
+fn resolve_scope(opts: &InputOptions, scope: Scope) -> Result<(Config, Option<Checks>), BadInput> {
     let mut config = match &opts.config {
         Some(path) => load(path).map_err(|e| BadInput(e.to_string()))?,
         None => Config::default(),
@@ -135,7 +165,7 @@ pub fn resolve_config(opts: &InputOptions) -> Result<(Config, Checks), BadInput>
     if let Some(dt) = &opts.dt {
         config.set_dt(dt.clone(), "--dt");
     }
-    let checks =
-        validate(&config, opts.max_rows()).map_err(|problems| BadInput(problems.join("\n")))?;
+    let checks = validate_scope(&config, opts.max_rows(), scope)
+        .map_err(|problems| BadInput(problems.join("\n")))?;
     Ok((config, checks))
 }

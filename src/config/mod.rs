@@ -47,7 +47,8 @@ use crate::simulation::Perturbation;
 
 mod input;
 pub use input::{
-    resolve_config, walk_input, walk_input_checked, InputOptions, Precision, WalkInput, MAX_ROWS,
+    model_input, resolve_config, resolve_walk, walk_input, walk_input_checked, InputOptions,
+    Precision, WalkInput, MAX_ROWS,
 };
 
 /// The default sampling interval, s.

@@ -23,7 +23,7 @@ pub use joint::{
 pub use mjcf::mjcf;
 pub use urdf::urdf;
 
-use crate::config::{walk_input, InputOptions};
+use crate::config::{model_input, InputOptions};
 use crate::failure::BadInput;
 use std::fmt;
 use std::str::FromStr;
@@ -57,11 +57,12 @@ impl fmt::Display for Format {
     }
 }
 
-/// `impactless export`: the model of the resolved (and validated) input in `format`.
+/// `impactless export`: the model of the resolved input in `format`, checked for what the
+/// export reads (the model alone: a walk's gait, gains or perturbation do not concern it).
 pub fn export(opts: &InputOptions, format: Format) -> Result<String, BadInput> {
-    let input = walk_input(opts)?;
+    let model = model_input(opts)?;
     match format {
-        Format::Urdf => Ok(urdf(&input.model)),
-        Format::Mjcf => mjcf(&input.model),
+        Format::Urdf => Ok(urdf(&model)),
+        Format::Mjcf => mjcf(&model),
     }
 }

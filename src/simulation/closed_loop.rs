@@ -8,10 +8,11 @@ use super::integrator::{rk4_step, OdeState};
 use super::plant::{plastic_impact, respond, trunk_force, Support};
 use super::scenario::{NoiseSource, Perturbation, ScenarioError};
 use super::summary::{Event, Liftoff, Outcome, Recorder, Touchdown};
+use crate::config::Sources;
 use crate::failure::{BadInput, Failure};
 use crate::feedback::{
-    force_correction, motion_correction, program_errors, Controller, GainSpec, Gains, Measurement,
-    Tables, TablesError,
+    force_correction, motion_correction, plain_describe, program_errors, Controller, GainSpec,
+    Gains, Measurement, Tables, TablesError,
 };
 use crate::linalg::Lu;
 use crate::model::{ankle, Coords, Leg, Model, ModelSpec, Reaction, Torques, N, TH_T, X_H, Y_H};
@@ -41,6 +42,9 @@ pub struct Setup {
     pub seed: u64,
     /// Baumgarte rate α of the material constraints, 1/s.
     pub baumgarte: Decimal,
+    /// Where each key was set, for messages (`my.toml:3: K_f = -0.99`); the defaults'
+    /// for a setup built in code.
+    pub sources: Sources,
 }
 
 impl Default for Setup {
@@ -58,6 +62,7 @@ impl Default for Setup {
             step: dec("0.004"),
             seed: 1,
             baumgarte: dec("20"),
+            sources: Sources::default(),
         }
     }
 }
@@ -189,6 +194,9 @@ impl<S: Real> Loop<'_, S> {
         x: &PlantState<S>,
         sense: &Sense<S>,
     ) -> Result<Eval<S>, &'static str> {
+        if !all_finite(x.y.iter().chain(x.yd.iter()).chain(x.z.iter())) {
+            return Err(BLOW_UP);
+        }
         let zero = S::zero();
         let f_ext = if sense.push_on {
             trunk_force(&self.plant, &x.y, &self.push, &zero)
@@ -264,6 +272,9 @@ impl<S: Real> Loop<'_, S> {
         } else {
             Reaction::<S>::zeros()
         };
+        if !all_finite(ydd.iter().chain(tau.iter()).chain(dz.iter())) {
+            return Err(BLOW_UP);
+        }
         let mut drift = (S::zero(), S::zero());
         for (p, v) in &rep.drift {
             drift.0 = larger(drift.0, amax(p));
@@ -285,6 +296,14 @@ impl<S: Real> Loop<'_, S> {
             drift,
         })
     }
+}
+
+/// What [`Loop::eval`] answers for a state or result outside the floating-point range: a
+/// numerical blow-up, which ends the run as a computation failure, never as a fall.
+const BLOW_UP: &str = "the closed loop's state";
+
+fn all_finite<'v, S: Real + 'v>(mut v: impl Iterator<Item = &'v S>) -> bool {
+    v.all(|x| x.to_f64().is_finite())
 }
 
 fn larger<S: Real>(a: S, b: S) -> S {
@@ -311,41 +330,175 @@ pub fn plant_model(setup: &Setup) -> ModelSpec {
 /// Largest number of integrator steps a run may take (a resource limit: ~1 minute in f64).
 pub const MAX_STEPS: f64 = 1e7;
 
-/// Checks a setup before any computation (one line per problem).
+/// The largest step h* the integrator takes (spec/06 §6.8): every interval [a, b] between
+/// breakpoints (phase switches, output instants i·dt, push edges) is split into
+/// ⌈(b − a)/h⌉ equal steps, so h* is the largest (b − a)/⌈(b − a)/h⌉ over the intervals —
+/// found exactly from the few irregular intervals next to the switches and push edges that
+/// are not output instants, and the regular interval dt, without enumerating the rows.
+pub fn largest_step(setup: &Setup, timeline: &crate::program::Timeline) -> Rational {
+    let dt = setup.dt.rational();
+    let h = setup.step.rational();
+    let step_of = |len: &Rational| {
+        let n = Integer::from(Rational::from(len / h).ceil_ref()).max(Integer::from(1));
+        Rational::from(len / n)
+    };
+    let on_grid = |t: &Rational| Rational::from(t / dt).is_integer();
+    let grid = |k: Integer| Rational::from(dt * k);
+    let pert = &setup.perturbation;
+    let t_end = timeline.end();
+    let push_on = pert
+        .push_start
+        .as_ref()
+        .map(|d| d.rational().clone())
+        .unwrap_or_else(|| Rational::from(&t_end / 2u32));
+    let push_off = Rational::from(&push_on + pert.push_duration.rational());
+    let pushing = pert.push_force.rational() != &0 && push_off > push_on;
+    let mut largest = Rational::new();
+    for phase in &timeline.phases {
+        let (start, end) = (phase.start.clone(), phase.end());
+        let mut points = vec![start.clone(), end.clone()];
+        if pushing {
+            points.extend(
+                [&push_on, &push_off]
+                    .into_iter()
+                    .filter(|e| **e > start && **e < end)
+                    .cloned(),
+            );
+        }
+        // The output instants on either side of each point (inside the phase).
+        let mut neighbours = Vec::new();
+        for p in &points {
+            let q = Rational::from(p / dt);
+            for k in [Integer::from(q.floor_ref()), Integer::from(q.ceil_ref())] {
+                let g = grid(k);
+                if g > start && g < end {
+                    neighbours.push(g);
+                }
+            }
+        }
+        points.extend(neighbours);
+        points.sort();
+        points.dedup();
+        for w in points.windows(2) {
+            let (a, b) = (&w[0], &w[1]);
+            // Two output instants: whole intervals of dt between them. Otherwise no output
+            // instant lies strictly between a and b (the neighbours are in the list).
+            let len = if on_grid(a) && on_grid(b) {
+                dt.clone()
+            } else {
+                Rational::from(b - a)
+            };
+            let s = step_of(&len);
+            if s > largest {
+                largest = s;
+            }
+        }
+    }
+    largest
+}
+
+/// The fastest rates of the plant's own dynamics, 1/s, with what sets each (spec/06 §6.8):
+/// gravity — the pendulum √(m g c/J) of each link about its proximal joint and the inverted
+/// pendulum √(g/h0) of the whole biped — and motion — the velocity terms of h(ẏ, y) are
+/// quadratic in the angular rates, so their rate is the largest angular rate, about the
+/// swing ankle's peak speed 3.75 s/T over the shorter link (spec/02 §2.8; v0 in DS).
+pub fn dynamics_rates(setup: &Setup, timeline: &crate::program::Timeline) -> [(f64, String); 2] {
+    let m = plant_model(setup).to_model::<f64>();
+    let h0 = setup.gait.h0.to_f64();
+    let mut gravity = ((m.g / h0).sqrt(), "the inverted pendulum √(g/h0)".to_string());
+    for (link, mass, c, j) in [
+        ("thigh", m.m1, m.c1, m.j1),
+        ("shank", m.m2, m.c2, m.j2),
+        ("foot", m.m3, m.c3, m.j3),
+        ("trunk", m.m_t, m.c_t, m.j_t),
+    ] {
+        let rate = (mass * m.g * c / j).sqrt();
+        if rate > gravity.0 {
+            gravity = (rate, format!("the {link}'s pendulum √(m g c/J)"));
+        }
+    }
+    let s = setup.gait.s.to_f64();
+    let v0 = setup.gait.v0.to_f64();
+    let t_ss = timeline
+        .phases
+        .iter()
+        .filter(|p| p.kind == PhaseKind::Single)
+        .map(|p| f64::from_rational(&p.duration))
+        .fold(f64::INFINITY, f64::min);
+    let speed = (3.75 * s / t_ss).max(v0);
+    let motion = (
+        speed / m.l1.min(m.l2),
+        format!("the swing ankle's peak speed {speed:.4} m/s over the shorter link"),
+    );
+    [gravity, motion]
+}
+
+/// Checks a setup before any computation (one line per problem, all of them): the step and
+/// dt, the Baumgarte rate, the gains (when used) and the perturbation, each rate of the loop
+/// against the largest step the integrator takes ([`largest_step`]), and that step against
+/// the dynamics' own time scale ([`dynamics_rates`]).
 pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     let mut problems = Vec::new();
-    let mut step = setup.step.to_f64();
-    if !(step > 0.0 && step <= 0.05) {
+    let describe = |key: &str, value: &Decimal| setup.sources.describe(key, value);
+    let step_ok = *setup.step.rational() > 0 && *setup.step.rational() <= Rational::from((1, 20));
+    if !step_ok {
         problems.push(format!("--step {} s must be in (0, 0.05]", setup.step));
-        // One message per cause: the checks of step-dependent bounds below would only repeat
-        // this one, so they see no step at all.
-        step = 0.0;
     }
-    let dt = setup.dt.to_f64();
-    if dt.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+    let dt_ok = *setup.dt.rational() > 0;
+    if !dt_ok {
         problems.push(format!("--dt {} s must be > 0", setup.dt));
     }
-    if !(setup.baumgarte.to_f64() >= 0.0 && setup.baumgarte.to_f64() * step <= 1.0) {
-        problems.push(format!(
-            "baumgarte = {} /s must be ≥ 0 with baumgarte·h ≤ 1",
-            setup.baumgarte
-        ));
+    let alpha = setup.baumgarte.rational();
+    if *alpha < 0 {
+        problems.push(format!("baumgarte = {} /s must be ≥ 0", setup.baumgarte));
     }
-    if step > 0.0 && *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2 {
-        let steps = f64::from_rational(&crate::program::Timeline::new(&setup.gait).end()) / step;
+    // The step-dependent bounds need the step that is taken; one message per cause: with a
+    // bad step or dt they would only repeat it, so they are not checked.
+    let walkable = *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2;
+    let timeline = (step_ok && dt_ok && walkable).then(|| crate::program::Timeline::new(&setup.gait));
+    let h_star = timeline.as_ref().map(|tl| largest_step(setup, tl));
+    let step_text = format!("--step {} s, --dt {} s", setup.step, setup.dt);
+    if let (Some(tl), Some(h)) = (&timeline, &h_star) {
+        let steps = f64::from_rational(&tl.end()) / setup.step.to_f64();
         if steps > MAX_STEPS {
             problems.push(format!(
                 "--step {} s would take about {steps:.0} integrator steps, over the limit of {MAX_STEPS:.0}",
                 setup.step
             ));
         }
+        if *alpha >= 0 && Rational::from(alpha * h) > 1 {
+            problems.push(format!(
+                "baumgarte = {} /s is too fast for the integrator's largest step h = {:.6} s ({step_text}): need baumgarte·h ≤ 1",
+                setup.baumgarte,
+                f64::from_rational(h)
+            ));
+        }
+        let hf = f64::from_rational(h);
+        for (rate, what) in dynamics_rates(setup, tl) {
+            if !(rate * hf <= 1.0) {
+                problems.push(format!(
+                    "the integrator's largest step h = {hf:.6} s ({step_text}) is too long for \
+                     the dynamics' time scale: {what} is a rate of {rate:.4e} /s and RK4 needs \
+                     rate·h ≤ 1 (here {:.4e}); lower --step below {:.4e} s, or {} or {}",
+                    rate * hf,
+                    1.0 / rate,
+                    describe("g", &setup.model.g),
+                    describe("v0", &setup.gait.v0),
+                ));
+            }
+        }
     }
-    if let Err(e) = setup.gains.validate(step) {
-        problems.push(e.0);
+    // The gains only when they are used (feedback on).
+    if setup.feedback {
+        let own = setup.gains.problems(&describe, true);
+        if own.is_empty() {
+            if let Some(h) = &h_star {
+                problems.extend(setup.gains.step_problems(h, &step_text, &describe));
+            }
+        }
+        problems.extend(own);
     }
-    if let Err(e) = setup.perturbation.validate() {
-        problems.push(e.0);
-    }
+    problems.extend(setup.perturbation.problems(&plain_describe("perturbation"), true));
     if problems.is_empty() {
         Ok(())
     } else {
@@ -461,9 +614,22 @@ pub fn simulate<S: Real>(
         SimError::Computation(WalkError {
             phase: timeline.phases[0].name(),
             t: 0.0,
-            cause: WalkErrorCause::Singular(why),
+            cause: if why == BLOW_UP {
+                WalkErrorCause::NonFinite(why)
+            } else {
+                WalkErrorCause::Singular(why)
+            },
         })
     })?;
+    // An evaluation that failed at (phase, t): a blow-up is a computation failure (exit 3, no
+    // further row), anything else (a singular solve) a fall.
+    let blow_up = |p: usize, t: f64| {
+        SimError::Computation(WalkError {
+            phase: timeline.phases[p].name(),
+            t,
+            cause: WalkErrorCause::NonFinite(BLOW_UP),
+        })
+    };
     let mut t = Rational::new();
     let emit = |sink: &mut dyn FnMut(&Row<S>),
                 t: &Rational,
@@ -539,6 +705,7 @@ pub fn simulate<S: Real>(
                 });
                 let x_new = match step {
                     Ok(v) => v,
+                    Err(why) if why == BLOW_UP => return Err(blow_up(p, secs(&t))),
                     Err(why) => {
                         rec.fall(secs(&t), why.to_string());
                         break 'phases;
@@ -547,9 +714,13 @@ pub fn simulate<S: Real>(
                 x = x_new;
                 tab = tab_end;
                 let held = ev.measured.clone();
-                sense = draw(held, if last { in_push(&t) } else { on });
+                // Inputs are right-continuous (spec/06 §6.8): at an output instant inside the
+                // phase the push of t itself; at the phase's end the left limit (the
+                // segment's), which the left-limit row and the lift-off record show.
+                sense = draw(held, if last && *b != end { in_push(&t) } else { on });
                 ev = match lp.eval(&tab, &support, &x, &sense) {
                     Ok(e) => e,
+                    Err(why) if why == BLOW_UP => return Err(blow_up(p, secs(&t))),
                     Err(why) => {
                         rec.fall(secs(&t), why.to_string());
                         break 'phases;
@@ -557,7 +728,7 @@ pub fn simulate<S: Real>(
                 };
                 let tf = secs(&t);
                 rec.sample(tf, p, tab.kind, tab.standing, &x.y, &tab.motion.y, &ev);
-                if let Some(why) = fallen(&x, &ev) {
+                if let Some(why) = fallen(&x) {
                     emit(sink, &t, p, &x, &tab, &ev);
                     rec.fall(tf, why.to_string());
                     break 'phases;
@@ -609,8 +780,11 @@ pub fn simulate<S: Real>(
         if tab.kind == PhaseKind::Double {
             x.z = Reaction::<S>::zeros();
         }
+        // The right limit sees the inputs at t itself (right-continuous).
+        sense.push_on = in_push(&t);
         ev = match lp.eval(&tab, &support, &x, &sense) {
             Ok(e) => e,
+            Err(why) if why == BLOW_UP => return Err(blow_up(p + 1, tf)),
             Err(why) => {
                 rec.fall(tf, why.to_string());
                 break;
@@ -631,17 +805,9 @@ fn f3<S: Real>(v: &Reaction<S>) -> [f64; 3] {
     [v[0].to_f64(), v[1].to_f64(), v[2].to_f64()]
 }
 
-/// Fall criteria (spec/06 §6.12): hip below 0.3 m, or a non-finite value.
-fn fallen<S: Real>(x: &PlantState<S>, ev: &Eval<S>) -> Option<&'static str> {
-    let finite =
-        x.y.iter()
-            .chain(x.yd.iter())
-            .chain(ev.ydd.iter())
-            .chain(ev.tau.iter())
-            .all(|v| v.to_f64().is_finite());
-    if !finite {
-        return Some("a value left the floating-point range");
-    }
+/// Fall criterion of a step's end (spec/06 §6.12): hip below 0.3 m. (A non-finite value is
+/// no fall: [`Loop::eval`] refuses it as a blow-up before any row shows it.)
+fn fallen<S: Real>(x: &PlantState<S>) -> Option<&'static str> {
     (x.y[Y_H].to_f64() < 0.3).then_some("the hip fell below 0.3 m")
 }
 
@@ -661,7 +827,8 @@ fn touchdown<S: Real>(
     let gap_angle = x.y[idx[2]].clone() - half_pi.clone();
     let hip = Vector2::new(x.y[X_H].clone(), x.y[Y_H].clone());
     let (t1, t2) = inverse_kinematics(plant, &hip, &Vector2::new(a.x.clone(), S::zero()), w)
-        .map_err(|e| format!("touchdown of leg {}: {e}", w.name()))?;
+        // The kinematics error names the leg already ("leg R: hip–ankle distance …").
+        .map_err(|e| format!("touchdown: {e}"))?;
     let moved = (t1.clone() - x.y[idx[0]].clone())
         .abs()
         .to_f64()

@@ -5,7 +5,8 @@
 use super::closed_loop::{validate_setup, Setup};
 use super::output::{run_streaming, summary_text};
 use super::scenario::{Perturbation, Scenario};
-use crate::config::{resolve_config, InputOptions, Precision};
+use crate::config::{resolve_walk, InputOptions, Precision};
+use crate::validation::Scope;
 use crate::failure::{BadInput, Failure};
 use crate::scalar::Decimal;
 
@@ -50,7 +51,13 @@ pub fn simulate_to(
     csv: Option<&mut dyn std::io::Write>,
     show_progress: bool,
 ) -> Result<Vec<u8>, Failure> {
-    let (config, checks) = resolve_config(&opts.input)?;
+    // Checked: what this run reads — the gains only with feedback, the file's perturbation
+    // only when no named scenario replaces it.
+    let scope = Scope::ClosedLoop {
+        feedback: !opts.no_feedback,
+        perturbation: opts.scenario.is_none(),
+    };
+    let (config, checks) = resolve_walk(&opts.input, scope)?;
     let (name, perturbation) = match &opts.scenario {
         Some(text) => {
             let sc = Scenario::parse(text).map_err(|e| BadInput(e.0))?;
@@ -72,6 +79,7 @@ pub fn simulate_to(
         step: opts.step.clone().unwrap_or(defaults.step),
         seed: opts.seed.unwrap_or(defaults.seed),
         baumgarte: defaults.baumgarte,
+        sources: config.sources,
     };
     validate_setup(&setup)?;
     let bits = match opts.precision.unwrap_or(Precision::F64) {

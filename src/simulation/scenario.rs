@@ -2,6 +2,7 @@
 //! (spec/06-feedback-and-simulation.md §6.11). All numbers are exact decimals, like the model.
 
 use crate::scalar::{dec, Decimal};
+use rug::Rational;
 use std::fmt;
 
 /// What differs between the plant and the controller's nominal walk.
@@ -127,56 +128,82 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+/// Largest standard deviation of the noise on y, m or rad: the largest start offset
+/// (`hip_offset`).
+pub const MAX_NOISE_Y: &str = "0.1";
+/// Largest standard deviation of the noise on ẏ, m/s or rad/s: through K_c = 2ω it moves the
+/// torque as much as [`MAX_NOISE_Y`] through K_p = ω² at the default ω = 20 /s (ω/2 · 0.1).
+pub const MAX_NOISE_YD: &str = "1";
+/// Largest standard deviation of the noise on λ_b, N or N·m: the push's bound.
+pub const MAX_NOISE_LAMBDA: &str = "10000";
+
 impl Perturbation {
-    /// Plausibility checks (one line per problem): |offsets| small enough that the start
-    /// pose exists, positive mass scale, non-negative durations and deviations.
-    pub fn validate(&self) -> Result<(), ScenarioError> {
+    /// Plausibility checks, one message per problem (all of them): |offsets| small enough
+    /// that the start pose exists, a mass scale in (0, 10], |push| ≤ 10⁴ N, non-negative
+    /// durations, noise deviations in [0, bound] ([`MAX_NOISE_Y`], [`MAX_NOISE_YD`],
+    /// [`MAX_NOISE_LAMBDA`]). `describe(key, value)` names a key where it was set; `signs:
+    /// false` leaves the sign conditions to the parameter table's rules (a file's keys).
+    pub fn problems(&self, describe: &dyn Fn(&str, &Decimal) -> String, signs: bool) -> Vec<String> {
         let mut problems = Vec::new();
-        let f = |d: &Decimal| d.to_f64();
-        if f(&self.hip_offset).abs() > 0.1 {
+        let q = |d: &Decimal| d.rational().clone();
+        let abs = |d: &Decimal| Rational::from(d.rational().abs_ref());
+        let r = |text: &str| text.parse::<Decimal>().expect("literal").rational().clone();
+        if abs(&self.hip_offset) > r("0.1") {
             problems.push(format!(
-                "perturbation.hip_offset = {} m: |offset| must be ≤ 0.1 m",
-                self.hip_offset
+                "{} m: |offset| must be ≤ 0.1 m",
+                describe("hip_offset", &self.hip_offset)
             ));
         }
-        if f(&self.trunk_offset_deg).abs() > 45.0 {
+        if abs(&self.trunk_offset_deg) > r("45") {
             problems.push(format!(
-                "perturbation.trunk_offset = {} deg: |offset| must be ≤ 45 deg",
-                self.trunk_offset_deg
+                "{} deg: |offset| must be ≤ 45 deg",
+                describe("trunk_offset", &self.trunk_offset_deg)
             ));
         }
-        if !(f(&self.trunk_mass_scale) > 0.0 && f(&self.trunk_mass_scale) <= 10.0) {
+        let scale = q(&self.trunk_mass_scale);
+        if (signs && scale <= 0) || scale > 10 {
             problems.push(format!(
-                "perturbation.trunk_mass_scale = {} must be in (0, 10]",
-                self.trunk_mass_scale
+                "{}: must be in (0, 10]",
+                describe("trunk_mass_scale", &self.trunk_mass_scale)
             ));
         }
-        if f(&self.push_force).abs() > 1e4 {
+        if abs(&self.push_force) > r("10000") {
             problems.push(format!(
-                "perturbation.push_force = {} N: |force| must be ≤ 10000 N",
-                self.push_force
+                "{} N: |force| must be ≤ 10000 N",
+                describe("push_force", &self.push_force)
             ));
         }
-        if f(&self.push_duration) < 0.0 {
+        if signs && q(&self.push_duration) < 0 {
             problems.push(format!(
-                "perturbation.push_duration = {} s must be ≥ 0",
-                self.push_duration
+                "{} s: must be ≥ 0",
+                describe("push_duration", &self.push_duration)
             ));
         }
         if let Some(t) = &self.push_start {
-            if f(t) < 0.0 {
-                problems.push(format!("perturbation.push_start = {t} s must be ≥ 0"));
+            if q(t) < 0 {
+                problems.push(format!("{} s: must be ≥ 0", describe("push_start", t)));
             }
         }
-        for (name, v) in [
-            ("noise_y", &self.noise_y),
-            ("noise_yd", &self.noise_yd),
-            ("noise_lambda", &self.noise_lambda),
+        for (name, v, max) in [
+            ("noise_y", &self.noise_y, MAX_NOISE_Y),
+            ("noise_yd", &self.noise_yd, MAX_NOISE_YD),
+            ("noise_lambda", &self.noise_lambda, MAX_NOISE_LAMBDA),
         ] {
-            if f(v) < 0.0 {
-                problems.push(format!("perturbation.{name} = {v} must be ≥ 0"));
+            if signs && q(v) < 0 {
+                problems.push(format!("{}: must be ≥ 0", describe(name, v)));
+            } else if q(v) > r(max) {
+                problems.push(format!(
+                    "{}: a noise standard deviation must be ≤ {max} (the bound of spec/06 §6.11)",
+                    describe(name, v)
+                ));
             }
         }
+        problems
+    }
+
+    /// [`Perturbation::problems`] with every condition, the keys named `perturbation.KEY`.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let problems = self.problems(&crate::feedback::plain_describe("perturbation"), true);
         if problems.is_empty() {
             Ok(())
         } else {

@@ -77,18 +77,20 @@ pub struct StepSummary {
     pub end: f64,
     pub touchdown: Option<Touchdown>,
     pub liftoff: Option<Liftoff>,
-    /// max |φ*| (true state), m or rad.
-    pub max_phi_star: f64,
+    /// max |φ*| (true state), m or rad. The figures of a step are `None` (JSON `null`, "—" in
+    /// Markdown) when the run never reached the step (it fell before).
+    pub max_phi_star: Option<f64>,
     /// max |λ_b − λ_bn| (components in N or N·m), in the DS of the step.
-    pub max_delta_lambda: f64,
+    pub max_delta_lambda: Option<f64>,
     /// max |Δτ|, N·m.
-    pub max_delta_tau: f64,
+    pub max_delta_tau: Option<f64>,
     /// max |y − y_n|, m or rad.
-    pub max_y_error: f64,
+    pub max_y_error: Option<f64>,
     /// min F_y over the feet on the ground, N (< 0: the ground would pull).
-    pub min_fy: f64,
-    /// max |F_x| / F_y over the loaded feet (F_y > [`LOAD_SHARE`] · m g).
-    pub max_friction: f64,
+    pub min_fy: Option<f64>,
+    /// max |F_x| / F_y over the loaded feet (F_y > [`LOAD_SHARE`] · m g); 0 when no foot of a
+    /// measured step was loaded.
+    pub max_friction: Option<f64>,
 }
 
 /// Everything a run measured.
@@ -135,6 +137,11 @@ pub(crate) struct Recorder {
 /// touchdown and lift-off F_y passes through 0 and |F_x|/F_y is 0/0 in the perturbation.
 pub const LOAD_SHARE: f64 = 0.01;
 
+/// `v` with `x` folded in by `f` (`x` itself when nothing was measured yet).
+fn fold(v: &mut Option<f64>, x: f64, f: fn(f64, f64) -> f64) {
+    *v = Some(v.map_or(x, |m| f(m, x)));
+}
+
 fn amax<S: Real>(v: impl Iterator<Item = S>) -> f64 {
     v.map(|x| x.to_f64().abs()).fold(0.0, f64::max)
 }
@@ -157,12 +164,12 @@ impl Recorder {
                     end: e,
                     touchdown: None,
                     liftoff: None,
-                    max_phi_star: 0.0,
-                    max_delta_lambda: 0.0,
-                    max_delta_tau: 0.0,
-                    max_y_error: 0.0,
-                    min_fy: f64::INFINITY,
-                    max_friction: 0.0,
+                    max_phi_star: None,
+                    max_delta_lambda: None,
+                    max_delta_tau: None,
+                    max_y_error: None,
+                    min_fy: None,
+                    max_friction: None,
                 });
             } else {
                 steps[k].end = e;
@@ -214,12 +221,19 @@ impl Recorder {
         let st = &mut self.out.steps[self.step_of[phase]];
         let phi = ev.phi_star.to_f64();
         let y_err = amax((y.clone() - y_n.clone()).iter().cloned());
-        st.max_phi_star = st.max_phi_star.max(phi);
-        st.max_delta_lambda = st
-            .max_delta_lambda
-            .max(amax(ev.delta_lambda.iter().cloned()));
-        st.max_delta_tau = st.max_delta_tau.max(amax(ev.delta_tau.iter().cloned()));
-        st.max_y_error = st.max_y_error.max(y_err);
+        fold(&mut st.max_phi_star, phi, f64::max);
+        fold(
+            &mut st.max_delta_lambda,
+            amax(ev.delta_lambda.iter().cloned()),
+            f64::max,
+        );
+        fold(
+            &mut st.max_delta_tau,
+            amax(ev.delta_tau.iter().cloned()),
+            f64::max,
+        );
+        fold(&mut st.max_y_error, y_err, f64::max);
+        fold(&mut st.max_friction, 0.0, f64::max);
         let both = [standing, standing.other()];
         let contact = if kind == PhaseKind::Double {
             &both[..]
@@ -229,9 +243,9 @@ impl Recorder {
         for &leg in contact {
             let r = &ev.reactions[leg.index()];
             let (fx, fy) = (r[0].to_f64(), r[1].to_f64());
-            st.min_fy = st.min_fy.min(fy);
+            fold(&mut st.min_fy, fy, f64::min);
             if fy > self.loaded {
-                st.max_friction = st.max_friction.max(fx.abs() / fy);
+                fold(&mut st.max_friction, fx.abs() / fy, f64::max);
             }
         }
         let o = &mut self.out;
@@ -300,10 +314,12 @@ impl Recorder {
             o.decay_time = Some(self.last_above - o.phi_peak_t);
         }
         for s in &o.steps {
-            if s.min_fy.is_finite() {
-                o.min_fy = o.min_fy.min(s.min_fy);
+            if let Some(fy) = s.min_fy {
+                o.min_fy = o.min_fy.min(fy);
             }
-            o.max_friction = o.max_friction.max(s.max_friction);
+            if let Some(r) = s.max_friction {
+                o.max_friction = o.max_friction.max(r);
+            }
         }
         self.out
     }
@@ -365,20 +381,22 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
                 )
             })
             .unwrap_or_else(|| "—".into());
+        // A figure the run never measured (it fell before the step) prints as "—".
+        let fig = |v: Option<f64>, f: fn(f64) -> String| v.map(f).unwrap_or_else(|| "—".into());
         writeln!(
             out,
-            "| {} | {}–{} | {} | {} | {:.3e} | {:.3e} | {} | {:.2} | {:.4} | {:.3e} |",
+            "| {} | {}–{} | {} | {} | {} | {} | {} | {} | {} | {} |",
             s.step,
             s.start,
             s.end,
             td,
             gap,
-            s.max_phi_star,
-            s.max_delta_lambda,
+            fig(s.max_phi_star, |x| format!("{x:.3e}")),
+            fig(s.max_delta_lambda, |x| format!("{x:.3e}")),
             lo,
-            s.min_fy,
-            s.max_friction,
-            s.max_y_error
+            fig(s.min_fy, |x| format!("{x:.2}")),
+            fig(s.max_friction, |x| format!("{x:.4}")),
+            fig(s.max_y_error, |x| format!("{x:.3e}"))
         )?;
     }
     writeln!(out)?;

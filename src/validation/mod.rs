@@ -23,13 +23,15 @@ pub mod parameters;
 pub mod reach;
 
 pub use self::conditioning::{check_conditioning, CONDITION_INSTANTS, MAX_CONDITION, MIN_DIGITS};
-pub use parameters::{check_parameters, MAX_MAGNITUDE, MIN_MAGNITUDE_RECIPROCAL};
+pub use parameters::{
+    check_parameters, check_parameters_of, MAX_MAGNITUDE, MIN_MAGNITUDE_RECIPROCAL,
+};
 pub use reach::{check_reach, row_count, Reach, REACH_GRID, REACH_MARGIN};
 
 pub use crate::conditioning::{Conditioning, Matrix, WalkConditioning};
 pub use crate::program::Instant;
 
-use crate::config::{Config, Sources};
+use crate::config::{Config, Section, Sources};
 use crate::model::ModelSpec;
 use crate::program::{GaitSpec, Timeline};
 use crate::scalar::Decimal;
@@ -47,11 +49,64 @@ pub struct Checks {
     pub conditioning_instants: usize,
 }
 
-/// Validates `config` (all three stages); on failure, every problem found, one per entry.
+/// What a command reads of the configuration, and so what validation checks: a command is
+/// refused only for what it uses, the same way in every command (README "Validation").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scope {
+    /// The model alone (`impactless dynamics`, `impactless export`): stage 1 for `[model]`.
+    Model,
+    /// A walk (`walk`, `drift`, `compare`, `plot`): every stage, for `[model]`, `[gait]`,
+    /// `[pose]`, `[output]` and `[foot]`.
+    Walk,
+    /// A walk and the closed loop (`simulate`, `report`): also `[feedback]` when the gains are
+    /// used and `[perturbation]` when the file's perturbation is (no named scenario replaces it).
+    ClosedLoop { feedback: bool, perturbation: bool },
+}
+
+impl Scope {
+    /// Every section (a walk with the closed loop's gains and perturbation).
+    pub const ALL: Scope = Scope::ClosedLoop {
+        feedback: true,
+        perturbation: true,
+    };
+
+    /// Whether the command reads `section`.
+    pub fn reads(self, section: Section) -> bool {
+        match (self, section) {
+            (Scope::Model, s) => s == Section::Model,
+            (_, Section::Feedback) => matches!(self, Scope::ClosedLoop { feedback: true, .. }),
+            (_, Section::Perturbation) => matches!(
+                self,
+                Scope::ClosedLoop {
+                    perturbation: true,
+                    ..
+                }
+            ),
+            _ => true,
+        }
+    }
+}
+
+/// Validates `config` (all three stages, every section); on failure, every problem found,
+/// one per entry.
 pub fn validate(config: &Config, max_rows: u64) -> Result<Checks, Vec<String>> {
-    let problems = check_parameters(config);
+    validate_scope(config, max_rows, Scope::ALL)
+        .map(|checks| checks.expect("a walk scope measures"))
+}
+
+/// Validates what `scope` reads of `config`: stage 1 for its sections, and for a walk the
+/// other two stages; `Ok(None)` for [`Scope::Model`] (nothing of the walk is measured).
+pub fn validate_scope(
+    config: &Config,
+    max_rows: u64,
+    scope: Scope,
+) -> Result<Option<Checks>, Vec<String>> {
+    let problems = check_parameters_of(config, scope);
     if !problems.is_empty() {
         return Err(problems);
+    }
+    if scope == Scope::Model {
+        return Ok(None);
     }
     let (model, gait, dt) = (&config.model, &config.gait, &config.dt);
     let rows = reach::check_rows(gait, dt, max_rows, &config.sources)?;
@@ -71,12 +126,12 @@ pub fn validate(config: &Config, max_rows: u64) -> Result<Checks, Vec<String>> {
     if !problems.is_empty() {
         return Err(problems);
     }
-    Ok(Checks {
+    Ok(Some(Checks {
         rows,
         reach,
         conditioning,
         conditioning_instants: instants,
-    })
+    }))
 }
 
 /// As [`validate`], for a model, gait and sampling interval given directly (no foot extent).

@@ -2,6 +2,7 @@
 //! by the rule declared with its key in the parameter table, and the relations between keys,
 //! a short list of named rules. All exact (rational comparisons of the decimals as written).
 
+use super::Scope;
 use crate::config::{Config, Rule, Section, Sources, PARAMS};
 use crate::scalar::Decimal;
 use rug::Rational;
@@ -194,16 +195,24 @@ fn even_footprints(c: &Config) -> Option<String> {
     ))
 }
 
-/// Stage 1: every parameter on its own and the relations between them, exactly; the
-/// messages of each section in table order, then its relations.
+/// Stage 1 for every section: see [`check_parameters_of`].
 pub fn check_parameters(c: &Config) -> Vec<String> {
-    let out = check_magnitudes(c);
+    check_parameters_of(c, Scope::ALL)
+}
+
+/// Stage 1 for the sections `scope` reads: every parameter on its own and the relations
+/// between them, exactly; the messages of each section in table order, then its relations,
+/// then for `[feedback]` and `[perturbation]` their bounds (the step-free conditions of
+/// `GainSpec::problems` and `Perturbation::problems`), all of them.
+pub fn check_parameters_of(c: &Config, scope: Scope) -> Vec<String> {
+    let out = check_magnitudes(c, scope);
     if !out.is_empty() {
         // Relations between out-of-range numbers would only repeat the same problem.
         return out;
     }
     let mut out = Vec::new();
-    for section in Section::ALL {
+    let describe = |key: &str, value: &Decimal| c.sources.describe(key, value);
+    for section in Section::ALL.into_iter().filter(|s| scope.reads(*s)) {
         for p in section.params() {
             if let Some(m) = rule_problem(c, p) {
                 out.push(m);
@@ -215,6 +224,11 @@ pub fn check_parameters(c: &Config) -> Vec<String> {
                 .filter(|r| r.section == section)
                 .filter_map(|r| (r.check)(c)),
         );
+        match section {
+            Section::Feedback => out.extend(c.feedback.problems(&describe, false)),
+            Section::Perturbation => out.extend(c.perturbation.problems(&describe, false)),
+            _ => {}
+        }
     }
     out
 }
@@ -260,11 +274,12 @@ fn rule_problem(c: &Config, p: &crate::config::Param) -> Option<String> {
 
 /// Every number written or defaulted is 0 or of magnitude in [1e-12, 1e12] (SI), so that f64
 /// can carry it through the equations.
-fn check_magnitudes(c: &Config) -> Vec<String> {
+fn check_magnitudes(c: &Config, scope: Scope) -> Vec<String> {
     let big = Rational::from(MAX_MAGNITUDE);
     let small = Rational::from((1, MIN_MAGNITUDE_RECIPROCAL));
     PARAMS
         .iter()
+        .filter(|p| scope.reads(p.section))
         .filter_map(|p| {
             let d = p.number(c)?;
             let a = Rational::from(d.rational().abs_ref());
