@@ -16,9 +16,9 @@ use crate::program::{
     ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
-use rug::Rational;
 use crate::walk::WalkPlan;
 use nalgebra::{SMatrix, SVector};
+use rug::Rational;
 use std::fmt;
 
 /// How the force loop reads λ_b (spec/06 §6.5).
@@ -114,7 +114,11 @@ impl GainSpec {
         // With a force_delay that is neither 0 nor 1, K_f is held to the exact loop's (the
         // weaker) condition: one message per mistake.
         let delay_ok = *delay == 0 || *delay == 1;
-        match if delay_ok { self.measurement() } else { Measurement::Exact } {
+        match if delay_ok {
+            self.measurement()
+        } else {
+            Measurement::Exact
+        } {
             Measurement::Exact if *kf <= -1 => out.push(format!(
                 "{}: must be > -1 (the exact force loop divides by 1 + K_f)",
                 describe("K_f", &self.k_f)

@@ -7,6 +7,7 @@ use crate::certify::{compare_file, drift::drift_of};
 use crate::config::{InputOptions, Precision};
 use crate::export::{export as export_model, Coordinates, Format};
 use crate::failure::{BadInput, Failure};
+use crate::progress::{with_cancel, Cancel};
 use crate::report::{walk_output, WalkOutput};
 use crate::scalar::Decimal;
 use numpy::PyArray1;
@@ -20,6 +21,57 @@ fn py_err(e: Failure) -> PyErr {
         Failure::BadInput(b) => PyValueError::new_err(b.0),
         other => PyRuntimeError::new_err(other.to_string()),
     }
+}
+
+/// Runs `f` (a long library call) on a worker thread while this thread, without the GIL
+/// between checks, watches for signals every 50 ms: on Ctrl-C (`Python::check_signals`
+/// raises `KeyboardInterrupt`) it sets the library's [`Cancel`] flag, waits for the worker to
+/// stop at its next check, and raises. The library knows only the flag.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    f: impl FnOnce() -> Result<T, Failure> + Send,
+) -> PyResult<T> {
+    let cancel = Cancel::new();
+    std::thread::scope(|scope| {
+        let (done_tx, done_rx) = std::sync::mpsc::channel::<()>();
+        // A receiver is not shared between threads; behind a mutex the GIL-free wait may use it.
+        let done_rx = std::sync::Mutex::new(done_rx);
+        let worker = std::thread::Builder::new()
+            // The size of a main thread's stack: the library's recursion depth is the CLI's.
+            .stack_size(8 << 20)
+            .spawn_scoped(scope, {
+                let cancel = cancel.clone();
+                move || {
+                    let out = with_cancel(&cancel, f);
+                    let _ = done_tx.send(());
+                    out
+                }
+            })
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot start the computation: {e}")))?;
+        loop {
+            let finished = py.allow_threads(|| {
+                !matches!(
+                    done_rx
+                        .lock()
+                        .expect("only this thread waits")
+                        .recv_timeout(std::time::Duration::from_millis(50)),
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout)
+                )
+            });
+            if finished {
+                break;
+            }
+            if let Err(interrupt) = py.check_signals() {
+                cancel.cancel();
+                let _ = py.allow_threads(|| worker.join());
+                return Err(interrupt);
+            }
+        }
+        match worker.join() {
+            Ok(out) => out.map_err(py_err),
+            Err(_) => Err(PyRuntimeError::new_err("the computation panicked")),
+        }
+    })
 }
 
 fn bad(e: BadInput) -> PyErr {
@@ -94,9 +146,7 @@ fn walk<'py>(
         Ok(Coordinates::Joint) => WalkOutput::JointCsv,
         Err(e) => return Err(PyValueError::new_err(format!("coordinates: {e}"))),
     };
-    let bytes = py
-        .allow_threads(|| walk_output(&opts, what, precision))
-        .map_err(py_err)?;
+    let bytes = interruptible(py, || walk_output(&opts, what, precision))?;
     let text = String::from_utf8(bytes).expect("the CSV is UTF-8");
     csv_columns(py, &text, precision != Precision::F64)
 }
@@ -187,9 +237,7 @@ fn simulate<'py>(
         seed,
         json: true,
     };
-    let out = py
-        .allow_threads(|| simulate_output(&opts))
-        .map_err(py_err)?;
+    let out = interruptible(py, || simulate_output(&opts))?;
     let summary = String::from_utf8(out.summary).expect("the summary is UTF-8");
     let csv = String::from_utf8(out.csv).expect("the CSV is UTF-8");
     let result = PyDict::new(py);
@@ -233,14 +281,14 @@ fn drift<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     use crate::reference::{MAX_PRECISION, MIN_PRECISION};
     if !(MIN_PRECISION..=MAX_PRECISION).contains(&precision) {
+        // The command line's text (`drift --precision`), after the argument's name.
         return Err(PyValueError::new_err(format!(
-            "precision: expected a number of bits from {MIN_PRECISION} to {MAX_PRECISION}, got `{precision}`"
+            "precision: {}",
+            crate::certify::drift::reference_bits_rule()
         )));
     }
     let opts = options(config, steps, dt)?;
-    let report = py
-        .allow_threads(|| drift_of(&opts, precision, false))
-        .map_err(py_err)?;
+    let report = interruptible(py, || drift_of(&opts, precision, false))?;
     py.import("json")?.call_method1("loads", (report.json(),))
 }
 
@@ -258,14 +306,19 @@ fn compare<'py>(
     against: Option<&Bound<'py, PyAny>>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
+    if crate::certify::check_tolerance(tol).is_err() {
+        // The command line's text (`compare --tol`), after the argument's name.
+        return Err(PyValueError::new_err(format!(
+            "tol: {}",
+            crate::certify::TOLERANCE_RULE
+        )));
+    }
     let opts = options(config, steps, dt)?;
     let against = match against {
         None => Precision::Bits(crate::reference::DEFAULT_PRECISION),
         Some(a) => precision_of(a)?,
     };
-    let report = py
-        .allow_threads(|| compare_file(&file, &opts, against, tol))
-        .map_err(py_err)?;
+    let report = interruptible(py, || compare_file(&file, &opts, against, tol))?;
     py.import("json")?.call_method1("loads", (report.json(),))
 }
 

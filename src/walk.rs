@@ -23,6 +23,9 @@ pub struct WalkError {
 
 impl fmt::Display for WalkError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.cause == WalkErrorCause::Interrupted {
+            return f.write_str("interrupted");
+        }
         write!(f, "{} at t = {} s: ", self.phase, self.t)?;
         match &self.cause {
             WalkErrorCause::Kinematics(e) => write!(f, "{e}"),
@@ -37,6 +40,17 @@ impl fmt::Display for WalkError {
 }
 
 impl std::error::Error for WalkError {}
+
+impl WalkError {
+    /// The computation was asked to stop ([`crate::progress::Cancel`]).
+    pub fn interrupted() -> WalkError {
+        WalkError {
+            phase: String::new(),
+            t: 0.0,
+            cause: WalkErrorCause::Interrupted,
+        }
+    }
+}
 
 /// The walk before sampling: timeline, per-phase programs and force-program amplitudes.
 #[derive(Clone, Debug)]
@@ -238,10 +252,14 @@ pub fn evaluate_all_with_progress<S: Real>(
     tick: &(dyn Fn() + Sync),
 ) -> Result<Vec<Sample<S>>, WalkError> {
     let ctx = S::context();
+    let cancel = crate::progress::current();
     times
         .par_iter()
         .map(|st| {
             S::in_context(ctx, || {
+                if crate::progress::is_cancelled(&cancel) {
+                    return Err(WalkError::interrupted());
+                }
                 let sample = evaluate_one(plan, st)?;
                 tick();
                 Ok(sample)
@@ -374,9 +392,10 @@ where
     S: Real,
     T: Send + Sync,
     R: Send,
-    E: Send,
+    E: From<WalkError> + Send,
 {
     let ctx = S::context();
+    let cancel = crate::progress::current();
     let mut items = items.fuse();
     let mut take_chunk = move || {
         let mut chunk: Vec<(SampleTime, T)> = Vec::with_capacity(n);
@@ -429,6 +448,9 @@ where
             },
         );
         sunk?;
+        if crate::progress::is_cancelled(&cancel) {
+            return Err(E::from(WalkError::interrupted()));
+        }
         match computed {
             Some(results) => pending = Some((std::mem::replace(&mut next, following), results)),
             None => return Ok(()),

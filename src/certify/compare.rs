@@ -421,14 +421,17 @@ pub fn compare_reader<R: BufRead + Send>(
     })
 }
 
-/// Refuses a tolerance that is not a finite non-negative number.
+/// What a tolerance must be: the one text of the command line (`compare --tol`) and of the
+/// Python package (`compare(tol=…)`), each after its argument's name.
+pub const TOLERANCE_RULE: &str =
+    "the tolerance is a finite non-negative number (relative to each column's peak)";
+
+/// Refuses a tolerance that is not a finite non-negative number ([`TOLERANCE_RULE`]).
 pub fn check_tolerance(tol: f64) -> Result<(), BadInput> {
     if tol.is_finite() && tol >= 0.0 {
         Ok(())
     } else {
-        Err(BadInput(format!(
-            "--tol must be a finite non-negative number, got {tol}"
-        )))
+        Err(BadInput(format!("tolerance {tol}: {TOLERANCE_RULE}")))
     }
 }
 

@@ -86,6 +86,17 @@ fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
     crate::progress::bar(n as u64, show, format!("{bits}-bit walk"), "samples")
 }
 
+/// What the reference's precision must be: the one text of the command line (`drift
+/// --precision`) and of the Python package (`drift(precision=…)`), each after its argument's
+/// name.
+pub fn reference_bits_rule() -> String {
+    use crate::reference::MIN_PRECISION;
+    format!(
+        "the reference's precision is a number of bits from {MIN_PRECISION} to {MAX_PRECISION} \
+         (drift measures f64 against it)"
+    )
+}
+
 /// The precisions the reference is run at: 64, 113, `bits` and twice `bits`, the last
 /// limited to [`MAX_PRECISION`] (the precision every run is clamped to, so the labels say
 /// what was computed), increasing, without repeats.

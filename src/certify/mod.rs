@@ -10,7 +10,7 @@ pub mod drift;
 pub mod table;
 
 pub use certificate::{certificate, Certificate, ForceLaw, Property};
-pub use compare::{check_tolerance, compare, compare_file, CompareReport};
+pub use compare::{check_tolerance, compare, compare_file, CompareReport, TOLERANCE_RULE};
 pub use drift::{drift_report, DriftReport, Rung, StepDrift};
 pub use table::{
     column_drift, drift_markdown, group_worst, sci3, worst, ColumnDrift, DriftAccumulator,

@@ -301,10 +301,7 @@ fn reference_bits(s: &str) -> Result<u32, String> {
     use crate::reference::{MAX_PRECISION, MIN_PRECISION};
     match whole(s, u64::from(u32::MAX)) {
         Ok(b) if (u64::from(MIN_PRECISION)..=u64::from(MAX_PRECISION)).contains(&b) => Ok(b as u32),
-        _ => Err(format!(
-            "the reference's precision is a number of bits from {MIN_PRECISION} to {MAX_PRECISION} \
-             (drift measures f64 against it)"
-        )),
+        _ => Err(crate::certify::drift::reference_bits_rule()),
     }
 }
 
@@ -312,9 +309,7 @@ fn reference_bits(s: &str) -> Result<u32, String> {
 fn tolerance(s: &str) -> Result<f64, String> {
     match s.trim().parse::<f64>() {
         Ok(t) if t.is_finite() && t >= 0.0 => Ok(t),
-        _ => Err(
-            "the tolerance is a finite non-negative number (relative to each column's peak)".into(),
-        ),
+        _ => Err(crate::certify::TOLERANCE_RULE.into()),
     }
 }
 

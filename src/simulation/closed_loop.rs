@@ -405,7 +405,10 @@ pub fn largest_step(setup: &Setup, timeline: &crate::program::Timeline) -> Ratio
 pub fn dynamics_rates(setup: &Setup, timeline: &crate::program::Timeline) -> [(f64, String); 2] {
     let m = plant_model(setup).to_model::<f64>();
     let h0 = setup.gait.h0.to_f64();
-    let mut gravity = ((m.g / h0).sqrt(), "the inverted pendulum √(g/h0)".to_string());
+    let mut gravity = (
+        (m.g / h0).sqrt(),
+        "the inverted pendulum √(g/h0)".to_string(),
+    );
     for (link, mass, c, j) in [
         ("thigh", m.m1, m.c1, m.j1),
         ("shank", m.m2, m.c2, m.j2),
@@ -455,7 +458,8 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     // The step-dependent bounds need the step that is taken; one message per cause: with a
     // bad step or dt they would only repeat it, so they are not checked.
     let walkable = *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2;
-    let timeline = (step_ok && dt_ok && walkable).then(|| crate::program::Timeline::new(&setup.gait));
+    let timeline =
+        (step_ok && dt_ok && walkable).then(|| crate::program::Timeline::new(&setup.gait));
     let h_star = timeline.as_ref().map(|tl| largest_step(setup, tl));
     let step_text = format!("--step {} s, --dt {} s", setup.step, setup.dt);
     if let (Some(tl), Some(h)) = (&timeline, &h_star) {
@@ -498,13 +502,54 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
         }
         problems.extend(own);
     }
-    problems.extend(setup.perturbation.problems(&plain_describe("perturbation"), true));
+    problems.extend(
+        setup
+            .perturbation
+            .problems(&plain_describe("perturbation"), true),
+    );
     if problems.is_empty() {
         Ok(())
     } else {
         Err(SimError::Invalid(problems.join("\n")))
     }
 }
+
+/// The cost of one closed-loop RK4 step at `bits` of MPFR, in f64 steps (≈ 9.4 µs of CPU each,
+/// spec/06 §6.8): 210 + 670·(bits/1024)^1.6, fitted to the CPU time measured per step of the
+/// default walk (K = 2) at 64, 256, 1024 and 4096 bits: 2.2, 3.2, 8.3 and 66 ms (the fit gives
+/// 2.0, 2.7, 8.3 and 60 ms). The constant is MPFR's per-operation overhead, the power its
+/// multiplication at these sizes.
+pub fn mpfr_step_cost(bits: u32) -> f64 {
+    210.0 + 670.0 * (f64::from(bits) / 1024.0).powf(1.6)
+}
+
+/// [`validate_setup`] and, for a run at `bits` of MPFR (`None`: f64), the estimated work:
+/// the number of steps the integrator takes (t_end / [`largest_step`]) times
+/// [`mpfr_step_cost`] must stay within [`MAX_STEPS`] f64 steps (about 94 s of CPU; the
+/// default walk at 4096 bits is about 6.5·10⁶, at 65536 bits 5·10⁸, over an hour). Refused rather
+/// than started: the progress bar shows only on a terminal.
+pub fn validate_run(setup: &Setup, bits: Option<u32>) -> Result<(), SimError> {
+    validate_setup(setup)?;
+    let Some(bits) = bits else { return Ok(()) };
+    let timeline = crate::program::Timeline::new(&setup.gait);
+    let steps =
+        f64::from_rational(&timeline.end()) / f64::from_rational(&largest_step(setup, &timeline));
+    let work = steps * mpfr_step_cost(bits);
+    if work > MAX_STEPS {
+        return Err(SimError::Invalid(format!(
+            "--precision {bits}: about {steps:.0} integrator steps at {:.1} ms each would take \
+             about {:.0} s of CPU ({work:.2e} f64 steps), over the limit of {MAX_STEPS:.0} f64 \
+             steps (about {:.0} s): use fewer bits, fewer --steps or a longer --step",
+            mpfr_step_cost(bits) * F64_STEP_SECONDS * 1e3,
+            work * F64_STEP_SECONDS,
+            MAX_STEPS * F64_STEP_SECONDS,
+        )));
+    }
+    Ok(())
+}
+
+/// CPU time of one closed-loop RK4 step in f64, s (spec/06 §6.8).
+const F64_STEP_SECONDS: f64 = 9.4e-6;
 
 /// Runs the closed loop (or the feedforward-only loop) of `setup` in the scalar `S`, handing
 /// every output row to `sink` as it is produced, and returns the per-step summary
@@ -655,6 +700,7 @@ pub fn simulate<S: Real>(
     rec.sample(0.0, 0, tab.kind, tab.standing, &x.y, &tab.motion.y, &ev);
     emit(sink, &t, 0, &x, &tab, &ev);
 
+    let cancel = crate::progress::current();
     'phases: for (p, phase) in timeline.phases.iter().enumerate() {
         let start = phase.start.clone();
         let end = phase.end();
@@ -691,6 +737,9 @@ pub fn simulate<S: Real>(
             let grid = *b != end && Rational::from(b / &dt).is_integer();
             let mut local = Rational::from(&t - &start);
             for j in 0..n {
+                if crate::progress::is_cancelled(&cancel) {
+                    return Err(SimError::Computation(WalkError::interrupted()));
+                }
                 // Stage times from exact rationals (n·h_q = len: the last step lands on b).
                 let mid = S::from_rational(&Rational::from(&local + &half));
                 local += &h_q;

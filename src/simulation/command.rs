@@ -2,13 +2,13 @@
 //! configuration (with its `[feedback]` and `[perturbation]` sections), apply the scenario and
 //! the flags, run the closed loop in the requested arithmetic, render the summary and the CSV.
 
-use super::closed_loop::{validate_setup, Setup};
+use super::closed_loop::{validate_run, Setup};
 use super::output::{run_streaming, summary_text};
 use super::scenario::{Perturbation, Scenario};
 use crate::config::{resolve_walk, InputOptions, Precision};
-use crate::validation::Scope;
 use crate::failure::{BadInput, Failure};
 use crate::scalar::Decimal;
+use crate::validation::Scope;
 
 /// What `impactless simulate` was asked.
 #[derive(Clone, Debug, Default)]
@@ -81,11 +81,11 @@ pub fn simulate_to(
         baumgarte: defaults.baumgarte,
         sources: config.sources,
     };
-    validate_setup(&setup)?;
     let bits = match opts.precision.unwrap_or(Precision::F64) {
         Precision::F64 => None,
         Precision::Bits(b) => Some(b),
     };
+    validate_run(&setup, bits)?;
     let label = format!("closed loop `{name}`");
     let bar = crate::progress::bar(checks.rows, show_progress, label, "rows");
     let outcome = run_streaming(&setup, bits, csv, &bar);

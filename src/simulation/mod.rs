@@ -11,6 +11,6 @@ pub mod plant;
 pub mod scenario;
 pub mod summary;
 
-pub use closed_loop::{plant_model, simulate, validate_setup, Row, Setup, SimError};
+pub use closed_loop::{plant_model, simulate, validate_run, validate_setup, Row, Setup, SimError};
 pub use scenario::{NoiseSource, Perturbation, Scenario, ScenarioError};
 pub use summary::{write_markdown, EndState, Fall, Liftoff, Outcome, StepSummary, Touchdown};

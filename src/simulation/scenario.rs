@@ -143,7 +143,11 @@ impl Perturbation {
     /// durations, noise deviations in [0, bound] ([`MAX_NOISE_Y`], [`MAX_NOISE_YD`],
     /// [`MAX_NOISE_LAMBDA`]). `describe(key, value)` names a key where it was set; `signs:
     /// false` leaves the sign conditions to the parameter table's rules (a file's keys).
-    pub fn problems(&self, describe: &dyn Fn(&str, &Decimal) -> String, signs: bool) -> Vec<String> {
+    pub fn problems(
+        &self,
+        describe: &dyn Fn(&str, &Decimal) -> String,
+        signs: bool,
+    ) -> Vec<String> {
         let mut problems = Vec::new();
         let q = |d: &Decimal| d.rational().clone();
         let abs = |d: &Decimal| Rational::from(d.rational().abs_ref());
