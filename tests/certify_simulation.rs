@@ -291,9 +291,9 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
     let e = simulate::<f64>(&s, &mut |_| ()).unwrap_err().to_string();
     let lines: Vec<&str> = e.lines().collect();
     assert_eq!(lines.len(), 3, "{e}");
-    assert!(lines[0].contains("K_f = -1 must be > -1"), "{e}");
+    assert!(lines[0].contains("K_f = -1: must be > -1"), "{e}");
     assert!(lines[1].contains("trunk_mass_scale = 0"), "{e}");
-    assert!(lines[2].contains("noise_y = -1e-3 must be ≥ 0"), "{e}");
+    assert!(lines[2].contains("noise_y = -1e-3: must be ≥ 0"), "{e}");
     // The delayed loop needs |K_f| < 1; ω h ≤ 1 bounds the gains by the step.
     let mut s = Setup::default();
     s.gains = s.gains.with_measurement(Measurement::Delayed);
@@ -303,15 +303,66 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
         .to_string()
         .contains("|K_f| < 1"));
     let mut s = Setup::default();
-    s.gains.omega = "300".parse().unwrap();
+    s.gains.omega = "301".parse().unwrap();
     assert!(simulate::<f64>(&s, &mut |_| ())
         .unwrap_err()
         .to_string()
         .contains("omega·h ≤ 1"));
-    // Boundary: ω h = 1 exactly is accepted (h = 0.004 bound, ω = 250).
+    // Boundary: ω h* = 1 exactly is accepted (h* = 1/300 s, the step taken with the bound
+    // 0.004 s and dt = 0.01 s; ω = 300), decided in rationals.
     let mut s = two_steps(Setup::default());
-    s.gains.omega = "250".parse().unwrap();
+    s.gains.omega = "300".parse().unwrap();
     assert!(impactless::simulation::validate_setup(&s).is_ok());
+    // The largest step taken (spec/06 §6.8): 1/300 s on the default grid; with dt = 4 ms each
+    // interval is one step of 4 ms.
+    use impactless::program::Timeline;
+    use impactless::simulation::closed_loop::largest_step;
+    let q = |s: &Setup| largest_step(s, &Timeline::new(&s.gait));
+    assert_eq!(q(&Setup::default()), rug::Rational::from((1, 300)));
+    let mut s = Setup::default();
+    s.dt = "0.004".parse().unwrap();
+    assert_eq!(q(&s), rug::Rational::from((1, 250)));
+    // Against every interval enumerated (the walk's breakpoints: switches, t = i·dt, push
+    // edges), on grids that do not divide the switches: dt = 7 ms has [1.596, 1.6], 4 ms long.
+    let brute = |s: &Setup| {
+        let tl = Timeline::new(&s.gait);
+        let dt = s.dt.rational().clone();
+        let h = s.step.rational().clone();
+        let mut marks: Vec<rug::Rational> = tl.phases.iter().map(|p| p.start.clone()).collect();
+        marks.push(tl.end());
+        let mut k = rug::Integer::from(1);
+        while rug::Rational::from(&dt * &k) < tl.end() {
+            marks.push(rug::Rational::from(&dt * &k));
+            k += 1;
+        }
+        if let Some(on) = &s.perturbation.push_start {
+            marks.push(on.rational().clone());
+            marks.push(rug::Rational::from(on.rational() + s.perturbation.push_duration.rational()));
+        }
+        marks.sort();
+        marks.dedup();
+        marks
+            .windows(2)
+            .map(|w| {
+                let len = rug::Rational::from(&w[1] - &w[0]);
+                let n = rug::Integer::from(rug::Rational::from(&len / &h).ceil_ref());
+                len / n
+            })
+            .max()
+            .unwrap()
+    };
+    for (dt, push) in [("0.007", None), ("0.0123", None), ("0.01", Some("1.234")), ("0.003", Some("0.05"))] {
+        let mut s = Setup::default();
+        s.dt = dt.parse().unwrap();
+        if let Some(on) = push {
+            s.perturbation.push_force = "50".parse().unwrap();
+            s.perturbation.push_start = Some(on.parse().unwrap());
+            s.perturbation.push_duration = "0.1".parse().unwrap();
+        }
+        assert_eq!(q(&s), brute(&s), "dt = {dt}, push at {push:?}");
+    }
+    s.dt = "0.007".parse().unwrap();
+    assert_eq!(q(&s), rug::Rational::from((1, 250)));
     assert!(Scenario::parse("walk")
         .unwrap_err()
         .to_string()
@@ -427,4 +478,69 @@ fn simulate_command_refuses_bad_input_with_exit_2_and_no_file() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8(o.stderr).unwrap();
     assert!(err.contains("trunk_mass_scale = -1"), "{err}");
+}
+
+#[test]
+fn inputs_switching_at_a_phase_switch_are_right_continuous_rows_one_sided() {
+    // spec/06 §6.8: inputs are right-continuous (the push acts on [start, end)); at a switch
+    // the left-limit row (and the lift-off record) takes the inputs' left limits, the
+    // right-limit row their values at the instant. The default push ends exactly at the
+    // 1.8 s lift-off (end of DS3); a push starting there is the other side.
+    let push = |start: &str, duration: &str| {
+        let mut s = Setup::default();
+        s.perturbation.push_force = "50".parse().unwrap();
+        s.perturbation.push_start = Some(start.parse().unwrap());
+        s.perturbation.push_duration = duration.parse().unwrap();
+        run::<f64>(&s)
+    };
+    let at = |rows: &[Row<f64>]| -> (Row<f64>, Row<f64>) {
+        let i = rows.iter().position(|r| r.t == 1.8).expect("a row at 1.8 s");
+        assert_eq!(rows[i + 1].t, 1.8);
+        (rows[i].clone(), rows[i + 1].clone())
+    };
+    let same = |a: &Row<f64>, b: &Row<f64>| a.ydd == b.ydd && a.tau == b.tau && a.reactions == b.reactions;
+    // Ending at the switch: the left limit is pushed — as a push running past the switch
+    // (same inputs before 1.8 s, same history) — and the right limit is not.
+    let (ends_o, ends) = push("1.7", "0.1");
+    let (runs_on_o, runs_on) = push("1.7", "0.2");
+    let (ends_l, ends_r) = at(&ends);
+    let (on_l, on_r) = at(&runs_on);
+    assert!(same(&ends_l, &on_l), "left limit of a push ending at the switch");
+    assert_eq!(ends_r.y, on_r.y);
+    assert!(!same(&ends_r, &on_r), "right limit: the push is off");
+    let lift = |o: &Outcome| o.steps[2].liftoff.as_ref().expect("lift-off at 1.8 s").reaction;
+    assert_eq!(lift(&ends_o), lift(&runs_on_o), "the lift-off record is the left limit");
+    // Starting at the switch: the left limit is not pushed (as no push at all), the right is.
+    let (nominal_o, nominal) = run::<f64>(&Setup::default());
+    let (starts_o, starts) = push("1.8", "0.1");
+    let (nom_l, nom_r) = at(&nominal);
+    let (st_l, st_r) = at(&starts);
+    assert!(same(&st_l, &nom_l), "left limit of a push starting at the switch");
+    assert_eq!(st_r.y, nom_r.y);
+    assert!(!same(&st_r, &nom_r), "right limit: the push is on");
+    assert_eq!(lift(&starts_o), lift(&nominal_o));
+}
+
+#[test]
+fn the_estimated_work_of_a_precision_is_bounded_on_both_sides() {
+    use impactless::simulation::validate_run;
+    // spec/06 §6.8: the default walk takes 1020 steps; at 4096 bits 1020·6367 = 6.5e6 f64
+    // steps (accepted), at 8192 bits 1020·18 900 = 1.9e7 (over 1e7: refused).
+    let s = Setup::default();
+    assert!(validate_run(&s, None).is_ok());
+    assert!(validate_run(&s, Some(4096)).is_ok());
+    let e = validate_run(&s, Some(8192)).unwrap_err().to_string();
+    assert!(e.contains("--precision 8192") && e.contains("over the limit"), "{e}");
+    // Fewer steps fit more bits.
+    assert!(validate_run(&two_steps(Setup::default()), Some(8192)).is_ok());
+}
+
+#[test]
+fn a_touchdown_out_of_reach_names_the_leg_once() {
+    // The nominal walk without feedback falls at its 2.6 s touchdown (README "Closed loop"):
+    // the reason names the leg once (issue 25 item 27: "touchdown of leg R: leg R: …").
+    let (o, _) = run::<f64>(&setup(Scenario::Nominal, false));
+    let reason = &o.fell.expect("falls").reason;
+    assert!(reason.starts_with("touchdown: leg R: hip–ankle distance"), "{reason}");
+    assert_eq!(reason.matches("leg R").count(), 1, "{reason}");
 }

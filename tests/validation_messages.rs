@@ -565,3 +565,259 @@ fn config_default_prints_a_file_that_walks_like_the_defaults() {
     assert!(text.contains("| SS1 | 1 | 1.75 |"), "{text}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `impactless simulate` (and the commands that read less of the file) on bad and borderline
+/// settings (issue 25): the status, the error lines (every problem of a run, each naming the
+/// file, line and keys), and no output file on a refusal.
+fn simulate_with(dir: &std::path::Path, config: &str, args: &[&str]) -> (Option<i32>, String, String) {
+    let file = dir.join("my.toml");
+    std::fs::write(&file, config).unwrap();
+    let csv = dir.join("sim.csv");
+    let _ = std::fs::remove_file(&csv);
+    let o = bin()
+        .arg("simulate")
+        .args(args)
+        .arg("--config")
+        .arg(&file)
+        .arg("--out")
+        .arg(&csv)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(!err.contains("panicked"), "{err}");
+    if o.status.code() != Some(0) {
+        assert!(!csv.exists(), "no CSV on a refusal or failure: {err}");
+    }
+    (o.status.code(), err, String::from_utf8(o.stdout).unwrap())
+}
+
+/// Asserts exit 2 with exactly the `fragments` lines, in order (each line one problem).
+fn refused(dir: &std::path::Path, config: &str, args: &[&str], fragments: &[&[&str]]) {
+    let (code, err, _) = simulate_with(dir, config, args);
+    assert_eq!(code, Some(2), "{config:?} {args:?}: {err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), fragments.len(), "{config:?} {args:?}: {err}");
+    for (line, words) in lines.iter().zip(fragments) {
+        assert!(line.starts_with("impactless: error: "), "{line}");
+        for w in *words {
+            assert!(line.contains(w), "`{line}` should contain `{w}`");
+        }
+    }
+}
+
+/// Asserts exit 0 (a walk, or a fall reported in the summary) and returns the summary.
+fn accepted(dir: &std::path::Path, config: &str, args: &[&str]) -> String {
+    let (code, err, out) = simulate_with(dir, config, args);
+    assert_eq!(code, Some(0), "{config:?} {args:?}: {err}");
+    assert!(!out.contains("inf") && !out.contains("NaN"), "{out}");
+    out
+}
+
+#[test]
+fn simulate_reports_every_problem_of_its_sections_with_file_and_line() {
+    let dir = scratch("sim-all");
+    // Four bad [feedback] keys: four lines (the sign rules, then the bounds).
+    refused(
+        &dir,
+        "[feedback]\nomega = -1\nK_f = -2\nK_f0 = -1\nforce_delay = 2\n",
+        &["--steps", "2"],
+        &[
+            &["my.toml:2: omega = -1", "must not be negative"],
+            &["my.toml:4: K_f0 = -1", "must not be negative"],
+            &["my.toml:5: force_delay = 2", "0 (exact) or 1"],
+            &["my.toml:3: K_f = -2", "must be > -1"],
+        ],
+    );
+    // Six bad [perturbation] keys: six lines.
+    refused(
+        &dir,
+        "[perturbation]\nhip_offset = 1\ntrunk_offset = 90\ntrunk_mass_scale = -1\n\
+         push_force = 1e5\npush_duration = -1\nnoise_yd = 1e6\n",
+        &["--steps", "2"],
+        &[
+            &["my.toml:4: trunk_mass_scale = -1", "positive"],
+            &["my.toml:6: push_duration = -1", "must not be negative"],
+            &["my.toml:2: hip_offset = 1", "≤ 0.1 m"],
+            &["my.toml:3: trunk_offset = 90", "≤ 45 deg"],
+            &["my.toml:5: push_force = 1e5", "≤ 10000 N"],
+            &["my.toml:7: noise_yd = 1e6", "must be ≤ 1"],
+        ],
+    );
+    // A named scenario replaces the file's [perturbation]: not read, not checked.
+    accepted(&dir, "[perturbation]\nhip_offset = 1\n", &["--steps", "2", "--scenario", "offset"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn noise_has_an_upper_bound_checked_on_both_sides() {
+    let dir = scratch("sim-noise");
+    // At the bounds (spec/06 §6.11) the noisy walk runs; beyond them it is refused (issue 25
+    // item 4: σ_ẏ = 1e6 made NaN rows and a "fall").
+    for (key, at, beyond) in [
+        ("noise_y", "0.1", "1e12"),
+        ("noise_yd", "1", "1e6"),
+        ("noise_lambda", "10000", "10001"),
+    ] {
+        let out = accepted(&dir, &format!("[perturbation]\n{key} = {at}\n"), &["--steps", "2"]);
+        assert!(out.contains("did not fall"), "{key} = {at}: {out}");
+        refused(
+            &dir,
+            &format!("[perturbation]\n{key} = {beyond}\n"),
+            &["--steps", "2"],
+            &[&[&format!("my.toml:2: {key} = {beyond}"), "noise standard deviation must be ≤"]],
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_force_integral_rate_is_checked_against_rk4s_limit_on_both_sides() {
+    let dir = scratch("sim-kf");
+    // Rate K_f0/(1 + K_f) with K_f0 = 30 /s, h* = 1/300 s: the limit 2.7853 is crossed at
+    // K_f = 30/(300·2.7853) − 1 = −0.96410. K_f = −0.96 (rate·h = 2.5) walks, −0.964 (2.78)
+    // is accepted, −0.965 (2.86) and −0.97 (3.33, where RK4 diverged) are refused.
+    let out = accepted(&dir, "[feedback]\nK_f = -0.96\n", &[]);
+    assert!(out.contains("did not fall"), "{out}");
+    accepted(&dir, "[feedback]\nK_f = -0.964\n", &["--steps", "2"]);
+    for kf in ["-0.965", "-0.97"] {
+        refused(
+            &dir,
+            &format!("[feedback]\nK_f = {kf}\n"),
+            &["--steps", "2"],
+            &[&[
+                "K_f0 = 30 (default)",
+                &format!("my.toml:2: K_f = {kf}"),
+                "K_f0/(1 + K_f)",
+                "h = 0.003333 s",
+                "stability limit 2.7853",
+            ]],
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_step_is_compared_with_the_dynamics_time_scale_on_both_sides() {
+    let dir = scratch("sim-scale");
+    // Gravity: the thigh's pendulum √(m1 g c1/J1) = 6.745 /s at g = 9.81, so rate·h ≤ 1 with
+    // h* = 1/300 s holds up to g = 9.81·(300/6.745)² = 19 406 m/s².
+    accepted(&dir, "[model]\ng = 19000\n", &["--steps", "2"]);
+    for g in ["20000", "1e12"] {
+        refused(
+            &dir,
+            &format!("[model]\ng = {g}\n"),
+            &["--steps", "2"],
+            &[&["time scale", "the thigh's pendulum", &format!("my.toml:2: g = {g}")]],
+        );
+    }
+    // Motion: the swing ankle's peak speed 3.75 s/T_s over the shorter link (0.3 m).
+    // v0 = 10: 208 /s, h* = 1/300 s: 0.69; v0 = 20: 417 /s, h* = 3.75 ms: 1.56.
+    accepted(&dir, "[gait]\nv0 = 10\n", &["--steps", "2"]);
+    for v0 in ["20", "1000"] {
+        refused(
+            &dir,
+            &format!("[gait]\nv0 = {v0}\n"),
+            &["--steps", "2"],
+            &[&["time scale", "swing ankle's peak speed", &format!("my.toml:2: v0 = {v0}")]],
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn only_what_a_run_uses_is_checked_and_the_documented_step_range_holds() {
+    let dir = scratch("sim-uses");
+    // The whole documented range (0, 0.05] with the default gains: the step taken is
+    // h* = min(h, dt-interval) (0.01 s at dt = 0.01; 0.05 s at dt = 0.05: ω h = 1, rate 20 /s).
+    accepted(&dir, "", &["--steps", "2", "--step", "0.05"]);
+    accepted(&dir, "", &["--steps", "2", "--step", "0.05", "--dt", "0.05"]);
+    // Gains that are not used are not checked: K_f0 = 300 /s is too fast for h = 0.01 s with
+    // feedback, and irrelevant without it.
+    accepted(&dir, "[feedback]\nK_f0 = 300\n", &["--steps", "2", "--step", "0.05", "--no-feedback"]);
+    refused(
+        &dir,
+        "[feedback]\nK_f0 = 300\n",
+        &["--steps", "2", "--step", "0.05"],
+        &[&["my.toml:2: K_f0 = 300", "K_f = 0.5 (default)", "h = 0.010000 s"]],
+    );
+    // ω h ≤ 1 exactly at the step taken: ω = 300 /s with h* = 1/300 s is accepted, 301 not.
+    accepted(&dir, "[feedback]\nomega = 300\n", &["--steps", "2"]);
+    refused(
+        &dir,
+        "[feedback]\nomega = 301\n",
+        &["--steps", "2"],
+        &[&["my.toml:2: omega = 301", "omega·h ≤ 1"]],
+    );
+    // walk, dynamics and export do not read [feedback] or [perturbation]; dynamics and export
+    // not the gait either (a walk's reach or conditioning does not concern them).
+    let cfg = dir.join("other.toml");
+    std::fs::write(
+        &cfg,
+        "[gait]\nh_A = 0.5\n[feedback]\nK_f = -2\n[perturbation]\nhip_offset = 1\n",
+    )
+    .unwrap();
+    let states = dir.join("states.csv");
+    std::fs::write(
+        &states,
+        "x_H,y_H,th_R1,th_R2,th_R3,th_L1,th_L2,th_L3,th_T,d_x_H,d_y_H,d_th_R1,d_th_R2,d_th_R3,d_th_L1,d_th_L2,d_th_L3,d_th_T\n\
+         0,0.55,0.1,-0.1,1.5707963267948966,0.1,-0.1,1.5707963267948966,0,0,0,0,0,0,0,0,0,0\n",
+    )
+    .unwrap();
+    for args in [
+        vec!["dynamics", "--states", "states.csv"],
+        vec!["export", "--format", "urdf"],
+        vec!["export", "--format", "mjcf"],
+    ] {
+        let o = bin().args(&args).arg("--config").arg(&cfg).current_dir(&dir).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+    }
+    std::fs::write(&cfg, "[feedback]\nK_f = -2\n[perturbation]\nhip_offset = 1\n").unwrap();
+    let o = bin().args(["walk", "--steps", "2", "--config"]).arg(&cfg).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    // A bad model is refused by each of them, with its line.
+    std::fs::write(&cfg, "[model]\nm1 = -1\n").unwrap();
+    for args in [
+        vec!["dynamics", "--states", "states.csv"],
+        vec!["export", "--format", "urdf"],
+        vec!["walk"],
+    ] {
+        let o = bin().args(&args).arg("--config").arg(&cfg).current_dir(&dir).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains("other.toml:2: m1 = -1"), "{args:?}: {err}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unmeasured_steps_are_null_and_a_long_precision_is_refused() {
+    let dir = scratch("sim-fall");
+    // The feedforward-only walk falls in its fifth step (README "Closed loop"): the steps it
+    // never reached have no figures — null in JSON, "—" in Markdown, never inf or 0.
+    let (code, err, out) = simulate_with(&dir, "", &["--no-feedback", "--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    let json: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let t_fall = json["fell"]["t"].as_f64().expect("falls");
+    let steps = json["steps"].as_array().unwrap();
+    let mut unmeasured = 0;
+    for s in steps {
+        let reached = s["start"].as_f64().unwrap() <= t_fall;
+        for key in ["max_phi_star", "max_delta_lambda", "max_delta_tau", "max_y_error", "min_fy", "max_friction"] {
+            assert_eq!(s[key].is_null(), !reached, "step {}: {key} = {}", s["step"], s[key]);
+        }
+        unmeasured += usize::from(!reached);
+    }
+    assert!(unmeasured >= 1, "{out}");
+    let md = accepted(&dir, "", &["--no-feedback"]);
+    assert!(md.contains("| — | — |"), "{md}");
+    // --precision: the estimated work against the limit (spec/06 §6.8).
+    refused(
+        &dir,
+        "",
+        &["--precision", "65536"],
+        &[&["--precision 65536", "over the limit of 10000000 f64 steps"]],
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -42,9 +42,9 @@ pub struct Setup {
     pub seed: u64,
     /// Baumgarte rate α of the material constraints, 1/s.
     pub baumgarte: Decimal,
-    /// Where each key was set, for messages (`my.toml:3: K_f = -0.99`); the defaults'
-    /// for a setup built in code.
-    pub sources: Sources,
+    /// Where each key was set, for messages (`my.toml:3: K_f = -0.99`); `None` for a setup
+    /// built in code (keys named `feedback.K_f = -0.99`).
+    pub sources: Option<Sources>,
 }
 
 impl Default for Setup {
@@ -62,7 +62,7 @@ impl Default for Setup {
             step: dec("0.004"),
             seed: 1,
             baumgarte: dec("20"),
-            sources: Sources::default(),
+            sources: None,
         }
     }
 }
@@ -442,7 +442,13 @@ pub fn dynamics_rates(setup: &Setup, timeline: &crate::program::Timeline) -> [(f
 /// the dynamics' own time scale ([`dynamics_rates`]).
 pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     let mut problems = Vec::new();
-    let describe = |key: &str, value: &Decimal| setup.sources.describe(key, value);
+    let describe = |key: &str, value: &Decimal| match &setup.sources {
+        Some(sources) => sources.describe(key, value),
+        None => {
+            let section = crate::config::param(key).map_or("", |p| p.section.name());
+            format!("{section}.{key} = {value}")
+        }
+    };
     let step_ok = *setup.step.rational() > 0 && *setup.step.rational() <= Rational::from((1, 20));
     if !step_ok {
         problems.push(format!("--step {} s must be in (0, 0.05]", setup.step));
@@ -904,4 +910,49 @@ fn touchdown<S: Real>(
         ground_pulls: imp[w.index()][1].to_f64() < 0.0,
         other_pulls: imp[other.index()][1].to_f64() < 0.0,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A state out of the floating-point range is a blow-up ([`BLOW_UP`]: exit 3, no row),
+    /// never a fall or a singular solve; a finite state evaluates (issue 25 item 4).
+    #[test]
+    fn a_non_finite_state_is_a_blow_up_not_a_fall() {
+        let setup = Setup::default();
+        let plan = WalkPlan::<f64>::new(&setup.model, &setup.gait).unwrap();
+        let lp = Loop {
+            plan: &plan,
+            plant: plant_model(&setup).to_model::<f64>(),
+            gains: setup.gains.to_gains::<f64>(),
+            feedback: true,
+            alpha: 20.0,
+            push: 0.0,
+            noisy: false,
+        };
+        let tab = Controller::new(&plan).tables(0, &0.0).unwrap();
+        let standing = plan.programs[0].standing;
+        let support = Support::single(standing, plan.programs[0].ankles[standing.index()]);
+        let sense = Sense {
+            noise_y: Coords::<f64>::zeros(),
+            noise_yd: Coords::<f64>::zeros(),
+            noise_lambda: Reaction::<f64>::zeros(),
+            held: [Reaction::<f64>::zeros(), Reaction::<f64>::zeros()],
+            push_on: false,
+        };
+        let mut x = PlantState {
+            y: tab.motion.y,
+            yd: Coords::<f64>::zeros(),
+            z: Reaction::<f64>::zeros(),
+        };
+        assert!(lp.eval(&tab, &support, &x, &sense).is_ok());
+        for bad in [f64::NAN, f64::INFINITY] {
+            x.yd[TH_T] = bad;
+            assert_eq!(lp.eval(&tab, &support, &x, &sense).unwrap_err(), BLOW_UP);
+        }
+        // A finite but huge rate overflows ÿ: also a blow-up.
+        x.yd[TH_T] = 1e200;
+        assert_eq!(lp.eval(&tab, &support, &x, &sense).unwrap_err(), BLOW_UP);
+    }
 }

@@ -79,7 +79,7 @@ pub fn simulate_to(
         step: opts.step.clone().unwrap_or(defaults.step),
         seed: opts.seed.unwrap_or(defaults.seed),
         baumgarte: defaults.baumgarte,
-        sources: config.sources,
+        sources: Some(config.sources),
     };
     let bits = match opts.precision.unwrap_or(Precision::F64) {
         Precision::F64 => None,

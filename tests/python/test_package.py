@@ -97,3 +97,53 @@ def test_simulate_is_the_cli_closed_loop(run):
     assert list(on["columns"]["phase"][:1]) == ["SS0"]
     with pytest.raises(ValueError, match="unknown scenario"):
         impactless.simulate(scenario="sideways")
+
+
+def test_argument_messages_are_the_command_lines_text(binary, tmp_path):
+    # One source for each message (issue 25 item 29): Python says the command line's text
+    # after the argument's name, where clap says "invalid value … for '--tol <TOL>': ".
+    import subprocess
+    walk = subprocess.run([str(binary), "walk", "--steps", "2"], capture_output=True, text=True, check=True)
+    csv = tmp_path / "w.csv"
+    csv.write_text(walk.stdout)
+    cases = [
+        (lambda: impactless.compare(str(csv), steps=2, tol=float("nan")),
+         ["compare", str(csv), "--steps", "2", "--tol", "nan"], "tol"),
+        (lambda: impactless.drift(precision=52), ["drift", "--precision", "52"], "precision"),
+    ]
+    for call, args, name in cases:
+        cli = subprocess.run([str(binary), *args], capture_output=True, text=True)
+        assert cli.returncode == 2, cli.stderr
+        text = cli.stderr.strip().split("': ", 1)[1]
+        with pytest.raises(ValueError) as e:
+            call()
+        assert str(e.value) == f"{name}: {text}"
+
+
+def test_ctrl_c_stops_a_long_call():
+    # Issue 25 item 28: Ctrl-C used to wait for the call to return. simulate at 4096 bits takes
+    # about 70 s of CPU (1020 RK4 steps of ~66 ms); the worker checks the cancel flag every
+    # step and the caller looks for signals every 50 ms, so the call stops within a second or
+    # so. The bound, 20 s, leaves room for a loaded machine and is well under the whole call.
+    import signal
+    import subprocess
+    import sys
+    import time
+    code = (
+        "import impactless\n"
+        "print('started', flush=True)\n"
+        "try:\n"
+        "    impactless.simulate(precision=4096)\n"
+        "    print('finished', flush=True)\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert child.stdout.readline().strip() == "started"
+    time.sleep(2)
+    sent = time.monotonic()
+    child.send_signal(signal.SIGINT)
+    out, _ = child.communicate(timeout=120)
+    waited = time.monotonic() - sent
+    assert out.strip() == "interrupted", out
+    assert waited < 20, waited
