@@ -193,7 +193,7 @@ impl GainSpec {
     }
 
     /// The measurement mode `force_delay` selects (anything but 0 counts as delayed;
-    /// [`GainSpec::validate`] admits only 0 and 1).
+    /// [`GainSpec::problems`] admits only 0 and 1).
     pub fn measurement(&self) -> Measurement {
         if *self.force_delay.rational() == 0 {
             Measurement::Exact

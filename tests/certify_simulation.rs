@@ -319,8 +319,10 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
     use impactless::simulation::closed_loop::largest_step;
     let q = |s: &Setup| largest_step(s, &Timeline::new(&s.gait));
     assert_eq!(q(&Setup::default()), rug::Rational::from((1, 300)));
-    let mut s = Setup::default();
-    s.dt = "0.004".parse().unwrap();
+    let mut s = Setup {
+        dt: "0.004".parse().unwrap(),
+        ..Setup::default()
+    };
     assert_eq!(q(&s), rug::Rational::from((1, 250)));
     // Against every interval enumerated (the walk's breakpoints: switches, t = i·dt, push
     // edges), on grids that do not divide the switches: dt = 7 ms has [1.596, 1.6], 4 ms long.
@@ -337,7 +339,9 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
         }
         if let Some(on) = &s.perturbation.push_start {
             marks.push(on.rational().clone());
-            marks.push(rug::Rational::from(on.rational() + s.perturbation.push_duration.rational()));
+            marks.push(rug::Rational::from(
+                on.rational() + s.perturbation.push_duration.rational(),
+            ));
         }
         marks.sort();
         marks.dedup();
@@ -351,9 +355,16 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
             .max()
             .unwrap()
     };
-    for (dt, push) in [("0.007", None), ("0.0123", None), ("0.01", Some("1.234")), ("0.003", Some("0.05"))] {
-        let mut s = Setup::default();
-        s.dt = dt.parse().unwrap();
+    for (dt, push) in [
+        ("0.007", None),
+        ("0.0123", None),
+        ("0.01", Some("1.234")),
+        ("0.003", Some("0.05")),
+    ] {
+        let mut s = Setup {
+            dt: dt.parse().unwrap(),
+            ..Setup::default()
+        };
         if let Some(on) = push {
             s.perturbation.push_force = "50".parse().unwrap();
             s.perturbation.push_start = Some(on.parse().unwrap());
@@ -494,28 +505,48 @@ fn inputs_switching_at_a_phase_switch_are_right_continuous_rows_one_sided() {
         run::<f64>(&s)
     };
     let at = |rows: &[Row<f64>]| -> (Row<f64>, Row<f64>) {
-        let i = rows.iter().position(|r| r.t == 1.8).expect("a row at 1.8 s");
+        let i = rows
+            .iter()
+            .position(|r| r.t == 1.8)
+            .expect("a row at 1.8 s");
         assert_eq!(rows[i + 1].t, 1.8);
         (rows[i].clone(), rows[i + 1].clone())
     };
-    let same = |a: &Row<f64>, b: &Row<f64>| a.ydd == b.ydd && a.tau == b.tau && a.reactions == b.reactions;
+    let same =
+        |a: &Row<f64>, b: &Row<f64>| a.ydd == b.ydd && a.tau == b.tau && a.reactions == b.reactions;
     // Ending at the switch: the left limit is pushed — as a push running past the switch
     // (same inputs before 1.8 s, same history) — and the right limit is not.
     let (ends_o, ends) = push("1.7", "0.1");
     let (runs_on_o, runs_on) = push("1.7", "0.2");
     let (ends_l, ends_r) = at(&ends);
     let (on_l, on_r) = at(&runs_on);
-    assert!(same(&ends_l, &on_l), "left limit of a push ending at the switch");
+    assert!(
+        same(&ends_l, &on_l),
+        "left limit of a push ending at the switch"
+    );
     assert_eq!(ends_r.y, on_r.y);
     assert!(!same(&ends_r, &on_r), "right limit: the push is off");
-    let lift = |o: &Outcome| o.steps[2].liftoff.as_ref().expect("lift-off at 1.8 s").reaction;
-    assert_eq!(lift(&ends_o), lift(&runs_on_o), "the lift-off record is the left limit");
+    let lift = |o: &Outcome| {
+        o.steps[2]
+            .liftoff
+            .as_ref()
+            .expect("lift-off at 1.8 s")
+            .reaction
+    };
+    assert_eq!(
+        lift(&ends_o),
+        lift(&runs_on_o),
+        "the lift-off record is the left limit"
+    );
     // Starting at the switch: the left limit is not pushed (as no push at all), the right is.
     let (nominal_o, nominal) = run::<f64>(&Setup::default());
     let (starts_o, starts) = push("1.8", "0.1");
     let (nom_l, nom_r) = at(&nominal);
     let (st_l, st_r) = at(&starts);
-    assert!(same(&st_l, &nom_l), "left limit of a push starting at the switch");
+    assert!(
+        same(&st_l, &nom_l),
+        "left limit of a push starting at the switch"
+    );
     assert_eq!(st_r.y, nom_r.y);
     assert!(!same(&st_r, &nom_r), "right limit: the push is on");
     assert_eq!(lift(&starts_o), lift(&nominal_o));
@@ -530,7 +561,10 @@ fn the_estimated_work_of_a_precision_is_bounded_on_both_sides() {
     assert!(validate_run(&s, None).is_ok());
     assert!(validate_run(&s, Some(4096)).is_ok());
     let e = validate_run(&s, Some(8192)).unwrap_err().to_string();
-    assert!(e.contains("--precision 8192") && e.contains("over the limit"), "{e}");
+    assert!(
+        e.contains("--precision 8192") && e.contains("over the limit"),
+        "{e}"
+    );
     // Fewer steps fit more bits.
     assert!(validate_run(&two_steps(Setup::default()), Some(8192)).is_ok());
 }
@@ -541,6 +575,9 @@ fn a_touchdown_out_of_reach_names_the_leg_once() {
     // the reason names the leg once (issue 25 item 27: "touchdown of leg R: leg R: …").
     let (o, _) = run::<f64>(&setup(Scenario::Nominal, false));
     let reason = &o.fell.expect("falls").reason;
-    assert!(reason.starts_with("touchdown: leg R: hip–ankle distance"), "{reason}");
+    assert!(
+        reason.starts_with("touchdown: leg R: hip–ankle distance"),
+        "{reason}"
+    );
     assert_eq!(reason.matches("leg R").count(), 1, "{reason}");
 }

@@ -569,7 +569,11 @@ fn config_default_prints_a_file_that_walks_like_the_defaults() {
 /// `impactless simulate` (and the commands that read less of the file) on bad and borderline
 /// settings (issue 25): the status, the error lines (every problem of a run, each naming the
 /// file, line and keys), and no output file on a refusal.
-fn simulate_with(dir: &std::path::Path, config: &str, args: &[&str]) -> (Option<i32>, String, String) {
+fn simulate_with(
+    dir: &std::path::Path,
+    config: &str,
+    args: &[&str],
+) -> (Option<i32>, String, String) {
     let file = dir.join("my.toml");
     std::fs::write(&file, config).unwrap();
     let csv = dir.join("sim.csv");
@@ -645,7 +649,11 @@ fn simulate_reports_every_problem_of_its_sections_with_file_and_line() {
         ],
     );
     // A named scenario replaces the file's [perturbation]: not read, not checked.
-    accepted(&dir, "[perturbation]\nhip_offset = 1\n", &["--steps", "2", "--scenario", "offset"]);
+    accepted(
+        &dir,
+        "[perturbation]\nhip_offset = 1\n",
+        &["--steps", "2", "--scenario", "offset"],
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -659,13 +667,20 @@ fn noise_has_an_upper_bound_checked_on_both_sides() {
         ("noise_yd", "1", "1e6"),
         ("noise_lambda", "10000", "10001"),
     ] {
-        let out = accepted(&dir, &format!("[perturbation]\n{key} = {at}\n"), &["--steps", "2"]);
+        let out = accepted(
+            &dir,
+            &format!("[perturbation]\n{key} = {at}\n"),
+            &["--steps", "2"],
+        );
         assert!(out.contains("did not fall"), "{key} = {at}: {out}");
         refused(
             &dir,
             &format!("[perturbation]\n{key} = {beyond}\n"),
             &["--steps", "2"],
-            &[&[&format!("my.toml:2: {key} = {beyond}"), "noise standard deviation must be ≤"]],
+            &[&[
+                &format!("my.toml:2: {key} = {beyond}"),
+                "noise standard deviation must be ≤",
+            ]],
         );
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -708,18 +723,26 @@ fn the_step_is_compared_with_the_dynamics_time_scale_on_both_sides() {
             &dir,
             &format!("[model]\ng = {g}\n"),
             &["--steps", "2"],
-            &[&["time scale", "the thigh's pendulum", &format!("my.toml:2: g = {g}")]],
+            &[&[
+                "time scale",
+                "the thigh's pendulum",
+                &format!("my.toml:2: g = {g}"),
+            ]],
         );
     }
-    // Motion: the swing ankle's peak speed 3.75 s/T_s over the shorter link (0.3 m).
+    // Motion: the swing ankle's peak speed 3.75 s/T_s over the shorter link (0.3 m), K = 6.
     // v0 = 10: 208 /s, h* = 1/300 s: 0.69; v0 = 20: 417 /s, h* = 3.75 ms: 1.56.
-    accepted(&dir, "[gait]\nv0 = 10\n", &["--steps", "2"]);
+    accepted(&dir, "[gait]\nv0 = 10\n", &[]);
     for v0 in ["20", "1000"] {
         refused(
             &dir,
             &format!("[gait]\nv0 = {v0}\n"),
-            &["--steps", "2"],
-            &[&["time scale", "swing ankle's peak speed", &format!("my.toml:2: v0 = {v0}")]],
+            &[],
+            &[&[
+                "time scale",
+                "swing ankle's peak speed",
+                &format!("my.toml:2: v0 = {v0}"),
+            ]],
         );
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -731,15 +754,27 @@ fn only_what_a_run_uses_is_checked_and_the_documented_step_range_holds() {
     // The whole documented range (0, 0.05] with the default gains: the step taken is
     // h* = min(h, dt-interval) (0.01 s at dt = 0.01; 0.05 s at dt = 0.05: ω h = 1, rate 20 /s).
     accepted(&dir, "", &["--steps", "2", "--step", "0.05"]);
-    accepted(&dir, "", &["--steps", "2", "--step", "0.05", "--dt", "0.05"]);
-    // Gains that are not used are not checked: K_f0 = 300 /s is too fast for h = 0.01 s with
-    // feedback, and irrelevant without it.
-    accepted(&dir, "[feedback]\nK_f0 = 300\n", &["--steps", "2", "--step", "0.05", "--no-feedback"]);
+    accepted(
+        &dir,
+        "",
+        &["--steps", "2", "--step", "0.05", "--dt", "0.05"],
+    );
+    // Gains that are not used are not checked: K_f0 = 500 /s (rate 500/1.5 = 333 /s, times
+    // h* = 0.01 s: 3.3) is too fast with feedback, and irrelevant without it.
+    accepted(
+        &dir,
+        "[feedback]\nK_f0 = 500\n",
+        &["--steps", "2", "--step", "0.05", "--no-feedback"],
+    );
     refused(
         &dir,
-        "[feedback]\nK_f0 = 300\n",
+        "[feedback]\nK_f0 = 500\n",
         &["--steps", "2", "--step", "0.05"],
-        &[&["my.toml:2: K_f0 = 300", "K_f = 0.5 (default)", "h = 0.010000 s"]],
+        &[&[
+            "my.toml:2: K_f0 = 500",
+            "K_f = 0.5 (default)",
+            "h = 0.010000 s",
+        ]],
     );
     // ω h ≤ 1 exactly at the step taken: ω = 300 /s with h* = 1/300 s is accepted, 301 not.
     accepted(&dir, "[feedback]\nomega = 300\n", &["--steps", "2"]);
@@ -769,13 +804,32 @@ fn only_what_a_run_uses_is_checked_and_the_documented_step_range_holds() {
         vec!["export", "--format", "urdf"],
         vec!["export", "--format", "mjcf"],
     ] {
-        let o = bin().args(&args).arg("--config").arg(&cfg).current_dir(&dir).output().unwrap();
+        let o = bin()
+            .args(&args)
+            .arg("--config")
+            .arg(&cfg)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
     }
-    std::fs::write(&cfg, "[feedback]\nK_f = -2\n[perturbation]\nhip_offset = 1\n").unwrap();
-    let o = bin().args(["walk", "--steps", "2", "--config"]).arg(&cfg).output().unwrap();
-    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    std::fs::write(
+        &cfg,
+        "[feedback]\nK_f = -2\n[perturbation]\nhip_offset = 1\n",
+    )
+    .unwrap();
+    let o = bin()
+        .args(["walk", "--steps", "2", "--config"])
+        .arg(&cfg)
+        .output()
+        .unwrap();
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     // A bad model is refused by each of them, with its line.
     std::fs::write(&cfg, "[model]\nm1 = -1\n").unwrap();
     for args in [
@@ -783,7 +837,13 @@ fn only_what_a_run_uses_is_checked_and_the_documented_step_range_holds() {
         vec!["export", "--format", "urdf"],
         vec!["walk"],
     ] {
-        let o = bin().args(&args).arg("--config").arg(&cfg).current_dir(&dir).output().unwrap();
+        let o = bin()
+            .args(&args)
+            .arg("--config")
+            .arg(&cfg)
+            .current_dir(&dir)
+            .output()
+            .unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains("other.toml:2: m1 = -1"), "{args:?}: {err}");
@@ -804,8 +864,21 @@ fn unmeasured_steps_are_null_and_a_long_precision_is_refused() {
     let mut unmeasured = 0;
     for s in steps {
         let reached = s["start"].as_f64().unwrap() <= t_fall;
-        for key in ["max_phi_star", "max_delta_lambda", "max_delta_tau", "max_y_error", "min_fy", "max_friction"] {
-            assert_eq!(s[key].is_null(), !reached, "step {}: {key} = {}", s["step"], s[key]);
+        for key in [
+            "max_phi_star",
+            "max_delta_lambda",
+            "max_delta_tau",
+            "max_y_error",
+            "min_fy",
+            "max_friction",
+        ] {
+            assert_eq!(
+                s[key].is_null(),
+                !reached,
+                "step {}: {key} = {}",
+                s["step"],
+                s[key]
+            );
         }
         unmeasured += usize::from(!reached);
     }

@@ -216,6 +216,7 @@ pub fn certificate_with_progress(
         },
     )?;
     let input = WalkInput::of(&config);
+    crate::simulation::output::check_scenarios(&input.model, &input.gait, &config.feedback)?;
     crate::figures::check_size(&input)?;
     let stage = Stages::new(show_progress);
     stage.set("drift against the MPFR reference (64…512 bits)");

@@ -330,6 +330,19 @@ pub fn plant_model(setup: &Setup) -> ModelSpec {
 /// Largest number of integrator steps a run may take (a resource limit: ~1 minute in f64).
 pub const MAX_STEPS: f64 = 1e7;
 
+/// The push's [start, end) (start left out: mid-walk, t_end / 2, exact) and whether there is
+/// a push at all (a force over a positive duration).
+fn push_window(pert: &Perturbation, t_end: &Rational) -> (Rational, Rational, bool) {
+    let on = pert
+        .push_start
+        .as_ref()
+        .map(|d| d.rational().clone())
+        .unwrap_or_else(|| Rational::from(t_end / 2u32));
+    let off = Rational::from(&on + pert.push_duration.rational());
+    let pushing = pert.push_force.rational() != &0 && off > on;
+    (on, off, pushing)
+}
+
 /// The largest step h* the integrator takes (spec/06 §6.8): every interval [a, b] between
 /// breakpoints (phase switches, output instants i·dt, push edges) is split into
 /// ⌈(b − a)/h⌉ equal steps, so h* is the largest (b − a)/⌈(b − a)/h⌉ over the intervals —
@@ -344,15 +357,7 @@ pub fn largest_step(setup: &Setup, timeline: &crate::program::Timeline) -> Ratio
     };
     let on_grid = |t: &Rational| Rational::from(t / dt).is_integer();
     let grid = |k: Integer| Rational::from(dt * k);
-    let pert = &setup.perturbation;
-    let t_end = timeline.end();
-    let push_on = pert
-        .push_start
-        .as_ref()
-        .map(|d| d.rational().clone())
-        .unwrap_or_else(|| Rational::from(&t_end / 2u32));
-    let push_off = Rational::from(&push_on + pert.push_duration.rational());
-    let pushing = pert.push_force.rational() != &0 && push_off > push_on;
+    let (push_on, push_off, pushing) = push_window(&setup.perturbation, &timeline.end());
     let mut largest = Rational::new();
     for phase in &timeline.phases {
         let (start, end) = (phase.start.clone(), phase.end());
@@ -485,7 +490,8 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
         }
         let hf = f64::from_rational(h);
         for (rate, what) in dynamics_rates(setup, tl) {
-            if !(rate * hf <= 1.0) {
+            // A NaN rate (a model that passed its own checks cannot give one) is refused too.
+            if (rate * hf).is_nan() || rate * hf > 1.0 {
                 problems.push(format!(
                     "the integrator's largest step h = {hf:.6} s ({step_text}) is too long for \
                      the dynamics' time scale: {what} is a rate of {rate:.4e} /s and RK4 needs \
@@ -577,14 +583,7 @@ pub fn simulate<S: Real>(
         noisy: pert.noisy(),
     };
     let timeline = &plan.timeline;
-    let t_end = timeline.end();
-    let push_on = pert
-        .push_start
-        .as_ref()
-        .map(|d| d.rational().clone())
-        .unwrap_or_else(|| Rational::from(&t_end / 2u32));
-    let push_off = Rational::from(&push_on + pert.push_duration.rational());
-    let pushing = pert.push_force.rational() != &0 && push_off > push_on;
+    let (push_on, push_off, pushing) = push_window(pert, &timeline.end());
     let dt = setup.dt.rational().clone();
     let h_max = setup.step.rational().clone();
     let mut rec = Recorder::new(setup, S::bits(), &plan.timeline);

@@ -146,6 +146,26 @@ pub struct ScenarioRun {
     pub outcome: Outcome,
 }
 
+/// The setups of [`scenario_table`], each checked as a run would check it
+/// ([`super::validate_setup`]: the gains and the plant's time scale against the step taken),
+/// so that a command refuses them before computing anything else.
+pub fn check_scenarios(
+    model: &crate::model::ModelSpec,
+    gait: &crate::program::GaitSpec,
+    gains: &crate::feedback::GainSpec,
+) -> Result<(), crate::failure::Failure> {
+    for scenario in Scenario::ALL {
+        super::validate_setup(&Setup {
+            model: model.clone(),
+            gait: gait.clone(),
+            gains: gains.clone(),
+            perturbation: scenario.perturbation(),
+            ..Setup::default()
+        })?;
+    }
+    Ok(())
+}
+
 /// Every named scenario with and without feedback, in f64, on `model` and `gait` with `gains`
 /// and the default step, output interval and seed of [`Setup::default`].
 pub fn scenario_table(
