@@ -1416,7 +1416,7 @@ mod tests {
                 t: pt.t,
             };
             fp.first_loaded = loaded().next().map(at);
-            fp.last_loaded = loaded().last().map(at);
+            fp.last_loaded = loaded().next_back().map(at);
             let end = fp.end;
             feet.push(fp);
             if foot.is_given() {

@@ -183,7 +183,7 @@ pub fn blend<S: Real>(shape: BlendShape, power: u32, s: &S) -> S {
         BlendShape::Smoothstep => {
             let mut u = s.clone();
             for _ in 1..power {
-                u = u * s.clone();
+                u *= s.clone();
             }
             u.sq() * (S::from_int(3) - S::from_int(2) * u.clone())
         }

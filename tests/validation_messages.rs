@@ -799,37 +799,35 @@ fn only_what_a_run_uses_is_checked_and_the_documented_step_range_holds() {
          0,0.55,0.1,-0.1,1.5707963267948966,0.1,-0.1,1.5707963267948966,0,0,0,0,0,0,0,0,0,0\n",
     )
     .unwrap();
-    for args in [
-        vec!["dynamics", "--states", "states.csv"],
-        vec!["export", "--format", "urdf"],
-        vec!["export", "--format", "mjcf"],
-    ] {
+    // The command with the file; its status and standard error.
+    let with_cfg = |args: &[&str]| {
         let o = bin()
-            .args(&args)
+            .args(args)
             .arg("--config")
             .arg(&cfg)
             .current_dir(&dir)
             .output()
             .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    for args in [
+        vec!["dynamics", "--states", "states.csv"],
+        vec!["export", "--format", "urdf"],
+        vec!["export", "--format", "mjcf"],
+    ] {
+        let (code, err) = with_cfg(&args);
+        assert_eq!(code, Some(0), "{args:?}: {err}");
     }
     std::fs::write(
         &cfg,
         "[feedback]\nK_f = -2\n[perturbation]\nhip_offset = 1\n",
     )
     .unwrap();
-    let o = bin()
-        .args(["walk", "--steps", "2", "--config"])
-        .arg(&cfg)
-        .output()
-        .unwrap();
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let (code, err) = with_cfg(&["walk", "--steps", "2"]);
+    assert_eq!(code, Some(0), "{err}");
     // A bad model is refused by each of them, with its line.
     std::fs::write(&cfg, "[model]\nm1 = -1\n").unwrap();
     for args in [
@@ -837,15 +835,8 @@ fn only_what_a_run_uses_is_checked_and_the_documented_step_range_holds() {
         vec!["export", "--format", "urdf"],
         vec!["walk"],
     ] {
-        let o = bin()
-            .args(&args)
-            .arg("--config")
-            .arg(&cfg)
-            .current_dir(&dir)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        let (code, err) = with_cfg(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
         assert!(err.contains("other.toml:2: m1 = -1"), "{args:?}: {err}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
