@@ -35,6 +35,10 @@ pub enum WalkErrorCause {
     Kinematics(KinematicsError),
     /// A matrix of Eq. (6) or (9) is singular.
     Singular(&'static str),
+    /// A value left the floating-point range (a numerical blow-up; the text names what).
+    NonFinite(&'static str),
+    /// The caller asked the computation to stop ([`crate::progress::Cancel`]).
+    Interrupted,
     /// The ZMP blend's whole-body wrench does not push the body up (F_y ≤ 0) at this end of a
     /// double support (`"touchdown"` or `"lift-off"`): the ZMP is undefined there.
     NoZmp(&'static str),

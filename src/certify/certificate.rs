@@ -212,6 +212,8 @@ pub fn certificate_with_progress(
     let input = crate::figures::prepare(opts)?;
     check_report_size(&input)?;
     check_law_and_program(&input.walk, forces)?;
+    // The closed-loop section reads the file's gains: check them with the rest, up front.
+    crate::simulation::output::check_scenarios(&input.walk.model, &input.walk.gait, &input.gains)?;
     certificate_of(&input, forces, show_progress)
 }
 

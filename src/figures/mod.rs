@@ -875,7 +875,13 @@ pub struct FigureInput {
 pub fn prepare(
     opts: &crate::config::InputOptions,
 ) -> Result<FigureInput, crate::failure::BadInput> {
-    let (config, _) = crate::config::resolve_config(opts)?;
+    // The figures draw the walk and the closed loop with the file's gains (not its
+    // perturbation: the closed-loop figure runs a named scenario).
+    let scope = crate::validation::Scope::ClosedLoop {
+        feedback: true,
+        perturbation: false,
+    };
+    let (config, _) = crate::config::resolve_walk(opts, scope)?;
     let walk = WalkInput {
         model: config.model,
         gait: config.gait,
