@@ -336,7 +336,7 @@ fn mid_walk(c: &Config) -> Decimal {
     if *c.gait.v0.rational() == 0 {
         return Decimal::from_rational(rug::Rational::new());
     }
-    let end = crate::program::Timeline::new(&c.gait).end();
+    let end = c.gait.end();
     Decimal::from_rational(end / 2u32)
 }
 

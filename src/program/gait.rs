@@ -75,6 +75,17 @@ impl GaitSpec {
         }
     }
 
+    /// End of the walk (exact) by arithmetic, without laying out a phase:
+    /// t_end = 2 T0 + (K − 1) T_d + (K − 2) T_s (spec/02 §2.6), for K = max(steps, 2) as
+    /// [`super::Layout`] lays it out. Needs v0 ≠ 0.
+    pub fn end(&self) -> Rational {
+        let k = self.steps.max(2);
+        let p = self.periods();
+        Rational::from(2u32 * &p.t0)
+            + Rational::from((k - 1) * &p.t_d)
+            + Rational::from((k - 2) * &p.t_s)
+    }
+
     /// Number of phases of the walk, 2K − 1 (K SS phases, K − 1 DS phases; spec/02 §2.6).
     pub fn phase_count(&self) -> u64 {
         (2 * u64::from(self.steps)).saturating_sub(1)

@@ -17,5 +17,7 @@ pub use gait::{GaitSpec, Periods, Pose};
 pub use nominal::{
     inverse_kinematics, nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
 };
+#[cfg(test)]
+pub(crate) use phases::LAID_OUT;
 pub use phases::{Instant, Layout, Phase, PhaseKind, Timeline};
 pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

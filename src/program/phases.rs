@@ -117,8 +117,8 @@ impl fmt::Display for Instant {
 }
 
 /// The phases of a walk one at a time, in time order (spec/02-program-of-motion.md §2.6): the
-/// one place the timeline is laid out, which [`Timeline::new`] collects and validation counts
-/// without holding them.
+/// one place the timeline is laid out, which [`Timeline::new`] collects. (The walk's length
+/// and row count are arithmetic, [`GaitSpec::end`]: nothing is laid out to refuse a walk.)
 ///
 /// SS_k and DS_k have standing leg L for even k and R for odd k; SS0 and SS<K−1> last T0,
 /// DS T_d, the other SS T_s. Each swing moves the ankle 2s forward (spec/02 §2.7).
@@ -135,6 +135,12 @@ pub struct Layout {
     ankles: [Rational; 2],
     t: Rational,
     hip: Rational,
+}
+
+#[cfg(test)]
+thread_local! {
+    /// Phases laid out by this thread (tests: a refusal lays out none).
+    pub(crate) static LAID_OUT: std::cell::Cell<u64> = const { std::cell::Cell::new(0) };
 }
 
 impl Layout {
@@ -167,6 +173,8 @@ impl Iterator for Layout {
         if k > self.k_last {
             return None;
         }
+        #[cfg(test)]
+        LAID_OUT.with(|n| n.set(n.get() + 1));
         let standing = if k % 2 == 0 { Leg::L } else { Leg::R };
         let (kind, duration, hip) = if self.double_next {
             (

@@ -332,7 +332,7 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
         ));
     }
     if step > 0.0 && *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2 {
-        let steps = f64::from_rational(&crate::program::Timeline::new(&setup.gait).end()) / step;
+        let steps = f64::from_rational(&setup.gait.end()) / step;
         if steps > MAX_STEPS {
             problems.push(format!(
                 "--step {} s would take about {steps:.0} integrator steps, over the limit of {MAX_STEPS:.0}",

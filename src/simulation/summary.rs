@@ -248,15 +248,19 @@ impl Recorder {
         self.last_t = t;
     }
 
+    /// Files an event with its step. The steps are in time order, so the step is found by
+    /// bisection (a linear search made a walk of K steps cost K² here): the first step that
+    /// ends at or after the event and starts before it, else step 0.
     pub(crate) fn event(&mut self, e: Event) {
+        let steps = &self.out.steps;
         match e {
             Event::Touchdown(td) => {
-                let k = self
-                    .out
-                    .steps
-                    .iter()
-                    .position(|s| s.end >= td.t - 1e-12 && s.start <= td.t)
-                    .unwrap_or(0);
+                let i = steps.partition_point(|s| s.end < td.t - 1e-12);
+                let k = if steps.get(i).is_some_and(|s| s.start <= td.t) {
+                    i
+                } else {
+                    0
+                };
                 self.out.max_impulse = self
                     .out
                     .max_impulse
@@ -265,12 +269,13 @@ impl Recorder {
                 self.out.steps[k].touchdown = Some(td);
             }
             Event::Liftoff(lo) => {
-                let k = self
-                    .out
-                    .steps
-                    .iter()
-                    .position(|s| (s.end - lo.t).abs() < 1e-12)
-                    .unwrap_or(0);
+                // The step that ends within 1e-12 s of the lift-off.
+                let i = steps.partition_point(|s| s.end <= lo.t - 1e-12);
+                let k = if steps.get(i).is_some_and(|s| s.end < lo.t + 1e-12) {
+                    i
+                } else {
+                    0
+                };
                 self.out.steps[k].liftoff = Some(lo);
             }
         }

@@ -5,7 +5,7 @@ use super::instants::{At, Instants};
 use super::Instant;
 use crate::config::Sources;
 use crate::model::{Leg, ModelSpec};
-use crate::program::{program_targets, GaitSpec, Layout, PhaseProgram, Timeline};
+use crate::program::{program_targets, GaitSpec, PhaseProgram, Timeline};
 use crate::scalar::{Decimal, Real};
 use rayon::prelude::*;
 use rug::{Integer, Rational};
@@ -56,14 +56,11 @@ pub struct Reach {
     pub instants: u64,
 }
 
-/// Rows of the output without holding the timeline: ⌊t_end/dt⌋ + 1 grid rows plus two per
-/// phase (an upper bound: a grid time on a phase boundary is one of those two). The end is
-/// that of the phases of [`Layout`], one at a time.
+/// Rows of the output by arithmetic, before any phase is laid out: ⌊t_end/dt⌋ + 1 grid rows
+/// plus two per phase (an upper bound: a grid time on a phase boundary is one of those two),
+/// with t_end in closed form ([`GaitSpec::end`]).
 pub fn row_count(gait: &GaitSpec, dt: &Rational) -> Integer {
-    let end = Layout::new(gait)
-        .last()
-        .map(|p| p.end())
-        .unwrap_or_default();
+    let end = gait.end();
     let grid = Integer::from((end / dt).floor_ref());
     grid + 1u32 + 2 * Integer::from(gait.phase_count())
 }
@@ -94,10 +91,7 @@ pub(super) fn check_rows(
     }
     let rows = row_count(gait, dt.rational());
     if rows > max_rows {
-        let end = Layout::new(gait)
-            .last()
-            .map(|p| p.end())
-            .unwrap_or_default();
+        let end = gait.end();
         return Err(vec![row_limit_message(
             gait, dt, sources, &rows, max_rows, &end,
         )]);
@@ -330,6 +324,50 @@ mod tests {
                 Integer::from(rows + on_grid),
                 "dt = {dt}"
             );
+        }
+    }
+
+    #[test]
+    fn a_walk_too_long_is_refused_by_arithmetic_laying_out_no_phase() {
+        use crate::config::{Config, MAX_ROWS};
+        use crate::program::LAID_OUT;
+        let laid_out = || LAID_OUT.with(std::cell::Cell::get);
+        // Issue 25 item 14: 999 999 steps at dt = 0.01 s, ≈ 5e7 rows over the 5e6 limit (its
+        // 2e6 phases took 5–12 s to lay out before the refusal).
+        let mut c = Config::default();
+        c.set_steps(999_999, "--steps");
+        let before = laid_out();
+        let e = super::super::validate(&c, MAX_ROWS).unwrap_err();
+        assert!(e[0].contains("rows, over the limit of 5000000"), "{e:?}");
+        assert_eq!(laid_out(), before, "phases laid out before the refusal");
+        // The counter counts: an accepted walk lays out its 11 phases (at least once).
+        super::super::validate(&Config::default(), MAX_ROWS).unwrap();
+        assert!(laid_out() >= before + 11);
+    }
+
+    #[test]
+    fn the_closed_form_end_is_the_layouts() {
+        // GaitSpec::end by arithmetic against the end of the laid-out phases, for K = 0, 1
+        // (laid out as K = 2) and up, with periods that do not divide each other.
+        for steps in 0..=9 {
+            for (s, s0, s_d, v0) in [
+                ("0.25", "0.15", "0.1", "0.5"),
+                ("0.31", "0.07", "0.13", "0.37"),
+            ] {
+                let gait = GaitSpec {
+                    s: s.parse().unwrap(),
+                    s0: s0.parse().unwrap(),
+                    s_d: s_d.parse().unwrap(),
+                    v0: v0.parse().unwrap(),
+                    steps,
+                    ..GaitSpec::default()
+                };
+                assert_eq!(
+                    gait.end(),
+                    Timeline::new(&gait).end(),
+                    "K = {steps}, s = {s}"
+                );
+            }
         }
     }
 
