@@ -2,9 +2,14 @@
 //! message naming the key and where it was set, all problems are reported together, and the
 //! command line exits with status 2 without leaving an output file.
 
+use impactless::conditioning::matrix_conditioning;
 use impactless::config::{self, Config};
 use impactless::model::{ankle, Leg};
-use impactless::validation::{validate, Checks, Matrix, MAX_CONDITION, REACH_MARGIN};
+use impactless::program::Timeline;
+use impactless::validation::{
+    check_conditioning, representatives, validate, Checks, Matrix, CONDITION, MAX_CONDITION,
+    REACH_GRID, REACH_MARGIN,
+};
 use impactless::walk::nominal_walk;
 use std::path::PathBuf;
 use std::process::Command;
@@ -248,11 +253,11 @@ fn reach_of_the_default_walk_matches_forward_kinematics() {
             min = min.min(r);
         }
     }
-    // The reach grid (REACH_GRID intervals per phase) includes the sample instants and
-    // more, so its maximum is at least the samples' and exceeds it by less than the
-    // ½·|r̈|·dt² ≈ ½·40·1e-4 = 2e-3 m a 0.01 s sampling can miss.
+    // The reach grid (REACH_GRID intervals per phase, T/1024 apart) lies within ½·|r̈|·h² ≈
+    // 1e-5 m below the samples' maximum, and exceeds it by less than the ½·|r̈|·dt² ≈
+    // ½·40·1e-4 = 2e-3 m a 0.01 s sampling can miss.
     assert!(
-        ch.reach.max >= max - 1e-15 && ch.reach.max - max < 2e-3,
+        ch.reach.max >= max - 1e-5 && ch.reach.max - max < 2e-3,
         "{} vs {max}",
         ch.reach.max
     );
@@ -265,8 +270,11 @@ fn reach_of_the_default_walk_matches_forward_kinematics() {
     assert!((ch.reach.min - 0.45).abs() < 1e-12);
     assert_eq!(ch.reach.min_at.t, 0.95);
     assert!((ch.reach.max - 0.5816).abs() < 1e-4);
-    let grid = plan.timeline.phases.len() * (impactless::validation::REACH_GRID as usize - 1);
-    assert_eq!(ch.reach.instants as usize, samples.len() + grid);
+    // One phase of each of the six congruence classes (SS0, DS1, SS1, DS2, SS2, SS5), each at
+    // the REACH_GRID + 1 points of its grid.
+    let reps = representatives(&plan.timeline).len();
+    assert_eq!(reps, 6);
+    assert_eq!(ch.reach.instants as usize, reps * (REACH_GRID as usize + 1));
     assert!((ch.reach.limit - 0.65 * (1.0 - REACH_MARGIN)).abs() < 1e-15);
 }
 
@@ -416,6 +424,65 @@ fn the_conditioning_limit_is_checked_on_both_sides() {
     assert!(p[0].contains("fewer than 6"), "{}", p[0]);
 }
 
+/// Validation checks the program, not the output (spec/05 §5.1): its instants are the same
+/// whatever dt — the measurements and verdicts agree to the bit — and as many whatever the
+/// number of steps (one phase per congruence class: a walk of 20 000 steps took 1023 reach
+/// instants per phase, 41 million, most of its 8.9 s).
+#[test]
+fn validation_is_the_same_check_whatever_dt_and_length() {
+    let at = |dt: &str, steps: u32| {
+        let mut c = cfg("");
+        c.set_dt(dt.parse().unwrap(), "--dt");
+        c.set_steps(steps, "--steps");
+        let ch = validate(&c, u64::MAX).unwrap_or_else(|p| panic!("{p:?}"));
+        (ch.reach, ch.conditioning, ch.conditioning_instants)
+    };
+    let reference = at("0.01", 6);
+    for dt in ["0.2", "0.0001", "0.0007", "1"] {
+        assert_eq!(at(dt, 6), reference, "dt = {dt}");
+    }
+    // K = 400 and K = 20 000 visit the instants K = 6 does (no phase class is added after
+    // the stop step's), at the same local times; only the stop step's walk time moves.
+    for steps in [400, 20_000] {
+        let (reach, cond, n) = at("1", steps);
+        assert_eq!(reach.instants, reference.0.instants, "K = {steps}");
+        assert_eq!(n, reference.2, "K = {steps}");
+        // The stop step holds the maximum; at x ≈ K·s its f64 positions round to about
+        // 4 ε·K·s (4.4e-12 m at K = 20 000), the only difference.
+        let tol = 4.0 * f64::EPSILON * f64::from(steps) * 0.25;
+        assert!((reach.max - reference.0.max).abs() <= tol, "K = {steps}");
+        assert_eq!(cond.iter().count(), 4);
+    }
+}
+
+/// A walk singular between two instants of the old dt-grid is refused at every dt. With
+/// h_A = 0.5 the swing ankle comes h0 − h_A = 0.05 m = |l1 − l2| below the hip at mid-swing of
+/// SS1 (t = 0.95 s): the knee folds and C is singular. The conditioning check alone (the reach
+/// check would refuse it first) finds it on the program's grid, while the rows of dt = 0.2 s
+/// (0.8, 1.0, 1.1 s in SS1), which the conditioning was checked at before, see C well inside
+/// the limit.
+#[test]
+fn a_singularity_between_the_rows_is_caught_by_the_conditioning_grid() {
+    let c = cfg("[gait]\nh_A = 0.5\n");
+    let timeline = Timeline::new(&c.gait);
+    let (w, _) = check_conditioning(&c.model, &c.gait, &timeline);
+    let kc = &w[Matrix::C];
+    assert!(kc.max.is_nan() || kc.max > MAX_CONDITION, "{kc:?}");
+    assert_eq!(kc.at().t, 0.95, "{kc:?}");
+    // The rows of dt = 0.2 s: every one computes, with κ₁(C) below the limit by far (the
+    // nearest rows are 0.05 s from the fold: the knee is still bent by tens of degrees).
+    let mut rows = c.clone();
+    rows.set_dt("0.2".parse().unwrap(), "--dt");
+    let (plan, samples) = nominal_walk::<f64>(&c.model, &c.gait, rows.dt.rational()).unwrap();
+    assert!(samples.iter().all(|s| (s.t - 0.95).abs() >= 0.05));
+    for s in &samples {
+        let m = &s.state.motion;
+        let k = matrix_conditioning(&plan.model, &m.y, &m.c, plan.standing(s.phase))[0]
+            .expect("C regular at the rows");
+        assert!(k < MAX_CONDITION / 1e6, "κ₁(C) = {k} at t = {}", s.t);
+    }
+}
+
 /// spec/02 §2.6–2.7: an explicit start pose must put the footprints s apart.
 #[test]
 fn an_explicit_pose_with_uneven_footprints_is_an_error() {
@@ -447,7 +514,9 @@ fn conditioning_along_the_walk_is_reported_and_bounded() {
         assert!(c.min >= 1.0 && c.min <= c.max, "{c:?}");
         assert!(!c.at().phase.is_empty());
     }
-    assert_eq!(ch.conditioning_instants, 351);
+    // Six congruence classes, each at the 129 points of the grid and 2 × 7 around its switches.
+    assert_eq!(ch.conditioning_instants, 6 * (129 + 14));
+    assert_eq!(CONDITION.points(), 129 + 14);
     // A massless-inertia foot (c3 = 0, J3 = 1e-12) makes M and C_c M⁻¹ C_cᵀ ill-conditioned.
     let p = problems("[model]\nc3 = 0\nJ3 = 1e-12\n");
     assert_eq!(p.len(), 2, "{p:#?}");

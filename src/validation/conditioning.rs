@@ -2,13 +2,12 @@
 //! four matrices solved at every sample, reduced by [`WalkConditioning::along`] (the reduction
 //! the drift report uses too), against the limit set by the digits an f64 solve keeps.
 
-use super::instants::{At, Instants};
+use super::instants::{At, Grid, Instants};
 use super::{Instant, Matrix, WalkConditioning};
 use crate::conditioning::{conditioning_at, projected_input_conditioning};
 use crate::model::{Leg, Model, ModelSpec};
 use crate::program::{nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline};
 use rayon::prelude::*;
-use rug::Rational;
 
 /// Fewest correct digits an f64 solve must keep: the walk is refused where the drift bound
 /// ε·κ₁ (ε = 2^−52) leaves fewer (spec/05 §5.1).
@@ -18,27 +17,48 @@ pub const MIN_DIGITS: i32 = 6;
 /// ε·κ₁ ≤ 10^−[`MIN_DIGITS`], i.e. κ₁ ≤ 10⁻⁶/2^−52 ≈ 4.50e9.
 pub const MAX_CONDITION: f64 = 1e-6 / f64::EPSILON;
 
-/// Largest number of instants at which the conditioning is checked (longer outputs are
-/// checked on an even grid of this many instants plus every phase switch).
-pub const CONDITION_INSTANTS: u64 = 20_000;
+/// The conditioning grid (spec/05 §5.1): [`CONDITION_GRID`] intervals per phase, the first
+/// and the last divided again into [`CONDITION_ZOOM`] around the switches.
+pub const CONDITION: Grid = Grid {
+    intervals: CONDITION_GRID,
+    zoom: CONDITION_ZOOM,
+};
 
-/// The worst κ₁ of the four matrices over the instants of the grid `dt` (f64), and the number
-/// of instants.
+/// Intervals per phase of the conditioning grid, a property of the program, not of dt.
+///
+/// The matrices are functions of the configuration, which moves on the program's time scale:
+/// within a phase every target is a polynomial of degree ≤ 6 in σ = t*/T (spec/02 §2.6–2.8),
+/// so the grid is a fraction of the phase, not of dt. Measured against 8192 intervals
+/// (spec/05 §5.1), the maxima on 128 intervals fall short by at most 4e-5 (relative) for the
+/// paper's walk, 1e-2 for κ₁(C) next to the fold margin (h_A = 0.4934, κ₁(C) = 223) and 8e-7
+/// for κ₁(M) = 3.7e9 next to the limit (J3 = 1e-8): a verdict can differ only within 1 % of the
+/// limit, where the reach check's margin already refuses the singular configurations.
+pub const CONDITION_GRID: u32 = 128;
+
+/// Subdivisions of the first and last interval of each phase (the switch neighbourhoods).
+pub const CONDITION_ZOOM: u32 = 8;
+
+/// The worst κ₁ of the four matrices (f64) on the grid [`CONDITION`] of one phase of each
+/// congruence class (`instants.rs`: the same instants whatever dt or the walk's length), and
+/// the number of instants.
 pub fn check_conditioning(
     spec: &ModelSpec,
     gait: &GaitSpec,
     timeline: &Timeline,
-    dt: &Rational,
 ) -> (WalkConditioning, usize) {
     let model: Model<f64> = spec.to_model();
-    let programs: Vec<PhaseProgram<f64>> = timeline.programs(gait);
-    let instants = Instants::new(timeline, dt, 1);
-    let times: Vec<At> = instants.samples().collect();
+    let instants = Instants::new(timeline, CONDITION);
+    let programs: Vec<PhaseProgram<f64>> = instants
+        .reps
+        .iter()
+        .map(|&p| PhaseProgram::new(&timeline.phases[p], gait))
+        .collect();
+    let times: Vec<At> = instants.points().collect();
     let projected_input = Leg::BOTH.map(projected_input_conditioning::<f64>);
     let per_instant: Vec<[Option<f64>; 4]> = times
         .par_iter()
         .map(|at| {
-            let prog = &programs[at.phase()];
+            let prog = &programs[at.rep];
             let targets = program_targets(prog, &instants.local_f64(at));
             // Out of reach or C singular: every matrix counts as singular there.
             nominal_motion(&model, &targets).map_or([None; 4], |motion| {

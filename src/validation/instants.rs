@@ -1,29 +1,76 @@
-//! The instants the validation checks visit, described by indices (a phase's start, its
-//! sample n·dt, its end, the j-th point of a grid of the phase), so that a check can
-//! generate them cheaply, evaluate them in parallel and form the exact walk time only for
-//! the instant it reports. The local times in f64 come from small integer fractions where
-//! they fit: the correct rounding of the same exact value (spec/04-numerics.md §4.2).
+//! The instants the validation checks visit (spec/05-validation-and-feasibility.md §5.1): a grid
+//! of the program, the same whatever dt, on one phase of each congruence class.
+//!
+//! A phase's program is a translate of another's when both have the same kind, standing leg,
+//! hip motion and duration and the same ankle positions relative to the hip at their starts
+//! (exact rationals): every hip–ankle vector, hence every angle of y_n and every matrix of the
+//! walk, is then the same function of the time into the phase (the model has no x-dependence).
+//! The steady steps repeat every two steps, so a walk of any length has at most six classes
+//! (SS0, the two DS and the two steady SS of each standing leg, the stop step): validation
+//! evaluates the first phase of each class, and its cost does not grow with the walk.
+//!
+//! Each point is j/d of its phase, described by indices so that a check can generate the
+//! points cheaply, evaluate them in parallel and form the exact walk time only for the instant
+//! it reports. The local times in f64 come from small integer fractions where they fit: the
+//! correct rounding of the same exact value (spec/04-numerics.md §4.2).
 
-use crate::program::{Instant, Timeline};
+use crate::model::Leg;
+use crate::program::{HipMotion, Instant, PhaseKind, Timeline};
 use crate::scalar::{f64_of_fraction, Real};
-use rug::{Integer, Rational};
+use rug::Rational;
+use std::collections::HashSet;
 
-/// An instant of phase p: its start, its sample n·dt strictly inside it, its end, or the
-/// point j/`grid` of it.
-#[derive(Clone, Copy, Debug)]
-pub(super) enum At {
-    Start(usize),
-    Sample(usize, u64),
-    End(usize),
-    Grid(usize, u32),
-}
-
-impl At {
-    pub(super) fn phase(&self) -> usize {
-        match *self {
-            At::Start(p) | At::Sample(p, _) | At::End(p) | At::Grid(p, _) => p,
+/// The first phase of each congruence class of the timeline (see the module), in time order.
+pub fn representatives(timeline: &Timeline) -> Vec<usize> {
+    type Key = (PhaseKind, Leg, HipMotion, Rational, [Rational; 2]);
+    let mut seen: HashSet<Key> = HashSet::new();
+    let mut reps = Vec::new();
+    for (p, ph) in timeline.phases.iter().enumerate() {
+        let relative = ph
+            .ankles
+            .clone()
+            .map(|a| Rational::from(&a - &ph.hip_start));
+        if seen.insert((ph.kind, ph.standing, ph.hip, ph.duration.clone(), relative)) {
+            reps.push(p);
         }
     }
+    reps
+}
+
+/// A grid of `intervals` equal intervals per phase, with its first and last interval each
+/// divided again into `zoom` (the switch neighbourhoods; 1: none).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Grid {
+    pub intervals: u32,
+    pub zoom: u32,
+}
+
+impl Grid {
+    /// The denominator d of every point j/d of the phase.
+    fn den(self) -> u32 {
+        self.intervals * self.zoom
+    }
+
+    /// The numerators of the points of one phase, in time order: 0 (the start) to d (the end).
+    fn numerators(self) -> impl Iterator<Item = u32> + Clone {
+        let (z, d) = (self.zoom, self.den());
+        let near_start = 0..z;
+        let inner = (1..self.intervals).map(move |i| i * z);
+        let near_end = (d - z + 1)..=d;
+        near_start.chain(inner).chain(near_end)
+    }
+
+    /// Points per phase: the grid's n + 1 and 2 (zoom − 1) in the neighbourhoods.
+    pub fn points(self) -> usize {
+        self.numerators().count()
+    }
+}
+
+/// The point j/d of the phase with index `rep` among the representatives.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct At {
+    pub(super) rep: usize,
+    j: u32,
 }
 
 /// A numerator and denominator that fit in i128.
@@ -33,101 +80,63 @@ fn small(q: &Rational) -> Option<Fraction> {
     Some((q.numer().to_i128()?, q.denom().to_i128()?))
 }
 
-/// The instants of a timeline for the sampling interval `dt` and a grid of `grid` intervals
-/// per phase.
+/// The instants of `grid` on the representative phases of a timeline.
 pub(super) struct Instants<'a> {
     timeline: &'a Timeline,
-    dt: &'a Rational,
-    grid: u32,
-    dt_fraction: Option<Fraction>,
-    /// Per phase: its start and its duration as small fractions.
-    phases: Vec<(Option<Fraction>, Option<Fraction>)>,
+    grid: Grid,
+    /// The representative phases ([`representatives`]).
+    pub(super) reps: Vec<usize>,
+    /// Per representative: its duration as a small fraction.
+    durations: Vec<Option<Fraction>>,
 }
 
 impl<'a> Instants<'a> {
-    pub(super) fn new(timeline: &'a Timeline, dt: &'a Rational, grid: u32) -> Self {
+    pub(super) fn new(timeline: &'a Timeline, grid: Grid) -> Self {
+        let reps = representatives(timeline);
+        let durations = reps
+            .iter()
+            .map(|&p| small(&timeline.phases[p].duration))
+            .collect();
         Instants {
             timeline,
-            dt,
             grid,
-            dt_fraction: small(dt),
-            phases: timeline
-                .phases
-                .iter()
-                .map(|ph| (small(&ph.start), small(&ph.duration)))
-                .collect(),
+            reps,
+            durations,
         }
     }
 
-    /// The sample instants, in order: those of `walk::SampleTimes` (each phase's start, the
-    /// multiples of dt strictly inside it, its end).
-    pub(super) fn samples(&self) -> impl Iterator<Item = At> + '_ {
-        let dt = self.dt;
-        self.timeline
-            .phases
-            .iter()
-            .enumerate()
-            .flat_map(move |(p, phase)| {
-                let first = Integer::from(Rational::from(&phase.start / dt).floor_ref()) + 1u32;
-                let last = Integer::from(Rational::from(&phase.end() / dt).ceil_ref()) - 1u32;
-                let (first, last) = (
-                    first.to_u64().unwrap_or(u64::MAX),
-                    last.to_u64().unwrap_or(0),
-                );
-                std::iter::once(At::Start(p))
-                    .chain((first..=last).map(move |n| At::Sample(p, n)))
-                    .chain(std::iter::once(At::End(p)))
-            })
+    /// Every point, representative by representative, each in time order.
+    pub(super) fn points(&self) -> impl Iterator<Item = At> + '_ {
+        (0..self.reps.len()).flat_map(move |rep| self.grid.numerators().map(move |j| At { rep, j }))
     }
 
-    /// The inner points of every phase's grid, phase by phase.
-    pub(super) fn grid(&self) -> impl Iterator<Item = At> {
-        let grid = self.grid;
-        (0..self.timeline.phases.len()).flat_map(move |p| (1..grid).map(move |j| At::Grid(p, j)))
+    /// The index of `at`'s phase in the timeline.
+    pub(super) fn phase(&self, at: &At) -> usize {
+        self.reps[at.rep]
     }
 
     /// The exact time of `at` into its phase.
     pub(super) fn local(&self, at: &At) -> Rational {
-        let phases = &self.timeline.phases;
-        match *at {
-            At::Start(_) => Rational::new(),
-            At::Sample(p, n) => Rational::from(self.dt * Integer::from(n)) - &phases[p].start,
-            At::End(p) => phases[p].duration.clone(),
-            At::Grid(p, j) => &phases[p].duration * Rational::from((j, self.grid)),
-        }
+        let duration = &self.timeline.phases[self.phase(at)].duration;
+        duration * Rational::from((at.j, self.grid.den()))
     }
 
     /// [`Instants::local`] correctly rounded to f64, without forming a rational where the
     /// fractions are small.
     pub(super) fn local_f64(&self, at: &At) -> f64 {
-        let fast = match *at {
-            At::Start(_) => Some(0.0),
-            At::Sample(p, n) => {
-                self.dt_fraction
-                    .zip(self.phases[p].0)
-                    .and_then(|((a, b), (c, d))| {
-                        // n·a/b − c/d = (n·a·d − c·b)/(b·d)
-                        let num = i128::from(n)
-                            .checked_mul(a)?
-                            .checked_mul(d)?
-                            .checked_sub(c.checked_mul(b)?)?;
-                        f64_of_fraction(num, b.checked_mul(d)?)
-                    })
-            }
-            At::End(_) => None,
-            At::Grid(p, j) => self.phases[p].1.and_then(|(a, b)| {
+        self.durations[at.rep]
+            .and_then(|(a, b)| {
                 f64_of_fraction(
-                    a.checked_mul(i128::from(j))?,
-                    b.checked_mul(i128::from(self.grid))?,
+                    a.checked_mul(i128::from(at.j))?,
+                    b.checked_mul(i128::from(self.grid.den()))?,
                 )
-            }),
-        };
-        fast.unwrap_or_else(|| f64::from_rational(&self.local(at)))
+            })
+            .unwrap_or_else(|| f64::from_rational(&self.local(at)))
     }
 
     /// The instant `at`, for reports (phase name and walk time).
     pub(super) fn instant(&self, at: &At) -> Instant {
-        let p = at.phase();
+        let p = self.phase(at);
         let t = Rational::from(&self.timeline.phases[p].start + &self.local(at));
         self.timeline.instant(p, &t)
     }
@@ -136,50 +145,92 @@ impl<'a> Instants<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::program::GaitSpec;
-    use crate::walk::SampleTimes;
+    use crate::program::{program_targets, GaitSpec, PhaseProgram};
 
     #[test]
-    fn the_samples_are_the_walks_sample_times_and_round_as_their_rationals() {
-        // The walk's own instants (an independent generator, by rational arithmetic) for
-        // steps that divide the phases, that do not, and that exceed them; each f64 local
-        // time is the correct rounding of the exact one.
-        let timeline = Timeline::new(&GaitSpec::default());
-        for dt in [
-            (1, 100),
-            (7, 10_000),
-            (3, 10),
-            (1, 3),
-            (123_456, 1_000_000),
-            (2, 1),
-        ] {
-            let dt = Rational::from(dt);
-            let instants = Instants::new(&timeline, &dt, 1024);
-            let ours: Vec<At> = instants.samples().collect();
-            let walk: Vec<_> = SampleTimes::new(&timeline, &dt).collect();
-            assert_eq!(ours.len(), walk.len(), "dt {dt}");
-            for (at, st) in ours.iter().zip(&walk) {
-                assert_eq!(at.phase(), st.phase, "dt {dt}");
-                assert_eq!(instants.local(at), st.local, "dt {dt}");
-                assert_eq!(
-                    instants.local_f64(at).to_bits(),
-                    f64::from_rational(&st.local).to_bits(),
-                    "dt {dt}"
+    fn congruent_phases_have_the_same_program_relative_to_the_hip() {
+        // The default walk (K = 6): SS0, DS1, SS1, DS2, SS2, then DS3 ≡ DS1, SS3 ≡ SS1, …, and
+        // the stop step SS5; K = 2: all three phases differ; K = 40: still six.
+        let gait = |steps| GaitSpec {
+            steps,
+            ..GaitSpec::default()
+        };
+        let names = |tl: &Timeline| -> Vec<String> {
+            representatives(tl)
+                .iter()
+                .map(|&p| tl.phases[p].name())
+                .collect()
+        };
+        let tl = Timeline::new(&gait(6));
+        assert_eq!(names(&tl), ["SS0", "DS1", "SS1", "DS2", "SS2", "SS5"]);
+        assert_eq!(names(&Timeline::new(&gait(2))), ["SS0", "DS1", "SS1"]);
+        assert_eq!(representatives(&Timeline::new(&gait(40))).len(), 6);
+        // The claim itself, independently of the key: every phase's hip–ankle vectors equal
+        // its representative's at the same local times (exactly in MPFR at 256 bits would
+        // need Mp; in f64 to the rounding of positions of a few metres, 1e-15 m).
+        let reps = representatives(&tl);
+        let g = gait(6);
+        let programs: Vec<PhaseProgram<f64>> = tl.programs(&g);
+        for (p, ph) in tl.phases.iter().enumerate() {
+            let rep = *reps
+                .iter()
+                .find(|&&r| {
+                    let q = &tl.phases[r];
+                    q.kind == ph.kind && q.standing == ph.standing && q.hip == ph.hip
+                })
+                .unwrap();
+            for k in 0..=16 {
+                let t = f64::from(k) / 16.0 * programs[p].duration;
+                let (a, b) = (
+                    program_targets(&programs[p], &t),
+                    program_targets(&programs[rep], &t),
                 );
-                assert_eq!(instants.instant(at), timeline.instant(st.phase, &st.t));
+                for leg in Leg::BOTH {
+                    let i = leg.index();
+                    let da = a.ankle[i].pos.x - a.hip_x.pos;
+                    let db = b.ankle[i].pos.x - b.hip_x.pos;
+                    assert!(
+                        (da - db).abs() < 1e-15,
+                        "{} vs {}: {da} {db}",
+                        ph.name(),
+                        tl.phases[rep].name()
+                    );
+                    assert_eq!(a.ankle[i].pos.y, b.ankle[i].pos.y);
+                }
             }
         }
-        // The grid points: j/1024 of each phase, rounded as their rationals.
-        let dt = Rational::from((1, 100));
-        let instants = Instants::new(&timeline, &dt, 1024);
-        let grid: Vec<At> = instants.grid().collect();
-        assert_eq!(grid.len(), timeline.phases.len() * 1023);
-        for at in grid.iter().step_by(97) {
+    }
+
+    #[test]
+    fn the_grid_points_are_in_time_order_and_round_as_their_rationals() {
+        let timeline = Timeline::new(&GaitSpec::default());
+        let grid = Grid {
+            intervals: 8,
+            zoom: 4,
+        };
+        let instants = Instants::new(&timeline, grid);
+        // 0, 1/32, 2/32, 3/32, then 4/32 … 28/32 in steps of 4, then 29/32 … 32/32.
+        let js: Vec<u32> = grid.numerators().collect();
+        assert_eq!(js, [0, 1, 2, 3, 4, 8, 12, 16, 20, 24, 28, 29, 30, 31, 32]);
+        assert_eq!(grid.points(), 15);
+        let points: Vec<At> = instants.points().collect();
+        assert_eq!(points.len(), instants.reps.len() * 15);
+        let mut last: Option<Rational> = None;
+        for at in &points {
             let exact = instants.local(at);
             assert_eq!(
                 instants.local_f64(at).to_bits(),
                 f64::from_rational(&exact).to_bits()
             );
+            let t = Rational::from(&timeline.phases[instants.phase(at)].start + &exact);
+            if let Some(l) = &last {
+                assert!(t >= *l, "{t} after {l}");
+            }
+            last = Some(t);
         }
+        // The first phase's end and the second's start are the same instant (the switch).
+        assert_eq!(instants.instant(&points[14]).t, 0.6);
+        assert_eq!(instants.instant(&points[15]).t, 0.6);
+        assert_eq!(instants.instant(&points[15]).phase, "DS1");
     }
 }

@@ -22,9 +22,12 @@ mod instants;
 pub mod parameters;
 pub mod reach;
 
-pub use self::conditioning::{check_conditioning, CONDITION_INSTANTS, MAX_CONDITION, MIN_DIGITS};
+pub use self::conditioning::{
+    check_conditioning, CONDITION, CONDITION_GRID, CONDITION_ZOOM, MAX_CONDITION, MIN_DIGITS,
+};
+pub use instants::{representatives, Grid};
 pub use parameters::{check_parameters, MAX_MAGNITUDE, MIN_MAGNITUDE_RECIPROCAL};
-pub use reach::{check_reach, row_count, Reach, REACH_GRID, REACH_MARGIN};
+pub use reach::{check_reach, row_count, Reach, REACH, REACH_GRID, REACH_MARGIN};
 
 pub use crate::conditioning::{Conditioning, Matrix, WalkConditioning};
 pub use crate::program::Instant;
@@ -33,7 +36,6 @@ use crate::config::{Config, Sources};
 use crate::model::ModelSpec;
 use crate::program::{GaitSpec, Timeline};
 use crate::scalar::Decimal;
-use rug::Rational;
 
 /// What validation measured (for the summary and the feasibility report).
 #[derive(Clone, Debug, PartialEq)]
@@ -56,17 +58,12 @@ pub fn validate(config: &Config, max_rows: u64) -> Result<Checks, Vec<String>> {
     let (model, gait, dt) = (&config.model, &config.gait, &config.dt);
     let rows = reach::check_rows(gait, dt, max_rows, &config.sources)?;
     let timeline = Timeline::new(gait);
-    let reach = check_reach(model, gait, &timeline, dt.rational());
+    let reach = check_reach(model, gait, &timeline);
     let problems = reach::reach_problems(&reach, model, gait, &config.sources);
     if !problems.is_empty() {
         return Err(problems);
     }
-    let grid = if rows <= CONDITION_INSTANTS {
-        dt.rational().clone()
-    } else {
-        timeline.end() / Rational::from(CONDITION_INSTANTS)
-    };
-    let (conditioning, instants) = check_conditioning(model, gait, &timeline, &grid);
+    let (conditioning, instants) = check_conditioning(model, gait, &timeline);
     let problems = self::conditioning::conditioning_problems(&conditioning);
     if !problems.is_empty() {
         return Err(problems);

@@ -1,7 +1,7 @@
 //! Stage 2 of validation (spec/05-validation-and-feasibility.md §5.1): resources (the number of
 //! rows) and kinematic reach, the hip–ankle distance of both legs along the program of motion.
 
-use super::instants::{At, Instants};
+use super::instants::{At, Grid, Instants};
 use super::Instant;
 use crate::config::Sources;
 use crate::model::{Leg, ModelSpec};
@@ -27,6 +27,13 @@ pub const REACH_MARGIN: f64 = 0.01;
 /// only the output rows missed excursions beyond full reach at dt = 0.2 s
 /// (tests/validation_messages.rs).
 pub const REACH_GRID: u32 = 1024;
+
+/// The reach grid: [`REACH_GRID`] intervals per phase (already finer at the switches than the
+/// conditioning grid's neighbourhoods).
+pub const REACH: Grid = Grid {
+    intervals: REACH_GRID,
+    zoom: 1,
+};
 
 /// Instants per parallel chunk of [`check_reach`]: memory stays bounded for any length (a
 /// chunk is about 160 kB of indices and distances), and at ~0.2 µs an instant it is ~1 ms of
@@ -177,16 +184,16 @@ fn row_limit_message(
 }
 
 /// The hip–ankle distance of both legs, from the program of motion (hip (x_Hn, h0), ankle
-/// footprint or swing program), in f64, at every sample instant and on a grid of
-/// [`REACH_GRID`] intervals per phase, so that acceptance does not depend on dt.
-pub fn check_reach(
-    model: &ModelSpec,
-    gait: &GaitSpec,
-    timeline: &Timeline,
-    dt: &Rational,
-) -> Reach {
+/// footprint or swing program), in f64, on the grid [`REACH`] of one phase of each congruence
+/// class (`instants.rs`): the same instants whatever dt, as many whatever the walk's length.
+pub fn check_reach(model: &ModelSpec, gait: &GaitSpec, timeline: &Timeline) -> Reach {
     let (l1, l2) = (model.l1.to_f64(), model.l2.to_f64());
-    let programs: Vec<PhaseProgram<f64>> = timeline.programs(gait);
+    let instants = Instants::new(timeline, REACH);
+    let programs: Vec<PhaseProgram<f64>> = instants
+        .reps
+        .iter()
+        .map(|&p| PhaseProgram::new(&timeline.phases[p], gait))
+        .collect();
     let margin = (l1 + l2) * REACH_MARGIN;
     let mut reach = Reach {
         max: f64::NEG_INFINITY,
@@ -203,9 +210,8 @@ pub fn check_reach(
     };
     // The distances are computed in parallel chunks and reduced in order, so the extremes
     // (and which instant is named for a tie or a NaN) are those of a sequential scan.
-    let instants = Instants::new(timeline, dt, REACH_GRID);
     let distance = |at: &At| {
-        let targets = program_targets(&programs[at.phase()], &instants.local_f64(at));
+        let targets = program_targets(&programs[at.rep], &instants.local_f64(at));
         Leg::BOTH.map(|leg| {
             let a = &targets.ankle[leg.index()].pos;
             (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y)
@@ -231,10 +237,8 @@ pub fn check_reach(
             }
         }
     };
-    // The sample instants, then the grid of every phase.
-    let (samples, grid) = (instants.samples(), instants.grid());
     let mut chunk = Vec::with_capacity(REACH_CHUNK);
-    for at in samples.chain(grid) {
+    for at in instants.points() {
         chunk.push(at);
         if chunk.len() == REACH_CHUNK {
             reduce(&chunk);
