@@ -5,7 +5,9 @@
 use criterion::{criterion_group, Criterion};
 use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
-use impactless::program::GaitSpec;
+use impactless::program::{
+    configuration_algebraic, configuration_transcendental, program_targets, GaitSpec,
+};
 use impactless::reference::{with_precision, Mp};
 use impactless::scalar::Real;
 use impactless::walk::WalkPlan;
@@ -41,7 +43,39 @@ fn benches(c: &mut Criterion) {
     });
 }
 
-criterion_group!(sample, benches);
+/// The configuration and its trigonometry at mid DS (spec/04 §4.6), both forms, both scalars:
+/// the algebraic one is taken at the reference precisions, the transcendental one in f64.
+fn trig_benches(c: &mut Criterion) {
+    fn both<S: Real>(c: &mut Criterion, label: &str) {
+        let plan = WalkPlan::<S>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+        let t = S::from_rational(&Rational::from((1, 10)));
+        let targets = program_targets(&plan.programs[1], &t);
+        c.bench_function(&format!("configuration_{label}_algebraic"), |b| {
+            b.iter(|| configuration_algebraic(&plan.model, black_box(&targets)).unwrap())
+        });
+        c.bench_function(&format!("configuration_{label}_transcendental"), |b| {
+            b.iter(|| configuration_transcendental(&plan.model, black_box(&targets)).unwrap())
+        });
+    }
+    both::<f64>(c, "f64");
+    with_precision(256, || both::<Mp>(c, "256bit"));
+}
+
+criterion_group!(sample, benches, trig_benches);
+
+/// n configurations (mid DS) in the form `TRIG_FORM` (`algebraic` or `transcendental`).
+fn trig_loop<S: Real>(n: u64, algebraic: bool) {
+    let plan = WalkPlan::<S>::new(&ModelSpec::default(), &GaitSpec::default()).unwrap();
+    let t = S::from_rational(&Rational::from((1, 10)));
+    let targets = program_targets(&plan.programs[1], &t);
+    for _ in 0..n {
+        if algebraic {
+            black_box(configuration_algebraic(&plan.model, black_box(&targets)).unwrap());
+        } else {
+            black_box(configuration_transcendental(&plan.model, black_box(&targets)).unwrap());
+        }
+    }
+}
 
 /// n mid-DS samples of the default walk.
 fn sample_loop<S: Real>(n: u64) {
@@ -63,15 +97,29 @@ fn sample_loop<S: Real>(n: u64) {
 /// `SAMPLE_LOOP=n` runs n f64 mid-DS samples and nothing else, for a load-independent count
 /// of cycles and instructions under `perf stat` (the machine is shared; wall time is noisy).
 fn main() {
+    let bits = || {
+        std::env::var("SAMPLE_BITS")
+            .ok()
+            .and_then(|v| v.parse::<u32>().ok())
+    };
+    // TRIG_LOOP=n [TRIG_FORM=transcendental] [SAMPLE_BITS=p]: n configurations only.
+    if let Some(n) = std::env::var("TRIG_LOOP")
+        .ok()
+        .and_then(|v| v.parse::<u64>().ok())
+    {
+        let algebraic = std::env::var("TRIG_FORM").as_deref() != Ok("transcendental");
+        match bits() {
+            Some(b) => with_precision(b, || trig_loop::<Mp>(n, algebraic)),
+            None => trig_loop::<f64>(n, algebraic),
+        }
+        return;
+    }
     if let Some(n) = std::env::var("SAMPLE_LOOP")
         .ok()
         .and_then(|v| v.parse::<u64>().ok())
     {
         // SAMPLE_BITS=p: the same loop in MPFR at p bits.
-        match std::env::var("SAMPLE_BITS")
-            .ok()
-            .and_then(|v| v.parse::<u32>().ok())
-        {
+        match bits() {
             Some(bits) => with_precision(bits, || sample_loop::<Mp>(n)),
             None => sample_loop::<f64>(n),
         }

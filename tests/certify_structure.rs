@@ -76,6 +76,7 @@ fn random_targets<S: Real>(g: &mut Lcg) -> ProgramTargets<S> {
         hip_y,
         ankle,
         foot_angle: S::pi() / S::from_int(2),
+        foot_sin_cos: (S::pi() / S::from_int(2)).sin_cos(),
     }
 }
 
@@ -181,7 +182,11 @@ fn complement_matches_its_definition<S: Real>(states: usize, seed: u64) {
             let c_c = leg_rows(&s.c, leg);
             let general = general_complement(&c_c, leg);
             let closed = complement_from(&model, &s.trig, leg);
-            assert!(same(&closed, &complement(&model, &s.y, leg)), "state {k}");
+            // The (model, y) kernel is the closed form on the trigonometry of y itself (the
+            // motion's own is the algebraic form at the reference precisions, certified
+            // against it in program::nominal).
+            let of_y = complement_from(&model, &Trig::new(&s.y), leg);
+            assert!(same(&of_y, &complement(&model, &s.y, leg)), "state {k}");
             // P = I₃ exactly, so the general formula is −C_Fᵀ with no rounding: equal values.
             assert!(
                 same(&closed, &general),
@@ -272,7 +277,7 @@ fn fast_conditioning_is_the_definition<S: Real>(states: usize, seed: u64) {
             ];
             let fast = conditioning_at(
                 &model,
-                &s.trig,
+                &Trig::new(&s.y),
                 &s.c,
                 standing,
                 per_leg[standing.index()].clone(),

@@ -15,7 +15,8 @@ pub use constraints::{
 };
 pub use gait::{GaitSpec, Periods, Pose};
 pub use nominal::{
-    inverse_kinematics, nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
+    configuration, configuration_algebraic, configuration_transcendental, inverse_kinematics,
+    nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
 };
 #[cfg(test)]
 pub(crate) use phases::LAID_OUT;

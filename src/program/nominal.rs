@@ -2,9 +2,7 @@
 //! two-link inverse kinematics (knee forward by default, or backward), then C ẏ = −∂φ/∂t and C ÿ = −c0
 //! on the block structure of C (spec/04-numerics.md §4.6).
 
-use super::constraints::{
-    constraint_jacobian, constraint_jacobian_from, velocity_products, velocity_products_from,
-};
+use super::constraints::{constraint_jacobian_from, velocity_products_from};
 use super::trajectories::ProgramTargets;
 use crate::linalg::Lu;
 use crate::model::{Coords, KneeBranch, Leg, Model, Trig, N, TH_T, X_H, Y_H};
@@ -82,6 +80,156 @@ pub struct NominalMotion<S: Real> {
     pub c0: SVector<S, N>,
     /// Sines and cosines of y_n, shared with M, h and D_c (spec/04-numerics.md §4.6).
     pub trig: Trig<S>,
+}
+
+/// Whether the configuration's trigonometry is formed algebraically from the inverse kinematics
+/// ([`configuration_algebraic`]): at the reference precisions, where a transcendental function
+/// costs tens of multiplications; f64 keeps the 13 `sin_cos` of [`Trig::new`] (its outputs stay
+/// byte-identical, and it is as fast there: spec/04-numerics.md §4.6).
+fn algebraic_trig<S: Real>() -> bool {
+    S::bits() > f64::MANTISSA_DIGITS
+}
+
+/// y_n and its trigonometry from the inverse kinematics by the law of cosines
+/// (spec/04-numerics.md §4.6): for each leg, with d = A − H, r² = |d|², P = l1² + r² − l2²,
+/// Q = l2² + r² − l1², Δ = √(((l1 + l2)² − r²)(r² − (l1 − l2)²)) (4× the area of the
+/// hip–knee–ankle triangle) and Δ_s = ±Δ (+ knee forward, − backward):
+/// sin θ1 = (d_x P − d_y Δ_s)/(2 l1 r²), cos θ1 = −(d_y P + d_x Δ_s)/(2 l1 r²),
+/// sin θ2 = (d_x Q + d_y Δ_s)/(2 l2 r²), cos θ2 = (d_x Δ_s − d_y Q)/(2 l2 r²),
+/// sin(θ2 − θ1) = −Δ_s/(2 l1 l2), cos(θ2 − θ1) = (r² − l1² − l2²)/(2 l1 l2), and the foot's
+/// differences by the angle-difference formulas from (sin, cos) of θ3; θ_T = 0. The angles of
+/// y_n are atan2(sin θ, cos θ), on the branch of spec/02 §2.5's α ± β, α ∓ γ (chosen by the
+/// f64 value of that formula: the two differ by 2π or not at all). One square root and two
+/// atan2 per leg (the foot angle's `sin_cos` is the phase's, [`ProgramTargets::foot_sin_cos`]),
+/// instead of 2 `acos`, an atan2 and 13 `sin_cos`.
+pub fn configuration_algebraic<S: Real>(
+    model: &Model<S>,
+    p: &ProgramTargets<S>,
+) -> Result<(Coords<S>, Trig<S>), KinematicsError> {
+    let mut y = Coords::<S>::zeros();
+    y[X_H] = p.hip_x.pos.clone();
+    y[Y_H] = p.hip_y.clone();
+    y[TH_T] = S::zero();
+    let (l1, l2) = (&model.l1, &model.l2);
+    let (l1s, l2s) = (l1.sq(), l2.sq());
+    let reach = l1.clone() + l2.clone();
+    let gap = (l1.clone() - l2.clone()).abs();
+    let (reach2, gap2) = (reach.sq(), gap.sq());
+    let two = S::from_int(2);
+    let foot = p.foot_sin_cos.clone();
+    let zero = (S::zero(), S::zero());
+    let mut trig = Trig {
+        leg: [
+            [zero.clone(), zero.clone(), foot.clone()],
+            [zero.clone(), zero.clone(), foot.clone()],
+        ],
+        diff: std::array::from_fn(|_| std::array::from_fn(|_| zero.clone())),
+        trunk: (S::zero(), S::one()),
+    };
+    for leg in Leg::BOTH {
+        let a = &p.ankle[leg.index()].pos;
+        let (dx, dy) = (a.x.clone() - y[X_H].clone(), a.y.clone() - y[Y_H].clone());
+        let r2 = dx.sq() + dy.sq();
+        if !(r2 < reach2 && r2 > gap2) {
+            return Err(KinematicsError::OutOfReach {
+                leg,
+                distance: r2.sqrt().to_f64(),
+                reach: reach.to_f64(),
+            });
+        }
+        let big_p = l1s.clone() + r2.clone() - l2s.clone();
+        let big_q = l2s.clone() + r2.clone() - l1s.clone();
+        let area = ((reach2.clone() - r2.clone()) * (r2.clone() - gap2.clone())).sqrt();
+        let ds = match model.knee {
+            KneeBranch::Forward => area,
+            KneeBranch::Backward => -area,
+        };
+        // By-reference operations (spec/04 §4.1): each product and sum rounded as written.
+        let den1 = two.mul_ref(l1).mul_ref(&r2);
+        let den2 = two.mul_ref(l2).mul_ref(&r2);
+        let ratio = |a: &S, b: &S, c: &S, d: &S, add: bool, den: Option<&S>| {
+            // (a·b ± c·d) / den
+            let mut v = a.mul_ref(b);
+            if add {
+                v.add_mul(c, d);
+            } else {
+                v.sub_mul(c, d);
+            }
+            if let Some(den) = den {
+                v.div_assign_ref(den);
+            }
+            v
+        };
+        let s1 = ratio(&dx, &big_p, &dy, &ds, false, Some(&den1));
+        let c1 = -ratio(&dy, &big_p, &dx, &ds, true, Some(&den1));
+        let s2 = ratio(&dx, &big_q, &dy, &ds, true, Some(&den2));
+        let c2 = ratio(&dx, &ds, &dy, &big_q, false, Some(&den2));
+        let l12 = two.mul_ref(l1).mul_ref(l2);
+        let s21 = -ds / l12.clone();
+        let mut c21 = r2.clone() - l1s.clone();
+        c21.sub_assign_ref(&l2s);
+        c21.div_assign_ref(&l12);
+        let (s3, c3) = &foot;
+        let s31 = ratio(s3, &c1, c3, &s1, false, None);
+        let c31 = ratio(c3, &c1, s3, &s1, true, None);
+        let s32 = ratio(s3, &c2, c3, &s2, false, None);
+        let c32 = ratio(c3, &c2, s3, &s2, true, None);
+        // The branch of α ± β and α ∓ γ, from their f64 values (spec/02 §2.5).
+        let (fdx, fdy, fr) = (dx.to_f64(), dy.to_f64(), r2.to_f64().sqrt());
+        let alpha = fdx.atan2(-fdy);
+        let beta = (big_p.to_f64() / (2.0 * l1.to_f64() * fr))
+            .clamp(-1.0, 1.0)
+            .acos();
+        let gamma = (big_q.to_f64() / (2.0 * l2.to_f64() * fr))
+            .clamp(-1.0, 1.0)
+            .acos();
+        let (b1, b2) = match model.knee {
+            KneeBranch::Forward => (alpha + beta, alpha - gamma),
+            KneeBranch::Backward => (alpha - beta, alpha + gamma),
+        };
+        let on_branch = |s: &S, c: &S, approx: f64| {
+            let phi = s.atan2(c);
+            let turns = ((approx - phi.to_f64()) / std::f64::consts::TAU).round();
+            if turns == 0.0 {
+                phi
+            } else {
+                phi + S::from_int(turns as i32) * two.clone() * S::pi()
+            }
+        };
+        let idx = leg.angles();
+        y[idx[0]] = on_branch(&s1, &c1, b1);
+        y[idx[1]] = on_branch(&s2, &c2, b2);
+        y[idx[2]] = p.foot_angle.clone();
+        let i = leg.index();
+        trig.leg[i][0] = (s1, c1);
+        trig.leg[i][1] = (s2, c2);
+        trig.diff[i] = [(s21, c21), (s31, c31), (s32, c32)];
+    }
+    Ok((y, trig))
+}
+
+/// y_n and its trigonometry: [`configuration_algebraic`] at the reference precisions, else
+/// [`nominal_configuration`] and [`Trig::new`].
+pub fn configuration<S: Real>(
+    model: &Model<S>,
+    p: &ProgramTargets<S>,
+) -> Result<(Coords<S>, Trig<S>), KinematicsError> {
+    if algebraic_trig::<S>() {
+        configuration_algebraic(model, p)
+    } else {
+        configuration_transcendental(model, p)
+    }
+}
+
+/// y_n by the transcendental form of spec/02 §2.5 (α, β, γ), and the trigonometry of
+/// [`Trig::new`] (13 `sin_cos`): the definition the algebraic form is certified against.
+pub fn configuration_transcendental<S: Real>(
+    model: &Model<S>,
+    p: &ProgramTargets<S>,
+) -> Result<(Coords<S>, Trig<S>), KinematicsError> {
+    let y = nominal_configuration(model, p)?;
+    let trig = Trig::new(&y);
+    Ok((y, trig))
 }
 
 /// y_n: the nine constraints (14), (15) solved in closed form (spec §2.5).
@@ -208,8 +356,7 @@ pub fn nominal_motion<S: Real>(
     model: &Model<S>,
     p: &ProgramTargets<S>,
 ) -> Result<NominalMotion<S>, KinematicsError> {
-    let y = nominal_configuration(model, p)?;
-    let trig = Trig::new(&y);
+    let (y, trig) = configuration(model, p)?;
     let blocks = [
         LegBlock::new(model, &trig, Leg::R)?,
         LegBlock::new(model, &trig, Leg::L)?,
@@ -235,15 +382,17 @@ pub fn nominal_motion_dense<S: Real>(
     model: &Model<S>,
     p: &ProgramTargets<S>,
 ) -> Result<NominalMotion<S>, KinematicsError> {
-    let y = nominal_configuration(model, p)?;
-    let c = constraint_jacobian(model, &y);
+    // The configuration and its trigonometry as the structured path forms them (this checks
+    // the solve; the trigonometry is certified against its definition on its own).
+    let (y, trig) = configuration(model, p)?;
+    let c = constraint_jacobian_from(model, &trig);
     let lu = Lu::new(c.clone()).map_err(|_| KinematicsError::SingularJacobian)?;
     let (rates, accels) = program_rates(p);
     let yd = lu.solve(&rates);
-    let c0 = velocity_products(model, &y, &yd) - accels;
+    let c0 = velocity_products_from(model, &trig, &yd) - accels;
     let ydd = lu.solve(&(-c0.clone()));
     Ok(NominalMotion {
-        trig: Trig::new(&y),
+        trig,
         y,
         yd,
         ydd,
@@ -279,6 +428,68 @@ mod tests {
             "({x}, {y})"
         );
         assert!(t1 > t2, "knee forward");
+    }
+
+    /// The algebraic trigonometry (spec/04 §4.6) against its definition — the transcendental
+    /// inverse kinematics of spec/02 §2.5 and the 13 `sin_cos` of `Trig::new` — at 256 bits, for
+    /// both knee branches, at program instants all along the default walk and at hip–ankle
+    /// vectors all around the hip (angles beyond ±π/2, where the branch of α ± β matters).
+    /// Both are correctly rounded evaluations of one quantity, through a few tens of
+    /// operations of condition ≲ 1e2 (the nearest approach to a singular end is 1 % of the leg):
+    /// 1e-70 is ~1e6 roundings of 2^-256 ≈ 8.6e-78 and fails if a formula is off by any term.
+    #[test]
+    fn algebraic_trigonometry_is_the_transcendental_one_at_256_bits() {
+        use crate::model::{KneeBranch, ModelSpec};
+        use crate::program::{program_targets, GaitSpec, Timeline};
+        use crate::reference::{with_precision, Mp};
+        with_precision(256, || {
+            let ten70 = rug::Integer::from(rug::Integer::u_pow_u(10, 70));
+            let tol = Mp::from_rational(&rug::Rational::from((rug::Integer::from(1), ten70)));
+            let close = |a: &Mp, b: &Mp, what: &str| {
+                let d = (a.clone() - b.clone()).abs();
+                assert!(d < tol.clone(), "{what}: {} vs {}", a.to_f64(), b.to_f64());
+            };
+            let gait = GaitSpec::default();
+            let timeline = Timeline::new(&gait);
+            let programs = timeline.programs::<Mp>(&gait);
+            for knee in [KneeBranch::Forward, KneeBranch::Backward] {
+                let spec = ModelSpec {
+                    knee,
+                    ..ModelSpec::default()
+                };
+                let model = spec.to_model::<Mp>();
+                let mut targets = Vec::new();
+                for prog in &programs {
+                    for k in 0..=24 {
+                        let t = prog.duration.clone() * Mp::from_int(k) / Mp::from_int(24);
+                        targets.push(program_targets(prog, &t));
+                    }
+                }
+                // Ankles all around the hip at 0.3 m and 0.6 m (l1 = 0.3, l2 = 0.35).
+                for k in 0..32 {
+                    let mut p = program_targets(&programs[2], &Mp::from_int(0));
+                    let a = Mp::pi() * Mp::from_int(2 * k + 1) / Mp::from_int(32);
+                    let r = Mp::from_int(if k % 2 == 0 { 3 } else { 6 }) / Mp::from_int(10);
+                    p.ankle[0].pos.x = p.hip_x.pos.clone() + r.clone() * a.sin();
+                    p.ankle[0].pos.y = p.hip_y.clone() - r * a.cos();
+                    targets.push(p);
+                }
+                for p in &targets {
+                    let (y, trig) = configuration_algebraic(&model, p).unwrap();
+                    let (y0, trig0) = configuration_transcendental(&model, p).unwrap();
+                    for i in 0..N {
+                        close(&y[i], &y0[i], &format!("{knee:?} y[{i}]"));
+                    }
+                    let pairs = trig.leg.iter().chain(&trig.diff).flatten();
+                    let pairs0 = trig0.leg.iter().chain(&trig0.diff).flatten();
+                    for ((s, c), (s0, c0)) in pairs.zip(pairs0) {
+                        close(s, s0, "sin");
+                        close(c, c0, "cos");
+                    }
+                    assert_eq!(trig.trunk, trig0.trunk);
+                }
+            }
+        });
     }
 
     #[test]

@@ -35,6 +35,8 @@ pub struct ProgramTargets<S: Real> {
     pub ankle: [Target<Vector2<S>>; 2],
     /// θ_i3 = π/2 (flat foot), θ_T = 0.
     pub foot_angle: S,
+    /// (sin, cos) of `foot_angle` (evaluated once per phase: spec/04-numerics.md §4.6).
+    pub foot_sin_cos: (S, S),
 }
 
 /// The scalar constants of one phase's program (converted once per walk, so per-sample
@@ -55,6 +57,8 @@ pub struct PhaseProgram<S: Real> {
     pub h_a: S,
     pub stride: S,
     pub half_pi: S,
+    /// (sin, cos) of `half_pi`, the foot angle's trigonometry.
+    pub half_pi_sin_cos: (S, S),
 }
 
 /// x_first(t) = s0 (2u³ − u⁴), u = t/T0, and its derivatives.
@@ -138,6 +142,7 @@ pub fn program_targets<S: Real>(p: &PhaseProgram<S>, t: &S) -> ProgramTargets<S>
         hip_y: p.h0.clone(),
         ankle: [ankle(Leg::R), ankle(Leg::L)],
         foot_angle: p.half_pi.clone(),
+        foot_sin_cos: p.half_pi_sin_cos.clone(),
     }
 }
 
@@ -146,6 +151,7 @@ impl<S: Real> PhaseProgram<S> {
     pub fn new(phase: &super::Phase, gait: &super::GaitSpec) -> Self {
         let periods = gait.periods();
         let q = |r: &rug::Rational| S::from_rational(r);
+        let half_pi = S::pi() / S::from_int(2);
         PhaseProgram {
             kind: phase.kind,
             standing: phase.standing,
@@ -160,7 +166,8 @@ impl<S: Real> PhaseProgram<S> {
             h0: S::from_decimal(&gait.h0),
             h_a: S::from_decimal(&gait.h_a),
             stride: q(&rug::Rational::from(2 * gait.s.rational())),
-            half_pi: S::pi() / S::from_int(2),
+            half_pi_sin_cos: half_pi.sin_cos(),
+            half_pi,
         }
     }
 }
