@@ -1,14 +1,16 @@
-//! Criterion benchmarks (issues 3 and 11): one sample and the full default walk in f64 (at
-//! 100 Hz and 1 kHz), at 256 and 1024 bits, and the drift report. `cargo bench --bench walk`.
+//! Criterion benchmarks (issues 3, 11 and 23): one sample and the full default walk in f64 (at
+//! 100 Hz and 1 kHz), at 256 and 1024 bits, the drift report, and validation (default, fine dt,
+//! 20 000 steps, a refusal). `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use impactless::certify::drift_report;
-use impactless::config::WalkInput;
+use impactless::config::{Config, WalkInput, MAX_ROWS};
 use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
 use impactless::scalar::Real;
+use impactless::validation::validate;
 use impactless::walk::{nominal_walk, WalkPlan};
 use rug::Rational;
 use std::hint::black_box;
@@ -68,5 +70,42 @@ fn benches(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(walk, benches);
+/// Validation (issue 23): the default walk, the same at dt = 0.0001 s (its instants do not
+/// depend on dt), a walk of 20 000 steps (one phase per congruence class: the cost of laying
+/// out 39 999 phases, not of checking them) and the refusal of 999 999 steps (arithmetic).
+fn validation_benches(c: &mut Criterion) {
+    let config = |steps: u32, dt: &str| {
+        let mut c = Config::default();
+        c.set_steps(steps, "--steps");
+        c.set_dt(dt.parse().unwrap(), "--dt");
+        c
+    };
+    let mut g = c.benchmark_group("validation");
+    g.sample_size(10);
+    for (name, steps, dt) in [
+        ("validate_default", 6, "0.01"),
+        ("validate_dt_0.0001", 6, "0.0001"),
+        ("validate_20000_steps", 20_000, "1"),
+    ] {
+        let cfg = config(steps, dt);
+        g.bench_function(name, |b| {
+            b.iter(|| validate(black_box(&cfg), u64::MAX).unwrap())
+        });
+    }
+    let refused = config(999_999, "0.01");
+    g.bench_function("refuse_999999_steps", |b| {
+        b.iter(|| validate(black_box(&refused), MAX_ROWS).unwrap_err())
+    });
+    // The walk of 20 000 steps sampled every second (90 000 samples), no output.
+    let long = GaitSpec {
+        steps: 20_000,
+        ..GaitSpec::default()
+    };
+    g.bench_function("walk_20000_steps_dt1_f64", |b| {
+        b.iter(|| nominal_walk::<f64>(&ModelSpec::default(), &long, &Rational::from(1)).unwrap())
+    });
+    g.finish();
+}
+
+criterion_group!(walk, benches, validation_benches);
 criterion_main!(walk);

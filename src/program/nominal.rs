@@ -85,7 +85,7 @@ pub struct NominalMotion<S: Real> {
 /// Whether the configuration's trigonometry is formed algebraically from the inverse kinematics
 /// ([`configuration_algebraic`]): at the reference precisions, where a transcendental function
 /// costs tens of multiplications; f64 keeps the 13 `sin_cos` of [`Trig::new`] (its outputs stay
-/// byte-identical, and it is as fast there: spec/04-numerics.md §4.6).
+/// byte-identical, and it is no slower there: README "Performance", spec/04-numerics.md §4.6).
 fn algebraic_trig<S: Real>() -> bool {
     S::bits() > f64::MANTISSA_DIGITS
 }
@@ -209,7 +209,7 @@ pub fn configuration_algebraic<S: Real>(
 }
 
 /// y_n and its trigonometry: [`configuration_algebraic`] at the reference precisions, else
-/// [`nominal_configuration`] and [`Trig::new`].
+/// [`configuration_transcendental`].
 pub fn configuration<S: Real>(
     model: &Model<S>,
     p: &ProgramTargets<S>,

@@ -6,7 +6,7 @@ use super::instants::{At, Grid, Instants};
 use super::{Instant, Matrix, WalkConditioning};
 use crate::conditioning::{conditioning_at, projected_input_conditioning};
 use crate::model::{Leg, Model, ModelSpec};
-use crate::program::{nominal_motion, program_targets, GaitSpec, PhaseProgram, Timeline};
+use crate::program::{nominal_motion, program_targets, GaitSpec, Timeline};
 use rayon::prelude::*;
 
 /// Fewest correct digits an f64 solve must keep: the walk is refused where the drift bound
@@ -48,11 +48,7 @@ pub fn check_conditioning(
 ) -> (WalkConditioning, usize) {
     let model: Model<f64> = spec.to_model();
     let instants = Instants::new(timeline, CONDITION);
-    let programs: Vec<PhaseProgram<f64>> = instants
-        .reps
-        .iter()
-        .map(|&p| PhaseProgram::new(&timeline.phases[p], gait))
-        .collect();
+    let programs = instants.programs(gait);
     let times: Vec<At> = instants.points().collect();
     let projected_input = Leg::BOTH.map(projected_input_conditioning::<f64>);
     let per_instant: Vec<[Option<f64>; 4]> = times

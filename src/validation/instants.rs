@@ -15,7 +15,7 @@
 //! correct rounding of the same exact value (spec/04-numerics.md §4.2).
 
 use crate::model::Leg;
-use crate::program::{HipMotion, Instant, PhaseKind, Timeline};
+use crate::program::{GaitSpec, HipMotion, Instant, PhaseKind, PhaseProgram, Timeline};
 use crate::scalar::{f64_of_fraction, Real};
 use rug::Rational;
 use std::collections::HashSet;
@@ -105,6 +105,14 @@ impl<'a> Instants<'a> {
         }
     }
 
+    /// The f64 program of each representative phase (indexed as [`At::rep`]).
+    pub(super) fn programs(&self, gait: &GaitSpec) -> Vec<PhaseProgram<f64>> {
+        self.reps
+            .iter()
+            .map(|&p| PhaseProgram::new(&self.timeline.phases[p], gait))
+            .collect()
+    }
+
     /// Every point, representative by representative, each in time order.
     pub(super) fn points(&self) -> impl Iterator<Item = At> + '_ {
         (0..self.reps.len()).flat_map(move |rep| self.grid.numerators().map(move |j| At { rep, j }))
@@ -145,7 +153,7 @@ impl<'a> Instants<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::program::{program_targets, GaitSpec, PhaseProgram};
+    use crate::program::program_targets;
 
     #[test]
     fn congruent_phases_have_the_same_program_relative_to_the_hip() {

@@ -5,7 +5,7 @@ use super::instants::{At, Grid, Instants};
 use super::Instant;
 use crate::config::Sources;
 use crate::model::{Leg, ModelSpec};
-use crate::program::{program_targets, GaitSpec, PhaseProgram, Timeline};
+use crate::program::{program_targets, GaitSpec, Timeline};
 use crate::scalar::{Decimal, Real};
 use rayon::prelude::*;
 use rug::{Integer, Rational};
@@ -189,11 +189,7 @@ fn row_limit_message(
 pub fn check_reach(model: &ModelSpec, gait: &GaitSpec, timeline: &Timeline) -> Reach {
     let (l1, l2) = (model.l1.to_f64(), model.l2.to_f64());
     let instants = Instants::new(timeline, REACH);
-    let programs: Vec<PhaseProgram<f64>> = instants
-        .reps
-        .iter()
-        .map(|&p| PhaseProgram::new(&timeline.phases[p], gait))
-        .collect();
+    let programs = instants.programs(gait);
     let margin = (l1 + l2) * REACH_MARGIN;
     let mut reach = Reach {
         max: f64::NEG_INFINITY,
