@@ -15,7 +15,10 @@ pub use constraints::{
 };
 pub use gait::{GaitSpec, Periods, Pose};
 pub use nominal::{
-    inverse_kinematics, nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
+    configuration, configuration_algebraic, configuration_transcendental, inverse_kinematics,
+    nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
 };
+#[cfg(test)]
+pub(crate) use phases::LAID_OUT;
 pub use phases::{Instant, Layout, Phase, PhaseKind, Timeline};
 pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

@@ -467,20 +467,24 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
         problems.push(format!("baumgarte = {} /s must be ≥ 0", setup.baumgarte));
     }
     // The step-dependent bounds need the step that is taken; one message per cause: with a
-    // bad step or dt they would only repeat it, so they are not checked.
+    // bad step or dt they would only repeat it, so they are not checked. The step count is
+    // arithmetic (GaitSpec::end): a walk too long to integrate is refused before its
+    // timeline is laid out.
     let walkable = *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2;
-    let timeline =
-        (step_ok && dt_ok && walkable).then(|| crate::program::Timeline::new(&setup.gait));
+    let steps = (step_ok && walkable)
+        .then(|| f64::from_rational(&setup.gait.end()) / setup.step.to_f64())
+        .unwrap_or(0.0);
+    if steps > MAX_STEPS {
+        problems.push(format!(
+            "--step {} s would take about {steps:.0} integrator steps, over the limit of {MAX_STEPS:.0}",
+            setup.step
+        ));
+    }
+    let timeline = (step_ok && dt_ok && walkable && steps <= MAX_STEPS)
+        .then(|| crate::program::Timeline::new(&setup.gait));
     let h_star = timeline.as_ref().map(|tl| largest_step(setup, tl));
     let step_text = format!("--step {} s, --dt {} s", setup.step, setup.dt);
     if let (Some(tl), Some(h)) = (&timeline, &h_star) {
-        let steps = f64::from_rational(&tl.end()) / setup.step.to_f64();
-        if steps > MAX_STEPS {
-            problems.push(format!(
-                "--step {} s would take about {steps:.0} integrator steps, over the limit of {MAX_STEPS:.0}",
-                setup.step
-            ));
-        }
         if *alpha >= 0 && Rational::from(alpha * h) > 1 {
             problems.push(format!(
                 "baumgarte = {} /s is too fast for the integrator's largest step h = {:.6} s ({step_text}): need baumgarte·h ≤ 1",
