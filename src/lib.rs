@@ -20,6 +20,8 @@
 //! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
 //! | drift report, comparison of another implementation's CSV | [`certify`] |
 //! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
+//! | the one CSV reader of every CSV input, its `FILE:LINE:COLUMN` errors | [`csv_input`] |
+//! | opening an input file without blocking on a FIFO that has no writer | [`input_file`] |
 //! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
 //! | bad input against a failed computation | [`failure`] |
@@ -35,11 +37,13 @@ pub mod certify;
 pub mod cli;
 pub mod conditioning;
 pub mod config;
+pub mod csv_input;
 pub mod export;
 pub mod failure;
 pub mod feasibility;
 pub mod feedback;
 pub mod figures;
+pub mod input_file;
 pub mod inverse_dynamics;
 pub mod linalg;
 pub mod model;

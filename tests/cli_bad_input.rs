@@ -402,7 +402,7 @@ fn command_line_flags() {
         (
             "dynamics states from /dev/zero",
             vec!["dynamics", "--states", "/dev/zero"],
-            Expect::Error(2, &["/dev/zero", "over the limit for a states file"]),
+            Expect::Error(2, &["/dev/zero:1: the line is longer than 4194304 bytes"]),
         ),
         (
             "export unknown format",
@@ -675,7 +675,7 @@ fn csv_files_for_compare() {
             vec![],
             Expect::Error(
                 2,
-                &["x.csv:1", "column `x_H` appears twice (fields 4 and 43)"],
+                &["x.csv:1:43: ", "column `x_H` appears twice (fields 4 and 43)"],
             ),
         ),
         (
@@ -689,13 +689,13 @@ fn csv_files_for_compare() {
             })
             .into_bytes(),
             vec![],
-            Expect::Error(2, &["x.csv:1", "unknown column `foo` (field 43)"]),
+            Expect::Error(2, &["x.csv:1:43: unknown column `foo`; the columns are"]),
         ),
         (
             "missing column",
             with(&|_, l| l.rsplit_once(',').unwrap().0.to_string()).into_bytes(),
             vec![],
-            Expect::Error(2, &["x.csv:1", "missing column(s): M_L"]),
+            Expect::Error(2, &["x.csv:1: missing column(s): M_L"]),
         ),
         (
             "not UTF-8",
@@ -713,7 +713,7 @@ fn csv_files_for_compare() {
                 b
             },
             vec![],
-            Expect::Error(2, &["x.csv:3", "not UTF-8"]),
+            Expect::Error(2, &["x.csv:3:42: not UTF-8"]),
         ),
         (
             "truncated row",
@@ -726,13 +726,13 @@ fn csv_files_for_compare() {
             })
             .into_bytes(),
             vec![],
-            Expect::Error(2, &["x.csv:3", "6 fields, the header has 42"]),
+            Expect::Error(2, &["x.csv:3: 6 fields, the header has 42"]),
         ),
         (
             "malformed number",
             field(3, "abc"),
             vec![],
-            Expect::Error(2, &["x.csv:3", "column x_H", "`abc`"]),
+            Expect::Error(2, &["x.csv:3:4: column x_H", "`abc`"]),
         ),
         (
             "1e999",
@@ -741,8 +741,7 @@ fn csv_files_for_compare() {
             Expect::Error(
                 2,
                 &[
-                    "x.csv:3",
-                    "column x_H",
+                    "x.csv:3:4: column x_H",
                     "`1e999`",
                     "beyond the range of f64",
                 ],
@@ -755,8 +754,7 @@ fn csv_files_for_compare() {
             Expect::Error(
                 2,
                 &[
-                    "x.csv:3",
-                    "column x_H",
+                    "x.csv:3:4: column x_H",
                     "(45002 characters)",
                     "significant digits",
                 ],
@@ -773,13 +771,13 @@ fn csv_files_for_compare() {
             })
             .into_bytes(),
             vec![],
-            Expect::Error(2, &["x.csv:3", "phase `SS9` is not on this walk"]),
+            Expect::Error(2, &["x.csv:3:2: phase `SS9` is not on this walk"]),
         ),
         (
             "t outside its phase",
             field(0, "2.5"),
             vec![],
-            Expect::Error(2, &["x.csv:3", "t = `2.5` is not in phase SS0"]),
+            Expect::Error(2, &["x.csv:3:1: t = `2.5` is not in phase SS0"]),
         ),
         (
             "wrong standing leg",
@@ -794,14 +792,14 @@ fn csv_files_for_compare() {
             vec![],
             Expect::Error(
                 2,
-                &["x.csv:3", "standing_leg `R` but phase SS0 stands on L"],
+                &["x.csv:3:3: standing_leg `R` but phase SS0 stands on L"],
             ),
         ),
         (
             "empty file",
             Vec::new(),
             vec![],
-            Expect::Error(2, &["x.csv:1", "empty file"]),
+            Expect::Error(2, &["x.csv:1: empty file"]),
         ),
         (
             "header only",
@@ -830,7 +828,7 @@ fn csv_files_for_compare() {
             "5 MB line",
             vec![b'1'; 5 << 20],
             vec![],
-            Expect::Error(2, &["x.csv:1", "longer than 4194304 bytes"]),
+            Expect::Error(2, &["x.csv:1: the line is longer than 4194304 bytes"]),
         ),
         (
             "perturbed",
@@ -878,6 +876,52 @@ fn csv_files_for_compare() {
             }
         }
     }
+    // Another command's CSV is named once, in one line (issue 25 item 26), and so is a CSV
+    // with many unknown columns.
+    let mut joint = vec!["walk", "--coordinates", "joint"];
+    joint.extend_from_slice(&SMALL);
+    let out = bin(&joint).output().unwrap();
+    assert!(out.status.success());
+    file(&dir, "joint.csv", &out.stdout);
+    check(
+        "a joint-coordinate CSV",
+        &dir,
+        compare_cmd("joint.csv", &[]),
+        Expect::Error(
+            2,
+            &[
+                "joint.csv:1: this is the joint-coordinate CSV of `impactless walk --coordinates joint`",
+                "compare takes the CSV of `impactless walk`",
+            ],
+        ),
+        &[],
+    );
+    let out = bin(&["simulate", "--steps", "2", "--out", "sim.csv"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    check(
+        "a simulate CSV",
+        &dir,
+        compare_cmd("sim.csv", &[]),
+        Expect::Error(
+            2,
+            &["sim.csv:1: this is the CSV of `impactless simulate`", "compare takes"],
+        ),
+        &[],
+    );
+    file(&dir, "other.csv", b"time,a,b,c\n0,1,2,3\n");
+    check(
+        "a CSV of something else",
+        &dir,
+        compare_cmd("other.csv", &[]),
+        Expect::Error(
+            2,
+            &["other.csv:1:1: 4 unknown columns, the first `time`: this is not a CSV of `impactless walk`"],
+        ),
+        &[],
+    );
     // Not regular files: a directory, /dev/zero (no line end, ever), a FIFO.
     fs::create_dir(dir.join("adir")).unwrap();
     check(
@@ -1312,4 +1356,169 @@ fn long_walks_run_in_bounded_memory() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+}
+
+/// A FIFO that no process writes to, as `--config`, `--states` or compare's file: refused
+/// after the wait (README "Input files"), not waited on forever (issue 25 item 23). The three
+/// run at once, so the test waits the 5 s once.
+#[test]
+fn fifos_without_a_writer_are_refused() {
+    let dir = scratch("fifo-no-writer");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
+    for f in ["c.toml", "s.csv", "w.csv"] {
+        mkfifo(&dir.join(f));
+    }
+    let started = Instant::now();
+    let runs: Vec<(&str, Command)> = vec![
+        ("config", bin(&["walk", "--config", "c.toml", "--out", "o.csv"])),
+        ("states", bin(&["dynamics", "--states", "s.csv"])),
+        ("compare", compare_cmd("w.csv", &[])),
+    ];
+    let children: Vec<(&str, std::process::Child)> = runs
+        .into_iter()
+        .map(|(name, mut c)| {
+            c.current_dir(&dir).stdout(Stdio::null()).stderr(Stdio::piped());
+            (name, c.spawn().unwrap())
+        })
+        .collect();
+    for (name, child) in children {
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert_eq!(err.lines().count(), 1, "{name}: {err}");
+        assert!(
+            err.contains("a FIFO that no process wrote to within 5 s"),
+            "{name}: {err}"
+        );
+    }
+    // Each waited the 5 s and not much more (the children ran side by side).
+    let waited = started.elapsed();
+    assert!(
+        waited >= Duration::from_secs(5) && waited < Duration::from_secs(60),
+        "{waited:?}"
+    );
+    assert_eq!(listing(&dir), ["c.toml", "s.csv", "w.csv"]);
+}
+
+/// `dynamics --states`: the CSV reader's convention (BOM, CRLF, `FILE:LINE:COLUMN`), and a
+/// state whose forces overflow f64 is an error, not `inf` with exit 0 (issue 25 items 3, 21).
+#[test]
+fn states_files_for_dynamics() {
+    let dir = scratch("states");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
+    let header = "x_H,y_H,th_R1,th_R2,th_R3,th_L1,th_L2,th_L3,th_T,\
+                  d_x_H,d_y_H,d_th_R1,d_th_R2,d_th_R3,d_th_L1,d_th_L2,d_th_L3,d_th_T";
+    let state = |rate: &str| format!("0,0.9,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,{rate}");
+    let dynamics = |f: &str| bin(&["dynamics", "--states", f, "--out", "m.csv"]);
+    file(&dir, "good.csv", format!("{header}\n{}\n", state("1e150")));
+    check("finite", &dir, dynamics("good.csv"), Expect::Success, &["m.csv"]);
+    let plain = fs::read(dir.join("m.csv")).unwrap();
+    fs::remove_file(dir.join("m.csv")).unwrap();
+    file(
+        &dir,
+        "dos.csv",
+        format!("\u{feff}{header}\r\n{}\r\n", state("1e150")),
+    );
+    check("BOM and CRLF", &dir, dynamics("dos.csv"), Expect::Success, &["m.csv"]);
+    assert_eq!(fs::read(dir.join("m.csv")).unwrap(), plain);
+    fs::remove_file(dir.join("m.csv")).unwrap();
+    let cases: Vec<(&str, Vec<u8>, &[&str])> = vec![
+        (
+            "overflow",
+            format!("{header}\n{}\n{}\n", state("1"), state("1.5e154")).into_bytes(),
+            &["x.csv:3: h_", "beyond the range of f64", "d_th_T = 1.5e154"],
+        ),
+        (
+            "not UTF-8",
+            {
+                let mut b = format!("{header}\n{}\n", state("1")).into_bytes();
+                let n = b.len();
+                b[n - 2] = 0xff;
+                b
+            },
+            &["x.csv:2:18: not UTF-8"],
+        ),
+        (
+            "not a number",
+            format!("{header}\n{}\n", state("fast")).into_bytes(),
+            &["x.csv:2:18: `fast` is not a finite number"],
+        ),
+        (
+            "wrong header",
+            format!("{}\n{}\n", header.replace("th_T,", "th_X,"), state("1")).into_bytes(),
+            &["x.csv:1:9: the first line must be the header"],
+        ),
+    ];
+    for (name, bytes, fragments) in cases {
+        file(&dir, "x.csv", &bytes);
+        // Nothing is left of the output: the temporary file is removed.
+        check(name, &dir, dynamics("x.csv"), Expect::Error(2, fragments), &[]);
+    }
+}
+
+/// Peak resident memory (VmHWM, kB) of a running process, from /proc.
+fn peak_rss_kb(pid: u32) -> u64 {
+    let status = fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    status
+        .lines()
+        .find_map(|l| l.strip_prefix("VmHWM:"))
+        .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
+        .expect("VmHWM in /proc/PID/status")
+}
+
+/// `dynamics --states` streams (issue 25 item 8: a 16 MiB file took 281 MB and 10 s before
+/// the first line): 16 MiB of short lines through a FIFO, the output already flowing while
+/// the input is still open, and the child's peak RSS, read from /proc while it waits for the
+/// rest of its input, far below the file's size.
+#[test]
+fn dynamics_streams_its_states_in_bounded_memory() {
+    let dir = scratch("states-big");
+    let _cleanup_dir = Cleanup(vec![dir.clone()]);
+    mkfifo(&dir.join("big.csv"));
+    let mut child = bin(&["dynamics", "--states", "big.csv"])
+        .current_dir(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let got = std::sync::Arc::new(std::sync::atomic::AtomicU64::new(0));
+    let counter = got.clone();
+    let reader = std::thread::spawn(move || {
+        let mut buf = vec![0u8; 1 << 16];
+        while let Ok(k @ 1..) = stdout.read(&mut buf) {
+            counter.fetch_add(k as u64, Ordering::Relaxed);
+        }
+    });
+    let mut w = fs::OpenOptions::new()
+        .write(true)
+        .open(dir.join("big.csv"))
+        .unwrap();
+    w.write_all(
+        b"x_H,y_H,th_R1,th_R2,th_R3,th_L1,th_L2,th_L3,th_T,\
+          d_x_H,d_y_H,d_th_R1,d_th_R2,d_th_R3,d_th_L1,d_th_L2,d_th_L3,d_th_T\n",
+    )
+    .unwrap();
+    // 16 MiB: 1 MiB of states (27 000 rows, 14 MB of output), then short blank lines.
+    let row = b"0,0.9,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,1\n";
+    let rows = (1 << 20) / row.len();
+    w.write_all(&row.repeat(rows)).unwrap();
+    w.write_all(&b" \n".repeat((15 << 20) / 2)).unwrap();
+    // All but the FIFO's buffer (64 kB) has been read: the child holds the rest of nothing.
+    let peak = peak_rss_kb(child.id());
+    // The rows' output (some 1.2 kB each) arrived before the input ended.
+    let early = got.load(Ordering::Relaxed);
+    drop(w);
+    let status = child.wait().unwrap();
+    reader.join().unwrap();
+    let bytes = got.load(Ordering::Relaxed);
+    assert!(status.success());
+    // Every row's output line (300 bytes and more) came out, and all but the buffers on the
+    // way (the writer's 64 kB, the pipe's 64 kB) before the input ended.
+    assert!(bytes > rows as u64 * 300, "{bytes} bytes of output");
+    assert!(bytes - early < 1 << 18, "{early} of {bytes} bytes before the end of the input");
+    // 20 MB: the binary with its buffers measured 7.5 MB here; the old reader held the 16 MiB
+    // file (and then the whole output, 14 MB) above that, so 23.5 MB at the least.
+    assert!(peak < 20_000, "peak RSS {peak} kB");
+    eprintln!("dynamics of 16 MiB of states: peak RSS {peak} kB, {bytes} bytes out");
 }

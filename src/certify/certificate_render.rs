@@ -1,12 +1,13 @@
 //! The certificate as Markdown (for a pull request, figures as the SVG files beside it) and as
 //! one self-contained HTML file (figures inline, no external resource: no script, font,
-//! stylesheet or image from elsewhere). The HTML is made from the Markdown by the small
-//! converter below, which knows only what the Markdown uses: headings, paragraphs, bullet
-//! lists, pipe tables, inline code, bold, and figure lines. The HTML is also well-formed XML
-//! (every element closed), so tests can parse it.
+//! stylesheet or image from elsewhere). The HTML is made from the Markdown by pulldown-cmark
+//! (CommonMark, tables, `$…$` math), the math as MathML Core by pulldown-latex, which browsers
+//! render natively. The HTML is also well-formed XML (every element closed), so tests can
+//! parse it.
 
 use super::certificate::{Certificate, ForceLaw, Property};
 use crate::program::PhaseKind;
+use pulldown_cmark::Event;
 use std::fmt::Write as _;
 
 /// The section headings of the certificate, in order (both renderings).
@@ -384,143 +385,146 @@ pub fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Inline Markdown: `code`, **bold**, escapes; everything else as text.
-fn inline(s: &str) -> String {
-    let mut out = String::new();
-    for (i, part) in s.split('`').enumerate() {
-        if i % 2 == 1 {
-            write!(out, "<code>{}</code>", escape(part)).unwrap();
-        } else {
-            for (j, b) in escape(part).split("**").enumerate() {
-                if j % 2 == 1 {
-                    let class = if b == "FAILED" { " class=\"fail\"" } else { "" };
-                    write!(out, "<strong{class}>{b}</strong>").unwrap();
-                } else {
-                    out.push_str(b);
-                }
-            }
-        }
+/// The MathML of the LaTeX `tex` (pulldown-latex, MathML Core: rendered by the browser, no
+/// script or font from elsewhere); `None` if it is not LaTeX pulldown-latex reads.
+pub fn mathml(tex: &str, display: bool) -> Option<String> {
+    use pulldown_latex::{config::DisplayMode, push_mathml, Parser, RenderConfig, Storage};
+    let storage = Storage::new();
+    let events: Vec<_> = Parser::new(tex, &storage).collect();
+    if events.iter().any(Result::is_err) {
+        return None;
     }
-    out
-}
-
-/// The cells of a pipe-table row (`\|` is a literal bar).
-fn cells(line: &str) -> Vec<String> {
-    let inner = line.trim().trim_start_matches('|');
-    let inner = inner.strip_suffix('|').unwrap_or(inner);
-    let mut out = vec![String::new()];
-    let mut chars = inner.chars().peekable();
-    while let Some(c) = chars.next() {
-        match c {
-            '\\' if chars.peek() == Some(&'|') => {
-                out.last_mut().expect("one").push('|');
-                chars.next();
-            }
-            '|' => out.push(String::new()),
-            _ => out.last_mut().expect("one").push(c),
-        }
-    }
-    out.into_iter().map(|c| c.trim().to_string()).collect()
-}
-
-fn is_separator(line: &str) -> bool {
-    let t = line.trim();
-    t.starts_with('|') && t.chars().all(|c| matches!(c, '|' | '-' | ':' | ' '))
-}
-
-/// The HTML of the certificate's Markdown; `![caption](file)` lines become the inline SVG
-/// of `file` from `figures`.
-fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
-    let mut out = String::new();
-    let lines: Vec<&str> = md.lines().collect();
-    let mut i = 0;
-    let mut para: Vec<&str> = Vec::new();
-    let flush = |para: &mut Vec<&str>, out: &mut String| {
-        if para.is_empty() {
-            return;
-        }
-        let text = para.join(" ");
-        let class = if text.starts_with("**CERTIFIED") || text.starts_with("**FAILED:") {
-            " class=\"verdict\""
-        } else if text == FAIL {
-            " class=\"fail\""
+    let config = RenderConfig {
+        display_mode: if display {
+            DisplayMode::Block
         } else {
-            ""
-        };
-        writeln!(out, "<p{class}>{}</p>", inline(&text)).unwrap();
-        para.clear();
+            DisplayMode::Inline
+        },
+        ..RenderConfig::default()
     };
-    while i < lines.len() {
-        let line = lines[i];
-        let t = line.trim();
-        if t.is_empty() {
-            flush(&mut para, &mut out);
-            i += 1;
-        } else if t.starts_with('#') {
-            flush(&mut para, &mut out);
-            let level = t.chars().take_while(|c| *c == '#').count().min(6);
-            let text = t[level..].trim();
-            writeln!(out, "<h{level}>{}</h{level}>", inline(text)).unwrap();
-            i += 1;
-        } else if let Some(rest) = t.strip_prefix("![") {
-            flush(&mut para, &mut out);
-            let (caption, file) = rest
-                .split_once("](")
-                .map(|(c, f)| (c, f.trim_end_matches(')')))
-                .unwrap_or((rest, ""));
-            match figures.iter().find(|(f, _)| *f == file) {
-                Some((_, svg)) => writeln!(
-                    out,
-                    "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>",
-                    inline_svg(svg),
-                    escape(caption)
-                )
-                .unwrap(),
-                None => writeln!(out, "<p>{}</p>", escape(caption)).unwrap(),
-            }
-            i += 1;
-        } else if t.starts_with("- ") {
-            flush(&mut para, &mut out);
-            out.push_str("<ul>\n");
-            while i < lines.len() && lines[i].trim().starts_with("- ") {
-                writeln!(out, "<li>{}</li>", inline(&lines[i].trim()[2..])).unwrap();
-                i += 1;
-            }
-            out.push_str("</ul>\n");
-        } else if t.starts_with('|') {
-            flush(&mut para, &mut out);
-            out.push_str("<table>\n");
-            let header = i + 1 < lines.len() && is_separator(lines[i + 1]);
-            if header {
-                out.push_str("<thead><tr>");
-                for c in cells(t) {
-                    write!(out, "<th>{}</th>", inline(&c)).unwrap();
-                }
-                out.push_str("</tr></thead>\n");
-                i += 2;
-            }
-            out.push_str("<tbody>\n");
-            while i < lines.len() && lines[i].trim().starts_with('|') {
-                out.push_str("<tr>");
-                for c in cells(lines[i]) {
-                    let class = match c.as_str() {
-                        PASS => " class=\"pass\"",
-                        FAIL => " class=\"fail\"",
-                        _ => "",
-                    };
-                    write!(out, "<td{class}>{}</td>", inline(&c)).unwrap();
-                }
-                out.push_str("</tr>\n");
-                i += 1;
-            }
-            out.push_str("</tbody>\n</table>\n");
-        } else {
-            para.push(t);
-            i += 1;
+    let mut out = String::new();
+    push_mathml(&mut out, events.into_iter(), config).ok()?;
+    Some(out)
+}
+
+/// The text of the events between a start tag at `events[i]` and its end, if they are all
+/// text.
+fn text_inside(events: &[Event<'_>], i: usize) -> String {
+    let mut s = String::new();
+    for e in &events[i + 1..] {
+        match e {
+            Event::Text(t) | Event::Code(t) => s.push_str(t),
+            Event::Start(_) => {}
+            Event::End(_) => break,
+            _ => {}
         }
     }
-    flush(&mut para, &mut out);
-    out
+    s
+}
+
+/// The HTML of the certificate's Markdown (pulldown-cmark: CommonMark with tables and
+/// `$…$` math): math as MathML; a paragraph that is only `![caption](file)` becomes the
+/// inline SVG of `file` from `figures`; the verdict paragraph, the result cells and the
+/// FAILED marks get the classes the stylesheet colours; raw HTML in the text is shown as
+/// text (the certificate loads and runs nothing).
+fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
+    use pulldown_cmark::{html, CowStr, Options, Parser, Tag, TagEnd};
+    let options = Options::ENABLE_TABLES | Options::ENABLE_MATH;
+    let events: Vec<Event<'_>> = Parser::new_ext(md, options).collect();
+    let mut out: Vec<Event<'_>> = Vec::with_capacity(events.len());
+    let raw = |s: String| Event::Html(CowStr::from(s));
+    let mut i = 0;
+    while i < events.len() {
+        match &events[i] {
+            Event::Start(Tag::Paragraph) => {
+                // A figure: the paragraph is exactly one image.
+                if let (Some(Event::Start(Tag::Image { dest_url, .. })), Some(close)) = (
+                    events.get(i + 1),
+                    events[i + 1..]
+                        .iter()
+                        .position(|e| matches!(e, Event::End(TagEnd::Image))),
+                ) {
+                    if matches!(events.get(i + 2 + close), Some(Event::End(TagEnd::Paragraph))) {
+                        let caption = text_inside(&events, i + 1);
+                        let file: &str = dest_url;
+                        out.push(raw(match figures.iter().find(|(f, _)| *f == file) {
+                            Some((_, svg)) => format!(
+                                "<figure>\n{}\n<figcaption>{}</figcaption>\n</figure>\n",
+                                inline_svg(svg),
+                                escape(&caption)
+                            ),
+                            None => format!("<p>{}</p>\n", escape(&caption)),
+                        }));
+                        i += close + 3;
+                        continue;
+                    }
+                }
+                let verdict = matches!(events.get(i + 1), Some(Event::Start(Tag::Strong)))
+                    && matches!(events.get(i + 2), Some(Event::Text(t))
+                        if t.starts_with("CERTIFIED") || t.starts_with("FAILED:"));
+                out.push(if verdict {
+                    raw("<p class=\"verdict\">".into())
+                } else {
+                    events[i].clone()
+                });
+            }
+            Event::Start(Tag::TableCell) => {
+                let class = match (events.get(i + 1), events.get(i + 2)) {
+                    (Some(Event::Text(t)), Some(Event::End(TagEnd::TableCell))) if &**t == PASS => {
+                        Some("pass")
+                    }
+                    (Some(Event::Start(Tag::Strong)), Some(Event::Text(t))) if &**t == "FAILED" => {
+                        Some("fail")
+                    }
+                    _ => None,
+                };
+                // Header cells keep the writer's <th>; the classes are on body cells only.
+                let in_head = out.iter().rev().find_map(|e| match e {
+                    Event::Start(Tag::TableHead) => Some(true),
+                    Event::End(TagEnd::TableHead) | Event::Start(Tag::Table(_)) => Some(false),
+                    _ => None,
+                });
+                match class {
+                    Some(c) if in_head == Some(false) => {
+                        out.push(raw(format!("<td class=\"{c}\">")));
+                        let close = events[i..]
+                            .iter()
+                            .position(|e| matches!(e, Event::End(TagEnd::TableCell)))
+                            .expect("a cell ends")
+                            + i;
+                        out.extend(events[i + 1..close].iter().cloned());
+                        // The writer's cell count only aligns columns; none is aligned.
+                        out.push(raw("</td>".into()));
+                        i = close + 1;
+                        continue;
+                    }
+                    _ => out.push(events[i].clone()),
+                }
+            }
+            Event::Start(Tag::Strong)
+                if matches!(events.get(i + 1), Some(Event::Text(t)) if &**t == "FAILED") =>
+            {
+                out.push(raw("<strong class=\"fail\">".into()));
+                out.push(events[i + 1].clone());
+                out.push(raw("</strong>".into()));
+                i += 3;
+                continue;
+            }
+            Event::InlineMath(tex) | Event::DisplayMath(tex) => {
+                let display = matches!(events[i], Event::DisplayMath(_));
+                out.push(match mathml(tex, display) {
+                    Some(m) => Event::InlineHtml(CowStr::from(m)),
+                    None => Event::Code(tex.clone()),
+                });
+            }
+            Event::Html(t) | Event::InlineHtml(t) => out.push(Event::Text(t.clone())),
+            e => out.push(e.clone()),
+        }
+        i += 1;
+    }
+    let mut html_out = String::new();
+    html::push_html(&mut html_out, out.into_iter());
+    html_out
 }
 
 /// An SVG document as an element of the HTML: the namespace declaration is implied there.

@@ -3,8 +3,9 @@
 //! own instants, and every column must agree within a tolerance relative to its peak.
 //!
 //! The file is streamed: rows are read, evaluated in parallel chunks and folded into the
-//! per-column drift ([`DriftAccumulator`]), so memory does not grow with the file. Every
-//! read is bounded while reading ([`MAX_LINE_BYTES`] a line, `--max-rows` rows), whatever
+//! per-column drift ([`DriftAccumulator`]), so memory does not grow with the file. The CSV
+//! is read by [`CsvInput`] (its error convention `FILE:LINE:COLUMN: …`); every read is bounded
+//! while reading ([`crate::csv_input::MAX_RECORD_BYTES`] a line, `--max-rows` rows), whatever
 //! the file is (a pipe, a device, a FIFO).
 
 use super::table::{drift_markdown, sci3, worst, ColumnDrift, DriftAccumulator, DriftRow, Lift};
@@ -19,16 +20,13 @@ use rug::{Float, Rational};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
-use std::io::{BufRead, Read};
+use crate::csv_input::CsvInput;
+use std::io::Read;
 
 /// How far (s) a row's t may lie outside its phase and still mean the phase's end: far above
 /// any print rounding (an f64 t of 100 s is within 1.5e-14 of its value), far below any real
 /// sampling interval.
 const SWITCH_SLACK: (i32, i32) = (1, 1_000_000_000);
-
-/// Longest line of a CSV read (a resource limit, applied while reading): a row of the walk
-/// at the largest precision, 42 fields of ⌈65536·log10 2⌉ + 1 digits, is about 830 kB.
-pub const MAX_LINE_BYTES: usize = 4 << 20;
 
 /// The limits of a number in a CSV: what `impactless walk` prints at any precision.
 fn number_limits() -> DecimalLimits {
@@ -36,12 +34,8 @@ fn number_limits() -> DecimalLimits {
 }
 
 /// A walk CSV read row by row: the header's columns, then each row's instant and values.
-struct CsvRows<'a, R: BufRead> {
-    reader: R,
-    path: &'a str,
-    /// The physical line last read (1-based).
-    line: usize,
-    buf: Vec<u8>,
+struct CsvRows<'a, R: Read> {
+    csv: CsvInput<R>,
     fields: usize,
     t_col: usize,
     phase_col: usize,
@@ -60,73 +54,119 @@ struct CsvRows<'a, R: BufRead> {
     limits: DecimalLimits,
 }
 
-impl<'a, R: BufRead> CsvRows<'a, R> {
-    fn err(&self, line: usize, msg: impl fmt::Display) -> BadInput {
-        BadInput(format!("{}:{line}: {msg}", self.path))
-    }
+/// What `compare` reads, for the messages about a CSV that is something else.
+const TAKES: &str = "compare takes the CSV of `impactless walk` (its default absolute coordinates)";
 
-    /// The next line that is not blank, without its line end; `None` at the end of the file.
-    /// Reads at most [`MAX_LINE_BYTES`] + 1 bytes a line, whatever the file is.
-    fn next_line(&mut self) -> Result<Option<String>, BadInput> {
-        loop {
-            self.buf.clear();
-            let n = (&mut self.reader)
-                .take(MAX_LINE_BYTES as u64 + 1)
-                .read_until(b'\n', &mut self.buf)
-                .map_err(|e| BadInput(format!("cannot read `{}`: {e}", self.path)))?;
-            if n == 0 {
-                return Ok(None);
-            }
-            self.line += 1;
-            if self.buf.last() == Some(&b'\n') {
-                self.buf.pop();
-                if self.buf.last() == Some(&b'\r') {
-                    self.buf.pop();
-                }
-            } else if self.buf.len() > MAX_LINE_BYTES {
-                return Err(self.err(
-                    self.line,
-                    format!(
-                        "the line is longer than {MAX_LINE_BYTES} bytes \
-                         (a row of `impactless walk` at 65536 bits has about 830 000)"
-                    ),
-                ));
-            }
-            let bytes = std::mem::take(&mut self.buf);
-            let mut text = String::from_utf8(bytes).map_err(|e| {
-                let at = e.utf8_error().valid_up_to() + 1;
-                self.err(self.line, format!("not UTF-8 text (byte {at} of the line)"))
-            })?;
-            if self.line == 1 && text.starts_with('\u{feff}') {
-                // A byte-order mark (spreadsheets write one): not part of the first column.
-                text.drain(..'\u{feff}'.len_utf8());
-            }
-            if !text.trim().is_empty() {
-                return Ok(Some(text));
-            }
-        }
+/// The one-line message of a header that is another command's CSV, if it is one.
+fn other_csv(cols: &[&str]) -> Option<&'static str> {
+    let joined = cols.join(",");
+    if joined == crate::export::joint_csv_header() {
+        Some("the joint-coordinate CSV of `impactless walk --coordinates joint`")
+    } else if joined == crate::simulation::output::header() {
+        Some("the CSV of `impactless simulate` (the closed loop, with its feedback columns)")
+    } else {
+        None
     }
+}
 
+impl<'a, R: Read> CsvRows<'a, R> {
     /// Reads the header: every column of `impactless walk` once (`standing_leg` optional),
-    /// and no other. Every problem of the header is reported, one line each.
+    /// and no other. Another command's CSV is named in one line; otherwise every problem of
+    /// the header is reported, one line each (all unknown columns in one).
     fn open(
         reader: R,
-        path: &'a str,
+        path: &str,
         input: &WalkInput,
         timeline: &'a Timeline,
         max_rows: u64,
     ) -> Result<Self, BadInput> {
-        let mut rows = CsvRows {
-            reader,
-            path,
-            line: 0,
-            buf: Vec::new(),
-            fields: 0,
-            t_col: 0,
-            phase_col: 0,
-            leg_col: None,
-            value_cols: Vec::new(),
-            names: column_names(),
+        let mut csv = CsvInput::new(reader, path);
+        if !csv.next_record()? {
+            return Err(csv.error_at(1, "empty file: expected the header of `impactless walk`"));
+        }
+        let line = csv.line();
+        let names = column_names();
+        let cols = csv.fields();
+        if let Some(what) = other_csv(&cols) {
+            return Err(csv.error_at(line, format!("this is {what}; {TAKES}")));
+        }
+        let known: Vec<&str> = ["t", "phase", "standing_leg"]
+            .into_iter()
+            .chain(names.iter().map(String::as_str))
+            .collect();
+        let mut problems = Vec::new();
+        let mut unknown = Vec::new();
+        let mut at: HashMap<&str, usize> = HashMap::new();
+        for (i, c) in cols.iter().enumerate() {
+            if !known.contains(c) {
+                unknown.push(i);
+            } else if let Some(&first) = at.get(c) {
+                problems.push(csv.field_error(
+                    line,
+                    i + 1,
+                    format!(
+                        "column `{c}` appears twice (fields {} and {})",
+                        first + 1,
+                        i + 1
+                    ),
+                ));
+            } else {
+                at.insert(c, i);
+            }
+        }
+        let columns = format!(
+            "the columns are those of `impactless walk`: t, phase, standing_leg, {} … {}",
+            known[3],
+            known[known.len() - 1]
+        );
+        match unknown[..] {
+            [] => {}
+            [i] => problems.insert(
+                0,
+                csv.field_error(
+                    line,
+                    i + 1,
+                    format!("unknown column {}; {columns}", quote_number(cols[i])),
+                ),
+            ),
+            [i, ..] => problems.insert(
+                0,
+                csv.field_error(
+                    line,
+                    i + 1,
+                    format!(
+                        "{} unknown columns, the first {}: this is not a CSV of `impactless \
+                         walk`; {columns}",
+                        unknown.len(),
+                        quote_number(cols[i])
+                    ),
+                ),
+            ),
+        }
+        let missing: Vec<&str> = known
+            .iter()
+            .filter(|n| **n != "standing_leg" && !at.contains_key(*n))
+            .copied()
+            .collect();
+        if !missing.is_empty() && unknown.len() < 2 {
+            problems.push(csv.error_at(line, format!("missing column(s): {}", missing.join(", "))));
+        }
+        if !problems.is_empty() {
+            let lines: Vec<String> = problems.into_iter().map(|p| p.0).collect();
+            return Err(BadInput(lines.join("\n")));
+        }
+        let fields = cols.len();
+        let (t_col, phase_col) = (at["t"], at["phase"]);
+        let leg_col = at.get("standing_leg").copied();
+        let value_cols = names.iter().map(|n| at[n.as_str()]).collect();
+        Ok(CsvRows {
+            csv,
+            fields,
+            t_col,
+            phase_col,
+            leg_col,
+            value_cols,
+            names,
             timeline,
             phases: timeline
                 .phases
@@ -139,71 +179,23 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
             max_rows,
             largest: Rational::from_f64(f64::MAX).expect("finite"),
             limits: number_limits(),
-        };
-        let header = rows
-            .next_line()?
-            .ok_or_else(|| rows.err(1, "empty file: expected the header of `impactless walk`"))?;
-        let line = rows.line;
-        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-        let known: Vec<&str> = ["t", "phase", "standing_leg"]
-            .into_iter()
-            .chain(rows.names.iter().map(String::as_str))
-            .collect();
-        let mut problems = Vec::new();
-        let mut at: HashMap<&str, usize> = HashMap::new();
-        for (i, c) in cols.iter().enumerate() {
-            if !known.contains(c) {
-                problems.push(rows.err(
-                    line,
-                    format!(
-                        "unknown column {} (field {}); the columns are those of `impactless walk`: \
-                         t, phase, standing_leg, {} … {}",
-                        quote_number(c),
-                        i + 1,
-                        known[3],
-                        known[known.len() - 1]
-                    ),
-                ));
-            } else if let Some(&first) = at.get(c) {
-                problems.push(rows.err(
-                    line,
-                    format!(
-                        "column `{c}` appears twice (fields {} and {})",
-                        first + 1,
-                        i + 1
-                    ),
-                ));
-            } else {
-                at.insert(c, i);
-            }
-        }
-        let missing: Vec<&str> = known
-            .iter()
-            .filter(|n| **n != "standing_leg" && !at.contains_key(*n))
-            .copied()
-            .collect();
-        if !missing.is_empty() {
-            problems.push(rows.err(line, format!("missing column(s): {}", missing.join(", "))));
-        }
-        if !problems.is_empty() {
-            let lines: Vec<String> = problems.into_iter().map(|p| p.0).collect();
-            return Err(BadInput(lines.join("\n")));
-        }
-        rows.fields = cols.len();
-        rows.t_col = at["t"];
-        rows.phase_col = at["phase"];
-        rows.leg_col = at.get("standing_leg").copied();
-        rows.value_cols = rows.names.iter().map(|n| at[n.as_str()]).collect();
-        Ok(rows)
+        })
     }
 
-    /// A value of column `name` on line `n`: a decimal within the limits and f64's range.
-    fn value(&self, n: usize, name: &str, field: &str) -> Result<Decimal, BadInput> {
+    fn err(&self, msg: impl fmt::Display) -> BadInput {
+        self.csv.error_at(self.csv.line(), msg)
+    }
+
+    /// A value of column `name` (field `col`, from 0) on the current line: a decimal within
+    /// the limits and f64's range.
+    fn value(&self, col: usize, name: &str, field: &str) -> Result<Decimal, BadInput> {
+        let n = self.csv.line();
         let d = Decimal::parse_within(field, self.limits)
-            .map_err(|e| self.err(n, format!("column {name}: {e}")))?;
+            .map_err(|e| self.csv.field_error(n, col + 1, format!("column {name}: {e}")))?;
         if d.rational().cmp_abs(&self.largest) == std::cmp::Ordering::Greater {
-            return Err(self.err(
+            return Err(self.csv.field_error(
                 n,
+                col + 1,
                 format!(
                     "column {name}: {} is beyond the range of f64 (|x| ≤ {:e}), \
                      which every value of a walk is within",
@@ -217,32 +209,31 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
 
     /// The next row: its instant on the walk and its 39 values.
     fn next_row(&mut self) -> Result<Option<(SampleTime, Vec<Decimal>)>, BadInput> {
-        let Some(line) = self.next_line()? else {
+        if !self.csv.next_record()? {
             return Ok(None);
-        };
-        let n = self.line;
+        }
+        let n = self.csv.line();
         self.rows += 1;
         if self.rows > self.max_rows {
-            return Err(self.err(
-                n,
-                format!(
-                    "more than {} data rows, over the row limit; raise it with --max-rows",
-                    self.max_rows
-                ),
-            ));
+            return Err(self.err(format!(
+                "more than {} data rows, over the row limit; raise it with --max-rows",
+                self.max_rows
+            )));
         }
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+        let fields = self.csv.fields();
         if fields.len() != self.fields {
-            return Err(self.err(
-                n,
-                format!("{} fields, the header has {}", fields.len(), self.fields),
-            ));
+            return Err(self.err(format!(
+                "{} fields, the header has {}",
+                fields.len(),
+                self.fields
+            )));
         }
-        let t = self.value(n, "t", fields[self.t_col])?;
+        let t = self.value(self.t_col, "t", fields[self.t_col])?;
         let name = fields[self.phase_col];
         let p = *self.phases.get(name).ok_or_else(|| {
-            self.err(
+            self.csv.field_error(
                 n,
+                self.phase_col + 1,
                 format!(
                     "phase {} is not on this walk (SS0 … SS{})",
                     quote_number(name),
@@ -261,8 +252,9 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
             local = phase.duration.clone();
         }
         if local < 0 || local > phase.duration {
-            return Err(self.err(
+            return Err(self.csv.field_error(
                 n,
+                self.t_col + 1,
                 format!(
                     "t = {} is not in phase {name} [{}, {}] s of this walk",
                     quote_number(t.text()),
@@ -273,8 +265,9 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
         }
         if let Some(c) = self.leg_col {
             if fields[c] != phase.standing.name() {
-                return Err(self.err(
+                return Err(self.csv.field_error(
                     n,
+                    c + 1,
                     format!(
                         "standing_leg {} but phase {name} stands on {}",
                         quote_number(fields[c]),
@@ -285,7 +278,7 @@ impl<'a, R: BufRead> CsvRows<'a, R> {
         }
         let mut row = Vec::with_capacity(COLUMNS);
         for (k, c) in self.value_cols.iter().enumerate() {
-            row.push(self.value(n, &self.names[k], fields[*c])?);
+            row.push(self.value(*c, &self.names[k], fields[*c])?);
         }
         let time = SampleTime {
             phase: p,
@@ -301,7 +294,7 @@ type Lifted = Vec<(Vec<Float>, Vec<Float>, f64, usize)>;
 
 /// Streams the rows of `csv` through the reference in S and accumulates the drift at `hold`
 /// bits; returns the columns and the number of rows.
-fn compare_rows<S: Real + Lift, R: BufRead + Send>(
+fn compare_rows<S: Real + Lift, R: Read + Send>(
     csv: &mut CsvRows<'_, R>,
     input: &WalkInput,
     hold: u32,
@@ -386,7 +379,7 @@ pub fn compare(
 
 /// As [`compare`], reading the CSV from `reader` row by row (memory does not grow with the
 /// file), refusing a file of more than `max_rows` data rows.
-pub fn compare_reader<R: BufRead + Send>(
+pub fn compare_reader<R: Read + Send>(
     reader: R,
     path: &str,
     input: &WalkInput,
@@ -479,8 +472,7 @@ pub fn compare_file(
     check_tolerance(tol)?;
     let input = crate::config::walk_input(opts)?;
     let path = file.display().to_string();
-    let f =
-        std::fs::File::open(file).map_err(|e| BadInput(format!("cannot read `{path}`: {e}")))?;
-    let reader = std::io::BufReader::with_capacity(1 << 16, f);
-    compare_reader(reader, &path, &input, against, tol, opts.max_rows())
+    let f = crate::input_file::open(file)
+        .map_err(|e| BadInput(format!("cannot read `{path}`: {e}")))?;
+    compare_reader(f, &path, &input, against, tol, opts.max_rows())
 }

@@ -1,6 +1,6 @@
 //! `impactless export` and `impactless dynamics`.
 
-use super::output::emit;
+use super::output::{emit, write_with};
 use super::{DynamicsArgs, ExportArgs};
 use crate::config::{walk_input, InputOptions};
 use crate::export::{dynamics_of_file, export};
@@ -25,7 +25,8 @@ pub fn run_dynamics(args: &DynamicsArgs) -> Result<ExitCode, Failure> {
         ..InputOptions::default()
     };
     let input = walk_input(&opts)?;
-    let out = dynamics_of_file(&input.model, &args.states)?;
-    emit(args.out.as_deref(), out.as_bytes())?;
+    write_with(args.out.as_deref(), |out| {
+        dynamics_of_file(&input.model, &args.states, out)
+    })?;
     Ok(ExitCode::SUCCESS)
 }

@@ -76,9 +76,9 @@ pub fn load(path: &Path) -> Result<Config, ConfigErrors> {
         return Err(fail("is a directory, not a configuration file".into()));
     }
     // Bounded while reading, not by the reported size: a pipe, a FIFO or /dev/zero reports
-    // none (or a wrong one).
+    // none (or a wrong one). A FIFO without a writer is refused, not waited on forever.
     let mut bytes = Vec::new();
-    std::fs::File::open(path)
+    crate::input_file::open(path)
         .and_then(|f| f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes))
         .map_err(|e| fail(format!("cannot read the file: {e}")))?;
     if bytes.len() as u64 > MAX_FILE_BYTES {

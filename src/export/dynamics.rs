@@ -2,9 +2,12 @@
 //! dynamics`, README): what a peer tool's mass matrix and bias forces are checked against
 //! (spec/07-interoperability.md §7.4).
 
-use crate::failure::BadInput;
+use crate::csv_input::CsvInput;
+use crate::failure::{BadInput, Failure};
 use crate::model::{forces, mass_matrix, Coords, ModelSpec, N};
 use crate::sample::COORD_NAMES;
+use std::fmt::Write as _;
+use std::io::{Read, Write};
 
 /// The header of the states file: the nine coordinate names, then `d_` + each.
 fn states_header() -> Vec<String> {
@@ -28,87 +31,120 @@ pub fn dynamics_header() -> Vec<String> {
     cols
 }
 
-/// Largest states file `impactless dynamics` reads (a resource limit: 16 MiB is some 35 000
-/// states, whose output of M and h is about 80 MB).
-pub const MAX_STATES_BYTES: u64 = 16 << 20;
-
-/// Reads the states file `path` — at most [`MAX_STATES_BYTES`], bounded while reading (a device
-/// or pipe is read only that far) — and returns [`dynamics_at_states`] of it.
-pub fn dynamics_of_file(spec: &ModelSpec, path: &std::path::Path) -> Result<String, BadInput> {
-    use std::io::Read;
+/// Reads the states file `path` a line at a time (memory does not grow with the file; a FIFO
+/// without a writer is refused, [`crate::input_file`]) and writes [`dynamics_to`] of it to
+/// `out`.
+pub fn dynamics_of_file(
+    spec: &ModelSpec,
+    path: &std::path::Path,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
     let source = path.display().to_string();
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)
-        .and_then(|f| f.take(MAX_STATES_BYTES + 1).read_to_end(&mut bytes))
+    let file = crate::input_file::open(path)
         .map_err(|e| BadInput(format!("cannot read `{source}`: {e}")))?;
-    if bytes.len() as u64 > MAX_STATES_BYTES {
-        return Err(BadInput(format!(
-            "{source}: the file has more than {MAX_STATES_BYTES} bytes, over the limit for a states file"
-        )));
-    }
-    let text = String::from_utf8(bytes)
-        .map_err(|e| BadInput(format!("{source}: not UTF-8 text ({e})")))?;
-    dynamics_at_states(spec, &text, &source)
+    dynamics_to(spec, file, &source, out)
 }
 
-/// Reads `text`, a CSV of states (header `x_H,…,th_T,d_x_H,…,d_th_T`, one state y, ẏ per
-/// line, finite decimal numbers), and returns the CSV of each state with M(y) (spec/01-model.md
-/// §1.4) and h(ẏ, y) (§1.5) in f64, each number in its shortest round-trip text.
+/// Reads `text`, a CSV of states, and returns [`dynamics_to`] of it as text.
 pub fn dynamics_at_states(spec: &ModelSpec, text: &str, source: &str) -> Result<String, BadInput> {
-    let model = spec.to_model::<f64>();
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty());
-    let expected = states_header().join(",");
-    match lines.next() {
-        Some((_, h)) if h.trim() == expected => {}
-        _ => {
-            return Err(BadInput(format!(
-                "{source}: the first line must be the header `{expected}`"
-            )))
-        }
+    let mut out = Vec::new();
+    match dynamics_to(spec, text.as_bytes(), source, &mut out) {
+        Ok(()) => Ok(String::from_utf8(out).expect("the output is ASCII")),
+        Err(Failure::BadInput(e)) => Err(e),
+        Err(e) => unreachable!("writing to memory cannot fail: {e}"),
     }
-    let mut out = dynamics_header().join(",");
-    out.push('\n');
-    for (n, line) in lines {
-        let mut v = [0.0f64; 2 * N];
-        let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+}
+
+/// Reads a CSV of states from `reader` (header `x_H,…,th_T,d_x_H,…,d_th_T`, one state y, ẏ per
+/// line, finite decimal numbers; [`CsvInput`], errors `FILE:LINE:COLUMN: …`) and writes, a
+/// state at a time, the CSV of each state with M(y) (spec/01-model.md §1.4) and h(ẏ, y) (§1.5)
+/// in f64, each number in its shortest round-trip text. A state whose M or h is not finite in
+/// f64 (finite inputs whose products overflow) is an error naming its line, never printed.
+pub fn dynamics_to(
+    spec: &ModelSpec,
+    reader: impl Read,
+    source: &str,
+    out: &mut dyn Write,
+) -> Result<(), Failure> {
+    let model = spec.to_model::<f64>();
+    let mut csv = CsvInput::new(reader, source);
+    let header = states_header();
+    if !csv.next_record()? {
+        return Err(csv
+            .error_at(1, format!("empty file: expected the header `{}`", header.join(",")))
+            .into());
+    }
+    let fields = csv.fields();
+    if fields != header {
+        let at = header
+            .iter()
+            .zip(&fields)
+            .position(|(h, f)| h != f)
+            .unwrap_or(header.len().min(fields.len()));
+        return Err(csv
+            .field_error(
+                csv.line(),
+                at + 1,
+                format!("the first line must be the header `{}`", header.join(",")),
+            )
+            .into());
+    }
+    let names = dynamics_header();
+    let mut line = names.join(",");
+    line.push('\n');
+    out.write_all(line.as_bytes())?;
+    while csv.next_record()? {
+        let fields = csv.fields();
+        let n = csv.line();
         if fields.len() != 2 * N {
-            return Err(BadInput(format!(
-                "{source} line {}: {} values, expected {}",
-                n + 1,
-                fields.len(),
-                2 * N
-            )));
+            return Err(csv
+                .error_at(n, format!("{} values, expected {}", fields.len(), 2 * N))
+                .into());
         }
-        for (slot, f) in v.iter_mut().zip(&fields) {
+        let mut v = [0.0f64; 2 * N];
+        for (i, (slot, f)) in v.iter_mut().zip(&fields).enumerate() {
             *slot = f
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| {
-                    BadInput(format!(
-                        "{source} line {}: `{f}` is not a finite number",
-                        n + 1
-                    ))
-                })?;
+                .ok_or_else(|| csv.field_error(n, i + 1, format!("`{f}` is not a finite number")))?;
         }
         let y = Coords::from_column_slice(&v[..N]);
         let yd = Coords::from_column_slice(&v[N..]);
         let m = mass_matrix(&model, &y);
         let h = forces(&model, &y, &yd);
-        let row: Vec<String> = v
+        let values: Vec<f64> = v
             .iter()
             .copied()
             .chain(m.transpose().iter().copied()) // row-major: M_0_0, M_0_1, …
             .chain(h.iter().copied())
-            .map(|x| format!("{x}"))
             .collect();
-        out.push_str(&row.join(","));
-        out.push('\n');
+        if let Some(k) = values.iter().position(|x| !x.is_finite()) {
+            let j = (0..2 * N)
+                .max_by(|&a, &b| v[a].abs().total_cmp(&v[b].abs()))
+                .expect("18 values");
+            return Err(csv
+                .error_at(
+                    n,
+                    format!(
+                        "{} = {} at this state: beyond the range of f64 (its largest value is \
+                         {} = {}); not printed",
+                        names[k], values[k], header[j], fields[j]
+                    ),
+                )
+                .into());
+        }
+        line.clear();
+        for (i, x) in values.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            write!(line, "{x}").expect("a String");
+        }
+        line.push('\n');
+        out.write_all(line.as_bytes())?;
     }
-    Ok(out)
+    Ok(())
 }
 
 #[cfg(test)]
@@ -144,15 +180,52 @@ mod tests {
     fn bad_states_are_one_line_errors() {
         let spec = ModelSpec::default();
         let header = states_header().join(",");
-        let e = dynamics_at_states(&spec, "x,y\n", "s.csv").unwrap_err();
+        let e = dynamics_at_states(&spec, "x_H,y\n", "s.csv").unwrap_err();
         assert!(
-            e.0.starts_with("s.csv: the first line must be the header"),
+            e.0.starts_with("s.csv:1:2: the first line must be the header"),
             "{e}"
         );
+        let e = dynamics_at_states(&spec, "", "s.csv").unwrap_err();
+        assert!(e.0.starts_with("s.csv:1: empty file"), "{e}");
         let e = dynamics_at_states(&spec, &format!("{header}\n1,2\n"), "s.csv").unwrap_err();
-        assert_eq!(e.0, "s.csv line 2: 2 values, expected 18");
+        assert_eq!(e.0, "s.csv:2: 2 values, expected 18");
         let nan = vec!["NaN"; 18].join(",");
         let e = dynamics_at_states(&spec, &format!("{header}\n{nan}\n"), "s.csv").unwrap_err();
-        assert_eq!(e.0, "s.csv line 2: `NaN` is not a finite number");
+        assert_eq!(e.0, "s.csv:2:1: `NaN` is not a finite number");
+    }
+
+    #[test]
+    fn bom_and_crlf_are_read_as_compare_reads_them() {
+        let spec = ModelSpec::default();
+        let header = states_header().join(",");
+        let zeros = vec!["0"; 18].join(",");
+        let plain = dynamics_at_states(&spec, &format!("{header}\n{zeros}\n"), "s").unwrap();
+        let dos = format!("\u{feff}{header}\r\n\r\n{zeros}\r\n");
+        assert_eq!(dynamics_at_states(&spec, &dos, "s").unwrap(), plain);
+        let mut bytes = format!("{header}\n{zeros}\n").into_bytes();
+        let last = bytes.len() - 2;
+        bytes[last] = 0xff;
+        let mut out = Vec::new();
+        let e = dynamics_to(&spec, &bytes[..], "s.csv", &mut out).unwrap_err();
+        assert_eq!(e.to_string(), "s.csv:2:18: not UTF-8 text (byte 1 of the field)");
+    }
+
+    /// Issue 25 item 3: finite rates whose squares overflow f64 give an error naming the line
+    /// and the value, not `inf`; 1e150 (square 1e300, inside f64's range) still prints.
+    #[test]
+    fn a_state_whose_forces_overflow_is_refused_not_printed() {
+        let spec = ModelSpec::default();
+        let header = states_header().join(",");
+        let state = |rate: &str| {
+            let mut v = vec!["0"; 18];
+            v[17] = rate;
+            format!("{header}\n{}\n", v.join(","))
+        };
+        let ok = dynamics_at_states(&spec, &state("1e150"), "s.csv").unwrap();
+        assert!(!ok.contains("inf") && !ok.contains("NaN"), "{ok}");
+        let e = dynamics_at_states(&spec, &state("1.5e154"), "s.csv").unwrap_err();
+        assert!(e.0.starts_with("s.csv:2: h_"), "{e}");
+        assert!(e.0.contains("beyond the range of f64"), "{e}");
+        assert!(e.0.contains("d_th_T = 1.5e154"), "{e}");
     }
 }

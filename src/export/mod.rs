@@ -14,7 +14,7 @@ mod mjcf;
 mod tree;
 mod urdf;
 
-pub use dynamics::{dynamics_at_states, dynamics_header, dynamics_of_file, MAX_STATES_BYTES};
+pub use dynamics::{dynamics_at_states, dynamics_header, dynamics_of_file, dynamics_to};
 pub use joint::{
     ankle_wrench, from_joint, joint_column_names, joint_csv_header, joint_csv_row, joint_map,
     joint_torques, joint_values, to_joint, Coordinates, ANKLE_FRAMES, JOINT_COLUMNS, JOINT_NAMES,
