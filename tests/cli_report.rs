@@ -246,3 +246,59 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
         }
     }
 }
+
+/// The certificate's math is MathML that Chromium lays out as math (issue 24): a copy of the
+/// certificate with a probe script added (the certificate itself has none) measures the
+/// first `<math>` element's box and the first fraction's parts, and Chromium's DOM dump
+/// carries the numbers out. Without MathML layout a `<math>` would be an unknown inline
+/// element and a fraction's numerator would sit beside its denominator, not above it.
+#[test]
+fn chromium_lays_out_the_certificates_math_as_mathml() {
+    let [(d, _), _] = made();
+    let html = std::fs::read_to_string(d.join("certificate.html")).unwrap();
+    assert!(!html.contains("<script"), "the certificate runs no script");
+    let maths = html.matches("<math").count();
+    assert!(maths >= 50, "{maths} <math> elements (the errata's formulas)");
+    let probe = r#"<script>
+const m = document.querySelectorAll('math');
+const r = m[0].getBoundingClientRect();
+const f = document.querySelector('mfrac');
+const num = f.children[0].getBoundingClientRect(), den = f.children[1].getBoundingClientRect();
+const out = document.createElement('pre');
+out.id = 'probe';
+out.textContent = ['PROBE', m.length, m[0] instanceof MathMLElement, r.width, r.height,
+  num.bottom <= den.top + 1, 'END'].join(' ');
+document.body.appendChild(out);
+</script>"#;
+    let dir = scratch("mathml");
+    std::fs::create_dir_all(&dir).unwrap();
+    let page = dir.join("probe.html");
+    std::fs::write(&page, html.replace("</body>", &format!("{probe}</body>"))).unwrap();
+    let out = Command::new("chromium")
+        .args([
+            "--headless",
+            "--disable-gpu",
+            "--no-sandbox",
+            "--window-size=1280,900",
+            "--dump-dom",
+        ])
+        .arg(format!("file://{}", page.display()))
+        .output()
+        .unwrap_or_else(|e| {
+            panic!("cannot run chromium ({e}): install it with `bash .ci/ensure-chromium`")
+        });
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let line = dom
+        .split("PROBE ")
+        .nth(1)
+        .and_then(|s| s.split(" END").next())
+        .unwrap_or_else(|| panic!("no probe output: {}", String::from_utf8_lossy(&out.stderr)));
+    let v: Vec<&str> = line.split(' ').collect();
+    eprintln!("MathML probe: {line}");
+    assert_eq!(v[0].parse::<usize>().unwrap(), maths, "{line}");
+    assert_eq!(v[1], "true", "a MathMLElement: {line}");
+    let (w, h): (f64, f64) = (v[2].parse().unwrap(), v[3].parse().unwrap());
+    assert!(w > 0.0 && h > 0.0, "the first formula's box {w} × {h}");
+    assert_eq!(v[4], "true", "a fraction's numerator above its denominator: {line}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -404,7 +404,48 @@ pub fn mathml(tex: &str, display: bool) -> Option<String> {
     };
     let mut out = String::new();
     push_mathml(&mut out, events.into_iter(), config).ok()?;
-    Some(out)
+    Some(space_attributes(&out))
+}
+
+/// `markup` made well-formed XML where pulldown-latex 0.7 leaves it to HTML's error recovery:
+/// a space between an attribute's closing quote and the next attribute (it writes
+/// `stretchy="true"minsize="1.2em"` for `\big(`), and `<`, `>` of the text escaped (it writes
+/// `<mo><</mo>` for `<`). The certificate is also well-formed XML.
+fn space_attributes(markup: &str) -> String {
+    let mut out = String::with_capacity(markup.len() + 16);
+    let (mut in_tag, mut in_value, mut closed) = (false, false, false);
+    let mut chars = markup.chars().peekable();
+    while let Some(c) = chars.next() {
+        if closed && c.is_ascii_alphabetic() {
+            out.push(' ');
+        }
+        closed = false;
+        match c {
+            '<' if !in_tag => {
+                if chars
+                    .peek()
+                    .is_some_and(|n| n.is_ascii_alphabetic() || *n == '/')
+                {
+                    in_tag = true;
+                } else {
+                    out.push_str("&lt;");
+                    continue;
+                }
+            }
+            '>' if !in_tag => {
+                out.push_str("&gt;");
+                continue;
+            }
+            '>' if !in_value => in_tag = false,
+            '"' if in_tag => {
+                closed = in_value;
+                in_value = !in_value;
+            }
+            _ => {}
+        }
+        out.push(c);
+    }
+    out
 }
 
 /// The text of the events between a start tag at `events[i]` and its end, if they are all
@@ -433,6 +474,8 @@ fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
     let events: Vec<Event<'_>> = Parser::new_ext(md, options).collect();
     let mut out: Vec<Event<'_>> = Vec::with_capacity(events.len());
     let raw = |s: String| Event::Html(CowStr::from(s));
+    // A body cell opened as raw HTML (with its class) closes so too.
+    let mut raw_cell_end = false;
     let mut i = 0;
     while i < events.len() {
         match &events[i] {
@@ -487,16 +530,7 @@ fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
                 match class {
                     Some(c) if in_head == Some(false) => {
                         out.push(raw(format!("<td class=\"{c}\">")));
-                        let close = events[i..]
-                            .iter()
-                            .position(|e| matches!(e, Event::End(TagEnd::TableCell)))
-                            .expect("a cell ends")
-                            + i;
-                        out.extend(events[i + 1..close].iter().cloned());
-                        // The writer's cell count only aligns columns; none is aligned.
-                        out.push(raw("</td>".into()));
-                        i = close + 1;
-                        continue;
+                        raw_cell_end = true;
                     }
                     _ => out.push(events[i].clone()),
                 }
@@ -517,6 +551,11 @@ fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
                     None => Event::Code(tex.clone()),
                 });
             }
+            // The writer's cell count only aligns columns; none is aligned.
+            Event::End(TagEnd::TableCell) if raw_cell_end => {
+                out.push(raw("</td>".into()));
+                raw_cell_end = false;
+            }
             Event::Html(t) | Event::InlineHtml(t) => out.push(Event::Text(t.clone())),
             e => out.push(e.clone()),
         }
@@ -535,4 +574,32 @@ fn inline_svg(svg: &str) -> String {
         None => svg,
     };
     svg.replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn math_becomes_mathml_with_spaced_attributes() {
+        let m = mathml(r"c_0 = \big(\partial(C\dot y)/\partial y\big)\dot y", false).unwrap();
+        assert!(m.starts_with("<math"), "{m}");
+        assert!(!m.contains("\"true\"minsize"), "{m}");
+        assert!(m.contains("stretchy=\"true\" minsize"), "{m}");
+        assert_eq!(space_attributes("<a b=\"1\"c=\"2\">x\"y</a>"), "<a b=\"1\" c=\"2\">x\"y</a>");
+        assert_eq!(space_attributes("<mo><</mo><mo>></mo>"), "<mo>&lt;</mo><mo>&gt;</mo>");
+        assert!(mathml(r"\frac{1}{", false).is_none(), "unbalanced braces are refused");
+    }
+
+    #[test]
+    fn the_certificates_markdown_keeps_its_marks_in_html() {
+        let md = "# T\n\n**CERTIFIED: all 2 properties pass.**\n\n| a | result |\n|---|---|\n\
+                  | x \\| y | certified |\n| z | **FAILED** |\n\nraw <b>bold</b> and $x^2$\n";
+        let html = markdown_to_html(md, &[]);
+        assert!(html.contains("<p class=\"verdict\"><strong>CERTIFIED"), "{html}");
+        assert!(html.contains("<td>x | y</td><td class=\"pass\">certified</td>"), "{html}");
+        assert!(html.contains("<td class=\"fail\"><strong class=\"fail\">FAILED</strong></td>"), "{html}");
+        assert!(html.contains("raw &lt;b&gt;bold&lt;/b&gt;"), "{html}");
+        assert!(html.contains("<math"), "{html}");
+    }
 }
