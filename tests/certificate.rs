@@ -7,7 +7,7 @@
 //! property is computed the same way for any walk.
 
 use impactless::certify::certificate::{certificate, Certificate, ForceLaw};
-use impactless::certify::certificate_render::SECTIONS;
+use impactless::certify::certificate_render::{FORMULAS, SECTIONS};
 use impactless::config::InputOptions;
 use std::sync::OnceLock;
 
@@ -247,4 +247,28 @@ fn the_fingerprint_names_the_model_certified() {
         .map(|(a, _)| a.0)
         .collect();
     assert_eq!(differ, ["forces"]);
+}
+
+/// The properties' formulas are math in the certificate (issue 24): each formula text of
+/// `FORMULAS` is in exactly one property's name, its cell in the Markdown has the `$…$` form,
+/// and the HTML's property table holds MathML for it.
+#[test]
+fn the_properties_formulas_are_mathml_in_the_html() {
+    let c = derived();
+    let md = c.markdown();
+    let html = c.html();
+    for (text, with_math) in FORMULAS {
+        let n = c.properties.iter().filter(|p| p.name.contains(text)).count();
+        assert_eq!(n, 1, "`{text}` is in {n} property names");
+        assert!(md.contains(with_math), "{with_math}");
+        // The verdict and JSON keep the Unicode name; the table does not.
+        assert!(!md.contains(text), "`{text}` left as text in the Markdown");
+    }
+    let doc = parse(&html);
+    let table = doc
+        .descendants()
+        .find(|n| n.has_tag_name("table") && n.descendants().any(|t| t.text() == Some("why the tolerance")))
+        .expect("the properties' table");
+    let maths = table.descendants().filter(|n| n.has_tag_name("math")).count();
+    assert!(maths >= FORMULAS.len(), "{maths} formulas in the properties' table");
 }

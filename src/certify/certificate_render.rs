@@ -42,11 +42,42 @@ fn cell(s: &str) -> String {
     s.replace('|', "\\|").replace('\n', " ")
 }
 
+/// The formulas in the properties' names (Unicode text, as the verdict prints them) and the
+/// same text with `$…$` LaTeX, which the certificate's table shows instead (MathML in the HTML;
+/// GitHub renders the Markdown's `$…$` too). Each text occurs in one property's name (tested).
+pub const FORMULAS: [(&str, &str); 9] = [
+    (
+        "ẏᵀh + ½ẏᵀṀẏ + ∂V/∂y·ẏ = 0",
+        r"$\dot y^T h + \tfrac12 \dot y^T \dot M \dot y + \partial V/\partial y \cdot \dot y = 0$",
+    ),
+    ("D_c C_cᵀ = 0", r"$D_c C_c^T = 0$"),
+    (
+        "M ÿ − h − Bᵀτ − C_cᵀλ_c − C_bᵀλ_b = 0",
+        r"$M \ddot y - h - B^T \tau - C_c^T \lambda_c - C_b^T \lambda_b = 0$",
+    ),
+    ("of τ, λ, ÿ at", r"of $\tau, \lambda, \ddot y$ at"),
+    ("F_y = m g and F_x = 0", r"$F_y = m g$ and $F_x = 0$"),
+    ("rest: ẏ and ÿ at", r"rest: $\dot y$ and $\ddot y$ at"),
+    (
+        "ẏ_n, ÿ_n equal 256-bit central differences of y_n, ẏ_n (δ = 1e-20;",
+        r"$\dot y_n, \ddot y_n$ equal 256-bit central differences of $y_n, \dot y_n$ ($\delta = 10^{-20}$;",
+    ),
+    ("check of c₀,", r"check of $c_0$,"),
+    ("(relative to m g)", r"(relative to $m g$)"),
+];
+
+/// A property's name with its formulas as `$…$` LaTeX ([`FORMULAS`]).
+fn with_math(name: &str) -> String {
+    FORMULAS
+        .iter()
+        .fold(name.to_string(), |s, (text, md)| s.replacen(text, md, 1))
+}
+
 fn property_row(i: usize, p: &Property) -> String {
     format!(
         "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
         i + 1,
-        cell(p.name),
+        cell(&with_math(p.name)),
         p.spec,
         sci(p.measured),
         sci(p.tolerance),
