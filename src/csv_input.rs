@@ -15,8 +15,8 @@
 //! grow with the file, whatever it is (a pipe, a FIFO, `/dev/zero`).
 
 use crate::failure::BadInput;
-use std::fmt;
 use std::collections::VecDeque;
+use std::fmt;
 use std::io::{self, Read};
 
 /// Longest record of a CSV read (a resource limit, applied while reading): a row of the walk
@@ -187,10 +187,7 @@ impl<R: Read> CsvInput<R> {
                 return Err(self.field_error(
                     self.line,
                     i + 1,
-                    format!(
-                        "not UTF-8 text (byte {} of the field)",
-                        e.valid_up_to() + 1
-                    ),
+                    format!("not UTF-8 text (byte {} of the field)", e.valid_up_to() + 1),
                 ));
             }
         }

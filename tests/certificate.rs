@@ -258,7 +258,11 @@ fn the_properties_formulas_are_mathml_in_the_html() {
     let md = c.markdown();
     let html = c.html();
     for (text, with_math) in FORMULAS {
-        let n = c.properties.iter().filter(|p| p.name.contains(text)).count();
+        let n = c
+            .properties
+            .iter()
+            .filter(|p| p.name.contains(text))
+            .count();
         assert_eq!(n, 1, "`{text}` is in {n} property names");
         assert!(md.contains(with_math), "{with_math}");
         // The verdict and JSON keep the Unicode name; the table does not.
@@ -267,8 +271,18 @@ fn the_properties_formulas_are_mathml_in_the_html() {
     let doc = parse(&html);
     let table = doc
         .descendants()
-        .find(|n| n.has_tag_name("table") && n.descendants().any(|t| t.text() == Some("why the tolerance")))
+        .find(|n| {
+            n.has_tag_name("table")
+                && n.descendants()
+                    .any(|t| t.text() == Some("why the tolerance"))
+        })
         .expect("the properties' table");
-    let maths = table.descendants().filter(|n| n.has_tag_name("math")).count();
-    assert!(maths >= FORMULAS.len(), "{maths} formulas in the properties' table");
+    let maths = table
+        .descendants()
+        .filter(|n| n.has_tag_name("math"))
+        .count();
+    assert!(
+        maths >= FORMULAS.len(),
+        "{maths} formulas in the properties' table"
+    );
 }

@@ -675,7 +675,10 @@ fn csv_files_for_compare() {
             vec![],
             Expect::Error(
                 2,
-                &["x.csv:1:43: ", "column `x_H` appears twice (fields 4 and 43)"],
+                &[
+                    "x.csv:1:43: ",
+                    "column `x_H` appears twice (fields 4 and 43)",
+                ],
             ),
         ),
         (
@@ -900,14 +903,21 @@ fn csv_files_for_compare() {
         .current_dir(&dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     check(
         "a simulate CSV",
         &dir,
         compare_cmd("sim.csv", &[]),
         Expect::Error(
             2,
-            &["sim.csv:1: this is the CSV of `impactless simulate`", "compare takes"],
+            &[
+                "sim.csv:1: this is the CSV of `impactless simulate`",
+                "compare takes",
+            ],
         ),
         &[],
     );
@@ -1370,14 +1380,19 @@ fn fifos_without_a_writer_are_refused() {
     }
     let started = Instant::now();
     let runs: Vec<(&str, Command)> = vec![
-        ("config", bin(&["walk", "--config", "c.toml", "--out", "o.csv"])),
+        (
+            "config",
+            bin(&["walk", "--config", "c.toml", "--out", "o.csv"]),
+        ),
         ("states", bin(&["dynamics", "--states", "s.csv"])),
         ("compare", compare_cmd("w.csv", &[])),
     ];
     let children: Vec<(&str, std::process::Child)> = runs
         .into_iter()
         .map(|(name, mut c)| {
-            c.current_dir(&dir).stdout(Stdio::null()).stderr(Stdio::piped());
+            c.current_dir(&dir)
+                .stdout(Stdio::null())
+                .stderr(Stdio::piped());
             (name, c.spawn().unwrap())
         })
         .collect();
@@ -1411,7 +1426,13 @@ fn states_files_for_dynamics() {
     let state = |rate: &str| format!("0,0.9,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,{rate}");
     let dynamics = |f: &str| bin(&["dynamics", "--states", f, "--out", "m.csv"]);
     file(&dir, "good.csv", format!("{header}\n{}\n", state("1e150")));
-    check("finite", &dir, dynamics("good.csv"), Expect::Success, &["m.csv"]);
+    check(
+        "finite",
+        &dir,
+        dynamics("good.csv"),
+        Expect::Success,
+        &["m.csv"],
+    );
     let plain = fs::read(dir.join("m.csv")).unwrap();
     fs::remove_file(dir.join("m.csv")).unwrap();
     file(
@@ -1419,7 +1440,13 @@ fn states_files_for_dynamics() {
         "dos.csv",
         format!("\u{feff}{header}\r\n{}\r\n", state("1e150")),
     );
-    check("BOM and CRLF", &dir, dynamics("dos.csv"), Expect::Success, &["m.csv"]);
+    check(
+        "BOM and CRLF",
+        &dir,
+        dynamics("dos.csv"),
+        Expect::Success,
+        &["m.csv"],
+    );
     assert_eq!(fs::read(dir.join("m.csv")).unwrap(), plain);
     fs::remove_file(dir.join("m.csv")).unwrap();
     let cases: Vec<(&str, Vec<u8>, &[&str])> = vec![
@@ -1452,7 +1479,13 @@ fn states_files_for_dynamics() {
     for (name, bytes, fragments) in cases {
         file(&dir, "x.csv", &bytes);
         // Nothing is left of the output: the temporary file is removed.
-        check(name, &dir, dynamics("x.csv"), Expect::Error(2, fragments), &[]);
+        check(
+            name,
+            &dir,
+            dynamics("x.csv"),
+            Expect::Error(2, fragments),
+            &[],
+        );
     }
 }
 
@@ -1516,7 +1549,10 @@ fn dynamics_streams_its_states_in_bounded_memory() {
     // Every row's output line (300 bytes and more) came out, and all but the buffers on the
     // way (the writer's 64 kB, the pipe's 64 kB) before the input ended.
     assert!(bytes > rows as u64 * 300, "{bytes} bytes of output");
-    assert!(bytes - early < 1 << 18, "{early} of {bytes} bytes before the end of the input");
+    assert!(
+        bytes - early < 1 << 18,
+        "{early} of {bytes} bytes before the end of the input"
+    );
     // 20 MB: the binary with its buffers measured 7.5 MB here; the old reader held the 16 MiB
     // file (and then the whole output, 14 MB) above that, so 23.5 MB at the least.
     assert!(peak < 20_000, "peak RSS {peak} kB");

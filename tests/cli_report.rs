@@ -258,7 +258,10 @@ fn chromium_lays_out_the_certificates_math_as_mathml() {
     let html = std::fs::read_to_string(d.join("certificate.html")).unwrap();
     assert!(!html.contains("<script"), "the certificate runs no script");
     let maths = html.matches("<math").count();
-    assert!(maths >= 50, "{maths} <math> elements (the errata's formulas)");
+    assert!(
+        maths >= 50,
+        "{maths} <math> elements (the errata's formulas)"
+    );
     let probe = r#"<script>
 const m = document.querySelectorAll('math');
 const r = m[0].getBoundingClientRect();
@@ -299,6 +302,9 @@ document.body.appendChild(out);
     assert_eq!(v[1], "true", "a MathMLElement: {line}");
     let (w, h): (f64, f64) = (v[2].parse().unwrap(), v[3].parse().unwrap());
     assert!(w > 0.0 && h > 0.0, "the first formula's box {w} × {h}");
-    assert_eq!(v[4], "true", "a fraction's numerator above its denominator: {line}");
+    assert_eq!(
+        v[4], "true",
+        "a fraction's numerator above its denominator: {line}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

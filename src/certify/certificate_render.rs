@@ -518,7 +518,10 @@ fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
                         .iter()
                         .position(|e| matches!(e, Event::End(TagEnd::Image))),
                 ) {
-                    if matches!(events.get(i + 2 + close), Some(Event::End(TagEnd::Paragraph))) {
+                    if matches!(
+                        events.get(i + 2 + close),
+                        Some(Event::End(TagEnd::Paragraph))
+                    ) {
                         let caption = text_inside(&events, i + 1);
                         let file: &str = dest_url;
                         out.push(raw(match figures.iter().find(|(f, _)| *f == file) {
@@ -566,8 +569,7 @@ fn markdown_to_html(md: &str, figures: &[(&str, &str)]) -> String {
                     _ => out.push(events[i].clone()),
                 }
             }
-            Event::Start(Tag::Strong)
-                if matches!(events.get(i + 1), Some(Event::Text(t)) if &**t == "FAILED") =>
+            Event::Start(Tag::Strong) if matches!(events.get(i + 1), Some(Event::Text(t)) if &**t == "FAILED") =>
             {
                 out.push(raw("<strong class=\"fail\">".into()));
                 out.push(events[i + 1].clone());
@@ -617,9 +619,18 @@ mod tests {
         assert!(m.starts_with("<math"), "{m}");
         assert!(!m.contains("\"true\"minsize"), "{m}");
         assert!(m.contains("stretchy=\"true\" minsize"), "{m}");
-        assert_eq!(space_attributes("<a b=\"1\"c=\"2\">x\"y</a>"), "<a b=\"1\" c=\"2\">x\"y</a>");
-        assert_eq!(space_attributes("<mo><</mo><mo>></mo>"), "<mo>&lt;</mo><mo>&gt;</mo>");
-        assert!(mathml(r"\frac{1}{", false).is_none(), "unbalanced braces are refused");
+        assert_eq!(
+            space_attributes("<a b=\"1\"c=\"2\">x\"y</a>"),
+            "<a b=\"1\" c=\"2\">x\"y</a>"
+        );
+        assert_eq!(
+            space_attributes("<mo><</mo><mo>></mo>"),
+            "<mo>&lt;</mo><mo>&gt;</mo>"
+        );
+        assert!(
+            mathml(r"\frac{1}{", false).is_none(),
+            "unbalanced braces are refused"
+        );
     }
 
     #[test]
@@ -627,9 +638,18 @@ mod tests {
         let md = "# T\n\n**CERTIFIED: all 2 properties pass.**\n\n| a | result |\n|---|---|\n\
                   | x \\| y | certified |\n| z | **FAILED** |\n\nraw <b>bold</b> and $x^2$\n";
         let html = markdown_to_html(md, &[]);
-        assert!(html.contains("<p class=\"verdict\"><strong>CERTIFIED"), "{html}");
-        assert!(html.contains("<td>x | y</td><td class=\"pass\">certified</td>"), "{html}");
-        assert!(html.contains("<td class=\"fail\"><strong class=\"fail\">FAILED</strong></td>"), "{html}");
+        assert!(
+            html.contains("<p class=\"verdict\"><strong>CERTIFIED"),
+            "{html}"
+        );
+        assert!(
+            html.contains("<td>x | y</td><td class=\"pass\">certified</td>"),
+            "{html}"
+        );
+        assert!(
+            html.contains("<td class=\"fail\"><strong class=\"fail\">FAILED</strong></td>"),
+            "{html}"
+        );
         assert!(html.contains("raw &lt;b&gt;bold&lt;/b&gt;"), "{html}");
         assert!(html.contains("<math"), "{html}");
     }

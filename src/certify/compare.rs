@@ -10,6 +10,7 @@
 
 use super::table::{drift_markdown, sci3, worst, ColumnDrift, DriftAccumulator, DriftRow, Lift};
 use crate::config::{Precision, WalkInput, MAX_ROWS};
+use crate::csv_input::CsvInput;
 use crate::failure::{BadInput, Failure};
 use crate::program::Timeline;
 use crate::reference::{with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION};
@@ -20,7 +21,6 @@ use rug::{Float, Rational};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::fmt;
-use crate::csv_input::CsvInput;
 use std::io::Read;
 
 /// How far (s) a row's t may lie outside its phase and still mean the phase's end: far above
@@ -190,8 +190,10 @@ impl<'a, R: Read> CsvRows<'a, R> {
     /// the limits and f64's range.
     fn value(&self, col: usize, name: &str, field: &str) -> Result<Decimal, BadInput> {
         let n = self.csv.line();
-        let d = Decimal::parse_within(field, self.limits)
-            .map_err(|e| self.csv.field_error(n, col + 1, format!("column {name}: {e}")))?;
+        let d = Decimal::parse_within(field, self.limits).map_err(|e| {
+            self.csv
+                .field_error(n, col + 1, format!("column {name}: {e}"))
+        })?;
         if d.rational().cmp_abs(&self.largest) == std::cmp::Ordering::Greater {
             return Err(self.csv.field_error(
                 n,

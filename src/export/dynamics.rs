@@ -71,7 +71,10 @@ pub fn dynamics_to(
     let header = states_header();
     if !csv.next_record()? {
         return Err(csv
-            .error_at(1, format!("empty file: expected the header `{}`", header.join(",")))
+            .error_at(
+                1,
+                format!("empty file: expected the header `{}`", header.join(",")),
+            )
             .into());
     }
     let fields = csv.fields();
@@ -107,7 +110,9 @@ pub fn dynamics_to(
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| csv.field_error(n, i + 1, format!("`{f}` is not a finite number")))?;
+                .ok_or_else(|| {
+                    csv.field_error(n, i + 1, format!("`{f}` is not a finite number"))
+                })?;
         }
         let y = Coords::from_column_slice(&v[..N]);
         let yd = Coords::from_column_slice(&v[N..]);
@@ -207,7 +212,10 @@ mod tests {
         bytes[last] = 0xff;
         let mut out = Vec::new();
         let e = dynamics_to(&spec, &bytes[..], "s.csv", &mut out).unwrap_err();
-        assert_eq!(e.to_string(), "s.csv:2:18: not UTF-8 text (byte 1 of the field)");
+        assert_eq!(
+            e.to_string(),
+            "s.csv:2:18: not UTF-8 text (byte 1 of the field)"
+        );
     }
 
     /// Issue 25 item 3: finite rates whose squares overflow f64 give an error naming the line
