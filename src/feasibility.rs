@@ -788,13 +788,13 @@ impl FootTrack {
         let fr = pt.fx.abs() / pt.fy;
         let cop = pt.cop();
         let e = |value| Some(Extreme { value, t: pt.t });
-        if fp.max_friction.map_or(true, |x| fr > x.value) {
+        if fp.max_friction.is_none_or(|x| fr > x.value) {
             fp.max_friction = e(fr);
         }
-        if fp.cop_min.map_or(true, |x| cop < x.value) {
+        if fp.cop_min.is_none_or(|x| cop < x.value) {
             fp.cop_min = e(cop);
         }
-        if fp.cop_max.map_or(true, |x| cop > x.value) {
+        if fp.cop_max.is_none_or(|x| cop > x.value) {
             fp.cop_max = e(cop);
         }
         Ok(())
@@ -1223,13 +1223,13 @@ mod tests {
                 let fr = pt.fx.abs() / pt.fy;
                 let cop = pt.cop();
                 let e = |value| Some(Extreme { value, t: pt.t });
-                if fp.max_friction.map_or(true, |x| fr > x.value) {
+                if fp.max_friction.is_none_or(|x| fr > x.value) {
                     fp.max_friction = e(fr);
                 }
-                if fp.cop_min.map_or(true, |x| cop < x.value) {
+                if fp.cop_min.is_none_or(|x| cop < x.value) {
                     fp.cop_min = e(cop);
                 }
-                if fp.cop_max.map_or(true, |x| cop > x.value) {
+                if fp.cop_max.is_none_or(|x| cop > x.value) {
                     fp.cop_max = e(cop);
                 }
             }

@@ -6,7 +6,7 @@
 //! file is opened with `O_NONBLOCK` (which returns at once), and a FIFO is then probed with
 //! non-blocking reads: data (kept, not lost) or a writer with nothing written yet (`EAGAIN`)
 //! means a writer is there, and the file goes back to blocking reads; an end of file means no
-//! writer yet, probed again every [`PROBE`] until [`FIFO_WAIT`] has passed, then refused.
+//! writer yet, probed again every `PROBE` (20 ms) until [`FIFO_WAIT`] has passed, then refused.
 
 use std::fs::File;
 use std::io::{self, Read};
