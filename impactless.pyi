@@ -1,0 +1,49 @@
+"""Type stubs of the extension module `impactless` (src/python.rs; README "Python package").
+
+Checked by `mypy --strict` on tests/python/example_fig4.py and tests/python/test_types.py
+(.ci/peers). The dicts are those of the command line's JSON or CSV columns: `walk` gives every
+CSV column as a numpy array (float64, or strings for `phase` and `standing_leg`), plus `text`
+(a dict of string arrays) when `precision` is a number of bits.
+"""
+
+from os import PathLike
+from typing import Any, Literal, Optional, Union
+
+_Path = Union[str, "PathLike[str]"]
+# A float is read as the decimal it prints as (0.05 is 1/20 exactly); a str as written.
+_Decimal = Union[float, int, str]
+# "f64", or a number of bits (53 ≤ bits ≤ 65536).
+_Precision = Union[Literal["f64"], int, str]
+
+def walk(
+    config: Optional[_Path] = None,
+    steps: Optional[int] = None,
+    dt: Optional[_Decimal] = None,
+    precision: Optional[_Precision] = None,
+    coordinates: Literal["absolute", "joint"] = "absolute",
+) -> dict[str, Any]: ...
+def export(format: Literal["urdf", "mjcf"] = "urdf", config: Optional[_Path] = None) -> str: ...
+def drift(
+    config: Optional[_Path] = None,
+    steps: Optional[int] = None,
+    dt: Optional[_Decimal] = None,
+    precision: Union[int, str] = 256,
+) -> dict[str, Any]: ...
+def compare(
+    file: _Path,
+    config: Optional[_Path] = None,
+    steps: Optional[int] = None,
+    dt: Optional[_Decimal] = None,
+    against: Optional[_Precision] = None,
+    tol: float = 1e-9,
+) -> dict[str, Any]: ...
+def simulate(
+    scenario: Optional[str] = None,
+    feedback: bool = True,
+    config: Optional[_Path] = None,
+    steps: Optional[int] = None,
+    dt: Optional[_Decimal] = None,
+    step: Optional[_Decimal] = None,
+    precision: Optional[_Precision] = None,
+    seed: Optional[int] = None,
+) -> dict[str, Any]: ...
