@@ -120,6 +120,7 @@ pub fn conditioning_at<S: Real>(
 /// The largest and smallest κ₁ of one matrix along the walk.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Conditioning {
+    /// Which matrix.
     pub matrix: Matrix,
     /// max κ₁ over the instants (infinite if singular somewhere).
     pub max: f64,
@@ -127,6 +128,7 @@ pub struct Conditioning {
     pub min: f64,
     /// Where the maximum occurs: walk time, s, and phase.
     pub t: f64,
+    /// Phase of the largest κ₁.
     pub phase: String,
 }
 

@@ -119,6 +119,7 @@ pub enum Role {
 }
 
 impl Role {
+    /// The role's name in reports.
     pub fn name(self) -> &'static str {
         match self {
             Role::Standing => "standing",
@@ -130,6 +131,7 @@ impl Role {
 /// A value and the walk time at which it occurs.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Extreme {
+    /// The value.
     pub value: f64,
     /// Walk time, s.
     pub t: f64,
@@ -140,10 +142,15 @@ pub struct Extreme {
 pub struct FootPhase {
     /// Phase name and index into the timeline.
     pub phase: String,
+    /// Index of the phase in the timeline.
     pub phase_index: usize,
+    /// The foot's leg.
     pub leg: Leg,
+    /// Standing or managed.
     pub role: Role,
+    /// Phase start, s.
     pub start: f64,
+    /// Phase end, s.
     pub end: f64,
     /// Smallest F_y over all instants of the phase, N.
     pub min_fy: Extreme,
@@ -151,9 +158,11 @@ pub struct FootPhase {
     pub max_friction: Option<Extreme>,
     /// Smallest and largest CoP relative to the ankle over the loaded instants, m.
     pub cop_min: Option<Extreme>,
+    /// Largest CoP relative to the ankle, m (with `cop_min`).
     pub cop_max: Option<Extreme>,
     /// Instants evaluated, and how many of them were unloaded (F_y ≤ the load threshold).
     pub instants: usize,
+    /// How many of `instants` were unloaded.
     pub unloaded: usize,
 }
 
@@ -162,6 +171,7 @@ pub struct FootPhase {
 pub struct Touchdown {
     /// The double-support phase that starts at touchdown.
     pub phase: String,
+    /// The leg that touches down.
     pub leg: Leg,
     /// Walk time of touchdown, s.
     pub t: f64,
@@ -178,8 +188,11 @@ pub struct Touchdown {
 pub struct Probe {
     /// Time after the phase start, s.
     pub after: f64,
+    /// F_x, N.
     pub fx: f64,
+    /// F_y, N.
     pub fy: f64,
+    /// M, N·m.
     pub m: f64,
     /// M/F_y, m (`None` if unloaded).
     pub cop: Option<f64>,
@@ -190,11 +203,14 @@ pub struct Probe {
 /// Which edge of the foot the CoP is beyond.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Side {
+    /// In front of the toe.
     AheadOfToe,
+    /// Behind the heel.
     BehindHeel,
 }
 
 impl Side {
+    /// The side's name in reports.
     pub fn name(self) -> &'static str {
         match self {
             Side::AheadOfToe => "ahead of the toe",
@@ -207,13 +223,18 @@ impl Side {
 /// (an excursion that runs through a switch appears once in each phase, split at the switch).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Excursion {
+    /// Phase name.
     pub phase: String,
+    /// The foot's leg.
     pub leg: Leg,
+    /// Standing or managed.
     pub role: Role,
+    /// Which end of the foot.
     pub side: Side,
     /// Walk times, s (refined by bisection unless at a phase end or next to an unloaded
     /// instant).
     pub start: f64,
+    /// Walk time where it ends, s.
     pub end: f64,
     /// The farthest CoP of the interval, relative to the ankle, m.
     pub extreme: Extreme,
@@ -229,9 +250,13 @@ impl Excursion {
 /// The whole report.
 #[derive(Clone, Debug, PartialEq)]
 pub struct FeasibilityReport {
+    /// Every loaded foot in every phase.
     pub feet: Vec<FootPhase>,
+    /// Every touchdown.
     pub touchdowns: Vec<Touchdown>,
+    /// Every centre-of-pressure excursion off the foot.
     pub excursions: Vec<Excursion>,
+    /// The foot's extent.
     pub foot: FootExtent,
     /// The load threshold LOAD_FRACTION · m g, N.
     pub load_threshold: f64,

@@ -175,10 +175,15 @@ impl GainSpec {
 /// The gains in the scalar type: K_p = ω² I, K_c = 2ω I, K_f I₃, K_f0 I₃.
 #[derive(Clone, Debug)]
 pub struct Gains<S: Real> {
+    /// Position gain K_p, Eq. (10).
     pub k_p: S,
+    /// Velocity gain K_c, Eq. (10).
     pub k_c: S,
+    /// Force gain K_f, Eq. (11).
     pub k_f: S,
+    /// Integral force gain K_f0, Eq. (11).
     pub k_f0: S,
+    /// How λ_b is measured (exact loop or delayed).
     pub measurement: Measurement,
 }
 
@@ -186,7 +191,9 @@ pub struct Gains<S: Real> {
 /// nominal state and control (Eqs. 8, 9, 6, 19) and the gain matrices (Eqs. 12, 13).
 #[derive(Clone, Debug)]
 pub struct Tables<S: Real> {
+    /// Single or double support.
     pub kind: PhaseKind,
+    /// The standing leg.
     pub standing: Leg,
     /// The program (a), (b) at this instant (for φ* of a measured state).
     pub targets: ProgramTargets<S>,
@@ -205,6 +212,7 @@ pub struct Tables<S: Real> {
 /// Why the tables cannot be formed.
 #[derive(Clone, Debug, PartialEq)]
 pub enum TablesError {
+    /// The program's kinematics failed (out of reach, or C singular).
     Kinematics(KinematicsError),
     /// C (straight knee) or D_c Bᵀ is singular.
     Singular(&'static str),
@@ -226,6 +234,7 @@ impl std::error::Error for TablesError {}
 /// G_p and G_f by products.
 #[derive(Clone, Debug)]
 pub struct Controller<'a, S: Real> {
+    /// The nominal walk the feedback acts on.
     pub plan: &'a WalkPlan<S>,
     inv_dbt: [SMatrix<S, K, K>; 2],
 }

@@ -30,6 +30,7 @@ pub struct InverseDynamics<S: Real> {
 /// Why the inverse dynamics cannot be computed at an instant.
 #[derive(Clone, Debug, PartialEq)]
 pub enum WalkErrorCause {
+    /// The program's kinematics failed (out of reach, or C singular).
     Kinematics(KinematicsError),
     /// A matrix of Eq. (6) or (9) is singular.
     Singular(&'static str),

@@ -33,6 +33,8 @@
 //! | progress bars of long runs (stderr, terminals only) | [`progress`] |
 //! | the command line (parses, calls one of the above, prints) | [`cli`] |
 
+#![warn(missing_docs)]
+
 pub mod certify;
 pub mod cli;
 pub mod conditioning;

@@ -40,12 +40,17 @@ pub trait Real:
     fn from_int(n: i32) -> Self;
     /// π, correctly rounded to the working precision.
     fn pi() -> Self;
+    /// Sine.
     fn sin(&self) -> Self;
+    /// Cosine.
     fn cos(&self) -> Self;
+    /// Square root.
     fn sqrt(&self) -> Self;
+    /// Arc cosine.
     fn acos(&self) -> Self;
     /// `self.atan2(x)`: the angle of the point (x, self).
     fn atan2(&self, x: &Self) -> Self;
+    /// Absolute value.
     fn abs(&self) -> Self;
     /// Machine epsilon of the working precision, 2^(1−p).
     fn epsilon() -> Self;

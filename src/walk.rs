@@ -18,6 +18,7 @@ pub struct WalkError {
     pub phase: String,
     /// Time into the walk, s.
     pub t: f64,
+    /// What failed.
     pub cause: WalkErrorCause,
 }
 
@@ -36,8 +37,11 @@ impl std::error::Error for WalkError {}
 /// The walk before sampling: timeline, per-phase programs and force-program amplitudes.
 #[derive(Clone, Debug)]
 pub struct WalkPlan<S: Real> {
+    /// The model, in S.
     pub model: Model<S>,
+    /// The phases.
     pub timeline: Timeline,
+    /// Each phase's program.
     pub programs: Vec<PhaseProgram<S>>,
     /// λ_b0 of each phase (Some for double support).
     pub lambda_b0: Vec<Option<Reaction<S>>>,
@@ -211,9 +215,13 @@ impl Iterator for SampleTimes<'_> {
 /// A sample: its time and the inverse dynamics there.
 #[derive(Clone, Debug)]
 pub struct Sample<S: Real> {
+    /// Index of the phase in the timeline.
     pub phase: usize,
+    /// Walk time, s.
     pub t: S,
+    /// Time since the phase start, s.
     pub t_local: S,
+    /// The inverse dynamics at this instant.
     pub state: InverseDynamics<S>,
 }
 

@@ -91,16 +91,19 @@ impl FromStr for ForceLaw {
 /// One certified property, measured when the report is made.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Property {
+    /// What is certified, with its formula (also the verdict's name for it).
     pub name: &'static str,
     /// Where the property is stated, e.g. `spec/01-model.md §1.7`.
     pub spec: &'static str,
     /// The measured residual (relative unless the reason says otherwise).
     pub measured: f64,
+    /// The largest measured value that passes.
     pub tolerance: f64,
     /// Why the tolerance has its size (one line).
     pub reason: String,
     /// Where the worst residual occurs.
     pub at: String,
+    /// Whether `measured` ≤ `tolerance`.
     pub pass: bool,
 }
 
@@ -128,20 +131,28 @@ impl Property {
 /// A phase of the program of motion (spec/02-program-of-motion.md §2.6), times exact.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PhaseRow {
+    /// Phase name (`SS0`, `DS1`, …).
     pub name: String,
+    /// Start time, s (exact).
     pub start: Decimal,
+    /// End time, s (exact).
     pub end: Decimal,
+    /// The standing leg.
     pub standing: Leg,
+    /// Single or double support.
     pub kind: PhaseKind,
 }
 
 /// The program of motion: phases, periods and footprints.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Program {
+    /// Every phase of the walk, in order.
     pub phases: Vec<PhaseRow>,
     /// T0 (first and last step), T_s (single support), T_d (double support), s.
     pub t0: Decimal,
+    /// Single-support period T_s, s (exact).
     pub t_s: Decimal,
+    /// Double-support period T_d, s (exact).
     pub t_d: Decimal,
     /// Where each foot stands (leg, ankle x in m), in order of appearance.
     pub footprints: Vec<(Leg, f64)>,
@@ -149,17 +160,21 @@ pub struct Program {
 
 /// The certificate.
 pub struct Certificate {
+    /// The h the properties use.
     pub forces: ForceLaw,
     /// `key: value` parameter lines (model, gait, pose, foot, sampling, forces, precision).
     pub parameters: Vec<(&'static str, String)>,
     /// First 16 hex digits of SHA-256 over the parameter lines (as the goldens').
     pub fingerprint: String,
+    /// The program of motion.
     pub program: Program,
+    /// The certified properties, in the table's order.
     pub properties: Vec<Property>,
     /// spec/errata.md as it is.
     pub errata: &'static str,
     /// The errata golden (printed against derived h at the probe state, 256 bits), CSV.
     pub errata_h: String,
+    /// The f64 drift against the MPFR reference.
     pub drift: DriftReport,
     /// The feasibility verdicts and per-phase table (Markdown).
     pub feasibility: String,
@@ -168,6 +183,7 @@ pub struct Certificate {
     pub closed_loop: Vec<crate::simulation::output::ScenarioRun>,
     /// (what, value) of the build.
     pub build: Vec<(&'static str, String)>,
+    /// The figures, as SVG.
     pub figures: Vec<Figure>,
 }
 

@@ -357,12 +357,19 @@ fn compare_rows<S: Real + Lift, R: Read + Send>(
 /// The compare report (JSON keys: README "compare JSON").
 #[derive(Serialize)]
 pub struct CompareReport {
+    /// The CSV compared, as named in messages.
     pub file: String,
+    /// The reference's precision (`f64` or bits).
     pub against: String,
+    /// Data rows read.
     pub rows: usize,
+    /// Tolerance, relative to each column's peak.
     pub tol: f64,
+    /// Whether every column agrees within `tol`.
     pub pass: bool,
+    /// The column that differs most.
     pub worst: Option<ColumnDrift>,
+    /// Every column's drift.
     pub columns: Vec<ColumnDrift>,
 }
 

@@ -19,17 +19,23 @@ use serde::Serialize;
 /// The report (JSON keys are part of the interface: README "drift JSON").
 #[derive(Serialize)]
 pub struct DriftReport {
+    /// Steps K of the walk.
     pub steps: u32,
+    /// Sampling interval dt, s (exact decimal text).
     pub dt: String,
+    /// Rows compared.
     pub rows: usize,
+    /// Precision of the reference, bits.
     pub reference_bits: u32,
     /// f64 against the reference, per column.
     pub columns: Vec<ColumnDrift>,
     /// The worst column of each group (y, yd, ydd, tau, lambda).
     pub groups: Vec<ColumnDrift>,
+    /// The column that drifts most.
     pub worst: Option<ColumnDrift>,
     /// The reference against itself at successive precisions.
     pub ladder: Vec<Rung>,
+    /// κ₁ of the solved matrices along the walk.
     pub conditioning: WalkConditioning,
     /// f64 error in the first and the last step.
     pub growth: Vec<StepDrift>,
@@ -38,16 +44,22 @@ pub struct DriftReport {
 /// Two successive precisions of the reference.
 #[derive(Serialize)]
 pub struct Rung {
+    /// The lower precision of the rung, bits.
     pub bits_low: u32,
+    /// The higher precision it is compared with, bits.
     pub bits_high: u32,
+    /// The column that differs most between them.
     pub worst: Option<ColumnDrift>,
 }
 
 /// f64 drift over the rows of one step, relative to the peaks over those rows.
 #[derive(Serialize)]
 pub struct StepDrift {
+    /// Phase name.
     pub phase: String,
+    /// Phase start, s.
     pub start: f64,
+    /// The column that drifts most in this step.
     pub worst: Option<ColumnDrift>,
     /// |x_H(f64) − x_H(ref)| at the step's end, m.
     pub hip_x_abs_error_at_end: f64,

@@ -14,6 +14,7 @@ use serde::Serialize;
 
 /// A scalar that can be lifted exactly to an MPFR float of at least its own precision.
 pub trait Lift {
+    /// `self` as an MPFR float of `bits` bits.
     fn lift(&self, bits: u32) -> Float;
 }
 
@@ -36,8 +37,11 @@ pub struct Table {
     pub bits: u32,
     /// Precision they were computed in (53 for f64).
     pub source_bits: u32,
+    /// Walk time of each row, s.
     pub t: Vec<f64>,
+    /// Phase name of each row.
     pub phase: Vec<String>,
+    /// The values of each row, in column order.
     pub rows: Vec<Vec<Float>>,
 }
 
@@ -68,7 +72,9 @@ impl Table {
 /// The drift of one column.
 #[derive(Clone, Debug, Serialize)]
 pub struct ColumnDrift {
+    /// Column name.
     pub column: String,
+    /// Group of the column (y, yd, ydd, tau, lambda).
     pub group: Group,
     /// max |value − reference| over the rows.
     pub max_abs: f64,
@@ -79,6 +85,7 @@ pub struct ColumnDrift {
     pub peak: f64,
     /// Where the largest difference occurs.
     pub t: f64,
+    /// Phase of the worst row.
     pub phase: String,
     /// Digits of agreement, −log10(max_rel) (capped at the reference's digits when exact).
     pub digits: f64,
@@ -86,15 +93,20 @@ pub struct ColumnDrift {
     /// (2^−2048 ≈ 1e−617), where the f64 fields underflow to 0.
     #[serde(skip)]
     pub exact_abs: Float,
+    /// `max_rel` at the working precision (with `exact_abs`).
     #[serde(skip)]
     pub exact_rel: Float,
 }
 
 /// One row of two runs: the run's values, the reference's, and where the row is.
 pub struct DriftRow<'a> {
+    /// The run's values.
     pub run: &'a [Float],
+    /// The reference's values.
     pub reference: &'a [Float],
+    /// Walk time, s.
     pub t: f64,
+    /// Phase name.
     pub phase: &'a str,
 }
 

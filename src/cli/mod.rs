@@ -26,6 +26,7 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(name = "impactless", version, about)]
 pub struct Cli {
+    /// The command to run.
     #[command(subcommand)]
     pub command: Command,
 }
@@ -62,6 +63,7 @@ pub enum Command {
 /// `impactless report`.
 #[derive(Args, Debug)]
 pub struct ReportArgs {
+    /// Input and walk options.
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Directory certificate.html, certificate.md and the SVG figures are written to.
@@ -79,6 +81,7 @@ pub struct ReportArgs {
 /// `impactless simulate`.
 #[derive(Args, Debug)]
 pub struct SimulateArgs {
+    /// Input and walk options.
     #[command(flatten)]
     pub opts: WalkOptions,
     /// nominal, offset, mass, push or noise (replaces the file's `[perturbation]` section).
@@ -136,6 +139,7 @@ pub struct DynamicsArgs {
 /// `impactless plot`.
 #[derive(Args, Debug)]
 pub struct PlotArgs {
+    /// Input and walk options.
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Directory the SVG files are written to (created if missing).
@@ -153,6 +157,7 @@ pub struct GoldenArgs {
 /// `impactless drift`.
 #[derive(Args, Debug)]
 pub struct DriftArgs {
+    /// Input and walk options.
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Precision of the reference, in bits.
@@ -169,6 +174,7 @@ pub struct DriftArgs {
 pub struct CompareArgs {
     /// The CSV to certify (the columns of `impactless walk`).
     pub file: PathBuf,
+    /// Input and walk options.
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Reference arithmetic: `f64` or MPFR bits.
@@ -221,6 +227,7 @@ impl WalkOptions {
 /// `impactless walk`.
 #[derive(Args, Debug)]
 pub struct WalkArgs {
+    /// Input and walk options.
     #[command(flatten)]
     pub opts: WalkOptions,
     /// Arithmetic: `f64` or MPFR bits (e.g. 256).

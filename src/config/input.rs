@@ -37,7 +37,9 @@ impl InputOptions {
 /// Arithmetic of a run: f64, or MPFR with a number of bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Precision {
+    /// IEEE double.
     F64,
+    /// MPFR with this many bits.
     Bits(u32),
 }
 
@@ -68,9 +70,13 @@ impl fmt::Display for Precision {
 /// only the feasibility diagnostics use.
 #[derive(Clone, Debug)]
 pub struct WalkInput {
+    /// The model's parameters.
     pub model: ModelSpec,
+    /// The gait's parameters.
     pub gait: GaitSpec,
+    /// Sampling interval, s (exact).
     pub dt: Decimal,
+    /// The foot's extent (feasibility diagnostics).
     pub foot: FootSpec,
 }
 

@@ -56,7 +56,9 @@ pub const DEFAULT_DT: &str = "0.01";
 /// Everything a walk is computed from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
+    /// `[model]`.
     pub model: ModelSpec,
+    /// `[gait]`.
     pub gait: GaitSpec,
     /// Sampling interval, s.
     pub dt: Decimal,
@@ -66,6 +68,7 @@ pub struct Config {
     pub feedback: GainSpec,
     /// The plant's and the sensors' perturbation (`impactless simulate` only).
     pub perturbation: Perturbation,
+    /// Where each value came from.
     pub sources: Sources,
 }
 

@@ -22,6 +22,7 @@ pub struct ConfigError {
     pub line: Option<usize>,
     /// The key (or section) concerned, when known.
     pub key: Option<String>,
+    /// What is wrong, one line.
     pub message: String,
 }
 

@@ -10,7 +10,12 @@ pub enum Source {
     /// The compiled-in default.
     Default,
     /// A line of a configuration file.
-    File { path: String, line: usize },
+    File {
+        /// The file, as named in messages.
+        path: String,
+        /// The line, from 1.
+        line: usize,
+    },
     /// A command-line flag, e.g. `--dt`.
     Flag(&'static str),
 }

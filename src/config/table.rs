@@ -12,12 +12,19 @@ use std::fmt;
 /// A section of the file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Section {
+    /// `[model]`.
     Model,
+    /// `[gait]`.
     Gait,
+    /// `[pose]`.
     Pose,
+    /// `[output]`.
     Output,
+    /// `[foot]`.
     Foot,
+    /// `[feedback]`.
     Feedback,
+    /// `[perturbation]`.
     Perturbation,
 }
 
@@ -104,10 +111,15 @@ pub enum Slot {
 /// What a key holds (the kinds of [`Slot`], without the accessors).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KeyKind {
+    /// [`Slot::Number`].
     Number,
+    /// [`Slot::Derived`].
     Derived,
+    /// [`Slot::Optional`].
     OptionalNumber,
+    /// A whole number ([`Slot::Steps`]).
     Integer,
+    /// The knee branch.
     Knee,
 }
 
@@ -127,13 +139,17 @@ pub enum Rule {
 /// One key of the file.
 #[derive(Clone, Copy)]
 pub struct Param {
+    /// The key's section.
     pub section: Section,
+    /// The key's name.
     pub key: &'static str,
     /// SI unit (empty for dimensionless).
     pub unit: &'static str,
     /// One-line description (the default file's comment).
     pub doc: &'static str,
+    /// Where its value lives.
     pub slot: Slot,
+    /// What its value must satisfy.
     pub rule: Rule,
     /// What the rule protects, appended to its message (`; every period is …`).
     pub why: &'static str,

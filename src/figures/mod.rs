@@ -22,7 +22,9 @@ use plotters::prelude::*;
 /// One figure: its file name (`torques.svg`, …) and its SVG text.
 #[derive(Clone, Debug)]
 pub struct Figure {
+    /// File name (`torques.svg`, …).
     pub file: &'static str,
+    /// The SVG document.
     pub svg: String,
 }
 
@@ -517,6 +519,7 @@ pub fn drift(
 pub struct LoopTrace {
     /// (t, max |φ*|) per output row, s and m or rad.
     pub phi: Vec<(f64, f64)>,
+    /// The run's measured outcome.
     pub outcome: crate::simulation::summary::Outcome,
 }
 
@@ -691,7 +694,9 @@ pub fn all_figures(input: &WalkInput, reference_bits: u32) -> Result<Vec<Figure>
 /// Why the figures could not be made.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlotError {
+    /// The walk failed.
     Walk(crate::walk::WalkError),
+    /// The figure could not be drawn.
     Figure(FigureError),
 }
 

@@ -22,7 +22,9 @@ pub const LEG_ANGLES: [[usize; 3]; 2] = [[2, 3, 4], [5, 6, 7]];
 /// A leg of the biped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Leg {
+    /// The right leg.
     R,
+    /// The left leg.
     L,
 }
 

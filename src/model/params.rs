@@ -9,20 +9,35 @@ use rug::Rational;
 /// ankle for the foot), as in the Appendix.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ModelSpec {
+    /// Thigh mass m1, kg.
     pub m1: Decimal,
+    /// Shank mass m2, kg.
     pub m2: Decimal,
+    /// Foot mass m3, kg.
     pub m3: Decimal,
+    /// Thigh inertia J1 about the hip, kg·m².
     pub j1: Decimal,
+    /// Shank inertia J2 about the knee, kg·m².
     pub j2: Decimal,
+    /// Foot inertia J3 about the ankle, kg·m².
     pub j3: Decimal,
+    /// Thigh length l1, m.
     pub l1: Decimal,
+    /// Shank length l2, m.
     pub l2: Decimal,
+    /// Thigh centre of mass c1 from the hip, m.
     pub c1: Decimal,
+    /// Shank centre of mass c2 from the knee, m.
     pub c2: Decimal,
+    /// Foot centre of mass c3 from the ankle, m.
     pub c3: Decimal,
+    /// Trunk mass m_T, kg.
     pub m_t: Decimal,
+    /// Trunk inertia J_T about the hip, kg·m².
     pub j_t: Decimal,
+    /// Trunk centre of mass c_T from the hip, m.
     pub c_t: Decimal,
+    /// Gravity g, m/s².
     pub g: Decimal,
     /// Knee branch of the two-link inverse kinematics (spec/02-program-of-motion.md §2.5).
     pub knee: KneeBranch,
@@ -85,20 +100,35 @@ impl ModelSpec {
 /// The model in the scalar type, with the Appendix's derived constants.
 #[derive(Clone, Debug)]
 pub struct Model<S: Real> {
+    /// Thigh mass m1, kg.
     pub m1: S,
+    /// Shank mass m2, kg.
     pub m2: S,
+    /// Foot mass m3, kg.
     pub m3: S,
+    /// Thigh inertia J1 about the hip, kg·m².
     pub j1: S,
+    /// Shank inertia J2 about the knee, kg·m².
     pub j2: S,
+    /// Foot inertia J3 about the ankle, kg·m².
     pub j3: S,
+    /// Thigh length l1, m.
     pub l1: S,
+    /// Shank length l2, m.
     pub l2: S,
+    /// Thigh centre of mass c1 from the hip, m.
     pub c1: S,
+    /// Shank centre of mass c2 from the knee, m.
     pub c2: S,
+    /// Foot centre of mass c3 from the ankle, m.
     pub c3: S,
+    /// Trunk mass m_T, kg.
     pub m_t: S,
+    /// Trunk inertia J_T about the hip, kg·m².
     pub j_t: S,
+    /// Trunk centre of mass c_T from the hip, m.
     pub c_t: S,
+    /// Gravity g, m/s².
     pub g: S,
     /// Knee branch of the inverse kinematics.
     pub knee: KneeBranch,

@@ -16,7 +16,14 @@ use std::fmt;
 #[derive(Clone, Debug, PartialEq)]
 pub enum KinematicsError {
     /// |A − H| outside (|l1 − l2|, l1 + l2): no knee position exists (or the knee is straight).
-    OutOfReach { leg: Leg, distance: f64, reach: f64 },
+    OutOfReach {
+        /// The leg.
+        leg: Leg,
+        /// Its hip–ankle distance |A − H|, m.
+        distance: f64,
+        /// l1 + l2, m.
+        reach: f64,
+    },
     /// C is singular (a straight knee makes the leg's two ankle rows dependent).
     SingularJacobian,
 }
@@ -73,8 +80,11 @@ pub fn inverse_kinematics<S: Real>(
 /// y_n, ẏ_n, ÿ_n at one instant.
 #[derive(Clone, Debug)]
 pub struct NominalMotion<S: Real> {
+    /// y_n.
     pub y: Coords<S>,
+    /// ẏ_n.
     pub yd: Coords<S>,
+    /// ÿ_n.
     pub ydd: Coords<S>,
     /// C(y_n) (9×9, constraint-row order).
     pub c: SMatrix<S, N, N>,

@@ -11,13 +11,16 @@ use std::fmt;
 /// Single support (constraints (a), (b1), (c)) or double support ((a), (b2), (c)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum PhaseKind {
+    /// Single support (SS).
     Single,
+    /// Double support (DS).
     Double,
 }
 
 /// One phase of the walk.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Phase {
+    /// Single or double support.
     pub kind: PhaseKind,
     /// k of SS_k / DS_k.
     pub index: u32,
@@ -67,6 +70,7 @@ impl fmt::Display for Phase {
 /// The phases of a walk, in time order: SS0, DS1, SS1, …, DS<K−1>, SS<K−1>.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timeline {
+    /// Every phase, in order.
     pub phases: Vec<Phase>,
 }
 

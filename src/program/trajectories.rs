@@ -19,8 +19,11 @@ pub enum HipMotion {
 /// A scalar program value with its first two time derivatives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Target<S> {
+    /// Position.
     pub pos: S,
+    /// Velocity.
     pub vel: S,
+    /// Acceleration.
     pub acc: S,
 }
 
@@ -41,19 +44,33 @@ pub struct ProgramTargets<S: Real> {
 /// evaluation allocates nothing).
 #[derive(Clone, Debug)]
 pub struct PhaseProgram<S: Real> {
+    /// Single or double support.
     pub kind: super::PhaseKind,
+    /// The standing leg.
     pub standing: Leg,
+    /// The hip's motion in this phase.
     pub hip: HipMotion,
+    /// Phase duration, s.
     pub duration: S,
+    /// Hip x at the phase start, m.
     pub hip_start: S,
+    /// The swing leg (single support only).
     pub swing: Option<Leg>,
+    /// Ankle x of each leg at the phase start, m.
     pub ankles: [S; 2],
+    /// Step length s0, m.
     pub s0: S,
+    /// Walking speed v0, m/s.
     pub v0: S,
+    /// First/last step period T0, s.
     pub t0: S,
+    /// Hip height h0, m.
     pub h0: S,
+    /// Swing ankle's peak height h_a, m.
     pub h_a: S,
+    /// Stride 2s, m.
     pub stride: S,
+    /// π/2 (the flat foot's angle).
     pub half_pi: S,
 }
 

@@ -41,6 +41,7 @@ pub enum Golden {
 }
 
 impl Golden {
+    /// Every golden.
     pub const ALL: [Golden; 6] = [
         Golden::DefaultWalk,
         Golden::ShortestWalk,

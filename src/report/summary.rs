@@ -9,9 +9,13 @@ use std::io::{self, Write};
 /// Peaks of one phase.
 #[derive(Clone, Debug)]
 pub struct PhaseSummary<S: Real> {
+    /// Phase name.
     pub name: String,
+    /// Start time, s.
     pub start: S,
+    /// End time, s.
     pub end: S,
+    /// The standing leg's name.
     pub standing: &'static str,
     /// max |τ_j| over the phase's samples.
     pub peak_tau: [S; 6],

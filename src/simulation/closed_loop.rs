@@ -28,10 +28,13 @@ pub struct Setup {
     /// The controller's model (its nominal walk and tables); the plant starts from it and
     /// applies `perturbation`.
     pub model: ModelSpec,
+    /// The gait.
     pub gait: GaitSpec,
+    /// The feedback gains.
     pub gains: GainSpec,
     /// `false`: feedforward τ_n only.
     pub feedback: bool,
+    /// The perturbation of the scenario.
     pub perturbation: Perturbation,
     /// Output interval (rows at t = i·dt), s.
     pub dt: Decimal,
@@ -101,11 +104,17 @@ impl From<SimError> for Failure {
 /// One output row: the plant's state, the torques applied and the feedback signals.
 #[derive(Clone, Debug)]
 pub struct Row<S: Real> {
+    /// Walk time, s.
     pub t: S,
+    /// Index of the phase in the timeline.
     pub phase: usize,
+    /// The standing leg.
     pub standing: Leg,
+    /// y.
     pub y: Coords<S>,
+    /// ẏ.
     pub yd: Coords<S>,
+    /// ÿ.
     pub ydd: Coords<S>,
     /// τ applied = τ_n + Δτ.
     pub tau: Torques<S>,
@@ -115,6 +124,7 @@ pub struct Row<S: Real> {
     pub phi_star: S,
     /// λ_b − λ_bn of the true plant reaction (zero in SS).
     pub delta_lambda: Reaction<S>,
+    /// Δτ of the feedback law, N·m.
     pub delta_tau: Torques<S>,
     /// The nominal y_n at t (for the tracking error).
     pub y_nominal: Coords<S>,

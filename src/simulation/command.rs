@@ -20,7 +20,9 @@ pub struct SimulateOptions {
     pub no_feedback: bool,
     /// Integrator step bound, s (default [`Setup::default`]'s).
     pub step: Option<Decimal>,
+    /// `--precision` (f64 if `None`).
     pub precision: Option<Precision>,
+    /// `--seed` of the noise.
     pub seed: Option<u64>,
     /// The summary as JSON instead of Markdown.
     pub json: bool,
@@ -28,7 +30,9 @@ pub struct SimulateOptions {
 
 /// The rendered results: the summary (Markdown or JSON) and the CSV.
 pub struct SimulateOutput {
+    /// The summary (Markdown or JSON).
     pub summary: Vec<u8>,
+    /// The CSV.
     pub csv: Vec<u8>,
 }
 

@@ -6,6 +6,7 @@ use crate::scalar::Real;
 
 /// A state an explicit Runge–Kutta method can combine: x + k·d.
 pub trait OdeState<S: Real>: Clone {
+    /// `self + k·d`.
     fn add_scaled(&self, k: &S, d: &Self) -> Self;
 }
 

@@ -49,7 +49,9 @@ pub type Bits = Option<u32>;
 
 /// A run's results: the CSV text (numbers loss-free, as `impactless walk`) and the outcome.
 pub struct Run {
+    /// The run's CSV.
     pub csv: String,
+    /// What the run measured.
     pub outcome: Outcome,
 }
 
@@ -141,8 +143,11 @@ pub fn summary_text(scenario: &str, outcome: &Outcome, json: bool) -> String {
 /// measured (README "Closed loop", the certificate's closed-loop section).
 #[derive(Clone, Debug)]
 pub struct ScenarioRun {
+    /// The scenario.
     pub scenario: Scenario,
+    /// Whether the feedback was on.
     pub feedback: bool,
+    /// What the run measured.
     pub outcome: Outcome,
 }
 

@@ -17,6 +17,7 @@ use nalgebra::{SMatrix, SVector};
 /// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Support<S: Real> {
+    /// Footprint x of each fixed ankle, m (`None` for a free foot).
     pub feet: [Option<S>; 2],
 }
 
@@ -37,9 +38,13 @@ impl<S: Real> Support<S> {
 /// with its Jacobian C_i (the leg rows of Eq. (16)/(18)) and velocity products c_i0.
 #[derive(Clone, Debug)]
 pub struct FootConstraint<S: Real> {
+    /// The foot's leg.
     pub leg: Leg,
+    /// φ_i.
     pub phi: SVector<S, 3>,
+    /// C_i = ∂φ_i/∂y (3×9).
     pub c: SMatrix<S, 3, N>,
+    /// c_i0, the velocity products of φ̈_i.
     pub c0: SVector<S, 3>,
 }
 
@@ -92,9 +97,11 @@ fn foot_constraints_from<S: Real>(
 /// ÿ = ÿ₀ + Y τ, λ_i = λ_i0 + S_i τ for every fixed foot i (zero for a free foot).
 #[derive(Clone, Debug)]
 pub struct Response<S: Real> {
+    /// ÿ₀, ÿ at τ = 0.
     pub ydd0: Coords<S>,
     /// Y = ∂ÿ/∂τ (9×6).
     pub ydd_tau: SMatrix<S, N, K>,
+    /// λ_i0, λ_i at τ = 0.
     pub lambda0: [Reaction<S>; 2],
     /// S_i = ∂λ_i/∂τ (3×6); S_b is that of the managed leg.
     pub lambda_tau: [SMatrix<S, 3, K>; 2],
@@ -195,10 +202,15 @@ pub fn forward_dynamics<S: Real>(
 /// right-hand sides instead of 7) for the closed loop.
 #[derive(Clone, Debug)]
 pub struct Reply<S: Real> {
+    /// ÿ for τ.
     pub ydd: Coords<S>,
+    /// λ_i for τ.
     pub lambda: [Reaction<S>; 2],
+    /// ∂ÿ/∂v (9×3).
     pub ydd_dirs: SMatrix<S, N, 3>,
+    /// ∂λ_i/∂v (3×3).
     pub lambda_dirs: [SMatrix<S, 3, 3>; 2],
+    /// The material-constraint residuals φ_i, C_i ẏ, per leg.
     pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
 }
 

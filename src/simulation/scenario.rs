@@ -47,14 +47,20 @@ impl Default for Perturbation {
 /// The named scenarios.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Scenario {
+    /// The nominal walk, unperturbed.
     Nominal,
+    /// Hip and trunk offset at t = 0.
     Offset,
+    /// The plant's trunk mass off by a factor.
     Mass,
+    /// A horizontal push on the trunk.
     Push,
+    /// Noise on the measured state and reactions.
     Noise,
 }
 
 impl Scenario {
+    /// Every scenario.
     pub const ALL: [Scenario; 5] = [
         Scenario::Nominal,
         Scenario::Offset,
@@ -202,6 +208,7 @@ pub struct NoiseSource {
 }
 
 impl NoiseSource {
+    /// A noise source seeded with `seed`.
     pub fn new(seed: u64) -> Self {
         NoiseSource {
             state: seed,

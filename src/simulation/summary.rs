@@ -13,7 +13,9 @@ use std::io::{self, Write};
 /// A touchdown: the gap the placement closed and the plastic impact (spec/06 §6.10).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Touchdown {
+    /// Walk time, s.
     pub t: f64,
+    /// The leg.
     pub leg: &'static str,
     /// Ankle height above the ground just before, m (closed by the placement).
     pub gap_height: f64,
@@ -38,7 +40,9 @@ pub struct Touchdown {
 /// A lift-off: the managed leg's reaction just before (the force program wants 0).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Liftoff {
+    /// Walk time, s.
     pub t: f64,
+    /// The leg.
     pub leg: &'static str,
     /// [F_x N, F_y N, M N·m] at the left limit.
     pub reaction: [f64; 3],
@@ -47,14 +51,18 @@ pub struct Liftoff {
 /// A touchdown or a lift-off.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Event {
+    /// A foot touched down.
     Touchdown(Touchdown),
+    /// A foot lifted off.
     Liftoff(Liftoff),
 }
 
 /// Why and when the run stopped early.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Fall {
+    /// Walk time, s.
     pub t: f64,
+    /// Why.
     pub reason: String,
 }
 
@@ -72,10 +80,15 @@ pub struct EndState {
 /// One step: SS_k, its touchdown, and the DS_{k+1} that follows with its lift-off.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StepSummary {
+    /// Step number, from 0.
     pub step: u32,
+    /// Step start, s.
     pub start: f64,
+    /// Step end, s.
     pub end: f64,
+    /// The step's touchdown, if any.
     pub touchdown: Option<Touchdown>,
+    /// The step's lift-off, if any.
     pub liftoff: Option<Liftoff>,
     /// max |φ*| (true state), m or rad.
     pub max_phi_star: f64,
@@ -94,29 +107,41 @@ pub struct StepSummary {
 /// Everything a run measured.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Outcome {
+    /// Whether the feedback was on.
     pub feedback: bool,
+    /// How λ_b was measured.
     pub measurement: &'static str,
+    /// Precision, bits.
     pub precision_bits: u32,
     /// Integrator step bound h, s (exact decimal text).
     pub step: String,
+    /// Sampling interval dt, s (exact decimal text).
     pub dt: String,
+    /// Noise seed.
     pub seed: u64,
+    /// Every step.
     pub steps: Vec<StepSummary>,
+    /// The fall, if the biped fell.
     pub fell: Option<Fall>,
     /// max |y − y_n| over every sample of the run.
     pub max_y_error: f64,
     /// The peak of |φ*| and when.
     pub phi_peak: f64,
+    /// When |φ*| peaked, s.
     pub phi_peak_t: f64,
     /// Time from the peak until |φ*| stays below 1 % of it; `None` if it never does.
     pub decay_time: Option<f64>,
     /// Largest touchdown impulse |Λ_x|, |Λ_y| of the landing foot, N·s.
     pub max_impulse: f64,
+    /// Smallest F_y of a loaded foot, N.
     pub min_fy: f64,
+    /// Largest |F_x|/F_y of a loaded foot.
     pub max_friction: f64,
     /// Largest material-constraint violation, m or rad, and velocity violation (drift).
     pub drift_position: f64,
+    /// Largest velocity violation C_i ẏ, m/s or rad/s.
     pub drift_velocity: f64,
+    /// The state at the end.
     pub end: Option<EndState>,
 }
 

@@ -40,6 +40,7 @@ use rug::Rational;
 pub struct Checks {
     /// Rows of the output (an upper bound: grid times on a switch are not repeated).
     pub rows: u64,
+    /// The reach of the legs along the walk.
     pub reach: Reach,
     /// The worst κ₁ of each matrix along the walk.
     pub conditioning: WalkConditioning,

@@ -17,9 +17,11 @@ pub const MIN_MAGNITUDE_RECIPROCAL: i64 = MAX_MAGNITUDE;
 /// A rule whose inputs already broke their own sign rule stays silent (one message per
 /// mistake).
 pub struct Relation {
+    /// The relation's name.
     pub name: &'static str,
     /// The section whose messages it follows.
     pub section: Section,
+    /// The message if `Config` breaks the relation.
     pub check: fn(&Config) -> Option<String>,
 }
 

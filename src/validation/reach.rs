@@ -38,11 +38,15 @@ const REACH_CHUNK: usize = 4096;
 pub struct Reach {
     /// Largest hip–ankle distance, m, the leg and the instant.
     pub max: f64,
+    /// The leg of the largest hip–ankle distance.
     pub max_leg: Leg,
+    /// When it occurs.
     pub max_at: Instant,
     /// Smallest hip–ankle distance, m, the leg and the instant.
     pub min: f64,
+    /// The leg of the smallest hip–ankle distance.
     pub min_leg: Leg,
+    /// When it occurs.
     pub min_at: Instant,
     /// (l1 + l2)(1 − margin), m: the largest distance accepted is below it.
     pub limit: f64,
