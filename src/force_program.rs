@@ -61,7 +61,9 @@ impl BlendShape {
 /// `landing_cop`, `liftoff_cop`); the blend's keys are used only by the ZMP blend.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ForceProgramSpec {
+    /// Which law.
     pub kind: ForceProgramKind,
+    /// The blend's shape.
     pub alpha: BlendShape,
     /// p of the smoothstep's u = s^p (≥ 1).
     pub alpha_power: u32,
@@ -112,14 +114,18 @@ impl ForceProgramSpec {
 /// (trailing) foot b, and the CoP separation δ at both ends.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BlendPhase<S: Real> {
+    /// The blend's shape.
     pub shape: BlendShape,
+    /// p of the smoothstep.
     pub power: u32,
-    /// x of the standing ankle c and of the managed ankle b, m.
+    /// x of the standing ankle c, m.
     pub x_c: S,
+    /// x of the managed ankle b, m.
     pub x_b: S,
-    /// δ(0) = x_Z(0) − x_c − landing_cop and δ(1) = x_b + liftoff_cop − x_Z(T_d) (δ(0) when
+    /// δ(0) = x_Z(0) − x_c − landing_cop; δ(1) = x_b + liftoff_cop − x_Z(T_d) (δ(0) when
     /// `liftoff_cop` is left out), m.
     pub delta0: S,
+    /// δ(1), m.
     pub delta1: S,
 }
 

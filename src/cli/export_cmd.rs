@@ -1,6 +1,6 @@
 //! `impactless export` and `impactless dynamics`.
 
-use super::output::emit;
+use super::output::{emit, write_with};
 use super::{DynamicsArgs, ExportArgs};
 use crate::config::{model_input, InputOptions};
 use crate::export::{dynamics_of_file, export};
@@ -26,7 +26,8 @@ pub fn run_dynamics(args: &DynamicsArgs) -> Result<ExitCode, Failure> {
     };
     // The states are given: only the model is read, so only the model is checked.
     let model = model_input(&opts)?;
-    let out = dynamics_of_file(&model, &args.states)?;
-    emit(args.out.as_deref(), out.as_bytes())?;
+    write_with(args.out.as_deref(), |out| {
+        dynamics_of_file(&model, &args.states, out)
+    })?;
     Ok(ExitCode::SUCCESS)
 }

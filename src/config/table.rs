@@ -13,12 +13,19 @@ use std::fmt;
 /// A section of the file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Section {
+    /// `[model]`.
     Model,
+    /// `[gait]`.
     Gait,
+    /// `[pose]`.
     Pose,
+    /// `[output]`.
     Output,
+    /// `[foot]`.
     Foot,
+    /// `[feedback]`.
     Feedback,
+    /// `[perturbation]`.
     Perturbation,
 }
 
@@ -109,7 +116,9 @@ pub enum Slot {
 pub struct Choice {
     /// The spelling of index i (`None` past the last): the enum's own `name`.
     pub name: fn(usize) -> Option<&'static str>,
+    /// The index of the spelling in effect.
     pub get: fn(&Config) -> usize,
+    /// Stores the spelling of an index.
     pub set: fn(&mut Config, usize),
 }
 
@@ -138,10 +147,15 @@ impl Choice {
 /// What a key holds (the kinds of [`Slot`], without the accessors).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum KeyKind {
+    /// [`Slot::Number`].
     Number,
+    /// [`Slot::Derived`].
     Derived,
+    /// [`Slot::Optional`].
     OptionalNumber,
+    /// A whole number ([`Slot::Steps`]).
     Integer,
+    /// One of a fixed set of spellings.
     Choice,
 }
 
@@ -161,13 +175,17 @@ pub enum Rule {
 /// One key of the file.
 #[derive(Clone, Copy)]
 pub struct Param {
+    /// The key's section.
     pub section: Section,
+    /// The key's name.
     pub key: &'static str,
     /// SI unit (empty for dimensionless).
     pub unit: &'static str,
     /// One-line description (the default file's comment).
     pub doc: &'static str,
+    /// Where its value lives.
     pub slot: Slot,
+    /// What its value must satisfy.
     pub rule: Rule,
     /// What the rule protects, appended to its message (`; every period is …`).
     pub why: &'static str,

@@ -21,7 +21,9 @@ use plotters::prelude::*;
 /// One figure: its file name (`torques.svg`, …) and its SVG text.
 #[derive(Clone, Debug)]
 pub struct Figure {
+    /// File name (`torques.svg`, …).
     pub file: &'static str,
+    /// The SVG document.
     pub svg: String,
 }
 
@@ -547,6 +549,7 @@ pub fn drift(
 pub struct LoopTrace {
     /// (t, max |φ*|) per output row, s and m or rad.
     pub phi: Vec<(f64, f64)>,
+    /// The run's measured outcome.
     pub outcome: crate::simulation::summary::Outcome,
 }
 
@@ -830,7 +833,9 @@ pub struct DriftPoints {
     axis: Option<(f64, f64)>,
     /// The bucket of the last row (thinned walks).
     current: Option<usize>,
+    /// Per drawn point: t and the largest |f64 − reference| of every column.
     pub rows: Vec<(f64, Vec<f64>)>,
+    /// The reference's peak |value| of every column.
     pub peaks: Vec<f64>,
 }
 
@@ -866,7 +871,9 @@ impl DriftPoints {
 /// The walk a plot or a report draws, resolved and validated once: the walk input and the
 /// gains of its `[feedback]` section (the closed-loop figure's, as the report's table's).
 pub struct FigureInput {
+    /// The walk.
     pub walk: WalkInput,
+    /// The `[feedback]` gains.
     pub gains: crate::feedback::GainSpec,
 }
 
@@ -983,7 +990,9 @@ pub fn all_figures(
 /// Why the figures could not be made.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PlotError {
+    /// The walk failed.
     Walk(crate::walk::WalkError),
+    /// The figure could not be drawn.
     Figure(FigureError),
 }
 

@@ -44,6 +44,7 @@ pub enum Golden {
 }
 
 impl Golden {
+    /// Every golden.
     pub const ALL: [Golden; 7] = [
         Golden::DefaultWalk,
         Golden::ShortestWalk,

@@ -41,7 +41,9 @@ pub fn representatives(timeline: &Timeline) -> Vec<usize> {
 /// divided again into `zoom` (the switch neighbourhoods; 1: none).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Grid {
+    /// Equal intervals per phase.
     pub intervals: u32,
+    /// Subdivisions of the first and last interval.
     pub zoom: u32,
 }
 

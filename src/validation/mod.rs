@@ -44,6 +44,7 @@ use crate::scalar::Decimal;
 pub struct Checks {
     /// Rows of the output (an upper bound: grid times on a switch are not repeated).
     pub rows: u64,
+    /// The reach of the legs along the walk.
     pub reach: Reach,
     /// The worst κ₁ of each matrix along the walk.
     pub conditioning: WalkConditioning,
@@ -62,7 +63,12 @@ pub enum Scope {
     Walk,
     /// A walk and the closed loop (`simulate`, `report`): also `[feedback]` when the gains are
     /// used and `[perturbation]` when the file's perturbation is (no named scenario replaces it).
-    ClosedLoop { feedback: bool, perturbation: bool },
+    ClosedLoop {
+        /// `[feedback]` is read.
+        feedback: bool,
+        /// `[perturbation]` is read.
+        perturbation: bool,
+    },
 }
 
 impl Scope {
