@@ -104,8 +104,8 @@ impl FootExtent {
         let fy: f64 = loads.iter().map(|l| l.0).sum();
         let m: f64 = loads.iter().map(|l| l.1).sum();
         loads.iter().all(|l| l.0 >= 0.0)
-            && self.heel.map_or(true, |h| m >= -h * fy)
-            && self.toe.map_or(true, |t| m <= t * fy)
+            && self.heel.is_none_or(|h| m >= -h * fy)
+            && self.toe.is_none_or(|t| m <= t * fy)
     }
 
     /// The side of the foot the CoP `d` (relative to the ankle) has left, if any.

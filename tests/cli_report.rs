@@ -219,8 +219,10 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
     // The three pages render in parallel (Chromium is mostly waiting on its own start-up).
     let pages = [
         (bad.clone(), bad_dir.join("bad.png")),
-        (d.join("certificate.html"), d.join("shot.png")),
-        (p.join("certificate.html"), p.join("shot.png")),
+        // The screenshots go beside the bad page, not into the reports' directories, which the
+        // file-set test lists while this one runs.
+        (d.join("certificate.html"), bad_dir.join("derived.png")),
+        (p.join("certificate.html"), bad_dir.join("printed.png")),
     ];
     let mut shots = std::thread::scope(|s| {
         let handles: Vec<_> = pages

@@ -386,11 +386,14 @@ pub fn centre_of_pressure(
     })
 }
 
+/// A force program's name, its walk plan and its samples ([`force_programs_cop`]).
+pub type ProgramWalk<'a> = (&'a str, &'a WalkPlan<f64>, &'a [Sample<f64>]);
+
 /// The centre of pressure of both force programs (spec/03 §3.13) one above the other, on the
 /// scale of [`centre_of_pressure`]: `walks` holds each program's name, plan and samples (the
 /// same timeline).
 pub fn force_programs_cop(
-    walks: &[(&str, &WalkPlan<f64>, &[Sample<f64>])],
+    walks: &[ProgramWalk<'_>],
     foot: crate::feasibility::FootExtent,
 ) -> Result<Figure, FigureError> {
     let mut panels = Vec::new();

@@ -481,9 +481,11 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     // arithmetic (GaitSpec::end): a walk too long to integrate is refused before its
     // timeline is laid out.
     let walkable = *setup.gait.v0.rational() > 0 && setup.gait.steps >= 2;
-    let steps = (step_ok && walkable)
-        .then(|| f64::from_rational(&setup.gait.end()) / setup.step.to_f64())
-        .unwrap_or(0.0);
+    let steps = if step_ok && walkable {
+        f64::from_rational(&setup.gait.end()) / setup.step.to_f64()
+    } else {
+        0.0
+    };
     if steps > MAX_STEPS {
         problems.push(format!(
             "--step {} s would take about {steps:.0} integrator steps, over the limit of {MAX_STEPS:.0}",
