@@ -43,8 +43,13 @@ impl From<std::io::Error> for Failure {
 }
 
 impl From<WalkError> for Failure {
+    /// A walk that cannot be computed; but a ZMP blend without a ZMP (spec/03 §3.13) is the
+    /// input's: the gait asks for a program its dynamics cannot have (exit status 2).
     fn from(e: WalkError) -> Self {
-        Failure::Computation(e)
+        match e.cause {
+            crate::walk::WalkErrorCause::NoZmp(_) => Failure::BadInput(BadInput(e.to_string())),
+            _ => Failure::Computation(e),
+        }
     }
 }
 

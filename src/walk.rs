@@ -42,7 +42,7 @@ impl fmt::Display for WalkError {
             WalkErrorCause::NoZmp(end) => write!(
                 f,
                 "the ground does not push the whole body up (F_y ≤ 0) at {end}: the zmp-blend \
-                 force program needs a zero-moment point there (force_program = \"paper\" has none)"
+                 force program needs a zero-moment point there (force_program = \"paper\" needs none)"
             ),
         }
     }

@@ -453,3 +453,24 @@ fn printed_appendix_certificate_is_refused_for_the_blend_only() {
         e.0
     );
 }
+
+#[test]
+fn a_blend_without_a_zmp_is_refused_as_bad_input_on_one_side_only() {
+    // g = 0.01 m/s²: the whole body's F_y at the first touchdown is m (g + ÿ_G) < 0, so the
+    // blend has no ZMP there; g = 0.1 pushes the body up at every touchdown and lift-off.
+    use impactless::failure::Failure;
+    let model = |g: &str| ModelSpec {
+        g: dec(g),
+        ..ModelSpec::default()
+    };
+    let gait = blend(BlendShape::Smoothstep, 3, "0.05", None);
+    let e = WalkPlan::<f64>::new(&model("0.01"), &gait).unwrap_err();
+    assert!(
+        e.to_string().contains("does not push the whole body up"),
+        "{e}"
+    );
+    assert!(matches!(Failure::from(e), Failure::BadInput(_)));
+    assert!(WalkPlan::<f64>::new(&model("0.1"), &gait).is_ok());
+    // The paper's program needs no ZMP: the same model walks.
+    assert!(WalkPlan::<f64>::new(&model("0.01"), &GaitSpec::default()).is_ok());
+}
