@@ -749,15 +749,22 @@ impl<S: Real> Accumulator<'_, S> {
         self.instants += 1;
         let (plan, foot, threshold) = (self.plan, self.foot, self.threshold);
         let track = self.current.as_mut().expect("opened");
-        let loads: Vec<(f64, f64)> = track
-            .feet
-            .iter()
-            .zip(reactions)
-            .filter(|(ft, _)| ft.is_some())
-            .map(|(_, r)| (r[1].to_f64(), r[2].to_f64()))
-            .collect();
-        if foot.carries(&loads) {
-            track.last_carried = Some(f64::from_rational(&st.t));
+        if foot.is_given() {
+            // (F_y, M) of the loaded feet, without allocating per instant.
+            let mut loads = [(0.0, 0.0); 2];
+            let mut n = 0;
+            for (_, r) in track
+                .feet
+                .iter()
+                .zip(reactions)
+                .filter(|(ft, _)| ft.is_some())
+            {
+                loads[n] = (r[1].to_f64(), r[2].to_f64());
+                n += 1;
+            }
+            if foot.carries(&loads[..n]) {
+                track.last_carried = Some(f64::from_rational(&st.t));
+            }
         }
         for (li, slot) in track.feet.iter_mut().enumerate() {
             let Some(ft) = slot else { continue };
