@@ -508,6 +508,11 @@ impl Point {
 /// [`Excursion::forced`] of an excursion of a phase that ends at `end`, given the last instant
 /// at which the feet could carry their loads.
 fn forced_part(e: &Excursion, end: f64, last_carried: Option<f64>) -> f64 {
+    // One loaded foot carries its wrench exactly when its CoP is on its sole: a single-support
+    // excursion is forced throughout.
+    if e.cause == Cause::Motion {
+        return e.duration();
+    }
     if e.end != end {
         return 0.0;
     }

@@ -91,21 +91,27 @@ impl Default for ForceProgramSpec {
 
 impl ForceProgramSpec {
     /// `key=value` words of the program for fingerprints and reports: none for the paper's
-    /// (whose outputs predate the key), every key for the blend.
+    /// (whose outputs predate the key), the kind and [`Self::blend_words`] for the blend.
     pub fn words(&self) -> Vec<String> {
         match self.kind {
             ForceProgramKind::Paper => Vec::new(),
             ForceProgramKind::ZmpBlend => {
-                let mut words = vec![
-                    format!("force_program={}", self.kind.name()),
-                    format!("alpha={}", self.alpha.name()),
-                    format!("alpha_power={}", self.alpha_power),
-                    format!("landing_cop={}", self.landing_cop),
-                ];
-                words.extend(self.liftoff_cop.iter().map(|d| format!("liftoff_cop={d}")));
+                let mut words = vec![format!("force_program={}", self.kind.name())];
+                words.extend(self.blend_words());
                 words
             }
         }
+    }
+
+    /// `key=value` words of the blend's own keys (whatever the kind in effect).
+    pub fn blend_words(&self) -> Vec<String> {
+        let mut words = vec![
+            format!("alpha={}", self.alpha.name()),
+            format!("alpha_power={}", self.alpha_power),
+            format!("landing_cop={}", self.landing_cop),
+        ];
+        words.extend(self.liftoff_cop.iter().map(|d| format!("liftoff_cop={d}")));
+        words
     }
 }
 
@@ -131,23 +137,24 @@ pub struct BlendPhase<S: Real> {
 
 impl<S: Real> BlendPhase<S> {
     /// The constants from the whole-body wrench at touchdown (at the managed ankle b, where it is
-    /// λ_b0) and at lift-off (at the standing ankle c). `None` where the whole body is not pushed
-    /// up (F_y ≤ 0) at either end: the ZMP, and so the blend, is undefined there.
+    /// λ_b0) and at lift-off (at the standing ankle c). Where the whole body is not pushed up
+    /// (F_y ≤ 0) at an end the ZMP, and so the blend, is undefined: the error names that end
+    /// (`"touchdown"` or `"lift-off"`).
     pub fn new(
         spec: &ForceProgramSpec,
         x_c: S,
         x_b: S,
         w_b_touchdown: &Reaction<S>,
         w_c_liftoff: &Reaction<S>,
-    ) -> Option<BlendPhase<S>> {
-        let x_z0 = x_b.clone() + zmp_offset(w_b_touchdown)?;
-        let x_z1 = x_c.clone() + zmp_offset(w_c_liftoff)?;
+    ) -> Result<BlendPhase<S>, &'static str> {
+        let x_z0 = x_b.clone() + zmp_offset(w_b_touchdown).ok_or("touchdown")?;
+        let x_z1 = x_c.clone() + zmp_offset(w_c_liftoff).ok_or("lift-off")?;
         let delta0 = x_z0 - x_c.clone() - S::from_decimal(&spec.landing_cop);
         let delta1 = match &spec.liftoff_cop {
             Some(cop) => x_b.clone() + S::from_decimal(cop) - x_z1,
             None => delta0.clone(),
         };
-        Some(BlendPhase {
+        Ok(BlendPhase {
             shape: spec.alpha,
             power: spec.alpha_power,
             x_c,

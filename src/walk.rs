@@ -2,9 +2,7 @@
 //! double-support phase (Eq. 6 at the end of the preceding SS phase), and the samples
 //! (spec/03-inverse-dynamics.md §3.6; samples: spec/02-program-of-motion.md §2.9).
 
-use crate::force_program::{
-    zmp_offset, BlendPhase, ForceProgramKind, ForceProgramSpec, ManagedProgram,
-};
+use crate::force_program::{BlendPhase, ForceProgramKind, ForceProgramSpec, ManagedProgram};
 pub use crate::inverse_dynamics::WalkErrorCause;
 use crate::inverse_dynamics::{evaluate, InverseDynamics};
 use crate::model::{Leg, Model, ModelSpec, Reaction};
@@ -124,11 +122,14 @@ impl<S: Real> WalkPlan<S> {
             prog.ankles[c.index()].clone(),
             prog.ankles[b.index()].clone(),
         );
-        if zmp_offset(lambda_b0).is_none() {
-            return Err(self.error(i, &S::zero(), WalkErrorCause::NoZmp("touchdown")));
-        }
-        BlendPhase::new(spec, x_c, x_b, lambda_b0, &liftoff.reactions[c.index()])
-            .ok_or_else(|| self.error(i, &prog.duration, WalkErrorCause::NoZmp("lift-off")))
+        BlendPhase::new(spec, x_c, x_b, lambda_b0, &liftoff.reactions[c.index()]).map_err(|end| {
+            let t = if end == "touchdown" {
+                S::zero()
+            } else {
+                prog.duration.clone()
+            };
+            self.error(i, &t, WalkErrorCause::NoZmp(end))
+        })
     }
 
     /// The force program of phase `phase` (none in single support).

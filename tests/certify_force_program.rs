@@ -245,8 +245,8 @@ fn blend_splits_the_whole_body_wrench_at_256_bits() {
             let what = format!("{:?} p={}", g.force.alpha, g.force.alpha_power);
             // κ₁(M) 2^-255 ≈ 1.2e-73 of F_y; 1e-70.
             assert!(sp.forces <= 1e-70, "{what}: forces {:e}", sp.forces);
-            // Loads down to 1e-60 of F_y: 1e-70 / 1e-60 times the lever, 1e-10 m... and the
-            // default instants have shares ≥ 3e-6 (s = 0.1, p = 4): far below 1e-10 m there.
+            // A CoP is M/F_y of a foot carrying at least 1e-60 of F_y: the reaction's error
+            // (≤ 1e-70 F_y, above) over 1e-60 F_y, times the ≤ 0.3 m lever, 3e-11 m; 1e-9 m.
             assert!(sp.cops <= 1e-9, "{what}: CoPs {:e} m", sp.cops);
             assert!(sp.min_fy >= -1e-70, "{what}: F_y {:e} N", sp.min_fy);
         }

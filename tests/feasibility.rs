@@ -354,3 +354,71 @@ fn feasibility_work_is_bounded_before_computing() {
         "{err}"
     );
 }
+
+#[test]
+fn feet_carry_a_wrench_exactly_when_some_cop_on_each_sole_gives_it() {
+    // spec/05 §5.2: Σ M ∈ [−heel, toe] · Σ F_y. One foot: its CoP on the sole's edge is carried,
+    // 1 mm beyond is not (both sides of each edge).
+    let foot = FootExtent {
+        heel: Some(0.05),
+        toe: Some(0.15),
+    };
+    assert!(foot.carries(&[(100.0, 15.0)]));
+    assert!(!foot.carries(&[(100.0, 15.1)]));
+    assert!(foot.carries(&[(100.0, -5.0)]));
+    assert!(!foot.carries(&[(100.0, -5.1)]));
+    // Two feet each with its own CoP off its sole (0.2 m, −0.1 m) share a moment both soles can
+    // carry (Σ M = 10 of Σ F_y = 100): the moments could be shared otherwise.
+    assert!(foot.carries(&[(50.0, 10.0), (50.0, -5.0)]));
+    // A foot that would have to pull is never carried.
+    assert!(!foot.carries(&[(-1.0, 0.0), (101.0, 0.0)]));
+}
+
+#[test]
+fn each_excursion_has_its_cause() {
+    use impactless::feasibility::Cause;
+    use impactless::force_program::ForceProgramKind;
+    let foot = FootExtent {
+        heel: Some(0.05),
+        toe: Some(0.15),
+    };
+    let dt = Rational::from((1, 100));
+    for kind in ForceProgramKind::ALL {
+        let mut c = Config::default();
+        c.gait.force.kind = kind;
+        let plan = WalkPlan::<f64>::new(&c.model, &c.gait).unwrap();
+        let r = feasibility(&plan, &dt, foot).unwrap();
+        for e in &r.excursions {
+            let ds = e.phase.starts_with("DS");
+            assert!(e.forced >= 0.0 && e.forced <= e.duration(), "{e:?}");
+            match e.cause {
+                // Single support: one foot, its CoP is the ZMP: all of it is forced.
+                Cause::Motion => assert!(!ds && e.forced == e.duration(), "{e:?}"),
+                Cause::LiftoffZmp => assert!(ds && e.role == Role::Standing, "{e:?}"),
+                Cause::ForceProgram => assert!(ds && e.forced == 0.0, "{e:?}"),
+            }
+        }
+        let ds: Vec<_> = r
+            .excursions
+            .iter()
+            .filter(|e| e.phase.starts_with("DS"))
+            .collect();
+        match kind {
+            ForceProgramKind::Paper => {
+                // Eq. (19): the touchdown spike ahead of the toe is the program's...
+                assert!(ds
+                    .iter()
+                    .any(|e| e.cause == Cause::ForceProgram && e.side == Side::AheadOfToe));
+            }
+            ForceProgramKind::ZmpBlend => {
+                // ...the blend leaves only excursions that run to lift-off, each with a forced
+                // part (the ZMP is 5.38 cm behind the landing ankle there) shorter than itself.
+                assert!(!ds.is_empty());
+                for e in &ds {
+                    assert_eq!(e.cause, Cause::LiftoffZmp, "{e:?}");
+                    assert!(e.forced > 0.0 && e.forced < e.duration(), "{e:?}");
+                }
+            }
+        }
+    }
+}

@@ -302,7 +302,7 @@ pub fn certificate_of(
     text.push(b'\n');
     write_table(&mut text, &report).expect("memory");
     stage.set("force programs side by side");
-    let (force_programs, cop_figure) = force_programs(input)?;
+    let (force_programs, cop_figure) = force_programs(input, &report)?;
     let mut figures = figures;
     figures.push(cop_figure);
     stage.set("closed loop: every scenario with and without feedback");
@@ -339,8 +339,12 @@ pub const EXAMPLE_FOOT: (f64, f64) = (0.05, 0.15);
 
 /// Both force programs on the walk of `input` (spec/03 §3.13): a Markdown table of what the
 /// feasibility report measures for each, and the CoP figure of both. The foot is the input's,
-/// or [`EXAMPLE_FOOT`].
-fn force_programs(input: &WalkInput) -> Result<(String, crate::figures::Figure), Failure> {
+/// or [`EXAMPLE_FOOT`]; `configured` is the feasibility report already made of the input's
+/// own program with the input's foot, reused where the comparison needs that same report.
+fn force_programs(
+    input: &WalkInput,
+    configured: &crate::feasibility::FeasibilityReport,
+) -> Result<(String, crate::figures::Figure), Failure> {
     use crate::force_program::ForceProgramKind;
     use crate::walk::{stream_samples, SampleTimes};
     let given = FootExtent::of(&input.foot);
@@ -354,11 +358,7 @@ fn force_programs(input: &WalkInput) -> Result<(String, crate::figures::Figure),
     };
     let mut md = format!(
         "The paper's Eq. (19) against the ZMP blend ({}), on this walk with a foot {} m behind and {} m ahead of the ankle{}. Landing CoP: at the first loaded instant after touchdown; trailing CoP: at the last before lift-off (m ahead of the ankle).\n\n",
-        {
-            let mut g = input.gait.force.clone();
-            g.kind = ForceProgramKind::ZmpBlend;
-            g.words()[1..].join(", ")
-        },
+        input.gait.force.blend_words().join(", "),
         foot.heel.unwrap_or(0.0),
         foot.toe.unwrap_or(0.0),
         if given.is_given() { "" } else { " (an example: the input gives none)" }
@@ -370,7 +370,13 @@ fn force_programs(input: &WalkInput) -> Result<(String, crate::figures::Figure),
         let mut gait = input.gait.clone();
         gait.force.kind = kind;
         let plan = WalkPlan::<f64>::new(&input.model, &gait)?;
-        let r = feasibility(&plan, input.dt.rational(), foot)?;
+        let made;
+        let r = if given.is_given() && kind == input.gait.force.kind {
+            configured
+        } else {
+            made = feasibility(&plan, input.dt.rational(), foot)?;
+            &made
+        };
         let td = r.touchdowns.first();
         let probe = td
             .and_then(|t| t.probes.iter().find(|p| p.after == 1e-6))
