@@ -3,7 +3,7 @@
 //! 20 000 steps, a refusal). `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use impactless::certify::drift_report;
+use impactless::analysis::drift_report;
 use impactless::config::{Config, WalkInput, MAX_ROWS};
 use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;

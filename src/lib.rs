@@ -19,15 +19,14 @@
 //! | the 39 values of a sample: names, groups, order | [`sample`] |
 //! | MPFR reference scalar | [`reference`](mod@reference) |
 //! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
-//! | drift report, comparison of another implementation's CSV | [`certify`] |
+//! | the certificate of a model | [`certify`] |
 //! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
 //! | the one CSV reader of every CSV input, its `FILE:LINE:COLUMN` errors | [`csv_input`] |
 //! | opening an input file without blocking on a FIFO that has no writer | [`input_file`] |
-//! | κ₁ of the matrices solved at every sample (Eqs. 1, 6, 8, 9) | [`conditioning`] |
 //! | validation of every input before computing | [`validation`] |
 //! | bad input against a failed computation | [`failure`] |
 //! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
-//! | demands on the ground: F_y ≥ 0, friction, centre of pressure | [`feasibility`] |
+//! | analyses of a walk: drift, compare, κ₁ (Eqs. 1, 6, 8, 9), demands on the ground (F_y ≥ 0, friction, centre of pressure) | [`analysis`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 //! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
@@ -36,14 +35,14 @@
 
 #![warn(missing_docs)]
 
+pub mod analysis;
+pub mod app;
 pub mod certify;
 pub mod cli;
-pub mod conditioning;
 pub mod config;
 pub mod csv_input;
 pub mod export;
 pub mod failure;
-pub mod feasibility;
 pub mod feedback;
 pub mod figures;
 pub mod force_program;

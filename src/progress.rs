@@ -1,5 +1,7 @@
-//! Progress on standard error for long runs (README "Command line"): a bar when asked for and
-//! stderr is a terminal (indicatif draws nothing otherwise), nothing at all when not asked.
+//! What a long computation says about itself while it runs: how far it got ([`Progress`]) and
+//! whether it was asked to stop ([`Cancel`]). The library only counts and checks; the
+//! application layer decides what to draw (`src/app/progress.rs`: a bar on a terminal,
+//! nothing otherwise) and the Python package sets the stop flag on Ctrl-C.
 
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -18,6 +20,29 @@ pub fn bar(n: u64, show: bool, message: String, unit: &str) -> ProgressBar {
         .progress_chars("=> "),
     );
     bar
+}
+
+/// A listener to a long computation's progress. A computation announces each stage it
+/// enters, with the number of units it will count (`None` when it counts none), then the
+/// units as they finish; the listener draws them (or not). Called from worker threads, so
+/// `Sync`.
+pub trait Progress: Sync {
+    /// A stage begins, `label` (for example "256-bit walk"), counting `len` units of `unit`.
+    fn stage(&self, label: &str, len: Option<u64>, unit: &'static str);
+    /// `n` more units of the current stage are done.
+    fn advance(&self, n: u64);
+    /// The current stage is over.
+    fn finish(&self);
+}
+
+/// Progress nobody watches (tests, the Python package, output that is not a terminal).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Quiet;
+
+impl Progress for Quiet {
+    fn stage(&self, _: &str, _: Option<u64>, _: &'static str) {}
+    fn advance(&self, _: u64) {}
+    fn finish(&self) {}
 }
 
 /// A request to stop a long computation, set from another thread (the Python package sets it

@@ -3,7 +3,7 @@
 //! and calls the same library function; bad input raises `ValueError` with the command line's
 //! one-line messages (one line per problem), a failed computation `RuntimeError`.
 
-use crate::certify::{compare_file, drift::drift_of};
+use crate::analysis::{compare_file, drift::drift_of};
 use crate::config::{InputOptions, Precision};
 use crate::export::{export as export_model, Coordinates, Format};
 use crate::failure::{BadInput, Failure};
@@ -284,7 +284,7 @@ fn drift<'py>(
         // The command line's text (`drift --precision`), after the argument's name.
         return Err(PyValueError::new_err(format!(
             "precision: {}",
-            crate::certify::drift::reference_bits_rule()
+            crate::analysis::drift::reference_bits_rule()
         )));
     }
     let opts = options(config, steps, dt)?;
@@ -306,11 +306,11 @@ fn compare<'py>(
     against: Option<&Bound<'py, PyAny>>,
     tol: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if crate::certify::check_tolerance(tol).is_err() {
+    if crate::analysis::check_tolerance(tol).is_err() {
         // The command line's text (`compare --tol`), after the argument's name.
         return Err(PyValueError::new_err(format!(
             "tol: {}",
-            crate::certify::TOLERANCE_RULE
+            crate::analysis::TOLERANCE_RULE
         )));
     }
     let opts = options(config, steps, dt)?;

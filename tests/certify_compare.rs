@@ -9,7 +9,7 @@
 //! below the 1e-3·tol resolution the threshold test needs. The perturbation is exact decimal
 //! arithmetic on the printed value: δ = f · tol · peak, with peak the column's max |value|.
 
-use impactless::certify::compare;
+use impactless::analysis::compare;
 use impactless::config::Precision;
 use impactless::config::WalkInput;
 use impactless::model::ModelSpec;

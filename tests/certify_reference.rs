@@ -6,7 +6,7 @@
 //! itself; exact rational arithmetic (rug::Rational) for the parameters; the 256-bit
 //! reference for f64.
 
-use impactless::certify::{column_drift, worst, Lift, Table};
+use impactless::analysis::{column_drift, worst, Lift, Table};
 use impactless::model::ModelSpec;
 use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
@@ -206,7 +206,7 @@ fn parallel_runs_at_different_precisions_do_not_interfere() {
 
 #[test]
 fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
-    use impactless::certify::compare;
+    use impactless::analysis::compare;
     use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
@@ -266,7 +266,7 @@ fn compare_reports_a_deliberate_perturbation_at_its_row_and_column() {
 
 #[test]
 fn compare_rejects_a_file_that_is_not_a_walk() {
-    use impactless::certify::compare;
+    use impactless::analysis::compare;
     use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),
@@ -306,7 +306,7 @@ fn compare_rejects_a_file_that_is_not_a_walk() {
 
 #[test]
 fn reference_csv_at_256_bits_certifies_against_512_bits() {
-    use impactless::certify::compare;
+    use impactless::analysis::compare;
     use impactless::config::{Precision, WalkInput};
     let input = WalkInput {
         model: ModelSpec::default(),

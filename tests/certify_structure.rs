@@ -16,7 +16,7 @@
 mod common;
 
 use common::*;
-use impactless::conditioning::{
+use impactless::analysis::conditioning::{
     conditioning_at, matrix_conditioning, projected_input_conditioning,
 };
 use impactless::inverse_dynamics::{control_torques, nominal_torques};

@@ -2,8 +2,8 @@
 //! pressure, the force program's CoP, the touchdown finding (the new standing foot asked for
 //! an ankle moment at near-zero load), unilateral contact and the foot excursions.
 
+use impactless::analysis::feasibility::{feasibility, FeasibilityReport, FootExtent, Role, Side};
 use impactless::config::{self, Config};
-use impactless::feasibility::{feasibility, FeasibilityReport, FootExtent, Role, Side};
 use impactless::model::{Leg, Model};
 use impactless::program::PhaseKind;
 use impactless::reference::{with_precision, Mp};
@@ -339,7 +339,7 @@ fn feasibility_work_is_bounded_before_computing() {
     let checks = impactless::validation::validate(&c, 5_000_000).unwrap();
     let r = report("");
     let phases = c.gait.phase_count();
-    let bound = impactless::feasibility::instant_bound(checks.rows, phases);
+    let bound = impactless::analysis::feasibility::instant_bound(checks.rows, phases);
     assert!(r.instants as u64 <= bound, "{} > {bound}", r.instants);
     // Not a loose bound either: the zoom windows and probes are most of the instants.
     assert!(bound < 2 * r.instants as u64, "{bound} vs {}", r.instants);
@@ -376,7 +376,7 @@ fn feet_carry_a_wrench_exactly_when_some_cop_on_each_sole_gives_it() {
 
 #[test]
 fn each_excursion_has_its_cause() {
-    use impactless::feasibility::Cause;
+    use impactless::analysis::feasibility::Cause;
     use impactless::force_program::ForceProgramKind;
     let foot = FootExtent {
         heel: Some(0.05),

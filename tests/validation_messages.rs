@@ -2,7 +2,7 @@
 //! message naming the key and where it was set, all problems are reported together, and the
 //! command line exits with status 2 without leaving an output file.
 
-use impactless::conditioning::matrix_conditioning;
+use impactless::analysis::conditioning::matrix_conditioning;
 use impactless::config::{self, Config};
 use impactless::model::{ankle, Leg};
 use impactless::program::Timeline;
@@ -643,7 +643,7 @@ fn config_default_prints_a_file_that_walks_like_the_defaults() {
 /// the paper's g both hold. Both sides of the 10⁻⁶ of 6 digits.
 #[test]
 fn the_six_digits_are_those_of_each_solved_system_as_a_whole() {
-    use impactless::certify::drift_report;
+    use impactless::analysis::drift_report;
     use impactless::sample::Group;
     for (g, per_column) in [("9.81", true), ("1e12", false)] {
         let text = format!("[model]\ng = {g}\n[gait]\nsteps = 2\n[output]\ndt = 0.05\n");

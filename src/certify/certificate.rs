@@ -9,11 +9,11 @@
 //! printed Appendix h (errata E1, E2) shows the erratum's consequence: its energy identity
 //! fails (spec/01-model.md §1.7).
 
-use super::drift::{drift_report, DriftReport};
-use crate::conditioning::{matrix_conditioning, Matrix};
+use crate::analysis::conditioning::{matrix_conditioning, Matrix};
+use crate::analysis::drift::{drift_report, DriftReport};
+use crate::analysis::feasibility::{feasibility, write_table, write_verdicts, FootExtent};
 use crate::config::{InputOptions, WalkInput};
 use crate::failure::Failure;
-use crate::feasibility::{feasibility, write_table, write_verdicts, FootExtent};
 use crate::figures::{all_figures, footprints, Figure, FigureInput};
 use crate::inverse_dynamics::{control_torques, reaction_standing_leg};
 use crate::linalg::Lu;
@@ -343,7 +343,7 @@ pub const EXAMPLE_FOOT: (f64, f64) = (0.05, 0.15);
 /// own program with the input's foot, reused where the comparison needs that same report.
 fn force_programs(
     input: &WalkInput,
-    configured: &crate::feasibility::FeasibilityReport,
+    configured: &crate::analysis::feasibility::FeasibilityReport,
 ) -> Result<(String, crate::figures::Figure), Failure> {
     use crate::force_program::ForceProgramKind;
     use crate::walk::{stream_samples, SampleTimes};
@@ -387,10 +387,10 @@ fn force_programs(
                 .iter()
                 .find(|f| f.role == role && f.phase.starts_with("DS"))
         };
-        let landing = first(crate::feasibility::Role::Standing)
+        let landing = first(crate::analysis::feasibility::Role::Standing)
             .and_then(|f| f.first_loaded)
             .map_or("-".into(), |e| format!("{:.4}", e.value));
-        let trailing = first(crate::feasibility::Role::Managed)
+        let trailing = first(crate::analysis::feasibility::Role::Managed)
             .and_then(|f| f.last_loaded)
             .map_or("-".into(), |e| format!("{:.4}", e.value));
         let [program, forced, motion] = r.time_outside_by_cause();

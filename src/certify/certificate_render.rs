@@ -295,7 +295,7 @@ impl Certificate {
             .unwrap();
         }
         writeln!(w, "\nPer column:\n").unwrap();
-        w.push_str(&super::table::drift_markdown(&d.columns));
+        w.push_str(&crate::analysis::table::drift_markdown(&d.columns));
         writeln!(w).unwrap();
 
         writeln!(w, "## Conditioning\n").unwrap();

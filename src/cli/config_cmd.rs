@@ -1,6 +1,6 @@
 //! `impactless config`: the configuration file format.
 
-use super::output::emit;
+use crate::app::output::emit;
 use crate::config::default_toml;
 use crate::failure::{BadInput, Failure};
 use clap::Args;

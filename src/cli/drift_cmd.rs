@@ -1,11 +1,30 @@
 //! `impactless drift`.
 
-use super::output::emit;
-use super::DriftArgs;
-use crate::certify::drift::drift_of;
+use crate::app::output::emit;
+
+use crate::analysis::drift::drift_of;
 use crate::failure::Failure;
 use std::io::IsTerminal;
 use std::process::ExitCode;
+
+use super::options::WalkOptions;
+use super::values::reference_bits;
+use clap::Args;
+
+/// `impactless drift`.
+#[derive(Args, Debug)]
+pub struct DriftArgs {
+    /// Input and walk options.
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Precision of the reference, in bits.
+    #[arg(long, value_name = "BITS", default_value_t = crate::reference::DEFAULT_PRECISION,
+          allow_negative_numbers = true, value_parser = reference_bits)]
+    pub precision: u32,
+    /// JSON instead of Markdown.
+    #[arg(long)]
+    pub json: bool,
+}
 
 /// Runs `impactless drift`.
 pub fn run(args: &DriftArgs) -> Result<ExitCode, Failure> {

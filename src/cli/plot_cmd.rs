@@ -1,10 +1,25 @@
 //! `impactless plot`.
 
-use super::output::FileSet;
-use super::PlotArgs;
+use crate::app::output::FileSet;
+
 use crate::failure::Failure;
 use crate::figures::{plot_of, FILES};
 use std::process::ExitCode;
+
+use super::options::WalkOptions;
+use clap::Args;
+use std::path::PathBuf;
+
+/// `impactless plot`.
+#[derive(Args, Debug)]
+pub struct PlotArgs {
+    /// Input and walk options.
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Directory the SVG files are written to (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "figures")]
+    pub out: PathBuf,
+}
 
 /// Runs `impactless plot`: every figure, written as one set (README "impactless plot"):
 /// the directory and every target checked before the walk is computed, the files renamed

@@ -1,13 +1,35 @@
 //! `impactless report`.
 
-use super::output::FileSet;
-use super::ReportArgs;
+use crate::app::output::FileSet;
+
 use crate::certify::certificate::{
     certificate_of, check_law_and_program, check_report_size, CERTIFICATE_FIGURES,
 };
 use crate::failure::Failure;
 use std::io::IsTerminal;
 use std::process::ExitCode;
+
+use super::options::WalkOptions;
+use clap::Args;
+use std::path::PathBuf;
+
+/// `impactless report`.
+#[derive(Args, Debug)]
+pub struct ReportArgs {
+    /// Input and walk options.
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Directory certificate.html, certificate.md and the SVG figures are written to.
+    #[arg(long, value_name = "DIR", default_value = "certificate")]
+    pub out: PathBuf,
+    /// The h of Eq. (1) to certify: `derived`, or the paper's `printed-appendix` (erratum E1).
+    #[arg(
+        long,
+        value_name = "derived|printed-appendix",
+        default_value = "derived"
+    )]
+    pub forces: crate::certify::ForceLaw,
+}
 
 /// Runs `impactless report`: the certificate as HTML and Markdown and its figures, written
 /// as one set (see `plot`); exit 0 when every property is certified, 1 when one is not (the

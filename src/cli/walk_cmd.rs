@@ -1,10 +1,46 @@
 //! `impactless walk`.
 
-use super::output::write_with;
-use super::WalkArgs;
+use crate::app::output::write_with;
+
 use crate::failure::Failure;
 use crate::report::{WalkJob, WalkOutput};
 use std::process::ExitCode;
+
+use super::options::WalkOptions;
+use crate::config::Precision;
+use clap::Args;
+use std::path::PathBuf;
+
+/// `impactless walk`.
+#[derive(Args, Debug)]
+pub struct WalkArgs {
+    /// Input and walk options.
+    #[command(flatten)]
+    pub opts: WalkOptions,
+    /// Arithmetic: `f64` or MPFR bits (e.g. 256).
+    #[arg(
+        long,
+        value_name = "f64|BITS",
+        default_value = "f64",
+        allow_negative_numbers = true
+    )]
+    pub precision: Precision,
+    /// Write the CSV to FILE (atomically) instead of standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+    /// Print the per-phase summary table instead of the CSV.
+    #[arg(long)]
+    pub summary: bool,
+    /// Print the ground-feasibility report (F_y >= 0, friction, centre of pressure) instead
+    /// of the CSV.
+    #[arg(long, conflicts_with = "summary")]
+    pub feasibility: bool,
+    /// `absolute` (the paper's y) or `joint` (the exported model's joint coordinates and
+    /// ankle wrenches; README "Joint-coordinate CSV").
+    #[arg(long, value_name = "absolute|joint", default_value = "absolute",
+          conflicts_with_all = ["summary", "feasibility"])]
+    pub coordinates: crate::export::Coordinates,
+}
 
 /// Runs `impactless walk`: validation first (nothing is opened for a refused input), then
 /// the walk streams into the output.

@@ -2,8 +2,8 @@
 //! overrides to one validated walk input (README "Configuration file").
 
 use super::{load, Config};
+use crate::analysis::feasibility::FootSpec;
 use crate::failure::BadInput;
-use crate::feasibility::FootSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;

@@ -38,7 +38,7 @@ pub use parse::{load, parse, ConfigError, ConfigErrors, MAX_FILE_BYTES};
 pub use sources::{Source, Sources};
 pub use table::{param, Choice, KeyKind, Param, Rule, Section, Slot, FORCE_PROGRAM_KEYS, PARAMS};
 
-use crate::feasibility::FootSpec;
+use crate::analysis::feasibility::FootSpec;
 use crate::feedback::GainSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;

@@ -377,7 +377,7 @@ pub fn swing(plan: &WalkPlan<f64>, samples: &[Sample<f64>]) -> Result<Figure, Fi
 pub fn centre_of_pressure(
     plan: &WalkPlan<f64>,
     samples: &[Sample<f64>],
-    foot: crate::feasibility::FootExtent,
+    foot: crate::analysis::feasibility::FootExtent,
 ) -> Result<Figure, FigureError> {
     let (panel, lo, hi) = cop_panel(plan, samples, foot, "");
     Ok(Figure {
@@ -394,7 +394,7 @@ pub type ProgramWalk<'a> = (&'a str, &'a WalkPlan<f64>, &'a [Sample<f64>]);
 /// same timeline).
 pub fn force_programs_cop(
     walks: &[ProgramWalk<'_>],
-    foot: crate::feasibility::FootExtent,
+    foot: crate::analysis::feasibility::FootExtent,
 ) -> Result<Figure, FigureError> {
     let mut panels = Vec::new();
     let mut range = (0.0, 0.0);
@@ -414,10 +414,10 @@ pub fn force_programs_cop(
 fn cop_panel(
     plan: &WalkPlan<f64>,
     samples: &[Sample<f64>],
-    foot: crate::feasibility::FootExtent,
+    foot: crate::analysis::feasibility::FootExtent,
     prefix: &str,
 ) -> (Panel, f64, f64) {
-    let threshold = crate::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g;
+    let threshold = crate::analysis::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g;
     let lo = -foot.heel.unwrap_or(0.15) - 0.15;
     let hi = foot.toe.unwrap_or(0.15) + 0.15;
     let mut off_scale = (0.0f64, 0.0f64);
@@ -739,7 +739,7 @@ impl<'a> Thinning<'a> {
         Thinning {
             plan,
             axis: (samples > MAX_POINTS).then_some((0.0, end)),
-            loaded: crate::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g,
+            loaded: crate::analysis::feasibility::LOAD_FRACTION * plan.model.mass * plan.model.g,
             kept: Vec::new(),
             current: 0,
             forced: Vec::new(),
@@ -931,7 +931,7 @@ pub fn all_figures(
         Ok::<(), PlotError>(())
     })?;
     let samples = thinning.finish();
-    let foot = crate::feasibility::FootExtent::of(&input.foot);
+    let foot = crate::analysis::feasibility::FootExtent::of(&input.foot);
     let mut figures = vec![
         torques(&plan, &samples)?,
         reactions(&plan, &samples)?,

@@ -2,11 +2,11 @@
 //! with the validation measurements and the feasibility verdicts, or the feasibility report.
 
 use super::{csv_header, csv_row, write_summary, PhaseSummaries};
-use crate::config::{walk_input_checked, InputOptions, Precision, WalkInput};
-use crate::failure::{BadInput, Failure};
-use crate::feasibility::{
+use crate::analysis::feasibility::{
     feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts, FootExtent,
 };
+use crate::config::{walk_input_checked, InputOptions, Precision, WalkInput};
+use crate::failure::{BadInput, Failure};
 use crate::reference::{with_precision, Mp};
 use crate::sample::values;
 use crate::scalar::Real;
@@ -95,7 +95,7 @@ impl WalkJob {
             Precision::F64 => "f64 walk".to_string(),
             Precision::Bits(b) => format!("{b}-bit walk"),
         };
-        let bar = crate::progress::bar(checks.rows, show, label, "rows");
+        let bar = crate::app::progress::bar(checks.rows, show, label, "rows");
         let result = match self.precision {
             Precision::F64 => render::<f64>(input, checks, what, out, &bar),
             Precision::Bits(bits) => {

@@ -91,7 +91,7 @@ pub fn simulate_to(
     };
     validate_run(&setup, bits)?;
     let label = format!("closed loop `{name}`");
-    let bar = crate::progress::bar(checks.rows, show_progress, label, "rows");
+    let bar = crate::app::progress::bar(checks.rows, show_progress, label, "rows");
     let outcome = run_streaming(&setup, bits, csv, &bar);
     bar.finish_and_clear();
     Ok(summary_text(&name, &outcome?, opts.json).into_bytes())

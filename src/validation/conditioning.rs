@@ -4,7 +4,7 @@
 
 use super::instants::{At, Grid, Instants};
 use super::{Instant, Matrix, WalkConditioning};
-use crate::conditioning::{conditioning_at, projected_input_conditioning};
+use crate::analysis::conditioning::{conditioning_at, projected_input_conditioning};
 use crate::model::{Leg, Model, ModelSpec};
 use crate::program::{nominal_motion, program_targets, GaitSpec, Timeline};
 use rayon::prelude::*;

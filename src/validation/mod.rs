@@ -31,7 +31,7 @@ pub use parameters::{
 };
 pub use reach::{check_reach, row_count, Reach, REACH, REACH_GRID, REACH_MARGIN};
 
-pub use crate::conditioning::{Conditioning, Matrix, WalkConditioning};
+pub use crate::analysis::conditioning::{Conditioning, Matrix, WalkConditioning};
 pub use crate::program::Instant;
 
 use crate::config::{Config, Section, Sources};

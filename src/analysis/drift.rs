@@ -6,7 +6,7 @@
 use super::table::{
     column_drift, drift_markdown, group_worst, sci3, worst, ColumnDrift, Lift, Table,
 };
-use crate::conditioning::{walk_conditioning, WalkConditioning};
+use crate::analysis::conditioning::{walk_conditioning, WalkConditioning};
 use crate::config::WalkInput;
 use crate::reference::{with_precision, Mp, MAX_PRECISION};
 use crate::sample::Group;
@@ -95,7 +95,7 @@ fn run_at<S: Real + Lift>(
 }
 
 fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
-    crate::progress::bar(n as u64, show, format!("{bits}-bit walk"), "samples")
+    crate::app::progress::bar(n as u64, show, format!("{bits}-bit walk"), "samples")
 }
 
 /// What the reference's precision must be: the one text of the command line (`drift
