@@ -18,6 +18,7 @@
 //! | the whole walk | [`walk`] |
 //! | the 39 values of a sample: names, groups, order | [`sample`] |
 //! | MPFR reference scalar | [`reference`](mod@reference) |
+//! | the one seeded generator (noise, random states) | [`rng`] |
 //! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
 //! | the certificate of a model | [`certify`] |
 //! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
@@ -25,6 +26,7 @@
 //! | opening an input file without blocking on a FIFO that has no writer | [`input_file`] |
 //! | validation of every input before computing | [`validation`] |
 //! | bad input against a failed computation | [`failure`] |
+//! | Markdown tables and the number formats of every report | [`markdown`] |
 //! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | analyses of a walk: drift, compare, κ₁ (Eqs. 1, 6, 8, 9), demands on the ground (F_y ≥ 0, friction, centre of pressure) | [`analysis`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
@@ -49,6 +51,7 @@ pub mod force_program;
 pub mod input_file;
 pub mod inverse_dynamics;
 pub mod linalg;
+pub mod markdown;
 pub mod model;
 pub mod program;
 pub mod progress;
@@ -56,6 +59,7 @@ pub mod progress;
 mod python;
 pub mod reference;
 pub mod report;
+pub mod rng;
 pub mod sample;
 pub mod scalar;
 pub mod simulation;

@@ -4,7 +4,8 @@
 //! one-line messages (one line per problem), a failed computation `RuntimeError`.
 
 use crate::analysis::{compare_file, drift::drift_of};
-use crate::config::{InputOptions, Precision};
+use crate::app::input::InputOptions;
+use crate::config::Precision;
 use crate::export::{export as export_model, Coordinates, Format};
 use crate::failure::{BadInput, Failure};
 use crate::progress::{with_cancel, Cancel};

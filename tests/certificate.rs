@@ -6,9 +6,9 @@
 //! A short walk (K = 2, dt = 0.05 s: 31 rows) keeps these tests to about a second; every
 //! property is computed the same way for any walk.
 
+use impactless::app::input::InputOptions;
 use impactless::certify::certificate::{certificate, Certificate, ForceLaw};
 use impactless::certify::certificate_render::{FORMULAS, SECTIONS};
-use impactless::config::InputOptions;
 use std::sync::OnceLock;
 
 fn short() -> InputOptions {

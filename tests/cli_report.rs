@@ -271,8 +271,8 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
 /// computed: a walk at the limit is accepted, one row more refused, naming the limit.
 #[test]
 fn the_report_row_limit_holds_on_both_sides() {
+    use impactless::app::input::InputOptions;
     use impactless::certify::certificate::{check_report_size, MAX_REPORT_ROWS};
-    use impactless::config::InputOptions;
     use impactless::validation::row_count;
     let at = |dt: &str| {
         let input = impactless::figures::prepare(&InputOptions {

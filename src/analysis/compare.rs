@@ -477,12 +477,12 @@ impl CompareReport {
 /// `--max-rows` rows) and compares it.
 pub fn compare_file(
     file: &std::path::Path,
-    opts: &crate::config::InputOptions,
+    opts: &crate::app::input::InputOptions,
     against: Precision,
     tol: f64,
 ) -> Result<CompareReport, Failure> {
     check_tolerance(tol)?;
-    let input = crate::config::walk_input(opts)?;
+    let input = crate::app::input::walk_input(opts)?;
     let path = file.display().to_string();
     let f = crate::input_file::open(file)
         .map_err(|e| BadInput(format!("cannot read `{path}`: {e}")))?;

@@ -274,11 +274,11 @@ impl DriftReport {
 
 /// `impactless drift`: resolves the input and computes the report against `bits`.
 pub fn drift_of(
-    opts: &crate::config::InputOptions,
+    opts: &crate::app::input::InputOptions,
     bits: u32,
     show_progress: bool,
 ) -> Result<DriftReport, crate::failure::Failure> {
-    let input = crate::config::walk_input(opts)?;
+    let input = crate::app::input::walk_input(opts)?;
     Ok(drift_report(&input, bits, show_progress)?)
 }
 

@@ -33,6 +33,8 @@
 //! ends of every phase, a fine grid of [`ZOOM_STEP`] over [`ZOOM_WINDOW`] and the probes;
 //! excursion boundaries and "within" times are refined by bisection to [`BISECTION_TOL`].
 
+use crate::markdown::{sig4, time_column};
+use crate::model::FootSpec;
 use crate::model::Leg;
 use crate::model::Reaction;
 use crate::program::PhaseKind;
@@ -65,16 +67,6 @@ pub const WITHIN: [f64; 3] = [1.0, 0.5, 0.25];
 
 /// Resolution of the bisection of boundary times, s.
 pub const BISECTION_TOL: f64 = 1e-7;
-
-/// The foot extent as exact decimals (the `[foot]` section): optional on each side, used only
-/// by these diagnostics, never by the walk (the model's foot is a point at the ankle).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct FootSpec {
-    /// Ankle to heel, m.
-    pub heel: Option<Decimal>,
-    /// Ankle to toe, m.
-    pub toe: Option<Decimal>,
-}
 
 /// The foot extent from the ankle, m (each side optional).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -1060,28 +1052,9 @@ impl ExcursionTrack {
     }
 }
 
-/// Four significant digits (tables).
-fn g4(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() {
-        return format!("{x}");
-    }
-    let mag = x.abs().log10().floor() as i32;
-    if (-3..5).contains(&mag) {
-        let decimals = (3 - mag).max(0) as usize;
-        format!("{x:.decimals$}")
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// A walk time, s, to the microsecond (the first probe is 1 µs after a switch).
-fn ts(t: f64) -> String {
-    format!("{t:.6}")
-}
-
 fn opt(e: &Option<Extreme>) -> (String, String) {
     match e {
-        Some(e) => (g4(e.value), ts(e.t)),
+        Some(e) => (sig4(e.value), time_column(e.t)),
         None => ("-".into(), "-".into()),
     }
 }
@@ -1103,8 +1076,8 @@ pub fn write_table(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()>
             f.phase,
             f.leg.name(),
             f.role.name(),
-            g4(f.min_fy.value),
-            ts(f.min_fy.t),
+            sig4(f.min_fy.value),
+            time_column(f.min_fy.t),
             f.unloaded,
             f.instants
         )?;
@@ -1119,7 +1092,7 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
         writeln!(
             out,
             "- F_y >= 0 on every loaded foot (to the load threshold {} N).",
-            g4(r.load_threshold)
+            sig4(r.load_threshold)
         )?;
     } else {
         for f in pulling {
@@ -1128,8 +1101,8 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
                 "- F_y < 0 on foot {} in {}: {} N at t = {} s (the ground would have to pull).",
                 f.leg.name(),
                 f.phase,
-                g4(f.min_fy.value),
-                ts(f.min_fy.t)
+                sig4(f.min_fy.value),
+                time_column(f.min_fy.t)
             )?;
         }
     }
@@ -1137,10 +1110,10 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
         writeln!(
             out,
             "- Largest friction ratio abs(F_x)/F_y = {} (foot {}, {}, t = {} s): the friction coefficient the ground must offer.",
-            g4(e.value),
+            sig4(e.value),
             f.leg.name(),
             f.phase,
-            ts(e.t)
+            time_column(e.t)
         )?;
     }
     if let Some(td) = r.touchdowns.first() {
@@ -1149,10 +1122,10 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
             writeln!(
                 out,
                 "- Touchdown: the new standing foot's CoP is {} m ahead of the ankle 1 µs after touchdown, {} m after 1 ms (F_y = {} N of m g = {} N); see the touchdown table.",
-                g4(c1),
-                g4(c2),
-                g4(td.probes.iter().find(|p| p.after == 1e-3).map_or(f64::NAN, |p| p.fy)),
-                g4(r.weight)
+                sig4(c1),
+                sig4(c2),
+                sig4(td.probes.iter().find(|p| p.after == 1e-3).map_or(f64::NAN, |p| p.fy)),
+                sig4(r.weight)
             )?;
         }
     }
@@ -1164,17 +1137,17 @@ pub fn write_verdicts(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<
             r.foot.heel.map_or("-".into(), |h| format!("{h} m")),
             r.foot.toe.map_or("-".into(), |t| format!("{t} m")),
             r.excursions.len(),
-            g4(total * 1e3)
+            sig4(total * 1e3)
         )?;
         if !r.excursions.is_empty() {
             let [program, liftoff, motion] = r.time_outside_by_cause();
             writeln!(
                 out,
                 "- Why: {} ms in {}; {} ms in double support with loads that no sharing of the moments between the feet could carry (before lift-off: the ZMP is off the landing foot and the trailing foot too lightly loaded to help; the motion's, lengthened by a slow unloading); {} ms in double support that another sharing of the moments could avoid (the force program's).",
-                g4(motion * 1e3),
+                sig4(motion * 1e3),
                 Cause::Motion.name(),
-                g4(liftoff * 1e3),
-                g4(program * 1e3),
+                sig4(liftoff * 1e3),
+                sig4(program * 1e3),
             )?;
         }
     }
@@ -1199,15 +1172,15 @@ pub fn write_transfers(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result
             continue;
         };
         let (first, first_cop) = landing.first_loaded.map_or(("-".into(), "-".into()), |e| {
-            (ms(e.t - landing.start), g4(e.value))
+            (ms(e.t - landing.start), sig4(e.value))
         });
         let (last, last_cop) = trailing.last_loaded.map_or(("-".into(), "-".into()), |e| {
-            (ms(trailing.end - e.t), g4(e.value))
+            (ms(trailing.end - e.t), sig4(e.value))
         });
         let zmp = landing
             .last_loaded
             .filter(|e| e.t == landing.end)
-            .map_or("-".into(), |e| g4(e.value));
+            .map_or("-".into(), |e| sig4(e.value));
         writeln!(
             out,
             "| {} | {} | {first} | {first_cop} | {} | {last} | {last_cop} | {zmp} |",
@@ -1228,7 +1201,7 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
         "Loaded feet: the standing foot, and in double support also the managed (trailing) foot. \
          F at the ankle, M on the foot counter-clockwise; CoP = M/F_y relative to the ankle \
          (positive ahead). Ratios only where F_y > {} N ({:e} m g); {} instants evaluated.",
-        g4(r.load_threshold),
+        sig4(r.load_threshold),
         LOAD_FRACTION,
         r.instants
     )?;
@@ -1253,13 +1226,13 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
                 "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
                 td.phase,
                 td.leg.name(),
-                ts(td.t),
+                time_column(td.t),
                 p.after,
-                g4(p.fx),
-                g4(p.fy),
-                g4(p.m),
-                p.cop.map_or("-".into(), g4),
-                p.friction.map_or("-".into(), g4)
+                sig4(p.fx),
+                sig4(p.fy),
+                sig4(p.m),
+                p.cop.map_or("-".into(), sig4),
+                p.friction.map_or("-".into(), sig4)
             )?;
         }
     }
@@ -1276,7 +1249,7 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
                 "| {} | {} | {name} | {} |",
                 td.phase,
                 td.leg.name(),
-                t.map_or("not within the phase".into(), |t| g4(t * 1e3))
+                t.map_or("not within the phase".into(), |t| sig4(t * 1e3))
             )?;
         }
     }
@@ -1304,11 +1277,11 @@ pub fn write_report(out: &mut dyn Write, r: &FeasibilityReport) -> io::Result<()
                     e.leg.name(),
                     e.role.name(),
                     e.side.name(),
-                    ts(e.start),
-                    ts(e.end),
-                    g4(e.duration() * 1e3),
-                    g4(e.extreme.value),
-                    ts(e.extreme.t)
+                    time_column(e.start),
+                    time_column(e.end),
+                    sig4(e.duration() * 1e3),
+                    sig4(e.extreme.value),
+                    time_column(e.extreme.t)
                 )?;
             }
         }

@@ -1,9 +1,10 @@
 //! The application layer: one file per command, the only code that resolves the front end's
-//! input ([`crate::config::InputOptions`]), draws progress, words a flag in a message and maps
+//! input ([`crate::app::input::InputOptions`]), draws progress, words a flag in a message and maps
 //! an error to the exit status (README "Command line"). Below it the library takes typed specs
 //! and returns typed results; its errors name the parameter (the table's key), and this layer
 //! says which flag or file set it. `cli/` parses arguments and calls these; the Python package
 //! calls these or the typed library directly.
 
+pub mod input;
 pub mod output;
 pub mod progress;

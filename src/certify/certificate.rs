@@ -12,11 +12,13 @@
 use crate::analysis::conditioning::{matrix_conditioning, Matrix};
 use crate::analysis::drift::{drift_report, DriftReport};
 use crate::analysis::feasibility::{feasibility, write_table, write_verdicts, FootExtent};
-use crate::config::{InputOptions, WalkInput};
+use crate::app::input::InputOptions;
+use crate::config::WalkInput;
 use crate::failure::Failure;
 use crate::figures::{all_figures, footprints, Figure, FigureInput};
 use crate::inverse_dynamics::{control_torques, reaction_standing_leg};
 use crate::linalg::Lu;
+use crate::markdown::time_text;
 use crate::model::{
     forces, forces_printed_appendix, input_matrix, mass_matrix, potential_gradient, Coords, Leg,
     Model, Reaction, N,
@@ -24,6 +26,7 @@ use crate::model::{
 use crate::program::{complement, leg_rows, nominal_motion, program_targets, PhaseKind};
 use crate::reference::{with_precision, Mp, DEFAULT_PRECISION};
 use crate::report::golden::{fingerprint, render, Golden};
+use crate::rng::SplitMix64;
 use crate::sample::{column_names, values, Group};
 use crate::scalar::{Decimal, Real};
 use crate::walk::{evaluate_all, sample_times, Sample, WalkError, WalkPlan};
@@ -568,15 +571,9 @@ fn build() -> Vec<(&'static str, String)> {
 fn at_sample(plan: &WalkPlan<f64>, s: &Sample<f64>) -> String {
     format!(
         "t = {} s ({})",
-        fmt_t(s.t),
+        time_text(s.t),
         plan.timeline.phases[s.phase].name()
     )
-}
-
-fn fmt_t(t: f64) -> String {
-    let s = format!("{t:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    s.to_string()
 }
 
 /// The largest of `items` (value, where); 0 at "—" when there are none.
@@ -621,7 +618,7 @@ fn properties(
                 at_sample(plan, s),
             )
         }));
-        let mut rng = SplitMix64(SEED);
+        let mut rng = SplitMix64::new(SEED);
         let random = worst((0..RANDOM_STATES).map(|i| {
             let (y, yd) = random_state(&mut rng);
             (
@@ -909,7 +906,7 @@ fn continuity(plan: &WalkPlan<f64>, samples: &[Sample<f64>], law: &[LawDynamics]
                 format!(
                     "{} at t = {} s ({} → {})",
                     names[c],
-                    fmt_t(b.t),
+                    time_text(b.t),
                     plan.timeline.phases[a.phase].name(),
                     plan.timeline.phases[b.phase].name()
                 ),
@@ -966,35 +963,17 @@ fn lift(v: &Coords<f64>) -> Coords<Mp> {
     Coords::<Mp>::from_fn(|i, _| Mp(Float::with_val(crate::reference::precision(), v[i])))
 }
 
-/// SplitMix64 (Steele, Lea, Flood 2014): a small seeded generator, so the random states of
-/// the certificate are the same in every run.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [−1, 1).
-    fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-    }
-}
-
 /// A random state: x_H, y_H in [−1, 1] m, angles in [−π, π], rates in [−5, 5].
 fn random_state(rng: &mut SplitMix64) -> (Coords<f64>, Coords<f64>) {
     let y = Coords::<f64>::from_fn(|i, _| {
-        let u = rng.unit();
+        let u = rng.symmetric_unit();
         if i < 2 {
             u
         } else {
             u * std::f64::consts::PI
         }
     });
-    let yd = Coords::<f64>::from_fn(|_, _| 5.0 * rng.unit());
+    let yd = Coords::<f64>::from_fn(|_, _| 5.0 * rng.symmetric_unit());
     (y, yd)
 }
 
@@ -1026,7 +1005,7 @@ fn program_differences(input: &WalkInput) -> Result<(f64, String), WalkError> {
                 let two_delta = Mp::from_rational(&Rational::from(&delta * 2u32));
                 let at = format!(
                     "t = {} s ({})",
-                    fmt_t(Rational::from(&phase.start + &t).to_f64()),
+                    time_text(Rational::from(&phase.start + &t).to_f64()),
                     phase.name()
                 );
                 let mut dv = 0.0f64;

@@ -6,6 +6,7 @@
 //! parse it.
 
 use super::certificate::{Certificate, ForceLaw, Property};
+use crate::markdown::{cell, sci};
 use crate::program::PhaseKind;
 use pulldown_cmark::Event;
 use std::fmt::Write as _;
@@ -29,19 +30,6 @@ pub const SECTIONS: [&str; 12] = [
 /// Marks of a property's result (the HTML colours cells holding them).
 const PASS: &str = "certified";
 const FAIL: &str = "**FAILED**";
-
-fn sci(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else {
-        format!("{x:.3e}")
-    }
-}
-
-/// Escapes `|` so a text can sit in a pipe-table cell.
-fn cell(s: &str) -> String {
-    s.replace('|', "\\|").replace('\n', " ")
-}
 
 /// The formulas in the properties' names (Unicode text, as the verdict prints them) and the
 /// same text with `$…$` LaTeX, which the certificate's table shows instead (MathML in the HTML;

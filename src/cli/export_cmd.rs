@@ -2,7 +2,7 @@
 
 use crate::app::output::{emit, write_with};
 
-use crate::config::{model_input, InputOptions};
+use crate::app::input::{model_input, InputOptions};
 use crate::export::{dynamics_of_file, export};
 use crate::failure::Failure;
 use std::process::ExitCode;

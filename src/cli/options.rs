@@ -2,7 +2,7 @@
 //! `--max-rows`).
 
 use super::values::{max_rows, steps};
-use crate::config::InputOptions;
+use crate::app::input::InputOptions;
 use crate::scalar::Decimal;
 use clap::Args;
 use std::path::PathBuf;

@@ -38,18 +38,15 @@ pub use parse::{load, parse, ConfigError, ConfigErrors, MAX_FILE_BYTES};
 pub use sources::{Source, Sources};
 pub use table::{param, Choice, KeyKind, Param, Rule, Section, Slot, FORCE_PROGRAM_KEYS, PARAMS};
 
-use crate::analysis::feasibility::FootSpec;
 use crate::feedback::GainSpec;
+use crate::model::FootSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
 use crate::simulation::Perturbation;
 
 mod input;
-pub use input::{
-    model_input, resolve_config, resolve_walk, walk_input, walk_input_checked, InputOptions,
-    Precision, WalkInput, MAX_ROWS,
-};
+pub use input::{Precision, WalkInput, MAX_ROWS};
 
 /// The default sampling interval, s.
 pub const DEFAULT_DT: &str = "0.01";

@@ -23,7 +23,7 @@ pub use joint::{
 pub use mjcf::mjcf;
 pub use urdf::urdf;
 
-use crate::config::{model_input, InputOptions};
+use crate::app::input::{model_input, InputOptions};
 use crate::failure::BadInput;
 use std::fmt;
 use std::str::FromStr;

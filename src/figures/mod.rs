@@ -883,7 +883,7 @@ pub struct FigureInput {
 /// Resolves and validates `opts` (as every walk command does) and refuses a walk too long to
 /// draw ([`check_size`]): everything `plot` and `report` check before computing.
 pub fn prepare(
-    opts: &crate::config::InputOptions,
+    opts: &crate::app::input::InputOptions,
 ) -> Result<FigureInput, crate::failure::BadInput> {
     // The figures draw the walk and the closed loop with the file's gains (not its
     // perturbation: the closed-loop figure runs a named scenario).
@@ -891,7 +891,7 @@ pub fn prepare(
         feedback: true,
         perturbation: false,
     };
-    let (config, _) = crate::config::resolve_walk(opts, scope)?;
+    let (config, _) = crate::app::input::resolve_walk(opts, scope)?;
     let walk = WalkInput {
         model: config.model,
         gait: config.gait,

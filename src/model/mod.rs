@@ -2,6 +2,7 @@
 //! every joint and centre of mass, the mass matrix M(y), the force vector h(ẏ, y) and the
 //! control input matrix B of Eq. (1), M ÿ = h + Bᵀτ.
 
+mod foot;
 mod forces;
 mod input;
 mod kinematics;
@@ -9,6 +10,7 @@ mod mass_matrix;
 mod params;
 mod trig;
 
+pub use foot::FootSpec;
 pub use forces::{forces, forces_from, forces_printed_appendix, potential_gradient};
 pub use input::{input_matrix, joint_rates, projected_input};
 pub use kinematics::{ankle, knee, leg_angles, Leg, LEG_ANGLES, TH_T, X_H, Y_H};

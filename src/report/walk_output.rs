@@ -5,7 +5,8 @@ use super::{csv_header, csv_row, write_summary, PhaseSummaries};
 use crate::analysis::feasibility::{
     feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts, FootExtent,
 };
-use crate::config::{walk_input_checked, InputOptions, Precision, WalkInput};
+use crate::app::input::{walk_input_checked, InputOptions};
+use crate::config::{Precision, WalkInput};
 use crate::failure::{BadInput, Failure};
 use crate::reference::{with_precision, Mp};
 use crate::sample::values;

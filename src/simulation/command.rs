@@ -5,7 +5,8 @@
 use super::closed_loop::{validate_run, Setup};
 use super::output::{run_streaming, summary_text};
 use super::scenario::{Perturbation, Scenario};
-use crate::config::{resolve_walk, InputOptions, Precision};
+use crate::app::input::{resolve_walk, InputOptions};
+use crate::config::Precision;
 use crate::failure::{BadInput, Failure};
 use crate::scalar::Decimal;
 use crate::validation::Scope;

@@ -1,6 +1,7 @@
 //! Perturbations of the plant and of the measurement, and the named scenarios of issue 10
 //! (spec/06-feedback-and-simulation.md §6.11). All numbers are exact decimals, like the model.
 
+use crate::rng::SplitMix64;
 use crate::scalar::{dec, Decimal};
 use rug::Rational;
 use std::fmt;
@@ -229,12 +230,12 @@ impl Perturbation {
     }
 }
 
-/// Seeded Gaussian measurement noise: SplitMix64 and Box–Muller (spec/06 §6.11). The
+/// Seeded Gaussian measurement noise: [`SplitMix64`] and Box–Muller (spec/06 §6.11). The
 /// samples are data, drawn in f64 and lifted exactly into the scalar, so an f64 and an MPFR
 /// run see the same noise.
 #[derive(Clone, Debug)]
 pub struct NoiseSource {
-    state: u64,
+    rng: SplitMix64,
     spare: Option<f64>,
 }
 
@@ -242,22 +243,9 @@ impl NoiseSource {
     /// A noise source seeded with `seed`.
     pub fn new(seed: u64) -> Self {
         NoiseSource {
-            state: seed,
+            rng: SplitMix64::new(seed),
             spare: None,
         }
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in (0, 1].
-    fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64
     }
 
     /// A standard normal sample.
@@ -265,7 +253,7 @@ impl NoiseSource {
         if let Some(z) = self.spare.take() {
             return z;
         }
-        let (u1, u2) = (self.uniform(), self.uniform());
+        let (u1, u2) = (self.rng.uniform_open0(), self.rng.uniform_open0());
         let r = (-2.0 * u1.ln()).sqrt();
         let a = 2.0 * std::f64::consts::PI * u2;
         self.spare = Some(r * a.sin());
