@@ -5,21 +5,19 @@
 //! Everything is generic over [`Real`]; the tables are evaluated with the *controller's*
 //! model (the [`WalkPlan`]'s), which may differ from the plant's.
 
-use crate::inverse_dynamics::{nominal_torques, whole_body_wrench};
+use crate::inverse_dynamics::{nominal_torques, whole_body_wrench, WalkErrorCause};
 use crate::linalg::{Lu, Singular};
 use crate::model::{
     forces_from, input_matrix, mass_matrix_from, Coords, Leg, Reaction, Torques, K, N,
 };
 use crate::program::{
     complement, complement_from, constraint_jacobian, constraint_residual, leg_rows,
-    nominal_motion, program_targets, KinematicsError, NominalMotion, PhaseKind, ProgramTargets,
-    ROWS_A,
+    nominal_motion, program_targets, NominalMotion, PhaseKind, ProgramTargets, ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
 use crate::walk::WalkPlan;
 use nalgebra::{SMatrix, SVector};
 use rug::Rational;
-use std::fmt;
 
 /// How the force loop reads λ_b (spec/06 §6.5).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize)]
@@ -91,6 +89,17 @@ pub fn plain_describe(section: &'static str) -> impl Fn(&str, &Decimal) -> Strin
     move |key, value| format!("{section}.{key} = {value}")
 }
 
+/// A message about the integrator's largest step with a gap where the caller says where the
+/// step comes from (`step 0.004 s, dt 0.01 s`, or the flags that set them): `before`, the
+/// source, `after`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AroundStep {
+    /// The text before the step's source.
+    pub before: String,
+    /// The text after it.
+    pub after: String,
+}
+
 impl GainSpec {
     /// The gains' own conditions of spec/06 §6.6, without the step, one message per problem:
     /// `force_delay` ∈ {0, 1}, K_f > −1 (exact loop) or |K_f| < 1 (delayed loop), and with
@@ -137,17 +146,22 @@ impl GainSpec {
     /// the force integral's rate times h within RK4's real-axis limit — the rate is
     /// K_f0/(1 + K_f) with the exact loop ((1 + K_f) e + K_f0 ∫e = e_ff, §6.4), so
     /// K_f0 h ≤ [`RK4_REAL_LIMIT`]·(1 + K_f); K_f0 h ≤ 1 with the delayed loop (§6.5). `step`
-    /// says where h comes from. Assumes [`GainSpec::problems`] found nothing.
-    pub fn step_problems(&self, h: &Rational, step: &str, describe: Describe<'_>) -> Vec<String> {
+    /// Each message leaves a gap for where h comes from (the caller names the step and the
+    /// output interval, [`AroundStep`]). Assumes [`GainSpec::problems`] found nothing.
+    pub fn step_problems(&self, h: &Rational, describe: Describe<'_>) -> Vec<AroundStep> {
         let mut out = Vec::new();
         let hf = f64::from_rational(h);
         if Rational::from(self.omega.rational() * h) > 1 {
-            out.push(format!(
-                "{}: too fast for the integrator's largest step h = {hf:.6} s ({step}): \
-                 need omega·h ≤ 1 (omega·h = {:.4})",
-                describe("omega", &self.omega),
-                self.omega.to_f64() * hf
-            ));
+            out.push(AroundStep {
+                before: format!(
+                    "{}: too fast for the integrator's largest step h = {hf:.6} s (",
+                    describe("omega", &self.omega)
+                ),
+                after: format!(
+                    "): need omega·h ≤ 1 (omega·h = {:.4})",
+                    self.omega.to_f64() * hf
+                ),
+            });
         }
         let kf0_h = Rational::from(self.k_f0.rational() * h);
         match self.measurement() {
@@ -155,25 +169,34 @@ impl GainSpec {
                 let one_kf = Rational::from(self.k_f.rational() + 1u32);
                 let limit = Rational::from_f64(RK4_REAL_LIMIT).expect("finite") * &one_kf;
                 if kf0_h > limit {
-                    out.push(format!(
-                        "{} with {}: the force integral's rate K_f0/(1 + K_f) = {:.6} /s times \
-                         the integrator's largest step h = {hf:.6} s ({step}) is {:.4}, beyond \
-                         RK4's stability limit {RK4_REAL_LIMIT:.4}: raise K_f, lower K_f0 or the step",
-                        describe("K_f0", &self.k_f0),
-                        describe("K_f", &self.k_f),
-                        f64::from_rational(&Rational::from(self.k_f0.rational() / &one_kf)),
-                        f64::from_rational(&Rational::from(&kf0_h / &one_kf)),
-                    ));
+                    out.push(AroundStep {
+                        before: format!(
+                            "{} with {}: the force integral's rate K_f0/(1 + K_f) = {:.6} /s \
+                             times the integrator's largest step h = {hf:.6} s (",
+                            describe("K_f0", &self.k_f0),
+                            describe("K_f", &self.k_f),
+                            f64::from_rational(&Rational::from(self.k_f0.rational() / &one_kf)),
+                        ),
+                        after: format!(
+                            ") is {:.4}, beyond RK4's stability limit {RK4_REAL_LIMIT:.4}: \
+                             raise K_f, lower K_f0 or the step",
+                            f64::from_rational(&Rational::from(&kf0_h / &one_kf)),
+                        ),
+                    });
                 }
             }
             Measurement::Delayed => {
                 if kf0_h > 1 {
-                    out.push(format!(
-                        "{}: too fast for the integrator's largest step h = {hf:.6} s ({step}) \
-                         with a delayed measurement: need K_f0·h ≤ 1 (K_f0·h = {:.4})",
-                        describe("K_f0", &self.k_f0),
-                        f64::from_rational(&kf0_h)
-                    ));
+                    out.push(AroundStep {
+                        before: format!(
+                            "{}: too fast for the integrator's largest step h = {hf:.6} s (",
+                            describe("K_f0", &self.k_f0),
+                        ),
+                        after: format!(
+                            ") with a delayed measurement: need K_f0·h ≤ 1 (K_f0·h = {:.4})",
+                            f64::from_rational(&kf0_h)
+                        ),
+                    });
                 }
             }
         }
@@ -251,26 +274,6 @@ pub struct Tables<S: Real> {
     pub g_f: SMatrix<S, K, 3>,
 }
 
-/// Why the tables cannot be formed.
-#[derive(Clone, Debug, PartialEq)]
-pub enum TablesError {
-    /// The program's kinematics failed (out of reach, or C singular).
-    Kinematics(KinematicsError),
-    /// C (straight knee) or D_c Bᵀ is singular.
-    Singular(&'static str),
-}
-
-impl fmt::Display for TablesError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            TablesError::Kinematics(e) => write!(f, "{e}"),
-            TablesError::Singular(what) => write!(f, "{what} is singular"),
-        }
-    }
-}
-
-impl std::error::Error for TablesError {}
-
 /// The controller's nominal walk with the constant (D_c Bᵀ)⁻¹ of each standing leg
 /// (spec/03 §3.4: D_c Bᵀ does not depend on y), from which [`Controller::tables`] forms
 /// G_p and G_f by products.
@@ -301,18 +304,18 @@ impl<'a, S: Real> Controller<'a, S> {
     /// evaluated on the nominal state (y_n, ẏ_n) of the controller's model. τ_n is computed by
     /// the same function and inputs as the nominal walk's (`inverse_dynamics::evaluate`), so it is the
     /// walk's τ_n to the last bit.
-    pub fn tables(&self, phase: usize, t_local: &S) -> Result<Tables<S>, TablesError> {
+    pub fn tables(&self, phase: usize, t_local: &S) -> Result<Tables<S>, WalkErrorCause> {
         let plan = self.plan;
         let prog = &plan.programs[phase];
         let model = &plan.model;
         let targets = program_targets(prog, t_local);
-        let motion = nominal_motion(model, &targets).map_err(TablesError::Kinematics)?;
+        let motion = nominal_motion(model, &targets).map_err(WalkErrorCause::Kinematics)?;
         let standing = prog.standing;
         let managed = standing.other();
         let mass = mass_matrix_from(model, &motion.trig);
         let h = forces_from(model, &motion.trig, &motion.yd);
         let d_c = complement_from(model, &motion.trig, standing);
-        let singular = |what| move |_: Singular| TablesError::Singular(what);
+        let singular = |what| move |_: Singular| WalkErrorCause::Singular(what);
         let lambda_bn = plan.managed(phase).reaction(t_local, &prog.duration, || {
             let c_c = leg_rows(&motion.c, standing);
             let c_c0 = motion
@@ -352,7 +355,7 @@ pub fn tables<S: Real>(
     plan: &WalkPlan<S>,
     phase: usize,
     t_local: &S,
-) -> Result<Tables<S>, TablesError> {
+) -> Result<Tables<S>, WalkErrorCause> {
     Controller::new(plan).tables(phase, t_local)
 }
 

@@ -103,6 +103,20 @@ pub fn sci(x: f64) -> String {
     }
 }
 
+/// A measured magnitude in scientific notation with three decimals, zero included
+/// (`1.234e-5`, `0.000e0`): the closed loop's summary, whose columns compare magnitudes.
+pub fn scientific(x: f64) -> String {
+    format!("{x:.3e}")
+}
+
+/// A value to `decimals` fixed decimals (`12.35` for two): forces in newtons, ratios.
+pub fn fixed(x: f64, decimals: usize) -> String {
+    format!("{x:.decimals$}")
+}
+
+/// A cell of a figure that was not measured (the run never reached it).
+pub const MISSING: &str = "—";
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -134,5 +148,8 @@ mod tests {
         assert_eq!(time_text(0.000_001), "0.000001");
         assert_eq!(sci(0.0), "0");
         assert_eq!(sci(-1.5e-15), "-1.500e-15");
+        assert_eq!(scientific(0.0), "0.000e0");
+        assert_eq!(scientific(-1.5e-15), "-1.500e-15");
+        assert_eq!(fixed(12.345_6, 2), "12.35");
     }
 }

@@ -215,7 +215,7 @@ fn simulate<'py>(
     precision: Option<&Bound<'py, PyAny>>,
     seed: Option<u64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    use crate::simulation::command::{simulate_output, SimulateOptions};
+    use crate::app::simulate::{simulate_output, SimulateOptions};
     let input = options(config, steps, dt)?;
     let step = match step {
         None => None,

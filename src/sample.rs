@@ -1,7 +1,8 @@
 //! The layout of one sample's values (README "CSV columns"): 39 numbers in five groups, y,
 //! ẏ, ÿ (nine coordinates each), τ_n (six joints) and the ground reactions λ_R, λ_L (three
-//! each). The CSV, the drift and compare reports and the tests all read a sample through
-//! [`values`] and name its columns through [`column_names`]; no other place lists them.
+//! each). The CSV, the drift and compare reports and the tests read a sample through
+//! [`values`] and name its columns through [`column_names`], built from the names below; the
+//! closed loop's CSV adds [`feedback_column_names`], built from the same names.
 
 use crate::inverse_dynamics::InverseDynamics;
 use crate::scalar::Real;
@@ -17,6 +18,10 @@ pub const COORD_NAMES: [&str; 9] = [
 pub const TORQUE_NAMES: [&str; 6] = ["tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3"];
 /// Names of the ground reactions in column order: λ_R, then λ_L.
 pub const REACTION_NAMES: [&str; 6] = ["F_Rx", "F_Ry", "M_R", "F_Lx", "F_Ly", "M_L"];
+
+/// The components of a ground reaction, in column order (λ_R's are [`REACTION_NAMES`]'s
+/// first three with the leg: `F_Rx`, `F_Ry`, `M_R`).
+pub const REACTION_COMPONENTS: [&str; 3] = ["Fx", "Fy", "M"];
 
 /// Number of values of a sample.
 pub const COLUMNS: usize = 39;
@@ -96,6 +101,16 @@ pub fn column_names() -> Vec<String> {
     Group::ALL.into_iter().flat_map(Group::names).collect()
 }
 
+/// The closed loop's columns after the walk's (README "Closed loop"): max |φ*| (`phi_star`),
+/// Δλ_b per reaction component (`dlam_Fx`, …) and Δτ per joint (`dtau_R1`, …, `d` before
+/// each torque name).
+pub fn feedback_column_names() -> Vec<String> {
+    let mut names = vec!["phi_star".to_string()];
+    names.extend(REACTION_COMPONENTS.iter().map(|c| format!("dlam_{c}")));
+    names.extend(TORQUE_NAMES.iter().map(|t| format!("d{t}")));
+    names
+}
+
 /// The 39 values of the inverse dynamics at one instant, in column order.
 pub fn values<S: Real>(st: &InverseDynamics<S>) -> impl Iterator<Item = &S> {
     let m = &st.motion;
@@ -135,6 +150,22 @@ mod tests {
         assert_eq!(column_names().len(), COLUMNS);
         assert_eq!(Group::of(18), Group::Ydd);
         assert_eq!(Group::of(38), Group::Lambda);
+    }
+
+    /// The reaction names are the components with the leg; the closed loop's columns are
+    /// the ones its CSV has always had.
+    #[test]
+    fn reaction_and_feedback_names_follow_the_components() {
+        for (i, leg) in ["R", "L"].into_iter().enumerate() {
+            for (j, c) in REACTION_COMPONENTS.iter().enumerate() {
+                let (quantity, axis) = c.split_at(1);
+                assert_eq!(REACTION_NAMES[3 * i + j], format!("{quantity}_{leg}{axis}"));
+            }
+        }
+        assert_eq!(
+            feedback_column_names().join(","),
+            "phi_star,dlam_Fx,dlam_Fy,dlam_M,dtau_R1,dtau_R2,dtau_R3,dtau_L1,dtau_L2,dtau_L3"
+        );
     }
 
     #[test]

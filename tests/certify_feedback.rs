@@ -130,7 +130,7 @@ fn certify<S: Real>() -> Worst {
         // First-order forward-error bound of the backward-stable solves behind Y, S_b (saddle
         // point) and C⁻¹: (κ(saddle) + κ(C))·ε. Measured residuals are ~ε, 1e-3 of it.
         let bound = kappa * eps;
-        let y_tau = &resp.ydd_tau;
+        let y_tau = &resp.ydd_dirs;
         let cols = program_rows(tab.kind, tab.standing);
         let prog_cols: Vec<usize> = (0..N).filter(|&j| cols[j]).collect();
         let gp = &tab.g_p;
@@ -143,7 +143,7 @@ fn certify<S: Real>() -> Worst {
         let mut motion = rel(&res_m, norm1(y_tau) * norm1(gp) + norm1(&c_inv));
         if tab.kind == PhaseKind::Double {
             let b = tab.standing.other().index();
-            let s_b = &resp.lambda_tau[b];
+            let s_b = &resp.lambda_dirs[b];
             let sgp = s_b.clone() * gp.clone();
             let mut res_s = SMatrix::<S, 3, N>::zeros();
             for &j in &prog_cols {

@@ -316,7 +316,7 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
     // The largest step taken (spec/06 §6.8): 1/300 s on the default grid; with dt = 4 ms each
     // interval is one step of 4 ms.
     use impactless::program::Timeline;
-    use impactless::simulation::closed_loop::largest_step;
+    use impactless::simulation::validate::largest_step;
     let q = |s: &Setup| largest_step(s, &Timeline::new(&s.gait));
     assert_eq!(q(&Setup::default()), rug::Rational::from((1, 300)));
     let mut s = Setup {
@@ -562,7 +562,7 @@ fn the_estimated_work_of_a_precision_is_bounded_on_both_sides() {
     assert!(validate_run(&s, Some(4096)).is_ok());
     let e = validate_run(&s, Some(8192)).unwrap_err().to_string();
     assert!(
-        e.contains("--precision 8192") && e.contains("over the limit"),
+        e.contains("precision 8192") && e.contains("over the limit"),
         "{e}"
     );
     // Fewer steps fit more bits.

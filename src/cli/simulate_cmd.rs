@@ -1,9 +1,9 @@
 //! `impactless simulate`.
 
 use crate::app::output::{emit, write_with};
-
+use crate::app::progress::on_terminal;
+use crate::app::simulate::{simulate_with_bar, SimulateOptions};
 use crate::failure::Failure;
-use crate::simulation::command::{simulate_to, SimulateOptions};
 use std::process::ExitCode;
 
 use super::options::WalkOptions;
@@ -55,17 +55,17 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode, Failure> {
         seed: args.seed,
         json: args.json,
     };
-    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let show = on_terminal();
     let summary = match &args.out {
         Some(path) => {
             let mut summary = Vec::new();
             write_with(Some(path), |out| {
-                summary = simulate_to(&opts, Some(out), show)?;
+                summary = simulate_with_bar(&opts, Some(out), show)?;
                 Ok(())
             })?;
             summary
         }
-        None => simulate_to(&opts, None, show)?,
+        None => simulate_with_bar(&opts, None, show)?,
     };
     emit(None, &summary)?;
     Ok(ExitCode::SUCCESS)

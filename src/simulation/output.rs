@@ -1,26 +1,31 @@
 //! What `impactless simulate` writes (README "Closed loop"): the CSV of the walk's columns plus
-//! the feedback signals, in the walk's row convention, and the per-step summary in Markdown or
-//! JSON. Everything is computed into memory first, so a failure never leaves a partial file.
+//! the feedback signals, in the walk's row convention, streamed row by row as the loop
+//! produces them (the command line writes them into a temporary file it renames only on
+//! success, so a failure never leaves a partial file), and the per-step summary in Markdown
+//! or JSON; and the table of every named scenario with and without feedback.
 
-use super::closed_loop::{simulate, Row, Setup, SimError};
+use super::closed_loop::observe;
+use super::observer::{Observer, PhiTrace, Row};
 use super::scenario::Scenario;
+use super::setup::{Setup, SimError};
 use super::summary::{write_markdown, Outcome};
-use crate::program::Timeline;
+use super::validate::validate_setup;
+use crate::failure::Failure;
+use crate::feedback::GainSpec;
+use crate::model::ModelSpec;
+use crate::program::{GaitSpec, Timeline};
+use crate::progress::{Progress, Quiet};
 use crate::reference::{with_precision, Mp};
 use crate::report::csv_header;
+use crate::sample::feedback_column_names;
 use crate::scalar::Real;
 use serde::Serialize;
 use std::fmt::Write as _;
 
-/// The columns after the walk's: max |φ*|, Δλ_b, Δτ.
-pub const FEEDBACK_COLUMNS: [&str; 10] = [
-    "phi_star", "dlam_Fx", "dlam_Fy", "dlam_M", "dtau_R1", "dtau_R2", "dtau_R3", "dtau_L1",
-    "dtau_L2", "dtau_L3",
-];
-
-/// The header line (without newline): `impactless walk`'s columns, then [`FEEDBACK_COLUMNS`].
+/// The header line (without newline): `impactless walk`'s columns, then the closed loop's
+/// ([`feedback_column_names`]).
 pub fn header() -> String {
-    format!("{},{}", csv_header(), FEEDBACK_COLUMNS.join(","))
+    format!("{},{}", csv_header(), feedback_column_names().join(","))
 }
 
 fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
@@ -47,19 +52,41 @@ fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
 /// Arithmetic of a run: `None` for f64, `Some(bits)` for MPFR.
 pub type Bits = Option<u32>;
 
-/// A run's results: the CSV text (numbers loss-free, as `impactless walk`) and the outcome.
-pub struct Run {
+/// A run's results in memory: the CSV text (numbers loss-free, as `impactless walk`) and the
+/// outcome.
+pub struct RunResults {
     /// The run's CSV.
     pub csv: String,
     /// What the run measured.
     pub outcome: Outcome,
 }
 
+/// The CSV as an [`Observer`]: each row written to `out` (when given) as it comes, one
+/// `progress` unit per row; the first write error is kept and stops the writing.
+struct CsvRows<'w, 'a> {
+    out: Option<&'w mut dyn std::io::Write>,
+    names: Vec<String>,
+    line: String,
+    written: std::io::Result<()>,
+    progress: &'a dyn Progress,
+}
+
+impl<S: Real> Observer<S> for CsvRows<'_, '_> {
+    fn row(&mut self, row: &Row<S>) {
+        self.progress.advance(1);
+        if let (Some(w), Ok(())) = (self.out.as_mut(), &self.written) {
+            self.line.clear();
+            push_row(&mut self.line, &self.names, row);
+            self.written = w.write_all(self.line.as_bytes());
+        }
+    }
+}
+
 fn run_in<S: Real>(
     setup: &Setup,
     mut csv: Option<&mut dyn std::io::Write>,
-    bar: &indicatif::ProgressBar,
-) -> Result<Outcome, crate::failure::Failure> {
+    progress: &dyn Progress,
+) -> Result<Outcome, Failure> {
     let names: Vec<String> = Timeline::new(&setup.gait)
         .phases
         .iter()
@@ -67,47 +94,42 @@ fn run_in<S: Real>(
         .collect();
     let mut line = header();
     line.push('\n');
-    let mut written: std::io::Result<()> = match csv.as_mut() {
+    let written = match csv.as_mut() {
         Some(w) => w.write_all(line.as_bytes()),
         None => Ok(()),
     };
-    let outcome = simulate::<S>(setup, &mut |row| {
-        bar.inc(1);
-        if let (Some(w), Ok(())) = (csv.as_mut(), &written) {
-            line.clear();
-            push_row(&mut line, &names, row);
-            written = w.write_all(line.as_bytes());
-        }
-    })?;
-    written?;
+    let mut rows = CsvRows {
+        out: csv,
+        names,
+        line,
+        written,
+        progress,
+    };
+    let outcome = observe::<S>(setup, &mut rows)?;
+    rows.written?;
     Ok(outcome)
 }
 
 /// Runs `setup` in f64 or at `bits` bits, streaming the CSV rows to `csv` as they are produced
-/// (memory does not grow with the number of rows), ticking `bar` once per row; returns the
-/// summary.
+/// (memory does not grow with the number of rows), one `progress` unit per row; returns the
+/// summary. The caller announces the stage (its length is the walk's number of rows).
 pub fn run_streaming(
     setup: &Setup,
     bits: Bits,
     csv: Option<&mut dyn std::io::Write>,
-    bar: &indicatif::ProgressBar,
-) -> Result<Outcome, crate::failure::Failure> {
+    progress: &dyn Progress,
+) -> Result<Outcome, Failure> {
     match bits {
-        None => run_in::<f64>(setup, csv, bar),
-        Some(b) => with_precision(b, || run_in::<Mp>(setup, csv, bar)),
+        None => run_in::<f64>(setup, csv, progress),
+        Some(b) => with_precision(b, || run_in::<Mp>(setup, csv, progress)),
     }
 }
 
 /// Runs `setup` in f64 or at `bits` bits and collects the CSV and the summary.
-pub fn run(setup: &Setup, bits: Bits) -> Result<Run, crate::failure::Failure> {
+pub fn run(setup: &Setup, bits: Bits) -> Result<RunResults, Failure> {
     let mut csv = Vec::new();
-    let outcome = run_streaming(
-        setup,
-        bits,
-        Some(&mut csv),
-        &indicatif::ProgressBar::hidden(),
-    )?;
-    Ok(Run {
+    let outcome = run_streaming(setup, bits, Some(&mut csv), &Quiet)?;
+    Ok(RunResults {
         csv: String::from_utf8(csv).expect("the CSV is UTF-8"),
         outcome,
     })
@@ -139,8 +161,9 @@ pub fn summary_text(scenario: &str, outcome: &Outcome, json: bool) -> String {
     }
 }
 
-/// One row of the scenario table: a named scenario with or without feedback, and what it
-/// measured (README "Closed loop", the certificate's closed-loop section).
+/// One row of the scenario table: a named scenario with or without feedback, what it
+/// measured and its |φ*| (README "Closed loop", the certificate's closed-loop section and
+/// figure), from one run.
 #[derive(Clone, Debug)]
 pub struct ScenarioRun {
     /// The scenario.
@@ -149,34 +172,68 @@ pub struct ScenarioRun {
     pub feedback: bool,
     /// What the run measured.
     pub outcome: Outcome,
+    /// (t, max |φ*|) of every output row of the same run, s and m or rad.
+    pub phi: Vec<(f64, f64)>,
+}
+
+/// The setup of `scenario` on `model` and `gait` with `gains`, feedback on or off, and the
+/// default step, output interval and seed of [`Setup::default`].
+fn scenario_setup(
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    gains: &GainSpec,
+    scenario: Scenario,
+    feedback: bool,
+) -> Setup {
+    Setup {
+        model: model.clone(),
+        gait: gait.clone(),
+        gains: gains.clone(),
+        feedback,
+        perturbation: scenario.perturbation(),
+        ..Setup::default()
+    }
 }
 
 /// The setups of [`scenario_table`], each checked as a run would check it
-/// ([`super::validate_setup`]: the gains and the plant's time scale against the step taken),
-/// so that a command refuses them before computing anything else.
+/// ([`validate_setup`]: the gains and the plant's time scale against the step taken), so that
+/// a command refuses them before computing anything else.
 pub fn check_scenarios(
-    model: &crate::model::ModelSpec,
-    gait: &crate::program::GaitSpec,
-    gains: &crate::feedback::GainSpec,
-) -> Result<(), crate::failure::Failure> {
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    gains: &GainSpec,
+) -> Result<(), Failure> {
     for scenario in Scenario::ALL {
-        super::validate_setup(&Setup {
-            model: model.clone(),
-            gait: gait.clone(),
-            gains: gains.clone(),
-            perturbation: scenario.perturbation(),
-            ..Setup::default()
-        })?;
+        validate_setup(&scenario_setup(model, gait, gains, scenario, true))?;
     }
     Ok(())
 }
 
-/// Every named scenario with and without feedback, in f64, on `model` and `gait` with `gains`
-/// and the default step, output interval and seed of [`Setup::default`].
+/// One run of `scenario` in f64 (feedback on or off, the default step, output interval and
+/// seed): its outcome and, recorded during the same run, its |φ*| trace.
+pub fn scenario_run(
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    gains: &GainSpec,
+    scenario: Scenario,
+    feedback: bool,
+) -> Result<ScenarioRun, SimError> {
+    let setup = scenario_setup(model, gait, gains, scenario, feedback);
+    let mut trace = PhiTrace::default();
+    let outcome = observe::<f64>(&setup, &mut trace)?;
+    Ok(ScenarioRun {
+        scenario,
+        feedback,
+        outcome,
+        phi: trace.0,
+    })
+}
+
+/// Every named scenario with and without feedback ([`scenario_run`]), in table order.
 pub fn scenario_table(
-    model: &crate::model::ModelSpec,
-    gait: &crate::program::GaitSpec,
-    gains: &crate::feedback::GainSpec,
+    model: &ModelSpec,
+    gait: &GaitSpec,
+    gains: &GainSpec,
 ) -> Result<Vec<ScenarioRun>, SimError> {
     use rayon::prelude::*;
     let runs: Vec<(Scenario, bool)> = Scenario::ALL
@@ -185,21 +242,6 @@ pub fn scenario_table(
         .collect();
     // The runs are independent: both cores, in table order.
     runs.into_par_iter()
-        .map(|(scenario, feedback)| {
-            let setup = Setup {
-                model: model.clone(),
-                gait: gait.clone(),
-                gains: gains.clone(),
-                feedback,
-                perturbation: scenario.perturbation(),
-                ..Setup::default()
-            };
-            let outcome = simulate::<f64>(&setup, &mut |_| {})?;
-            Ok(ScenarioRun {
-                scenario,
-                feedback,
-                outcome,
-            })
-        })
+        .map(|(scenario, feedback)| scenario_run(model, gait, gains, scenario, feedback))
         .collect()
 }

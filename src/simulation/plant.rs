@@ -5,10 +5,10 @@
 //! landing foot (§6.10). Generic over [`Real`].
 
 use crate::linalg::{Lu, Singular};
-use crate::model::{
-    forces, input_matrix, mass_matrix, Coords, Leg, Model, Reaction, Torques, K, N, TH_T, X_H, Y_H,
-};
 use crate::model::{forces_from, mass_matrix_from, Trig};
+use crate::model::{
+    input_matrix, mass_matrix, Coords, Leg, Model, Reaction, Torques, K, N, TH_T, X_H, Y_H,
+};
 use crate::program::{constraint_jacobian_from, leg_rows, velocity_products_from, ROWS_A};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
@@ -93,28 +93,43 @@ fn foot_constraints_from<S: Real>(
     })
 }
 
-/// The plant's response at one state, affine in τ (spec/06 §6.7):
-/// ÿ = ÿ₀ + Y τ, λ_i = λ_i0 + S_i τ for every fixed foot i (zero for a free foot).
+/// The plant's response at one state (spec/06 §6.5, §6.7): ÿ and the reactions λ_i of every
+/// fixed foot (zero for a free foot) for the torques τ applied, and their derivatives along
+/// D torque directions G (τ + G v): ∂ÿ/∂v = Y G, ∂λ_i/∂v = S_i G, with Y = ∂ÿ/∂τ and
+/// S_i = ∂λ_i/∂τ. [`forward_dynamics`] gives it at τ = 0 along every joint (G = I, D = 6:
+/// the affine map in τ); the closed loop ([`respond`]) at its own τ along the force loop's
+/// G_f (D = 3).
 #[derive(Clone, Debug)]
-pub struct Response<S: Real> {
-    /// ÿ₀, ÿ at τ = 0.
-    pub ydd0: Coords<S>,
-    /// Y = ∂ÿ/∂τ (9×6).
-    pub ydd_tau: SMatrix<S, N, K>,
-    /// λ_i0, λ_i at τ = 0.
-    pub lambda0: [Reaction<S>; 2],
-    /// S_i = ∂λ_i/∂τ (3×6); S_b is that of the managed leg.
-    pub lambda_tau: [SMatrix<S, 3, K>; 2],
+pub struct Response<S: Real, const D: usize> {
+    /// ÿ for τ.
+    pub ydd: Coords<S>,
+    /// λ_i for τ.
+    pub lambda: [Reaction<S>; 2],
+    /// ∂ÿ/∂v (9×D).
+    pub ydd_dirs: SMatrix<S, N, D>,
+    /// ∂λ_i/∂v (3×D); S_b G for the managed leg b.
+    pub lambda_dirs: [SMatrix<S, 3, D>; 2],
     /// The material-constraint residuals φ_i, C_i ẏ (for the drift report), per leg.
     pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
 }
 
-impl<S: Real> Response<S> {
-    /// ÿ and both reactions for the torques τ.
-    pub fn at(&self, tau: &Torques<S>) -> (Coords<S>, [Reaction<S>; 2]) {
-        let ydd = self.ydd0.clone() + self.ydd_tau.clone() * tau.clone();
-        let lam = |i: usize| self.lambda0[i].clone() + self.lambda_tau[i].clone() * tau.clone();
+impl<S: Real, const D: usize> Response<S, D> {
+    /// ÿ and both reactions for the torques τ + G v.
+    pub fn at(&self, v: &SVector<S, D>) -> (Coords<S>, [Reaction<S>; 2]) {
+        let ydd = self.ydd.clone() + self.ydd_dirs.clone() * v.clone();
+        let lam = |i: usize| self.lambda[i].clone() + self.lambda_dirs[i].clone() * v.clone();
         (ydd, [lam(0), lam(1)])
+    }
+
+    fn zeros() -> Self {
+        let z3 = SVector::<S, 3>::zeros();
+        Response {
+            ydd: Coords::<S>::zeros(),
+            lambda: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
+            ydd_dirs: SMatrix::<S, N, D>::zeros(),
+            lambda_dirs: [SMatrix::<S, 3, D>::zeros(), SMatrix::<S, 3, D>::zeros()],
+            drift: [(z3.clone(), z3.clone()), (z3.clone(), z3)],
+        }
     }
 }
 
@@ -148,7 +163,8 @@ fn saddle<S: Real, const D: usize, const R: usize>(
 }
 
 /// Forward dynamics of the plant at (y, ẏ) with support `support`, external generalized
-/// force `f_ext` and Baumgarte rate α (1/s) on the material constraints (spec/06 §6.7).
+/// force `f_ext` and Baumgarte rate α (1/s) on the material constraints (spec/06 §6.7): the
+/// [`Response`] at τ = 0 along every joint, so `at(τ)` is ÿ, λ for any τ.
 pub fn forward_dynamics<S: Real>(
     model: &Model<S>,
     support: &Support<S>,
@@ -156,65 +172,17 @@ pub fn forward_dynamics<S: Real>(
     yd: &Coords<S>,
     f_ext: &Coords<S>,
     alpha: &S,
-) -> Result<Response<S>, Singular> {
-    let mass = mass_matrix(model, y);
-    let mut top = SMatrix::<S, N, 7>::zeros();
-    top.set_column(0, &(forces(model, y, yd) + f_ext.clone()));
-    top.fixed_view_mut::<N, K>(0, 1)
-        .copy_from(&input_matrix::<S>().transpose());
-    let rows = foot_constraints(model, support, y, yd);
-    let mut out = Response {
-        ydd0: Coords::<S>::zeros(),
-        ydd_tau: SMatrix::<S, N, K>::zeros(),
-        lambda0: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
-        lambda_tau: [SMatrix::<S, 3, K>::zeros(), SMatrix::<S, 3, K>::zeros()],
-        drift: [
-            (SVector::<S, 3>::zeros(), SVector::<S, 3>::zeros()),
-            (SVector::<S, 3>::zeros(), SVector::<S, 3>::zeros()),
-        ],
-    };
-    macro_rules! unpack {
-        ($x:expr) => {{
-            let x = $x;
-            out.ydd0 = x.fixed_view::<N, 1>(0, 0).into_owned();
-            out.ydd_tau = x.fixed_view::<N, K>(0, 1).into_owned();
-            for (j, fc) in rows.iter().flatten().enumerate() {
-                let i = fc.leg.index();
-                out.lambda0[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
-                out.lambda_tau[i] = x.fixed_view::<3, K>(N + 3 * j, 1).into_owned();
-            }
-        }};
-    }
-    match rows.iter().flatten().count() {
-        0 => unpack!(saddle::<S, 9, 7>(&mass, &top, &rows, yd, alpha)?),
-        1 => unpack!(saddle::<S, 12, 7>(&mass, &top, &rows, yd, alpha)?),
-        _ => unpack!(saddle::<S, 15, 7>(&mass, &top, &rows, yd, alpha)?),
-    }
-    for fc in rows.iter().flatten() {
-        out.drift[fc.leg.index()] = (fc.phi.clone(), fc.c.clone() * yd.clone());
-    }
-    Ok(out)
+) -> Result<Response<S, K>, Singular> {
+    let trig = Trig::new(y);
+    let force = forces_from(model, &trig, yd) + f_ext.clone();
+    let dirs = input_matrix::<S>().transpose();
+    solve_response::<S, K, 7>(model, support, &trig, (y, yd), force, Some(dirs), alpha)
 }
 
-/// The plant's response to given torques τ and, optionally, to three torque directions
-/// (spec/06 §6.5): ÿ, λ for τ, and ∂ÿ/∂v, ∂λ_i/∂v for τ + G v (G = `dirs`, 6×3: the force
-/// loop's G_f; zero when `dirs` is `None`). A cheaper [`forward_dynamics`] (4 or 1
-/// right-hand sides instead of 7) for the closed loop.
-#[derive(Clone, Debug)]
-pub struct Reply<S: Real> {
-    /// ÿ for τ.
-    pub ydd: Coords<S>,
-    /// λ_i for τ.
-    pub lambda: [Reaction<S>; 2],
-    /// ∂ÿ/∂v (9×3).
-    pub ydd_dirs: SMatrix<S, N, 3>,
-    /// ∂λ_i/∂v (3×3).
-    pub lambda_dirs: [SMatrix<S, 3, 3>; 2],
-    /// The material-constraint residuals φ_i, C_i ẏ, per leg.
-    pub drift: [(SVector<S, 3>, SVector<S, 3>); 2],
-}
-
-/// See [`Reply`].
+/// The plant's [`Response`] to given torques τ and, optionally, along three torque
+/// directions G = `dirs` (6×3: the force loop's G_f; the derivatives are zero when `dirs` is
+/// `None`). A cheaper [`forward_dynamics`] (4 or 1 right-hand sides instead of 7) for the
+/// closed loop.
 #[allow(clippy::too_many_arguments)]
 pub fn respond<S: Real>(
     model: &Model<S>,
@@ -225,32 +193,46 @@ pub fn respond<S: Real>(
     alpha: &S,
     tau: &Torques<S>,
     dirs: Option<&SMatrix<S, K, 3>>,
-) -> Result<Reply<S>, Singular> {
+) -> Result<Response<S, 3>, Singular> {
     let trig = Trig::new(y);
-    let mass = mass_matrix_from(model, &trig);
     let b_t = input_matrix::<S>().transpose();
     let force = forces_from(model, &trig, yd) + f_ext.clone() + b_t.clone() * tau.clone();
-    let rows = foot_constraints_from(model, support, &trig, y, yd);
-    let z3 = SVector::<S, 3>::zeros();
-    let mut out = Reply {
-        ydd: Coords::<S>::zeros(),
-        lambda: [Reaction::<S>::zeros(), Reaction::<S>::zeros()],
-        ydd_dirs: SMatrix::<S, N, 3>::zeros(),
-        lambda_dirs: [SMatrix::<S, 3, 3>::zeros(), SMatrix::<S, 3, 3>::zeros()],
-        drift: [(z3.clone(), z3.clone()), (z3.clone(), z3)],
-    };
+    let dirs = dirs.map(|g| b_t * g.clone());
+    solve_response::<S, 3, 4>(model, support, &trig, (y, yd), force, dirs, alpha)
+}
+
+/// The saddle-point solve behind [`Response`]: the generalized force `force` (everything but
+/// the constraint forces) and, when given, the D generalized directions `dirs` (Bᵀ G), with
+/// R = D + 1 right-hand sides.
+fn solve_response<S: Real, const D: usize, const R: usize>(
+    model: &Model<S>,
+    support: &Support<S>,
+    trig: &Trig<S>,
+    (y, yd): (&Coords<S>, &Coords<S>),
+    force: Coords<S>,
+    dirs: Option<SMatrix<S, N, D>>,
+    alpha: &S,
+) -> Result<Response<S, D>, Singular> {
+    debug_assert_eq!(
+        R,
+        D + 1,
+        "one right-hand side per direction and the state's own"
+    );
+    let mass = mass_matrix_from(model, trig);
+    let rows = foot_constraints_from(model, support, trig, y, yd);
+    let mut out = Response::<S, D>::zeros();
     macro_rules! unpack {
         ($x:expr, $dirs:expr) => {{
             let x = $x;
             out.ydd = x.fixed_view::<N, 1>(0, 0).into_owned();
             if $dirs {
-                out.ydd_dirs = x.fixed_view::<N, 3>(0, 1).into_owned();
+                out.ydd_dirs = x.fixed_view::<N, D>(0, 1).into_owned();
             }
             for (j, fc) in rows.iter().flatten().enumerate() {
                 let i = fc.leg.index();
                 out.lambda[i] = x.fixed_view::<3, 1>(N + 3 * j, 0).into_owned();
                 if $dirs {
-                    out.lambda_dirs[i] = x.fixed_view::<3, 3>(N + 3 * j, 1).into_owned();
+                    out.lambda_dirs[i] = x.fixed_view::<3, D>(N + 3 * j, 1).into_owned();
                 }
             }
         }};
@@ -258,14 +240,13 @@ pub fn respond<S: Real>(
     let feet = rows.iter().flatten().count();
     match dirs {
         Some(g) => {
-            let mut top = SMatrix::<S, N, 4>::zeros();
+            let mut top = SMatrix::<S, N, R>::zeros();
             top.set_column(0, &force);
-            top.fixed_view_mut::<N, 3>(0, 1)
-                .copy_from(&(b_t * g.clone()));
+            top.fixed_view_mut::<N, D>(0, 1).copy_from(&g);
             match feet {
-                0 => unpack!(saddle::<S, 9, 4>(&mass, &top, &rows, yd, alpha)?, true),
-                1 => unpack!(saddle::<S, 12, 4>(&mass, &top, &rows, yd, alpha)?, true),
-                _ => unpack!(saddle::<S, 15, 4>(&mass, &top, &rows, yd, alpha)?, true),
+                0 => unpack!(saddle::<S, 9, R>(&mass, &top, &rows, yd, alpha)?, true),
+                1 => unpack!(saddle::<S, 12, R>(&mass, &top, &rows, yd, alpha)?, true),
+                _ => unpack!(saddle::<S, 15, R>(&mass, &top, &rows, yd, alpha)?, true),
             }
         }
         None => match feet {

@@ -222,6 +222,19 @@ impl Perturbation {
         }
     }
 
+    /// The push's [start, end) when there is a push at all (a force over a positive
+    /// duration), in a walk that ends at `t_end`; the start left out is mid-walk, t_end / 2,
+    /// exact.
+    pub fn push_window(&self, t_end: &Rational) -> Option<(Rational, Rational)> {
+        let on = self
+            .push_start
+            .as_ref()
+            .map(|d| d.rational().clone())
+            .unwrap_or_else(|| Rational::from(t_end / 2u32));
+        let off = Rational::from(&on + self.push_duration.rational());
+        (self.push_force.rational() != &0 && off > on).then_some((on, off))
+    }
+
     /// Whether the measurement is noisy.
     pub fn noisy(&self) -> bool {
         [&self.noise_y, &self.noise_yd, &self.noise_lambda]

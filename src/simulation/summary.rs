@@ -3,68 +3,14 @@
 //! tracking error, the smallest vertical reaction and the largest friction ratio; whether the
 //! biped fell; the end state against the nominal. Values are f64 (reports only).
 
-use super::closed_loop::{Eval, Setup};
-use crate::model::{Coords, Leg};
+use super::events::{Fall, Liftoff, TouchdownRecord};
+use super::observer::{Observer, StepSample, WalkEnd};
+use super::setup::Setup;
+use crate::markdown::{fixed, scientific, Table, MISSING};
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::Real;
 use serde::Serialize;
 use std::io::{self, Write};
-
-/// A touchdown: the gap the placement closed and the plastic impact (spec/06 §6.10).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Touchdown {
-    /// Walk time, s.
-    pub t: f64,
-    /// The leg.
-    pub leg: &'static str,
-    /// Ankle height above the ground just before, m (closed by the placement).
-    pub gap_height: f64,
-    /// Foot angle θ_i3 − π/2 just before, rad (closed by the placement).
-    pub gap_angle: f64,
-    /// Largest change of θ_i1, θ_i2 made by the placement, rad.
-    pub joint_change: f64,
-    /// Where the foot landed relative to the nominal footprint, m.
-    pub footprint_shift: f64,
-    /// Impulse on the landing foot [Λ_x N·s, Λ_y N·s, Λ_M N·m·s].
-    pub impulse: [f64; 3],
-    /// Impulse on the other (already standing) foot.
-    pub other_impulse: [f64; 3],
-    /// max |ẏ⁺ − ẏ⁻|, m/s or rad/s.
-    pub velocity_jump: f64,
-    /// The landing foot's vertical impulse is < 0: the ground would have to pull it.
-    pub ground_pulls: bool,
-    /// The other foot's vertical impulse is < 0 (the impact would lift it).
-    pub other_pulls: bool,
-}
-
-/// A lift-off: the managed leg's reaction just before (the force program wants 0).
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Liftoff {
-    /// Walk time, s.
-    pub t: f64,
-    /// The leg.
-    pub leg: &'static str,
-    /// [F_x N, F_y N, M N·m] at the left limit.
-    pub reaction: [f64; 3],
-}
-
-/// A touchdown or a lift-off.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Event {
-    /// A foot touched down.
-    Touchdown(Touchdown),
-    /// A foot lifted off.
-    Liftoff(Liftoff),
-}
-
-/// Why and when the run stopped early.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Fall {
-    /// Walk time, s.
-    pub t: f64,
-    /// Why.
-    pub reason: String,
-}
 
 /// The plant at the end of the walk against the nominal.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -87,7 +33,7 @@ pub struct StepSummary {
     /// Step end, s.
     pub end: f64,
     /// The step's touchdown, if any.
-    pub touchdown: Option<Touchdown>,
+    pub touchdown: Option<TouchdownRecord>,
     /// The step's lift-off, if any.
     pub liftoff: Option<Liftoff>,
     /// max |φ*| (true state), m or rad. The figures of a step are `None` (JSON `null`, "—" in
@@ -147,7 +93,7 @@ pub struct Outcome {
     pub end: Option<EndState>,
 }
 
-/// Collects samples and events while a run proceeds.
+/// The per-step summary, recorded as an [`Observer`] while a run proceeds.
 pub(crate) struct Recorder {
     out: Outcome,
     /// Step of each phase of the timeline.
@@ -231,113 +177,6 @@ impl Recorder {
         }
     }
 
-    /// One closed-loop evaluation at an integrator step boundary.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn sample<S: Real>(
-        &mut self,
-        t: f64,
-        phase: usize,
-        kind: PhaseKind,
-        standing: Leg,
-        y: &Coords<S>,
-        y_n: &Coords<S>,
-        ev: &Eval<S>,
-    ) {
-        let st = &mut self.out.steps[self.step_of[phase]];
-        let phi = ev.phi_star.to_f64();
-        let y_err = amax((y.clone() - y_n.clone()).iter().cloned());
-        fold(&mut st.max_phi_star, phi, f64::max);
-        fold(
-            &mut st.max_delta_lambda,
-            amax(ev.delta_lambda.iter().cloned()),
-            f64::max,
-        );
-        fold(
-            &mut st.max_delta_tau,
-            amax(ev.delta_tau.iter().cloned()),
-            f64::max,
-        );
-        fold(&mut st.max_y_error, y_err, f64::max);
-        fold(&mut st.max_friction, 0.0, f64::max);
-        let both = [standing, standing.other()];
-        let contact = if kind == PhaseKind::Double {
-            &both[..]
-        } else {
-            &both[..1]
-        };
-        for &leg in contact {
-            let r = &ev.reactions[leg.index()];
-            let (fx, fy) = (r[0].to_f64(), r[1].to_f64());
-            fold(&mut st.min_fy, fy, f64::min);
-            if fy > self.loaded {
-                fold(&mut st.max_friction, fx.abs() / fy, f64::max);
-            }
-        }
-        let o = &mut self.out;
-        o.max_y_error = o.max_y_error.max(y_err);
-        o.drift_position = o.drift_position.max(ev.drift.0.to_f64());
-        o.drift_velocity = o.drift_velocity.max(ev.drift.1.to_f64());
-        if phi > o.phi_peak {
-            o.phi_peak = phi;
-            o.phi_peak_t = t;
-            self.last_above = t;
-        } else if phi >= 0.01 * o.phi_peak {
-            self.last_above = t;
-        }
-        self.last_t = t;
-    }
-
-    /// Files an event with its step. The steps are in time order, so the step is found by
-    /// bisection (a linear search made a walk of K steps cost K² here): the first step that
-    /// ends at or after the event and starts before it, else step 0.
-    pub(crate) fn event(&mut self, e: Event) {
-        let steps = &self.out.steps;
-        match e {
-            Event::Touchdown(td) => {
-                let i = steps.partition_point(|s| s.end < td.t - 1e-12);
-                let k = if steps.get(i).is_some_and(|s| s.start <= td.t) {
-                    i
-                } else {
-                    0
-                };
-                self.out.max_impulse = self
-                    .out
-                    .max_impulse
-                    .max(td.impulse[0].abs())
-                    .max(td.impulse[1].abs());
-                self.out.steps[k].touchdown = Some(td);
-            }
-            Event::Liftoff(lo) => {
-                // The step that ends within 1e-12 s of the lift-off.
-                let i = steps.partition_point(|s| s.end <= lo.t - 1e-12);
-                let k = if steps.get(i).is_some_and(|s| s.end < lo.t + 1e-12) {
-                    i
-                } else {
-                    0
-                };
-                self.out.steps[k].liftoff = Some(lo);
-            }
-        }
-    }
-
-    pub(crate) fn fall(&mut self, t: f64, reason: String) {
-        self.out.fell = Some(Fall { t, reason });
-    }
-
-    pub(crate) fn finish<S: Real>(
-        &mut self,
-        y: &Coords<S>,
-        yd: &Coords<S>,
-        y_n: &Coords<S>,
-        yd_n: &Coords<S>,
-    ) {
-        self.out.end = Some(EndState {
-            y_error: amax((y.clone() - y_n.clone()).iter().cloned()),
-            yd_error: amax((yd.clone() - yd_n.clone()).iter().cloned()),
-            hip_x_error: (y[0].clone() - y_n[0].clone()).to_f64(),
-        });
-    }
-
     pub(crate) fn outcome(mut self) -> Outcome {
         let o = &mut self.out;
         if o.phi_peak > 0.0 && self.last_above < self.last_t && o.fell.is_none() {
@@ -355,8 +194,165 @@ impl Recorder {
     }
 }
 
-fn opt(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:.4}")).unwrap_or_else(|| "—".into())
+/// The step of `t` among `steps` (in time order, so by bisection: a linear search made a walk
+/// of K steps cost K² here): the first step that ends at or after `t` and starts before it,
+/// else step 0.
+fn step_at(steps: &[StepSummary], t: f64) -> usize {
+    let i = steps.partition_point(|s| s.end < t - 1e-12);
+    if steps.get(i).is_some_and(|s| s.start <= t) {
+        i
+    } else {
+        0
+    }
+}
+
+impl<S: Real> Observer<S> for Recorder {
+    fn step(&mut self, sample: &StepSample<'_, S>) {
+        let st = &mut self.out.steps[self.step_of[sample.phase]];
+        let phi = sample.phi_star().to_f64();
+        let y_err = amax(
+            (sample.y.clone() - sample.y_nominal.clone())
+                .iter()
+                .cloned(),
+        );
+        fold(&mut st.max_phi_star, phi, f64::max);
+        let delta_lambda = amax(sample.delta_lambda().iter().cloned());
+        fold(&mut st.max_delta_lambda, delta_lambda, f64::max);
+        let delta_tau = amax(sample.delta_tau().iter().cloned());
+        fold(&mut st.max_delta_tau, delta_tau, f64::max);
+        fold(&mut st.max_y_error, y_err, f64::max);
+        fold(&mut st.max_friction, 0.0, f64::max);
+        let both = [sample.standing, sample.standing.other()];
+        let contact = if sample.kind == PhaseKind::Double {
+            &both[..]
+        } else {
+            &both[..1]
+        };
+        for &leg in contact {
+            let r = &sample.reactions()[leg.index()];
+            let (fx, fy) = (r[0].to_f64(), r[1].to_f64());
+            fold(&mut st.min_fy, fy, f64::min);
+            if fy > self.loaded {
+                fold(&mut st.max_friction, fx.abs() / fy, f64::max);
+            }
+        }
+        let o = &mut self.out;
+        o.max_y_error = o.max_y_error.max(y_err);
+        let (position, velocity) = sample.drift();
+        o.drift_position = o.drift_position.max(position.to_f64());
+        o.drift_velocity = o.drift_velocity.max(velocity.to_f64());
+        let t = sample.t;
+        if phi > o.phi_peak {
+            o.phi_peak = phi;
+            o.phi_peak_t = t;
+            self.last_above = t;
+        } else if phi >= 0.01 * o.phi_peak {
+            self.last_above = t;
+        }
+        self.last_t = t;
+    }
+
+    fn touchdown(&mut self, td: &TouchdownRecord) {
+        let k = step_at(&self.out.steps, td.t);
+        self.out.max_impulse = self
+            .out
+            .max_impulse
+            .max(td.impulse[0].abs())
+            .max(td.impulse[1].abs());
+        self.out.steps[k].touchdown = Some(td.clone());
+    }
+
+    fn liftoff(&mut self, lo: &Liftoff) {
+        // The step that ends within 1e-12 s of the lift-off.
+        let steps = &self.out.steps;
+        let i = steps.partition_point(|s| s.end <= lo.t - 1e-12);
+        let k = if steps.get(i).is_some_and(|s| s.end < lo.t + 1e-12) {
+            i
+        } else {
+            0
+        };
+        self.out.steps[k].liftoff = Some(lo.clone());
+    }
+
+    fn fall(&mut self, fall: &Fall) {
+        self.out.fell = Some(fall.clone());
+    }
+
+    fn end(&mut self, end: &WalkEnd<'_, S>) {
+        let (y, y_n) = (end.y, end.y_nominal);
+        self.out.end = Some(EndState {
+            y_error: amax((y.clone() - y_n.clone()).iter().cloned()),
+            yd_error: amax((end.yd.clone() - end.yd_nominal.clone()).iter().cloned()),
+            hip_x_error: (y[0].clone() - y_n[0].clone()).to_f64(),
+        });
+    }
+}
+
+/// A figure the run never measured (it fell before the step) as "—".
+fn or_missing(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
+    v.map(f).unwrap_or_else(|| MISSING.into())
+}
+
+/// Three values in scientific notation, comma-separated.
+fn three(v: &[f64; 3]) -> String {
+    format!(
+        "{}, {}, {}",
+        scientific(v[0]),
+        scientific(v[1]),
+        scientific(v[2])
+    )
+}
+
+/// The per-step table: one row per step.
+fn step_table(o: &Outcome) -> String {
+    let mut table = Table::new([
+        "step",
+        "span s",
+        "touchdown impulse Λx, Λy N·s, ΛM N·m·s",
+        "gap height m, angle rad",
+        "max \\|φ*\\|",
+        "max \\|Δλ_b\\|",
+        "λ_b at lift-off N, N, N·m",
+        "min F_y N",
+        "max \\|F_x\\|/F_y",
+        "max \\|y − y_n\\|",
+    ]);
+    for s in &o.steps {
+        let td = s.touchdown.as_ref().map_or_else(
+            || MISSING.into(),
+            |t| {
+                let pulls = if t.ground_pulls {
+                    " (pulls)"
+                } else if t.other_pulls {
+                    " (lifts other)"
+                } else {
+                    ""
+                };
+                format!("{}{pulls}", three(&t.impulse))
+            },
+        );
+        let gap = s.touchdown.as_ref().map_or_else(
+            || MISSING.into(),
+            |t| format!("{}, {}", scientific(t.gap_height), scientific(t.gap_angle)),
+        );
+        let lo = s
+            .liftoff
+            .as_ref()
+            .map_or_else(|| MISSING.into(), |l| three(&l.reaction));
+        table.row([
+            s.step.to_string(),
+            format!("{}–{}", s.start, s.end),
+            td,
+            gap,
+            or_missing(s.max_phi_star, scientific),
+            or_missing(s.max_delta_lambda, scientific),
+            lo,
+            or_missing(s.min_fy, |x| fixed(x, 2)),
+            or_missing(s.max_friction, |x| fixed(x, 4)),
+            or_missing(s.max_y_error, scientific),
+        ]);
+    }
+    table.finish()
 }
 
 /// The summary as Markdown: one table row per step, then the run's totals.
@@ -374,61 +370,7 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
         o.seed
     )?;
     writeln!(out)?;
-    writeln!(out, "| step | span s | touchdown impulse Λx, Λy N·s, ΛM N·m·s | gap height m, angle rad | max \\|φ*\\| | max \\|Δλ_b\\| | λ_b at lift-off N, N, N·m | min F_y N | max \\|F_x\\|/F_y | max \\|y − y_n\\| |")?;
-    writeln!(out, "|---|---|---|---|---|---|---|---|---|---|")?;
-    for s in &o.steps {
-        let td = s
-            .touchdown
-            .as_ref()
-            .map(|t| {
-                format!(
-                    "{:.3e}, {:.3e}, {:.3e}{}",
-                    t.impulse[0],
-                    t.impulse[1],
-                    t.impulse[2],
-                    if t.ground_pulls {
-                        " (pulls)"
-                    } else if t.other_pulls {
-                        " (lifts other)"
-                    } else {
-                        ""
-                    }
-                )
-            })
-            .unwrap_or_else(|| "—".into());
-        let gap = s
-            .touchdown
-            .as_ref()
-            .map(|t| format!("{:.3e}, {:.3e}", t.gap_height, t.gap_angle))
-            .unwrap_or_else(|| "—".into());
-        let lo = s
-            .liftoff
-            .as_ref()
-            .map(|l| {
-                format!(
-                    "{:.3e}, {:.3e}, {:.3e}",
-                    l.reaction[0], l.reaction[1], l.reaction[2]
-                )
-            })
-            .unwrap_or_else(|| "—".into());
-        // A figure the run never measured (it fell before the step) prints as "—".
-        let fig = |v: Option<f64>, f: fn(f64) -> String| v.map(f).unwrap_or_else(|| "—".into());
-        writeln!(
-            out,
-            "| {} | {}–{} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            s.step,
-            s.start,
-            s.end,
-            td,
-            gap,
-            fig(s.max_phi_star, |x| format!("{x:.3e}")),
-            fig(s.max_delta_lambda, |x| format!("{x:.3e}")),
-            lo,
-            fig(s.min_fy, |x| format!("{x:.2}")),
-            fig(s.max_friction, |x| format!("{x:.4}")),
-            fig(s.max_y_error, |x| format!("{x:.3e}"))
-        )?;
-    }
+    out.write_all(step_table(o).as_bytes())?;
     writeln!(out)?;
     match &o.fell {
         Some(f) => writeln!(out, "FELL at t = {} s: {}", f.t, f.reason)?,
@@ -436,26 +378,32 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
     }
     writeln!(
         out,
-        "peak |φ*| {:.3e} at t = {} s; decay to 1 % of the peak: {} s",
-        o.phi_peak,
+        "peak |φ*| {} at t = {} s; decay to 1 % of the peak: {} s",
+        scientific(o.phi_peak),
         o.phi_peak_t,
-        opt(o.decay_time)
+        or_missing(o.decay_time, |x| fixed(x, 4))
     )?;
     writeln!(
         out,
-        "max touchdown impulse {:.3e} N·s; min F_y {:.2} N; max friction ratio {:.4}; max |y − y_n| {:.3e}",
-        o.max_impulse, o.min_fy, o.max_friction, o.max_y_error
+        "max touchdown impulse {} N·s; min F_y {} N; max friction ratio {}; max |y − y_n| {}",
+        scientific(o.max_impulse),
+        fixed(o.min_fy, 2),
+        fixed(o.max_friction, 4),
+        scientific(o.max_y_error)
     )?;
     writeln!(
         out,
-        "constraint drift: position {:.3e}, velocity {:.3e}",
-        o.drift_position, o.drift_velocity
+        "constraint drift: position {}, velocity {}",
+        scientific(o.drift_position),
+        scientific(o.drift_velocity)
     )?;
     if let Some(e) = &o.end {
         writeln!(
             out,
-            "end state: max |y − y_n| {:.3e}, max |ẏ − ẏ_n| {:.3e}, x_H − x_Hn {:.3e} m",
-            e.y_error, e.yd_error, e.hip_x_error
+            "end state: max |y − y_n| {}, max |ẏ − ẏ_n| {}, x_H − x_Hn {} m",
+            scientific(e.y_error),
+            scientific(e.yd_error),
+            scientific(e.hip_x_error)
         )?;
     }
     Ok(())
