@@ -84,11 +84,6 @@ pub const RK4_REAL_LIMIT: f64 = 2.785_293_563_405_281;
 /// Names a key where it was set, with its value (`my.toml:4: K_f = -0.99`, `K_f = 0.5 (default)`).
 pub type Describe<'a> = &'a dyn Fn(&str, &Decimal) -> String;
 
-/// The plain naming of a key, `feedback.K_f = -0.99`, for gains built in code.
-pub fn plain_describe(section: &'static str) -> impl Fn(&str, &Decimal) -> String {
-    move |key, value| format!("{section}.{key} = {value}")
-}
-
 /// A message about the integrator's largest step with a gap where the caller says where the
 /// step comes from (`step 0.004 s, dt 0.01 s`, or the flags that set them): `before`, the
 /// source, `after`.
@@ -101,24 +96,13 @@ pub struct AroundStep {
 }
 
 impl GainSpec {
-    /// The gains' own conditions of spec/06 §6.6, without the step, one message per problem:
-    /// `force_delay` ∈ {0, 1}, K_f > −1 (exact loop) or |K_f| < 1 (delayed loop), and with
-    /// `signs` also ω ≥ 0, K_f0 ≥ 0 (the parameter table's sign rules check those for a file).
-    pub fn problems(&self, describe: Describe<'_>, signs: bool) -> Vec<String> {
+    /// The relation of K_f to the measurement (spec/06 §6.6): K_f > −1 with the exact loop,
+    /// |K_f| < 1 with the delayed one; a message when it does not hold. The keys' own ranges
+    /// (ω ≥ 0, K_f0 ≥ 0, `force_delay` ∈ {0, 1}) are the parameter table's
+    /// (`config/table.rs`).
+    pub fn problems(&self, describe: Describe<'_>) -> Vec<String> {
         let mut out = Vec::new();
         let delay = self.force_delay.rational();
-        if *delay != 0 && *delay != 1 && (signs || *delay > 0) {
-            out.push(format!(
-                "{}: must be 0 (exact) or 1 (one sample delayed)",
-                describe("force_delay", &self.force_delay)
-            ));
-        }
-        if signs && *self.omega.rational() < 0 {
-            out.push(format!("{}: must be ≥ 0", describe("omega", &self.omega)));
-        }
-        if signs && *self.k_f0.rational() < 0 {
-            out.push(format!("{}: must be ≥ 0", describe("K_f0", &self.k_f0)));
-        }
         let kf = self.k_f.rational();
         // With a force_delay that is neither 0 nor 1, K_f is held to the exact loop's (the
         // weaker) condition: one message per mistake.

@@ -16,7 +16,10 @@ use impactless::program::GaitSpec;
 use impactless::reference::{with_precision, Mp};
 use impactless::simulation::integrator::{rk4_step, OdeState};
 use impactless::simulation::plant::{forward_dynamics, mechanical_energy, Support};
-use impactless::simulation::{simulate, Outcome, Row, Scenario, Setup};
+use impactless::simulation::{
+    observe, simulate, Fall, Liftoff, Observer, Outcome, Row, Scenario, Setup, StepSample,
+    TouchdownRecord, WalkEnd,
+};
 use impactless::walk::WalkPlan;
 use impactless::Real;
 
@@ -293,7 +296,11 @@ fn invalid_gains_and_perturbations_are_refused_with_one_line_each() {
     assert_eq!(lines.len(), 3, "{e}");
     assert!(lines[0].contains("K_f = -1: must be > -1"), "{e}");
     assert!(lines[1].contains("trunk_mass_scale = 0"), "{e}");
-    assert!(lines[2].contains("noise_y = -1e-3: must be ≥ 0"), "{e}");
+    // The parameter table's rule (config/table.rs), the one home of the ranges.
+    assert!(
+        lines[2].contains("noise_y = -1e-3: a noise standard deviation must not be negative"),
+        "{e}"
+    );
     // The delayed loop needs |K_f| < 1; ω h ≤ 1 bounds the gains by the step.
     let mut s = Setup::default();
     s.gains = s.gains.with_measurement(Measurement::Delayed);
@@ -580,4 +587,82 @@ fn a_touchdown_out_of_reach_names_the_leg_once() {
         "{reason}"
     );
     assert_eq!(reason.matches("leg R").count(), 1, "{reason}");
+}
+
+/// Counts what a run tells its observer.
+#[derive(Default)]
+struct Told {
+    rows: Vec<f64>,
+    steps: Vec<f64>,
+    touchdowns: Vec<f64>,
+    liftoffs: Vec<f64>,
+    falls: Vec<f64>,
+    ends: usize,
+}
+
+impl Observer<f64> for Told {
+    fn row(&mut self, row: &Row<f64>) {
+        self.rows.push(row.t);
+    }
+    fn step(&mut self, sample: &StepSample<'_, f64>) {
+        self.steps.push(sample.t);
+    }
+    fn touchdown(&mut self, td: &TouchdownRecord) {
+        self.touchdowns.push(td.t);
+    }
+    fn liftoff(&mut self, lo: &Liftoff) {
+        self.liftoffs.push(lo.t);
+    }
+    fn fall(&mut self, fall: &Fall) {
+        self.falls.push(fall.t);
+    }
+    fn end(&mut self, _: &WalkEnd<'_, f64>) {
+        self.ends += 1;
+    }
+}
+
+/// The observer is told every row (the rows `simulate` hands its closure), every integrator
+/// step, and each touchdown, lift-off, fall and end once, in time order: what the summary
+/// records, event for event.
+#[test]
+fn an_observer_is_told_every_row_and_every_event_once() {
+    let sorted = |v: &[f64]| v.windows(2).all(|w| w[0] <= w[1]);
+    for (scenario, feedback) in [(Scenario::Offset, true), (Scenario::Nominal, false)] {
+        let s = setup(scenario, feedback);
+        let mut told = Told::default();
+        let o = observe::<f64>(&s, &mut told).unwrap();
+        let (o2, rows) = run::<f64>(&s);
+        assert_eq!(o, o2, "the same run");
+        assert_eq!(told.rows, rows.iter().map(|r| r.t).collect::<Vec<_>>());
+        let of = |f: fn(&impactless::simulation::StepSummary) -> Option<f64>| {
+            o.steps.iter().filter_map(f).collect::<Vec<f64>>()
+        };
+        assert_eq!(told.touchdowns, of(|s| s.touchdown.as_ref().map(|t| t.t)));
+        assert_eq!(told.liftoffs, of(|s| s.liftoff.as_ref().map(|l| l.t)));
+        assert_eq!(told.falls, o.fell.iter().map(|f| f.t).collect::<Vec<_>>());
+        assert_eq!(told.ends, usize::from(o.fell.is_none()));
+        assert!(sorted(&told.rows) && sorted(&told.steps) && sorted(&told.touchdowns));
+        // An integrator step between consecutive rows at least (h ≤ 4 ms < dt = 10 ms).
+        assert!(told.steps.len() > told.rows.len());
+        if feedback {
+            // The default walk: K = 6 steps, a touchdown after each, a lift-off in each DS.
+            assert_eq!((told.touchdowns.len(), told.liftoffs.len()), (6, 5));
+        } else {
+            // Feedforward alone falls at a touchdown (README "Closed loop").
+            assert_eq!(told.falls.len(), 1);
+        }
+    }
+}
+
+/// The scenario table's run carries the |φ*| of its own rows (one run per scenario: the
+/// certificate's table and figure read the same run).
+#[test]
+fn a_scenario_run_carries_the_trace_of_its_rows() {
+    use impactless::simulation::output::scenario_run;
+    let s = Setup::default();
+    let run_of = scenario_run(&s.model, &s.gait, &s.gains, Scenario::Offset, true).unwrap();
+    let (o, rows) = run::<f64>(&setup(Scenario::Offset, true));
+    assert_eq!(run_of.outcome, o);
+    let phi: Vec<(f64, f64)> = rows.iter().map(|r| (r.t, r.phi_star)).collect();
+    assert_eq!(run_of.phi, phi);
 }

@@ -36,7 +36,9 @@ mod table;
 pub use default_file::default_toml;
 pub use parse::{load, parse, ConfigError, ConfigErrors, MAX_FILE_BYTES};
 pub use sources::{Source, Sources};
-pub use table::{param, Choice, KeyKind, Param, Rule, Section, Slot, FORCE_PROGRAM_KEYS, PARAMS};
+pub use table::{
+    param, Bound, Choice, KeyKind, Param, Rule, Section, Slot, FORCE_PROGRAM_KEYS, PARAMS,
+};
 
 use crate::feedback::GainSpec;
 use crate::model::FootSpec;

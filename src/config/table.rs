@@ -172,6 +172,43 @@ pub enum Rule {
     AtLeast(u32, &'static str),
 }
 
+/// What a value must satisfy beyond its sign rule ([`Rule`]), checked only once the rule holds
+/// (one message per mistake): the ranges of spec/06 §6.6 and §6.11. Each message names the
+/// key where it was set (`{key} = v`), then says the bound.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// No bound beyond the rule.
+    None,
+    /// |v| ≤ `limit`: `{key} = v UNIT: |WHAT| must be ≤ LIMIT UNIT`.
+    AbsAtMost {
+        /// The bound, an exact decimal in the key's unit.
+        limit: &'static str,
+        /// What is bounded ("offset", "force").
+        what: &'static str,
+    },
+    /// v ≤ `limit`: `{key} = v: WHAT must be ≤ LIMIT WHY`.
+    AtMost {
+        /// The bound, an exact decimal in the key's unit.
+        limit: &'static str,
+        /// What is bounded.
+        what: &'static str,
+        /// Why, appended.
+        why: &'static str,
+    },
+    /// v ≤ `limit` for a key whose rule asks v > 0: `{key} = v: must be in (0, LIMIT]`.
+    UpTo(&'static str),
+    /// v ≥ 0 (a key with no sign rule of its own, e.g. derived when left out):
+    /// `{key} = v UNIT: must be ≥ 0`.
+    NotNegative,
+    /// v is one of `values`: `{key} = v: MESSAGE`.
+    OneOf {
+        /// The values allowed, exact decimals.
+        values: &'static [&'static str],
+        /// What the message says after the key.
+        message: &'static str,
+    },
+}
+
 /// One key of the file.
 #[derive(Clone, Copy)]
 pub struct Param {
@@ -189,6 +226,8 @@ pub struct Param {
     pub rule: Rule,
     /// What the rule protects, appended to its message (`; every period is …`).
     pub why: &'static str,
+    /// The range the value must also be in, once the rule holds.
+    pub bound: Bound,
 }
 
 impl fmt::Debug for Param {
@@ -213,6 +252,7 @@ impl Param {
             slot,
             rule: Rule::Free,
             why: "",
+            bound: Bound::None,
         }
     }
     const fn positive(self, what: &'static str) -> Param {
@@ -235,6 +275,9 @@ impl Param {
     }
     const fn why(self, why: &'static str) -> Param {
         Param { why, ..self }
+    }
+    const fn bound(self, bound: Bound) -> Param {
+        Param { bound, ..self }
     }
 
     /// What the key holds.
@@ -321,6 +364,17 @@ macro_rules! optional {
     };
 }
 
+/// The bound of a noise standard deviation (spec/06 §6.11).
+macro_rules! noise_bound {
+    ($limit:literal) => {
+        Bound::AtMost {
+            limit: $limit,
+            what: "a noise standard deviation",
+            why: " (the bound of spec/06 §6.11)",
+        }
+    };
+}
+
 /// Every key of the file, in the order of the default file.
 #[rustfmt::skip]
 pub const PARAMS: &[Param] = &[
@@ -391,22 +445,32 @@ pub const PARAMS: &[Param] = &[
     number!(Feedback, "K_f0", "1/s", "integral force gain", feedback.k_f0)
         .non_negative("the integral force gain K_f0"),
     number!(Feedback, "force_delay", "", "lambda_b measured 0 (exact) or 1 control sample late", feedback.force_delay)
-        .non_negative("the force-measurement delay"),
-    number!(Perturbation, "hip_offset", "m", "hip x offset at t = 0", perturbation.hip_offset),
-    number!(Perturbation, "trunk_offset", "deg", "trunk angle offset at t = 0 (+ leans forward)", perturbation.trunk_offset_deg),
+        .non_negative("the force-measurement delay")
+        .bound(Bound::OneOf { values: &["0", "1"], message: "must be 0 (exact) or 1 (one sample delayed)" }),
+    // The offsets small enough that the start pose exists (spec/06 §6.11).
+    number!(Perturbation, "hip_offset", "m", "hip x offset at t = 0", perturbation.hip_offset)
+        .bound(Bound::AbsAtMost { limit: "0.1", what: "offset" }),
+    number!(Perturbation, "trunk_offset", "deg", "trunk angle offset at t = 0 (+ leans forward)", perturbation.trunk_offset_deg)
+        .bound(Bound::AbsAtMost { limit: "45", what: "offset" }),
     number!(Perturbation, "trunk_mass_scale", "", "plant trunk mass / the model's mT", perturbation.trunk_mass_scale)
-        .positive("the plant's trunk mass scale"),
-    number!(Perturbation, "push_force", "N", "horizontal force on the trunk centre of mass", perturbation.push_force),
+        .positive("the plant's trunk mass scale")
+        .bound(Bound::UpTo("10")),
+    number!(Perturbation, "push_force", "N", "horizontal force on the trunk centre of mass", perturbation.push_force)
+        .bound(Bound::AbsAtMost { limit: "10000", what: "force" }),
     derived!(Perturbation, "push_start", "s", "start of the push (left out: mid-walk)",
-        perturbation.push_start, mid_walk),
+        perturbation.push_start, mid_walk)
+        .bound(Bound::NotNegative),
     number!(Perturbation, "push_duration", "s", "duration of the push", perturbation.push_duration)
         .non_negative("the push duration"),
+    // The noise bounds: on y the largest start offset (hip_offset); on dy/dt, through
+    // K_c = 2 omega, the torque of 0.1 through K_p = omega^2 at the default omega = 20 /s
+    // (omega/2 0.1); on lambda_b the push's bound.
     number!(Perturbation, "noise_y", "m or rad", "measurement noise on y, standard deviation", perturbation.noise_y)
-        .non_negative("a noise standard deviation"),
+        .non_negative("a noise standard deviation").bound(noise_bound!("0.1")),
     number!(Perturbation, "noise_yd", "m/s or rad/s", "measurement noise on dy/dt, standard deviation", perturbation.noise_yd)
-        .non_negative("a noise standard deviation"),
+        .non_negative("a noise standard deviation").bound(noise_bound!("1")),
     number!(Perturbation, "noise_lambda", "N or N m", "measurement noise on lambda_b, standard deviation", perturbation.noise_lambda)
-        .non_negative("a noise standard deviation"),
+        .non_negative("a noise standard deviation").bound(noise_bound!("10000")),
 ];
 
 /// `[model] knee`.

@@ -213,12 +213,12 @@ mod tests {
         ]);
         assert_eq!(p.params().collect::<Vec<_>>(), [RunParam::Step]);
         assert_eq!(p.to_string(), "step 0 s must be in (0, 0.05]");
-        let flag = |r: RunParam| format!("--{}", r.key());
-        assert_eq!(p.worded(&flag), "--step 0 s must be in (0, 0.05]");
+        let flag = |r: RunParam| format!("<{}>", r.key());
+        assert_eq!(p.worded(&flag), "<step> 0 s must be in (0, 0.05]");
         let e = SimError::Invalid(vec![p, Problem::text("baumgarte = -1 /s must be ≥ 0")]);
         assert_eq!(
             e.worded(&flag),
-            "--step 0 s must be in (0, 0.05]\nbaumgarte = -1 /s must be ≥ 0"
+            "<step> 0 s must be in (0, 0.05]\nbaumgarte = -1 /s must be ≥ 0"
         );
     }
 }

@@ -5,10 +5,12 @@
 //! ([`RunParam`]); the caller words them.
 
 use super::setup::{plant_model, Part, Problem, RunParam, Setup, SimError};
-use crate::feedback::plain_describe;
+use crate::config::{Config, Section};
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::{Decimal, Real};
+use crate::validation::parameters::section_problems;
 use rug::{Integer, Rational};
+use std::fmt;
 
 /// Largest number of integrator steps a run may take (a resource limit: ~1 minute in f64).
 pub const MAX_STEPS: f64 = 1e7;
@@ -222,7 +224,7 @@ fn rate_problems(setup: &Setup, timeline: &Timeline, h: &Rational) -> Vec<Proble
 
 /// Names a key where it was set (`my.toml:3: K_f = -0.99`), or `feedback.K_f = -0.99` for a
 /// setup built in code.
-fn describer(setup: &Setup) -> impl Fn(&str, &Decimal) -> String + '_ {
+fn describer(setup: &Setup) -> impl Fn(&str, &dyn fmt::Display) -> String + '_ {
     move |key, value| match &setup.sources {
         Some(sources) => sources.describe(key, value),
         None => {
@@ -243,25 +245,30 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
         problems.extend(rate_problems(setup, timeline, h));
     }
     let describe = describer(setup);
+    // The keys' ranges are the parameter table's, checked here on values set in code.
+    let values = Config {
+        feedback: setup.gains.clone(),
+        perturbation: setup.perturbation.clone(),
+        ..Config::default()
+    };
     // The gains only when they are used (feedback on).
     if setup.feedback {
-        let own = setup.gains.problems(&describe, true);
+        let mut own = section_problems(&values, Section::Feedback, &describe);
+        own.extend(setup.gains.problems(&|k: &str, v: &Decimal| describe(k, v)));
         if own.is_empty() {
             if let Some((_, h)) = &taken {
+                let gains = &setup.gains;
                 problems.extend(
-                    (setup.gains.step_problems(h, &describe).into_iter())
+                    (gains.step_problems(h, &|k: &str, v: &Decimal| describe(k, v)))
+                        .into_iter()
                         .map(|a| around_step(setup, a.before, a.after)),
                 );
             }
         }
         problems.extend(own.into_iter().map(Problem::text));
     }
-    problems.extend(
-        (setup.perturbation)
-            .problems(&plain_describe("perturbation"), true)
-            .into_iter()
-            .map(Problem::text),
-    );
+    let perturbation = section_problems(&values, Section::Perturbation, &describe);
+    problems.extend(perturbation.into_iter().map(Problem::text));
     if problems.is_empty() {
         Ok(())
     } else {

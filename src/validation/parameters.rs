@@ -3,9 +3,10 @@
 //! a short list of named rules. All exact (rational comparisons of the decimals as written).
 
 use super::Scope;
-use crate::config::{Config, Rule, Section, Sources, PARAMS};
+use crate::config::{Bound, Config, Param, Rule, Section, PARAMS};
 use crate::scalar::Decimal;
 use rug::Rational;
+use std::fmt;
 
 /// Largest magnitude of any number (SI units): beyond it f64 products overflow or lose all
 /// meaning in the equations.
@@ -202,10 +203,13 @@ pub fn check_parameters(c: &Config) -> Vec<String> {
     check_parameters_of(c, Scope::ALL)
 }
 
+/// Names a key where it was set, with its value (`my.toml:4: K_f = -0.99`).
+pub type Describe<'a> = &'a dyn Fn(&str, &dyn fmt::Display) -> String;
+
 /// Stage 1 for the sections `scope` reads: every parameter on its own and the relations
 /// between them, exactly; the messages of each section in table order, then its relations,
-/// then for `[feedback]` and `[perturbation]` their bounds (the step-free conditions of
-/// `GainSpec::problems` and `Perturbation::problems`), all of them.
+/// then its keys' bounds ([`Bound`]), then for `[feedback]` the relation of `K_f` to
+/// `force_delay` (`GainSpec::problems`), all of them.
 pub fn check_parameters_of(c: &Config, scope: Scope) -> Vec<String> {
     let out = check_magnitudes(c, scope);
     if !out.is_empty() {
@@ -213,10 +217,10 @@ pub fn check_parameters_of(c: &Config, scope: Scope) -> Vec<String> {
         return out;
     }
     let mut out = Vec::new();
-    let describe = |key: &str, value: &Decimal| c.sources.describe(key, value);
+    let describe = |key: &str, value: &dyn fmt::Display| c.sources.describe(key, value);
     for section in Section::ALL.into_iter().filter(|s| scope.reads(*s)) {
         for p in section.params() {
-            if let Some(m) = rule_problem(c, p) {
+            if let Some(m) = rule_problem(c, p, &describe) {
                 out.push(m);
             }
         }
@@ -226,18 +230,62 @@ pub fn check_parameters_of(c: &Config, scope: Scope) -> Vec<String> {
                 .filter(|r| r.section == section)
                 .filter_map(|r| (r.check)(c)),
         );
-        match section {
-            Section::Feedback => out.extend(c.feedback.problems(&describe, false)),
-            Section::Perturbation => out.extend(c.perturbation.problems(&describe, false)),
-            _ => {}
+        out.extend(bound_problems(c, section, &describe));
+        if section == Section::Feedback {
+            out.extend(c.feedback.problems(&|k: &str, v: &Decimal| describe(k, v)));
         }
     }
     out
 }
 
-/// The message of `p`'s own rule, if its value breaks it.
-fn rule_problem(c: &Config, p: &crate::config::Param) -> Option<String> {
-    let sources: &Sources = &c.sources;
+/// The rules, then the bounds, of the keys of `section` (table order) in `c`, each key named
+/// by `describe`: the checks of values set in code rather than read from a file (a closed
+/// loop's gains and perturbation).
+pub fn section_problems(c: &Config, section: Section, describe: Describe<'_>) -> Vec<String> {
+    let mut out: Vec<String> = section
+        .params()
+        .filter_map(|p| rule_problem(c, p, describe))
+        .collect();
+    out.extend(bound_problems(c, section, describe));
+    out
+}
+
+/// The messages of the bounds of `section`'s keys whose own rule holds, in table order.
+fn bound_problems(c: &Config, section: Section, describe: Describe<'_>) -> Vec<String> {
+    section
+        .params()
+        .filter(|p| rule_problem(c, p, describe).is_none())
+        .filter_map(|p| bound_problem(p, p.number(c)?, describe))
+        .collect()
+}
+
+/// The message of `p`'s bound, if `d` breaks it.
+fn bound_problem(p: &Param, d: &Decimal, describe: Describe<'_>) -> Option<String> {
+    let q = |text: &str| {
+        text.parse::<Decimal>()
+            .expect("a table literal")
+            .rational()
+            .clone()
+    };
+    let v = d.rational();
+    let named = describe(p.key, d);
+    match p.bound {
+        Bound::None => None,
+        Bound::AbsAtMost { limit, what } => (Rational::from(v.abs_ref()) > q(limit))
+            .then(|| format!("{named} {u}: |{what}| must be ≤ {limit} {u}", u = p.unit)),
+        Bound::AtMost { limit, what, why } => {
+            (*v > q(limit)).then(|| format!("{named}: {what} must be ≤ {limit}{why}"))
+        }
+        Bound::UpTo(limit) => (*v > q(limit)).then(|| format!("{named}: must be in (0, {limit}]")),
+        Bound::NotNegative => (*v < 0).then(|| format!("{named} {}: must be ≥ 0", p.unit)),
+        Bound::OneOf { values, message } => {
+            (!values.iter().any(|x| *v == q(x))).then(|| format!("{named}: {message}"))
+        }
+    }
+}
+
+/// The message of `p`'s own rule, if its value breaks it, the key named by `describe`.
+fn rule_problem(c: &Config, p: &Param, describe: Describe<'_>) -> Option<String> {
     let unit = |u: &str| {
         if u.is_empty() {
             String::new()
@@ -249,14 +297,14 @@ fn rule_problem(c: &Config, p: &crate::config::Param) -> Option<String> {
         Rule::Free => None,
         Rule::AtLeast(n, message) => {
             let v = p.whole(c)?;
-            (v < n).then(|| format!("{}: {message}", sources.describe(p.key, &v)))
+            (v < n).then(|| format!("{}: {message}", describe(p.key, &v)))
         }
         Rule::Positive(what) => {
             let d = p.number(c)?;
             (!positive(d)).then(|| {
                 format!(
                     "{}: {what} must be positive{}{}",
-                    sources.describe(p.key, d),
+                    describe(p.key, d),
                     unit(p.unit),
                     p.why
                 )
@@ -267,7 +315,7 @@ fn rule_problem(c: &Config, p: &crate::config::Param) -> Option<String> {
             (!non_negative(d)).then(|| {
                 format!(
                     "{}: {what} must not be negative{}{}",
-                    sources.describe(p.key, d),
+                    describe(p.key, d),
                     unit(p.unit),
                     p.why
                 )
