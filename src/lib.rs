@@ -30,6 +30,7 @@
 //! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | analyses of a walk: drift, compare, κ₁ (Eqs. 1, 6, 8, 9), demands on the ground (F_y ≥ 0, friction, centre of pressure) | [`analysis`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
+//! | what a simulated plant differs by from the nominal (`[perturbation]`) | [`perturbation`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 //! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
 //! | progress bars of long runs (stderr, terminals only) | [`progress`] |
@@ -53,6 +54,7 @@ pub mod inverse_dynamics;
 pub mod linalg;
 pub mod markdown;
 pub mod model;
+pub mod perturbation;
 pub mod program;
 pub mod progress;
 #[cfg(feature = "python")]

@@ -43,9 +43,9 @@ pub use table::{
 use crate::feedback::GainSpec;
 use crate::model::FootSpec;
 use crate::model::ModelSpec;
+use crate::perturbation::Perturbation;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
-use crate::simulation::Perturbation;
 
 mod input;
 pub use input::{Precision, WalkInput, MAX_ROWS};

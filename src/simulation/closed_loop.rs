@@ -269,7 +269,7 @@ impl<'a, S: Real> Walker<'a, S> {
         obs: &mut dyn Observer<S>,
     ) -> Result<Flow, SimError> {
         // Stage times from exact rationals.
-        let mid = S::from_rational(&Rational::from(&*local + Rational::from(h_q / 2u32)));
+        let mid = S::from_rational(&(&*local + Rational::from(h_q / 2u32)));
         *local += h_q;
         self.t += h_q;
         let fin = S::from_rational(local);

@@ -360,4 +360,37 @@ mod tests {
         }
         assert_eq!(check_parameters(&Config::default()), Vec::<String>::new());
     }
+
+    /// The table's bounds word their messages as `simulate` always printed them, and a key
+    /// that breaks its own sign rule is not held to its bound too (one message per mistake).
+    #[test]
+    fn the_bounds_of_the_table_word_each_message() {
+        let mut c = Config::default();
+        let d = |s: &str| s.parse::<Decimal>().unwrap();
+        c.perturbation.hip_offset = d("-0.2");
+        c.perturbation.trunk_mass_scale = d("11");
+        c.perturbation.push_start = Some(d("-1"));
+        c.perturbation.noise_lambda = d("10001");
+        c.feedback.force_delay = d("0.5");
+        let plain = |k: &str, v: &dyn fmt::Display| format!("{k} = {v}");
+        assert_eq!(
+            section_problems(&c, Section::Perturbation, &plain),
+            [
+                "hip_offset = -0.2 m: |offset| must be ≤ 0.1 m",
+                "trunk_mass_scale = 11: must be in (0, 10]",
+                "push_start = -1 s: must be ≥ 0",
+                "noise_lambda = 10001: a noise standard deviation must be ≤ 10000 (the bound of \
+                 spec/06 §6.11)",
+            ]
+        );
+        assert_eq!(
+            section_problems(&c, Section::Feedback, &plain),
+            ["force_delay = 0.5: must be 0 (exact) or 1 (one sample delayed)"]
+        );
+        c.feedback.force_delay = d("-1");
+        assert_eq!(
+            section_problems(&c, Section::Feedback, &plain),
+            ["force_delay = -1: the force-measurement delay must not be negative"]
+        );
+    }
 }
