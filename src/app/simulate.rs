@@ -127,6 +127,49 @@ pub fn simulate_with_bar(
 mod tests {
     use super::*;
 
+    /// What a run tells its progress: one stage named after the scenario, its length the
+    /// validation's bound on the rows (`Checks::rows`, an upper bound), one unit per CSV row,
+    /// then the end of the stage.
+    #[test]
+    fn progress_counts_every_row_of_the_csv() {
+        use std::sync::Mutex;
+        #[derive(Default)]
+        struct Counted(Mutex<(Vec<(String, u64)>, u64, u32)>);
+        impl Progress for Counted {
+            fn stage(&self, label: &str, len: Option<u64>, unit: &'static str) {
+                let len = len.expect("a counted stage");
+                self.0
+                    .lock()
+                    .unwrap()
+                    .0
+                    .push((format!("{label} ({unit})"), len));
+            }
+            fn advance(&self, n: u64) {
+                self.0.lock().unwrap().1 += n;
+            }
+            fn finish(&self) {
+                self.0.lock().unwrap().2 += 1;
+            }
+        }
+        let opts = SimulateOptions {
+            scenario: Some("push".into()),
+            input: InputOptions {
+                steps: Some(2),
+                ..InputOptions::default()
+            },
+            ..SimulateOptions::default()
+        };
+        let counted = Counted::default();
+        let mut csv = Vec::new();
+        simulate_to(&opts, Some(&mut csv), &counted).unwrap();
+        let rows = String::from_utf8(csv).unwrap().lines().count() as u64 - 1;
+        let (stages, advanced, finished) = counted.0.into_inner().unwrap();
+        assert_eq!(stages.len(), 1);
+        assert_eq!(stages[0].0, "closed loop `push` (rows)");
+        assert!(stages[0].1 >= rows, "{} < {rows}", stages[0].1);
+        assert_eq!((advanced, finished), (rows, 1));
+    }
+
     /// The library names the parameter by its key; the command line words the flag, as it
     /// always printed it.
     #[test]
