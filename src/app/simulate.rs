@@ -133,22 +133,26 @@ mod tests {
     #[test]
     fn progress_counts_every_row_of_the_csv() {
         use std::sync::Mutex;
+        /// The stages (label, length), the units advanced, the stages finished.
         #[derive(Default)]
-        struct Counted(Mutex<(Vec<(String, u64)>, u64, u32)>);
+        struct Told {
+            stages: Vec<(String, u64)>,
+            advanced: u64,
+            finished: u32,
+        }
+        #[derive(Default)]
+        struct Counted(Mutex<Told>);
         impl Progress for Counted {
             fn stage(&self, label: &str, len: Option<u64>, unit: &'static str) {
                 let len = len.expect("a counted stage");
-                self.0
-                    .lock()
-                    .unwrap()
-                    .0
-                    .push((format!("{label} ({unit})"), len));
+                let stage = (format!("{label} ({unit})"), len);
+                self.0.lock().unwrap().stages.push(stage);
             }
             fn advance(&self, n: u64) {
-                self.0.lock().unwrap().1 += n;
+                self.0.lock().unwrap().advanced += n;
             }
             fn finish(&self) {
-                self.0.lock().unwrap().2 += 1;
+                self.0.lock().unwrap().finished += 1;
             }
         }
         let opts = SimulateOptions {
@@ -163,7 +167,11 @@ mod tests {
         let mut csv = Vec::new();
         simulate_to(&opts, Some(&mut csv), &counted).unwrap();
         let rows = String::from_utf8(csv).unwrap().lines().count() as u64 - 1;
-        let (stages, advanced, finished) = counted.0.into_inner().unwrap();
+        let Told {
+            stages,
+            advanced,
+            finished,
+        } = counted.0.into_inner().unwrap();
         assert_eq!(stages.len(), 1);
         assert_eq!(stages[0].0, "closed loop `push` (rows)");
         assert!(stages[0].1 >= rows, "{} < {rows}", stages[0].1);
