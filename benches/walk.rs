@@ -65,7 +65,7 @@ fn benches(c: &mut Criterion) {
     let mut g = c.benchmark_group("report");
     g.sample_size(10);
     g.bench_function("drift_default", |b| {
-        b.iter(|| drift_report(&input, 256, false).unwrap())
+        b.iter(|| drift_report(&input, 256, &impactless::progress::Quiet).unwrap())
     });
     g.finish();
 }

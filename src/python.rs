@@ -3,7 +3,6 @@
 //! and calls the same library function; bad input raises `ValueError` with the command line's
 //! one-line messages (one line per problem), a failed computation `RuntimeError`.
 
-use crate::analysis::{compare_file, drift::drift_of};
 use crate::app::input::InputOptions;
 use crate::config::Precision;
 use crate::export::{export as export_model, Coordinates, Format};
@@ -289,7 +288,9 @@ fn drift<'py>(
         )));
     }
     let opts = options(config, steps, dt)?;
-    let report = interruptible(py, || drift_of(&opts, precision, false))?;
+    let report = interruptible(py, || {
+        crate::app::drift::drift(&opts, precision, &crate::progress::Quiet)
+    })?;
     py.import("json")?.call_method1("loads", (report.json(),))
 }
 
@@ -319,7 +320,9 @@ fn compare<'py>(
         None => Precision::Bits(crate::reference::DEFAULT_PRECISION),
         Some(a) => precision_of(a)?,
     };
-    let report = interruptible(py, || compare_file(&file, &opts, against, tol))?;
+    let report = interruptible(py, || {
+        crate::app::compare::compare(&file, &opts, against, tol)
+    })?;
     py.import("json")?.call_method1("loads", (report.json(),))
 }
 

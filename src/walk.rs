@@ -291,6 +291,16 @@ impl Iterator for SampleTimes<'_> {
     }
 }
 
+/// The rows of [`SampleTimes`] by arithmetic, before any phase is laid out: at most
+/// ⌊t_end/dt⌋ + 1 grid rows plus the two rows at the ends of each phase (an upper bound: a
+/// grid time on a phase boundary is one of those two), with t_end in closed form
+/// ([`GaitSpec::end`]). Validation refuses a walk over the row limit by it.
+pub fn row_count(gait: &GaitSpec, dt: &Rational) -> Integer {
+    let end = gait.end();
+    let grid = Integer::from((end / dt).floor_ref());
+    grid + 1u32 + 2 * Integer::from(gait.phase_count())
+}
+
 /// A sample: its time and the inverse dynamics there.
 #[derive(Clone, Debug)]
 pub struct Sample<S: Real> {
@@ -542,6 +552,67 @@ fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S
 mod tests {
     use super::*;
     use crate::program::KinematicsError;
+
+    /// Sampling intervals that divide the phases, that do not, and one longer than a phase.
+    fn dts() -> [Rational; 6] {
+        [
+            Rational::from((1, 100)),
+            Rational::from((7, 100)),
+            Rational::from((3, 1000)),
+            Rational::from((1, 3)),
+            Rational::from(1),
+            Rational::from(1000),
+        ]
+    }
+
+    #[test]
+    fn row_count_bounds_the_rows_and_counts_switches_on_the_grid() {
+        for steps in [2, 3, 6] {
+            let gait = GaitSpec {
+                steps,
+                ..GaitSpec::default()
+            };
+            let timeline = Timeline::new(&gait);
+            for dt in dts() {
+                let rows = sample_times(&timeline, &dt).len();
+                // Every phase boundary (t = 0, each switch, the end) that is a multiple of dt
+                // is a grid row already counted in the phase's own start/end rows.
+                let mut bounds: Vec<Rational> =
+                    timeline.phases.iter().map(|p| p.start.clone()).collect();
+                bounds.push(timeline.end());
+                let on_grid = bounds
+                    .iter()
+                    .filter(|b| Rational::from(*b / &dt).denom() == &1u32)
+                    .count();
+                assert_eq!(
+                    row_count(&gait, &dt),
+                    Integer::from(rows + on_grid),
+                    "K = {steps}, dt = {dt}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_schedule_of_each_phase_is_the_walks_in_that_phase() {
+        // SampleTimes::phase (the feasibility report's rows) against SampleTimes::new: the
+        // same instants, phase by phase, in order; and the rows are t = i·dt and the ends.
+        let timeline = Timeline::new(&GaitSpec::default());
+        for dt in dts() {
+            let all: Vec<SampleTime> = SampleTimes::new(&timeline, &dt).collect();
+            let by_phase: Vec<SampleTime> = (0..timeline.phases.len())
+                .flat_map(|p| SampleTimes::phase(&timeline, &dt, p))
+                .collect();
+            assert_eq!(all, by_phase, "dt = {dt}");
+            for st in &all {
+                let phase = &timeline.phases[st.phase];
+                let on_grid = Rational::from(&st.t / &dt).denom() == &1u32;
+                let at_end = st.local == 0 || st.local == phase.duration;
+                assert!(on_grid || at_end, "dt = {dt}: t = {}", st.t);
+                assert_eq!(Rational::from(&phase.start + &st.local), st.t);
+            }
+        }
+    }
 
     #[test]
     fn an_unreachable_instant_is_an_error_naming_phase_and_time() {

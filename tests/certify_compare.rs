@@ -181,3 +181,70 @@ fn verdict_line_agrees_with_exit_status() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The library names what the command line words as flags by their parameters: the row
+/// limit `max_rows` (or as its caller names it), the tolerance `tol`, and another command's
+/// CSV by what asks for it (`coordinates = joint`); `impactless compare` says `--max-rows`
+/// and `--coordinates joint` (tests/cli_bad_input.rs).
+#[test]
+fn compare_errors_name_the_parameter() {
+    use impactless::analysis::{compare_reader, CompareError, OtherCsv};
+    use impactless::config::RowLimit;
+    let input = input();
+    let text = reference_csv(&input);
+    let rows = text.lines().count() as u64 - 1;
+    let limited = |limit: RowLimit| {
+        compare_reader(
+            text.as_bytes(),
+            "w.csv",
+            &input,
+            Precision::F64,
+            1e-9,
+            limit,
+        )
+        .unwrap_err()
+        .to_string()
+    };
+    let e = limited(RowLimit::new(rows - 1));
+    assert!(
+        e.starts_with(&format!(
+            "w.csv:{}: more than {} data rows",
+            rows + 1,
+            rows - 1
+        )) && e.ends_with("raise it with max_rows"),
+        "{e}"
+    );
+    let e = limited(RowLimit::new(rows - 1).named("--max-rows"));
+    assert!(e.ends_with("raise it with --max-rows"), "{e}");
+    assert!(compare_reader(
+        text.as_bytes(),
+        "w.csv",
+        &input,
+        Precision::F64,
+        1e-9,
+        RowLimit::new(rows)
+    )
+    .is_ok());
+    let e = compare(&text, "w.csv", &input, Precision::F64, -1.0).unwrap_err();
+    assert!(
+        e.to_string().starts_with("tol = -1: the tolerance is"),
+        "{e}"
+    );
+    // A joint-coordinate CSV: typed, and worded by the library or by its caller.
+    let joint = impactless::export::joint_csv_header() + "\n";
+    let e = compare(&joint, "j.csv", &input, Precision::F64, 1e-9).unwrap_err();
+    assert_eq!(
+        e,
+        CompareError::OtherCsv {
+            file: "j.csv".into(),
+            line: 1,
+            csv: OtherCsv::JointCoordinates
+        }
+    );
+    assert!(e.to_string().starts_with(
+        "j.csv:1: this is the joint-coordinate CSV of `impactless walk` with coordinates = joint; \
+         compare takes"
+    ));
+    let worded = e.worded(|_| "`X`".into()).to_string();
+    assert!(worded.starts_with("j.csv:1: this is the joint-coordinate CSV of `X`; compare takes"));
+}

@@ -209,7 +209,7 @@ fn row_limit_is_a_resource_limit_that_can_be_raised() {
     assert_eq!(p.len(), 1);
     assert!(
         p[0].starts_with("my.toml:2: dt = 0.001: the walk (3.4 s) would have about 3423 rows, over the limit of 1000")
-            && p[0].contains("--max-rows"),
+            && p[0].ends_with("raise the limit with max_rows"),
         "{}",
         p[0]
     );
@@ -233,6 +233,39 @@ fn row_limit_is_a_resource_limit_that_can_be_raised() {
     assert!(steps(3, 9).unwrap_err()[0].contains("5 phases of at least 2 rows"));
     assert!(steps(3, 10).unwrap_err()[0].contains("would have about 11 rows"));
     assert_eq!(steps(3, 11).unwrap().rows, 11);
+}
+
+/// The library names the row limit by its parameter, `max_rows`; the front end says what
+/// sets it (the command line's `--max-rows`), in every message about it.
+#[test]
+fn the_row_limit_is_named_by_its_parameter_or_as_the_caller_says() {
+    use impactless::config::RowLimit;
+    use impactless::validation::{validate_scope, Scope};
+    let named = |c: &Config, limit: RowLimit| {
+        validate_scope(c, limit, Scope::Walk)
+            .unwrap_err()
+            .join("\n")
+    };
+    let by_flag = |rows| RowLimit::new(rows).named("--max-rows");
+    // Too few rows for the default walk's 11 phases, and for its 363 rows.
+    let c = Config::default();
+    assert!(named(&c, RowLimit::new(10)).starts_with("max_rows 10: the walk would have 11 phases"));
+    assert!(named(&c, by_flag(10)).starts_with("--max-rows 10: the walk would have 11 phases"));
+    assert!(named(&c, RowLimit::new(30)).starts_with("max_rows 30: the walk (3.4 s)"));
+    assert!(named(&c, by_flag(30)).starts_with("--max-rows 30: the walk (3.4 s)"));
+    // A setting to blame, and the limit as the way out.
+    let c = cfg("[output]\ndt = 0.001\n");
+    assert!(named(&c, RowLimit::new(1000)).ends_with("or raise the limit with max_rows"));
+    assert!(named(&c, by_flag(1000)).ends_with("or raise the limit with --max-rows"));
+    let mut c = Config::default();
+    c.set_steps(100, "--steps");
+    let p = named(&c, RowLimit::new(150));
+    assert!(
+        p.starts_with("--steps 100: the walk would have 199 phases")
+            && p.ends_with("take fewer steps or raise the limit with max_rows"),
+        "{p}"
+    );
+    assert!(named(&c, by_flag(150)).ends_with("raise the limit with --max-rows"));
 }
 
 /// The reach reported for the default walk is the extreme of |A − H| over the walk's own
@@ -655,7 +688,7 @@ fn the_six_digits_are_those_of_each_solved_system_as_a_whole() {
             dt: c.dt,
             foot: c.foot,
         };
-        let report = drift_report(&input, 256, false).unwrap();
+        let report = drift_report(&input, 256, &impactless::progress::Quiet).unwrap();
         let lambda: Vec<_> = report
             .columns
             .iter()

@@ -5,18 +5,18 @@
 //! The file is streamed: rows are read, evaluated in parallel chunks and folded into the
 //! per-column drift ([`DriftAccumulator`]), so memory does not grow with the file. The CSV
 //! is read by [`CsvInput`] (its error convention `FILE:LINE:COLUMN: …`); every read is bounded
-//! while reading ([`crate::csv_input::MAX_RECORD_BYTES`] a line, `--max-rows` rows), whatever
-//! the file is (a pipe, a device, a FIFO).
+//! while reading ([`crate::csv_input::MAX_RECORD_BYTES`] a line, the row limit's rows),
+//! whatever the file is (a pipe, a device, a FIFO).
 
 use super::table::{drift_markdown, sci3, worst, ColumnDrift, DriftAccumulator, DriftRow, Lift};
-use crate::config::{Precision, WalkInput, MAX_ROWS};
+use crate::config::{Precision, RowLimit, WalkInput};
 use crate::csv_input::CsvInput;
 use crate::failure::{BadInput, Failure};
 use crate::program::Timeline;
 use crate::reference::{with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION};
 use crate::sample::{column_names, values as values_of, COLUMNS};
 use crate::scalar::{quote_number, Decimal, DecimalLimits, Real};
-use crate::walk::{chunk_len_for, stream_tagged, SampleTime, WalkPlan};
+use crate::walk::{chunk_len_for, stream_tagged, SampleTime, WalkError, WalkPlan};
 use rug::{Float, Rational};
 use serde::Serialize;
 use std::collections::HashMap;
@@ -46,7 +46,7 @@ struct CsvRows<'a, R: Read> {
     phases: HashMap<String, usize>,
     steps: u32,
     rows: u64,
-    max_rows: u64,
+    limit: RowLimit,
     /// Largest magnitude a value may have: f64's, which every value of a walk is within
     /// (`walk` refuses a walk that leaves it).
     largest: Rational,
@@ -57,17 +57,111 @@ struct CsvRows<'a, R: Read> {
 /// What `compare` reads, for the messages about a CSV that is something else.
 const TAKES: &str = "compare takes the CSV of `impactless walk` (its default absolute coordinates)";
 
-/// The one-line message of a header that is another command's CSV, if it is one.
-fn other_csv(cols: &[&str]) -> Option<&'static str> {
-    let joined = cols.join(",");
-    if joined == crate::export::joint_csv_header() {
-        Some("the joint-coordinate CSV of `impactless walk --coordinates joint`")
-    } else if joined == crate::simulation::output::header() {
-        Some("the CSV of `impactless simulate` (the closed loop, with its feedback columns)")
-    } else {
-        None
+/// Another command's CSV, which `compare` does not take: its header is recognised and the
+/// command named ([`CompareError::OtherCsv`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OtherCsv {
+    /// The walk in joint coordinates (README "Joint-coordinate CSV").
+    JointCoordinates,
+    /// The closed loop of `impactless simulate`, with its feedback columns.
+    ClosedLoop,
+}
+
+impl OtherCsv {
+    /// The CSV whose header is `cols`, if it is another command's.
+    fn of(cols: &[&str]) -> Option<OtherCsv> {
+        let joined = cols.join(",");
+        if joined == crate::export::joint_csv_header() {
+            Some(OtherCsv::JointCoordinates)
+        } else if joined == crate::simulation::output::header() {
+            Some(OtherCsv::ClosedLoop)
+        } else {
+            None
+        }
+    }
+
+    /// How it is asked for, in the library's words (by the parameter: `coordinates`).
+    pub fn made_by(self) -> String {
+        match self {
+            OtherCsv::JointCoordinates => "`impactless walk` with coordinates = joint".into(),
+            OtherCsv::ClosedLoop => "`impactless simulate`".into(),
+        }
+    }
+
+    /// The CSV, named by `made_by` (how it is asked for).
+    fn described(self, made_by: &str) -> String {
+        match self {
+            OtherCsv::JointCoordinates => format!("the joint-coordinate CSV of {made_by}"),
+            OtherCsv::ClosedLoop => {
+                format!("the CSV of {made_by} (the closed loop, with its feedback columns)")
+            }
+        }
     }
 }
+
+/// Why a comparison produced no report.
+#[derive(Clone, Debug, PartialEq)]
+pub enum CompareError {
+    /// The file is another command's CSV (its header, on `line` of `file`): the front end
+    /// says how that CSV is asked for ([`CompareError::worded`]).
+    OtherCsv {
+        /// The file, as named in messages.
+        file: String,
+        /// The header's line.
+        line: u64,
+        /// Which CSV it is.
+        csv: OtherCsv,
+    },
+    /// Anything else: bad input (one line per problem) or a failed computation.
+    Failure(Failure),
+}
+
+impl CompareError {
+    /// The failure, another command's CSV named by `made_by` (how the front end asks for it).
+    pub fn worded(self, made_by: impl Fn(OtherCsv) -> String) -> Failure {
+        match self {
+            CompareError::OtherCsv { file, line, csv } => BadInput(format!(
+                "{file}:{line}: this is {}; {TAKES}",
+                csv.described(&made_by(csv))
+            ))
+            .into(),
+            CompareError::Failure(f) => f,
+        }
+    }
+}
+
+impl From<CompareError> for Failure {
+    /// In the library's words ([`OtherCsv::made_by`]).
+    fn from(e: CompareError) -> Failure {
+        e.worded(OtherCsv::made_by)
+    }
+}
+
+impl From<Failure> for CompareError {
+    fn from(f: Failure) -> CompareError {
+        CompareError::Failure(f)
+    }
+}
+
+impl From<BadInput> for CompareError {
+    fn from(e: BadInput) -> CompareError {
+        CompareError::Failure(e.into())
+    }
+}
+
+impl From<WalkError> for CompareError {
+    fn from(e: WalkError) -> CompareError {
+        CompareError::Failure(e.into())
+    }
+}
+
+impl fmt::Display for CompareError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        Failure::from(self.clone()).fmt(f)
+    }
+}
+
+impl std::error::Error for CompareError {}
 
 impl<'a, R: Read> CsvRows<'a, R> {
     /// Reads the header: every column of `impactless walk` once (`standing_leg` optional),
@@ -78,17 +172,22 @@ impl<'a, R: Read> CsvRows<'a, R> {
         path: &str,
         input: &WalkInput,
         timeline: &'a Timeline,
-        max_rows: u64,
-    ) -> Result<Self, BadInput> {
+        limit: RowLimit,
+    ) -> Result<Self, CompareError> {
         let mut csv = CsvInput::new(reader, path);
         if !csv.next_record()? {
-            return Err(csv.error_at(1, "empty file: expected the header of `impactless walk`"));
+            let e = csv.error_at(1, "empty file: expected the header of `impactless walk`");
+            return Err(e.into());
         }
         let line = csv.line();
         let names = column_names();
         let cols = csv.fields();
-        if let Some(what) = other_csv(&cols) {
-            return Err(csv.error_at(line, format!("this is {what}; {TAKES}")));
+        if let Some(other) = OtherCsv::of(&cols) {
+            return Err(CompareError::OtherCsv {
+                file: path.to_string(),
+                line,
+                csv: other,
+            });
         }
         let known: Vec<&str> = ["t", "phase", "standing_leg"]
             .into_iter()
@@ -153,7 +252,7 @@ impl<'a, R: Read> CsvRows<'a, R> {
         }
         if !problems.is_empty() {
             let lines: Vec<String> = problems.into_iter().map(|p| p.0).collect();
-            return Err(BadInput(lines.join("\n")));
+            return Err(BadInput(lines.join("\n")).into());
         }
         let fields = cols.len();
         let (t_col, phase_col) = (at["t"], at["phase"]);
@@ -176,7 +275,7 @@ impl<'a, R: Read> CsvRows<'a, R> {
                 .collect(),
             steps: input.gait.steps,
             rows: 0,
-            max_rows,
+            limit,
             largest: Rational::from_f64(f64::MAX).expect("finite"),
             limits: number_limits(),
         })
@@ -216,10 +315,10 @@ impl<'a, R: Read> CsvRows<'a, R> {
         }
         let n = self.csv.line();
         self.rows += 1;
-        if self.rows > self.max_rows {
+        if self.rows > self.limit.rows {
             return Err(self.err(format!(
-                "more than {} data rows, over the row limit; raise it with --max-rows",
-                self.max_rows
+                "more than {} data rows, over the row limit; raise it with {}",
+                self.limit.rows, self.limit.named
             )));
         }
         let fields = self.csv.fields();
@@ -355,7 +454,7 @@ fn compare_rows<S: Real + Lift, R: Read + Send>(
 }
 
 /// The compare report (JSON keys: README "compare JSON").
-#[derive(Serialize)]
+#[derive(Debug, Serialize)]
 pub struct CompareReport {
     /// The CSV compared, as named in messages.
     pub file: String,
@@ -373,32 +472,39 @@ pub struct CompareReport {
     pub columns: Vec<ColumnDrift>,
 }
 
-/// Compares the CSV `text` (read from `path`, named in messages) against the reference.
-/// A file that is not a walk CSV of `input` is bad input; so is a `tol` that is not a
-/// finite non-negative number.
+/// Compares the CSV `text` (read from `path`, named in messages) against the reference, at
+/// most [`crate::config::MAX_ROWS`] rows. A file that is not a walk CSV of `input` is bad
+/// input; so is a `tol` that is not a finite non-negative number.
 pub fn compare(
     text: &str,
     path: &str,
     input: &WalkInput,
     against: Precision,
     tol: f64,
-) -> Result<CompareReport, Failure> {
-    compare_reader(text.as_bytes(), path, input, against, tol, MAX_ROWS)
+) -> Result<CompareReport, CompareError> {
+    compare_reader(
+        text.as_bytes(),
+        path,
+        input,
+        against,
+        tol,
+        RowLimit::default(),
+    )
 }
 
 /// As [`compare`], reading the CSV from `reader` row by row (memory does not grow with the
-/// file), refusing a file of more than `max_rows` data rows.
+/// file), refusing a file of more data rows than `limit`.
 pub fn compare_reader<R: Read + Send>(
     reader: R,
     path: &str,
     input: &WalkInput,
     against: Precision,
     tol: f64,
-    max_rows: u64,
-) -> Result<CompareReport, Failure> {
+    limit: RowLimit,
+) -> Result<CompareReport, CompareError> {
     check_tolerance(tol)?;
     let timeline = Timeline::new(&input.gait);
-    let mut csv = CsvRows::open(reader, path, input, &timeline, max_rows)?;
+    let mut csv = CsvRows::open(reader, path, input, &timeline, limit)?;
     // The user's decimals are held at ≥ 256 bits, so rounding them adds nothing visible.
     let (columns, rows) = match against {
         Precision::F64 => compare_rows::<f64, R>(&mut csv, input, DEFAULT_PRECISION)?,
@@ -428,12 +534,13 @@ pub fn compare_reader<R: Read + Send>(
 pub const TOLERANCE_RULE: &str =
     "the tolerance is a finite non-negative number (relative to each column's peak)";
 
-/// Refuses a tolerance that is not a finite non-negative number ([`TOLERANCE_RULE`]).
+/// Refuses a tolerance that is not a finite non-negative number ([`TOLERANCE_RULE`]); the
+/// message names the parameter, `tol`.
 pub fn check_tolerance(tol: f64) -> Result<(), BadInput> {
     if tol.is_finite() && tol >= 0.0 {
         Ok(())
     } else {
-        Err(BadInput(format!("tolerance {tol}: {TOLERANCE_RULE}")))
+        Err(BadInput(format!("tol = {tol}: {TOLERANCE_RULE}")))
     }
 }
 
@@ -471,20 +578,4 @@ impl CompareReport {
             self.verdict()
         )
     }
-}
-
-/// `impactless compare`: resolves the input, reads the CSV at `file` (streamed, at most
-/// `--max-rows` rows) and compares it.
-pub fn compare_file(
-    file: &std::path::Path,
-    opts: &crate::app::input::InputOptions,
-    against: Precision,
-    tol: f64,
-) -> Result<CompareReport, Failure> {
-    check_tolerance(tol)?;
-    let input = crate::app::input::walk_input(opts)?;
-    let path = file.display().to_string();
-    let f = crate::input_file::open(file)
-        .map_err(|e| BadInput(format!("cannot read `{path}`: {e}")))?;
-    compare_reader(f, &path, &input, against, tol, opts.max_rows())
 }

@@ -8,6 +8,7 @@ use super::table::{
 };
 use crate::analysis::conditioning::{walk_conditioning, WalkConditioning};
 use crate::config::WalkInput;
+use crate::progress::Progress;
 use crate::reference::{with_precision, Mp, MAX_PRECISION};
 use crate::sample::Group;
 use crate::scalar::Real;
@@ -68,34 +69,35 @@ pub struct StepDrift {
     pub time_abs_error_at_end: f64,
 }
 
-/// One run of the walk: its plan, its samples, and their values lifted to the top precision.
-struct Run<S: Real> {
+/// The walk computed in one arithmetic: its plan, its samples, and their values lifted to
+/// the top precision.
+struct PrecisionRun<S: Real> {
     plan: WalkPlan<S>,
     samples: Vec<Sample<S>>,
     table: Table,
 }
 
+/// The walk in `S` at `times`, its values lifted to `bits`; its progress is one stage,
+/// `label`, counting samples.
 fn run_at<S: Real + Lift>(
     input: &WalkInput,
     times: &[SampleTime],
     bits: u32,
-    show: bool,
-) -> Result<Run<S>, WalkError> {
+    label: &str,
+    progress: &dyn Progress,
+) -> Result<PrecisionRun<S>, WalkError> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
-    let bar = progress(times.len(), show, bits);
-    let samples = evaluate_all_with_progress(&plan, times, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    progress.stage(label, Some(times.len() as u64), "samples");
+    let samples = evaluate_all_with_progress(&plan, times, &|| progress.advance(1));
+    progress.finish();
+    let samples = samples?;
     let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
     let table = Table::from_samples(&samples, &names, bits);
-    Ok(Run {
+    Ok(PrecisionRun {
         plan,
         samples,
         table,
     })
-}
-
-fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
-    crate::app::progress::bar(n as u64, show, format!("{bits}-bit walk"), "samples")
 }
 
 /// What the reference's precision must be: the one text of the command line (`drift
@@ -121,25 +123,28 @@ pub fn ladder(bits: u32) -> Vec<u32> {
     v
 }
 
-/// Computes the report.
+/// Computes the report of `input` against the reference at `bits`, telling `progress` of
+/// each run (one stage per precision, counting samples).
 pub fn drift_report(
     input: &WalkInput,
     bits: u32,
-    show_progress: bool,
+    progress: &dyn Progress,
 ) -> Result<DriftReport, WalkError> {
     let timeline = crate::program::Timeline::new(&input.gait);
     let times = sample_times(&timeline, input.dt.rational());
     let ladder_bits = ladder(bits);
     let top = *ladder_bits.last().expect("non-empty ladder");
-    let Run {
+    // Every bar is labelled with the top precision, as the command always drew them.
+    let label = format!("{top}-bit walk");
+    let PrecisionRun {
         plan: plan64,
         samples: samples64,
         table: f64_table,
-    } = run_at::<f64>(input, &times, top, show_progress)?;
+    } = run_at::<f64>(input, &times, top, &label, progress)?;
     let mut tables = Vec::new();
     for b in &ladder_bits {
-        let t = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?.table;
-        tables.push((*b, t));
+        let run = with_precision(*b, || run_at::<Mp>(input, &times, top, &label, progress))?;
+        tables.push((*b, run.table));
     }
     let reference = &tables
         .iter()
@@ -270,16 +275,6 @@ impl DriftReport {
         }
         s
     }
-}
-
-/// `impactless drift`: resolves the input and computes the report against `bits`.
-pub fn drift_of(
-    opts: &crate::app::input::InputOptions,
-    bits: u32,
-    show_progress: bool,
-) -> Result<DriftReport, crate::failure::Failure> {
-    let input = crate::app::input::walk_input(opts)?;
-    Ok(drift_report(&input, bits, show_progress)?)
 }
 
 #[cfg(test)]

@@ -11,7 +11,9 @@ pub mod drift;
 pub mod feasibility;
 pub mod table;
 
-pub use compare::{check_tolerance, compare, compare_file, CompareReport, TOLERANCE_RULE};
+pub use compare::{
+    check_tolerance, compare, compare_reader, CompareError, CompareReport, OtherCsv, TOLERANCE_RULE,
+};
 pub use drift::{drift_report, DriftReport, Rung, StepDrift};
 pub use table::{
     column_drift, drift_markdown, group_worst, sci3, worst, ColumnDrift, DriftAccumulator,

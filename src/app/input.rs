@@ -2,7 +2,7 @@
 //! overrides to one validated walk input (README "Configuration file"). This is the front
 //! end's business: the library below takes the resolved [`WalkInput`] or [`Config`].
 
-use crate::config::{load, Config, WalkInput, MAX_ROWS};
+use crate::config::{load, Config, RowLimit, WalkInput, MAX_ROWS};
 use crate::failure::BadInput;
 use crate::model::ModelSpec;
 use crate::scalar::Decimal;
@@ -26,6 +26,11 @@ impl InputOptions {
     /// The row limit in force.
     pub fn max_rows(&self) -> u64 {
         self.max_rows.unwrap_or(MAX_ROWS)
+    }
+
+    /// The row limit in force, named in messages by the flag that sets it.
+    pub fn row_limit(&self) -> RowLimit {
+        RowLimit::new(self.max_rows()).named("--max-rows")
     }
 }
 
@@ -89,7 +94,7 @@ fn resolve_scope(opts: &InputOptions, scope: Scope) -> Result<(Config, Option<Ch
     if let Some(dt) = &opts.dt {
         config.set_dt(dt.clone(), "--dt");
     }
-    let checks = validate_scope(&config, opts.max_rows(), scope)
+    let checks = validate_scope(&config, opts.row_limit(), scope)
         .map_err(|problems| BadInput(problems.join("\n")))?;
     Ok((config, checks))
 }

@@ -5,6 +5,8 @@
 //! says which flag or file set it. `cli/` parses arguments and calls these; the Python package
 //! calls these or the typed library directly.
 
+pub mod compare;
+pub mod drift;
 pub mod input;
 pub mod output;
 pub mod progress;

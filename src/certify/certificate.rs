@@ -285,9 +285,10 @@ pub fn certificate_of(
     let stage = Stages::new(show_progress);
     stage.set("drift against the MPFR reference (64…512 bits)");
     // The drift report draws its own bars (one per precision); the spinner waits meanwhile.
-    let drift = stage
-        .0
-        .suspend(|| drift_report(input, CERTIFICATE_BITS, show_progress))?;
+    let drift = stage.0.suspend(|| {
+        let bars = crate::app::progress::Bars::new(show_progress, "");
+        drift_report(input, CERTIFICATE_BITS, &bars)
+    })?;
     stage.set("figures");
     let figures = all_figures(input, &prepared.gains, CERTIFICATE_BITS)?;
     stage.set("walk, program and properties");

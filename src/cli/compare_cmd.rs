@@ -4,7 +4,6 @@
 
 use crate::app::output::emit;
 
-use crate::analysis::compare_file;
 use crate::failure::Failure;
 use std::process::ExitCode;
 
@@ -40,7 +39,8 @@ pub struct CompareArgs {
 
 /// Runs `impactless compare`.
 pub fn run(args: &CompareArgs) -> Result<ExitCode, Failure> {
-    let report = compare_file(&args.file, &args.opts.input(), args.against, args.tol)?;
+    let report =
+        crate::app::compare::compare(&args.file, &args.opts.input(), args.against, args.tol)?;
     let text = if args.json {
         report.json()
     } else {

@@ -1,10 +1,9 @@
 //! `impactless drift`.
 
 use crate::app::output::emit;
+use crate::app::progress::{on_terminal, Bars};
 
-use crate::analysis::drift::drift_of;
 use crate::failure::Failure;
-use std::io::IsTerminal;
 use std::process::ExitCode;
 
 use super::options::WalkOptions;
@@ -28,10 +27,10 @@ pub struct DriftArgs {
 
 /// Runs `impactless drift`.
 pub fn run(args: &DriftArgs) -> Result<ExitCode, Failure> {
-    let report = drift_of(
+    let report = crate::app::drift::drift(
         &args.opts.input(),
         args.precision,
-        std::io::stderr().is_terminal(),
+        &Bars::new(on_terminal(), ""),
     )?;
     let text = if args.json {
         report.json()

@@ -11,6 +11,45 @@ use std::fmt;
 /// Largest number of rows a walk may have before it is refused (a resource limit).
 pub const MAX_ROWS: u64 = 5_000_000;
 
+/// The row limit in force and the words that name it in messages: the parameter `max_rows`,
+/// or what the front end calls it (the command line's `--max-rows`, given by
+/// `src/app/input.rs`, as the flag that set a key is given to [`Config::set_steps`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RowLimit {
+    /// Largest number of rows accepted.
+    pub rows: u64,
+    /// What messages call the limit ("raise the limit with …").
+    pub named: &'static str,
+}
+
+impl RowLimit {
+    /// A limit of `rows`, named `max_rows` in messages.
+    pub const fn new(rows: u64) -> RowLimit {
+        RowLimit {
+            rows,
+            named: "max_rows",
+        }
+    }
+
+    /// The same limit, named `named` in messages.
+    pub const fn named(self, named: &'static str) -> RowLimit {
+        RowLimit { named, ..self }
+    }
+}
+
+impl Default for RowLimit {
+    /// [`MAX_ROWS`].
+    fn default() -> RowLimit {
+        RowLimit::new(MAX_ROWS)
+    }
+}
+
+impl From<u64> for RowLimit {
+    fn from(rows: u64) -> RowLimit {
+        RowLimit::new(rows)
+    }
+}
+
 /// Arithmetic of a run: f64, or MPFR with a number of bits.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Precision {

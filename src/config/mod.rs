@@ -46,7 +46,7 @@ use crate::scalar::Decimal;
 use crate::simulation::Perturbation;
 
 mod input;
-pub use input::{Precision, WalkInput, MAX_ROWS};
+pub use input::{Precision, RowLimit, WalkInput, MAX_ROWS};
 
 /// The default sampling interval, s.
 pub const DEFAULT_DT: &str = "0.01";

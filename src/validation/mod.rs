@@ -25,16 +25,19 @@ pub mod reach;
 pub use self::conditioning::{
     check_conditioning, CONDITION, CONDITION_GRID, CONDITION_ZOOM, MAX_CONDITION, MIN_DIGITS,
 };
+/// The rows of a walk by arithmetic, which the row limit is checked against (its home is the
+/// sample schedule's, [`crate::walk::SampleTimes`]).
+pub use crate::walk::row_count;
 pub use instants::{representatives, Grid};
 pub use parameters::{
     check_parameters, check_parameters_of, MAX_MAGNITUDE, MIN_MAGNITUDE_RECIPROCAL,
 };
-pub use reach::{check_reach, row_count, Reach, REACH, REACH_GRID, REACH_MARGIN};
+pub use reach::{check_reach, Reach, REACH, REACH_GRID, REACH_MARGIN};
 
 pub use crate::analysis::conditioning::{Conditioning, Matrix, WalkConditioning};
 pub use crate::program::Instant;
 
-use crate::config::{Config, Section, Sources};
+use crate::config::{Config, RowLimit, Section, Sources};
 use crate::model::ModelSpec;
 use crate::program::{GaitSpec, Timeline};
 use crate::scalar::Decimal;
@@ -95,18 +98,19 @@ impl Scope {
     }
 }
 
-/// Validates `config` (all three stages, every section); on failure, every problem found,
-/// one per entry.
+/// Validates `config` (all three stages, every section) against a limit of `max_rows` rows
+/// (named `max_rows` in messages); on failure, every problem found, one per entry.
 pub fn validate(config: &Config, max_rows: u64) -> Result<Checks, Vec<String>> {
-    validate_scope(config, max_rows, Scope::ALL)
+    validate_scope(config, RowLimit::new(max_rows), Scope::ALL)
         .map(|checks| checks.expect("a walk scope measures"))
 }
 
 /// Validates what `scope` reads of `config`: stage 1 for its sections, and for a walk the
-/// other two stages; `Ok(None)` for [`Scope::Model`] (nothing of the walk is measured).
+/// other two stages, the rows against `limit`; `Ok(None)` for [`Scope::Model`] (nothing of
+/// the walk is measured).
 pub fn validate_scope(
     config: &Config,
-    max_rows: u64,
+    limit: RowLimit,
     scope: Scope,
 ) -> Result<Option<Checks>, Vec<String>> {
     let problems = check_parameters_of(config, scope);
@@ -117,7 +121,7 @@ pub fn validate_scope(
         return Ok(None);
     }
     let (model, gait, dt) = (&config.model, &config.gait, &config.dt);
-    let rows = reach::check_rows(gait, dt, max_rows, &config.sources)?;
+    let rows = reach::check_rows(gait, dt, limit, &config.sources)?;
     let timeline = Timeline::new(gait);
     let reach = check_reach(model, gait, &timeline);
     let problems = reach::reach_problems(&reach, model, gait, &config.sources);

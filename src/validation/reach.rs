@@ -3,10 +3,11 @@
 
 use super::instants::{At, Grid, Instants};
 use super::Instant;
-use crate::config::Sources;
+use crate::config::{RowLimit, Sources};
 use crate::model::{Leg, ModelSpec};
 use crate::program::{program_targets, GaitSpec, Timeline};
 use crate::scalar::{Decimal, Real};
+use crate::walk::row_count;
 use rayon::prelude::*;
 use rug::{Integer, Rational};
 
@@ -67,36 +68,29 @@ pub struct Reach {
     pub instants: u64,
 }
 
-/// Rows of the output by arithmetic, before any phase is laid out: ⌊t_end/dt⌋ + 1 grid rows
-/// plus two per phase (an upper bound: a grid time on a phase boundary is one of those two),
-/// with t_end in closed form ([`GaitSpec::end`]).
-pub fn row_count(gait: &GaitSpec, dt: &Rational) -> Integer {
-    let end = gait.end();
-    let grid = Integer::from((end / dt).floor_ref());
-    grid + 1u32 + 2 * Integer::from(gait.phase_count())
-}
-
-/// The row bound against `max_rows`. A walk whose phases alone (two rows each) exceed the
-/// limit is refused for its number of steps before anything is laid out.
+/// The row bound against `limit` (its messages name the limit as `limit` says). A walk whose
+/// phases alone (two rows each) exceed the limit is refused for its number of steps before
+/// anything is laid out.
 pub(super) fn check_rows(
     gait: &GaitSpec,
     dt: &Decimal,
-    max_rows: u64,
+    limit: RowLimit,
     sources: &Sources,
 ) -> Result<u64, Vec<String>> {
+    let (max_rows, named) = (limit.rows, limit.named);
     let phases = gait.phase_count();
     if phases.saturating_mul(2) > max_rows
         && *sources.get("steps") == crate::config::Source::Default
     {
         return Err(vec![format!(
-            "--max-rows {max_rows}: the walk would have {phases} phases of at least 2 rows each, \
+            "{named} {max_rows}: the walk would have {phases} phases of at least 2 rows each, \
              over the limit of {max_rows} rows; raise the limit"
         )]);
     }
     if phases.saturating_mul(2) > max_rows {
         return Err(vec![format!(
             "{}: the walk would have {phases} phases of at least 2 rows each, over the limit of \
-             {max_rows} rows; take fewer steps or raise the limit with --max-rows",
+             {max_rows} rows; take fewer steps or raise the limit with {named}",
             sources.describe("steps", &gait.steps)
         )]);
     }
@@ -104,7 +98,7 @@ pub(super) fn check_rows(
     if rows > max_rows {
         let end = gait.end();
         return Err(vec![row_limit_message(
-            gait, dt, sources, &rows, max_rows, &end,
+            gait, dt, sources, &rows, limit, &end,
         )]);
     }
     Ok(rows.to_u64().unwrap_or(u64::MAX))
@@ -112,15 +106,16 @@ pub(super) fn check_rows(
 
 /// The message for a walk over the row limit, blaming what makes it long: the settings,
 /// away from their defaults, that give more rows (a smaller dt or v0; more steps; longer
-/// s, s0, s_d), or the limit itself when none does (a lowered --max-rows).
+/// s, s0, s_d), or the limit itself when none does (a lowered limit).
 fn row_limit_message(
     gait: &GaitSpec,
     dt: &Decimal,
     sources: &Sources,
     rows: &Integer,
-    max_rows: u64,
+    limit: RowLimit,
     end: &Rational,
 ) -> String {
+    let (max_rows, named) = (limit.rows, limit.named);
     use crate::config::{Source, DEFAULT_DT};
     let d = GaitSpec::default();
     let default_dt: Decimal = DEFAULT_DT.parse().expect("literal");
@@ -176,12 +171,12 @@ fn row_limit_message(
     );
     if blamed.is_empty() {
         return format!(
-            "--max-rows {max_rows}: {length} (at {}); raise the limit",
+            "{named} {max_rows}: {length} (at {}); raise the limit",
             sources.describe("dt", dt)
         );
     }
     format!(
-        "{}: {length}; use {} or raise the limit with --max-rows",
+        "{}: {length}; use {} or raise the limit with {named}",
         blamed.join(", "),
         advice.join(" or ")
     )
@@ -299,37 +294,6 @@ pub(super) fn reach_problems(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::walk::sample_times;
-
-    #[test]
-    fn row_count_bounds_the_rows_and_counts_switches_on_the_grid() {
-        let gait = GaitSpec {
-            steps: 3,
-            ..GaitSpec::default()
-        };
-        let timeline = Timeline::new(&gait);
-        for dt in [
-            Rational::from((1, 100)),
-            Rational::from((7, 100)),
-            Rational::from(1),
-        ] {
-            let rows = sample_times(&timeline, &dt).len();
-            // Every phase boundary (t = 0, each switch, the end) that is a multiple of dt is a
-            // grid row already counted in the phase's own start/end rows.
-            let mut bounds: Vec<Rational> =
-                timeline.phases.iter().map(|p| p.start.clone()).collect();
-            bounds.push(timeline.end());
-            let on_grid = bounds
-                .iter()
-                .filter(|b| Rational::from(*b / &dt).denom() == &1u32)
-                .count();
-            assert_eq!(
-                row_count(&gait, &dt),
-                Integer::from(rows + on_grid),
-                "dt = {dt}"
-            );
-        }
-    }
 
     #[test]
     fn a_walk_too_long_is_refused_by_arithmetic_laying_out_no_phase() {
@@ -339,7 +303,7 @@ mod tests {
         // Issue 25 item 14: 999 999 steps at dt = 0.01 s, ≈ 5e7 rows over the 5e6 limit (its
         // 2e6 phases took 5–12 s to lay out before the refusal).
         let mut c = Config::default();
-        c.set_steps(999_999, "--steps");
+        c.set_steps(999_999, "steps override");
         let before = laid_out();
         let e = super::super::validate(&c, MAX_ROWS).unwrap_err();
         assert!(e[0].contains("rows, over the limit of 5000000"), "{e:?}");
