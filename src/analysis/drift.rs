@@ -8,6 +8,7 @@ use super::table::{
 };
 use crate::analysis::conditioning::{walk_conditioning, WalkConditioning};
 use crate::config::WalkInput;
+use crate::markdown;
 use crate::progress::Progress;
 use crate::reference::{with_precision, Mp, MAX_PRECISION};
 use crate::sample::Group;
@@ -233,46 +234,60 @@ impl DriftReport {
         );
         s.push_str("## f64 against the reference, per column\n\nRelative differences are relative to the column's peak magnitude.\n\n");
         s.push_str(&drift_markdown(&r.columns));
-        s.push_str("\n## Worst column per group\n\n| group | worst |\n|---|---|\n");
+        s.push_str("\n## Worst column per group\n\n");
+        let mut groups = markdown::Table::new(["group", "worst"]);
         for g in &r.groups {
-            s.push_str(&format!(
-                "| {} | {} |\n",
-                g.group,
-                fmt_worst(&Some(g.clone()))
-            ));
+            groups.row([g.group.to_string(), fmt_worst(&Some(g.clone()))]);
         }
-        s.push_str("\n## The reference's own convergence\n\n| bits | against | worst relative difference |\n|---|---|---|\n");
+        s.push_str(&groups.finish());
+        s.push_str("\n## The reference's own convergence\n\n");
+        let mut ladder = markdown::Table::new(["bits", "against", "worst relative difference"]);
         for rung in &r.ladder {
-            s.push_str(&format!(
-                "| {} | {} | {} |\n",
-                rung.bits_low,
-                rung.bits_high,
-                fmt_worst(&rung.worst)
-            ));
+            ladder.row([
+                rung.bits_low.to_string(),
+                rung.bits_high.to_string(),
+                fmt_worst(&rung.worst),
+            ]);
         }
-        s.push_str("\n## Conditioning along the walk (κ₁)\n\n| matrix | min κ₁ | max κ₁ | at t s | phase | f64 digits at risk |\n|---|---|---|---|---|---|\n");
+        s.push_str(&ladder.finish());
+        s.push_str("\n## Conditioning along the walk (κ₁)\n\n");
+        let mut conditioning = markdown::Table::new([
+            "matrix",
+            "min κ₁",
+            "max κ₁",
+            "at t s",
+            "phase",
+            "f64 digits at risk",
+        ]);
         for c in &r.conditioning {
-            s.push_str(&format!(
-                "| {} | {:.3e} | {:.3e} | {} | {} | {:.1} |\n",
-                c.matrix,
-                c.min,
-                c.max,
-                c.t,
-                c.phase,
-                c.max.log10()
-            ));
+            conditioning.row([
+                c.matrix.to_string(),
+                format!("{:.3e}", c.min),
+                format!("{:.3e}", c.max),
+                c.t.to_string(),
+                c.phase.clone(),
+                format!("{:.1}", c.max.log10()),
+            ]);
         }
-        s.push_str("\n## Growth over the walk: first and last step\n\n| step | starts s | worst f64 relative difference | |x_H error| at end m | |t error| at end s |\n|---|---|---|---|---|\n");
+        s.push_str(&conditioning.finish());
+        s.push_str("\n## Growth over the walk: first and last step\n\n");
+        let mut growth = markdown::Table::new([
+            "step",
+            "starts s",
+            "worst f64 relative difference",
+            "|x_H error| at end m",
+            "|t error| at end s",
+        ]);
         for g in &r.growth {
-            s.push_str(&format!(
-                "| {} | {} | {} | {:.3e} | {:.3e} |\n",
-                g.phase,
-                g.start,
+            growth.row([
+                g.phase.clone(),
+                g.start.to_string(),
                 fmt_worst(&g.worst),
-                g.hip_x_abs_error_at_end,
-                g.time_abs_error_at_end
-            ));
+                format!("{:.3e}", g.hip_x_abs_error_at_end),
+                format!("{:.3e}", g.time_abs_error_at_end),
+            ]);
         }
+        s.push_str(&growth.finish());
         s
     }
 }

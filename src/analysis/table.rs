@@ -281,18 +281,25 @@ pub fn sci3(shown: f64, exact: &Float) -> String {
 
 /// Markdown table of column drifts.
 pub fn drift_markdown(columns: &[ColumnDrift]) -> String {
-    let mut s = String::from("| column | max abs diff | peak | max rel diff | digits | at t s | phase |\n|---|---|---|---|---|---|---|\n");
+    let mut table = crate::markdown::Table::new([
+        "column",
+        "max abs diff",
+        "peak",
+        "max rel diff",
+        "digits",
+        "at t s",
+        "phase",
+    ]);
     for c in columns {
-        s.push_str(&format!(
-            "| {} | {} | {:.6e} | {} | {:.1} | {} | {} |\n",
-            c.column,
+        table.row([
+            c.column.clone(),
             sci3(c.max_abs, &c.exact_abs),
-            c.peak,
+            format!("{:.6e}", c.peak),
             sci3(c.max_rel, &c.exact_rel),
-            c.digits,
-            c.t,
-            c.phase
-        ));
+            format!("{:.1}", c.digits),
+            c.t.to_string(),
+            c.phase.clone(),
+        ]);
     }
-    s
+    table.finish()
 }

@@ -2,7 +2,7 @@
 //! four matrices solved at every sample, reduced by [`WalkConditioning::along`] (the reduction
 //! the drift report uses too), against the limit set by the digits an f64 solve keeps.
 
-use super::instants::{At, Grid, Instants};
+use super::instants::{At, CheckInstants, Grid};
 use super::{Instant, Matrix, WalkConditioning};
 use crate::analysis::conditioning::{conditioning_at, projected_input_conditioning};
 use crate::model::{Leg, Model, ModelSpec};
@@ -47,7 +47,7 @@ pub fn check_conditioning(
     timeline: &Timeline,
 ) -> (WalkConditioning, usize) {
     let model: Model<f64> = spec.to_model();
-    let instants = Instants::new(timeline, CONDITION);
+    let instants = CheckInstants::new(timeline, CONDITION);
     let programs = instants.programs(gait);
     let times: Vec<At> = instants.points().collect();
     let projected_input = Leg::BOTH.map(projected_input_conditioning::<f64>);

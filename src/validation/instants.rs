@@ -82,8 +82,8 @@ fn small(q: &Rational) -> Option<Fraction> {
     Some((q.numer().to_i128()?, q.denom().to_i128()?))
 }
 
-/// The instants of `grid` on the representative phases of a timeline.
-pub(super) struct Instants<'a> {
+/// The instants validation's checks visit: `grid` on the representative phases of a timeline.
+pub(super) struct CheckInstants<'a> {
     timeline: &'a Timeline,
     grid: Grid,
     /// The representative phases ([`representatives`]).
@@ -92,14 +92,14 @@ pub(super) struct Instants<'a> {
     durations: Vec<Option<Fraction>>,
 }
 
-impl<'a> Instants<'a> {
+impl<'a> CheckInstants<'a> {
     pub(super) fn new(timeline: &'a Timeline, grid: Grid) -> Self {
         let reps = representatives(timeline);
         let durations = reps
             .iter()
             .map(|&p| small(&timeline.phases[p].duration))
             .collect();
-        Instants {
+        CheckInstants {
             timeline,
             grid,
             reps,
@@ -131,7 +131,7 @@ impl<'a> Instants<'a> {
         duration * Rational::from((at.j, self.grid.den()))
     }
 
-    /// [`Instants::local`] correctly rounded to f64, without forming a rational where the
+    /// [`CheckInstants::local`] correctly rounded to f64, without forming a rational where the
     /// fractions are small.
     pub(super) fn local_f64(&self, at: &At) -> f64 {
         self.durations[at.rep]
@@ -218,7 +218,7 @@ mod tests {
             intervals: 8,
             zoom: 4,
         };
-        let instants = Instants::new(&timeline, grid);
+        let instants = CheckInstants::new(&timeline, grid);
         // 0, 1/32, 2/32, 3/32, then 4/32 … 28/32 in steps of 4, then 29/32 … 32/32.
         let js: Vec<u32> = grid.numerators().collect();
         assert_eq!(js, [0, 1, 2, 3, 4, 8, 12, 16, 20, 24, 28, 29, 30, 31, 32]);

@@ -1,7 +1,7 @@
 //! Stage 2 of validation (spec/05-validation-and-feasibility.md §5.1): resources (the number of
 //! rows) and kinematic reach, the hip–ankle distance of both legs along the program of motion.
 
-use super::instants::{At, Grid, Instants};
+use super::instants::{At, CheckInstants, Grid};
 use super::Instant;
 use crate::config::{RowLimit, Sources};
 use crate::model::{Leg, ModelSpec};
@@ -187,7 +187,7 @@ fn row_limit_message(
 /// class (`instants.rs`): the same instants whatever dt, as many whatever the walk's length.
 pub fn check_reach(model: &ModelSpec, gait: &GaitSpec, timeline: &Timeline) -> Reach {
     let (l1, l2) = (model.l1.to_f64(), model.l2.to_f64());
-    let instants = Instants::new(timeline, REACH);
+    let instants = CheckInstants::new(timeline, REACH);
     let programs = instants.programs(gait);
     let margin = (l1 + l2) * REACH_MARGIN;
     let mut reach = Reach {
