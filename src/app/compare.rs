@@ -1,6 +1,6 @@
 //! `impactless compare FILE.csv` (README "Certifying another implementation"): the input
 //! resolved as every walk command resolves it, the file opened and streamed through
-//! [`crate::analysis::compare`], at most `--max-rows` rows; the messages name the flags.
+//! [`mod@crate::analysis::compare`], at most `--max-rows` rows; the messages name the flags.
 
 use crate::analysis::compare::{check_tolerance, compare_reader, CompareReport, OtherCsv};
 use crate::app::input::{walk_input, InputOptions};

@@ -33,9 +33,9 @@
 //! ends of every phase, a fine grid of [`ZOOM_STEP`] over [`ZOOM_WINDOW`] and the probes;
 //! excursion boundaries and "within" times are refined by bisection to [`BISECTION_TOL`].
 //!
-//! The parts: what is measured ([`report`]), at which instants ([`schedule`]), the reaction
-//! at one instant and the bisection ([`bisect`]), the streamed accumulation ([`track`]) and
-//! the Markdown ([`render`]).
+//! The parts, one file each: what is measured (`report.rs`), at which instants
+//! (`schedule.rs`), the reaction at one instant and the bisection (`bisect.rs`), the streamed
+//! accumulation (`track.rs`) and the Markdown (`render.rs`).
 
 mod bisect;
 mod render;

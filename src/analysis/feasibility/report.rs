@@ -4,7 +4,7 @@
 //! foot with their causes.
 
 use crate::model::{FootSpec, Leg};
-use crate::program::PhaseKind;
+use crate::program::{Phase, PhaseKind};
 use crate::scalar::Decimal;
 
 /// The foot extent from the ankle, m (each side optional).
@@ -61,6 +61,17 @@ pub enum Role {
 }
 
 impl Role {
+    /// What the foot `leg` does in `phase`: loaded with a role, or swinging (`None`).
+    pub fn of(phase: &Phase, leg: Leg) -> Option<Role> {
+        if phase.standing == leg {
+            Some(Role::Standing)
+        } else if phase.kind == PhaseKind::Double {
+            Some(Role::Managed)
+        } else {
+            None
+        }
+    }
+
     /// The role's name in reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -239,6 +250,24 @@ impl Excursion {
     /// Length of the interval, s.
     pub fn duration(&self) -> f64 {
         self.end - self.start
+    }
+
+    /// [`Excursion::forced`] of this excursion of a phase that ends at `end`, given the last
+    /// instant at which the feet could carry their loads.
+    pub(super) fn forced_part(&self, end: f64, last_carried: Option<f64>) -> f64 {
+        // One loaded foot carries its wrench exactly when its CoP is on its sole: a
+        // single-support excursion is forced throughout.
+        if self.cause == Cause::Motion {
+            return self.duration();
+        }
+        if self.end != end {
+            return 0.0;
+        }
+        match last_carried {
+            Some(t) if t >= self.end => 0.0,
+            Some(t) => self.end - t.max(self.start),
+            None => self.duration(),
+        }
     }
 }
 

@@ -4,7 +4,6 @@
 
 use super::bisect::{bisect, point_at, Point};
 use super::schedule::{zoom_locals, EvaluationInstants};
-use super::track::{forced_part, role_of};
 use super::*;
 use crate::model::Leg;
 use crate::program::PhaseKind;
@@ -61,7 +60,7 @@ fn batch_feasibility<S: Real>(
     let mut series: BTreeMap<(usize, usize), Vec<Point>> = BTreeMap::new();
     for (st, s) in times.iter().zip(&samples) {
         for leg in Leg::BOTH {
-            if role_of(plan, st.phase, leg).is_none() {
+            if Role::of(&plan.timeline.phases[st.phase], leg).is_none() {
                 continue;
             }
             let r = &s.state.reactions[leg.index()];
@@ -82,7 +81,7 @@ fn batch_feasibility<S: Real>(
     let mut excursions = Vec::new();
     for (&(p, li), pts) in &series {
         let leg = Leg::BOTH[li];
-        let role = role_of(plan, p, leg).expect("loaded");
+        let role = Role::of(&plan.timeline.phases[p], leg).expect("loaded");
         let phase = &plan.timeline.phases[p];
         let mut fp = FootPhase {
             phase: phase.name(),
@@ -148,7 +147,7 @@ fn batch_feasibility<S: Real>(
             };
             let last_carried = (0..pts.len()).rev().find(|&i| carried(i)).map(|i| pts[i].t);
             for mut e in foot_excursions(plan, p, leg, role, pts, foot, threshold)? {
-                e.forced = forced_part(&e, end, last_carried);
+                e.forced = e.forced_part(end, last_carried);
                 excursions.push(e);
             }
         }

@@ -13,36 +13,6 @@ use crate::scalar::Real;
 use crate::walk::{SampleTime, WalkError, WalkPlan};
 use rug::Rational;
 
-/// What the foot `leg` does in phase `p`: loaded with a role, or swinging (`None`).
-pub(super) fn role_of<S: Real>(plan: &WalkPlan<S>, p: usize, leg: Leg) -> Option<Role> {
-    let phase = &plan.timeline.phases[p];
-    if phase.standing == leg {
-        Some(Role::Standing)
-    } else if phase.kind == PhaseKind::Double {
-        Some(Role::Managed)
-    } else {
-        None
-    }
-}
-
-/// [`Excursion::forced`] of an excursion of a phase that ends at `end`, given the last instant
-/// at which the feet could carry their loads.
-pub(super) fn forced_part(e: &Excursion, end: f64, last_carried: Option<f64>) -> f64 {
-    // One loaded foot carries its wrench exactly when its CoP is on its sole: a single-support
-    // excursion is forced throughout.
-    if e.cause == Cause::Motion {
-        return e.duration();
-    }
-    if e.end != end {
-        return 0.0;
-    }
-    match last_carried {
-        Some(t) if t >= e.end => 0.0,
-        Some(t) => e.end - t.max(e.start),
-        None => e.duration(),
-    }
-}
-
 /// The report under construction: the closed phases, and the phase being streamed.
 pub(super) struct Accumulator<'a, S: Real> {
     plan: &'a WalkPlan<S>,
@@ -246,7 +216,7 @@ impl<'a, S: Real> Accumulator<'a, S> {
     fn open_phase(&self, p: usize) -> PhaseTrack {
         let phase = &self.plan.timeline.phases[p];
         let feet = Leg::BOTH.map(|leg| {
-            let role = role_of(self.plan, p, leg)?;
+            let role = Role::of(phase, leg)?;
             let mut within = Vec::new();
             if phase.kind == PhaseKind::Double && leg == phase.standing {
                 for d in WITHIN {
@@ -323,7 +293,7 @@ impl<'a, S: Real> Accumulator<'a, S> {
             if self.foot.is_given() {
                 excursions.close(plan, p, leg, role, None, self.foot, self.threshold)?;
                 for e in &mut excursions.out {
-                    e.forced = forced_part(e, end, track.last_carried);
+                    e.forced = e.forced_part(end, track.last_carried);
                 }
                 self.excursions.extend(excursions.out);
             }
