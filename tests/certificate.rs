@@ -7,8 +7,10 @@
 //! property is computed the same way for any walk.
 
 use impactless::app::input::InputOptions;
-use impactless::certify::certificate::{certificate, Certificate, ForceLaw};
+use impactless::app::report::certificate;
+use impactless::certify::certificate::{Certificate, ForceLaw};
 use impactless::certify::certificate_render::{FORMULAS, SECTIONS};
+use impactless::progress::Quiet;
 use std::sync::OnceLock;
 
 fn short() -> InputOptions {
@@ -21,12 +23,12 @@ fn short() -> InputOptions {
 
 fn derived() -> &'static Certificate {
     static C: OnceLock<Certificate> = OnceLock::new();
-    C.get_or_init(|| certificate(&short(), ForceLaw::Derived).expect("certificate"))
+    C.get_or_init(|| certificate(&short(), ForceLaw::Derived, &Quiet).expect("certificate"))
 }
 
 fn printed() -> &'static Certificate {
     static C: OnceLock<Certificate> = OnceLock::new();
-    C.get_or_init(|| certificate(&short(), ForceLaw::PrintedAppendix).expect("certificate"))
+    C.get_or_init(|| certificate(&short(), ForceLaw::PrintedAppendix, &Quiet).expect("certificate"))
 }
 
 const ENERGY: &str = "energy identity";
@@ -228,7 +230,7 @@ fn both_renderings_hold_every_section_and_figure_and_the_html_loads_nothing() {
 #[test]
 fn the_certificate_is_deterministic() {
     // No date or random seed from the clock: the same input gives the same bytes.
-    let again = certificate(&short(), ForceLaw::Derived).unwrap();
+    let again = certificate(&short(), ForceLaw::Derived, &Quiet).unwrap();
     assert_eq!(again.markdown(), derived().markdown());
     assert_eq!(again.html(), derived().html());
 }
@@ -285,4 +287,58 @@ fn the_properties_formulas_are_mathml_in_the_html() {
         maths >= FORMULAS.len(),
         "{maths} formulas in the properties' table"
     );
+}
+
+/// The certificate quotes the command texts its caller gives it and lists the parameters of
+/// the walk it is given (issue 17: the library words no flag). Made with other texts, it
+/// differs from `report`'s only in them; `report`'s texts are the command line's, for either
+/// law.
+#[test]
+fn the_command_texts_and_the_parameters_come_from_the_caller() {
+    use impactless::app::report::command_texts;
+    use impactless::certify::certificate::CommandTexts;
+    let prepared = impactless::app::plot::prepare(&short()).unwrap();
+    let texts = CommandTexts {
+        forces: "law derived".into(),
+        every_excursion: "list the excursions".into(),
+    };
+    let c = impactless::certify::certificate(
+        &prepared.walk,
+        &prepared.gains,
+        ForceLaw::Derived,
+        texts,
+        &Quiet,
+    )
+    .unwrap();
+    let md = c.markdown();
+    assert!(md.contains("(`law derived`)"), "{md}");
+    assert!(md.contains("`list the excursions` gives every excursion"));
+    assert!(!md.contains("--forces") && !md.contains("--feasibility"));
+    let as_report = md
+        .replace("`law derived`", "`--forces derived`")
+        .replace("`list the excursions`", "`walk --feasibility`");
+    assert_eq!(as_report, derived().markdown());
+    // The parameter lines are of the walk given (K = 2, dt = 0.05 s), not of the defaults.
+    let line = |c: &Certificate, key: &str| {
+        c.parameters
+            .iter()
+            .find(|(k, _)| *k == key)
+            .map(|(_, v)| v.clone())
+            .unwrap()
+    };
+    assert_eq!(line(&c, "sampling"), "dt=0.05");
+    assert!(
+        line(&c, "gait").ends_with(" steps=2"),
+        "{}",
+        line(&c, "gait")
+    );
+    assert_eq!(line(printed(), "forces"), "printed-appendix");
+    for law in ForceLaw::ALL {
+        let t = command_texts(law);
+        assert_eq!(t.forces, format!("--forces {}", law.name()));
+        assert_eq!(t.every_excursion, "walk --feasibility");
+    }
+    assert!(printed()
+        .markdown()
+        .contains("(`--forces printed-appendix`)"));
 }

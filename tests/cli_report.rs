@@ -272,16 +272,25 @@ fn chromium_renders_the_report_without_console_messages_and_shows_the_verdict() 
 #[test]
 fn the_report_row_limit_holds_on_both_sides() {
     use impactless::app::input::InputOptions;
-    use impactless::certify::certificate::{check_report_size, MAX_REPORT_ROWS};
+    use impactless::app::report::check;
+    use impactless::certify::certificate::{ForceLaw, MAX_REPORT_ROWS};
     use impactless::validation::row_count;
+    let at_walk = |dt: &str| {
+        impactless::app::plot::prepare(&InputOptions {
+            dt: Some(dt.parse().unwrap()),
+            ..Default::default()
+        })
+        .unwrap()
+        .walk
+    };
     let at = |dt: &str| {
-        let input = impactless::figures::prepare(&InputOptions {
+        let input = impactless::app::plot::prepare(&InputOptions {
             dt: Some(dt.parse().unwrap()),
             ..Default::default()
         })
         .unwrap();
         let rows = row_count(&input.walk.gait, input.walk.dt.rational());
-        (rows, check_report_size(&input))
+        (rows, check(&input, ForceLaw::Derived))
     };
     // 0.00069 s: 4954 rows; 0.00068 s: 5026 (the default walk, 3.4 s).
     let (below, ok) = at("0.00069");
@@ -293,6 +302,16 @@ fn the_report_row_limit_holds_on_both_sides() {
     assert!(ok.is_ok());
     let e = refused.unwrap_err().0;
     assert!(e.contains("report's limit of 5000"), "{e}");
+    // The library states the limit in the parameter's name; `report` says which flag fixes it.
+    assert!(e.ends_with("; take a larger --dt or fewer steps"), "{e}");
+    let library = impactless::certify::certificate::check_report_size(&at_walk("0.00068"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        library.contains("dt = 0.00068 s") && !library.contains("--"),
+        "{library}"
+    );
+    assert!(impactless::certify::certificate::check_report_size(&at_walk("0.00069")).is_ok());
 }
 
 /// The certificate's math is MathML that Chromium lays out as math (issue 24): a copy of the

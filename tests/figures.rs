@@ -461,7 +461,7 @@ fn the_closed_loop_figure_runs_the_configured_gains() {
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("slow.toml");
     std::fs::write(&config, "[feedback]\nomega = 8\n[gait]\nsteps = 2\n").unwrap();
-    let input = figures::prepare(&impactless::app::input::InputOptions {
+    let input = impactless::app::plot::prepare(&impactless::app::input::InputOptions {
         config: Some(config),
         dt: Some("0.05".parse().unwrap()),
         ..Default::default()

@@ -129,24 +129,58 @@ pub fn drift_report(
 ) -> Result<DriftReport, WalkError> {
     let timeline = crate::program::Timeline::new(&input.gait);
     let times = sample_times(&timeline, input.dt.rational());
+    let top = *ladder(bits).last().expect("non-empty ladder");
+    let run = run_at::<f64>(input, &times, top, show_progress)?;
+    let (report, _) = drift_against(
+        input,
+        &times,
+        (&run.plan, &run.samples, &run.table),
+        bits,
+        show_progress,
+    )?;
+    Ok(report)
+}
+
+/// [`drift_report`] of an f64 walk already computed (the certificate's: `samples` are the
+/// rows of `plan` at the input's dt, in the order of [`sample_times`]), also returning the
+/// `bits` reference's rows (lifted exactly to the ladder's top precision), so that the caller
+/// draws the drift figure from the very runs the report compares.
+pub fn drift_of_walk(
+    input: &WalkInput,
+    plan: &WalkPlan<f64>,
+    samples: &[Sample<f64>],
+    bits: u32,
+    show_progress: bool,
+) -> Result<(DriftReport, Table), WalkError> {
+    let times = sample_times(&plan.timeline, input.dt.rational());
+    let top = *ladder(bits).last().expect("non-empty ladder");
+    let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
+    let table = Table::from_samples(samples, &names, top);
+    drift_against(input, &times, (plan, samples, &table), bits, show_progress)
+}
+
+/// The report of the f64 walk (plan, samples at `times`, their table) against the ladder of
+/// [`ladder`]`(bits)`, and the `bits` reference's table.
+fn drift_against(
+    input: &WalkInput,
+    times: &[SampleTime],
+    (plan64, samples64, f64_table): (&WalkPlan<f64>, &[Sample<f64>], &Table),
+    bits: u32,
+    show_progress: bool,
+) -> Result<(DriftReport, Table), WalkError> {
     let ladder_bits = ladder(bits);
     let top = *ladder_bits.last().expect("non-empty ladder");
-    let Run {
-        plan: plan64,
-        samples: samples64,
-        table: f64_table,
-    } = run_at::<f64>(input, &times, top, show_progress)?;
     let mut tables = Vec::new();
     for b in &ladder_bits {
-        let t = with_precision(*b, || run_at::<Mp>(input, &times, top, show_progress))?.table;
+        let t = with_precision(*b, || run_at::<Mp>(input, times, top, show_progress))?.table;
         tables.push((*b, t));
     }
-    let reference = &tables
+    let at = tables
         .iter()
-        .find(|(b, _)| *b == bits)
-        .expect("bits in ladder")
-        .1;
-    let columns = column_drift(&f64_table, reference, None);
+        .position(|(b, _)| *b == bits)
+        .expect("bits in ladder");
+    let reference = &tables[at].1;
+    let columns = column_drift(f64_table, reference, None);
     let ladder = tables
         .windows(2)
         .map(|w| Rung {
@@ -155,7 +189,7 @@ pub fn drift_report(
             worst: worst(&column_drift(&w[0].1, &w[1].1, None)).cloned(),
         })
         .collect();
-    let conditioning = walk_conditioning(&plan64, &samples64);
+    let conditioning = walk_conditioning(plan64, samples64);
     let last_ss = plan64.timeline.phases.len() - 1;
     let growth = [0, last_ss]
         .iter()
@@ -179,13 +213,13 @@ pub fn drift_report(
             StepDrift {
                 phase: plan64.timeline.phases[p].name(),
                 start: f64::from_rational(&plan64.timeline.phases[p].start),
-                worst: worst(&column_drift(&f64_table, reference, Some(&rows))).cloned(),
+                worst: worst(&column_drift(f64_table, reference, Some(&rows))).cloned(),
                 hip_x_abs_error_at_end: x_err,
                 time_abs_error_at_end: t_err,
             }
         })
         .collect();
-    Ok(DriftReport {
+    let report = DriftReport {
         steps: input.gait.steps,
         dt: input.dt.to_string(),
         rows: times.len(),
@@ -196,7 +230,8 @@ pub fn drift_report(
         ladder,
         conditioning,
         growth,
-    })
+    };
+    Ok((report, tables.swap_remove(at).1))
 }
 
 fn fmt_worst(w: &Option<ColumnDrift>) -> String {

@@ -7,4 +7,6 @@
 
 pub mod input;
 pub mod output;
+pub mod plot;
 pub mod progress;
+pub mod report;
