@@ -25,7 +25,6 @@ use crate::failure::{BadInput, Failure};
 use crate::feedback::GainSpec;
 use crate::figures::{drift, fine_walk, walk_figures, Figure};
 use crate::progress::Progress;
-use crate::reference::DEFAULT_PRECISION;
 use crate::report::golden::{fingerprint, render, Golden};
 use crate::scalar::Decimal;
 use crate::walk::{Sample, WalkError, WalkPlan};
@@ -34,7 +33,7 @@ pub use super::energy::{RANDOM_STATES, SEED};
 pub use super::force_law::ForceLaw;
 pub use super::force_programs::{CERTIFICATE_FIGURES, EXAMPLE_FOOT};
 pub use super::program::{PhaseRow, Program};
-pub use super::properties::Property;
+pub use super::property::{Property, CERTIFICATE_BITS};
 
 /// The command texts the certificate quotes, worded by the application layer (the library
 /// names no option of the command line): each is shown as code.
@@ -96,9 +95,6 @@ impl Certificate {
 
 /// spec/errata.md, compiled in.
 pub const ERRATA: &str = include_str!("../../spec/errata.md");
-
-/// Precision of the reference the certificate measures against, bits.
-pub const CERTIFICATE_BITS: u32 = DEFAULT_PRECISION;
 
 /// Refuses the printed Appendix h with the ZMP blend: that certificate re-derives the paper's
 /// force program (Eq. 19) under the printed law, and the blend has no printed counterpart.
@@ -169,7 +165,11 @@ pub fn certificate(
 ) -> Result<Certificate, Failure> {
     let plan = WalkPlan::<f64>::new(&input.model, &input.gait)?;
     progress.stage("walk and feasibility", None, "");
-    let (feasibility, samples) = walk_and_feasibility(&plan, input)?;
+    let WalkAtDt {
+        samples,
+        feasibility,
+        feasibility_text,
+    } = walk_and_feasibility(&plan, input)?;
     progress.stage("drift against the MPFR reference (64…512 bits)", None, "");
     // The ladder draws no bars of its own here: the drift report takes a `show` flag, not the
     // caller's `Progress`.
@@ -198,8 +198,11 @@ pub fn certificate(
         &closed_loop.figure,
     )?);
     progress.stage("force programs side by side", None, "");
-    let programs =
-        super::force_programs::force_programs(input, (&plan, &fine, &feasibility.0), &commands)?;
+    let programs = super::force_programs::force_programs(
+        input,
+        (&plan, &fine, &feasibility),
+        &commands.every_excursion,
+    )?;
     figures.push(programs.figure);
     progress.stage("errata", None, "");
     let errata_h = render(Golden::Errata, &input.model, &input.gait)?;
@@ -215,7 +218,7 @@ pub fn certificate(
         errata: ERRATA,
         errata_h,
         drift: drift_report,
-        feasibility: feasibility.1,
+        feasibility: feasibility_text,
         force_programs: programs.markdown,
         closed_loop: closed_loop.table,
         build: build(),
@@ -223,15 +226,18 @@ pub fn certificate(
     })
 }
 
-/// The feasibility report of `plan` at the input's dt with the input's foot (and its text:
-/// verdicts, then the per-phase table), and the walk's rows it streamed: the one f64 walk at
-/// dt of the certificate.
-fn walk_and_feasibility(
-    plan: &WalkPlan<f64>,
-    input: &WalkInput,
-) -> Result<((FeasibilityReport, String), Vec<Sample<f64>>), WalkError> {
+/// The one f64 walk at the input's dt: its rows, and the feasibility report that streamed
+/// them (with the input's foot) with its text (verdicts, then the per-phase table).
+struct WalkAtDt {
+    samples: Vec<Sample<f64>>,
+    feasibility: FeasibilityReport,
+    feasibility_text: String,
+}
+
+/// Walks `plan` at the input's dt once, through its feasibility report ([`WalkAtDt`]).
+fn walk_and_feasibility(plan: &WalkPlan<f64>, input: &WalkInput) -> Result<WalkAtDt, WalkError> {
     let mut samples = Vec::new();
-    let report = feasibility_with_rows(
+    let feasibility = feasibility_with_rows(
         plan,
         input.dt.rational(),
         FootExtent::of(&input.foot),
@@ -241,13 +247,17 @@ fn walk_and_feasibility(
         },
     )?;
     let mut text = Vec::new();
-    write_verdicts(&mut text, &report).expect("memory");
+    write_verdicts(&mut text, &feasibility).expect("memory");
     text.push(b'\n');
-    write_table(&mut text, &report).expect("memory");
-    let text = String::from_utf8(text).expect("UTF-8");
-    Ok(((report, text), samples))
+    write_table(&mut text, &feasibility).expect("memory");
+    Ok(WalkAtDt {
+        samples,
+        feasibility,
+        feasibility_text: String::from_utf8(text).expect("UTF-8"),
+    })
 }
 
+/// The parameters the certificate is of, as exact decimals.
 fn parameter_lines(input: &WalkInput, forces: ForceLaw) -> Vec<(&'static str, String)> {
     let join = |e: Vec<(&'static str, Decimal)>| {
         e.iter()

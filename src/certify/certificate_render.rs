@@ -7,8 +7,6 @@ use crate::markdown::{cell, sci, Table};
 use crate::program::PhaseKind;
 use std::fmt::Write as _;
 
-pub use super::certificate_html::{escape, mathml};
-
 /// The section headings of the certificate, in order (both renderings).
 pub const SECTIONS: [&str; 12] = [
     "Verdict",

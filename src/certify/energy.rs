@@ -2,9 +2,8 @@
 //! arithmetic, at the walk's states and at seeded random states: the property that shows
 //! the printed Appendix h's erratum (E1, E2).
 
-use super::certificate::CERTIFICATE_BITS;
 use super::force_law::ForceLaw;
-use super::properties::{at_sample, worst, Property};
+use super::property::{at_sample, worst, Property, CERTIFICATE_BITS};
 use crate::config::WalkInput;
 use crate::model::{mass_matrix, potential_gradient, Coords, Model, N};
 use crate::reference::{with_precision, Mp};

@@ -1,5 +1,5 @@
 //! The h of Eq. (1) a certificate is made for ([`ForceLaw`]), and τ, λ of the walk under
-//! that h ([`law_dynamics`]): the walk's own for the derived h, recomputed by Eqs. (9), (6)
+//! that h (`law_dynamics`): the walk's own for the derived h, recomputed by Eqs. (9), (6)
 //! and the force program (19) for the printed Appendix h (spec/03-inverse-dynamics.md §3.6).
 
 use crate::inverse_dynamics::{control_torques, reaction_standing_leg};

@@ -2,7 +2,6 @@
 //! paper's Eq. (19) against the ZMP blend on the same walk, what the feasibility report
 //! measures for each (a table), and the centre of pressure of both (a figure).
 
-use super::certificate::CommandTexts;
 use crate::analysis::feasibility::{feasibility, FeasibilityReport, FootExtent, Role};
 use crate::config::WalkInput;
 use crate::failure::Failure;
@@ -45,11 +44,12 @@ const HEADER: [&str; 9] = [
 
 /// Both force programs on the walk of `input`. The foot is the input's, or [`EXAMPLE_FOOT`];
 /// the input's own program reuses `configured` (its feasibility report only where the foot
-/// is the input's); the other program is walked here.
+/// is the input's); the other program is walked here. `every_excursion` is the command that
+/// lists every excursion (the caller's words).
 pub fn force_programs(
     input: &WalkInput,
     configured: ConfiguredWalk<'_>,
-    commands: &CommandTexts,
+    every_excursion: &str,
 ) -> Result<ForcePrograms, Failure> {
     let given = FootExtent::of(&input.foot);
     let foot = if given.is_given() {
@@ -98,7 +98,7 @@ pub fn force_programs(
     md.push_str(&table.finish());
     md.push_str(&format!(
         "\nIn single support the standing foot's CoP is the whole-body ZMP whatever the program; before lift-off the landing foot's must reach it (spec/03 §3.13, spec/05 §5.2; `{}` gives every excursion).\n",
-        commands.every_excursion
+        every_excursion
     ));
     let figure = force_programs_cop(&walks, foot)?;
     Ok(ForcePrograms {

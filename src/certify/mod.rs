@@ -1,6 +1,6 @@
 //! The certificate of a model (spec/04-numerics.md §4.4): every certified property measured
 //! now, with its tolerance and reason, computed once and shown by every part that needs it
-//! ([`mod@certificate`]: the pipeline; [`properties`], [`energy`], [`program`],
+//! ([`mod@certificate`]: the pipeline; [`property`], [`properties`], [`energy`], [`program`],
 //! [`force_law`], [`force_programs`], [`mod@closed_loop`]: its parts), and its rendering as
 //! Markdown ([`certificate_render`]) and HTML ([`certificate_html`]). What it measures comes
 //! from [`crate::analysis`]; the application layer (`src/app/report.rs`) resolves the input
@@ -15,5 +15,6 @@ pub mod force_law;
 pub mod force_programs;
 pub mod program;
 pub mod properties;
+pub mod property;
 
 pub use certificate::{certificate, Certificate, CommandTexts, ForceLaw, Property};

@@ -2,8 +2,7 @@
 //! phases with exact times, periods and footprints; and its independent check, the program's
 //! derivatives against 256-bit central differences (erratum E9).
 
-use super::certificate::CERTIFICATE_BITS;
-use super::properties::worst;
+use super::property::{worst, CERTIFICATE_BITS};
 use crate::config::WalkInput;
 use crate::figures::footprints;
 use crate::markdown::time_text;

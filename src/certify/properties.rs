@@ -1,9 +1,10 @@
 //! The certified properties (spec/04-numerics.md §4.4): each measured on the walk when the
 //! report is made, with its tolerance and the reason for it. The energy identity is in
-//! [`super::energy`], the program's own check in [`super::program`].
+//! [`super::energy`], the program's own check in [`super::program`], what a property is in
+//! [`super::property`].
 
-use super::certificate::CERTIFICATE_BITS;
 use super::force_law::{law_dynamics, ForceLaw, LawDynamics};
+use super::property::{amax, at_sample, worst, Property, CERTIFICATE_BITS};
 use crate::analysis::conditioning::{matrix_conditioning, Matrix};
 use crate::analysis::drift::DriftReport;
 use crate::config::WalkInput;
@@ -13,46 +14,6 @@ use crate::program::{complement, leg_rows};
 use crate::sample::{column_names, values, Group};
 use crate::scalar::Real;
 use crate::walk::{Sample, WalkError, WalkPlan};
-
-/// One certified property, measured when the report is made.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Property {
-    /// What is certified, with its formula (also the verdict's name for it).
-    pub name: &'static str,
-    /// Where the property is stated, e.g. `spec/01-model.md §1.7`.
-    pub spec: &'static str,
-    /// The measured residual (relative unless the reason says otherwise).
-    pub measured: f64,
-    /// The largest measured value that passes.
-    pub tolerance: f64,
-    /// Why the tolerance has its size (one line).
-    pub reason: String,
-    /// Where the worst residual occurs.
-    pub at: String,
-    /// Whether `measured` ≤ `tolerance`.
-    pub pass: bool,
-}
-
-impl Property {
-    pub(super) fn new(
-        name: &'static str,
-        spec: &'static str,
-        (measured, at): (f64, String),
-        tolerance: f64,
-        reason: impl Into<String>,
-    ) -> Property {
-        Property {
-            name,
-            spec,
-            measured,
-            tolerance,
-            reason: reason.into(),
-            at,
-            // NaN never passes.
-            pass: measured <= tolerance,
-        }
-    }
-}
 
 /// Every certified property of the walk `plan`, `samples` (its rows at the input's dt) under
 /// `law`, in the table's order; `drift` is the drift report of the same rows.
@@ -69,19 +30,27 @@ pub fn properties(
         .collect::<Result<_, _>>()?;
     let mut out = Vec::new();
     super::energy::energy_identity(&mut out, input, plan, samples, law);
-    constraints(&mut out, plan, samples, &law_dynamics);
-    switches_and_rest(&mut out, plan, samples, &law_dynamics);
+    let walk = LawWalk {
+        plan,
+        samples,
+        law: &law_dynamics,
+    };
+    constraints(&mut out, &walk);
+    switches_and_rest(&mut out, &walk);
     precision(&mut out, input, drift)?;
     Ok(out)
 }
 
+/// The walk's rows and τ, λ of each under the certified law.
+struct LawWalk<'a> {
+    plan: &'a WalkPlan<f64>,
+    samples: &'a [Sample<f64>],
+    law: &'a [LawDynamics],
+}
+
 /// D_c C_cᵀ = 0, and Eqs. (6), (9) in the full equation of motion (3).
-fn constraints(
-    out: &mut Vec<Property>,
-    plan: &WalkPlan<f64>,
-    samples: &[Sample<f64>],
-    law_dynamics: &[LawDynamics],
-) {
+fn constraints(out: &mut Vec<Property>, walk: &LawWalk<'_>) {
+    let (plan, samples, law_dynamics) = (walk.plan, walk.samples, walk.law);
     let eps = f64::EPSILON;
     // D_c C_cᵀ = 0 along the walk.
     out.push(Property::new(
@@ -125,12 +94,8 @@ fn constraints(
 
 /// Continuity at every switch, the static check at t = 0, the managed leg unloaded at
 /// lift-off, the walk ending at rest.
-fn switches_and_rest(
-    out: &mut Vec<Property>,
-    plan: &WalkPlan<f64>,
-    samples: &[Sample<f64>],
-    law_dynamics: &[LawDynamics],
-) {
+fn switches_and_rest(out: &mut Vec<Property>, walk: &LawWalk<'_>) {
+    let (plan, samples, law_dynamics) = (walk.plan, walk.samples, walk.law);
     let eps = f64::EPSILON;
     // Continuity of τ, λ, ÿ at every switch.
     out.push(Property::new(
@@ -243,32 +208,6 @@ fn precision(
         "2⁻²⁵⁶ ≈ 8.6e-78 amplified by κ₁(C)·κ₁(C_c M⁻¹ C_cᵀ) (≤ 1e5 on validated walks) stays below 1e-72: 1e-70 leaves two digits",
     ));
     Ok(())
-}
-
-pub(super) fn at_sample(plan: &WalkPlan<f64>, s: &Sample<f64>) -> String {
-    format!(
-        "t = {} s ({})",
-        time_text(s.t),
-        plan.timeline.phases[s.phase].name()
-    )
-}
-
-/// The largest of `items` (value, where); 0 at "—" when there are none.
-pub(super) fn worst(items: impl IntoIterator<Item = (f64, String)>) -> (f64, String) {
-    items
-        .into_iter()
-        .fold((0.0, "—".to_string()), |acc, (v, at)| {
-            // NaN is the worst of all.
-            if v > acc.0 || (v.is_nan() && !acc.0.is_nan()) {
-                (v, at)
-            } else {
-                acc
-            }
-        })
-}
-
-pub(super) fn amax<const R: usize>(v: &nalgebra::SVector<f64, R>) -> f64 {
-    v.iter().fold(0.0f64, |m, x| m.max(x.abs()))
 }
 
 /// max |M ÿ − h − Bᵀτ − Σ C_iᵀλ_i| relative to the largest of the terms.

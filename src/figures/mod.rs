@@ -1,7 +1,7 @@
 //! Figures of the computed walk (SVG, drawn with `plotters`): the paper's Fig. 2 (walking
 //! pattern, [`walking`]), Fig. 4 (nominal control torques τ_n, Eq. 9) and Fig. 5 (ground
 //! reactions, Eqs. 6 and 19; both [`dynamics`]), and four the paper does not have: the
-//! swing-ankle program ([`swing`]; spec/02-program-of-motion.md §2.8), the centre of pressure
+//! swing-ankle program ([`mod@swing`]; spec/02-program-of-motion.md §2.8), the centre of pressure
 //! under each loaded foot ([`cop`]; spec/05-validation-and-feasibility.md §5.2), the f64 drift
 //! against the MPFR reference ([`mod@drift`]; spec/04-numerics.md §4.4) and the closed loop
 //! with and without feedback ([`mod@closed_loop`]; spec/06-feedback-and-simulation.md).

@@ -7,7 +7,7 @@ use crate::model::{ankle, Leg};
 use crate::walk::{Sample, WalkPlan};
 
 /// Walks of at most this many samples are drawn with every sample; longer ones are thinned
-/// ([`Thinning`], [`DriftPoints`]) to a fixed number of time buckets, so that what the
+/// ([`Thinning`], [`DriftPoints`](super::DriftPoints)) to a fixed number of time buckets, so that what the
 /// figures hold does not grow with the walk or with its dt (a resource bound: README
 /// "impactless plot"). 4096 points are about four per pixel of a figure 1100 px wide.
 pub const MAX_POINTS: u64 = 4096;
