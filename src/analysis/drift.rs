@@ -8,6 +8,8 @@ use super::table::{
 };
 use crate::analysis::conditioning::{walk_conditioning, WalkConditioning};
 use crate::config::WalkInput;
+use crate::markdown;
+use crate::progress::Progress;
 use crate::reference::{with_precision, Mp, MAX_PRECISION};
 use crate::sample::Group;
 use crate::scalar::Real;
@@ -68,34 +70,35 @@ pub struct StepDrift {
     pub time_abs_error_at_end: f64,
 }
 
-/// One run of the walk: its plan, its samples, and their values lifted to the top precision.
-struct Run<S: Real> {
+/// The walk computed in one arithmetic: its plan, its samples, and their values lifted to
+/// the top precision.
+struct PrecisionRun<S: Real> {
     plan: WalkPlan<S>,
     samples: Vec<Sample<S>>,
     table: Table,
 }
 
+/// The walk in `S` at `times`, its values lifted to `bits`; its progress is one stage,
+/// `label`, counting samples.
 fn run_at<S: Real + Lift>(
     input: &WalkInput,
     times: &[SampleTime],
     bits: u32,
-    show: bool,
-) -> Result<Run<S>, WalkError> {
+    label: &str,
+    progress: &dyn Progress,
+) -> Result<PrecisionRun<S>, WalkError> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
-    let bar = progress(times.len(), show, bits);
-    let samples = evaluate_all_with_progress(&plan, times, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    progress.stage(label, Some(times.len() as u64), "samples");
+    let samples = evaluate_all_with_progress(&plan, times, &|| progress.advance(1));
+    progress.finish();
+    let samples = samples?;
     let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
     let table = Table::from_samples(&samples, &names, bits);
-    Ok(Run {
+    Ok(PrecisionRun {
         plan,
         samples,
         table,
     })
-}
-
-fn progress(n: usize, show: bool, bits: u32) -> indicatif::ProgressBar {
-    crate::app::progress::bar(n as u64, show, format!("{bits}-bit walk"), "samples")
 }
 
 /// What the reference's precision must be: the one text of the command line (`drift
@@ -121,22 +124,23 @@ pub fn ladder(bits: u32) -> Vec<u32> {
     v
 }
 
-/// Computes the report.
+/// Computes the report of `input` against the reference at `bits`, telling `progress` of
+/// each run (one stage per precision, counting samples).
 pub fn drift_report(
     input: &WalkInput,
     bits: u32,
-    show_progress: bool,
+    progress: &dyn Progress,
 ) -> Result<DriftReport, WalkError> {
     let timeline = crate::program::Timeline::new(&input.gait);
     let times = sample_times(&timeline, input.dt.rational());
     let top = *ladder(bits).last().expect("non-empty ladder");
-    let run = run_at::<f64>(input, &times, top, show_progress)?;
+    let run = run_at::<f64>(input, &times, top, &bar_label(top), progress)?;
     let (report, _) = drift_against(
         input,
         &times,
         (&run.plan, &run.samples, &run.table),
         bits,
-        show_progress,
+        progress,
     )?;
     Ok(report)
 }
@@ -150,13 +154,18 @@ pub fn drift_of_walk(
     plan: &WalkPlan<f64>,
     samples: &[Sample<f64>],
     bits: u32,
-    show_progress: bool,
+    progress: &dyn Progress,
 ) -> Result<(DriftReport, Table), WalkError> {
     let times = sample_times(&plan.timeline, input.dt.rational());
     let top = *ladder(bits).last().expect("non-empty ladder");
     let names: Vec<String> = plan.timeline.phases.iter().map(|p| p.name()).collect();
     let table = Table::from_samples(samples, &names, top);
-    drift_against(input, &times, (plan, samples, &table), bits, show_progress)
+    drift_against(input, &times, (plan, samples, &table), bits, progress)
+}
+
+/// Every bar is labelled with the top precision, as the command always drew them.
+fn bar_label(top: u32) -> String {
+    format!("{top}-bit walk")
 }
 
 /// The report of the f64 walk (plan, samples at `times`, their table) against the ladder of
@@ -166,14 +175,15 @@ fn drift_against(
     times: &[SampleTime],
     (plan64, samples64, f64_table): (&WalkPlan<f64>, &[Sample<f64>], &Table),
     bits: u32,
-    show_progress: bool,
+    progress: &dyn Progress,
 ) -> Result<(DriftReport, Table), WalkError> {
     let ladder_bits = ladder(bits);
     let top = *ladder_bits.last().expect("non-empty ladder");
+    let label = bar_label(top);
     let mut tables = Vec::new();
     for b in &ladder_bits {
-        let t = with_precision(*b, || run_at::<Mp>(input, times, top, show_progress))?.table;
-        tables.push((*b, t));
+        let run = with_precision(*b, || run_at::<Mp>(input, times, top, &label, progress))?;
+        tables.push((*b, run.table));
     }
     let at = tables
         .iter()
@@ -263,58 +273,62 @@ impl DriftReport {
         );
         s.push_str("## f64 against the reference, per column\n\nRelative differences are relative to the column's peak magnitude.\n\n");
         s.push_str(&drift_markdown(&r.columns));
-        s.push_str("\n## Worst column per group\n\n| group | worst |\n|---|---|\n");
+        s.push_str("\n## Worst column per group\n\n");
+        let mut groups = markdown::Table::new(["group", "worst"]);
         for g in &r.groups {
-            s.push_str(&format!(
-                "| {} | {} |\n",
-                g.group,
-                fmt_worst(&Some(g.clone()))
-            ));
+            groups.row([g.group.to_string(), fmt_worst(&Some(g.clone()))]);
         }
-        s.push_str("\n## The reference's own convergence\n\n| bits | against | worst relative difference |\n|---|---|---|\n");
+        s.push_str(&groups.finish());
+        s.push_str("\n## The reference's own convergence\n\n");
+        let mut ladder = markdown::Table::new(["bits", "against", "worst relative difference"]);
         for rung in &r.ladder {
-            s.push_str(&format!(
-                "| {} | {} | {} |\n",
-                rung.bits_low,
-                rung.bits_high,
-                fmt_worst(&rung.worst)
-            ));
+            ladder.row([
+                rung.bits_low.to_string(),
+                rung.bits_high.to_string(),
+                fmt_worst(&rung.worst),
+            ]);
         }
-        s.push_str("\n## Conditioning along the walk (κ₁)\n\n| matrix | min κ₁ | max κ₁ | at t s | phase | f64 digits at risk |\n|---|---|---|---|---|---|\n");
+        s.push_str(&ladder.finish());
+        s.push_str("\n## Conditioning along the walk (κ₁)\n\n");
+        let mut conditioning = markdown::Table::new([
+            "matrix",
+            "min κ₁",
+            "max κ₁",
+            "at t s",
+            "phase",
+            "f64 digits at risk",
+        ]);
         for c in &r.conditioning {
-            s.push_str(&format!(
-                "| {} | {:.3e} | {:.3e} | {} | {} | {:.1} |\n",
-                c.matrix,
-                c.min,
-                c.max,
-                c.t,
-                c.phase,
-                c.max.log10()
-            ));
+            conditioning.row([
+                c.matrix.to_string(),
+                format!("{:.3e}", c.min),
+                format!("{:.3e}", c.max),
+                c.t.to_string(),
+                c.phase.clone(),
+                format!("{:.1}", c.max.log10()),
+            ]);
         }
-        s.push_str("\n## Growth over the walk: first and last step\n\n| step | starts s | worst f64 relative difference | |x_H error| at end m | |t error| at end s |\n|---|---|---|---|---|\n");
+        s.push_str(&conditioning.finish());
+        s.push_str("\n## Growth over the walk: first and last step\n\n");
+        let mut growth = markdown::Table::new([
+            "step",
+            "starts s",
+            "worst f64 relative difference",
+            "|x_H error| at end m",
+            "|t error| at end s",
+        ]);
         for g in &r.growth {
-            s.push_str(&format!(
-                "| {} | {} | {} | {:.3e} | {:.3e} |\n",
-                g.phase,
-                g.start,
+            growth.row([
+                g.phase.clone(),
+                g.start.to_string(),
                 fmt_worst(&g.worst),
-                g.hip_x_abs_error_at_end,
-                g.time_abs_error_at_end
-            ));
+                format!("{:.3e}", g.hip_x_abs_error_at_end),
+                format!("{:.3e}", g.time_abs_error_at_end),
+            ]);
         }
+        s.push_str(&growth.finish());
         s
     }
-}
-
-/// `impactless drift`: resolves the input and computes the report against `bits`.
-pub fn drift_of(
-    opts: &crate::app::input::InputOptions,
-    bits: u32,
-    show_progress: bool,
-) -> Result<DriftReport, crate::failure::Failure> {
-    let input = crate::app::input::walk_input(opts)?;
-    Ok(drift_report(&input, bits, show_progress)?)
 }
 
 #[cfg(test)]

@@ -170,10 +170,9 @@ pub fn certificate(
         feasibility,
         feasibility_text,
     } = walk_and_feasibility(&plan, input)?;
-    progress.stage("drift against the MPFR reference (64…512 bits)", None, "");
-    // The ladder draws no bars of its own here: the drift report takes a `show` flag, not the
-    // caller's `Progress`.
-    let (drift_report, reference) = drift_of_walk(input, &plan, &samples, CERTIFICATE_BITS, false)?;
+    // The drift ladder announces each precision's run itself.
+    let (drift_report, reference) =
+        drift_of_walk(input, &plan, &samples, CERTIFICATE_BITS, progress)?;
     progress.stage("properties", None, "");
     let properties = super::properties::properties(input, &plan, &samples, &drift_report, forces)?;
     progress.stage("figures", None, "");
