@@ -664,5 +664,5 @@ fn a_scenario_run_carries_the_trace_of_its_rows() {
     let (o, rows) = run::<f64>(&setup(Scenario::Offset, true));
     assert_eq!(run_of.outcome, o);
     let phi: Vec<(f64, f64)> = rows.iter().map(|r| (r.t, r.phi_star)).collect();
-    assert_eq!(run_of.phi, phi);
+    assert_eq!(run_of.phi_trace, phi);
 }

@@ -9,5 +9,7 @@ pub mod compare;
 pub mod drift;
 pub mod input;
 pub mod output;
+pub mod plot;
 pub mod progress;
+pub mod report;
 pub mod simulate;

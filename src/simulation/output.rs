@@ -173,7 +173,7 @@ pub struct ScenarioRun {
     /// What the run measured.
     pub outcome: Outcome,
     /// (t, max |φ*|) of every output row of the same run, s and m or rad.
-    pub phi: Vec<(f64, f64)>,
+    pub phi_trace: Vec<(f64, f64)>,
 }
 
 /// The setup of `scenario` on `model` and `gait` with `gains`, feedback on or off, and the
@@ -225,7 +225,7 @@ pub fn scenario_run(
         scenario,
         feedback,
         outcome,
-        phi: trace.0,
+        phi_trace: trace.0,
     })
 }
 
