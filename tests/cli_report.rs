@@ -375,3 +375,49 @@ document.body.appendChild(out);
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Gains the closed loops cannot run (ω·h* > 1 at the default step, h* = 1/300 s; spec/06
+/// §6.8) are bad input for `plot` and `report`, as for `simulate`: exit 2, named by the
+/// file's line, the step by its key (no flag of these commands), nothing written. ω = 300 is
+/// the edge (ω·h* = 1, accepted), 301 just over it.
+#[test]
+fn gains_the_closed_loop_cannot_run_are_bad_input_on_both_sides() {
+    use impactless::app::input::InputOptions;
+    let dir = scratch("gains");
+    std::fs::create_dir_all(&dir).unwrap();
+    let config = |omega: &str| {
+        let file = dir.join(format!("omega-{omega}.toml"));
+        std::fs::write(&file, format!("[feedback]\nomega = {omega}\n")).unwrap();
+        file
+    };
+    let prepared = |omega: &str| {
+        impactless::app::plot::prepare(&InputOptions {
+            config: Some(config(omega)),
+            steps: Some(2),
+            ..Default::default()
+        })
+    };
+    assert!(prepared("300").is_ok());
+    let e = prepared("301").err().expect("refused").0;
+    assert!(e.contains("omega-301.toml:2: omega = 301: too fast"), "{e}");
+    assert!(
+        e.contains("(step 0.004 s, dt 0.01 s)") && !e.contains("--step"),
+        "{e}"
+    );
+    for command in ["plot", "report"] {
+        let out_dir = dir.join(command);
+        let out = Command::new(env!("CARGO_BIN_EXE_impactless"))
+            .args([command, "--steps", "2", "--config"])
+            .arg(config("301"))
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .expect("run impactless");
+        assert_eq!(out.status.code(), Some(2), "{command}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains("omega = 301: too fast"), "{err}");
+        assert!(!out_dir.exists(), "{command} wrote {}", out_dir.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,11 +4,13 @@
 
 use crate::app::input::{resolve_walk, InputOptions};
 use crate::app::output::FileSet;
-use crate::config::WalkInput;
+use crate::config::{Sources, WalkInput};
 use crate::failure::{BadInput, Failure};
 use crate::feedback::GainSpec;
-use crate::figures::{all_figures, check_size, Figure, FILES};
+use crate::figures::{all_figures, check_size, Figure, CLOSED_LOOP_SCENARIO, FILES};
 use crate::reference::DEFAULT_PRECISION;
+use crate::simulation::output::check_scenarios;
+use crate::simulation::Scenario;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -19,6 +21,25 @@ pub struct Prepared {
     pub walk: WalkInput,
     /// The `[feedback]` gains.
     pub gains: GainSpec,
+    /// Where each value came from (for messages).
+    pub sources: Sources,
+}
+
+impl Prepared {
+    /// Refuses, as bad input, gains or a plant the closed loops of `scenarios` could not run
+    /// (their step against the rates, spec/06 §6.8), before anything is computed. The step is
+    /// no flag of `plot` or `report`: the message names it by its key.
+    pub fn check_closed_loops(&self, scenarios: &[Scenario]) -> Result<(), BadInput> {
+        let w = &self.walk;
+        check_scenarios(
+            &w.model,
+            &w.gait,
+            &self.gains,
+            scenarios,
+            Some(&self.sources),
+        )
+        .map_err(|e| BadInput(e.to_string()))
+    }
 }
 
 /// Resolves and validates `opts` (as every walk command does) and refuses a walk too long to
@@ -38,10 +59,13 @@ pub fn prepare(opts: &InputOptions) -> Result<Prepared, BadInput> {
         foot: config.foot,
     };
     check_size(&walk)?;
-    Ok(Prepared {
+    let prepared = Prepared {
         walk,
         gains: config.feedback,
-    })
+        sources: config.sources,
+    };
+    prepared.check_closed_loops(&[CLOSED_LOOP_SCENARIO])?;
+    Ok(prepared)
 }
 
 /// Every figure of `input` against the 256-bit reference.

@@ -13,6 +13,7 @@ use crate::certify::certificate::{
 };
 use crate::failure::{BadInput, Failure};
 use crate::progress::Progress;
+use crate::simulation::Scenario;
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -30,7 +31,8 @@ pub fn command_texts(forces: ForceLaw) -> CommandTexts {
 pub fn check(input: &Prepared, forces: ForceLaw) -> Result<(), BadInput> {
     check_report_size(&input.walk)
         .map_err(|e| BadInput(format!("{e}; take a larger --dt or fewer steps")))?;
-    check_law_and_program(&input.walk, forces)
+    check_law_and_program(&input.walk, forces)?;
+    input.check_closed_loops(&Scenario::ALL)
 }
 
 /// The certificate of the walk `opts` resolves to, for `forces`: prepared and checked as

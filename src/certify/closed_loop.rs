@@ -1,12 +1,12 @@
 //! The closed-loop section of the certificate (README "Closed loop",
 //! spec/06-feedback-and-simulation.md): every named scenario with and without feedback, with
-//! the input's `[feedback]` gains, and the two runs the closed-loop figure draws, of the same
-//! gains. Measured results, not certified properties.
+//! the input's `[feedback]` gains; the closed-loop figure draws two of these runs. Measured
+//! results, not certified properties.
 
 use crate::config::WalkInput;
 use crate::failure::Failure;
 use crate::feedback::GainSpec;
-use crate::figures::{closed_loop_runs, ClosedLoopRuns, PlotError};
+use crate::figures::ClosedLoopRuns;
 use crate::simulation::output::{scenario_table, ScenarioRun};
 
 /// The section's runs.
@@ -18,14 +18,13 @@ pub struct ClosedLoop {
     pub figure: ClosedLoopRuns,
 }
 
-/// Runs the section for the walk `input` with `gains`: the figure's two runs, then the
-/// table's. The table holds the figure's scenario too; once a [`ScenarioRun`] keeps its φ*
-/// trace, the figure's runs are the table's two rows of that scenario (`ClosedLoopRuns` from
-/// their `phi_trace` and `outcome`) and these two runs go.
+/// Runs the section for the walk `input` with `gains`: every scenario with and without
+/// feedback, once each; the figure draws the table's two runs of its scenario.
 pub fn closed_loop(input: &WalkInput, gains: &GainSpec) -> Result<ClosedLoop, Failure> {
-    let figure =
-        closed_loop_runs(&input.model, &input.gait, gains).map_err(PlotError::ClosedLoop)?;
+    // A setup it could not run was refused before (`app::report`): what fails here is the
+    // computation.
     let table = scenario_table(&input.model, &input.gait, gains)
-        .map_err(|e| Failure::Drawing(e.to_string()))?;
+        .map_err(|e| e.into_failure(&|p| p.key().to_string()))?;
+    let figure = ClosedLoopRuns::of(&table).expect("the table runs the figure's scenario");
     Ok(ClosedLoop { table, figure })
 }

@@ -13,7 +13,8 @@ use crate::config::WalkInput;
 use crate::feedback::GainSpec;
 use crate::model::ModelSpec;
 use crate::program::GaitSpec;
-use crate::simulation::{Setup, SimError};
+use crate::simulation::output::{scenario_run, ScenarioRun};
+use crate::simulation::{PhiTrace, Setup, SimError};
 use crate::walk::{stream_samples, Sample, SampleTimes, WalkError, WalkPlan};
 
 /// Largest number of samples of the figures' 1 ms walk (a resource limit: every figure holds
@@ -111,34 +112,47 @@ pub struct ClosedLoopRuns {
     pub without: LoopTrace,
 }
 
-/// Runs `setup` in f64 and keeps what the closed-loop figure shows.
-pub fn loop_trace(setup: &Setup) -> Result<LoopTrace, SimError> {
-    let mut phi = Vec::new();
-    let outcome =
-        crate::simulation::simulate::<f64>(setup, &mut |row| phi.push((row.t, row.phi_star)))?;
-    Ok(LoopTrace { phi, outcome })
+impl ClosedLoopRuns {
+    /// The figure's two runs out of runs already made: the rows of [`CLOSED_LOOP_SCENARIO`]
+    /// with and without feedback (the certificate's table holds them), `None` if one is
+    /// missing.
+    pub fn of(runs: &[ScenarioRun]) -> Option<ClosedLoopRuns> {
+        let find = |feedback: bool| {
+            runs.iter()
+                .find(|r| r.scenario == CLOSED_LOOP_SCENARIO && r.feedback == feedback)
+                .map(|r| LoopTrace {
+                    phi: r.phi_trace.clone(),
+                    outcome: r.outcome.clone(),
+                })
+        };
+        Some(ClosedLoopRuns {
+            with: find(true)?,
+            without: find(false)?,
+        })
+    }
 }
 
-/// The figure's two runs ([`ClosedLoopRuns`]), each with the default step, output interval
-/// and seed of [`Setup::default`].
+/// Runs `setup` in f64 and keeps what the closed-loop figure shows.
+pub fn loop_trace(setup: &Setup) -> Result<LoopTrace, SimError> {
+    let mut trace = PhiTrace::default();
+    let outcome = crate::simulation::observe::<f64>(setup, &mut trace)?;
+    Ok(LoopTrace {
+        phi: trace.0,
+        outcome,
+    })
+}
+
+/// The figure's two runs ([`ClosedLoopRuns`]): the runs of [`scenario_run`], with the
+/// default step, output interval and seed of [`Setup::default`].
 pub fn closed_loop_runs(
     model: &ModelSpec,
     gait: &GaitSpec,
     gains: &GainSpec,
 ) -> Result<ClosedLoopRuns, SimError> {
-    let setup = Setup {
-        model: model.clone(),
-        gait: gait.clone(),
-        gains: gains.clone(),
-        perturbation: CLOSED_LOOP_SCENARIO.perturbation(),
-        ..Default::default()
-    };
-    let with = loop_trace(&setup)?;
-    let without = loop_trace(&Setup {
-        feedback: false,
-        ..setup
-    })?;
-    Ok(ClosedLoopRuns { with, without })
+    let runs = [true, false]
+        .map(|feedback| scenario_run(model, gait, gains, CLOSED_LOOP_SCENARIO, feedback));
+    let [with, without] = runs;
+    Ok(ClosedLoopRuns::of(&[with?, without?]).expect("both runs of the figure's scenario"))
 }
 
 /// The closed-loop figure of `runs` on `plan`'s time axis.

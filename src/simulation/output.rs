@@ -195,16 +195,22 @@ fn scenario_setup(
     }
 }
 
-/// The setups of [`scenario_table`], each checked as a run would check it
-/// ([`validate_setup`]: the gains and the plant's time scale against the step taken), so that
-/// a command refuses them before computing anything else.
+/// The setups of `scenarios` (feedback on, so the gains are checked too), each checked as a
+/// run would check it ([`validate_setup`]: the gains and the plant's time scale against the
+/// step taken), so that a command refuses them before computing anything else; `sources`
+/// says where each value came from, for the messages.
 pub fn check_scenarios(
     model: &ModelSpec,
     gait: &GaitSpec,
     gains: &GainSpec,
-) -> Result<(), Failure> {
-    for scenario in Scenario::ALL {
-        validate_setup(&scenario_setup(model, gait, gains, scenario, true))?;
+    scenarios: &[Scenario],
+    sources: Option<&crate::config::Sources>,
+) -> Result<(), SimError> {
+    for scenario in scenarios {
+        validate_setup(&Setup {
+            sources: sources.cloned(),
+            ..scenario_setup(model, gait, gains, *scenario, true)
+        })?;
     }
     Ok(())
 }
