@@ -3,7 +3,6 @@
 
 mod mp;
 
-pub use mp::{
-    precision, significant_digits, with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION,
-    MIN_PRECISION,
-};
+/// The digits an MPFR float prints without loss (a fact of printing: [`crate::scalar::print`]).
+pub use crate::scalar::significant_digits;
+pub use mp::{precision, with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION, MIN_PRECISION};

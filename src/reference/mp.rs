@@ -5,7 +5,7 @@
 //! worker explicitly (see `walk::evaluate_all`). A global atomic would make parallel tests
 //! at different precisions interfere (issue 3's measurement).
 
-use crate::scalar::Real;
+use crate::scalar::{significant_digits, Real};
 use num_traits::{One, Zero};
 use rug::float::Constant;
 use rug::{Assign, Float, Rational};
@@ -254,14 +254,6 @@ impl approx::RelativeEq for Mp {
     }
 }
 
-/// Significant decimal digits that print a `bits`-bit float without loss: ⌈bits·log10 2⌉ + 1.
-pub fn significant_digits(bits: u32) -> usize {
-    // bits·log10 2 is never an integer (2^bits is no power of ten), so its ceiling is the
-    // number of decimal digits of 2^bits: exact, with no rounded log10 2 to go wrong.
-    let power = rug::Integer::from(1) << bits;
-    power.to_string_radix(10).len() + 1
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -308,13 +300,5 @@ mod tests {
             ));
             assert!(!abs_diff_eq!(third, f64_third));
         });
-    }
-
-    #[test]
-    fn digits_for_common_precisions() {
-        // ⌈53·0.30103⌉ + 1 = 17, the f64 round-trip count; 256 bits → ⌈77.06⌉ + 1 = 79.
-        assert_eq!(significant_digits(53), 17);
-        assert_eq!(significant_digits(256), 79);
-        assert_eq!(significant_digits(113), 36);
     }
 }
