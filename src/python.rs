@@ -6,10 +6,10 @@
 use crate::analysis::{compare_file, drift::drift_of};
 use crate::app::input::InputOptions;
 use crate::config::Precision;
-use crate::export::{export as export_model, Coordinates, Format};
+use crate::export::{Coordinates, Format};
 use crate::failure::{BadInput, Failure};
-use crate::progress::{with_cancel, Cancel};
-use crate::report::{walk_output, WalkOutput};
+use crate::progress::{with_cancel, Cancel, Quiet};
+use crate::report::WalkColumns;
 use crate::scalar::Decimal;
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -142,17 +142,52 @@ fn walk<'py>(
         None => Precision::F64,
         Some(p) => precision_of(p)?,
     };
-    let what = match coordinates.parse::<Coordinates>() {
-        Ok(Coordinates::Absolute) => WalkOutput::Csv,
-        Ok(Coordinates::Joint) => WalkOutput::JointCsv,
-        Err(e) => return Err(PyValueError::new_err(format!("coordinates: {e}"))),
-    };
-    let bytes = interruptible(py, || walk_output(&opts, what, precision))?;
-    let text = String::from_utf8(bytes).expect("the CSV is UTF-8");
-    csv_columns(py, &text, precision != Precision::F64)
+    let coordinates = coordinates
+        .parse::<Coordinates>()
+        .map_err(|e| PyValueError::new_err(format!("coordinates: {e}")))?;
+    let columns = interruptible(py, || {
+        crate::app::walk::columns(&opts, coordinates, precision, &Quiet)
+    })?;
+    walk_dict(py, columns)
 }
 
-/// The columns of a CSV the library wrote, as the dict `walk` and `simulate` return: float64
+/// The dict `walk` returns, from the columns the library computed: `t`, `phase`,
+/// `standing_leg`, then the other numeric columns in the CSV's order, float64 arrays (the
+/// computed values' nearest f64), and for an MPFR walk `text`, the CSV's text of every
+/// numeric column.
+fn walk_dict(py: Python<'_>, columns: WalkColumns) -> PyResult<Bound<'_, PyDict>> {
+    let WalkColumns {
+        names,
+        values,
+        texts,
+        phase,
+        standing_leg,
+    } = columns;
+    let numpy = py.import("numpy")?;
+    let out = PyDict::new(py);
+    let mut values = names.iter().zip(values);
+    if let Some((name, t)) = values.next() {
+        out.set_item(name, PyArray1::from_vec(py, t))?;
+    }
+    out.set_item("phase", numpy.call_method1("array", (phase,))?)?;
+    out.set_item(
+        "standing_leg",
+        numpy.call_method1("array", (standing_leg,))?,
+    )?;
+    for (name, column) in values {
+        out.set_item(name, PyArray1::from_vec(py, column))?;
+    }
+    if let Some(texts) = texts {
+        let text = PyDict::new(py);
+        for (name, column) in names.iter().zip(texts) {
+            text.set_item(name, numpy.call_method1("array", (column,))?)?;
+        }
+        out.set_item("text", text)?;
+    }
+    Ok(out)
+}
+
+/// The columns of a CSV the library wrote, as the dict `simulate` returns (as `walk`'s): float64
 /// arrays, `phase` and `standing_leg` as strings, and with `exact` also `text`, the exact
 /// decimal text of every numeric column.
 fn csv_columns<'py>(py: Python<'py>, text: &str, exact: bool) -> PyResult<Bound<'py, PyDict>> {
@@ -262,11 +297,7 @@ fn export(format: &str, config: Option<PathBuf>) -> PyResult<String> {
     let format = format
         .parse::<Format>()
         .map_err(|e| PyValueError::new_err(format!("format: {e}")))?;
-    let opts = InputOptions {
-        config,
-        ..InputOptions::default()
-    };
-    export_model(&opts, format).map_err(bad)
+    crate::app::export::export_text(format, config.as_deref()).map_err(bad)
 }
 
 /// The precision-drift report of f64 against MPFR with ``precision`` bits (default 256), as

@@ -457,11 +457,31 @@ fn command_line_flags() {
 /// `impactless` alone names every command clap knows, exactly those, in the order of
 /// `impactless --help` (the message is built from clap's list; this reads the list from the
 /// help text, where a new command shows up by itself).
+/// `impactless` alone names every command clap knows, in the order of `--help`: the whole
+/// message, from `Cli::command()` (so a command added there cannot be left out of it), and
+/// the same commands as the help's listing.
 #[test]
 fn the_missing_command_message_lists_every_command() {
+    use clap::CommandFactory;
+    let cli = impactless::cli::Cli::command();
+    let known: Vec<&str> = cli
+        .get_subcommands()
+        .map(|c| c.get_name())
+        .filter(|n| *n != "help")
+        .collect();
+    let (last, rest) = known.split_last().expect("commands");
+    let expected = format!(
+        "impactless: error: a command is required: {} or {last} (`impactless --help` describes \
+         them)\n",
+        rest.join(", ")
+    );
+    let out = bin(&[]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert_eq!(String::from_utf8(out.stderr).unwrap(), expected);
     let help = bin(&["--help"]).output().unwrap();
     let help = String::from_utf8(help.stdout).unwrap();
-    let commands: Vec<&str> = help
+    let listed: Vec<&str> = help
         .split("Commands:\n")
         .nth(1)
         .expect("a Commands section")
@@ -471,19 +491,7 @@ fn the_missing_command_message_lists_every_command() {
         .filter_map(|l| l.split_whitespace().next())
         .filter(|c| *c != "help")
         .collect();
-    assert_eq!(commands.len(), 10, "{help}");
-    let out = bin(&[]).output().unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
-    let listed = err
-        .trim_end()
-        .strip_prefix("impactless: error: a command is required: ")
-        .and_then(|l| l.split(" (").next())
-        .unwrap_or_else(|| panic!("{err}"));
-    let (rest, last) = listed.rsplit_once(" or ").expect("`… or last`");
-    let mut named: Vec<&str> = rest.split(", ").collect();
-    named.push(last);
-    assert_eq!(named, commands);
+    assert_eq!(listed, known, "{help}");
 }
 
 /// Writes `text` to `dir/name`.

@@ -5,6 +5,11 @@
 //! says which flag or file set it. `cli/` parses arguments and calls these; the Python package
 //! calls these or the typed library directly.
 
+pub mod config;
+pub mod export;
+pub mod golden;
 pub mod input;
 pub mod output;
 pub mod progress;
+pub mod status;
+pub mod walk;

@@ -1,8 +1,6 @@
-//! `impactless config`: the configuration file format.
+//! `impactless config`: its argument, and the call of [`crate::app::config`].
 
-use crate::app::output::emit;
-use crate::config::default_toml;
-use crate::failure::{BadInput, Failure};
+use crate::failure::Failure;
 use clap::Args;
 use std::process::ExitCode;
 
@@ -17,13 +15,5 @@ pub struct ConfigArgs {
 
 /// Runs `impactless config`.
 pub fn run(args: &ConfigArgs) -> Result<ExitCode, Failure> {
-    if !args.default {
-        return Err(BadInput(
-            "nothing to do: `impactless config --default` prints the default configuration file"
-                .into(),
-        )
-        .into());
-    }
-    emit(None, default_toml().as_bytes())?;
-    Ok(ExitCode::SUCCESS)
+    crate::app::config::config(args.default)
 }

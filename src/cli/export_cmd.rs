@@ -1,21 +1,19 @@
-//! `impactless export` and `impactless dynamics`.
+//! `impactless export` and `impactless dynamics`: their arguments, and the calls of
+//! [`crate::app::export`].
 
-use crate::app::output::{emit, write_with};
-
-use crate::app::input::{model_input, InputOptions};
-use crate::export::{dynamics_of_file, export};
+use crate::app::export::{dynamics, export};
+use crate::export::Format;
 use crate::failure::Failure;
-use std::process::ExitCode;
-
 use clap::Args;
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// `impactless export`.
 #[derive(Args, Debug)]
 pub struct ExportArgs {
     /// `urdf` or `mjcf`.
     #[arg(long, value_name = "urdf|mjcf")]
-    pub format: crate::export::Format,
+    pub format: Format,
     /// Read the model from a TOML file (`impactless config --default` prints one).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
@@ -40,25 +38,10 @@ pub struct DynamicsArgs {
 
 /// Runs `impactless export`: the model as URDF or MJCF.
 pub fn run(args: &ExportArgs) -> Result<ExitCode, Failure> {
-    let opts = InputOptions {
-        config: args.config.clone(),
-        ..InputOptions::default()
-    };
-    let text = export(&opts, args.format)?;
-    emit(args.out.as_deref(), text.as_bytes())?;
-    Ok(ExitCode::SUCCESS)
+    export(args.format, args.config.as_deref(), args.out.as_deref())
 }
 
 /// Runs `impactless dynamics`: M and h at the states of a file.
 pub fn run_dynamics(args: &DynamicsArgs) -> Result<ExitCode, Failure> {
-    let opts = InputOptions {
-        config: args.config.clone(),
-        ..InputOptions::default()
-    };
-    // The states are given: only the model is read, so only the model is checked.
-    let model = model_input(&opts)?;
-    write_with(args.out.as_deref(), |out| {
-        dynamics_of_file(&model, &args.states, out)
-    })?;
-    Ok(ExitCode::SUCCESS)
+    dynamics(&args.states, args.config.as_deref(), args.out.as_deref())
 }

@@ -1,15 +1,14 @@
-//! `impactless walk`.
-
-use crate::app::output::write_with;
-
-use crate::failure::Failure;
-use crate::report::{WalkJob, WalkOutput};
-use std::process::ExitCode;
+//! `impactless walk`: its arguments, and their conversion into a [`WalkRequest`].
 
 use super::options::WalkOptions;
+use crate::app::walk::{walk, WalkRequest};
 use crate::config::Precision;
+use crate::export::Coordinates;
+use crate::failure::Failure;
+use crate::report::WalkOutput;
 use clap::Args;
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// `impactless walk`.
 #[derive(Args, Debug)]
@@ -39,25 +38,24 @@ pub struct WalkArgs {
     /// ankle wrenches; README "Joint-coordinate CSV").
     #[arg(long, value_name = "absolute|joint", default_value = "absolute",
           conflicts_with_all = ["summary", "feasibility"])]
-    pub coordinates: crate::export::Coordinates,
+    pub coordinates: Coordinates,
 }
 
-/// Runs `impactless walk`: validation first (nothing is opened for a refused input), then
-/// the walk streams into the output.
+/// Runs `impactless walk` ([`crate::app::walk`]).
 pub fn run(args: &WalkArgs) -> Result<ExitCode, Failure> {
     let what = if args.feasibility {
         WalkOutput::Feasibility
     } else if args.summary {
         WalkOutput::Summary
-    } else if args.coordinates == crate::export::Coordinates::Joint {
+    } else if args.coordinates == Coordinates::Joint {
         WalkOutput::JointCsv
     } else {
         WalkOutput::Csv
     };
-    let job = WalkJob::prepare(&args.opts.input(), what, args.precision)?;
-    let show = std::io::IsTerminal::is_terminal(&std::io::stderr());
-    write_with(args.out.as_deref(), |out| {
-        job.write_with_progress(out, show)
-    })?;
-    Ok(ExitCode::SUCCESS)
+    walk(&WalkRequest {
+        input: args.opts.input(),
+        what,
+        precision: args.precision,
+        out: args.out.clone(),
+    })
 }

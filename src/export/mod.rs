@@ -23,8 +23,8 @@ pub use joint::{
 pub use mjcf::mjcf;
 pub use urdf::urdf;
 
-use crate::app::input::{model_input, InputOptions};
 use crate::failure::BadInput;
+use crate::model::ModelSpec;
 use std::fmt;
 use std::str::FromStr;
 
@@ -57,12 +57,11 @@ impl fmt::Display for Format {
     }
 }
 
-/// `impactless export`: the model of the resolved input in `format`, checked for what the
-/// export reads (the model alone: a walk's gait, gains or perturbation do not concern it).
-pub fn export(opts: &InputOptions, format: Format) -> Result<String, BadInput> {
-    let model = model_input(opts)?;
+/// `impactless export`: `model` (checked for what the export reads: the model alone, a
+/// walk's gait, gains or perturbation do not concern it) as a file in `format`.
+pub fn export(model: &ModelSpec, format: Format) -> Result<String, BadInput> {
     match format {
-        Format::Urdf => Ok(urdf(&model)),
-        Format::Mjcf => mjcf(&model),
+        Format::Urdf => Ok(urdf(model)),
+        Format::Mjcf => mjcf(model),
     }
 }

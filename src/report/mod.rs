@@ -1,11 +1,13 @@
 //! Output of a walk: the CSV of every sample, the per-phase summary table, what
-//! `impactless walk` prints, the conditioning along the walk, the goldens.
+//! `impactless walk` prints, the walk as typed columns (the Python package), the goldens.
 
+mod columns;
 mod csv;
 pub mod golden;
 mod summary;
 mod walk_output;
 
+pub use columns::{walk_columns, WalkColumns};
 pub use csv::{csv_header, csv_row, write_csv, write_csv_with};
 pub use summary::{phase_summaries, write_summary, PhaseSummaries, PhaseSummary};
-pub use walk_output::{render_walk, walk_output, WalkJob, WalkOutput};
+pub use walk_output::{precision_label, render_walk, TooManyInstants, WalkJob, WalkOutput};

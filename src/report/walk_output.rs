@@ -5,14 +5,15 @@ use super::{csv_header, csv_row, write_summary, PhaseSummaries};
 use crate::analysis::feasibility::{
     feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts, FootExtent,
 };
-use crate::app::input::{walk_input_checked, InputOptions};
 use crate::config::{Precision, WalkInput};
 use crate::failure::{BadInput, Failure};
+use crate::progress::{Progress, Quiet};
 use crate::reference::{with_precision, Mp};
 use crate::sample::values;
 use crate::scalar::Real;
 use crate::validation::{Checks, REACH_MARGIN};
 use crate::walk::{stream_rendered, Sample, SampleTimes, WalkPlan};
+use std::fmt;
 use std::io::Write;
 
 /// The output of `impactless walk`.
@@ -28,18 +29,37 @@ pub enum WalkOutput {
     Feasibility,
 }
 
-/// `impactless walk`: resolves and validates the input, computes the walk in `precision`
-/// and renders `what` into memory (see [`WalkJob`] for the streamed form).
-pub fn walk_output(
-    opts: &InputOptions,
-    what: WalkOutput,
-    precision: Precision,
-) -> Result<Vec<u8>, Failure> {
-    let job = WalkJob::prepare(opts, what, precision)?;
-    let mut buf = Vec::new();
-    job.write(&mut buf)?;
-    Ok(buf)
+/// The feasibility diagnostics (the summary and the feasibility report evaluate more
+/// instants than the walk's rows) would evaluate more instants than the row limit
+/// `max_rows` allows.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TooManyInstants {
+    /// About how many instants the diagnostics would evaluate.
+    pub instants: u64,
+    /// The walk's phases.
+    pub phases: u64,
+    /// The limit in force.
+    pub max_rows: u64,
 }
+
+impl TooManyInstants {
+    /// The problem, without the remedy (the caller says which flag or key raises the limit).
+    pub fn problem(&self) -> String {
+        format!(
+            "the feasibility diagnostics would evaluate about {} instants ({} phases), \
+             over the limit of {}",
+            self.instants, self.phases, self.max_rows
+        )
+    }
+}
+
+impl fmt::Display for TooManyInstants {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}; use fewer steps or raise max_rows", self.problem())
+    }
+}
+
+impl std::error::Error for TooManyInstants {}
 
 /// A validated `impactless walk`: everything that can be refused has been (so the output
 /// can be opened), and [`WalkJob::write`] streams the result.
@@ -51,23 +71,25 @@ pub struct WalkJob {
 }
 
 impl WalkJob {
-    /// Resolves and validates the input, and the instants the diagnostics would evaluate.
+    /// A walk of the validated `input` (with what its validation measured, `checks`) that
+    /// writes `what` in `precision`; refused when the diagnostics `what` needs would evaluate
+    /// more instants than `max_rows`.
     pub fn prepare(
-        opts: &InputOptions,
+        input: WalkInput,
+        checks: Checks,
         what: WalkOutput,
         precision: Precision,
-    ) -> Result<WalkJob, Failure> {
-        let (input, checks) = walk_input_checked(opts)?;
+        max_rows: u64,
+    ) -> Result<WalkJob, TooManyInstants> {
         if !matches!(what, WalkOutput::Csv | WalkOutput::JointCsv) {
-            let max_rows = opts.max_rows();
             let phases = input.gait.phase_count();
             let instants = instant_bound(checks.rows, phases);
             if instants > max_rows {
-                return Err(BadInput(format!(
-                    "the feasibility diagnostics would evaluate about {instants} instants ({phases} phases), \
-                     over the limit of {max_rows}; use fewer steps or raise the limit with --max-rows"
-                ))
-                .into());
+                return Err(TooManyInstants {
+                    instants,
+                    phases,
+                    max_rows,
+                });
             }
         }
         Ok(WalkJob {
@@ -79,32 +101,31 @@ impl WalkJob {
     }
 
     /// Computes the walk and writes the output to `out` as it goes: the walk is never held
-    /// whole (memory does not grow with the number of rows).
-    pub fn write(&self, out: &mut (dyn Write + Send)) -> Result<(), Failure> {
-        self.write_with_progress(out, false)
-    }
-
-    /// As [`WalkJob::write`], with a bar over the rows on standard error when `show` (and it is
-    /// a terminal).
-    pub fn write_with_progress(
+    /// whole (memory does not grow with the number of rows). The rows are counted on
+    /// `progress`, one stage ("f64 walk", "256-bit walk").
+    pub fn write(
         &self,
         out: &mut (dyn Write + Send),
-        show: bool,
+        progress: &dyn Progress,
     ) -> Result<(), Failure> {
         let (input, checks, what) = (&self.input, &self.checks, self.what);
-        let label = match self.precision {
-            Precision::F64 => "f64 walk".to_string(),
-            Precision::Bits(b) => format!("{b}-bit walk"),
-        };
-        let bar = crate::app::progress::bar(checks.rows, show, label, "rows");
+        progress.stage(&precision_label(self.precision), Some(checks.rows), "rows");
         let result = match self.precision {
-            Precision::F64 => render::<f64>(input, checks, what, out, &bar),
+            Precision::F64 => render::<f64>(input, checks, what, out, progress),
             Precision::Bits(bits) => {
-                with_precision(bits, || render::<Mp>(input, checks, what, out, &bar))
+                with_precision(bits, || render::<Mp>(input, checks, what, out, progress))
             }
         };
-        bar.finish_and_clear();
+        progress.finish();
         result
+    }
+}
+
+/// The label of a walk's progress stage in `precision`: "f64 walk", "256-bit walk".
+pub fn precision_label(precision: Precision) -> String {
+    match precision {
+        Precision::F64 => "f64 walk".to_string(),
+        Precision::Bits(b) => format!("{b}-bit walk"),
     }
 }
 
@@ -114,7 +135,7 @@ const LINE: usize = 1024;
 
 /// Refuses a sample with a value f64 (or the MPFR exponent range) cannot represent: no NaN
 /// or infinity ever reaches the output.
-fn check_finite<S: Real>(plan: &WalkPlan<S>, s: &Sample<S>) -> Result<(), BadInput> {
+pub(super) fn check_finite<S: Real>(plan: &WalkPlan<S>, s: &Sample<S>) -> Result<(), BadInput> {
     if values(&s.state).all(|v| v.to_f64().is_finite()) {
         return Ok(());
     }
@@ -166,7 +187,7 @@ pub fn render_walk<S: Real>(
     what: WalkOutput,
     out: &mut (dyn Write + Send),
 ) -> Result<(), Failure> {
-    render::<S>(input, checks, what, out, &indicatif::ProgressBar::hidden())
+    render::<S>(input, checks, what, out, &Quiet)
 }
 
 fn render<S: Real>(
@@ -174,7 +195,7 @@ fn render<S: Real>(
     checks: &Checks,
     what: WalkOutput,
     out: &mut (dyn Write + Send),
-    bar: &indicatif::ProgressBar,
+    progress: &dyn Progress,
 ) -> Result<(), Failure> {
     let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
     let dt = input.dt.rational();
@@ -191,7 +212,7 @@ fn render<S: Real>(
                 Ok(line)
             };
             stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
-                bar.inc(1);
+                progress.advance(1);
                 Ok(out.write_all(line.as_bytes())?)
             })?;
         }
@@ -204,7 +225,7 @@ fn render<S: Real>(
                 Ok(line)
             };
             stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
-                bar.inc(1);
+                progress.advance(1);
                 Ok(out.write_all(line.as_bytes())?)
             })?;
         }
@@ -212,7 +233,7 @@ fn render<S: Real>(
             // The diagnostics' instants include the walk's rows: one stream serves both.
             let mut peaks = PhaseSummaries::new(&plan);
             let report = feasibility_with_rows(&plan, dt, foot, |_, s| -> Result<(), Failure> {
-                bar.inc(1);
+                progress.advance(1);
                 check_finite(&plan, s)?;
                 peaks.add(s);
                 Ok(())
@@ -226,7 +247,7 @@ fn render<S: Real>(
         }
         WalkOutput::Feasibility => {
             let report = feasibility_with_rows(&plan, dt, foot, |_, s| -> Result<(), Failure> {
-                bar.inc(1);
+                progress.advance(1);
                 Ok(check_finite(&plan, s)?)
             })?;
             write_report(out, &report)?;

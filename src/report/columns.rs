@@ -1,0 +1,169 @@
+//! The walk as columns (what the Python package returns, README "Python package"): the
+//! columns of the CSV (README "CSV columns", or "Joint-coordinate CSV"), each number the
+//! nearest f64 of the value computed, and, for an MPFR walk, the loss-free text the CSV
+//! prints of it. Built from the samples themselves, never from the CSV's text.
+
+use super::walk_output::check_finite;
+use crate::config::{Precision, WalkInput};
+use crate::export::{joint_column_names, joint_values, Coordinates};
+use crate::failure::Failure;
+use crate::progress::Progress;
+use crate::reference::{with_precision, Mp};
+use crate::sample::{column_names, values};
+use crate::scalar::Real;
+use crate::walk::{stream_rendered, Sample, SampleTimes, WalkPlan};
+
+/// The columns of a walk, in the CSV's order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WalkColumns {
+    /// The numeric columns' names: `t`, then those of the CSV after `phase` and
+    /// `standing_leg`.
+    pub names: Vec<String>,
+    /// Each numeric column (as `names`), one value a row: the nearest f64 of the value
+    /// computed (in f64 the value itself, which the CSV's shortest text reads back as).
+    pub values: Vec<Vec<f64>>,
+    /// For an MPFR walk, each numeric column as the text the CSV prints (⌈bits·log10 2⌉ + 1
+    /// significant digits); `None` in f64.
+    pub texts: Option<Vec<Vec<String>>>,
+    /// The phase of each row (`DS1`, `SS1`, …).
+    pub phase: Vec<String>,
+    /// The standing leg of each row (`R` or `L`).
+    pub standing_leg: Vec<&'static str>,
+}
+
+/// One row: the phase's index, the numbers, their text (MPFR only).
+type Row = (usize, Vec<f64>, Option<Vec<String>>);
+
+/// Computes the walk of `input` in `precision` and returns its columns in `coordinates`,
+/// the rows counted on `progress` (one stage, as [`super::WalkJob::write`]). A value f64
+/// cannot represent is refused as the CSV refuses it.
+pub fn walk_columns(
+    input: &WalkInput,
+    rows: u64,
+    coordinates: Coordinates,
+    precision: Precision,
+    progress: &dyn Progress,
+) -> Result<WalkColumns, Failure> {
+    progress.stage(&super::precision_label(precision), Some(rows), "rows");
+    let result = match precision {
+        Precision::F64 => columns_in::<f64>(input, coordinates, false, progress),
+        Precision::Bits(bits) => with_precision(bits, || {
+            columns_in::<Mp>(input, coordinates, true, progress)
+        }),
+    };
+    progress.finish();
+    result
+}
+
+fn columns_in<S: Real>(
+    input: &WalkInput,
+    coordinates: Coordinates,
+    exact: bool,
+    progress: &dyn Progress,
+) -> Result<WalkColumns, Failure> {
+    let plan = WalkPlan::<S>::new(&input.model, &input.gait)?;
+    let times = SampleTimes::new(&plan.timeline, input.dt.rational());
+    let mut names = vec!["t".to_string()];
+    names.extend(match coordinates {
+        Coordinates::Absolute => column_names(),
+        Coordinates::Joint => joint_column_names(),
+    });
+    let row = |s: &Sample<S>| -> Result<Row, Failure> {
+        check_finite(&plan, s)?;
+        let numbers: Vec<S> = match coordinates {
+            Coordinates::Absolute => values(&s.state).cloned().collect(),
+            Coordinates::Joint => joint_values(&s.state).into(),
+        };
+        let numbers: Vec<&S> = std::iter::once(&s.t).chain(&numbers).collect();
+        let texts = exact.then(|| numbers.iter().map(|v| v.to_text()).collect());
+        Ok((s.phase, numbers.iter().map(|v| v.to_f64()).collect(), texts))
+    };
+    let mut out = WalkColumns {
+        values: vec![Vec::new(); names.len()],
+        texts: exact.then(|| vec![Vec::new(); names.len()]),
+        names,
+        phase: Vec::new(),
+        standing_leg: Vec::new(),
+    };
+    stream_rendered(&plan, times, row, |(phase, numbers, texts)| {
+        progress.advance(1);
+        let phase = &plan.timeline.phases[phase];
+        out.phase.push(phase.to_string());
+        out.standing_leg.push(phase.standing.name());
+        for (column, v) in out.values.iter_mut().zip(numbers) {
+            column.push(v);
+        }
+        if let (Some(columns), Some(texts)) = (&mut out.texts, texts) {
+            for (column, text) in columns.iter_mut().zip(texts) {
+                column.push(text);
+            }
+        }
+        Ok::<(), Failure>(())
+    })?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::progress::Quiet;
+    use crate::report::{render_walk, WalkOutput};
+
+    /// The CSV `render_walk` writes of `input` in S, as (header, rows of fields).
+    fn csv<S: Real>(input: &WalkInput, what: WalkOutput) -> (Vec<String>, Vec<Vec<String>>) {
+        let checks = crate::validation::validate(&crate::config::Config::default(), u64::MAX)
+            .expect("the defaults are valid");
+        let mut bytes = Vec::new();
+        render_walk::<S>(input, &checks, what, &mut bytes).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        let mut lines = text
+            .lines()
+            .map(|l| l.split(',').map(String::from).collect());
+        (lines.next().unwrap(), lines.collect())
+    }
+
+    /// The columns are the CSV's, and each number is the one its CSV text reads back as, to
+    /// the bit: in f64 (shortest round-trip text) and at 256 bits (79 digits, whose nearest
+    /// f64 is the value's own nearest f64 unless a midpoint of two f64 falls within 1e-79 of
+    /// it).
+    #[test]
+    fn columns_are_the_csv_read_back() {
+        let input = WalkInput::default();
+        for (coordinates, what) in [
+            (Coordinates::Absolute, WalkOutput::Csv),
+            (Coordinates::Joint, WalkOutput::JointCsv),
+        ] {
+            for precision in [Precision::F64, Precision::Bits(256)] {
+                let (header, rows) = match precision {
+                    Precision::F64 => csv::<f64>(&input, what),
+                    Precision::Bits(b) => with_precision(b, || csv::<Mp>(&input, what)),
+                };
+                let cols = walk_columns(&input, 0, coordinates, precision, &Quiet).unwrap();
+                let numeric: Vec<&String> = header
+                    .iter()
+                    .filter(|n| !matches!(n.as_str(), "phase" | "standing_leg"))
+                    .collect();
+                assert_eq!(cols.names.iter().collect::<Vec<_>>(), numeric);
+                assert_eq!(cols.phase.len(), rows.len());
+                for (r, row) in rows.iter().enumerate() {
+                    assert_eq!(row[1], cols.phase[r]);
+                    assert_eq!(row[2], cols.standing_leg[r]);
+                    let fields = std::iter::once(&row[0]).chain(&row[3..]);
+                    for (c, field) in fields.enumerate() {
+                        let parsed: f64 = field.parse().unwrap();
+                        assert_eq!(
+                            cols.values[c][r].to_bits(),
+                            parsed.to_bits(),
+                            "{precision:?} {} row {r}",
+                            cols.names[c]
+                        );
+                        if let Some(texts) = &cols.texts {
+                            assert_eq!(&texts[c][r], field);
+                        }
+                    }
+                }
+                assert_eq!(cols.texts.is_some(), precision != Precision::F64);
+            }
+        }
+    }
+}
