@@ -3,6 +3,6 @@
 
 mod mp;
 
-/// The digits an MPFR float prints without loss (a fact of printing: [`crate::scalar::print`]).
+/// The digits an MPFR float prints without loss (a fact of printing: [`crate::scalar::printing`]).
 pub use crate::scalar::significant_digits;
 pub use mp::{precision, with_precision, Mp, DEFAULT_PRECISION, MAX_PRECISION, MIN_PRECISION};

@@ -5,16 +5,16 @@
 //! Parameters never pass through an `f64` on their way into a scalar: they are exact
 //! [`Decimal`]s ([`decimal`]: kept as the text the user wrote), turned into exact rationals,
 //! and rounded once, correctly, to the scalar's precision (spec/04-numerics.md §4.2). Numbers
-//! leave as loss-free text ([`print`]).
+//! leave as loss-free text ([`printing`]).
 
 pub mod decimal;
 pub mod float;
-pub mod print;
+pub mod printing;
 
 pub(crate) use decimal::dec;
 pub use decimal::{quote_number, Decimal, DecimalError, DecimalLimits};
 pub use float::f64_of_fraction;
-pub use print::{push_shortest, significant_digits};
+pub use printing::{push_shortest, significant_digits};
 
 use nalgebra::Scalar;
 use num_traits::{One, Zero};

@@ -28,10 +28,15 @@ def test_the_default_walk_has_351_rows_and_the_clis_values(run):
 def test_mpfr_precision_gives_the_exact_decimal_text_too(run):
     w = impactless.walk(steps=2, dt="0.1", precision=256)
     header, rows = read_csv(run("walk", "--steps", 2, "--dt", "0.1", "--precision", 256))
-    k = header.index("tau_L2")
-    assert list(w["text"]["tau_L2"]) == [r[k] for r in rows]
     assert len(w["text"]["tau_L2"][5]) > 70  # 79 significant digits at 256 bits
-    np.testing.assert_array_equal(w["tau_L2"], [float(r[k]) for r in rows])
+    for k, name in enumerate(header):
+        col = [r[k] for r in rows]
+        if name in ("phase", "standing_leg"):
+            assert list(w[name]) == col
+            continue
+        assert list(w["text"][name]) == col
+        # The nearest double of each value is that of its 79-digit text, bit for bit.
+        np.testing.assert_array_equal(w[name], np.array([float(x) for x in col]))
 
 
 def test_a_float_dt_is_read_as_the_decimal_it_prints_as(run):
@@ -44,6 +49,14 @@ def test_a_float_dt_is_read_as_the_decimal_it_prints_as(run):
 def test_joint_coordinates_and_export_match_the_cli(run):
     w = impactless.walk(coordinates="joint")
     assert "q_trunk_angle" in w and len(w["my_L_ankle"]) == 351
+    header, rows = read_csv(run("walk", "--coordinates", "joint"))
+    assert list(w) == header
+    for k, name in enumerate(header):
+        col = [r[k] for r in rows]
+        if name in ("phase", "standing_leg"):
+            assert list(w[name]) == col
+        else:
+            np.testing.assert_array_equal(w[name], np.array([float(x) for x in col]))
     assert impactless.export("mjcf") == run("export", "--format", "mjcf")
     assert impactless.export() == run("export", "--format", "urdf")
 
