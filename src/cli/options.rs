@@ -27,7 +27,7 @@ pub struct WalkOptions {
 }
 
 impl WalkOptions {
-    /// The library's form of these options.
+    /// The application layer's form of these options ([`InputOptions`]).
     pub fn input(&self) -> InputOptions {
         InputOptions {
             config: self.config.clone(),

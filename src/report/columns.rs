@@ -35,8 +35,8 @@ pub struct WalkColumns {
 type Row = (usize, Vec<f64>, Option<Vec<String>>);
 
 /// Computes the walk of `input` in `precision` and returns its columns in `coordinates`,
-/// the rows counted on `progress` (one stage, as [`super::WalkJob::write`]). A value f64
-/// cannot represent is refused as the CSV refuses it.
+/// the rows counted on `progress` (one stage of `rows`, the number validation counted, as
+/// [`super::WalkJob::write`]). A value f64 cannot represent is refused as the CSV refuses it.
 pub fn walk_columns(
     input: &WalkInput,
     rows: u64,

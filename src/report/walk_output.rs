@@ -202,26 +202,23 @@ fn render<S: Real>(
     let times = SampleTimes::new(&plan.timeline, dt);
     let foot = FootExtent::of(&input.foot);
     match what {
-        WalkOutput::Csv => {
-            writeln!(out, "{}", csv_header())?;
+        WalkOutput::Csv | WalkOutput::JointCsv => {
+            let joint = what == WalkOutput::JointCsv;
+            let header = if joint {
+                crate::export::joint_csv_header()
+            } else {
+                csv_header()
+            };
+            writeln!(out, "{header}")?;
             // Lines are formatted where their samples are computed (every core).
             let render = |s: &Sample<S>| -> Result<String, Failure> {
                 check_finite(&plan, s)?;
                 let mut line = String::with_capacity(LINE);
-                csv_row(&mut line, &plan, s, &S::push_text);
-                Ok(line)
-            };
-            stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
-                progress.advance(1);
-                Ok(out.write_all(line.as_bytes())?)
-            })?;
-        }
-        WalkOutput::JointCsv => {
-            writeln!(out, "{}", crate::export::joint_csv_header())?;
-            let render = |s: &Sample<S>| -> Result<String, Failure> {
-                check_finite(&plan, s)?;
-                let mut line = String::with_capacity(LINE);
-                crate::export::joint_csv_row(&mut line, &plan, s);
+                if joint {
+                    crate::export::joint_csv_row(&mut line, &plan, s);
+                } else {
+                    csv_row(&mut line, &plan, s, &S::push_text);
+                }
                 Ok(line)
             };
             stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
