@@ -5,7 +5,9 @@
 //! says which flag or file set it. `cli/` parses arguments and calls these; the Python package
 //! calls these or the typed library directly.
 
+pub mod compare;
 pub mod config;
+pub mod drift;
 pub mod export;
 pub mod golden;
 pub mod input;
