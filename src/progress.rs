@@ -3,25 +3,6 @@
 //! application layer decides what to draw (`src/app/progress.rs`: a bar on a terminal,
 //! nothing otherwise) and the Python package sets the stop flag on Ctrl-C.
 
-use indicatif::{ProgressBar, ProgressStyle};
-
-/// A bar of `n` steps labelled `message`; hidden unless `show`.
-pub fn bar(n: u64, show: bool, message: String, unit: &str) -> ProgressBar {
-    if !show {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::new(n);
-    bar.set_message(message);
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
-            "{{msg}} [{{bar:40}}] {{pos}}/{{len}} {unit} ({{eta}})"
-        ))
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    bar
-}
-
 /// A listener to a long computation's progress. A computation announces each stage it
 /// enters, with the number of units it will count (`None` when it counts none), then the
 /// units as they finish; the listener draws them (or not). Called from worker threads, so
