@@ -150,7 +150,7 @@ fn walk<'py>(
     walk_dict(py, columns)
 }
 
-/// The dict `walk` returns, from the columns the library computed: `t`, `phase`,
+/// The dict `walk` returns (and `simulate`'s `columns`), from the columns the library computed: `t`, `phase`,
 /// `standing_leg`, then the other numeric columns in the CSV's order, float64 arrays (the
 /// computed values' nearest f64), and for an MPFR walk `text`, the CSV's text of every
 /// numeric column.
@@ -182,43 +182,6 @@ fn walk_dict(py: Python<'_>, columns: WalkColumns) -> PyResult<Bound<'_, PyDict>
             text.set_item(name, numpy.call_method1("array", (column,))?)?;
         }
         out.set_item("text", text)?;
-    }
-    Ok(out)
-}
-
-/// The columns of a CSV the library wrote, as the dict `simulate` returns (as `walk`'s): float64
-/// arrays, `phase` and `standing_leg` as strings, and with `exact` also `text`, the exact
-/// decimal text of every numeric column.
-fn csv_columns<'py>(py: Python<'py>, text: &str, exact: bool) -> PyResult<Bound<'py, PyDict>> {
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().expect("a header line").split(',').collect();
-    let mut columns: Vec<Vec<&str>> = vec![Vec::new(); header.len()];
-    for line in lines {
-        for (col, field) in columns.iter_mut().zip(line.split(',')) {
-            col.push(field);
-        }
-    }
-    let numpy = py.import("numpy")?;
-    let out = PyDict::new(py);
-    let texts = PyDict::new(py);
-    for (name, col) in header.iter().zip(&columns) {
-        if matches!(*name, "phase" | "standing_leg") {
-            out.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
-            continue;
-        }
-        // The CSV's text is loss-free: f64 parses back to the same value, MPFR text to its
-        // nearest f64.
-        let values: Vec<f64> = col
-            .iter()
-            .map(|s| s.parse::<f64>().expect("the CSV prints numbers"))
-            .collect();
-        out.set_item(*name, PyArray1::from_vec(py, values))?;
-        if exact {
-            texts.set_item(*name, numpy.call_method1("array", (col.clone(),))?)?;
-        }
-    }
-    if exact {
-        out.set_item("text", texts)?;
     }
     Ok(out)
 }
@@ -274,16 +237,12 @@ fn simulate<'py>(
     };
     let out = interruptible(py, || simulate_output(&opts))?;
     let summary = String::from_utf8(out.summary).expect("the summary is UTF-8");
-    let csv = String::from_utf8(out.csv).expect("the CSV is UTF-8");
     let result = PyDict::new(py);
     result.set_item(
         "summary",
         py.import("json")?.call_method1("loads", (summary,))?,
     )?;
-    result.set_item(
-        "columns",
-        csv_columns(py, &csv, precision != Precision::F64)?,
-    )?;
+    result.set_item("columns", walk_dict(py, out.columns)?)?;
     Ok(result)
 }
 

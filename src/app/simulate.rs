@@ -9,8 +9,9 @@ use crate::app::progress::Bars;
 use crate::config::Precision;
 use crate::failure::{BadInput, Failure};
 use crate::progress::{Progress, Quiet};
+use crate::report::WalkColumns;
 use crate::scalar::Decimal;
-use crate::simulation::output::{run_streaming, summary_text};
+use crate::simulation::output::{run_columns, run_streaming, summary_text};
 use crate::simulation::{validate_run, Perturbation, RunParam, Scenario, Setup};
 use crate::validation::Scope;
 
@@ -33,12 +34,12 @@ pub struct SimulateOptions {
     pub json: bool,
 }
 
-/// The rendered results: the summary (Markdown or JSON) and the CSV.
+/// The results in memory: the summary (Markdown or JSON) and the rows as typed columns.
 pub struct SimulateOutput {
     /// The summary (Markdown or JSON).
     pub summary: Vec<u8>,
-    /// The CSV.
-    pub csv: Vec<u8>,
+    /// The CSV's columns, computed values (never re-read from CSV text).
+    pub columns: WalkColumns,
 }
 
 /// The flag that sets a run parameter: `--step`, `--dt`, `--steps`, `--precision`.
@@ -49,9 +50,21 @@ pub fn flag(param: RunParam) -> String {
 /// Runs `impactless simulate` and collects its results in memory (the Python package; the
 /// command line streams with [`simulate_to`]).
 pub fn simulate_output(opts: &SimulateOptions) -> Result<SimulateOutput, Failure> {
-    let mut csv = Vec::new();
-    let summary = simulate_to(opts, Some(&mut csv), &Quiet)?;
-    Ok(SimulateOutput { summary, csv })
+    let run = planned_run(opts)?;
+    let (outcome, columns) = run_columns(&run.setup, run.bits, &Quiet)?;
+    Ok(SimulateOutput {
+        summary: summary_text(&run.name, &outcome, opts.json).into_bytes(),
+        columns,
+    })
+}
+
+/// A run resolved, validated and ready: the setup, its scenario's name, the arithmetic and
+/// the number of rows it will produce.
+struct PlannedRun {
+    setup: Setup,
+    name: String,
+    bits: Option<u32>,
+    rows: u64,
 }
 
 /// The scenario's name and perturbation: the named scenario, else the file's
@@ -82,6 +95,20 @@ pub fn simulate_to(
     csv: Option<&mut dyn std::io::Write>,
     progress: &dyn Progress,
 ) -> Result<Vec<u8>, Failure> {
+    let run = planned_run(opts)?;
+    progress.stage(
+        &format!("closed loop `{}`", run.name),
+        Some(run.rows),
+        "rows",
+    );
+    let outcome = run_streaming(&run.setup, run.bits, csv, progress);
+    progress.finish();
+    Ok(summary_text(&run.name, &outcome?, opts.json).into_bytes())
+}
+
+/// Resolves and validates what `opts` asks (bad input is [`Failure::BadInput`], the flags
+/// named) into a run ready to start.
+fn planned_run(opts: &SimulateOptions) -> Result<PlannedRun, Failure> {
     // Checked: what this run reads — the gains only with feedback, the file's perturbation
     // only when no named scenario replaces it.
     let scope = Scope::ClosedLoop {
@@ -108,10 +135,12 @@ pub fn simulate_to(
         Precision::Bits(b) => Some(b),
     };
     validate_run(&setup, bits).map_err(|e| e.into_failure(&flag))?;
-    progress.stage(&format!("closed loop `{name}`"), Some(checks.rows), "rows");
-    let outcome = run_streaming(&setup, bits, csv, progress);
-    progress.finish();
-    Ok(summary_text(&name, &outcome?, opts.json).into_bytes())
+    Ok(PlannedRun {
+        setup,
+        name,
+        bits,
+        rows: checks.rows,
+    })
 }
 
 /// [`simulate_to`] with a bar on standard error when `show` (and it is a terminal).

@@ -31,6 +31,40 @@ pub struct WalkColumns {
     pub standing_leg: Vec<&'static str>,
 }
 
+impl WalkColumns {
+    /// No rows yet, of the numeric columns `names` (`t` first); with `exact`, their texts too.
+    pub fn empty(names: Vec<String>, exact: bool) -> WalkColumns {
+        WalkColumns {
+            values: vec![Vec::new(); names.len()],
+            texts: exact.then(|| vec![Vec::new(); names.len()]),
+            names,
+            phase: Vec::new(),
+            standing_leg: Vec::new(),
+        }
+    }
+
+    /// Appends a row: its phase, standing leg, numbers (as `names`) and, when the columns keep
+    /// texts, the numbers' texts.
+    pub fn push_row(
+        &mut self,
+        phase: String,
+        standing_leg: &'static str,
+        numbers: Vec<f64>,
+        texts: Option<Vec<String>>,
+    ) {
+        self.phase.push(phase);
+        self.standing_leg.push(standing_leg);
+        for (column, v) in self.values.iter_mut().zip(numbers) {
+            column.push(v);
+        }
+        if let (Some(columns), Some(texts)) = (&mut self.texts, texts) {
+            for (column, text) in columns.iter_mut().zip(texts) {
+                column.push(text);
+            }
+        }
+    }
+}
+
 /// One row: the phase's index, the numbers, their text (MPFR only).
 type Row = (usize, Vec<f64>, Option<Vec<String>>);
 
@@ -78,29 +112,46 @@ fn columns_in<S: Real>(
         let texts = exact.then(|| numbers.iter().map(|v| v.to_text()).collect());
         Ok((s.phase, numbers.iter().map(|v| v.to_f64()).collect(), texts))
     };
-    let mut out = WalkColumns {
-        values: vec![Vec::new(); names.len()],
-        texts: exact.then(|| vec![Vec::new(); names.len()]),
-        names,
-        phase: Vec::new(),
-        standing_leg: Vec::new(),
-    };
+    let mut out = WalkColumns::empty(names, exact);
     stream_rendered(&plan, times, row, |(phase, numbers, texts)| {
         progress.advance(1);
         let phase = &plan.timeline.phases[phase];
-        out.phase.push(phase.to_string());
-        out.standing_leg.push(phase.standing.name());
-        for (column, v) in out.values.iter_mut().zip(numbers) {
-            column.push(v);
-        }
-        if let (Some(columns), Some(texts)) = (&mut out.texts, texts) {
-            for (column, text) in columns.iter_mut().zip(texts) {
-                column.push(text);
-            }
-        }
+        out.push_row(phase.to_string(), phase.standing.name(), numbers, texts);
         Ok::<(), Failure>(())
     })?;
     Ok(out)
+}
+
+#[cfg(test)]
+impl WalkColumns {
+    /// Asserts that these columns are the CSV `header`, `rows` (fields as text; `t`,
+    /// `phase`, `standing_leg` first) read back: the same names and rows, each number the f64
+    /// its text reads as, to the bit (NaN as NaN), and each text the CSV's.
+    pub(crate) fn assert_reads_back(&self, header: &[String], rows: &[Vec<String>]) {
+        let numeric: Vec<&String> = header
+            .iter()
+            .filter(|n| !matches!(n.as_str(), "phase" | "standing_leg"))
+            .collect();
+        assert_eq!(self.names.iter().collect::<Vec<_>>(), numeric);
+        assert_eq!(self.phase.len(), rows.len());
+        for (r, row) in rows.iter().enumerate() {
+            assert_eq!(row[1], self.phase[r]);
+            assert_eq!(row[2], self.standing_leg[r]);
+            let fields = std::iter::once(&row[0]).chain(&row[3..]);
+            for (c, field) in fields.enumerate() {
+                let parsed: f64 = field.parse().unwrap();
+                let got = self.values[c][r];
+                assert!(
+                    got.to_bits() == parsed.to_bits() || (got.is_nan() && parsed.is_nan()),
+                    "{} row {r}: {field} reads as {parsed}, the column has {got}",
+                    self.names[c]
+                );
+                if let Some(texts) = &self.texts {
+                    assert_eq!(&texts[c][r], field);
+                }
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -139,29 +190,7 @@ mod tests {
                     Precision::Bits(b) => with_precision(b, || csv::<Mp>(&input, what)),
                 };
                 let cols = walk_columns(&input, 0, coordinates, precision, &Quiet).unwrap();
-                let numeric: Vec<&String> = header
-                    .iter()
-                    .filter(|n| !matches!(n.as_str(), "phase" | "standing_leg"))
-                    .collect();
-                assert_eq!(cols.names.iter().collect::<Vec<_>>(), numeric);
-                assert_eq!(cols.phase.len(), rows.len());
-                for (r, row) in rows.iter().enumerate() {
-                    assert_eq!(row[1], cols.phase[r]);
-                    assert_eq!(row[2], cols.standing_leg[r]);
-                    let fields = std::iter::once(&row[0]).chain(&row[3..]);
-                    for (c, field) in fields.enumerate() {
-                        let parsed: f64 = field.parse().unwrap();
-                        assert_eq!(
-                            cols.values[c][r].to_bits(),
-                            parsed.to_bits(),
-                            "{precision:?} {} row {r}",
-                            cols.names[c]
-                        );
-                        if let Some(texts) = &cols.texts {
-                            assert_eq!(&texts[c][r], field);
-                        }
-                    }
-                }
+                cols.assert_reads_back(&header, &rows);
                 assert_eq!(cols.texts.is_some(), precision != Precision::F64);
             }
         }

@@ -14,9 +14,9 @@ use crate::failure::Failure;
 use crate::feedback::GainSpec;
 use crate::model::ModelSpec;
 use crate::program::{GaitSpec, Timeline};
-use crate::progress::{Progress, Quiet};
+use crate::progress::Progress;
 use crate::reference::{with_precision, Mp};
-use crate::report::csv_header;
+use crate::report::{csv_header, WalkColumns};
 use crate::sample::feedback_column_names;
 use crate::scalar::Real;
 use serde::Serialize;
@@ -28,11 +28,10 @@ pub fn header() -> String {
     format!("{},{}", csv_header(), feedback_column_names().join(","))
 }
 
-fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
-    out.push_str(&row.t.to_text());
-    let _ = write!(out, ",{},{}", names[row.phase], row.standing.name());
-    let values = row
-        .y
+/// A row's numbers after `t`, `phase` and `standing_leg`, in the CSV's order ([`header`]):
+/// the walk's columns, then φ*, Δλ_b and Δτ.
+fn numbers<S: Real>(row: &Row<S>) -> impl Iterator<Item = &S> {
+    row.y
         .iter()
         .chain(row.yd.iter())
         .chain(row.ydd.iter())
@@ -41,8 +40,13 @@ fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
         .chain(row.reactions[1].iter())
         .chain(std::iter::once(&row.phi_star))
         .chain(row.delta_lambda.iter())
-        .chain(row.delta_tau.iter());
-    for v in values {
+        .chain(row.delta_tau.iter())
+}
+
+fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
+    out.push_str(&row.t.to_text());
+    let _ = write!(out, ",{},{}", names[row.phase], row.standing.name());
+    for v in numbers(row) {
         out.push(',');
         out.push_str(&v.to_text());
     }
@@ -51,15 +55,6 @@ fn push_row<S: Real>(out: &mut String, names: &[String], row: &Row<S>) {
 
 /// Arithmetic of a run: `None` for f64, `Some(bits)` for MPFR.
 pub type Bits = Option<u32>;
-
-/// A run's results in memory: the CSV text (numbers loss-free, as `impactless walk`) and the
-/// outcome.
-pub struct RunResults {
-    /// The run's CSV.
-    pub csv: String,
-    /// What the run measured.
-    pub outcome: Outcome,
-}
 
 /// The CSV as an [`Observer`]: each row written to `out` (when given) as it comes, one
 /// `progress` unit per row; the first write error is kept and stops the writing.
@@ -125,14 +120,65 @@ pub fn run_streaming(
     }
 }
 
-/// Runs `setup` in f64 or at `bits` bits and collects the CSV and the summary.
-pub fn run(setup: &Setup, bits: Bits) -> Result<RunResults, Failure> {
-    let mut csv = Vec::new();
-    let outcome = run_streaming(setup, bits, Some(&mut csv), &Quiet)?;
-    Ok(RunResults {
-        csv: String::from_utf8(csv).expect("the CSV is UTF-8"),
-        outcome,
-    })
+/// The rows as typed columns ([`WalkColumns`], the CSV's columns in its order), as an
+/// [`Observer`]: each number's nearest f64 and, at MPFR, the text the CSV prints of it.
+struct ColumnRows<'a> {
+    columns: WalkColumns,
+    phases: Vec<String>,
+    progress: &'a dyn Progress,
+}
+
+impl<S: Real> Observer<S> for ColumnRows<'_> {
+    fn row(&mut self, row: &Row<S>) {
+        self.progress.advance(1);
+        let numbers: Vec<&S> = std::iter::once(&row.t).chain(numbers(row)).collect();
+        let texts = self
+            .columns
+            .texts
+            .is_some()
+            .then(|| numbers.iter().map(|v| v.to_text()).collect());
+        self.columns.push_row(
+            self.phases[row.phase].clone(),
+            row.standing.name(),
+            numbers.iter().map(|v| v.to_f64()).collect(),
+            texts,
+        );
+    }
+}
+
+fn columns_in<S: Real>(
+    setup: &Setup,
+    exact: bool,
+    progress: &dyn Progress,
+) -> Result<(Outcome, WalkColumns), Failure> {
+    let names = std::iter::once("t".to_string())
+        .chain(header().split(',').skip(3).map(String::from))
+        .collect();
+    let mut rows = ColumnRows {
+        columns: WalkColumns::empty(names, exact),
+        phases: Timeline::new(&setup.gait)
+            .phases
+            .iter()
+            .map(|p| p.name())
+            .collect(),
+        progress,
+    };
+    let outcome = observe::<S>(setup, &mut rows)?;
+    Ok((outcome, rows.columns))
+}
+
+/// Runs `setup` in f64 or at `bits` bits and keeps its rows as typed columns (the Python
+/// package's arrays, never re-read from CSV text), one `progress` unit per row; returns the
+/// summary and the columns.
+pub fn run_columns(
+    setup: &Setup,
+    bits: Bits,
+    progress: &dyn Progress,
+) -> Result<(Outcome, WalkColumns), Failure> {
+    match bits {
+        None => columns_in::<f64>(setup, false, progress),
+        Some(b) => with_precision(b, || columns_in::<Mp>(setup, true, progress)),
+    }
 }
 
 #[derive(Serialize)]
@@ -250,4 +296,49 @@ pub fn scenario_table(
     runs.into_par_iter()
         .map(|(scenario, feedback)| scenario_run(model, gait, gains, scenario, feedback))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::progress::Quiet;
+
+    /// The CSV `run_streaming` writes of `setup`, as (header, rows of fields).
+    fn csv(setup: &Setup, bits: Bits) -> (Vec<String>, Vec<Vec<String>>) {
+        let mut bytes = Vec::new();
+        run_streaming(setup, bits, Some(&mut bytes), &Quiet).unwrap();
+        let text = String::from_utf8(bytes).unwrap();
+        let mut lines = text
+            .lines()
+            .map(|l| l.split(',').map(String::from).collect());
+        (lines.next().unwrap(), lines.collect())
+    }
+
+    /// The typed columns (the Python package's arrays) are the CSV read back, to the bit: in
+    /// f64 (shortest round-trip text) and at 128 bits (40 digits, whose nearest f64 is the
+    /// value's own unless a midpoint of two f64 falls within 1e-40 of it), with the texts;
+    /// the same summary either way. Reference: the CSV the command line writes.
+    #[test]
+    fn columns_are_the_csv_read_back() {
+        let setup = Setup {
+            gait: crate::program::GaitSpec {
+                steps: 2,
+                ..Default::default()
+            },
+            perturbation: Scenario::Push.perturbation(),
+            ..Setup::default()
+        };
+        for bits in [None, Some(128)] {
+            let (header, rows) = csv(&setup, bits);
+            let (outcome, columns) = run_columns(&setup, bits, &Quiet).unwrap();
+            assert!(rows.len() > 100, "{} rows", rows.len());
+            columns.assert_reads_back(&header, &rows);
+            assert_eq!(columns.texts.is_some(), bits.is_some());
+            let streamed = run_streaming(&setup, bits, None, &Quiet).unwrap();
+            assert_eq!(
+                summary_text("push", &outcome, true),
+                summary_text("push", &streamed, true)
+            );
+        }
+    }
 }

@@ -112,6 +112,26 @@ def test_simulate_is_the_cli_closed_loop(run):
         impactless.simulate(scenario="sideways")
 
 
+def test_simulate_columns_are_the_clis_csv(run, tmp_path):
+    # The columns are computed values, not the CSV re-read; they equal what the command line's
+    # `--out` CSV reads back as, bit for bit, in f64 and at 128 bits (with the text).
+    for precision in ("f64", 128):
+        out = tmp_path / f"sim-{precision}.csv"
+        run("simulate", "--scenario", "push", "--steps", 2, "--precision", precision, "--out", out)
+        s = impactless.simulate(scenario="push", steps=2, precision=precision)
+        header, rows = read_csv(out.read_text())
+        assert len(s["columns"]["t"]) == len(rows) > 100
+        for k, name in enumerate(header):
+            col = [r[k] for r in rows]
+            if name in ("phase", "standing_leg"):
+                assert list(s["columns"][name]) == col
+                continue
+            np.testing.assert_array_equal(s["columns"][name], np.array([float(x) for x in col]))
+            if precision != "f64":
+                assert list(s["columns"]["text"][name]) == col
+        assert ("text" in s["columns"]) == (precision != "f64")
+
+
 def test_argument_messages_are_the_command_lines_text(binary, tmp_path):
     # One source for each message (issue 25 item 29): Python says the command line's text
     # after the argument's name, where clap says "invalid value … for '--tol <TOL>': ".
