@@ -80,6 +80,27 @@ pub fn sig4(x: f64) -> String {
     }
 }
 
+/// Six significant digits, trailing zeros dropped (`0.25`, `-12.3457`): fixed notation for
+/// magnitudes from 10⁻⁴ to below 10⁶, scientific with five decimals otherwise; 0 as `0`.
+/// The walk's per-phase summary: a table for reading (the CSV carries every digit).
+pub fn sig6(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if (-4..6).contains(&mag) {
+        let decimals = (5 - mag).max(0) as usize;
+        let s = format!("{x:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{x:.5e}")
+    }
+}
+
 /// A walk time in seconds to the microsecond, as a table column (`0.250000`): the first probe
 /// after a phase switch is 1 µs after it, so fewer digits would merge them.
 pub fn time_column(t: f64) -> String {
@@ -138,6 +159,18 @@ mod tests {
         assert_eq!(sig4(100_000.0), "1.000e5");
         assert_eq!(sig4(-12.3456), "-12.35");
         assert_eq!(sig4(0.0), "0");
+    }
+
+    #[test]
+    fn sig6_switches_notation_at_both_ends() {
+        // Each side of 1e-4 and of 1e6, the ends of the fixed range; trailing zeros dropped.
+        assert_eq!(sig6(0.0001), "0.0001");
+        assert_eq!(sig6(0.000_099_999_9), "9.99999e-5");
+        assert_eq!(sig6(999_999.0), "999999");
+        assert_eq!(sig6(1_000_000.0), "1.00000e6");
+        assert_eq!(sig6(-12.345_678), "-12.3457");
+        assert_eq!(sig6(0.25), "0.25");
+        assert_eq!(sig6(0.0), "0");
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! The per-phase summary (`impactless walk --summary`): span, standing leg, peak |τ| per
 //! joint and peak F_y per leg over each phase's samples.
 
+use crate::markdown::{sig6, Table};
 use crate::sample::TORQUE_NAMES;
 use crate::scalar::Real;
 use crate::walk::{Sample, WalkPlan};
@@ -83,45 +84,26 @@ pub fn write_summary<S: Real>(
     out: &mut dyn Write,
     summaries: &[PhaseSummary<S>],
 ) -> io::Result<()> {
-    let mut head = String::from("| phase | start s | end s | standing |");
-    for n in TORQUE_NAMES {
-        head.push_str(&format!(" max|{n}| N·m |"));
-    }
-    head.push_str(" max F_Ry N | max F_Ly N |");
-    writeln!(out, "{head}")?;
-    writeln!(out, "|{}", "---|".repeat(4 + 6 + 2))?;
+    let mut header: Vec<String> = ["phase", "start s", "end s", "standing"]
+        .map(String::from)
+        .to_vec();
+    header.extend(TORQUE_NAMES.iter().map(|n| format!("max|{n}| N·m")));
+    header.extend(["max F_Ry N".to_string(), "max F_Ly N".to_string()]);
+    let mut table = Table::new(header);
     for s in summaries {
-        let mut row = format!(
-            "| {} | {} | {} | {} |",
-            s.name,
-            g6(&s.start),
-            g6(&s.end),
-            s.standing
+        let mut row = vec![
+            s.name.clone(),
+            sig6(s.start.to_f64()),
+            sig6(s.end.to_f64()),
+            s.standing.to_string(),
+        ];
+        row.extend(
+            s.peak_tau
+                .iter()
+                .chain(s.peak_fy.iter())
+                .map(|v| sig6(v.to_f64())),
         );
-        for v in s.peak_tau.iter().chain(s.peak_fy.iter()) {
-            row.push_str(&format!(" {} |", g6(v)));
-        }
-        writeln!(out, "{row}")?;
+        table.row(row);
     }
-    Ok(())
-}
-
-/// Six significant digits, for tables.
-pub(crate) fn g6<S: Real>(v: &S) -> String {
-    let x = v.to_f64();
-    if x == 0.0 {
-        return "0".into();
-    }
-    let mag = x.abs().log10().floor() as i32;
-    if (-4..6).contains(&mag) {
-        let decimals = (5 - mag).max(0) as usize;
-        let s = format!("{x:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        format!("{x:.5e}")
-    }
+    out.write_all(table.finish().as_bytes())
 }
