@@ -21,7 +21,7 @@
 //! | the one seeded generator (noise, random states) | [`rng`] |
 //! | output: CSV, summary, what `walk` prints, goldens | [`report`] |
 //! | the certificate of a model | [`certify`] |
-//! | model/gait files (TOML, exact decimals), input resolution | [`config`] |
+//! | model/gait files (TOML, exact decimals), the parameter table | [`config`] |
 //! | the one CSV reader of every CSV input, its `FILE:LINE:COLUMN` errors | [`csv_input`] |
 //! | opening an input file without blocking on a FIFO that has no writer | [`input_file`] |
 //! | validation of every input before computing | [`validation`] |
@@ -33,8 +33,9 @@
 //! | what a simulated plant differs by from the nominal (`[perturbation]`) | [`perturbation`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 //! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
-//! | progress bars of long runs (stderr, terminals only) | [`progress`] |
-//! | the command line (parses, calls one of the above, prints) | [`cli`] |
+//! | what a long run reports as it goes (`Progress`) and its stop flag (`Cancel`) | [`progress`] |
+//! | one file per command: input resolution, progress bars, flag wording, exit status (spec/04 §4.7) | [`app`] |
+//! | the command line (parses, calls one command of [`app`]) | [`cli`] |
 
 #![warn(missing_docs)]
 
