@@ -122,6 +122,16 @@ fn columns_in<S: Real>(
     Ok(out)
 }
 
+/// A CSV's text as (header, rows of fields): the tests' reading of what a writer wrote.
+#[cfg(test)]
+pub(crate) fn split_csv(bytes: Vec<u8>) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = String::from_utf8(bytes).expect("the CSV is UTF-8");
+    let mut lines = text
+        .lines()
+        .map(|l| l.split(',').map(String::from).collect());
+    (lines.next().expect("a header"), lines.collect())
+}
+
 #[cfg(test)]
 impl WalkColumns {
     /// Asserts that these columns are the CSV `header`, `rows` (fields as text; `t`,
@@ -166,11 +176,7 @@ mod tests {
             .expect("the defaults are valid");
         let mut bytes = Vec::new();
         render_walk::<S>(input, &checks, what, &mut bytes).unwrap();
-        let text = String::from_utf8(bytes).unwrap();
-        let mut lines = text
-            .lines()
-            .map(|l| l.split(',').map(String::from).collect());
-        (lines.next().unwrap(), lines.collect())
+        split_csv(bytes)
     }
 
     /// The columns are the CSV's, and each number is the one its CSV text reads back as, to

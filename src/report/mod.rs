@@ -7,6 +7,8 @@ pub mod golden;
 mod summary;
 mod walk_output;
 
+#[cfg(test)]
+pub(crate) use columns::split_csv;
 pub use columns::{walk_columns, WalkColumns};
 pub use csv::{csv_header, csv_row, write_csv, write_csv_with};
 pub use summary::{phase_summaries, write_summary, PhaseSummaries, PhaseSummary};

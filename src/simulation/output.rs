@@ -307,11 +307,7 @@ mod tests {
     fn csv(setup: &Setup, bits: Bits) -> (Vec<String>, Vec<Vec<String>>) {
         let mut bytes = Vec::new();
         run_streaming(setup, bits, Some(&mut bytes), &Quiet).unwrap();
-        let text = String::from_utf8(bytes).unwrap();
-        let mut lines = text
-            .lines()
-            .map(|l| l.split(',').map(String::from).collect());
-        (lines.next().unwrap(), lines.collect())
+        crate::report::split_csv(bytes)
     }
 
     /// The typed columns (the Python package's arrays) are the CSV read back, to the bit: in
