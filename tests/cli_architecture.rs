@@ -67,30 +67,44 @@ fn code(text: &str) -> String {
         .join("\n")
 }
 
-/// The string literals of some code (plain `"…"` with escapes; raw strings are not used for
-/// messages here).
+/// The string literals of some code: plain `"…"` (with escapes) and raw `r#"…"#` (any number
+/// of `#`, quotes inside: the URDF writer's XML), so a raw string does not put the rest of the
+/// file out of step.
 fn literals(code: &str) -> Vec<String> {
+    let c: Vec<char> = code.chars().collect();
     let mut out = Vec::new();
-    let mut chars = code.chars().peekable();
-    let mut prev = ' ';
-    while let Some(c) = chars.next() {
-        // A char literal '"' is not a string.
-        if c == '"' && prev != '\'' {
-            let mut s = String::new();
-            while let Some(d) = chars.next() {
-                match d {
-                    '\\' => {
-                        chars.next();
-                    }
-                    '"' => break,
-                    _ => s.push(d),
-                }
+    let mut i = 0;
+    while i < c.len() {
+        let ident_before = i > 0 && (c[i - 1].is_alphanumeric() || c[i - 1] == '_');
+        // A raw string: `r`, then hashes, then a quote (not the end of an identifier like `for`).
+        if c[i] == 'r' && !ident_before {
+            let hashes = c[i + 1..].iter().take_while(|&&h| h == '#').count();
+            if c.get(i + 1 + hashes) == Some(&'"') {
+                let close: String = std::iter::once('"')
+                    .chain(std::iter::repeat_n('#', hashes))
+                    .collect();
+                let body: String = c[i + 2 + hashes..].iter().collect();
+                let end = body.find(&close).unwrap_or(body.len());
+                out.push(body[..end].to_string());
+                i += 2 + hashes + body[..end].chars().count() + close.chars().count();
+                continue;
             }
-            out.push(s);
-            prev = '"';
-        } else {
-            prev = c;
         }
+        // A char literal '"' is not a string.
+        if c[i] == '"' && !(i > 0 && c[i - 1] == '\'') {
+            let mut lit = String::new();
+            i += 1;
+            while i < c.len() && c[i] != '"' {
+                if c[i] == '\\' {
+                    i += 1;
+                } else {
+                    lit.push(c[i]);
+                }
+                i += 1;
+            }
+            out.push(lit);
+        }
+        i += 1;
     }
     out
 }
@@ -148,6 +162,10 @@ fn no_flag_is_worded_below_the_front_end() {
         "{flags:?}"
     );
     assert!(holds_flag("use --max-rows 9", "--max-rows") && !holds_flag("--steps", "--step"));
+    // A raw string with quotes inside is one literal, and the code after it is read in step.
+    let lits =
+        literals("let a = r#\"<x y=\"1\"/>\"#; let c = '\"'; let b = \"say \\\"--dt\\\" here\";");
+    assert_eq!(lits, ["<x y=\"1\"/>", "say --dt here"], "{lits:?}");
     let mut found = Vec::new();
     for (rel, text) in sources() {
         if in_front_end(&rel) {
