@@ -75,6 +75,10 @@ impl Progress for Bars {
     }
 
     fn advance(&self, n: u64) {
+        // Called once per row: nothing drawn, no lock taken.
+        if !self.show {
+            return;
+        }
         if let Some(b) = &*self.current.lock().unwrap_or_else(|e| e.into_inner()) {
             b.inc(n);
         }

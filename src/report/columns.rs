@@ -49,8 +49,8 @@ impl WalkColumns {
         &mut self,
         phase: String,
         standing_leg: &'static str,
-        numbers: Vec<f64>,
-        texts: Option<Vec<String>>,
+        numbers: impl IntoIterator<Item = f64>,
+        texts: Option<impl IntoIterator<Item = String>>,
     ) {
         self.phase.push(phase);
         self.standing_leg.push(standing_leg);

@@ -131,16 +131,17 @@ struct ColumnRows<'a> {
 impl<S: Real> Observer<S> for ColumnRows<'_> {
     fn row(&mut self, row: &Row<S>) {
         self.progress.advance(1);
-        let numbers: Vec<&S> = std::iter::once(&row.t).chain(numbers(row)).collect();
+        // The row's numbers, `t` first, read twice (values, texts) rather than collected.
+        let all = || std::iter::once(&row.t).chain(numbers(row));
         let texts = self
             .columns
             .texts
             .is_some()
-            .then(|| numbers.iter().map(|v| v.to_text()).collect());
+            .then(|| all().map(|v| v.to_text()));
         self.columns.push_row(
             self.phases[row.phase].clone(),
             row.standing.name(),
-            numbers.iter().map(|v| v.to_f64()).collect(),
+            all().map(|v| v.to_f64()),
             texts,
         );
     }
