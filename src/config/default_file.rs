@@ -66,6 +66,9 @@ fn notes(section: Section) -> &'static str {
             "# Optional. When given, `impactless walk --feasibility` reports where and for how\n\
              # long the centre of pressure leaves the foot. Example values (uncomment to use):\n"
         }
+        Section::Ground => {
+            "# mu bounds the friction ratio abs(F_x)/F_y a standing foot can be given.\n"
+        }
         Section::Feedback => {
             "# impactless simulate: tau = tau_n + dtau (Eq. 11); spec/06-feedback-and-simulation.md.\n"
         }

@@ -15,6 +15,7 @@
 //! | `[pose]` | `x_stance0 x_swing0` (optional; derived from the gait when left out) |
 //! | `[output]` | `dt` |
 //! | `[foot]` | `heel toe` (optional; feasibility diagnostics only) |
+//! | `[ground]` | `mu` (Coulomb friction of sole on ground) |
 //! | `[feedback]` | `omega K_f K_f0 force_delay` (the gains of Eq. (11), `impactless simulate`) |
 //! | `[perturbation]` | `hip_offset trunk_offset trunk_mass_scale push_force push_start push_duration noise_y noise_yd noise_lambda` (`impactless simulate`) |
 //!
@@ -42,6 +43,7 @@ pub use table::{
 
 use crate::feedback::GainSpec;
 use crate::model::FootSpec;
+use crate::model::GroundSpec;
 use crate::model::ModelSpec;
 use crate::perturbation::Perturbation;
 use crate::program::GaitSpec;
@@ -64,6 +66,8 @@ pub struct Config {
     pub dt: Decimal,
     /// The foot extent, for the feasibility diagnostics only.
     pub foot: FootSpec,
+    /// The ground's friction.
+    pub ground: GroundSpec,
     /// The feedback gains (`impactless simulate` only).
     pub feedback: GainSpec,
     /// The plant's and the sensors' perturbation (`impactless simulate` only).
@@ -80,6 +84,7 @@ impl Default for Config {
             gait: GaitSpec::default(),
             dt: DEFAULT_DT.parse().expect("literal"),
             foot: FootSpec::default(),
+            ground: GroundSpec::default(),
             feedback: GainSpec::default(),
             perturbation: Perturbation::default(),
             sources: Sources::default(),

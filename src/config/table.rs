@@ -23,6 +23,8 @@ pub enum Section {
     Output,
     /// `[foot]`.
     Foot,
+    /// `[ground]`.
+    Ground,
     /// `[feedback]`.
     Feedback,
     /// `[perturbation]`.
@@ -31,12 +33,13 @@ pub enum Section {
 
 impl Section {
     /// In file order.
-    pub const ALL: [Section; 7] = [
+    pub const ALL: [Section; 8] = [
         Section::Model,
         Section::Gait,
         Section::Pose,
         Section::Output,
         Section::Foot,
+        Section::Ground,
         Section::Feedback,
         Section::Perturbation,
     ];
@@ -49,6 +52,7 @@ impl Section {
             Section::Pose => "pose",
             Section::Output => "output",
             Section::Foot => "foot",
+            Section::Ground => "ground",
             Section::Feedback => "feedback",
             Section::Perturbation => "perturbation",
         }
@@ -62,6 +66,7 @@ impl Section {
             Section::Pose => "the start pose: both feet on the ground, the whole weight on L",
             Section::Output => "sampling of the walk",
             Section::Foot => "foot extent, for the feasibility diagnostics only",
+            Section::Ground => "the ground the feet stand on",
             Section::Feedback => "the feedback gains of Eq. (11), for `impactless simulate`",
             Section::Perturbation => {
                 "the simulated plant's perturbation, for `impactless simulate` (none by default)"
@@ -439,6 +444,8 @@ pub const PARAMS: &[Param] = &[
         .non_negative("a foot extent from the ankle"),
     optional!(Foot, "toe", "m", "ankle to toe (foot extent ahead of the ankle)", foot.toe, "0.15")
         .non_negative("a foot extent from the ankle"),
+    number!(Ground, "mu", "", "Coulomb friction coefficient of sole on ground (static = kinetic)", ground.mu)
+        .positive("the friction coefficient mu").why("; a ground without friction cannot carry a walk"),
     number!(Feedback, "omega", "1/s", "program-error bandwidth: K_p = omega^2, K_c = 2 omega", feedback.omega)
         .non_negative("the feedback bandwidth omega"),
     number!(Feedback, "K_f", "", "proportional force gain (> -1; |K_f| < 1 when delayed)", feedback.k_f),
