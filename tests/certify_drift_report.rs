@@ -1,0 +1,333 @@
+//! Certifies what `impactless drift --json` reports, column by column (issue 18: which value a
+//! column is measured against, and which column is named the worst, each pinned on its own).
+//!
+//! Independent computation: the two CSVs a user gets from `impactless walk` (f64) and
+//! `impactless walk --precision 256` (79 significant digits), read here with rug and
+//! differenced at 320 bits, without the crate's drift tables. spec/04 §4.4 and README "drift
+//! JSON" say what each field is: `max_abs` = max over rows of |f64 − reference|, `peak` = max
+//! |reference|, `max_rel` = max_abs / peak, `t` and `phase` the row of the largest difference,
+//! `groups` the worst column of each group, `worst` the worst of all, `growth` the same over
+//! the rows of the first and the last step.
+
+use rug::Float;
+use serde_json::Value;
+use std::process::Command;
+
+/// Working precision of the independent differences: above the reference's 256 bits, so the
+/// difference of an f64 and a 79-digit decimal is exact to far below f64's resolution.
+const BITS: u32 = 320;
+
+const ARGS: [&str; 4] = ["--steps", "3", "--dt", "0.05"];
+
+fn run(args: &[&str]) -> String {
+    let out = Command::new(env!("CARGO_BIN_EXE_impactless"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// A CSV as its header and rows of fields.
+fn read(text: &str) -> (Vec<String>, Vec<Vec<String>>) {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    (header, rows)
+}
+
+/// One column's figures, computed here.
+#[derive(Debug)]
+struct Independent {
+    max_abs: Float,
+    peak: Float,
+    /// Rows (indices) at which the difference is the largest (ties are possible).
+    worst_rows: Vec<usize>,
+}
+
+fn independent(
+    f64_rows: &[Vec<String>],
+    ref_rows: &[Vec<String>],
+    col: usize,
+    rows: &[usize],
+) -> Independent {
+    let mut max_abs = Float::with_val(BITS, 0);
+    let mut peak = Float::with_val(BITS, 0);
+    let mut worst_rows = Vec::new();
+    for &r in rows {
+        // The f64 text reads back exactly as the f64 the walk computed; that f64 is exact in
+        // 320 bits.
+        let a: f64 = f64_rows[r][col].parse().unwrap();
+        let a = Float::with_val(BITS, a);
+        let b = Float::with_val(BITS, Float::parse(&ref_rows[r][col]).unwrap());
+        let d = Float::with_val(BITS, &a - &b).abs();
+        let m = b.abs();
+        if m > peak {
+            peak = m;
+        }
+        if d > max_abs {
+            max_abs = d;
+            worst_rows = vec![r];
+        } else if d == max_abs {
+            worst_rows.push(r);
+        }
+    }
+    Independent {
+        max_abs,
+        peak,
+        worst_rows,
+    }
+}
+
+fn rel(x: &Independent) -> f64 {
+    if x.peak == 0 {
+        return if x.max_abs == 0 { 0.0 } else { f64::MAX };
+    }
+    Float::with_val(BITS, &x.max_abs / &x.peak).to_f64()
+}
+
+/// `reported` is `exact` rounded to f64 once (or twice: the JSON prints the shortest digits
+/// of the f64, which read back exactly): 4 ulp covers both roundings with margin.
+fn close(reported: f64, exact: f64) -> bool {
+    reported == exact || (reported - exact).abs() <= 4.0 * f64::EPSILON * exact.abs()
+}
+
+struct Setup {
+    header: Vec<String>,
+    f64_rows: Vec<Vec<String>>,
+    ref_rows: Vec<Vec<String>>,
+    drift: Value,
+}
+
+fn setup() -> Setup {
+    let (header, f64_rows) = read(&run(&["walk", ARGS[0], ARGS[1], ARGS[2], ARGS[3]]));
+    let (h2, ref_rows) = read(&run(&[
+        "walk",
+        ARGS[0],
+        ARGS[1],
+        ARGS[2],
+        ARGS[3],
+        "--precision",
+        "256",
+    ]));
+    assert_eq!(header, h2);
+    assert_eq!(f64_rows.len(), ref_rows.len());
+    let drift: Value = serde_json::from_str(&run(&[
+        "drift", ARGS[0], ARGS[1], ARGS[2], ARGS[3], "--json",
+    ]))
+    .unwrap();
+    Setup {
+        header,
+        f64_rows,
+        ref_rows,
+        drift,
+    }
+}
+
+/// Checks one reported column object against the independent figures over `rows`.
+fn check_column(s: &Setup, c: &Value, rows: &[usize], context: &str) -> Independent {
+    let name = c["column"].as_str().unwrap();
+    let col = s.header.iter().position(|h| h == name).unwrap();
+    let x = independent(&s.f64_rows, &s.ref_rows, col, rows);
+    let max_abs = c["max_abs"].as_f64().unwrap();
+    let peak = c["peak"].as_f64().unwrap();
+    let max_rel = c["max_rel"].as_f64().unwrap();
+    assert!(
+        close(max_abs, x.max_abs.to_f64()),
+        "{context} {name}: max_abs {max_abs:e}, independently {:e}",
+        x.max_abs.to_f64()
+    );
+    assert!(
+        close(peak, x.peak.to_f64()),
+        "{context} {name}: peak {peak}, independently {}",
+        x.peak.to_f64()
+    );
+    assert!(
+        close(max_rel, rel(&x)),
+        "{context} {name}: max_rel {max_rel:e}, independently {:e}",
+        rel(&x)
+    );
+    if x.max_abs > 0 {
+        // The row named is one where the largest difference occurs, with its phase.
+        let t = c["t"].as_f64().unwrap();
+        let phase = c["phase"].as_str().unwrap();
+        let at = x
+            .worst_rows
+            .iter()
+            .find(|&&r| s.f64_rows[r][0].parse::<f64>().unwrap() == t);
+        let r = at.unwrap_or_else(|| {
+            panic!(
+                "{context} {name}: t = {t} is not a row of the largest difference (rows {:?})",
+                x.worst_rows
+            )
+        });
+        assert_eq!(
+            s.f64_rows[*r][1], phase,
+            "{context} {name}: phase at t = {t}"
+        );
+    }
+    x
+}
+
+/// The group of a column, by the CSV's naming (spec/03 §3.10 column order).
+fn group(name: &str) -> &'static str {
+    if name.starts_with("dd_") {
+        "ydd"
+    } else if name.starts_with("d_") {
+        "yd"
+    } else if name.starts_with("tau_") {
+        "tau"
+    } else if name.starts_with("F_") || name.starts_with("M_") {
+        "lambda"
+    } else {
+        "y"
+    }
+}
+
+#[test]
+fn every_column_is_measured_against_the_reference_and_its_peak() {
+    let s = setup();
+    let all: Vec<usize> = (0..s.f64_rows.len()).collect();
+    let columns = s.drift["columns"].as_array().unwrap();
+    // Every value column of the walk (t, phase and standing_leg are not values).
+    let names: Vec<&str> = columns
+        .iter()
+        .map(|c| c["column"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        s.header[3..].iter().map(String::as_str).collect::<Vec<_>>()
+    );
+    assert_eq!(s.drift["rows"].as_u64().unwrap() as usize, all.len());
+    let mut nonzero = 0;
+    for c in columns {
+        assert_eq!(c["group"], group(c["column"].as_str().unwrap()));
+        let x = check_column(&s, c, &all, "columns");
+        if x.max_abs > 0 {
+            nonzero += 1;
+        }
+    }
+    // The check must see real differences: f64 differs from 256 bits in most columns.
+    assert!(nonzero > 20, "only {nonzero} columns differ at all");
+}
+
+/// The entry of the largest relative drift (the last of equal ones).
+fn largest<'a>(it: impl Iterator<Item = &'a (String, f64)>) -> Option<&'a (String, f64)> {
+    it.fold(None, |b, c| match b {
+        Some(b) if b.1 > c.1 => Some(b),
+        _ => Some(c),
+    })
+}
+
+#[test]
+fn the_worst_column_and_each_groups_worst_are_the_largest_relative_drift() {
+    let s = setup();
+    let all: Vec<usize> = (0..s.f64_rows.len()).collect();
+    let columns = s.drift["columns"].as_array().unwrap();
+    let rels: Vec<(String, f64)> = columns
+        .iter()
+        .map(|c| {
+            let name = c["column"].as_str().unwrap().to_string();
+            let col = s.header.iter().position(|h| *h == name).unwrap();
+            (name, rel(&independent(&s.f64_rows, &s.ref_rows, col, &all)))
+        })
+        .collect();
+    let w = largest(rels.iter()).unwrap();
+    let reported = &s.drift["worst"];
+    let named = reported["column"].as_str().unwrap();
+    let named_rel = rels.iter().find(|(n, _)| n == named).unwrap().1;
+    // The column named is the largest; of columns equal in f64 (the walk's mirror-image
+    // columns tie) the last, as spec/04 §4.4 and the reports always named.
+    assert!(
+        named_rel == w.1 && named == w.0,
+        "worst named {named} ({named_rel:e}), but {} drifts {:e}",
+        w.0,
+        w.1
+    );
+    check_column(&s, reported, &all, "worst");
+    let groups = s.drift["groups"].as_array().unwrap();
+    let group_names: Vec<&str> = groups
+        .iter()
+        .map(|g| g["group"].as_str().unwrap())
+        .collect();
+    assert_eq!(group_names, ["y", "yd", "ydd", "tau", "lambda"]);
+    for g in groups {
+        let gname = g["group"].as_str().unwrap();
+        let named = g["column"].as_str().unwrap();
+        assert_eq!(group(named), gname, "group {gname} names {named}");
+        let best = largest(rels.iter().filter(|(n, _)| group(n) == gname)).unwrap();
+        let named_rel = rels.iter().find(|(n, _)| n == named).unwrap().1;
+        assert!(
+            named_rel == best.1 && named == best.0,
+            "group {gname}: named {named} ({named_rel:e}), but {} drifts {:e}",
+            best.0,
+            best.1
+        );
+        check_column(&s, g, &all, gname);
+    }
+    // The groups differ: the worst of all is not the worst of every group (so a report that
+    // named one column everywhere would fail above).
+    let distinct: std::collections::BTreeSet<&str> = groups
+        .iter()
+        .map(|g| g["column"].as_str().unwrap())
+        .collect();
+    assert!(distinct.len() >= 4, "{distinct:?}");
+}
+
+#[test]
+fn growth_is_measured_over_the_rows_of_the_first_and_the_last_step() {
+    let s = setup();
+    let growth = s.drift["growth"].as_array().unwrap();
+    assert_eq!(growth.len(), 2);
+    // The phases of the walk in order of appearance in the CSV: the first step is SS0, the
+    // last the last phase (the stop step).
+    let mut phases: Vec<&str> = Vec::new();
+    for r in &s.f64_rows {
+        if phases.last() != Some(&r[1].as_str()) {
+            phases.push(&r[1]);
+        }
+    }
+    let wanted = [phases[0], *phases.last().unwrap()];
+    assert_eq!(wanted[0], "SS0");
+    for (g, phase) in growth.iter().zip(wanted) {
+        assert_eq!(g["phase"], phase);
+        let rows: Vec<usize> = (0..s.f64_rows.len())
+            .filter(|&r| s.f64_rows[r][1] == phase)
+            .collect();
+        assert!(rows.len() > 3, "{phase}: {} rows", rows.len());
+        // The step's start: its first row's t (rows at t = i dt; 0.05 divides the phase
+        // starts of this gait, so the first row is the start itself).
+        let first_t: f64 = s.f64_rows[rows[0]][0].parse().unwrap();
+        assert_eq!(g["start"].as_f64().unwrap(), first_t, "{phase} start");
+        // The worst column over the step's rows, measured against those rows' peaks.
+        let w = &g["worst"];
+        check_column(&s, w, &rows, phase);
+        let named_rel = {
+            let col = s
+                .header
+                .iter()
+                .position(|h| h == w["column"].as_str().unwrap());
+            rel(&independent(&s.f64_rows, &s.ref_rows, col.unwrap(), &rows))
+        };
+        for (col, name) in s.header.iter().enumerate().skip(3) {
+            let r = rel(&independent(&s.f64_rows, &s.ref_rows, col, &rows));
+            assert!(
+                r <= named_rel,
+                "{phase}: {name} drifts {r:e} over the step, more than the named {named_rel:e}"
+            );
+        }
+        // x_H at the step's last row, against the reference.
+        let end = *rows.last().unwrap();
+        let x = independent(&s.f64_rows, &s.ref_rows, 3, &[end]);
+        assert!(close(
+            g["hip_x_abs_error_at_end"].as_f64().unwrap(),
+            x.max_abs.to_f64()
+        ));
+    }
+}
