@@ -496,3 +496,140 @@ fn both_runs(setup: impactless::simulation::Setup) -> (figures::LoopTrace, figur
     .unwrap();
     (with, without)
 }
+
+/// The pixel map of one panel: px = a + b·value, fitted by least squares to every point of
+/// the lines given with their values; returns (a, b, the largest residual in pixels).
+fn pixel_map(series: &[(&Line, Vec<f64>)], axis: fn(&(f64, f64)) -> f64) -> (f64, f64, f64) {
+    let pairs: Vec<(f64, f64)> = series
+        .iter()
+        .flat_map(|(line, values)| {
+            assert_eq!(line.points.len(), values.len());
+            line.points.iter().map(axis).zip(values.iter().copied())
+        })
+        .map(|(px, v)| (v, px))
+        .collect();
+    let n = pairs.len() as f64;
+    let (mv, mp) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (v, p)| (a + v / n, b + p / n));
+    let (cov, var) = pairs.iter().fold((0.0, 0.0), |(c, s), (v, p)| {
+        (c + (v - mv) * (p - mp), s + (v - mv) * (v - mv))
+    });
+    let b = cov / var;
+    let a = mp - b * mv;
+    let worst = pairs
+        .iter()
+        .map(|(v, p)| (p - (a + b * v)).abs())
+        .fold(0.0, f64::max);
+    (a, b, worst)
+}
+
+/// plotters writes whole pixels: each point is its exact position rounded, so a line that
+/// draws the series it names fits its panel's linear map to within 1 px; another series
+/// misses it by a good part of the panel's height.
+const PIXEL: f64 = 1.0;
+
+/// Each panel draws the column its title and legend name, read back from the SVG: every
+/// point's pixel height is the panel's one linear map of that column's value (R and L, or the
+/// six torques, sharing it), and every point's horizontal pixel the time axis' map of its t.
+#[test]
+fn every_panel_draws_the_series_its_title_names() {
+    let (plan, samples) = walk();
+    let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
+    let x = |p: &(f64, f64)| p.0;
+    let y = |p: &(f64, f64)| p.1;
+    // Torques: one panel, six series, one map.
+    let svg = parse(&figures::torques(&plan, &samples).unwrap());
+    let series: Vec<(&Line, Vec<f64>)> = TORQUE_COLOURS
+        .iter()
+        .enumerate()
+        .map(|(j, c)| {
+            let line = data_lines(&svg, c)[0];
+            (line, samples.iter().map(|s| s.state.tau[j]).collect())
+        })
+        .collect();
+    let (_, b, worst) = pixel_map(&series, y);
+    assert!(worst <= PIXEL && b < 0.0, "torques: {worst} px, slope {b}");
+    for (line, _) in &series {
+        let (_, bt, wt) = pixel_map(&[(line, t.clone())], x);
+        assert!(wt <= PIXEL && bt > 0.0, "torque time axis: {wt} px");
+    }
+    // A series swapped with its neighbour is seen: τ_R1 drawn where τ_R2 is named.
+    let swapped = [
+        (series[0].0, series[1].1.clone()),
+        (series[1].0, series[0].1.clone()),
+    ];
+    assert!(pixel_map(&swapped, y).2 > 10.0 * PIXEL);
+    // Reactions: panels F_x, F_y, M in that order, R and L in each.
+    let svg = parse(&figures::reactions(&plan, &samples).unwrap());
+    let (r, l) = (data_lines(&svg, "#D62728"), data_lines(&svg, "#1F77B4"));
+    let mut maps = Vec::new();
+    for (k, what) in ["F_x", "F_y", "M"].iter().enumerate() {
+        let value = |leg: usize| -> Vec<f64> {
+            samples.iter().map(|s| s.state.reactions[leg][k]).collect()
+        };
+        let panel = [(r[k], value(0)), (l[k], value(1))];
+        let (a, b, worst) = pixel_map(&panel, y);
+        assert!(worst <= PIXEL && b < 0.0, "{what}: {worst} px, slope {b}");
+        maps.push((a, b));
+        // R's line against L's values (the feet swapped) misses.
+        let crossed = [(r[k], value(1)), (l[k], value(0))];
+        assert!(pixel_map(&crossed, y).2 > 10.0 * PIXEL, "{what} crossed");
+    }
+    // Three panels, three maps: F_y's scale is not F_x's.
+    assert!((maps[0].1 - maps[1].1).abs() > 1e-3 * maps[0].1.abs());
+    // The swing figure: height and position panels, each leg's swings drawn against its
+    // ankle A = H + l1 e(θ1) + l2 e(θ2), e(θ) = (sin θ, −cos θ) (spec/01 §1.1, written here).
+    let svg = parse(&figures::swing(&plan, &samples).unwrap());
+    let m = &plan.model;
+    for (colour, leg, first) in [
+        ("#D62728", impactless::model::Leg::R, 2),
+        ("#1F77B4", impactless::model::Leg::L, 5),
+    ] {
+        let ankle = |s: &Sample<f64>| {
+            let y = &s.state.motion.y;
+            (
+                y[0] + m.l1 * y[first].sin() + m.l2 * y[first + 1].sin(),
+                y[1] - m.l1 * y[first].cos() - m.l2 * y[first + 1].cos(),
+            )
+        };
+        // The rows of each of the leg's swings, in order.
+        let mut swings: Vec<Vec<usize>> = Vec::new();
+        for (i, s) in samples.iter().enumerate() {
+            if plan.timeline.phases[s.phase].swing() != Some(leg) {
+                continue;
+            }
+            match swings.last_mut() {
+                Some(g) if g.last() == Some(&(i - 1)) => g.push(i),
+                _ => swings.push(vec![i]),
+            }
+        }
+        let lines = data_lines(&svg, colour);
+        assert_eq!(lines.len(), 2 * swings.len());
+        for (panel, coord) in [(0, 1), (1, 0)] {
+            let series: Vec<(&Line, Vec<f64>)> = swings
+                .iter()
+                .enumerate()
+                .map(|(k, rows)| {
+                    let a = |i: &usize| {
+                        let (ax, ay) = ankle(&samples[*i]);
+                        if coord == 0 {
+                            ax
+                        } else {
+                            ay
+                        }
+                    };
+                    (
+                        lines[panel * swings.len() + k],
+                        rows.iter().map(a).collect(),
+                    )
+                })
+                .collect();
+            let (_, b, worst) = pixel_map(&series, y);
+            assert!(
+                worst <= PIXEL && b < 0.0,
+                "swing {colour} panel {panel}: {worst} px"
+            );
+        }
+    }
+}
