@@ -57,15 +57,43 @@ fn independent(
     col: usize,
     rows: &[usize],
 ) -> Independent {
+    independent_as(Reading::F64, f64_rows, ref_rows, col, rows)
+}
+
+/// How a run's text is read: as the f64 it prints (drift compares the computed f64) or as
+/// the decimal it is, rounded once to the reference's 256 bits (compare reads the file's
+/// text at the precision it certifies against).
+#[derive(Clone, Copy)]
+enum Reading {
+    F64,
+    Decimal,
+}
+
+fn independent_as(
+    reading: Reading,
+    f64_rows: &[Vec<String>],
+    ref_rows: &[Vec<String>],
+    col: usize,
+    rows: &[usize],
+) -> Independent {
     let mut max_abs = Float::with_val(BITS, 0);
     let mut peak = Float::with_val(BITS, 0);
     let mut worst_rows = Vec::new();
     for &r in rows {
         // The f64 text reads back exactly as the f64 the walk computed; that f64 is exact in
-        // 320 bits.
-        let a: f64 = f64_rows[r][col].parse().unwrap();
-        let a = Float::with_val(BITS, a);
-        let b = Float::with_val(BITS, Float::parse(&ref_rows[r][col]).unwrap());
+        // 320 bits; so is a decimal text rounded to 256 bits.
+        let a = match reading {
+            Reading::F64 => Float::with_val(BITS, f64_rows[r][col].parse::<f64>().unwrap()),
+            Reading::Decimal => Float::with_val(
+                BITS,
+                Float::with_val(256, Float::parse(&f64_rows[r][col]).unwrap()),
+            ),
+        };
+        // The reference's 79 digits read back at 256 bits as the very value it computed.
+        let b = Float::with_val(
+            BITS,
+            Float::with_val(256, Float::parse(&ref_rows[r][col]).unwrap()),
+        );
         let d = Float::with_val(BITS, &a - &b).abs();
         let m = b.abs();
         if m > peak {
@@ -132,9 +160,19 @@ fn setup() -> Setup {
 
 /// Checks one reported column object against the independent figures over `rows`.
 fn check_column(s: &Setup, c: &Value, rows: &[usize], context: &str) -> Independent {
+    check_column_as(Reading::F64, s, c, rows, context)
+}
+
+fn check_column_as(
+    reading: Reading,
+    s: &Setup,
+    c: &Value,
+    rows: &[usize],
+    context: &str,
+) -> Independent {
     let name = c["column"].as_str().unwrap();
     let col = s.header.iter().position(|h| h == name).unwrap();
-    let x = independent(&s.f64_rows, &s.ref_rows, col, rows);
+    let x = independent_as(reading, &s.f64_rows, &s.ref_rows, col, rows);
     let max_abs = c["max_abs"].as_f64().unwrap();
     let peak = c["peak"].as_f64().unwrap();
     let max_rel = c["max_rel"].as_f64().unwrap();
@@ -330,4 +368,72 @@ fn growth_is_measured_over_the_rows_of_the_first_and_the_last_step() {
             x.max_abs.to_f64()
         ));
     }
+}
+
+/// `impactless compare FILE --json` measures each column of the file against the reference
+/// (not the reference against the file): the same figures as above, with the f64 CSV as the
+/// user's file, its text read as the decimal it is; and a file whose peak row is doubled is measured against the reference's
+/// peak, so its relative difference is 1, not 1/2.
+#[test]
+fn compare_measures_the_file_against_the_reference_and_its_peak() {
+    let s = setup();
+    let dir = std::env::temp_dir().join(format!("impactless-cmp-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("mine.csv");
+    let write = |rows: &[Vec<String>]| {
+        let mut text = s.header.join(",") + "\n";
+        for r in rows {
+            text += &(r.join(",") + "\n");
+        }
+        std::fs::write(&file, text).unwrap();
+    };
+    let compare = || -> Value {
+        let out = Command::new(env!("CARGO_BIN_EXE_impactless"))
+            .arg("compare")
+            .arg(&file)
+            .args(ARGS)
+            .arg("--json")
+            .output()
+            .unwrap();
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    write(&s.f64_rows);
+    let report = compare();
+    let all: Vec<usize> = (0..s.f64_rows.len()).collect();
+    assert_eq!(report["against"], "256");
+    for c in report["columns"].as_array().unwrap() {
+        check_column_as(Reading::Decimal, &s, c, &all, "compare");
+    }
+    check_column_as(
+        Reading::Decimal,
+        &s,
+        &report["worst"],
+        &all,
+        "compare worst",
+    );
+    // The peak row of F_Ly doubled in the file.
+    let col = s.header.iter().position(|h| h == "F_Ly").unwrap();
+    let peak_row = (0..s.ref_rows.len())
+        .max_by(|&a, &b| {
+            let v = |r: usize| s.ref_rows[r][col].parse::<f64>().unwrap().abs();
+            v(a).total_cmp(&v(b))
+        })
+        .unwrap();
+    let mut rows = s.f64_rows.clone();
+    let v: f64 = rows[peak_row][col].parse().unwrap();
+    rows[peak_row][col] = format!("{}", 2.0 * v);
+    write(&rows);
+    let report = compare();
+    assert_eq!(report["pass"], false);
+    let w = &report["worst"];
+    assert_eq!(w["column"], "F_Ly");
+    // |2v − v_ref| / |v_ref| = 1 up to the f64 walk's own 1e-13 drift (the difference of an f64
+    // and the reference, relative).
+    let rel = w["max_rel"].as_f64().unwrap();
+    assert!((rel - 1.0).abs() < 1e-9, "{rel}");
+    assert_eq!(
+        w["t"].as_f64().unwrap(),
+        s.f64_rows[peak_row][0].parse::<f64>().unwrap()
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
