@@ -7,7 +7,10 @@ CSV column as a numpy array (float64, or strings for `phase` and `standing_leg`)
 """
 
 from os import PathLike
-from typing import Any, Literal, Optional, Union
+from typing import Any, Literal, Optional, Sequence, Union
+
+import numpy
+import numpy.typing
 
 _Path = Union[str, "PathLike[str]"]
 # A float is read as the decimal it prints as (0.05 is 1/20 exactly); a str as written.
@@ -47,3 +50,33 @@ def simulate(
     precision: Optional[_Precision] = None,
     seed: Optional[int] = None,
 ) -> dict[str, Any]: ...
+def scenario(name: Optional[str] = None, config: Optional[_Path] = None) -> dict[str, Any]: ...
+
+class Controller:
+    """The feedback controller of Eqs. (10)-(13), one call per control step (spec/07 §7.7).
+
+    q, v: joint coordinates (m, rad; m/s, rad/s) in the order of `joints`, or with
+    coordinates="absolute" the paper's y, ẏ. wrench: the managed leg's ankle wrench
+    [fx, fz, my] (N, N, N·m; absolute: [F_x, F_y, M]). Returns the six hinge torques, N·m.
+    """
+
+    def __init__(
+        self,
+        config: Optional[_Path] = None,
+        feedback: bool = True,
+        coordinates: Literal["joint", "absolute"] = "joint",
+        steps: Optional[int] = None,
+    ) -> None: ...
+    @property
+    def end(self) -> float: ...
+    @property
+    def feedback(self) -> bool: ...
+    @property
+    def joints(self) -> list[str]: ...
+    def torque(
+        self, t: float, q: Sequence[float], v: Sequence[float], wrench: Optional[Sequence[float]] = None
+    ) -> "numpy.typing.NDArray[numpy.float64]": ...
+    def last(self) -> Optional[dict[str, Any]]: ...
+    def phase(self, t: float) -> dict[str, Any]: ...
+    def nominal(self, t: float) -> dict[str, Any]: ...
+    def reset(self) -> None: ...

@@ -271,16 +271,18 @@ pub struct Controller<'a, S: Real> {
 impl<'a, S: Real> Controller<'a, S> {
     /// Precomputes (D_c Bᵀ)⁻¹ for both standing legs (unimodular: never singular).
     pub fn new(plan: &'a WalkPlan<S>) -> Self {
-        let b_t = input_matrix::<S>().transpose();
-        let y0 = Coords::<S>::zeros();
-        let inv = |leg: Leg| {
-            Lu::new(complement(&plan.model, &y0, leg) * b_t.clone())
-                .expect("D_c Bᵀ is unimodular (spec/03 §3.4)")
-                .inverse()
-        };
         Controller {
             plan,
-            inv_dbt: [inv(Leg::R), inv(Leg::L)],
+            inv_dbt: dbt_inverses(plan),
+        }
+    }
+
+    /// The controller of `plan` with (D_c Bᵀ)⁻¹ of both legs already formed by
+    /// [`dbt_inverses`] of the same plan (a controller that owns its plan keeps them).
+    pub fn with_inverses(plan: &'a WalkPlan<S>, inv_dbt: &[SMatrix<S, K, K>; 2]) -> Self {
+        Controller {
+            plan,
+            inv_dbt: inv_dbt.clone(),
         }
     }
 
@@ -332,6 +334,18 @@ impl<'a, S: Real> Controller<'a, S> {
             g_f,
         })
     }
+}
+
+/// (D_c Bᵀ)⁻¹ of the standing legs R and L (spec/03 §3.4: constant, unimodular).
+pub fn dbt_inverses<S: Real>(plan: &WalkPlan<S>) -> [SMatrix<S, K, K>; 2] {
+    let b_t = input_matrix::<S>().transpose();
+    let y0 = Coords::<S>::zeros();
+    let inv = |leg: Leg| {
+        Lu::new(complement(&plan.model, &y0, leg) * b_t.clone())
+            .expect("D_c Bᵀ is unimodular (spec/03 §3.4)")
+            .inverse()
+    };
+    [inv(Leg::R), inv(Leg::L)]
 }
 
 /// [`Controller::tables`] for a one-off instant.

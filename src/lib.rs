@@ -30,6 +30,7 @@
 //! | figures of the walk (Figs. 2, 4, 5 and more), SVG | [`figures`] |
 //! | analyses of a walk: drift, compare, κ₁ (Eqs. 1, 6, 8, 9), demands on the ground (F_y ≥ 0, friction, centre of pressure) | [`analysis`] |
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
+//! | the controller of Eqs. (10)–(13) step by step, for another simulator or a robot | [`control`] |
 //! | what a simulated plant differs by from the nominal (`[perturbation]`) | [`perturbation`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
 //! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
@@ -44,6 +45,7 @@ pub mod app;
 pub mod certify;
 pub mod cli;
 pub mod config;
+pub mod control;
 pub mod csv_input;
 pub mod export;
 pub mod failure;

@@ -10,7 +10,7 @@ use crate::failure::{BadInput, Failure};
 use crate::progress::{with_cancel, Cancel, Quiet};
 use crate::report::WalkColumns;
 use crate::scalar::Decimal;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -316,8 +316,290 @@ fn compare<'py>(
     py.import("json")?.call_method1("loads", (report.json(),))
 }
 
+/// The values of a 1-D float input `v` (a numpy float64 array, or any sequence of numbers)
+/// into `out`, which must have exactly their number; `name` and `what` word the error.
+fn read_values(v: &Bound<'_, PyAny>, out: &mut [f64], name: &str, what: &str) -> PyResult<()> {
+    let wrong = |got: usize| {
+        PyValueError::new_err(format!(
+            "{name}: expected {} values ({what}), got {got}",
+            out.len()
+        ))
+    };
+    if let Ok(a) = v.downcast::<PyArray1<f64>>() {
+        let ro = a.readonly();
+        let values = ro.as_slice()?;
+        if values.len() != out.len() {
+            return Err(wrong(values.len()));
+        }
+        out.copy_from_slice(values);
+        return Ok(());
+    }
+    let values: Vec<f64> = v.extract().map_err(|_| {
+        PyValueError::new_err(format!(
+            "{name}: expected a sequence of {} numbers ({what})",
+            out.len()
+        ))
+    })?;
+    if values.len() != out.len() {
+        return Err(wrong(values.len()));
+    }
+    out.copy_from_slice(&values);
+    Ok(())
+}
+
+fn control_err(e: crate::control::ControlError) -> PyErr {
+    match e {
+        crate::control::ControlError::Walk(_) => PyRuntimeError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+fn leg_name(leg: crate::model::Leg) -> &'static str {
+    match leg {
+        crate::model::Leg::R => "R",
+        crate::model::Leg::L => "L",
+    }
+}
+
+fn phase_dict<'py>(
+    py: Python<'py>,
+    p: &crate::control::PhaseAt<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use crate::program::PhaseKind;
+    let d = PyDict::new(py);
+    d.set_item("name", &p.name)?;
+    d.set_item("index", p.index)?;
+    let double = p.kind == PhaseKind::Double;
+    d.set_item("kind", if double { "double" } else { "single" })?;
+    d.set_item("standing_leg", leg_name(p.standing))?;
+    let other = leg_name(p.other_leg());
+    d.set_item("managed_leg", double.then_some(other))?;
+    d.set_item("swing_leg", (!double).then_some(other))?;
+    d.set_item("t_local", p.t_local)?;
+    d.set_item("start", p.start)?;
+    d.set_item("end", p.end)?;
+    Ok(d)
+}
+
+fn array<'py>(py: Python<'py>, v: &[f64]) -> Bound<'py, PyArray1<f64>> {
+    PyArray1::from_slice(py, v)
+}
+
+/// The feedback controller of the paper's Sec. 3 (Eqs. 10–13) for another simulator or a
+/// robot, called once per control step (spec/07-interoperability.md §7.7).
+///
+/// ``Controller(config=None, feedback=True, coordinates="joint", steps=None)``: the nominal
+/// walk, gains (``[feedback]``) and force program of ``config`` (a TOML file; Table 1 and the
+/// defaults without one), resolved and validated as ``impactless simulate`` does (bad input
+/// raises ``ValueError`` with its messages). ``feedback=False``: τ = τ_n only.
+///
+/// ``coordinates="joint"``: states are the exported model's joint coordinates
+/// ``q = [hip_x, hip_z, trunk_angle, R_hip, R_knee, R_ankle, L_hip, L_knee, L_ankle]`` (m,
+/// rad) and ``v`` (m/s, rad/s), the reaction the ankle wrench ``[fx, fz, my]`` (N, N, N·m;
+/// the ground's force on the foot at ``i_ankle_frame``, world axes; ``my = −M``).
+/// ``coordinates="absolute"``: the paper's ``y = [x_H, y_H, th_R1, th_R2, th_R3, th_L1,
+/// th_L2, th_L3, th_T]``, ``ẏ`` and ``[F_x, F_y, M]``. τ is the six hinge torques
+/// ``R_hip, R_knee, R_ankle, L_hip, L_knee, L_ankle`` in N·m in both.
+///
+/// Time ``t`` in s from 0 to ``end``; a call at a phase switch belongs to the new phase
+/// (right-continuous). The force integral of Eq. (11) is kept by the object: calls must not
+/// go back in time (``reset()`` starts over).
+#[pyclass(name = "Controller", module = "impactless")]
+struct PyController {
+    inner: crate::control::StepController<f64>,
+    last: Option<crate::control::Command<f64>>,
+}
+
+#[pymethods]
+impl PyController {
+    #[new]
+    #[pyo3(signature = (config=None, feedback=true, coordinates="joint", steps=None))]
+    fn new(
+        config: Option<PathBuf>,
+        feedback: bool,
+        coordinates: &str,
+        steps: Option<u32>,
+    ) -> PyResult<Self> {
+        use crate::app::simulate::{resolved_setup, SimulateOptions};
+        let coordinates = coordinates
+            .parse::<Coordinates>()
+            .map_err(|e| PyValueError::new_err(format!("coordinates: {e}")))?;
+        let opts = SimulateOptions {
+            input: options(config, steps, None)?,
+            no_feedback: !feedback,
+            ..SimulateOptions::default()
+        };
+        let (_, setup) = resolved_setup(&opts).map_err(py_err)?;
+        let inner = crate::control::StepController::new(
+            &setup.model,
+            &setup.gait,
+            &setup.gains,
+            feedback,
+            coordinates,
+        )
+        .map_err(|e| py_err(Failure::Computation(e)))?;
+        Ok(PyController { inner, last: None })
+    }
+
+    /// The end of the walk, s.
+    #[getter]
+    fn end(&self) -> f64 {
+        *self.inner.end()
+    }
+
+    /// Whether Δτ is applied.
+    #[getter]
+    fn feedback(&self) -> bool {
+        self.inner.feedback()
+    }
+
+    /// The joint names in the order of ``q`` (the exported model's).
+    #[getter]
+    fn joints(&self) -> Vec<&'static str> {
+        crate::export::JOINT_NAMES.to_vec()
+    }
+
+    /// The torques τ = τ_n + Δτ (Eq. 11), N·m, of the hinges R_hip, R_knee, R_ankle, L_hip,
+    /// L_knee, L_ankle, at time ``t`` (s) from the measured state ``q`` (m, rad), ``v`` (m/s,
+    /// rad/s) and, in double support, the managed leg's measured ``wrench`` (N, N, N·m; see
+    /// the class; ``None``: no force feedback). A numpy float64 array of 6. Advances the
+    /// force integral; ``last()`` gives the parts of this call.
+    #[pyo3(signature = (t, q, v, wrench=None))]
+    fn torque<'py>(
+        &mut self,
+        py: Python<'py>,
+        t: f64,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        wrench: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let what = match self.inner.coordinates() {
+            Coordinates::Joint => ("joint coordinates", "[fx, fz, my]"),
+            Coordinates::Absolute => ("the paper's coordinates", "[F_x, F_y, M]"),
+        };
+        let mut x = crate::model::Coords::<f64>::zeros();
+        let mut xd = crate::model::Coords::<f64>::zeros();
+        read_values(q, x.as_mut_slice(), "q", what.0)?;
+        read_values(v, xd.as_mut_slice(), "v", what.0)?;
+        let mut w = crate::model::Reaction::<f64>::zeros();
+        let reaction = match wrench {
+            Some(wv) if !wv.is_none() => {
+                read_values(wv, w.as_mut_slice(), "wrench", what.1)?;
+                Some(&w)
+            }
+            _ => None,
+        };
+        let cmd = self
+            .inner
+            .command(&t, &x, &xd, reaction)
+            .map_err(control_err)?;
+        let out = array(py, cmd.tau.as_slice());
+        self.last = Some(cmd);
+        Ok(out)
+    }
+
+    /// The parts of the last ``torque`` call: ``tau``, ``dtau`` (Δτ), ``tau_n`` (N·m, 6 each),
+    /// ``phi_star``, ``dphi_star`` (φ*, φ̇* in the rows of φ, Eqs. 14–15: m or rad and per s; 9
+    /// each, rows that are not program constraints 0), ``phi_star_max``, ``dlam``
+    /// (Δλ_b = λ_b − λ_bn, [N, N, N·m], 0 in single support or without a wrench), ``lambda_bn``,
+    /// ``integral`` (∫Δλ_b dt, N·s, N·s, N·m·s), ``phase`` (as :meth:`phase`). ``None`` before
+    /// the first call.
+    fn last<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(c) = &self.last else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("tau", array(py, c.tau.as_slice()))?;
+        d.set_item("dtau", array(py, c.delta_tau.as_slice()))?;
+        d.set_item("tau_n", array(py, c.tau_n.as_slice()))?;
+        d.set_item("phi_star", array(py, c.phi_star.as_slice()))?;
+        d.set_item("dphi_star", array(py, c.dphi_star.as_slice()))?;
+        d.set_item("phi_star_max", c.phi_star_max)?;
+        d.set_item("dlam", array(py, c.delta_lambda.as_slice()))?;
+        d.set_item("lambda_bn", array(py, c.lambda_bn.as_slice()))?;
+        d.set_item("integral", array(py, c.integral.as_slice()))?;
+        d.set_item("phase", phase_dict(py, &c.phase)?)?;
+        Ok(Some(d))
+    }
+
+    /// The phase of ``t`` (s): ``name`` (``SS0``, ``DS1``, …), ``index``, ``kind``
+    /// (``"single"``/``"double"``), ``standing_leg``, ``managed_leg`` (DS) or ``swing_leg``
+    /// (SS), ``t_local`` (s into the phase), ``start``, ``end`` (s). Right-continuous.
+    fn phase<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Bound<'py, PyDict>> {
+        let p = self.inner.phase(&t).map_err(control_err)?;
+        phase_dict(py, &p)
+    }
+
+    /// The nominal walk at ``t`` (s): ``y``, ``yd``, ``ydd`` (the paper's coordinates), ``q``,
+    /// ``v``, ``a`` (joint coordinates; m, rad and their rates), ``tau`` (τ_n, N·m, 6),
+    /// ``reaction_R``, ``reaction_L`` ([F_x, F_y, M], N, N·m), ``wrench_R``, ``wrench_L``
+    /// ([fx, fz, my] at the ankle frames), ``phase`` (as :meth:`phase`).
+    fn nominal<'py>(&self, py: Python<'py>, t: f64) -> PyResult<Bound<'py, PyDict>> {
+        use crate::export::{ankle_wrench, to_joint};
+        let (st, p) = self.inner.nominal(&t).map_err(control_err)?;
+        let m = &st.motion;
+        let d = PyDict::new(py);
+        d.set_item("y", array(py, m.y.as_slice()))?;
+        d.set_item("yd", array(py, m.yd.as_slice()))?;
+        d.set_item("ydd", array(py, m.ydd.as_slice()))?;
+        d.set_item("q", array(py, to_joint(&m.y).as_slice()))?;
+        d.set_item("v", array(py, to_joint(&m.yd).as_slice()))?;
+        d.set_item("a", array(py, to_joint(&m.ydd).as_slice()))?;
+        d.set_item("tau", array(py, st.tau.as_slice()))?;
+        for (leg, r) in ["R", "L"].into_iter().zip(&st.reactions) {
+            d.set_item(format!("reaction_{leg}"), array(py, r.as_slice()))?;
+            d.set_item(format!("wrench_{leg}"), array(py, &ankle_wrench(r)))?;
+        }
+        d.set_item("phase", phase_dict(py, &p)?)?;
+        Ok(d)
+    }
+
+    /// Forgets the previous call and the force integral (to run the walk again).
+    fn reset(&mut self) {
+        self.inner.reset();
+        self.last = None;
+    }
+}
+
+/// The perturbation of a scenario as ``impactless simulate --scenario NAME`` applies it
+/// (``name=None``: the config's ``[perturbation]``, else nominal): a dict of ``name``,
+/// ``hip_offset`` (m), ``trunk_offset_deg`` (degrees), ``trunk_mass_scale``, ``push_force``
+/// (N, forward, on the trunk centre of mass), ``push_start``, ``push_end`` (s; ``None``
+/// without a push), ``noise_y``, ``noise_yd``, ``noise_lambda`` (standard deviations).
+#[pyfunction]
+#[pyo3(signature = (name=None, config=None))]
+fn scenario<'py>(
+    py: Python<'py>,
+    name: Option<String>,
+    config: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyDict>> {
+    use crate::app::simulate::{resolved_setup, SimulateOptions};
+    let opts = SimulateOptions {
+        input: options(config, None, None)?,
+        scenario: name,
+        ..SimulateOptions::default()
+    };
+    let (name, setup) = resolved_setup(&opts).map_err(py_err)?;
+    let p = &setup.perturbation;
+    let end = crate::program::Timeline::new(&setup.gait).end();
+    let window = p.push_window(&end);
+    let d = PyDict::new(py);
+    d.set_item("name", name)?;
+    d.set_item("hip_offset", p.hip_offset.to_f64())?;
+    d.set_item("trunk_offset_deg", p.trunk_offset_deg.to_f64())?;
+    d.set_item("trunk_mass_scale", p.trunk_mass_scale.to_f64())?;
+    d.set_item("push_force", p.push_force.to_f64())?;
+    let secs = |q: &rug::Rational| <f64 as crate::scalar::Real>::from_rational(q);
+    d.set_item("push_start", window.as_ref().map(|w| secs(&w.0)))?;
+    d.set_item("push_end", window.as_ref().map(|w| secs(&w.1)))?;
+    d.set_item("noise_y", p.noise_y.to_f64())?;
+    d.set_item("noise_yd", p.noise_yd.to_f64())?;
+    d.set_item("noise_lambda", p.noise_lambda.to_f64())?;
+    Ok(d)
+}
+
 /// The certified numerical reference for the impactless walk of Blajer & Schiehlen (1992):
-/// ``walk``, ``export``, ``drift``, ``compare``, ``simulate``.
+/// ``walk``, ``export``, ``drift``, ``compare``, ``simulate``, ``scenario``, ``Controller``.
 #[pymodule]
 fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -326,5 +608,7 @@ fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(drift, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario, m)?)?;
+    m.add_class::<PyController>()?;
     Ok(())
 }

@@ -58,6 +58,13 @@ pub fn simulate_output(opts: &SimulateOptions) -> Result<SimulateOutput, Failure
     })
 }
 
+/// The run `opts` asks for, resolved and validated as `impactless simulate` resolves it (the
+/// same messages), with its scenario's name: the Python package's `Controller` and `scenario`.
+pub fn resolved_setup(opts: &SimulateOptions) -> Result<(String, Setup), Failure> {
+    let run = planned_run(opts)?;
+    Ok((run.name, run.setup))
+}
+
 /// A run resolved, validated and ready: the setup, its scenario's name, the arithmetic and
 /// the number of rows it will produce.
 struct PlannedRun {
