@@ -25,7 +25,9 @@ def walk(
     precision: Optional[_Precision] = None,
     coordinates: Literal["absolute", "joint"] = "absolute",
 ) -> dict[str, Any]: ...
-def export(format: Literal["urdf", "mjcf"] = "urdf", config: Optional[_Path] = None) -> str: ...
+def export(
+    format: Literal["urdf", "mjcf"] = "urdf", config: Optional[_Path] = None, contact: bool = False
+) -> str: ...
 def drift(
     config: Optional[_Path] = None,
     steps: Optional[int] = None,

@@ -249,12 +249,18 @@ fn simulate<'py>(
 /// The model as URDF or MJCF text (``format`` ``"urdf"`` or ``"mjcf"``), from ``config`` (a
 /// TOML file) or Table 1. Lengths in m, masses in kg, inertias about the centres of mass in
 /// kg·m² (spec/07-interoperability.md).
+///
+/// ``contact=True`` (MJCF only): feet that touch the ground, as ``impactless export --format
+/// mjcf --contact`` (spec/07 §7.8).
 #[pyfunction]
-#[pyo3(signature = (format="urdf", config=None))]
-fn export(format: &str, config: Option<PathBuf>) -> PyResult<String> {
+#[pyo3(signature = (format="urdf", config=None, contact=false))]
+fn export(format: &str, config: Option<PathBuf>, contact: bool) -> PyResult<String> {
     let format = format
         .parse::<Format>()
         .map_err(|e| PyValueError::new_err(format!("format: {e}")))?;
+    if contact {
+        return crate::app::export::contact_text(format, config.as_deref()).map_err(bad);
+    }
     crate::app::export::export_text(format, config.as_deref()).map_err(bad)
 }
 

@@ -14,6 +14,10 @@ pub struct ExportArgs {
     /// `urdf` or `mjcf`.
     #[arg(long, value_name = "urdf|mjcf")]
     pub format: Format,
+    /// MJCF only: feet that touch the ground (heel and toe spheres from `[foot]`, a ground
+    /// plane with `[ground] mu`, stiff contact; spec/07 §7.8).
+    #[arg(long)]
+    pub contact: bool,
     /// Read the model from a TOML file (`impactless config --default` prints one).
     #[arg(long, value_name = "FILE")]
     pub config: Option<PathBuf>,
@@ -38,7 +42,12 @@ pub struct DynamicsArgs {
 
 /// Runs `impactless export`: the model as URDF or MJCF.
 pub fn run(args: &ExportArgs) -> Result<ExitCode, Failure> {
-    export(args.format, args.config.as_deref(), args.out.as_deref())
+    export(
+        args.format,
+        args.contact,
+        args.config.as_deref(),
+        args.out.as_deref(),
+    )
 }
 
 /// Runs `impactless dynamics`: M and h at the states of a file.

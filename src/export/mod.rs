@@ -20,7 +20,9 @@ pub use joint::{
     joint_torques, joint_values, to_joint, Coordinates, ANKLE_FRAMES, JOINT_COLUMNS, JOINT_NAMES,
     WRENCH_NAMES,
 };
-pub use mjcf::mjcf;
+pub use mjcf::{
+    mjcf, mjcf_with, Contact, CONTACT_RADIUS, CONTACT_SOLIMP, CONTACT_SOLREF, CONTACT_TIMESTEP,
+};
 pub use urdf::urdf;
 
 use crate::failure::BadInput;

@@ -216,3 +216,46 @@ def test_odd_models_load_in_both_peers_and_agree_with_the_crate(run, tmp_path, k
     for peer in (Pinocchio(urdf, G), MuJoCo(mjcf)):
         worst_m, worst_h = matrix_errors(peer, ms, hs, y, yd)
         assert worst_m <= TOL_MATRICES and worst_h <= TOL_MATRICES, (key, value, worst_m, worst_h)
+
+
+def test_the_contact_mjcf_keeps_m_and_h_and_touches_only_the_ground(run, tmp_path):
+    """`export --format mjcf --contact` (spec/07 §7.8): the same M and bias as the crate at
+    the same tolerance (the heel and toe spheres and the plane add no mass), the contact
+    parameters as documented, and only sole–ground pairs can collide."""
+    text = run("export", "--format", "mjcf", "--contact")
+    peer = MuJoCo(text)
+    y, yd = random_states(np.random.default_rng(13), 64)
+    ms, hs = crate_dynamics(run, tmp_path, y, yd)
+    worst_m, worst_h = matrix_errors(peer, ms, hs, y, yd)
+    print(f"\nmujoco --contact: M relative {worst_m:.2e}, bias relative {worst_h:.2e} (64 states)")
+    assert worst_m <= TOL_MATRICES and worst_h <= TOL_MATRICES
+    m = peer.model
+    assert abs(m.body_mass.sum() - 30.9) < 1e-12  # as in the file without contact
+    assert m.opt.timestep == 0.0005 and m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
+    soles = {f"{leg}_{end}" for leg in "RL" for end in ("heel", "toe")}
+    for g in range(m.ngeom):
+        name = m.geom(g).name
+        if name in soles:
+            assert (m.geom_contype[g], m.geom_conaffinity[g]) == (1, 0)
+            np.testing.assert_array_equal(m.geom_solref[g], [0.001, 1.0])
+            assert m.geom_friction[g][0] == 0.8
+        elif name == "ground":
+            assert (m.geom_contype[g], m.geom_conaffinity[g]) == (0, 1)
+        else:
+            assert (m.geom_contype[g], m.geom_conaffinity[g]) == (0, 0), name
+    # The sole's ends where [foot] says (left out: heel 0.05, toe 0.15), on the ankle's level,
+    # with the foot flat: the nominal start pose.
+    q0 = numeric(run("walk", "--coordinates", "joint", "--steps", 2), ["q_" + j for j in JOINTS])[0]
+    peer._set(q0, np.zeros(9))
+    mujoco.mj_kinematics(m, peer.data)
+    for leg, k in (("R", 0), ("L", 1)):
+        ankle = peer.data.site_xpos[peer.site[k]]
+        r = 0.005
+        for end, dx in (("heel", -0.05), ("toe", 0.15)):
+            centre = peer.data.geom_xpos[m.geom(f"{leg}_{end}").id]
+            # Forward kinematics of a 0.65 m leg in f64: 1e-12 m is ~1000 ulps.
+            np.testing.assert_allclose(centre - [dx, 0.0, r], ankle, rtol=0, atol=1e-12)
+    # [foot] and [ground] are read: a config with other values carries them.
+    cfg = odd_config(run, tmp_path, "mu", "0.6")
+    text = run("export", "--format", "mjcf", "--contact", "--config", cfg)
+    assert 'friction="0.6 0 0"' in text and 'friction="0.8 0 0"' not in text
