@@ -8,10 +8,12 @@ calls `impactless.Controller.torque` and applies the torques to the six hinges u
 control step. The run starts at rest in the start pose of `impactless simulate --scenario
 NAME` (its first row) and the push, if any, is that scenario's (`impactless.scenario`).
 
-    python examples/mujoco_walk.py [--out DIR] [--quick]
+    python examples/mujoco_walk.py [--out DIR] [--quick] [--set KEY=VALUE ...]
 
 prints the results table (Markdown) and, with --out, writes `mujoco_walk.json` and the figure
-`mujoco_phi_star.svg` (φ* and hip height, ours against MuJoCo).
+`mujoco_walk.png` (φ* and hip height, ours against MuJoCo, as MuJoCo's step and contact
+time constant are tightened). `--set KEY=VALUE` sets a config key for both sides (our plant's,
+for example), so the comparison is against whatever plant `impactless simulate` is given.
 """
 
 import argparse
@@ -104,7 +106,7 @@ class Biped:
         return wrench, ends, depth
 
 
-def run(xml, scenario, feedback, config=None, timestep=None, solref=None):
+def run(xml, scenario, feedback, config=None, timestep=None, solref=None, control_dt=CONTROL_DT):
     """One closed-loop run in MuJoCo; returns its traces and its report."""
     ctrl = impactless.Controller(config=config, feedback=feedback)
     pert = impactless.scenario(scenario, config=config)
@@ -116,12 +118,12 @@ def run(xml, scenario, feedback, config=None, timestep=None, solref=None):
     d.qvel[:] = 0.0
     mujoco.mj_forward(m, d)
     h = m.opt.timestep
-    sub = max(1, round(CONTROL_DT / h))
+    sub = max(1, round(control_dt / h))
     mass = m.body_mass.sum()
     end = ctrl.end
-    n = int(round(end / CONTROL_DT))
+    n = int(round(end / control_dt))
     wrench, ends, depth = b.contacts()
-    tr = {k: [] for k in ("t", "phi", "dy", "hip_z", "phase", "fz_R", "fz_L")}
+    tr = {k: [] for k in ("t", "phi", "dy", "dy_at", "hip_z", "phase", "fz_R", "fz_L")}
     lift = {f"{leg}_{e}": 0.0 for leg in LEGS for e in ("heel", "toe")}
     first_lift = {}
     sub_fz = {leg: [] for leg in LEGS}  # vertical force per MuJoCo step, for impulses
@@ -129,7 +131,7 @@ def run(xml, scenario, feedback, config=None, timestep=None, solref=None):
     sub_t = []
     peak_depth, fell = depth, None
     for k in range(n + 1):
-        t = k * CONTROL_DT
+        t = k * control_dt
         q, v = d.qpos[b.iq].copy(), d.qvel[b.iv].copy()
         ph = ctrl.phase(t)
         w = wrench[ph["managed_leg"]] if ph["kind"] == "double" else None
@@ -138,7 +140,9 @@ def run(xml, scenario, feedback, config=None, timestep=None, solref=None):
         nom = ctrl.nominal(t)
         tr["t"].append(t)
         tr["phi"].append(last["phi_star_max"])
-        tr["dy"].append(np.abs(from_joint(q) - nom["y"]).max())
+        dy = np.abs(from_joint(q) - nom["y"])
+        tr["dy"].append(dy.max())
+        tr["dy_at"].append(int(dy.argmax()))
         tr["hip_z"].append(q[1])
         tr["phase"].append(ph["index"])
         tr["fz_R"].append(wrench["R"][1])
@@ -227,6 +231,8 @@ def report(ctrl, tr, sub_t, subs, h, lift, first_lift, peak_depth, fell, ours_ru
         "fell": fell,
         "walked": fell is None,
         "max_dy": float(np.max(tr["dy"])),
+        "max_dy_coordinate": COORDS[tr["dy_at"][int(np.argmax(tr["dy"]))]],
+        "max_dy_t": float(tr["t"][int(np.argmax(tr["dy"]))]),
         "phi_start": float(phi[0]),
         "phi_end_of_step": phi_end,
         "touchdowns": impulses,
@@ -303,10 +309,13 @@ def table(results):
     return "\n".join(rows)
 
 
-def runs(base, directory, programs, scenarios, feedbacks=(True, False), **kw):
+def runs(base, directory, programs, scenarios, feedbacks=(True, False), extra=None, **kw):
+    """Every (program, scenario, feedback) run; `extra` config keys (e.g. our plant's) on top
+    of WALK_KEYS: the comparison takes our plant from the config, as `impactless simulate` does."""
     results = []
     for prog in programs:
-        xml, config = variant(base, directory, prog, force_program=f'"{prog}"', **WALK_KEYS)
+        xml, config = variant(base, directory, prog, force_program=f'"{prog}"',
+                              **{**WALK_KEYS, **(extra or {})})
         for sc in scenarios:
             for fb in feedbacks:
                 r = run(xml, sc, fb, config, **kw)
@@ -334,15 +343,18 @@ def agreement(r):
     return float(np.abs(hip).max()), float(np.abs(phi).max())
 
 
-def convergence(base, directory, scenario="offset",
-                settings=((0.0005, 0.001), (0.00025, 0.0005), (0.000125, 0.00025))):
+def convergence(base, directory, scenario="offset", extra=None,
+                settings=((0.0005, 0.001, CONTROL_DT), (0.00025, 0.0005, CONTROL_DT),
+                          (0.000125, 0.00025, CONTROL_DT), (0.000125, 0.00025, 0.00025))):
     """The same run with MuJoCo's timestep and contact time constant tightened together."""
-    xml, config = variant(base, directory, "zmp-blend", force_program='"zmp-blend"', **WALK_KEYS)
+    xml, config = variant(base, directory, "zmp-blend", force_program='"zmp-blend"',
+                          **{**WALK_KEYS, **(extra or {})})
     out = []
-    for ts, tc in settings:
-        r = run(xml, scenario, True, config, timestep=ts, solref=[tc, 1.0])
+    for ts, tc, dt in settings:
+        r = run(xml, scenario, True, config, timestep=ts, solref=[tc, 1.0], control_dt=dt)
         hip, phi = agreement(r)
-        out.append({"timestep": ts, "timeconst": tc, "walked": r["walked"], "hip": hip, "phi": phi,
+        out.append({"timestep": ts, "timeconst": tc, "control": dt, "walked": r["walked"],
+                    "hip": hip, "phi": phi,
                     "penetration": r["peak_penetration"], "run": r})
     return out
 
@@ -357,7 +369,10 @@ def figure(path, conv):
     a2.plot(o["t"], o["hip_z"], "k-", lw=2, label="ours")
     for c in conv:
         tr = c["run"]["traces"]
-        lab = f"MuJoCo, step {c['timestep'] * 1e3:g} ms, solref {c['timeconst'] * 1e3:g} ms"
+        k = max(1, len(tr["t"]) // 1000)  # at most ~1000 points a line: a small SVG
+        tr = {key: tr[key][::k] for key in ("t", "phi", "hip_z")}
+        lab = (f"MuJoCo, step {c['timestep'] * 1e3:g} ms, solref {c['timeconst'] * 1e3:g} ms, "
+               f"control {c['control'] * 1e3:g} ms")
         a1.semilogy(tr["t"], np.maximum(tr["phi"], 1e-12), lw=1, label=lab)
         a2.plot(tr["t"], tr["hip_z"], lw=1, label=lab)
     a1.set_ylabel("max |φ*|, m or rad")
@@ -367,26 +382,30 @@ def figure(path, conv):
     a1.legend(fontsize=7)
     a2.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, dpi=90)
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--out", type=pathlib.Path, help="write mujoco_walk.json and mujoco_walk.svg here")
+    ap.add_argument("--out", type=pathlib.Path, help="write mujoco_walk.json and mujoco_walk.png here")
     ap.add_argument("--quick", action="store_true", help="zmp-blend, nominal and offset only")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a config key for both runs, e.g. our plant's (repeatable)")
     args = ap.parse_args(argv)
+    extra = dict(kv.split("=", 1) for kv in args.set)
     base = config_text()
     programs = ["zmp-blend"] if args.quick else ["zmp-blend", "paper"]
     scenarios = ["nominal", "offset"] if args.quick else ["nominal", "offset", "push"]
     with tempfile.TemporaryDirectory() as tmp:
-        results = runs(base, tmp, programs, scenarios)
+        results = runs(base, tmp, programs, scenarios, extra=extra)
         print(table(results))
-        conv = [] if args.quick else convergence(base, tmp)
+        conv = [] if args.quick else convergence(base, tmp, extra=extra)
     if conv:
-        print("\n| MuJoCo timestep ms | solref time constant ms | walked | max \\|Δ hip height\\| m | "
-              "max \\|Δ φ*\\| | peak penetration m |\n|---|---|---|---|---|---|")
+        print("\n| MuJoCo timestep ms | solref time constant ms | control step ms | walked | max \\|Δ hip height\\| m | "
+              "max \\|Δ φ*\\| | peak penetration m |\n|---|---|---|---|---|---|---|")
         for c in conv:
-            print(f"| {c['timestep'] * 1e3:g} | {c['timeconst'] * 1e3:g} | {'yes' if c['walked'] else 'no'} | "
+            print(f"| {c['timestep'] * 1e3:g} | {c['timeconst'] * 1e3:g} | {c['control'] * 1e3:g} | "
+                  f"{'yes' if c['walked'] else 'no'} | "
                   f"{c['hip']:.1e} | {c['phi']:.1e} | {c['penetration']:.1e} |")
     if args.out:
         args.out.mkdir(parents=True, exist_ok=True)
@@ -396,7 +415,7 @@ def main(argv=None):
                       for (p, s, f), r in results],
              "convergence": [{k: v for k, v in c.items() if k != "run"} for c in conv]}, indent=1))
         if conv:
-            figure(args.out / "mujoco_walk.svg", conv)
+            figure(args.out / "mujoco_walk.png", conv)
     return results, conv
 
 
