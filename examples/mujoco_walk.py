@@ -33,8 +33,12 @@ COORDS = ["x_H", "y_H", "th_R1", "th_R2", "th_R3", "th_L1", "th_L2", "th_L3", "t
 LEGS = ("R", "L")
 CONTROL_DT = 0.001  # s: the control step
 FALL_HEIGHT = 0.3   # m: a fall is the hip below this (the closed loop's criterion, spec/06 §6.12)
-SINK = 0.02         # m: ... or a sole this deep in the ground (MuJoCo's soft contact given way)
+SINK = 0.02         # m: ... or a sole this deep in the ground (MuJoCo's soft contact given way),
+                    # or MuJoCo's own instability warning (it resets the state then)
 G = 9.81
+# MuJoCo's warnings (an unstable run: "Nan, Inf or huge value in QACC") are counted per run through
+# `MjData.warning`, not written to MUJOCO_LOG.TXT in the working directory.
+mujoco.set_mju_user_warning(lambda text: None)
 
 
 def to_joint(y):
@@ -147,7 +151,8 @@ def run(xml, scenario, feedback, config=None, timestep=None, solref=None, contro
         tr["phase"].append(ph["index"])
         tr["fz_R"].append(wrench["R"][1])
         tr["fz_L"].append(wrench["L"][1])
-        if not np.all(np.isfinite(q)) or q[1] < FALL_HEIGHT or peak_depth > SINK:
+        unstable = d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
+        if unstable or not np.all(np.isfinite(q)) or q[1] < FALL_HEIGHT or peak_depth > SINK:
             fell = t
             break
         if k == n:
