@@ -7,6 +7,7 @@ the file (depth first, L before R here), MuJoCo by the file.
 """
 
 import io
+import re
 
 import mujoco
 import numpy as np
@@ -142,3 +143,14 @@ class MuJoCo:
             mujoco.mj_applyFT(self.model, self.data, np.array([fx, 0.0, fz]),
                               np.array([0.0, my, 0.0]), point, body, ground)
         return (self.data.qfrc_inverse - ground)[self.iv]
+
+
+def config_with(run, tmp_path, key, value):
+    """The default config (`impactless config --default`) with `key = value` on its one line of
+    `key`, written to tmp_path/KEY.toml."""
+    text = run("config", "--default")
+    changed, count = re.subn(rf"(?m)^{key} = \S+", f"{key} = {value}", text)
+    assert count == 1, f"the default config has one `{key} = …` line"
+    path = tmp_path / f"{key}.toml"
+    path.write_text(changed)
+    return path

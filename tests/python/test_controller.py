@@ -4,7 +4,6 @@
 closed loop computes τ inside its RK4 stages with the exact force loop; here the same state is
 read back from the run's columns and handed to the object one row at a time, as MuJoCo does."""
 
-import re
 import subprocess
 import time
 
@@ -12,7 +11,7 @@ import impactless
 import numpy as np
 import pytest
 
-from peers import COORDS, JOINTS, P
+from peers import COORDS, JOINTS, P, config_with
 
 TORQUES = ["tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3"]
 # The closed loop and the object evaluate the same sums in a different order (the exact
@@ -21,15 +20,6 @@ TORQUES = ["tau_R1", "tau_R2", "tau_R3", "tau_L1", "tau_L2", "tau_L3"]
 # ~1e-13 N·m. 1e-9 of the peak torque leaves 4 orders for that; a state off by 1e-7 m
 # moves τ by ~1e-3 N·m (checked below, the other side of the threshold).
 TOL = 1e-9
-
-
-def config_with(run, tmp_path, key, value):
-    text = run("config", "--default")
-    changed, count = re.subn(rf"(?m)^{key} = \S+", f"{key} = {value}", text)
-    assert count == 1, f"the default config has one `{key} = …` line"
-    path = tmp_path / f"{key}.toml"
-    path.write_text(changed)
-    return path
 
 
 def replay(ctrl, cols, coordinates, shift=0.0):

@@ -9,8 +9,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from peers import (ANKLES, COORDS, JOINTS, P, P_INV, MuJoCo, Pinocchio, numeric,
-                   read_csv)
+from peers import (ANKLES, COORDS, JOINTS, P, P_INV, MuJoCo, Pinocchio, config_with,
+                   numeric, read_csv)
 
 G = 9.81  # the default config's g
 # M and h: the peers and the crate each round a few dozen products of O(1) values, and the
@@ -193,12 +193,7 @@ def test_a_model_change_is_carried_by_the_export_and_the_crate(run, tmp_path, pe
 
 
 def odd_config(run, tmp_path, key, value):
-    text = run("config", "--default")
-    changed, count = re.subn(rf"(?m)^{key} = [0-9.]+", f"{key} = {value}", text)
-    assert count == 1, f"the default config has one `{key} = …` line"
-    path = tmp_path / f"{key}.toml"
-    path.write_text(changed)
-    return path
+    return config_with(run, tmp_path, key, value)
 
 
 # Odd models validation accepts: a centre of mass on its joint (a link drawn to zero length,
