@@ -305,3 +305,79 @@ fn dynamics_command_reads_states_and_reports_bad_ones() {
         .unwrap();
     assert_eq!(o.status.code(), Some(2));
 }
+
+/// `export --format mjcf --contact` (spec/07 §7.8): well-formed, the sole of `[foot]` (the
+/// table's example values when left out) and `[ground] mu`; only the MJCF has it (URDF: exit 2,
+/// one line); a config the walk refuses is refused here too (the file is for the walk).
+#[test]
+fn the_contact_mjcf_carries_foot_and_ground_and_only_mjcf_has_it() {
+    let out = bin()
+        .args(["export", "--format", "mjcf", "--contact"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let doc = roxmltree::Document::parse(&text).expect("the MJCF is well-formed XML");
+    let geom = |name: &str| {
+        doc.descendants()
+            .find(|n| n.has_tag_name("geom") && n.attribute("name") == Some(name))
+            .unwrap_or_else(|| panic!("no geom {name}"))
+    };
+    for leg in ["R", "L"] {
+        assert_eq!(
+            geom(&format!("{leg}_heel")).attribute("pos"),
+            Some("0.005 0 0.05")
+        );
+        assert_eq!(
+            geom(&format!("{leg}_toe")).attribute("pos"),
+            Some("0.005 0 -0.15")
+        );
+    }
+    assert_eq!(geom("ground").attribute("friction"), Some("0.8 0 0"));
+    // Without --contact nothing collides and no ground is written (unchanged).
+    let plain = bin().args(["export", "--format", "mjcf"]).output().unwrap();
+    let plain = String::from_utf8(plain.stdout).unwrap();
+    assert!(!plain.contains("ground") && !plain.contains("heel"));
+    // [foot] and [ground] of a config.
+    let d = scratch("contact");
+    let config = d.join("foot.toml");
+    let default = bin().args(["config", "--default"]).output().unwrap().stdout;
+    let text = String::from_utf8(default)
+        .unwrap()
+        .replace("# heel = 0.05", "heel = 0.12")
+        .replace("mu = 0.8 ", "mu = 0.6 ");
+    std::fs::write(&config, &text).unwrap();
+    let out = bin()
+        .args(["export", "--format", "mjcf", "--contact", "--config"])
+        .arg(&config)
+        .output()
+        .unwrap();
+    let got = String::from_utf8(out.stdout).unwrap();
+    assert!(got.contains(r#"name="R_heel" type="sphere" pos="0.005 0 0.12""#));
+    assert!(got.contains(r#"friction="0.6 0 0""#) && !got.contains(r#"friction="0.8 0 0""#));
+    // URDF has no contact parameters: refused, one line, exit 2.
+    let out = bin()
+        .args(["export", "--format", "urdf", "--contact"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.lines().count(), 1);
+    assert!(err.contains("--contact is for --format mjcf"));
+    // A gait the walk refuses (v0 = 0 cannot walk): refused with --contact, exported without.
+    let bad = d.join("gait.toml");
+    std::fs::write(&bad, text.replace("v0 = ", "v0 = 0 # ")).unwrap();
+    let with = bin()
+        .args(["export", "--format", "mjcf", "--contact", "--config"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let without = bin()
+        .args(["export", "--format", "mjcf", "--config"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(with.status.code(), Some(2));
+    assert!(without.status.success());
+    std::fs::remove_dir_all(&d).ok();
+}
