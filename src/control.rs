@@ -442,4 +442,40 @@ mod tests {
         assert_eq!(cmd.delta_tau, motion);
         assert_eq!(cmd.tau, tab.tau_n + motion);
     }
+
+    /// The same object in MPFR (256 bits): the f64 answer off a perturbed nominal state agrees
+    /// to rounding (f64's τ carries ≈ 1e-14 relative from the tables' solves; 1e-10 of the peak
+    /// is ample, while the 1 mm offset of the state moves τ by ~1e-2 of it).
+    #[test]
+    fn the_generic_object_runs_in_mpfr_and_agrees_with_f64() {
+        use crate::reference::{with_precision, Mp};
+        let mut f = controller(Coordinates::Absolute);
+        let t = 0.7; // DS1: the force term and the integral too
+        let (st, p) = f.nominal(&t).unwrap();
+        let mut y = st.motion.y;
+        y[1] += 1e-3;
+        let lam = st.reactions[p.other_leg().index()] + Reaction::<f64>::new(1.0, -2.0, 0.3);
+        let cf = f.command(&t, &y, &st.motion.yd, Some(&lam)).unwrap();
+        let peak = cf.tau.amax();
+        with_precision(256, || {
+            let mut m = StepController::<Mp>::new(
+                &ModelSpec::default(),
+                &GaitSpec::default(),
+                &GainSpec::default(),
+                true,
+                Coordinates::Absolute,
+            )
+            .unwrap();
+            let lift = |v: f64| Mp::from_rational(&rug::Rational::from_f64(v).unwrap());
+            let ym = y.map(lift);
+            let ydm = st.motion.yd.map(lift);
+            let lm = lam.map(lift);
+            let cm = m.command(&lift(t), &ym, &ydm, Some(&lm)).unwrap();
+            let diff = (0..6)
+                .map(|i| (cm.tau[i].to_f64() - cf.tau[i]).abs())
+                .fold(0.0, f64::max);
+            assert!(diff <= 1e-10 * peak, "{diff}");
+            assert_eq!(cm.phase.index, 1);
+        });
+    }
 }
