@@ -445,7 +445,7 @@ mod tests {
 
     /// The same object in MPFR (256 bits): the f64 answer off a perturbed nominal state agrees
     /// to rounding (f64's τ carries ≈ 1e-14 relative from the tables' solves; 1e-10 of the peak
-    /// is ample, while the 1 mm offset of the state moves τ by ~1e-2 of it).
+    /// is ample, while the 1 mm offset of the state moves τ by ~10 % of it).
     #[test]
     fn the_generic_object_runs_in_mpfr_and_agrees_with_f64() {
         use crate::reference::{with_precision, Mp};
