@@ -367,6 +367,17 @@ fn growth_is_measured_over_the_rows_of_the_first_and_the_last_step() {
             g["hip_x_abs_error_at_end"].as_f64().unwrap(),
             x.max_abs.to_f64()
         ));
+        // The time at the step's last row: the f64 time against the exact one (a multiple of
+        // dt = 1/20 here, so the row's shortest text is the exact decimal).
+        let text = &s.f64_rows[end][0];
+        let t_f64 = Float::with_val(BITS, text.parse::<f64>().unwrap());
+        let t_exact = Float::with_val(BITS, Float::parse(text).unwrap());
+        let dt = Float::with_val(BITS, &t_f64 - &t_exact).abs().to_f64();
+        assert!(
+            close(g["time_abs_error_at_end"].as_f64().unwrap(), dt),
+            "{phase}: time error {} against {dt:e}",
+            g["time_abs_error_at_end"]
+        );
     }
 }
 
