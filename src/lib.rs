@@ -32,6 +32,7 @@
 //! | feedback law Δτ (Eqs. 10–13): G_p, G_f, φ*, gains | [`feedback`] |
 //! | what a simulated plant differs by from the nominal (`[perturbation]`) | [`perturbation`] |
 //! | the closed loop on a simulated, perturbed biped: plant, RK4, impacts, scenarios | [`simulation`] |
+//! | gait sweeps: a grid over table keys, each point's verdict and figures | [`sweep`] |
 //! | URDF/MJCF export, joint coordinates, M and h for peer tools | [`export`] |
 //! | what a long run reports as it goes (`Progress`) and its stop flag (`Cancel`) | [`progress`] |
 //! | one file per command: input resolution, progress bars, flag wording, exit status (spec/04 §4.7) | [`app`] |
@@ -66,6 +67,7 @@ pub mod rng;
 pub mod sample;
 pub mod scalar;
 pub mod simulation;
+pub mod sweep;
 pub mod validation;
 pub mod walk;
 

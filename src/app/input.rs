@@ -84,6 +84,15 @@ pub fn model_input(opts: &InputOptions) -> Result<ModelSpec, BadInput> {
 /// The defaults, then the `config` file, then `steps`/`dt`; then the checks of
 /// [`crate::validation`] for what `scope` reads.
 fn resolve_scope(opts: &InputOptions, scope: Scope) -> Result<(Config, Option<Checks>), BadInput> {
+    let config = load_config(opts)?;
+    let checks = validate_scope(&config, opts.row_limit(), scope)
+        .map_err(|problems| BadInput(problems.join("\n")))?;
+    Ok((config, checks))
+}
+
+/// The defaults, then the `config` file, then `steps`/`dt`, not validated (a sweep validates
+/// each of its points).
+pub fn load_config(opts: &InputOptions) -> Result<Config, BadInput> {
     let mut config = match &opts.config {
         Some(path) => load(path).map_err(|e| BadInput(e.to_string()))?,
         None => Config::default(),
@@ -94,7 +103,5 @@ fn resolve_scope(opts: &InputOptions, scope: Scope) -> Result<(Config, Option<Ch
     if let Some(dt) = &opts.dt {
         config.set_dt(dt.clone(), "--dt");
     }
-    let checks = validate_scope(&config, opts.row_limit(), scope)
-        .map_err(|problems| BadInput(problems.join("\n")))?;
-    Ok((config, checks))
+    Ok(config)
 }

@@ -17,4 +17,5 @@ pub mod progress;
 pub mod report;
 pub mod simulate;
 pub mod status;
+pub mod sweep;
 pub mod walk;

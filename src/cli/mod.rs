@@ -12,6 +12,7 @@ mod options;
 mod plot_cmd;
 mod report_cmd;
 mod simulate_cmd;
+mod sweep_cmd;
 mod values;
 mod walk_cmd;
 
@@ -57,6 +58,9 @@ pub enum Command {
     Export(export_cmd::ExportArgs),
     /// The crate's M(y) and h(ẏ, y) of Eq. (1) at the states of a CSV file (for peer checks).
     Dynamics(export_cmd::DynamicsArgs),
+    /// A gait sweep: a grid over keys of the parameter table, one CSV row per point with its
+    /// verdict, torques, work, ground demands and conditioning; heat maps with --plot.
+    Sweep(sweep_cmd::SweepArgs),
 }
 
 /// The message for `impactless` without a command: every command clap knows, in the order
@@ -149,6 +153,7 @@ pub fn run<I: IntoIterator<Item = OsString>>(args: I) -> ExitCode {
         Command::Report(args) => report_cmd::run(&args),
         Command::Export(args) => export_cmd::run(&args),
         Command::Dynamics(args) => export_cmd::run_dynamics(&args),
+        Command::Sweep(args) => sweep_cmd::run(&args),
     };
     exit_status(result)
 }

@@ -70,3 +70,20 @@ pub(super) fn tolerance(s: &str) -> Result<f64, String> {
         _ => Err(crate::analysis::TOLERANCE_RULE.into()),
     }
 }
+
+/// `sweep --every N`: a whole number of points, at least 1.
+pub(super) fn every(s: &str) -> Result<u64, String> {
+    match whole(s, u64::MAX) {
+        Ok(0) => Err("every Nth point needs N at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(why) => Err(format!("{why}: N is a whole number of points, at least 1")),
+    }
+}
+
+/// `sweep --tau-max NM`: a finite positive torque.
+pub(super) fn tau_max(s: &str) -> Result<f64, String> {
+    match s.trim().parse::<f64>() {
+        Ok(t) if t.is_finite() && t > 0.0 => Ok(t),
+        _ => Err("the torque limit is a positive number of N·m".into()),
+    }
+}

@@ -12,4 +12,6 @@ pub(crate) use columns::split_csv;
 pub use columns::{walk_columns, WalkColumns};
 pub use csv::{csv_header, csv_row, write_csv, write_csv_with};
 pub use summary::{phase_summaries, write_summary, PhaseSummaries, PhaseSummary};
-pub use walk_output::{precision_label, render_walk, TooManyInstants, WalkJob, WalkOutput};
+pub use walk_output::{
+    precision_label, render_walk, summarize, TooManyInstants, WalkJob, WalkOutput,
+};

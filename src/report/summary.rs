@@ -20,14 +20,18 @@ pub struct PhaseSummary<S: Real> {
     pub standing: &'static str,
     /// max |τ_j| over the phase's samples.
     pub peak_tau: [S; 6],
+    /// The walk time of the first sample with that |τ_j| (the phase start when all are 0).
+    pub peak_tau_t: [S; 6],
     /// max F_y of R and L over the phase's samples.
     pub peak_fy: [S; 2],
 }
 
-fn max_into<S: Real>(slot: &mut S, v: S) {
-    if v > *slot {
+fn max_into<S: Real>(slot: &mut S, v: S) -> bool {
+    let larger = v > *slot;
+    if larger {
         *slot = v;
     }
+    larger
 }
 
 /// One summary per phase, from the samples (which include both ends of every phase).
@@ -55,6 +59,7 @@ impl<S: Real> PhaseSummaries<S> {
                     end: S::from_rational(&p.end()),
                     standing: p.standing.name(),
                     peak_tau: std::array::from_fn(|_| S::zero()),
+                    peak_tau_t: std::array::from_fn(|_| S::from_rational(&p.start)),
                     peak_fy: [S::zero(), S::zero()],
                 })
                 .collect(),
@@ -65,10 +70,12 @@ impl<S: Real> PhaseSummaries<S> {
     pub fn add(&mut self, s: &Sample<S>) {
         let sum = &mut self.0[s.phase];
         for j in 0..6 {
-            max_into(&mut sum.peak_tau[j], s.state.tau[j].abs());
+            if max_into(&mut sum.peak_tau[j], s.state.tau[j].abs()) {
+                sum.peak_tau_t[j] = s.t.clone();
+            }
         }
         for leg in 0..2 {
-            max_into(&mut sum.peak_fy[leg], s.state.reactions[leg][1].clone());
+            let _ = max_into(&mut sum.peak_fy[leg], s.state.reactions[leg][1].clone());
         }
     }
 

@@ -1,9 +1,10 @@
 //! What `impactless walk` prints (README "impactless walk"): the CSV, the per-phase summary
 //! with the validation measurements and the feasibility verdicts, or the feasibility report.
 
-use super::{csv_header, csv_row, write_summary, PhaseSummaries};
+use super::{csv_header, csv_row, write_summary, PhaseSummaries, PhaseSummary};
 use crate::analysis::feasibility::{
-    feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts, FootExtent,
+    feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts,
+    FeasibilityReport, FootExtent,
 };
 use crate::config::{Precision, WalkInput};
 use crate::failure::{BadInput, Failure};
@@ -190,6 +191,31 @@ pub fn render_walk<S: Real>(
     render::<S>(input, checks, what, out, &Quiet)
 }
 
+/// The per-phase summary and the feasibility report of the walk `plan` of `input` (what
+/// `impactless walk --summary` prints, and the sweep's figures of a point): the diagnostics'
+/// instants include the walk's rows, so one stream serves both; each row, checked finite,
+/// is also handed to `row` in order.
+pub fn summarize<S: Real>(
+    plan: &WalkPlan<S>,
+    input: &WalkInput,
+    mut row: impl FnMut(&Sample<S>) + Send,
+) -> Result<(Vec<PhaseSummary<S>>, FeasibilityReport), Failure> {
+    let mut peaks = PhaseSummaries::new(plan);
+    let foot = FootExtent::of(&input.foot);
+    let report = feasibility_with_rows(
+        plan,
+        input.dt.rational(),
+        foot,
+        |_, s| -> Result<(), Failure> {
+            row(s);
+            check_finite(plan, s)?;
+            peaks.add(s);
+            Ok(())
+        },
+    )?;
+    Ok((peaks.finish(), report))
+}
+
 fn render<S: Real>(
     input: &WalkInput,
     checks: &Checks,
@@ -227,15 +253,8 @@ fn render<S: Real>(
             })?;
         }
         WalkOutput::Summary => {
-            // The diagnostics' instants include the walk's rows: one stream serves both.
-            let mut peaks = PhaseSummaries::new(&plan);
-            let report = feasibility_with_rows(&plan, dt, foot, |_, s| -> Result<(), Failure> {
-                progress.advance(1);
-                check_finite(&plan, s)?;
-                peaks.add(s);
-                Ok(())
-            })?;
-            write_summary(out, &peaks.finish())?;
+            let (peaks, report) = summarize(&plan, input, |_| progress.advance(1))?;
+            write_summary(out, &peaks)?;
             write_checks(out, checks)?;
             writeln!(out, "\n## Feasibility (ground reactions)\n")?;
             write_verdicts(out, &report)?;

@@ -151,6 +151,12 @@ pub fn holding_signals<R>(f: impl FnOnce() -> R) -> R {
     }
 }
 
+/// Whether a signal arrived while [`holding_signals`] runs: a long computation held this way
+/// (a sweep) checks it and stops, and the signal ends the process when `f` returns.
+pub fn signal_held() -> bool {
+    HELD.load(Ordering::SeqCst) != 0
+}
+
 fn install_handlers() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {

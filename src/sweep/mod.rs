@@ -1,0 +1,22 @@
+//! Gait sweeps (`impactless sweep`, spec/05-validation-and-feasibility.md §5.3): a grid over
+//! keys of the parameter table, and per point the validation verdict and the figures of the
+//! walk's summary, feasibility report and drift report.
+//!
+//! The parts, one file each: the axes and the grid (`grid.rs`), one point's figures
+//! (`point.rs`), the columns of a row (`columns.rs`) and the parallel run in point order
+//! (`run.rs`). Nothing here computes a figure of its own but the positive work (`work.rs`,
+//! which no other report has): every other figure is read off the same functions
+//! `walk --summary`, `walk --feasibility` and `drift` print ([`crate::report::summarize`],
+//! [`crate::validation::validate_scope`], [`crate::analysis::drift::drift_report`]).
+
+mod columns;
+mod grid;
+mod point;
+mod run;
+mod work;
+
+pub use columns::{cells, columns, csv_header, csv_line, json_line, Cell, Column};
+pub use grid::{parse_axis, parse_value, Axis, AxisError, Grid, Value, MAX_COUNT, MAX_POINTS};
+pub use point::{sweep_point, Figures, Outcome, PointOptions, SweepRow};
+pub use run::{run_sweep, Stopped};
+pub use work::PositiveWork;

@@ -1,0 +1,189 @@
+//! One point of a sweep (spec/05 §5.3): the configuration with the point's values, its
+//! validation (the same messages `walk` gives), and the figures of the walk read off the
+//! summary and the feasibility report `walk --summary` prints, and off the drift report.
+
+use super::grid::{assign, Value};
+use super::work::PositiveWork;
+use crate::analysis::drift::drift_report;
+use crate::config::{Config, Param, Precision, RowLimit, Source, WalkInput};
+use crate::failure::Failure;
+use crate::report::{summarize, WalkJob, WalkOutput};
+use crate::validation::{validate_scope, Scope};
+use crate::walk::WalkPlan;
+
+/// What every point of a sweep is computed with beyond its configuration.
+#[derive(Clone, Copy, Debug)]
+pub struct PointOptions {
+    /// The row limit of the walks (as `walk --max-rows`).
+    pub limit: RowLimit,
+    /// The torque limit of the feasible region, N·m (`None`: torques are not limited).
+    pub tau_max: Option<f64>,
+    /// The drift report against this many bits, at the points that get one.
+    pub drift_bits: Option<u32>,
+}
+
+/// The figures of a valid point's walk.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Figures {
+    /// The walk's duration t_end, s.
+    pub duration: f64,
+    /// max |τ_j| over the walk's rows, per joint (order of `TORQUE_NAMES`), N·m.
+    pub max_tau: [f64; 6],
+    /// Where each first occurs, s.
+    pub max_tau_t: [f64; 6],
+    /// Positive mechanical work of the six joints over the walk, J.
+    pub work: f64,
+    /// Cost of transport W⁺ / (m g Δx_H).
+    pub cost_of_transport: f64,
+    /// Largest F_y of either foot over the walk's rows, N.
+    pub max_fy: f64,
+    /// Smallest F_y of a loaded foot over the feasibility report's instants, N.
+    pub min_fy: f64,
+    /// Whether the ground never pulls (the report's `pulling` is empty).
+    pub fy_ok: bool,
+    /// The largest friction ratio |F_x|/F_y and its time (`None`: never loaded).
+    pub max_friction: Option<(f64, f64)>,
+    /// μ of `[ground]`.
+    pub mu: f64,
+    /// Time with a CoP off its foot, s, by cause: the force program's, the lift-off ZMP's,
+    /// the motion's (`FeasibilityReport::time_outside_by_cause`).
+    pub cop_off: [f64; 3],
+    /// Whether a foot extent was given (otherwise the CoP is not measured against a foot).
+    pub foot_given: bool,
+    /// The worst κ₁ of C, D_cBᵀ, M, C_cM⁻¹C_cᵀ along the walk (validation's).
+    pub kappa: [f64; 4],
+    /// The f64 drift: worst relative difference and its column (points that get one).
+    pub drift: Option<(f64, String)>,
+    /// The torque limit the point was judged against.
+    pub tau_max: Option<f64>,
+}
+
+impl Figures {
+    /// Whether the walk is in the feasible region: the ground pushes, friction ≤ μ, the CoP
+    /// stays on the foot, |τ| ≤ τ_max (spec/05 §5.3). `None` without a foot extent (the CoP
+    /// condition cannot be judged).
+    pub fn feasible(&self) -> Option<bool> {
+        if !self.foot_given {
+            return None;
+        }
+        let friction = self.max_friction.is_none_or(|(f, _)| f <= self.mu);
+        let cop = self.cop_off.iter().sum::<f64>() == 0.0;
+        let tau = self
+            .tau_max
+            .is_none_or(|lim| self.max_tau.iter().all(|t| *t <= lim));
+        Some(self.fy_ok && friction && cop && tau)
+    }
+}
+
+/// What became of a point.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Validation refused it: every problem, as `walk` prints them (one per entry).
+    Invalid(Vec<String>),
+    /// It passed validation and the computation failed (as `walk`'s exit status 3).
+    Failed(String),
+    /// The walk's figures.
+    Walk(Box<Figures>),
+}
+
+/// One row of a sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SweepRow {
+    /// The point's index in the grid.
+    pub point: u64,
+    /// The texts of the varied keys' values, in axis order.
+    pub values: Vec<String>,
+    /// Its verdict and figures.
+    pub outcome: Outcome,
+}
+
+/// The row of point `point`: `base` with `assignments` (each key's value, set from the
+/// source `source(key)`), validated for a walk, and the figures of its f64 walk; the drift
+/// against `options.drift_bits` when `with_drift`.
+pub fn sweep_point(
+    base: &Config,
+    assignments: &[(&'static Param, Value, String)],
+    source: &dyn Fn(&'static Param) -> Source,
+    point: u64,
+    options: &PointOptions,
+    with_drift: bool,
+) -> SweepRow {
+    let mut config = base.clone();
+    for (p, v, _) in assignments {
+        assign(&mut config, p, v, &source(p));
+    }
+    let values = assignments.iter().map(|(_, _, t)| t.clone()).collect();
+    let outcome = match figures(&config, options, with_drift) {
+        Ok(f) => Outcome::Walk(Box::new(f)),
+        Err(Failure::BadInput(b)) => Outcome::Invalid(b.0.lines().map(str::to_string).collect()),
+        Err(e) => Outcome::Failed(format!("computation failed: {e}")),
+    };
+    SweepRow {
+        point,
+        values,
+        outcome,
+    }
+}
+
+fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<Figures, Failure> {
+    let checks = validate_scope(config, options.limit, Scope::Walk)
+        .map_err(|problems| crate::failure::BadInput(problems.join("\n")))?
+        .expect("a walk scope measures the walk");
+    let input = WalkInput::of(config);
+    let kappa = std::array::from_fn(|i| checks.conditioning.iter().nth(i).map_or(0.0, |c| c.max));
+    // The summary's own refusal of too many diagnostic instants.
+    WalkJob::prepare(
+        input.clone(),
+        checks,
+        WalkOutput::Summary,
+        Precision::F64,
+        options.limit.rows,
+    )
+    .map_err(|e| crate::failure::BadInput(e.to_string()))?;
+    let plan = WalkPlan::<f64>::new(&input.model, &input.gait)?;
+    let mut work = PositiveWork::default();
+    let (phases, report) = summarize(&plan, &input, |s| work.add(s))?;
+    let mut max_tau = [0.0; 6];
+    let mut max_tau_t = [0.0; 6];
+    let mut max_fy = 0.0f64;
+    for (k, ph) in phases.iter().enumerate() {
+        for j in 0..6 {
+            if k == 0 || ph.peak_tau[j] > max_tau[j] {
+                max_tau[j] = ph.peak_tau[j];
+                max_tau_t[j] = ph.peak_tau_t[j];
+            }
+        }
+        max_fy = max_fy.max(ph.peak_fy[0]).max(ph.peak_fy[1]);
+    }
+    let min_fy = report
+        .feet
+        .iter()
+        .map(|f| f.min_fy.value)
+        .fold(f64::INFINITY, f64::min);
+    let drift = match (options.drift_bits, with_drift) {
+        (Some(bits), true) => {
+            let r = drift_report(&input, bits, &crate::progress::Quiet)?;
+            r.worst.map(|w| (w.max_rel, w.column))
+        }
+        _ => None,
+    };
+    Ok(Figures {
+        duration: plan.timeline.phases.last().map_or(0.0, |p| {
+            crate::scalar::Real::to_f64(&<f64 as crate::scalar::Real>::from_rational(&p.end()))
+        }),
+        max_tau,
+        max_tau_t,
+        work: work.total(),
+        cost_of_transport: work.cost_of_transport(report.weight),
+        max_fy,
+        min_fy,
+        fy_ok: report.pulling().is_empty(),
+        max_friction: report.max_friction().map(|(_, e)| (e.value, e.t)),
+        mu: config.ground.mu.to_f64(),
+        cop_off: report.time_outside_by_cause(),
+        foot_given: report.foot.is_given(),
+        kappa,
+        drift,
+        tau_max: options.tau_max,
+    })
+}
