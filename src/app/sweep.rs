@@ -88,7 +88,7 @@ pub fn sweep(request: &SweepRequest) -> Result<ExitCode, Failure> {
     let (mut out, name, start) = open_output(request, &grid, &header)?;
     let keys: Vec<String> = grid.axes.iter().map(|a| a.name.clone()).collect();
     let names = columns(&keys);
-    if start == 0 && !request.json {
+    if !request.resume && !request.json {
         write_line(&mut out, &name, &format!("{header}\n"))?;
     }
     let options = point_options(request);
