@@ -47,3 +47,18 @@ def simulate(
     precision: Optional[_Precision] = None,
     seed: Optional[int] = None,
 ) -> dict[str, Any]: ...
+# A sweep (README "impactless sweep"): the grid's points as config overrides, the CLI's header,
+# one point's row (a dict in column order: float, bool, str or None per cell), and that row
+# as the CLI's CSV line.
+def sweep_grid(vary: list[str]) -> list[dict[str, str]]: ...
+def sweep_header(vary: list[str]) -> str: ...
+def sweep_point(
+    config_overrides: dict[str, _Decimal],
+    config: Optional[_Path] = None,
+    steps: Optional[int] = None,
+    dt: Optional[_Decimal] = None,
+    point: int = 0,
+    tau_max: Optional[float] = None,
+    drift_bits: Optional[int] = None,
+) -> dict[str, Union[float, bool, str, None]]: ...
+def sweep_line(row: dict[str, Union[float, bool, str, None]]) -> str: ...

@@ -316,8 +316,102 @@ fn compare<'py>(
     py.import("json")?.call_method1("loads", (report.json(),))
 }
 
+/// The points of a sweep over ``vary`` (``impactless sweep --vary`` texts, e.g.
+/// ``"gait.v0=0.3:0.8:11"``), in the CLI's point order: a list of dicts {``section.key``:
+/// value text}, each the ``config_overrides`` of :func:`sweep_point`.
+#[pyfunction]
+fn sweep_grid<'py>(py: Python<'py>, vary: Vec<String>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let points = crate::app::sweep::grid_points(&vary).map_err(bad)?;
+    points
+        .into_iter()
+        .map(|pairs| {
+            let d = PyDict::new(py);
+            for (k, v) in pairs {
+                d.set_item(k, v)?;
+            }
+            Ok(d)
+        })
+        .collect()
+}
+
+/// The CSV header line of ``impactless sweep`` over ``vary`` (without newline).
+#[pyfunction]
+fn sweep_header(vary: Vec<String>) -> PyResult<String> {
+    crate::app::sweep::header_of(&vary).map_err(bad)
+}
+
+/// One point of a sweep: ``config_overrides`` {``"gait.v0"``: 0.5, ...} (values as decimals,
+/// exact fractions ``"p/q"``, whole numbers or spellings; a float is read as the decimal it
+/// prints as) on the ``config`` file, ``steps`` and ``dt``, as point ``point`` of a sweep with
+/// ``tau_max`` (N·m) and the drift against ``drift_bits`` bits. Returns the CLI's row as a
+/// dict in column order (README "impactless sweep": ``point``, the keys, ``valid``, the
+/// figures, ``message``): floats, bools, strings, ``None`` for an empty cell.
+#[pyfunction]
+#[pyo3(signature = (config_overrides, config=None, steps=None, dt=None, point=0, tau_max=None, drift_bits=None))]
+#[allow(clippy::too_many_arguments)]
+fn sweep_point<'py>(
+    py: Python<'py>,
+    config_overrides: &Bound<'py, PyDict>,
+    config: Option<PathBuf>,
+    steps: Option<u32>,
+    dt: Option<&Bound<'py, PyAny>>,
+    point: u64,
+    tau_max: Option<f64>,
+    drift_bits: Option<u32>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let opts = options(config, steps, dt)?;
+    let mut overrides = Vec::new();
+    for (k, v) in config_overrides.iter() {
+        overrides.push((k.extract::<String>()?, text_of(&v)?));
+    }
+    let (columns, cells) = interruptible(py, || {
+        crate::app::sweep::point_of(&opts, &overrides, point, tau_max, drift_bits)
+            .map_err(Failure::from)
+    })?;
+    let d = PyDict::new(py);
+    for (c, v) in columns.iter().zip(cells) {
+        use crate::sweep::Cell;
+        match v {
+            Cell::Num(x) if c.name == "point" => d.set_item(&c.name, x as u64)?,
+            Cell::Num(x) => d.set_item(&c.name, x)?,
+            Cell::Text(t) => d.set_item(&c.name, t)?,
+            Cell::Bool(b) => d.set_item(&c.name, b)?,
+            Cell::Empty => d.set_item(&c.name, py.None())?,
+        }
+    }
+    Ok(d)
+}
+
+/// The CSV line (with its newline) of a row dict of :func:`sweep_point`, exactly as
+/// ``impactless sweep`` writes it.
+#[pyfunction]
+fn sweep_line(row: &Bound<'_, PyDict>) -> PyResult<String> {
+    use crate::sweep::Cell;
+    use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+    let mut cells = Vec::new();
+    for (_, v) in row.iter() {
+        let cell = if v.is_none() {
+            Cell::Empty
+        } else if v.is_instance_of::<PyBool>() {
+            Cell::Bool(v.extract()?)
+        } else if v.is_instance_of::<PyInt>() || v.is_instance_of::<PyFloat>() {
+            Cell::Num(v.extract()?)
+        } else if v.is_instance_of::<PyString>() {
+            Cell::Text(v.extract()?)
+        } else {
+            return Err(PyValueError::new_err(format!(
+                "sweep_line: a cell is a float, bool, str or None, not {}",
+                v.get_type().name()?
+            )));
+        };
+        cells.push(cell);
+    }
+    Ok(crate::sweep::csv_line(&cells))
+}
+
 /// The certified numerical reference for the impactless walk of Blajer & Schiehlen (1992):
-/// ``walk``, ``export``, ``drift``, ``compare``, ``simulate``.
+/// ``walk``, ``export``, ``drift``, ``compare``, ``simulate``, ``sweep_point`` (with
+/// ``sweep_grid``, ``sweep_header``, ``sweep_line``).
 #[pymodule]
 fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
@@ -326,5 +420,9 @@ fn impactless(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(drift, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_header, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_point, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep_line, m)?)?;
     Ok(())
 }

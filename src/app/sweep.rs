@@ -258,3 +258,63 @@ pub fn read_rows(file: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), BadInpu
     }
     Ok((header, rows))
 }
+
+/// The points of the `--vary` texts, each as its (`section.key`, value text) pairs: what the
+/// Python package maps over a cluster ([`point_of`] computes one).
+pub fn grid_points(vary: &[String]) -> Result<Vec<Vec<(String, String)>>, BadInput> {
+    let grid = grid_of(vary)?;
+    Ok((0..grid.len())
+        .map(|i| {
+            grid.axes
+                .iter()
+                .map(|a| a.name.clone())
+                .zip(grid.texts(i))
+                .collect()
+        })
+        .collect())
+}
+
+/// The CSV header of a sweep over `vary` (without newline).
+pub fn header_of(vary: &[String]) -> Result<String, BadInput> {
+    Ok(csv_header(&grid_of(vary)?))
+}
+
+/// The row of one point, `overrides` ((`section.key`, value text) in column order) on the
+/// resolved `input`, as point `point` of a sweep with `tau_max` and the drift against
+/// `drift_bits` (`None`: none): the columns and the cells, exactly the CLI's row.
+pub fn point_of(
+    input: &InputOptions,
+    overrides: &[(String, String)],
+    point: u64,
+    tau_max: Option<f64>,
+    drift_bits: Option<u32>,
+) -> Result<(Vec<crate::sweep::Column>, Vec<crate::sweep::Cell>), BadInput> {
+    let base = load_config(input)?;
+    let mut assignments = Vec::new();
+    for (name, text) in overrides {
+        let (p, v) = crate::sweep::parse_value(name, text).map_err(|e| BadInput(e.to_string()))?;
+        if assignments
+            .iter()
+            .any(|(q, _, _): &(&Param, _, _)| q.key == p.key)
+        {
+            return Err(BadInput(format!("{name} is given twice")));
+        }
+        let text = crate::sweep::value_text(p, &v);
+        assignments.push((p, v, text));
+    }
+    let options = PointOptions {
+        limit: input.row_limit(),
+        tau_max,
+        drift_bits,
+    };
+    let row = crate::sweep::sweep_point(
+        &base,
+        &assignments,
+        &vary_source,
+        point,
+        &options,
+        drift_bits.is_some(),
+    );
+    let keys: Vec<String> = overrides.iter().map(|(k, _)| k.clone()).collect();
+    Ok((columns(&keys), cells(&row)))
+}

@@ -89,12 +89,12 @@ impl Axis {
     /// The text of a value as the CSV shows it (the decimal's exact text, `p/q` when it has
     /// none; the whole number; the spelling).
     pub fn text(&self, v: &Value) -> String {
-        text_of(self.param, v)
+        value_text(self.param, v)
     }
 }
 
-/// The text of `v`, a value of `p`.
-fn text_of(p: &Param, v: &Value) -> String {
+/// The text of `v`, a value of `p`, as the CSV shows it.
+pub fn value_text(p: &Param, v: &Value) -> String {
     match (v, p.slot) {
         (Value::Number(d), _) => d.text().to_string(),
         (Value::Whole(n), _) => n.to_string(),
