@@ -121,6 +121,9 @@ pub fn sweep(request: &SweepRequest) -> Result<ExitCode, Failure> {
         // Stopped without a signal (cannot happen from the command line): say so.
         return Err(BadInput("the sweep was stopped; --resume continues it".into()).into());
     }
+    if let (Some(dir), Some(file)) = (&request.plot, &request.out) {
+        sweep_maps(file, dir, &grid, &base)?;
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -317,4 +320,197 @@ pub fn point_of(
     );
     let keys: Vec<String> = overrides.iter().map(|(k, _)| k.clone()).collect();
     Ok((columns(&keys), cells(&row)))
+}
+
+/// The figures mapped by `--plot`: file stem, column (`max_abs_tau`: the largest of the six
+/// joints' columns), title.
+const MAPPED: [(&str, &str, &str); 7] = [
+    (
+        "max_abs_tau",
+        "max_abs_tau",
+        "largest |tau| of any joint, N m",
+    ),
+    ("work", "work_positive", "positive mechanical work, J"),
+    (
+        "cost_of_transport",
+        "cost_of_transport",
+        "cost of transport",
+    ),
+    ("min_fy", "min_Fy", "smallest F_y of a loaded foot, N"),
+    (
+        "friction",
+        "max_friction",
+        "largest friction ratio |F_x|/F_y",
+    ),
+    (
+        "cop_off",
+        "cop_off_total",
+        "time with a CoP off its foot, s",
+    ),
+    (
+        "kappa",
+        "kappa_CcMinvCcT",
+        "worst kappa_1 of C_c M^-1 C_c^T (Eq. 6)",
+    ),
+];
+
+/// At most this many sets of maps (one per combination of the keys not on the axes).
+const MAX_MAP_SETS: usize = 16;
+
+/// The heat maps of the finished sweep `file` over `grid` into `dir` (README "impactless
+/// sweep", `--plot`): the first two numeric keys are x and y, every combination of the other
+/// keys (e.g. each force program) a set of files `<values>_<figure>.svg`.
+pub fn sweep_maps(
+    file: &Path,
+    dir: &Path,
+    grid: &Grid,
+    base: &crate::config::Config,
+) -> Result<Vec<String>, Failure> {
+    use crate::config::KeyKind;
+    use crate::figures::sweep_map::{sweep_map, SweepMap};
+    let numeric: Vec<usize> = (0..grid.axes.len())
+        .filter(|&k| {
+            let a = &grid.axes[k];
+            a.count() >= 2
+                && matches!(
+                    a.param.kind(),
+                    KeyKind::Number | KeyKind::Derived | KeyKind::OptionalNumber | KeyKind::Integer
+                )
+        })
+        .take(2)
+        .collect();
+    let [kx, ky] = numeric[..] else {
+        return Err(BadInput(
+            "--plot needs two varied numeric keys (each with at least two values)".into(),
+        )
+        .into());
+    };
+    let others: Vec<usize> = (0..grid.axes.len())
+        .filter(|k| *k != kx && *k != ky)
+        .collect();
+    let (header, rows) = read_rows(file)?;
+    let at = |name: &str| header.iter().position(|h| h == name);
+    let num = |text: &str| -> Option<f64> { text.parse::<f64>().ok() };
+    let axis_values = |k: usize| -> Vec<f64> {
+        (0..grid.axes[k].count())
+            .map(|i| {
+                let v = grid.axes[k].value(i);
+                match v {
+                    crate::sweep::Value::Number(d) => d.to_f64(),
+                    crate::sweep::Value::Whole(n) => f64::from(n),
+                    crate::sweep::Value::Choice(c) => c as f64,
+                }
+            })
+            .collect()
+    };
+    let (xs, ys) = (axis_values(kx), axis_values(ky));
+    // The sets: each combination of the other keys' texts, in point order.
+    let mut sets: Vec<Vec<String>> = Vec::new();
+    for r in &rows {
+        let key: Vec<String> = others.iter().map(|k| r[k + 1].clone()).collect();
+        if !sets.contains(&key) {
+            sets.push(key);
+        }
+    }
+    if sets.len() > MAX_MAP_SETS {
+        return Err(BadInput(format!(
+            "--plot: the keys not on the axes give {} sets of maps, over the limit of \
+             {MAX_MAP_SETS}; vary fewer keys",
+            sets.len()
+        ))
+        .into());
+    }
+    let feasible_col = at("feasible").expect("a sweep column");
+    let judged = rows.iter().any(|r| !r[feasible_col].is_empty());
+    let region = if judged {
+        "feasible: F_y >= 0, friction <= mu,\n|tau| <= --tau-max and\nthe CoP on the foot"
+            .to_string()
+    } else {
+        "none drawn: no [foot] extent,\nthe CoP is not judged".to_string()
+    };
+    let region2 = "F_y >= 0, friction <= mu,\n|tau| <= --tau-max\n(the CoP not judged)".to_string();
+    let ground_col = at("feasible_ground").expect("a sweep column");
+    let value_of = |r: &Vec<String>, col: &str| -> Option<f64> {
+        if col == "max_abs_tau" {
+            let js = ["R1", "R2", "R3", "L1", "L2", "L3"];
+            js.iter()
+                .map(|j| at(&format!("max_abs_tau_{j}")).and_then(|c| num(&r[c])))
+                .try_fold(0.0f64, |m, v| v.map(|v| m.max(v)))
+        } else {
+            at(col).and_then(|c| num(&r[c]))
+        }
+    };
+    let valid_col = at("valid").expect("a sweep column");
+    let mut names = Vec::new();
+    let mut svgs = Vec::new();
+    let marker = [kx, ky].map(|k| grid.axes[k].param.effective(base).map(|d| d.to_f64()));
+    for set in &sets {
+        let in_set: Vec<&Vec<String>> = rows
+            .iter()
+            .filter(|r| others.iter().zip(set).all(|(k, t)| &r[k + 1] == t))
+            .collect();
+        let prefix: String = others
+            .iter()
+            .zip(set)
+            .map(|(k, t)| format!("{}={t}", grid.axes[*k].name))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let stem: String = set
+            .iter()
+            .map(|t| {
+                t.replace(
+                    |c: char| !c.is_ascii_alphanumeric() && c != '.' && c != '-',
+                    "_",
+                )
+            })
+            .map(|t| format!("{t}_"))
+            .collect();
+        for (file_stem, col, title) in MAPPED {
+            let mut cells = vec![(None, false, false); xs.len() * ys.len()];
+            for r in &in_set {
+                let point: u64 = r[0].parse().unwrap_or(0);
+                let values = grid.point(point);
+                let index = |k: usize| -> usize {
+                    (0..grid.axes[k].count())
+                        .position(|i| grid.axes[k].value(i) == values[k])
+                        .unwrap_or(0)
+                };
+                let (i, j) = (index(kx), index(ky));
+                let inside = r[feasible_col] == "true";
+                let ground = r[valid_col] == "true" && r[ground_col] == "true";
+                cells[j * xs.len() + i] = (value_of(r, col), inside, ground);
+            }
+            let map = SweepMap {
+                title: if prefix.is_empty() {
+                    title.to_string()
+                } else {
+                    format!("{title} ({prefix})")
+                },
+                x_name: grid.axes[kx].name.clone(),
+                xs: xs.clone(),
+                y_name: grid.axes[ky].name.clone(),
+                ys: ys.clone(),
+                cells,
+                region: region.clone(),
+                region2: region2.clone(),
+                marker: match marker {
+                    [Some(x), Some(y)] => Some((x, y)),
+                    _ => None,
+                },
+            };
+            svgs.push(sweep_map(&map)?);
+            names.push(format!("{stem}{file_stem}.svg"));
+        }
+    }
+    // The set's names live as long as the process (a few dozen, once).
+    let static_names: Vec<&'static str> = names
+        .iter()
+        .map(|n| &*Box::leak(n.clone().into_boxed_str()))
+        .collect();
+    let mut set = super::output::FileSet::open(dir, &static_names)?;
+    for (n, svg) in static_names.iter().zip(&svgs) {
+        set.write(n, svg.as_bytes())?;
+    }
+    set.commit()?;
+    Ok(names)
 }

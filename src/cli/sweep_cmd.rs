@@ -46,6 +46,11 @@ pub struct SweepArgs {
     /// The torque limit of the feasible region, N·m (max |τ| of every joint at most this).
     #[arg(long, value_name = "NM", allow_negative_numbers = true, value_parser = tau_max)]
     pub tau_max: Option<f64>,
+    /// Draw heat maps of the figures over the first two varied numeric keys into DIR (SVG),
+    /// the feasible region outlined, the configured gait marked; one set per value of the
+    /// other keys (e.g. per force program).
+    #[arg(long, value_name = "DIR", requires = "out", conflicts_with = "json")]
+    pub plot: Option<PathBuf>,
 }
 
 /// Runs `impactless sweep` ([`crate::app::sweep`]).
@@ -58,6 +63,6 @@ pub fn run(args: &SweepArgs) -> Result<ExitCode, Failure> {
         resume: args.resume,
         drift: args.precision.zip(args.every),
         tau_max: args.tau_max,
-        plot: None,
+        plot: args.plot.clone(),
     })
 }

@@ -4,7 +4,8 @@
 //! swing-ankle program ([`mod@swing`]; spec/02-program-of-motion.md §2.8), the centre of pressure
 //! under each loaded foot ([`cop`]; spec/05-validation-and-feasibility.md §5.2), the f64 drift
 //! against the MPFR reference ([`mod@drift`]; spec/04-numerics.md §4.4) and the closed loop
-//! with and without feedback ([`mod@closed_loop`]; spec/06-feedback-and-simulation.md).
+//! with and without feedback ([`mod@closed_loop`]; spec/06-feedback-and-simulation.md), and
+//! the heat maps of a gait sweep ([`sweep_map`]; spec/05 §5.3).
 //!
 //! The drawing functions draw the data they are given and compute no dynamics; what they
 //! draw is computed in [`walks`] (the 1 ms walk thinned by [`thinning`], the drift against
@@ -19,6 +20,7 @@ pub mod cop;
 pub mod drift;
 pub mod dynamics;
 mod error;
+pub mod sweep_map;
 pub mod swing;
 pub mod thinning;
 pub mod walking;

@@ -45,6 +45,7 @@ fn num(x: f64) -> Cell {
 #[rustfmt::skip]
 pub const FIXED: &[Fixed] = &[
     ("feasible", "", "in the feasible region: F_y >= 0, friction <= mu, CoP on the foot, |tau| <= --tau-max; empty without a foot extent", |f| f.feasible().map_or(Cell::Empty, Cell::Bool)),
+    ("feasible_ground", "", "F_y >= 0, friction <= mu and |tau| <= --tau-max (feasible but for the CoP; judged without a foot extent too)", |f| Cell::Bool(f.ground_and_torque())),
     ("duration", "s", "t_end of the walk", |f| num(f.duration)),
     ("max_abs_tau_R1", "N m", "max |tau_R1| over the rows (the summary's peak)", |f| num(f.max_tau[0])),
     ("max_abs_tau_R2", "N m", "max |tau_R2|", |f| num(f.max_tau[1])),

@@ -66,12 +66,18 @@ impl Figures {
         if !self.foot_given {
             return None;
         }
-        let friction = self.max_friction.is_none_or(|(f, _)| f <= self.mu);
         let cop = self.cop_off.iter().sum::<f64>() == 0.0;
+        Some(cop && self.ground_and_torque())
+    }
+
+    /// The conditions of [`Figures::feasible`] but the CoP's: the ground pushes, friction
+    /// ≤ μ, |τ| ≤ τ_max (judged with or without a foot extent).
+    pub fn ground_and_torque(&self) -> bool {
+        let friction = self.max_friction.is_none_or(|(f, _)| f <= self.mu);
         let tau = self
             .tau_max
             .is_none_or(|lim| self.max_tau.iter().all(|t| *t <= lim));
-        Some(self.fy_ok && friction && cop && tau)
+        self.fy_ok && friction && tau
     }
 }
 
