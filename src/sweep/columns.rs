@@ -44,8 +44,8 @@ fn num(x: f64) -> Cell {
 /// The columns after `point`, the varied keys and `valid`, in order (`message` is last).
 #[rustfmt::skip]
 pub const FIXED: &[Fixed] = &[
-    ("feasible", "", "in the feasible region: F_y >= 0, friction <= mu, CoP on the foot, |tau| <= --tau-max; empty without a foot extent", |f| f.feasible().map_or(Cell::Empty, Cell::Bool)),
-    ("feasible_ground", "", "F_y >= 0, friction <= mu and |tau| <= --tau-max (feasible but for the CoP; judged without a foot extent too)", |f| Cell::Bool(f.ground_and_torque())),
+    ("feasible", "", "in the feasible region: F_y >= 0, friction <= mu, CoP on the foot, |tau| <= the torque limit; empty without a foot extent", |f| f.feasible().map_or(Cell::Empty, Cell::Bool)),
+    ("feasible_ground", "", "F_y >= 0, friction <= mu and |tau| <= the torque limit (feasible but for the CoP; judged without a foot extent too)", |f| Cell::Bool(f.ground_and_torque())),
     ("duration", "s", "t_end of the walk", |f| num(f.duration)),
     ("max_abs_tau_R1", "N m", "max |tau_R1| over the rows (the summary's peak)", |f| num(f.max_tau[0])),
     ("max_abs_tau_R2", "N m", "max |tau_R2|", |f| num(f.max_tau[1])),
@@ -74,7 +74,7 @@ pub const FIXED: &[Fixed] = &[
     ("kappa_DcBT", "", "worst kappa_1 of D_c B^T (Eq. 9)", |f| num(f.kappa[1])),
     ("kappa_M", "", "worst kappa_1 of M (Eq. 1)", |f| num(f.kappa[2])),
     ("kappa_CcMinvCcT", "", "worst kappa_1 of C_c M^-1 C_c^T (Eq. 6)", |f| num(f.kappa[3])),
-    ("drift_max_rel", "", "with --precision BITS --every N, at every Nth point: the f64 walk's worst difference from the BITS reference, relative to the column's peak (drift's worst)", |f| f.drift.as_ref().map_or(Cell::Empty, |(v, _)| num(*v))),
+    ("drift_max_rel", "", "at every Nth point when asked (a precision of BITS bits): the f64 walk's worst difference from the BITS reference, relative to the column's peak (drift's worst)", |f| f.drift.as_ref().map_or(Cell::Empty, |(v, _)| num(*v))),
     ("drift_column", "", "the column where it occurs", |f| f.drift.as_ref().map_or(Cell::Empty, |(_, c)| Cell::Text(c.clone()))),
 ];
 
@@ -92,7 +92,7 @@ pub fn columns(keys: &[String]) -> Vec<Column> {
     let mut out = vec![Column {
         name: "point".into(),
         unit: "",
-        doc: "index of the point in the grid (the first --vary varies slowest)",
+        doc: "index of the point in the grid (the first axis varies slowest)",
     }];
     out.extend(keys.iter().map(|k| Column {
         name: k.clone(),

@@ -120,7 +120,7 @@ fn key_of(name: &str) -> Result<&'static Param, AxisError> {
             p.section, p.section
         ))),
         None => Err(AxisError(format!(
-            "`{name}`: no key {key} in the parameter table (`impactless config --default` lists them)"
+            "`{name}`: no key {key} in the parameter table (the default configuration file lists them)"
         ))),
     }
 }
@@ -301,8 +301,8 @@ impl Grid {
         }
         if n > MAX_POINTS {
             return Err(AxisError(format!(
-                "the grid has {n} points, over the limit of {MAX_POINTS}; split it (--resume \
-                 continues a file) or run it on a cluster (README \"Sweeps on a cluster\")"
+                "the grid has {n} points, over the limit of {MAX_POINTS}; split it into \
+                 smaller sweeps or run it on a cluster (README \"Sweeps on a cluster\")"
             )));
         }
         Ok(Grid { axes })

@@ -13,6 +13,8 @@ mod columns;
 mod grid;
 mod point;
 mod run;
+#[cfg(test)]
+mod tests;
 mod work;
 
 pub use columns::{cells, columns, csv_header, csv_line, json_line, Cell, Column};

@@ -1,0 +1,100 @@
+//! The grid's values and order, and the columns of a row (one definition for the header and
+//! every row).
+
+use super::*;
+use crate::config::{Config, RowLimit, Source};
+
+fn grid(axes: &[&str]) -> Grid {
+    Grid::new(axes.iter().map(|a| parse_axis(a).unwrap()).collect()).unwrap()
+}
+
+#[test]
+fn ranges_are_exact_and_the_first_axis_varies_slowest() {
+    let g = grid(&["gait.v0=0.3:0.8:11", "gait.force_program=paper,zmp-blend"]);
+    assert_eq!(g.len(), 22);
+    assert_eq!(g.texts(0), ["0.3", "paper"]);
+    assert_eq!(g.texts(1), ["0.3", "zmp-blend"]);
+    assert_eq!(g.texts(3), ["0.35", "zmp-blend"]);
+    assert_eq!(g.texts(21), ["0.8", "zmp-blend"]);
+    // A step with no finite decimal is the exact fraction, not a rounding.
+    let g = grid(&["gait.h_A=0:1:4"]);
+    let texts: Vec<String> = (0..4).map(|i| g.texts(i)[0].clone()).collect();
+    assert_eq!(texts, ["0", "1/3", "2/3", "1"]);
+    // and it reads back as the same value (the Python package passes the texts).
+    let (_, v) = parse_value("gait.h_A", "1/3").unwrap();
+    assert_eq!(v, g.point(1)[0]);
+    let g = grid(&["gait.steps=2:6:3"]);
+    assert_eq!(
+        (0..3).map(|i| g.point(i)[0].clone()).collect::<Vec<_>>(),
+        [Value::Whole(2), Value::Whole(4), Value::Whole(6)]
+    );
+}
+
+#[test]
+fn every_row_has_the_headers_columns() {
+    let g = grid(&["gait.s=0.25,0.35"]);
+    let keys = vec!["gait.s".to_string()];
+    let options = PointOptions {
+        limit: RowLimit::default(),
+        tau_max: None,
+        drift_bits: None,
+    };
+    let mut rows = Vec::new();
+    run_sweep::<()>(
+        &Config::default(),
+        &g,
+        0,
+        &options,
+        None,
+        &|_| Source::Default,
+        &crate::progress::Quiet,
+        &|| false,
+        |r| {
+            rows.push(r.clone());
+            Ok(())
+        },
+    )
+    .unwrap()
+    .unwrap();
+    assert!(matches!(rows[0].outcome, Outcome::Walk(_)));
+    assert!(matches!(rows[1].outcome, Outcome::Invalid(_)));
+    let n = columns(&keys).len();
+    assert_eq!(csv_header(&g).split(',').count(), n);
+    for r in &rows {
+        assert_eq!(cells(r).len(), n);
+    }
+    // No foot extent: the CoP is not judged, so neither is feasibility.
+    let Outcome::Walk(f) = &rows[0].outcome else {
+        unreachable!()
+    };
+    assert_eq!(f.feasible(), None);
+    assert!(f.ground_and_torque());
+}
+
+#[test]
+fn a_stop_leaves_the_rows_before_it() {
+    let g = grid(&["gait.v0=0.4:0.6:3"]);
+    let options = PointOptions {
+        limit: RowLimit::default(),
+        tau_max: None,
+        drift_bits: None,
+    };
+    let mut n = 0;
+    let stopped = run_sweep::<()>(
+        &Config::default(),
+        &g,
+        1,
+        &options,
+        None,
+        &|_| Source::Default,
+        &crate::progress::Quiet,
+        &|| true,
+        |_| {
+            n += 1;
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert_eq!(stopped, Err(Stopped { next: 1 }));
+    assert_eq!(n, 0);
+}
