@@ -75,7 +75,7 @@ impl Axis {
             Values::Range {
                 start, step, whole, ..
             } => {
-                let v = Rational::from(start + Rational::from(step * i));
+                let v = start + Rational::from(step * i);
                 if *whole {
                     Value::Whole(v.numer().to_u32().expect("checked to fit"))
                 } else {
