@@ -87,7 +87,7 @@ fn cop(f: &Figures, i: usize) -> Cell {
 }
 
 /// Every column of a sweep over `keys` (`section.key` names), in order: `point`, the keys,
-/// `valid`, [`FIXED`], `message`.
+/// `valid`, the figures (`FIXED`), `message`.
 pub fn columns(keys: &[String]) -> Vec<Column> {
     let mut out = vec![Column {
         name: "point".into(),
