@@ -8,6 +8,33 @@ fn grid(axes: &[&str]) -> Grid {
     Grid::new(axes.iter().map(|a| parse_axis(a).unwrap()).collect()).unwrap()
 }
 
+/// The rows of `g` from point `start` on over the default configuration, and how the run
+/// ended (`stop` asked to stop before every chunk).
+fn rows_of(g: &Grid, start: u64, stop: bool) -> (Vec<SweepRow>, Result<(), Stopped>) {
+    let options = PointOptions {
+        limit: RowLimit::default(),
+        tau_max: None,
+        drift_bits: None,
+    };
+    let mut rows = Vec::new();
+    let end = run_sweep::<()>(
+        &Config::default(),
+        g,
+        start,
+        &options,
+        None,
+        &|_| Source::Default,
+        &crate::progress::Quiet,
+        &|| stop,
+        |r| {
+            rows.push(r.clone());
+            Ok(())
+        },
+    )
+    .unwrap();
+    (rows, end)
+}
+
 #[test]
 fn ranges_are_exact_and_the_first_axis_varies_slowest() {
     let g = grid(&["gait.v0=0.3:0.8:11", "gait.force_program=paper,zmp-blend"]);
@@ -34,28 +61,8 @@ fn ranges_are_exact_and_the_first_axis_varies_slowest() {
 fn every_row_has_the_headers_columns() {
     let g = grid(&["gait.s=0.25,0.35"]);
     let keys = vec!["gait.s".to_string()];
-    let options = PointOptions {
-        limit: RowLimit::default(),
-        tau_max: None,
-        drift_bits: None,
-    };
-    let mut rows = Vec::new();
-    run_sweep::<()>(
-        &Config::default(),
-        &g,
-        0,
-        &options,
-        None,
-        &|_| Source::Default,
-        &crate::progress::Quiet,
-        &|| false,
-        |r| {
-            rows.push(r.clone());
-            Ok(())
-        },
-    )
-    .unwrap()
-    .unwrap();
+    let (rows, end) = rows_of(&g, 0, false);
+    assert_eq!(end, Ok(()));
     assert!(matches!(rows[0].outcome, Outcome::Walk(_)));
     assert!(matches!(rows[1].outcome, Outcome::Invalid(_)));
     let n = columns(&keys).len();
@@ -74,27 +81,7 @@ fn every_row_has_the_headers_columns() {
 #[test]
 fn a_stop_leaves_the_rows_before_it() {
     let g = grid(&["gait.v0=0.4:0.6:3"]);
-    let options = PointOptions {
-        limit: RowLimit::default(),
-        tau_max: None,
-        drift_bits: None,
-    };
-    let mut n = 0;
-    let stopped = run_sweep::<()>(
-        &Config::default(),
-        &g,
-        1,
-        &options,
-        None,
-        &|_| Source::Default,
-        &crate::progress::Quiet,
-        &|| true,
-        |_| {
-            n += 1;
-            Ok(())
-        },
-    )
-    .unwrap();
-    assert_eq!(stopped, Err(Stopped { next: 1 }));
-    assert_eq!(n, 0);
+    let (rows, end) = rows_of(&g, 1, true);
+    assert_eq!(end, Err(Stopped { next: 1 }));
+    assert!(rows.is_empty());
 }
