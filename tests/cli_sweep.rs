@@ -341,3 +341,50 @@ fn bad_input_is_refused_with_exit_status_2() {
         assert!(!err.contains("panicked"), "{err}");
     }
 }
+
+#[test]
+fn plot_draws_a_set_of_maps_per_force_program() {
+    let d = dir("plot");
+    let out = d.join("s.csv");
+    let maps = d.join("maps");
+    let o = sweep_to(&out, &["--plot", maps.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for program in ["paper", "zmp-blend"] {
+        for figure in [
+            "max_abs_tau",
+            "work",
+            "cost_of_transport",
+            "min_fy",
+            "friction",
+            "cop_off",
+            "kappa",
+        ] {
+            let path = maps.join(format!("{program}_{figure}.svg"));
+            let svg = fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+            let doc = roxmltree::Document::parse(&svg).expect("well-formed SVG");
+            let text: String = doc.descendants().filter_map(|n| n.text()).collect();
+            assert!(
+                text.contains(&format!("gait.force_program={program}")),
+                "{path:?}"
+            );
+            // One cell per point (5 x 3), refused ones grey among them.
+            let rects = doc.descendants().filter(|n| n.has_tag_name("rect")).count();
+            assert!(rects >= 15, "{path:?}: {rects} rects");
+        }
+    }
+    // Two numeric keys are needed.
+    let o = run(&[
+        "sweep",
+        "--vary",
+        "gait.v0=0.4:0.5:2",
+        "--steps",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+        maps.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--plot needs two varied numeric keys"));
+    let _ = fs::remove_dir_all(d);
+}

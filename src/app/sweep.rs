@@ -84,6 +84,9 @@ fn point_options(request: &SweepRequest) -> PointOptions {
 pub fn sweep(request: &SweepRequest) -> Result<ExitCode, Failure> {
     let base = load_config(&request.input)?;
     let grid = grid_of(&request.vary)?;
+    if request.plot.is_some() {
+        map_axes(&grid)?;
+    }
     let header = csv_header(&grid);
     let (mut out, name, start) = open_output(request, &grid, &header)?;
     let keys: Vec<String> = grid.axes.iter().map(|a| a.name.clone()).collect();
@@ -357,17 +360,9 @@ const MAPPED: [(&str, &str, &str); 7] = [
 /// At most this many sets of maps (one per combination of the keys not on the axes).
 const MAX_MAP_SETS: usize = 16;
 
-/// The heat maps of the finished sweep `file` over `grid` into `dir` (README "impactless
-/// sweep", `--plot`): the first two numeric keys are x and y, every combination of the other
-/// keys (e.g. each force program) a set of files `<values>_<figure>.svg`.
-pub fn sweep_maps(
-    file: &Path,
-    dir: &Path,
-    grid: &Grid,
-    base: &crate::config::Config,
-) -> Result<Vec<String>, Failure> {
+/// The axes of the maps: the first two varied numeric keys with at least two values each.
+fn map_axes(grid: &Grid) -> Result<(usize, usize), BadInput> {
     use crate::config::KeyKind;
-    use crate::figures::sweep_map::{sweep_map, SweepMap};
     let numeric: Vec<usize> = (0..grid.axes.len())
         .filter(|&k| {
             let a = &grid.axes[k];
@@ -379,12 +374,25 @@ pub fn sweep_maps(
         })
         .take(2)
         .collect();
-    let [kx, ky] = numeric[..] else {
-        return Err(BadInput(
+    match numeric[..] {
+        [kx, ky] => Ok((kx, ky)),
+        _ => Err(BadInput(
             "--plot needs two varied numeric keys (each with at least two values)".into(),
-        )
-        .into());
-    };
+        )),
+    }
+}
+
+/// The heat maps of the finished sweep `file` over `grid` into `dir` (README "impactless
+/// sweep", `--plot`): the first two numeric keys are x and y, every combination of the other
+/// keys (e.g. each force program) a set of files `<values>_<figure>.svg`.
+pub fn sweep_maps(
+    file: &Path,
+    dir: &Path,
+    grid: &Grid,
+    base: &crate::config::Config,
+) -> Result<Vec<String>, Failure> {
+    use crate::figures::sweep_map::{sweep_map, SweepMap};
+    let (kx, ky) = map_axes(grid)?;
     let others: Vec<usize> = (0..grid.axes.len())
         .filter(|k| *k != kx && *k != ky)
         .collect();
