@@ -7,6 +7,7 @@ CSV column as a numpy array (float64, or strings for `phase` and `standing_leg`)
 """
 
 from os import PathLike
+from collections.abc import Mapping
 from typing import Any, Literal, Optional, Union
 
 _Path = Union[str, "PathLike[str]"]
@@ -53,7 +54,7 @@ def simulate(
 def sweep_grid(vary: list[str]) -> list[dict[str, str]]: ...
 def sweep_header(vary: list[str]) -> str: ...
 def sweep_point(
-    config_overrides: dict[str, _Decimal],
+    config_overrides: Mapping[str, _Decimal],
     config: Optional[_Path] = None,
     steps: Optional[int] = None,
     dt: Optional[_Decimal] = None,
@@ -61,4 +62,4 @@ def sweep_point(
     tau_max: Optional[float] = None,
     drift_bits: Optional[int] = None,
 ) -> dict[str, Union[float, bool, str, None]]: ...
-def sweep_line(row: dict[str, Union[float, bool, str, None]]) -> str: ...
+def sweep_line(row: Mapping[str, Union[float, bool, str, None]]) -> str: ...
