@@ -7,6 +7,7 @@ CSV column as a numpy array (float64, or strings for `phase` and `standing_leg`)
 """
 
 from os import PathLike
+from collections.abc import Mapping
 from typing import Any, Literal, Optional, Sequence, Union
 
 import numpy
@@ -82,3 +83,18 @@ class Controller:
     def phase(self, t: float) -> dict[str, Any]: ...
     def nominal(self, t: float) -> dict[str, Any]: ...
     def reset(self) -> None: ...
+# A sweep (README "impactless sweep"): the grid's points as config overrides, the CLI's header,
+# one point's row (a dict in column order: float, bool, str or None per cell), and that row
+# as the CLI's CSV line.
+def sweep_grid(vary: list[str]) -> list[dict[str, str]]: ...
+def sweep_header(vary: list[str]) -> str: ...
+def sweep_point(
+    config_overrides: Mapping[str, _Decimal],
+    config: Optional[_Path] = None,
+    steps: Optional[int] = None,
+    dt: Optional[_Decimal] = None,
+    point: int = 0,
+    tau_max: Optional[float] = None,
+    drift_bits: Optional[int] = None,
+) -> dict[str, Union[float, bool, str, None]]: ...
+def sweep_line(row: Mapping[str, Union[float, bool, str, None]]) -> str: ...
