@@ -43,6 +43,9 @@ pub enum WalkErrorCause {
     /// The ZMP blend's whole-body wrench does not push the body up (F_y ≤ 0) at this end of a
     /// double support (`"touchdown"` or `"lift-off"`): the ZMP is undefined there.
     NoZmp(&'static str),
+    /// The unilateral plant's contact modes (spec/06 §6.14): no candidate mode or several
+    /// satisfy the complementarity conditions (the text lists the candidates that fit).
+    Contact(String),
 }
 
 /// The inverse dynamics at `t_local` into a phase: the nominal motion (Eq. 8), then τ_n

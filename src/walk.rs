@@ -42,6 +42,7 @@ impl fmt::Display for WalkError {
                 "the ground does not push the whole body up (F_y ≤ 0) at {end}: the zmp-blend \
                  force program needs a zero-moment point there (force_program = \"paper\" needs none)"
             ),
+            WalkErrorCause::Contact(what) => write!(f, "contact modes: {what}"),
         }
     }
 }

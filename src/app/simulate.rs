@@ -128,6 +128,9 @@ fn planned_run(opts: &SimulateOptions) -> Result<PlannedRun, Failure> {
         step: opts.step.clone().unwrap_or(defaults.step),
         seed: opts.seed.unwrap_or(defaults.seed),
         baumgarte: defaults.baumgarte,
+        contact: config.plant.contact,
+        foot: config.foot,
+        ground: config.ground,
         sources: Some(config.sources),
     };
     let bits = match opts.precision.unwrap_or(Precision::F64) {

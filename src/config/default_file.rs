@@ -69,6 +69,11 @@ fn notes(section: Section) -> &'static str {
         Section::Ground => {
             "# mu bounds the friction ratio abs(F_x)/F_y a standing foot can be given.\n"
         }
+        Section::Plant => {
+            "# impactless simulate: unilateral feet stand on the [foot] sole (heel 0.05, toe 0.15\n\
+             # when left out) and may lift, rotate about heel or toe and slip (spec/06 6.14);\n\
+             # bilateral glues each standing foot to its footprint, as the paper does.\n"
+        }
         Section::Feedback => {
             "# impactless simulate: tau = tau_n + dtau (Eq. 11); spec/06-feedback-and-simulation.md.\n"
         }

@@ -14,8 +14,9 @@
 //! | `[gait]` | `s s0 s_d v0 h0 h_A steps` |
 //! | `[pose]` | `x_stance0 x_swing0` (optional; derived from the gait when left out) |
 //! | `[output]` | `dt` |
-//! | `[foot]` | `heel toe` (optional; feasibility diagnostics only) |
+//! | `[foot]` | `heel toe` (optional; feasibility diagnostics and the unilateral plant's sole) |
 //! | `[ground]` | `mu` (Coulomb friction of sole on ground) |
+//! | `[plant]` | `contact` (`unilateral` or `bilateral`; `impactless simulate`, `report`) |
 //! | `[feedback]` | `omega K_f K_f0 force_delay` (the gains of Eq. (11), `impactless simulate`) |
 //! | `[perturbation]` | `hip_offset trunk_offset trunk_mass_scale push_force push_start push_duration noise_y noise_yd noise_lambda` (`impactless simulate`) |
 //!
@@ -45,6 +46,7 @@ use crate::feedback::GainSpec;
 use crate::model::FootSpec;
 use crate::model::GroundSpec;
 use crate::model::ModelSpec;
+use crate::model::PlantSpec;
 use crate::perturbation::Perturbation;
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
@@ -68,6 +70,8 @@ pub struct Config {
     pub foot: FootSpec,
     /// The ground's friction.
     pub ground: GroundSpec,
+    /// The simulated plant's contact law (`impactless simulate` and `report` only).
+    pub plant: PlantSpec,
     /// The feedback gains (`impactless simulate` only).
     pub feedback: GainSpec,
     /// The plant's and the sensors' perturbation (`impactless simulate` only).
@@ -85,6 +89,7 @@ impl Default for Config {
             dt: DEFAULT_DT.parse().expect("literal"),
             foot: FootSpec::default(),
             ground: GroundSpec::default(),
+            plant: PlantSpec::default(),
             feedback: GainSpec::default(),
             perturbation: Perturbation::default(),
             sources: Sources::default(),

@@ -5,7 +5,7 @@
 
 use super::Config;
 use crate::force_program::{BlendShape, ForceProgramKind};
-use crate::model::{KneeBranch, ModelSpec};
+use crate::model::{ContactLaw, KneeBranch, ModelSpec};
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
 use std::fmt;
@@ -25,6 +25,8 @@ pub enum Section {
     Foot,
     /// `[ground]`.
     Ground,
+    /// `[plant]`.
+    Plant,
     /// `[feedback]`.
     Feedback,
     /// `[perturbation]`.
@@ -33,13 +35,14 @@ pub enum Section {
 
 impl Section {
     /// In file order.
-    pub const ALL: [Section; 8] = [
+    pub const ALL: [Section; 9] = [
         Section::Model,
         Section::Gait,
         Section::Pose,
         Section::Output,
         Section::Foot,
         Section::Ground,
+        Section::Plant,
         Section::Feedback,
         Section::Perturbation,
     ];
@@ -53,6 +56,7 @@ impl Section {
             Section::Output => "output",
             Section::Foot => "foot",
             Section::Ground => "ground",
+            Section::Plant => "plant",
             Section::Feedback => "feedback",
             Section::Perturbation => "perturbation",
         }
@@ -65,8 +69,11 @@ impl Section {
             Section::Gait => "the program of motion (Sec. 4 of the paper)",
             Section::Pose => "the start pose: both feet on the ground, the whole weight on L",
             Section::Output => "sampling of the walk",
-            Section::Foot => "foot extent, for the feasibility diagnostics only",
+            Section::Foot => {
+                "foot extent: the feasibility diagnostics and the unilateral plant's sole"
+            }
             Section::Ground => "the ground the feet stand on",
+            Section::Plant => "the simulated plant's feet, for `impactless simulate` and `report`",
             Section::Feedback => "the feedback gains of Eq. (11), for `impactless simulate`",
             Section::Perturbation => {
                 "the simulated plant's perturbation, for `impactless simulate` (none by default)"
@@ -446,6 +453,9 @@ pub const PARAMS: &[Param] = &[
         .non_negative("a foot extent from the ankle"),
     number!(Ground, "mu", "", "Coulomb friction coefficient of sole on ground (static = kinetic)", ground.mu)
         .positive("the friction coefficient mu").why("; a ground without friction cannot carry a walk"),
+    Param::new(Section::Plant, "contact", "",
+        "standing feet: \"unilateral\" (heel/toe, ground only pushes, friction mu) or \"bilateral\" (glued)",
+        Slot::Choice(&CONTACT)),
     number!(Feedback, "omega", "1/s", "program-error bandwidth: K_p = omega^2, K_c = 2 omega", feedback.omega)
         .non_negative("the feedback bandwidth omega"),
     number!(Feedback, "K_f", "", "proportional force gain (> -1; |K_f| < 1 when delayed)", feedback.k_f),
@@ -502,6 +512,18 @@ static FORCE_PROGRAM: Choice = Choice {
             .unwrap_or(0)
     },
     set: |c, i| c.gait.force.kind = ForceProgramKind::ALL[i],
+};
+
+/// `[plant] contact`.
+static CONTACT: Choice = Choice {
+    name: |i| ContactLaw::ALL.get(i).map(|k| k.name()),
+    get: |c| {
+        ContactLaw::ALL
+            .iter()
+            .position(|k| *k == c.plant.contact)
+            .unwrap_or(0)
+    },
+    set: |c, i| c.plant.contact = ContactLaw::ALL[i],
 };
 
 /// `[gait] alpha`.

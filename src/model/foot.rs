@@ -34,3 +34,52 @@ impl Default for GroundSpec {
         }
     }
 }
+
+/// How the simulated plant's standing feet meet the ground (the `[plant] contact` key;
+/// spec/06-feedback-and-simulation.md §6.14).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ContactLaw {
+    /// Every standing foot glued to its footprint by three bilateral constraints (§6.7): the
+    /// paper's idealisation; the ground may pull.
+    Bilateral,
+    /// Heel and toe of a flat sole, each open, closed-sticking or closed-sliding on a ground
+    /// that only pushes, with Coulomb friction `[ground] mu` (§6.14).
+    Unilateral,
+}
+
+impl ContactLaw {
+    /// Every law, in the order of their spellings.
+    pub const ALL: [ContactLaw; 2] = [ContactLaw::Bilateral, ContactLaw::Unilateral];
+
+    /// The spelling in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            ContactLaw::Bilateral => "bilateral",
+            ContactLaw::Unilateral => "unilateral",
+        }
+    }
+}
+
+/// The simulated plant (the `[plant]` section).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantSpec {
+    /// How the standing feet meet the ground.
+    pub contact: ContactLaw,
+}
+
+impl Default for PlantSpec {
+    /// Bilateral for now (spec/06 §6.14, "Status"): the unilateral plant's mode selection
+    /// does not yet carry the default walk through its first re-landing, so the default stays
+    /// the glued plant whose outputs are unchanged; the intended default is unilateral.
+    fn default() -> Self {
+        PlantSpec {
+            contact: ContactLaw::Bilateral,
+        }
+    }
+}
+
+/// The sole `impactless simulate` puts under a unilateral foot when `[foot]` leaves a side
+/// out (spec/06 §6.14): heel 0.05 m, toe 0.15 m, a 0.2 m sole for the 0.65 m leg of Table 1
+/// (the paper gives no foot; a human foot is about 0.3 of the leg, 0.26 m here: the shorter
+/// sole is the conservative choice), the ankle a quarter of the sole from the heel.
+pub const DEFAULT_SOLE: (&str, &str) = ("0.05", "0.15");

@@ -5,13 +5,14 @@
 //! impact) and lift-off at the nominal times ([`super::events`]). What happens is told to an
 //! [`Observer`]; the per-step summary is the one every run records.
 
+use super::contact::{self, ContactEvent, FootMode};
 use super::controller::{ClosedLoop, LoopInstant, PlantState, StepInputs, BLOW_UP};
 use super::events::{fallen, liftoff, start_pose, touchdown, Fall};
 use super::integrator::rk4_step;
 use super::observer::{Both, Observer, Row, Rows, StepSample, WalkEnd};
 use super::plant::Support;
 use super::scenario::{NoiseSource, Perturbation};
-use super::setup::{plant_model, Setup, SimError};
+use super::setup::{plant_model, sole, Setup, SimError};
 use super::summary::{Outcome, Recorder};
 use super::validate::validate_setup;
 use crate::feedback::{Controller, Tables};
@@ -93,6 +94,7 @@ impl<'a, S: Real> Walker<'a, S> {
             alpha: S::from_decimal(&setup.baumgarte),
             push: S::from_decimal(&pert.push_force),
             noisy: pert.noisy(),
+            sole: sole(setup),
         };
         let controller = Controller::new(plan);
         let failed = |p, t: &Rational, cause| computation(plan, p, secs(t), cause);
@@ -177,6 +179,9 @@ impl<'a, S: Real> Walker<'a, S> {
 
     /// The whole walk, phase by phase, until its end or a fall.
     fn walk(mut self, obs: &mut dyn Observer<S>) -> Result<(), SimError> {
+        if self.ensure_admissible(0, obs)?.is_some() {
+            return Ok(());
+        }
         self.sample(0, obs);
         obs.row(&self.row(0));
         for p in 0..self.plan.timeline.phases.len() {
@@ -231,27 +236,29 @@ impl<'a, S: Real> Walker<'a, S> {
     ) -> Result<Flow, SimError> {
         let phase = &self.plan.timeline.phases[p];
         let (start, end) = (phase.start.clone(), phase.end());
-        let len = Rational::from(b - &self.t);
-        let h_max = self.setup.step.rational();
-        let n = Integer::from(Rational::from(&len / h_max).ceil_ref()).max(Integer::from(1));
-        let h_q = Rational::from(&len / &n);
-        let n = n.to_u64().unwrap_or(u64::MAX);
+        let h_max = self.setup.step.rational().clone();
         // Inputs are right-continuous (spec/06 §6.8): at an output instant inside the phase
         // the push of t itself; at the phase's end the left limit (the segment's), which the
         // left-limit row and the lift-off record show.
         let on = self.in_push(&self.t);
         let grid = *b != end && Rational::from(b / self.setup.dt.rational()).is_integer();
         let mut local = Rational::from(&self.t - &start);
-        for j in 0..n {
+        // ⌈(b − t)/h⌉ equal steps of what is left: the same steps as one split of the whole
+        // interval (exact rationals), and after a contact event (§6.14) a fresh split of the
+        // rest.
+        while self.t < *b {
             if crate::progress::is_cancelled(&self.cancel) {
                 return Err(SimError::Computation(WalkError::interrupted()));
             }
-            let last = j + 1 == n;
+            let len = Rational::from(b - &self.t);
+            let n = Integer::from(Rational::from(&len / &h_max).ceil_ref()).max(Integer::from(1));
+            let h_q = Rational::from(&len / &n);
+            let last = n == 1;
             let push_on = if last && *b != end { None } else { Some(on) };
             if self.step(p, &h_q, &mut local, push_on, obs)? == Flow::Stop {
                 return Ok(Flow::Stop);
             }
-            if last && grid {
+            if self.t == *b && grid {
                 obs.row(&self.row(p));
             }
         }
@@ -268,6 +275,10 @@ impl<'a, S: Real> Walker<'a, S> {
         push_on: Option<bool>,
         obs: &mut dyn Observer<S>,
     ) -> Result<Flow, SimError> {
+        let start = self.lp.sole.as_ref().map(|_| {
+            let (x, k1) = (self.x.clone(), self.now.deriv.clone());
+            (x, k1, local.clone(), self.t.clone(), self.inputs.clone())
+        });
         // Stage times from exact rationals.
         let mid = S::from_rational(&(&*local + Rational::from(h_q / 2u32)));
         *local += h_q;
@@ -296,12 +307,255 @@ impl<'a, S: Real> Walker<'a, S> {
             Ok(now) => now,
             Err(why) => return Ok(fall(obs, tf, why)),
         };
+        if let Some(start) = start {
+            if let Some(flow) = self.contact_step(p, h_q, start, local, obs)? {
+                return Ok(flow);
+            }
+        }
         self.sample(p, obs);
         if let Some(why) = fallen(&self.x) {
             obs.row(&self.row(p));
             return Ok(fall(obs, tf, why.to_string()));
         }
         Ok(Flow::Go)
+    }
+
+    /// The unilateral plant after a step (spec/06 §6.14): when a guard of the feet's modes
+    /// went negative, the event is located by bisection on the step's length (exact
+    /// rationals, to [`contact::event_tolerance`]), the state moved there, an impact applied
+    /// when a point landed, and the modes re-selected; a tipped foot or a lost support is a
+    /// fall. `start`: the step's initial state, k1, local time, time and inputs.
+    fn contact_step(
+        &mut self,
+        p: usize,
+        h_q: &Rational,
+        start: StepStart<S>,
+        local: &mut Rational,
+        obs: &mut dyn Observer<S>,
+    ) -> Result<Option<Flow>, SimError> {
+        let sole = self.lp.sole.clone().expect("a unilateral plant");
+        let plant = &self.lp.plant;
+        let hit = |x: &PlantState<S>, r: &[Reaction<S>; 2], sup: &Support<S>| {
+            contact::violated(plant, &sole, sup, &x.y, &x.yd, r)
+        };
+        let Some((_, mut guard)) = hit(&self.x, &self.now.reactions, &self.support) else {
+            return Ok(self.contact_fall(p, obs));
+        };
+        let (x0, k1, local0, t0, inputs0) = start;
+        let tol = contact::event_tolerance(S::bits());
+        let (mut lo, mut hi) = (Rational::new(), h_q.clone());
+        while Rational::from(&hi - &lo) > tol {
+            let mid = Rational::from(&lo + &hi) / 2u32;
+            let trial = self.trial(p, (&x0, &k1, &local0, &inputs0), &mid);
+            match trial {
+                Ok((x, tab, now)) => match hit(&x, &now.reactions, &self.support) {
+                    Some(g) => {
+                        hi = mid;
+                        guard = g.1;
+                        (self.x, self.tab, self.now) = (x, tab, now);
+                        let _ = g;
+                    }
+                    None => lo = mid,
+                },
+                // A failed evaluation inside the step (a fall there): the bracket keeps the
+                // step's end, whose state is the one held.
+                Err(_) => lo = mid,
+            }
+            let _ = &guard;
+        }
+        *local = Rational::from(&local0 + &hi);
+        self.t = Rational::from(&t0 + &hi);
+        let tf = secs(&self.t);
+        if let contact::Guard::Gap(_) = guard {
+            if let Err(why) = self.land(p, obs) {
+                return Err(computation(self.plan, p, tf, WalkErrorCause::Contact(why)));
+            }
+        }
+        if let Some(flow) = self.select(p, obs)? {
+            return Ok(Some(flow));
+        }
+        Ok(self.contact_fall(p, obs))
+    }
+
+    /// An RK4 step of `h` from a step's start (state, k1, local time, inputs), ending with the
+    /// loop's evaluation there under the current support and inputs.
+    #[allow(clippy::type_complexity)]
+    fn trial(
+        &self,
+        p: usize,
+        (x0, k1, local0, inputs0): (&PlantState<S>, &PlantState<S>, &Rational, &StepInputs<S>),
+        h_q: &Rational,
+    ) -> Result<(PlantState<S>, Tables<S>, LoopInstant<S>), &'static str> {
+        let mid = S::from_rational(&(local0 + Rational::from(h_q / 2u32)));
+        let fin = S::from_rational(&Rational::from(local0 + h_q));
+        let tab_mid = self.controller.tables(p, &mid).map_err(|_| "tables")?;
+        let tab_end = self.controller.tables(p, &fin).map_err(|_| "tables")?;
+        let (lp, support) = (&self.lp, &self.support);
+        let h = S::from_rational(h_q);
+        let x = rk4_step(x0, &h, k1, |stage, xs| {
+            let tb = if stage == 4 { &tab_end } else { &tab_mid };
+            lp.evaluate(tb, support, xs, inputs0).map(|e| e.deriv)
+        })?;
+        let now = lp.evaluate(&tab_end, support, &x, &self.inputs)?;
+        Ok((x, tab_end, now))
+    }
+
+    /// A point of a standing foot reached the ground (spec/06 §6.14): the plastic impact with
+    /// friction into the unique admissible support, told as contact events with the impulse
+    /// and the kinetic energy lost.
+    fn land(&mut self, _p: usize, obs: &mut dyn Observer<S>) -> Result<(), String> {
+        let sole = self.lp.sole.clone().expect("a unilateral plant");
+        let plant = &self.lp.plant;
+        let (post, yd, imp) =
+            contact::select_impact(plant, &sole, &self.support, &self.x.y, &self.x.yd)?;
+        let lost = (contact::kinetic_energy(plant, &self.x.y, &self.x.yd)
+            - contact::kinetic_energy(plant, &self.x.y, &yd))
+        .to_f64();
+        let before = self.support.clone();
+        self.x.yd = yd;
+        self.support = post;
+        self.tell_changes(&before, Some((&imp, lost)), false, obs);
+        Ok(())
+    }
+
+    /// Re-selects the standing feet's modes at the current state (spec/06 §6.14): every
+    /// candidate support evaluated with the loop, exactly one admissible; none or several is a
+    /// computation failure naming the candidates. `Some(flow)` when the run stops.
+    fn select(&mut self, p: usize, obs: &mut dyn Observer<S>) -> Result<Option<Flow>, SimError> {
+        let sole = self.lp.sole.clone().expect("a unilateral plant");
+        let plant = &self.lp.plant;
+        let tf = secs(&self.t);
+        let mut fits = Vec::new();
+        let mut tried = 0;
+        for cand in
+            contact::candidate_supports(plant, &sole, &self.support, &self.x.y, &self.x.yd, true)
+        {
+            tried += 1;
+            if let Ok(now) = self.lp.evaluate(&self.tab, &cand, &self.x, &self.inputs) {
+                if contact::admissible(
+                    plant,
+                    &sole,
+                    &cand,
+                    &self.x.y,
+                    &self.x.yd,
+                    &now.ydd,
+                    &now.reactions,
+                ) {
+                    fits.push((cand, now));
+                }
+            }
+        }
+        let accelerations: Vec<&crate::model::Coords<S>> = fits.iter().map(|f| &f.1.ydd).collect();
+        let best = contact::one_outcome(fits.iter().map(|f| &f.0), &accelerations);
+        let Some(best) = best else {
+            let why = format!(
+                "{} of {tried} candidate modes satisfy the complementarity conditions{}",
+                fits.len(),
+                contact::describe_fits(fits.iter().map(|f| &f.0))
+            );
+            return Err(computation(self.plan, p, tf, WalkErrorCause::Contact(why)));
+        };
+        let (cand, now) = fits.swap_remove(best);
+        let before = std::mem::replace(&mut self.support, cand);
+        self.now = now;
+        self.tell_changes(&before, None, false, obs);
+        Ok(None)
+    }
+
+    /// Tells `obs` every standing foot whose mode changed from `before` to the current
+    /// support (an impact's impulse and energy lost attached to the feet it landed).
+    fn tell_changes(
+        &self,
+        before: &Support<S>,
+        impact: Option<(&[Reaction<S>; 2], f64)>,
+        planned: bool,
+        obs: &mut dyn Observer<S>,
+    ) {
+        let sole = self.lp.sole.as_ref().expect("a unilateral plant");
+        let kin = contact::kinematics(
+            &self.lp.plant,
+            sole,
+            before,
+            &crate::model::Trig::new(&self.x.y),
+            &self.x.y,
+            &self.x.yd,
+        );
+        for leg in crate::model::Leg::BOTH {
+            let i = leg.index();
+            if before.feet[i].is_none() || self.support.feet[i].is_none() {
+                continue;
+            }
+            let (from, to) = (&before.modes[i], &self.support.modes[i]);
+            if std::mem::discriminant(from) == std::mem::discriminant(to)
+                && from.closed() == to.closed()
+                && same_kind(from, to)
+            {
+                continue;
+            }
+            let slid = kin[i]
+                .as_ref()
+                .and_then(|k| contact::slide_distance(from, k));
+            let slid = if matches!(to, FootMode::FlatSlide { .. } | FootMode::PivotSlide { .. }) {
+                None
+            } else {
+                slid
+            };
+            obs.contact(&ContactEvent {
+                t: secs(&self.t),
+                leg: leg.name(),
+                event: contact::event_name(from, to),
+                from: from.describe(),
+                to: to.describe(),
+                planned,
+                impulse: impact.map(|(imp, _)| super::events::f3(&imp[i])),
+                energy_lost: impact.map(|(_, e)| e),
+                slid,
+            });
+        }
+    }
+
+    /// The unilateral plant's falls (spec/06 §6.14): every standing foot open (the biped has
+    /// lost its support), or a standing foot tilted more than 45° (it tipped over).
+    fn contact_fall(&mut self, p: usize, obs: &mut dyn Observer<S>) -> Option<Flow> {
+        let sole = self.lp.sole.as_ref()?;
+        let tf = secs(&self.t);
+        let standing: Vec<usize> = (0..2).filter(|i| self.support.feet[*i].is_some()).collect();
+        if !standing.is_empty()
+            && standing
+                .iter()
+                .all(|i| self.support.modes[*i] == FootMode::Open)
+        {
+            self.sample(p, obs);
+            obs.row(&self.row(p));
+            return Some(fall(
+                obs,
+                tf,
+                "support lost: no standing foot touches the ground".into(),
+            ));
+        }
+        let kin = contact::kinematics(
+            &self.lp.plant,
+            sole,
+            &self.support,
+            &crate::model::Trig::new(&self.x.y),
+            &self.x.y,
+            &self.x.yd,
+        );
+        let quarter = S::pi() / S::from_int(4);
+        for leg in crate::model::Leg::BOTH {
+            if let Some(k) = &kin[leg.index()] {
+                if k.tilt().abs() > quarter {
+                    self.sample(p, obs);
+                    obs.row(&self.row(p));
+                    return Some(fall(
+                        obs,
+                        tf,
+                        format!("the {} foot tipped over (tilted more than 45°)", leg.name()),
+                    ));
+                }
+            }
+        }
+        None
     }
 
     /// An evaluation's result at `t` in phase `p`: a blow-up is a computation failure (exit
@@ -335,7 +589,22 @@ impl<'a, S: Real> Walker<'a, S> {
         match phase.kind {
             PhaseKind::Double => {
                 let reaction = &self.now.reactions[other.index()];
+                let mode = self.support.modes[other.index()].clone();
                 obs.liftoff(&liftoff(&mut self.support, other, tf, reaction));
+                if self.lp.sole.is_some() {
+                    self.support.modes[other.index()] = FootMode::Flat;
+                    obs.contact(&ContactEvent {
+                        t: tf,
+                        leg: other.name(),
+                        event: "lifts off".into(),
+                        from: mode.describe(),
+                        to: FootMode::<S>::Open.describe(),
+                        planned: true,
+                        impulse: None,
+                        energy_lost: None,
+                        slid: None,
+                    });
+                }
             }
             PhaseKind::Single => {
                 let progs = &self.plan.programs;
@@ -345,9 +614,23 @@ impl<'a, S: Real> Walker<'a, S> {
                 } else {
                     progs[p + 1].ankles[other.index()].clone()
                 };
+                let before = self.support.clone();
+                let ke = self.lp.sole.as_ref().map(|_| {
+                    contact::kinetic_energy(&self.lp.plant, &self.x.y, &self.x.yd).to_f64()
+                });
                 let (plant, support, x) = (&self.lp.plant, &mut self.support, &mut self.x);
-                match touchdown(plant, support, x, (other, tf), &nominal_fp) {
-                    Ok(td) => obs.touchdown(&td),
+                let sole = self.lp.sole.as_ref();
+                match touchdown(plant, support, x, (other, tf), &nominal_fp, sole) {
+                    Ok(td) => {
+                        obs.touchdown(&td);
+                        if let Some(ke) = ke {
+                            self.tell_touchdown(&before, &td, ke, obs);
+                        }
+                    }
+                    Err(why) if self.lp.sole.is_some() && why.contains("candidate impacts") => {
+                        let cause = WalkErrorCause::Contact(why);
+                        return Err(computation(self.plan, p, tf, cause));
+                    }
                     Err(why) => return Ok(fall(obs, tf, why)),
                 }
             }
@@ -380,9 +663,81 @@ impl<'a, S: Real> Walker<'a, S> {
             Ok(now) => now,
             Err(why) => return Ok(fall(obs, tf, why)),
         };
+        if let Some(flow) = self.ensure_admissible(p, obs)? {
+            return Ok(flow);
+        }
         self.sample(p, obs);
         obs.row(&self.row(p));
         Ok(Flow::Go)
+    }
+
+    /// The unilateral plant at a switch or the start (spec/06 §6.14): when the modes in force
+    /// violate a guard at this very instant (the new phase's program asks what the feet
+    /// cannot give), they are re-selected here.
+    fn ensure_admissible(
+        &mut self,
+        p: usize,
+        obs: &mut dyn Observer<S>,
+    ) -> Result<Option<Flow>, SimError> {
+        let Some(sole) = self.lp.sole.clone() else {
+            return Ok(None);
+        };
+        let (x, r) = (&self.x, &self.now.reactions);
+        if contact::violated(&self.lp.plant, &sole, &self.support, &x.y, &x.yd, r).is_none() {
+            return Ok(None);
+        }
+        if let Some(flow) = self.select(p, obs)? {
+            return Ok(Some(flow));
+        }
+        Ok(self.contact_fall(p, obs))
+    }
+
+    /// The touchdown's contact events (spec/06 §6.14): the landing foot (planned when it
+    /// lands flat and sticking) with the impulse and the kinetic energy the impact took
+    /// (`ke` before it), and any other foot the impact moved to another mode.
+    fn tell_touchdown(
+        &self,
+        before: &Support<S>,
+        td: &super::events::TouchdownRecord,
+        ke: f64,
+        obs: &mut dyn Observer<S>,
+    ) {
+        let lost = ke - contact::kinetic_energy(&self.lp.plant, &self.x.y, &self.x.yd).to_f64();
+        let w = crate::model::Leg::BOTH
+            .into_iter()
+            .find(|l| l.name() == td.leg)
+            .expect("the landing leg");
+        let mode = &self.support.modes[w.index()];
+        obs.contact(&ContactEvent {
+            t: td.t,
+            leg: td.leg,
+            event: "touches down".into(),
+            from: FootMode::<S>::Open.describe(),
+            to: mode.describe(),
+            planned: *mode == FootMode::Flat,
+            impulse: Some(td.impulse),
+            energy_lost: Some(lost),
+            slid: None,
+        });
+        self.tell_changes(before, None, false, obs);
+    }
+}
+
+/// A step's start: its state, k1, local time, time and inputs.
+type StepStart<S> = (
+    PlantState<S>,
+    PlantState<S>,
+    Rational,
+    Rational,
+    StepInputs<S>,
+);
+
+/// Whether two modes are the same kind (the same closed points, the same slide direction).
+fn same_kind<S: Real>(a: &FootMode<S>, b: &FootMode<S>) -> bool {
+    match (a, b) {
+        (FootMode::FlatSlide { sigma: s, .. }, FootMode::FlatSlide { sigma: t, .. }) => s == t,
+        (FootMode::PivotSlide { sigma: s, .. }, FootMode::PivotSlide { sigma: t, .. }) => s == t,
+        _ => true,
     }
 }
 

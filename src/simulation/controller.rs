@@ -5,6 +5,7 @@
 //! [`ClosedLoop`]; what one integrator step holds fixed is its [`StepInputs`]; what comes out
 //! is a [`LoopInstant`].
 
+use super::contact::{respond_contact, Sole};
 use super::integrator::OdeState;
 use super::plant::{respond, trunk_force, Response, Support};
 use crate::feedback::{
@@ -88,6 +89,8 @@ pub(crate) struct ClosedLoop<'a, S: Real> {
     pub(crate) alpha: S,
     pub(crate) push: S,
     pub(crate) noisy: bool,
+    /// The unilateral plant's sole (`None`: the bilateral plant of §6.7).
+    pub(crate) sole: Option<Sole<S>>,
 }
 
 /// What [`ClosedLoop::evaluate`] answers for a state or result outside the floating-point
@@ -197,17 +200,15 @@ impl<S: Real> ClosedLoop<'_, S> {
         let errors = program_errors(self.plan, tab, &x.y, &x.yd);
         let exact = exact_loop(self, tab);
         let mut tau = self.command(tab, x, inputs, &errors);
-        let mut rep = respond(
-            &self.plant,
-            support,
-            &x.y,
-            &x.yd,
-            &f_ext,
-            &self.alpha,
-            &tau,
-            exact.then_some(&tab.g_f),
-        )
-        .map_err(|_| "the plant's saddle-point matrix is singular")?;
+        let dirs = exact.then_some(&tab.g_f);
+        let (plant, alpha) = (&self.plant, &self.alpha);
+        let rep = match &self.sole {
+            None => respond(plant, support, &x.y, &x.yd, &f_ext, alpha, &tau, dirs),
+            Some(sole) => {
+                respond_contact(plant, sole, support, &x.y, &x.yd, &f_ext, alpha, &tau, dirs)
+            }
+        };
+        let mut rep = rep.map_err(|_| "the plant's saddle-point matrix is singular")?;
         if exact {
             self.close_force_loop(tab, &mut rep, &mut tau)?;
         }
@@ -289,6 +290,7 @@ mod tests {
             alpha: 20.0,
             push: 0.0,
             noisy: false,
+            sole: None,
         };
         let tab = Controller::new(&plan).tables(0, &0.0).unwrap();
         let standing = plan.programs[0].standing;

@@ -2,6 +2,7 @@
 //! start pose, touchdown (placement and plastic impact), lift-off and the fall criterion, and
 //! the records an [`Observer`](super::observer::Observer) is told of them.
 
+use super::contact::{select_impact, FootMode, Sole};
 use super::controller::{amax, PlantState};
 use super::plant::{plastic_impact, Support};
 use super::scenario::Perturbation;
@@ -124,6 +125,7 @@ pub(crate) fn touchdown<S: Real>(
     x: &mut PlantState<S>,
     (w, t): (Leg, f64),
     nominal_fp: &S,
+    sole: Option<&Sole<S>>,
 ) -> Result<TouchdownRecord, String> {
     let a = ankle(plant, &x.y, w);
     let idx = w.angles();
@@ -141,8 +143,19 @@ pub(crate) fn touchdown<S: Real>(
     x.y[idx[1]] = t2;
     x.y[idx[2]] = half_pi;
     support.feet[w.index()] = Some(a.x.clone());
-    let (yd, imp) = plastic_impact(plant, support, &x.y, &x.yd)
-        .map_err(|_| "touchdown: the impact matrix is singular".to_string())?;
+    support.modes[w.index()] = FootMode::Flat;
+    let (yd, imp) = match sole {
+        // The unilateral plant (spec/06 §6.14): the impact with friction into the unique
+        // admissible support.
+        Some(sole) => {
+            let (post, yd, imp) = select_impact(plant, sole, support, &x.y, &x.yd)
+                .map_err(|e| format!("touchdown: {e}"))?;
+            *support = post;
+            (yd, imp)
+        }
+        None => plastic_impact(plant, support, &x.y, &x.yd)
+            .map_err(|_| "touchdown: the impact matrix is singular".to_string())?,
+    };
     let dv = amax(&(yd.clone() - x.yd.clone())).to_f64();
     x.yd = yd;
     let other = w.other();

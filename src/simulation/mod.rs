@@ -11,6 +11,7 @@
 //! table).
 
 pub mod closed_loop;
+pub mod contact;
 pub(crate) mod controller;
 pub mod events;
 pub mod integrator;

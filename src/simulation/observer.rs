@@ -5,6 +5,7 @@
 //! per-step summary is one observer ([`super::summary`]'s recorder), the CSV another, a
 //! figure's trace a third.
 
+use super::contact::ContactEvent;
 use super::controller::LoopInstant;
 use super::events::{Fall, Liftoff, TouchdownRecord};
 use crate::model::{Coords, Leg, Reaction, Torques};
@@ -105,6 +106,8 @@ pub trait Observer<S: Real> {
     fn touchdown(&mut self, _touchdown: &TouchdownRecord) {}
     /// A foot lifted off.
     fn liftoff(&mut self, _liftoff: &Liftoff) {}
+    /// A standing foot of the unilateral plant changed its contact mode (spec/06 §6.14).
+    fn contact(&mut self, _event: &ContactEvent) {}
     /// The biped fell; the run stops here.
     fn fall(&mut self, _fall: &Fall) {}
     /// The walk ended without a fall.
@@ -139,6 +142,10 @@ impl<S: Real> Observer<S> for Both<'_, S> {
     fn liftoff(&mut self, liftoff: &Liftoff) {
         self.0.liftoff(liftoff);
         self.1.liftoff(liftoff);
+    }
+    fn contact(&mut self, event: &ContactEvent) {
+        self.0.contact(event);
+        self.1.contact(event);
     }
     fn fall(&mut self, fall: &Fall) {
         self.0.fall(fall);

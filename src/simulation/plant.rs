@@ -4,6 +4,7 @@
 //! with Baumgarte stabilisation of the material constraints; the plastic impact of a
 //! landing foot (§6.10). Generic over [`Real`].
 
+use super::contact::FootMode;
 use crate::linalg::{Lu, Singular};
 use crate::model::{forces_from, mass_matrix_from, Trig};
 use crate::model::{
@@ -13,20 +14,34 @@ use crate::program::{constraint_jacobian_from, leg_rows, velocity_products_from,
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
-/// Which feet are fixed to the ground, and where (the ground is y = 0; a fixed foot is flat,
-/// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle.
+/// Which feet are standing, and where (the ground is y = 0; a fixed foot is flat,
+/// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle. In the bilateral plant
+/// every standing foot is fixed there (§6.7); in the unilateral plant `modes` says how each
+/// standing foot meets the ground (§6.14; [`FootMode::Flat`], today's fixed foot, at the
+/// footprint).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Support<S: Real> {
-    /// Footprint x of each fixed ankle, m (`None` for a free foot).
+    /// Footprint x of each standing ankle, m (`None` for a free, swinging foot).
     pub feet: [Option<S>; 2],
+    /// The contact mode of each standing foot (always [`FootMode::Flat`] when bilateral).
+    pub modes: [FootMode<S>; 2],
 }
 
 impl<S: Real> Support<S> {
-    /// Only `leg` on the ground at `x`.
+    /// Only `leg` on the ground at `x`, flat.
     pub fn single(leg: Leg, x: S) -> Self {
         let mut feet = [None, None];
         feet[leg.index()] = Some(x);
-        Support { feet }
+        Support {
+            feet,
+            modes: [FootMode::Flat, FootMode::Flat],
+        }
+    }
+    /// Whether every standing foot is flat and sticking (the bilateral plant's constraints).
+    pub fn all_flat(&self) -> bool {
+        Leg::BOTH
+            .iter()
+            .all(|l| self.feet[l.index()].is_none() || self.modes[l.index()] == FootMode::Flat)
     }
     /// Whether `leg` is fixed.
     pub fn holds(&self, leg: Leg) -> bool {
@@ -121,7 +136,7 @@ impl<S: Real, const D: usize> Response<S, D> {
         (ydd, [lam(0), lam(1)])
     }
 
-    fn zeros() -> Self {
+    pub(crate) fn zeros() -> Self {
         let z3 = SVector::<S, 3>::zeros();
         Response {
             ydd: Coords::<S>::zeros(),

@@ -3,12 +3,14 @@
 //! run parameters it is about ([`RunParam`]: `step`, `dt`, `steps`, `precision`) as data, so
 //! the caller words them: the table key here, the flag on the command line (`src/app/`).
 
+use super::contact::Sole;
 use super::scenario::{Perturbation, ScenarioError};
 use crate::config::Sources;
 use crate::failure::{BadInput, Failure};
 use crate::feedback::GainSpec;
-use crate::model::ModelSpec;
+use crate::model::{ContactLaw, FootSpec, GroundSpec, ModelSpec, DEFAULT_SOLE};
 use crate::program::GaitSpec;
+use crate::scalar::Real;
 use crate::scalar::{dec, Decimal};
 use crate::walk::WalkError;
 use rug::Rational;
@@ -36,6 +38,12 @@ pub struct Setup {
     pub seed: u64,
     /// Baumgarte rate α of the material constraints, 1/s.
     pub baumgarte: Decimal,
+    /// How the plant's standing feet meet the ground (spec/06 §6.14; `[plant] contact`).
+    pub contact: ContactLaw,
+    /// The sole of a unilateral foot (`[foot]`; [`DEFAULT_SOLE`] for a side left out).
+    pub foot: FootSpec,
+    /// The ground's friction (`[ground]`).
+    pub ground: GroundSpec,
     /// Where each key was set, for messages (`my.toml:3: K_f = -0.99`); `None` for a setup
     /// built in code (keys named `feedback.K_f = -0.99`).
     pub sources: Option<Sources>,
@@ -44,7 +52,9 @@ pub struct Setup {
 impl Default for Setup {
     /// The default walk, default gains, feedback on, no perturbation, dt = 0.01 s,
     /// step bound h ≤ 0.004 s (three steps of 1/300 s per output interval), α = 20 /s, seed 1
-    /// (spec/06 §6.6, §6.8).
+    /// (spec/06 §6.6, §6.8), the bilateral (glued) plant of §6.7 — the paper's idealisation,
+    /// which the library's numerical checks are stated for; `impactless simulate` reads
+    /// `[plant] contact`, unilateral by default (§6.14).
     fn default() -> Self {
         Setup {
             model: ModelSpec::default(),
@@ -56,6 +66,9 @@ impl Default for Setup {
             step: dec("0.004"),
             seed: 1,
             baumgarte: dec("20"),
+            contact: ContactLaw::Bilateral,
+            foot: FootSpec::default(),
+            ground: GroundSpec::default(),
             sources: None,
         }
     }
@@ -67,6 +80,22 @@ pub fn plant_model(setup: &Setup) -> ModelSpec {
     let scale = setup.perturbation.trunk_mass_scale.rational();
     m.m_t = Decimal::from_rational(Rational::from(m.m_t.rational() * scale));
     m
+}
+
+/// The unilateral plant's sole and ground in the scalar (`None` for the bilateral plant):
+/// `[foot] heel toe`, each side left out [`DEFAULT_SOLE`]'s, and `[ground] mu`.
+pub fn sole<S: Real>(setup: &Setup) -> Option<Sole<S>> {
+    if setup.contact == ContactLaw::Bilateral {
+        return None;
+    }
+    let side = |v: &Option<Decimal>, d: &str| {
+        S::from_decimal(&v.clone().unwrap_or_else(|| d.parse().expect("literal")))
+    };
+    Some(Sole {
+        heel: side(&setup.foot.heel, DEFAULT_SOLE.0),
+        toe: side(&setup.foot.toe, DEFAULT_SOLE.1),
+        mu: S::from_decimal(&setup.ground.mu),
+    })
 }
 
 /// A parameter of a run outside the file's `[feedback]` and `[perturbation]` sections: a

@@ -3,9 +3,10 @@
 //! tracking error, the smallest vertical reaction and the largest friction ratio; whether the
 //! biped fell; the end state against the nominal. Values are f64 (reports only).
 
+use super::contact::ContactEvent;
 use super::events::{Fall, Liftoff, TouchdownRecord};
 use super::observer::{Observer, StepSample, WalkEnd};
-use super::setup::Setup;
+use super::setup::{sole, Setup};
 use crate::markdown::{fixed, scientific, Table, MISSING};
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::Real;
@@ -91,6 +92,29 @@ pub struct Outcome {
     pub drift_velocity: f64,
     /// The state at the end.
     pub end: Option<EndState>,
+    /// The unilateral plant's contact (spec/06 §6.14); absent for the bilateral plant (whose
+    /// JSON is as before).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact: Option<ContactReport>,
+}
+
+/// What the unilateral plant's feet did (spec/06 §6.14).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactReport {
+    /// `"unilateral"`.
+    pub law: &'static str,
+    /// The sole: ankle to heel, ankle to toe, m; the friction coefficient.
+    pub heel: f64,
+    /// Ankle to toe, m.
+    pub toe: f64,
+    /// Coulomb μ.
+    pub mu: f64,
+    /// Every contact event, in time order.
+    pub events: Vec<ContactEvent>,
+    /// How many of them the program did not plan.
+    pub unplanned: usize,
+    /// No fall and no unplanned contact event: the biped walks as programmed on real feet.
+    pub walks: bool,
 }
 
 /// The per-step summary, recorded as an [`Observer`] while a run proceeds.
@@ -166,6 +190,15 @@ impl Recorder {
                 drift_position: 0.0,
                 drift_velocity: 0.0,
                 end: None,
+                contact: sole::<f64>(setup).map(|s| ContactReport {
+                    law: "unilateral",
+                    heel: s.heel,
+                    toe: s.toe,
+                    mu: s.mu,
+                    events: Vec::new(),
+                    unplanned: 0,
+                    walks: false,
+                }),
             },
             step_of,
             last_above: 0.0,
@@ -181,6 +214,10 @@ impl Recorder {
         let o = &mut self.out;
         if o.phi_peak > 0.0 && self.last_above < self.last_t && o.fell.is_none() {
             o.decay_time = Some(self.last_above - o.phi_peak_t);
+        }
+        if let Some(c) = &mut o.contact {
+            c.unplanned = c.events.iter().filter(|e| !e.planned).count();
+            c.walks = c.unplanned == 0 && o.fell.is_none();
         }
         for s in &o.steps {
             if let Some(fy) = s.min_fy {
@@ -272,6 +309,12 @@ impl<S: Real> Observer<S> for Recorder {
             0
         };
         self.out.steps[k].liftoff = Some(lo.clone());
+    }
+
+    fn contact(&mut self, event: &ContactEvent) {
+        if let Some(c) = &mut self.out.contact {
+            c.events.push(event.clone());
+        }
     }
 
     fn fall(&mut self, fall: &Fall) {
@@ -372,9 +415,18 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
     writeln!(out)?;
     out.write_all(step_table(o).as_bytes())?;
     writeln!(out)?;
-    match &o.fell {
-        Some(f) => writeln!(out, "FELL at t = {} s: {}", f.t, f.reason)?,
-        None => writeln!(out, "did not fall")?,
+    match (&o.fell, &o.contact) {
+        (Some(f), _) => writeln!(out, "FELL at t = {} s: {}", f.t, f.reason)?,
+        (None, None) => writeln!(out, "did not fall")?,
+        (None, Some(c)) if c.walks => writeln!(
+            out,
+            "walks: did not fall, no foot pulled, no unplanned contact event"
+        )?,
+        (None, Some(c)) => writeln!(
+            out,
+            "did not fall, but does not walk as programmed: {} unplanned contact events (below)",
+            c.unplanned
+        )?,
     }
     writeln!(
         out,
@@ -397,6 +449,9 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
         scientific(o.drift_position),
         scientific(o.drift_velocity)
     )?;
+    if let Some(c) = &o.contact {
+        contact_table(out, c)?;
+    }
     if let Some(e) = &o.end {
         writeln!(
             out,
@@ -407,4 +462,47 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
         )?;
     }
     Ok(())
+}
+
+/// The unilateral plant's contact events (spec/06 §6.14), one row each.
+fn contact_table(out: &mut dyn Write, c: &ContactReport) -> io::Result<()> {
+    writeln!(
+        out,
+        "contact: unilateral, sole heel {} m, toe {} m, mu {}; {} events, {} unplanned",
+        c.heel,
+        c.toe,
+        c.mu,
+        c.events.len(),
+        c.unplanned
+    )?;
+    if c.events.is_empty() {
+        return Ok(());
+    }
+    writeln!(out)?;
+    let mut table = Table::new([
+        "t s",
+        "leg",
+        "event",
+        "from",
+        "to",
+        "planned",
+        "impulse Λx, Λy N·s, ΛM N·m·s",
+        "energy lost J",
+        "slid m",
+    ]);
+    for e in &c.events {
+        table.row([
+            format!("{:.12}", e.t),
+            e.leg.to_string(),
+            e.event.clone(),
+            e.from.clone(),
+            e.to.clone(),
+            if e.planned { "yes" } else { "no" }.to_string(),
+            e.impulse.as_ref().map_or_else(|| MISSING.into(), three),
+            or_missing(e.energy_lost, scientific),
+            or_missing(e.slid, scientific),
+        ]);
+    }
+    out.write_all(table.finish().as_bytes())?;
+    writeln!(out)
 }

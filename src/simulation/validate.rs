@@ -4,8 +4,10 @@
 //! the work of a run at high precision. Each problem names the run parameters it is about
 //! ([`RunParam`]); the caller words them.
 
+use super::contact::MIN_SOLE;
 use super::setup::{plant_model, Part, Problem, RunParam, Setup, SimError};
 use crate::config::{Config, Section};
+use crate::model::{ContactLaw, DEFAULT_SOLE};
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::{Decimal, Real};
 use crate::validation::parameters::section_problems;
@@ -234,6 +236,36 @@ fn describer(setup: &Setup) -> impl Fn(&str, &dyn fmt::Display) -> String + '_ {
     }
 }
 
+/// The unilateral plant's sole (spec/06 §6.14): heel + toe > 0 (a point foot cannot stand on
+/// a ground that only pushes) and at least [`MIN_SOLE`] (the event tolerance must resolve its
+/// tilt); each side left out of `[foot]` takes [`DEFAULT_SOLE`]'s value.
+fn sole_problems(
+    setup: &Setup,
+    describe: &dyn Fn(&str, &dyn fmt::Display) -> String,
+) -> Vec<String> {
+    if setup.contact != ContactLaw::Unilateral {
+        return Vec::new();
+    }
+    let side =
+        |v: &Option<Decimal>, d: &str| v.clone().unwrap_or_else(|| d.parse().expect("literal"));
+    let heel = side(&setup.foot.heel, DEFAULT_SOLE.0);
+    let toe = side(&setup.foot.toe, DEFAULT_SOLE.1);
+    let len = Rational::from(heel.rational() + toe.rational());
+    let min: Decimal = MIN_SOLE.parse().expect("literal");
+    let both = format!("{} and {}", describe("heel", &heel), describe("toe", &toe));
+    if len == 0 {
+        vec![format!(
+            "{both}: the unilateral plant ([plant] contact = \"unilateral\") needs a sole, heel + toe > 0 m (a point foot cannot stand on a ground that only pushes)"
+        )]
+    } else if len < *min.rational() {
+        vec![format!(
+            "{both}: the sole heel + toe must be at least {MIN_SOLE} m for the unilateral plant (its contact tolerance is 1e-6 m, spec/06 6.14)"
+        )]
+    } else {
+        Vec::new()
+    }
+}
+
 /// Checks a setup before any computation (one problem per line, all of them): the step and
 /// dt, the Baumgarte rate, the gains (when used) and the perturbation, each rate of the loop
 /// against the largest step the integrator takes ([`largest_step`]), and that step against
@@ -269,6 +301,11 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
     }
     let perturbation = section_problems(&values, Section::Perturbation, &describe);
     problems.extend(perturbation.into_iter().map(Problem::text));
+    problems.extend(
+        sole_problems(setup, &describe)
+            .into_iter()
+            .map(Problem::text),
+    );
     if problems.is_empty() {
         Ok(())
     } else {

@@ -86,6 +86,7 @@ impl Scope {
         match (self, section) {
             (Scope::Model, s) => s == Section::Model,
             (_, Section::Feedback) => matches!(self, Scope::ClosedLoop { feedback: true, .. }),
+            (_, Section::Plant) => matches!(self, Scope::ClosedLoop { .. }),
             (_, Section::Perturbation) => matches!(
                 self,
                 Scope::ClosedLoop {
