@@ -935,6 +935,31 @@ pub(crate) fn select_impact<S: Real>(
     y: &Coords<S>,
     yd: &Coords<S>,
 ) -> Result<(Support<S>, Coords<S>, [Reaction<S>; 2]), String> {
+    // The persistent contacts first: every foot keeps its mode, a foot with a point landing
+    // lands flat and sticking; when that impact is admissible it is the one (spec/06 §6.14).
+    let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
+    let mut preferred = support.clone();
+    for leg in Leg::BOTH {
+        let i = leg.index();
+        if let Some(k) = &kin[i] {
+            let closed = support.modes[i].closed();
+            let lands = Point::BOTH.iter().any(|p| {
+                let pk = &k.points[p.index()];
+                !closed[p.index()] && pk.gap.abs() <= gap_tol::<S>() * S::from_int(2)
+            });
+            if lands {
+                preferred.modes[i] = FootMode::Flat;
+                if support.modes[i] != FootMode::Flat {
+                    preferred.feet[i] = Some(k.ankle_x.clone());
+                }
+            }
+        }
+    }
+    if let Ok((yd_plus, imp)) = impact(model, sole, &preferred, y, yd) {
+        if impact_admissible(model, sole, &preferred, y, &yd_plus, &imp) {
+            return Ok((preferred, yd_plus, imp));
+        }
+    }
     let mut fits = Vec::new();
     let mut tried = 0;
     for cand in candidate_supports(model, sole, support, y, yd, false) {
