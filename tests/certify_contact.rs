@@ -43,9 +43,12 @@ fn assert_same<S: Real>(a: &[Row<S>], b: &[Row<S>]) {
         // Tolerance 0: with both feet flat and sticking the unilateral plant solves the very
         // system of the bilateral one (spec/06 §6.14), so every bit agrees.
         assert_eq!(r.t.to_text(), q.t.to_text());
-        for (u, v) in r.y.iter().chain(r.yd.iter()).chain(r.tau.iter()).zip(
-            q.y.iter().chain(q.yd.iter()).chain(q.tau.iter()),
-        ) {
+        for (u, v) in
+            r.y.iter()
+                .chain(r.yd.iter())
+                .chain(r.tau.iter())
+                .zip(q.y.iter().chain(q.yd.iter()).chain(q.tau.iter()))
+        {
             assert_eq!(u.to_text(), v.to_text(), "t = {}", r.t.to_f64());
         }
         for i in 0..2 {
@@ -84,14 +87,20 @@ fn a_sole_too_short_is_bad_input() {
             .arg(&path)
             .output()
             .unwrap();
-        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
     };
     let sole = |contact: &str, heel: &str, toe: &str| {
         format!("[plant]\ncontact = \"{contact}\"\n[foot]\nheel = {heel}\ntoe = {toe}\n")
     };
     let (code, err) = run("zero.toml", &sole("unilateral", "0", "0"));
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.contains("zero.toml:4") && err.contains("zero.toml:5"), "{err}");
+    assert!(
+        err.contains("zero.toml:4") && err.contains("zero.toml:5"),
+        "{err}"
+    );
     assert!(err.contains("heel + toe > 0"), "{err}");
     let (code, err) = run("short.toml", &sole("unilateral", "0.0004", "0.0005"));
     assert_eq!(code, Some(2), "{err}");
@@ -103,7 +112,10 @@ fn a_sole_too_short_is_bad_input() {
     let (code, err) = run("glued.toml", &sole("bilateral", "0", "0"));
     assert_eq!(code, Some(0), "{err}");
     // μ ≤ 0 is refused by the parameter table (its line named).
-    let (code, err) = run("mu.toml", "[plant]\ncontact = \"unilateral\"\n[ground]\nmu = 0\n");
+    let (code, err) = run(
+        "mu.toml",
+        "[plant]\ncontact = \"unilateral\"\n[ground]\nmu = 0\n",
+    );
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("mu.toml:4"), "{err}");
     let (code, err) = run("contact.toml", "[plant]\ncontact = \"sticky\"\n");

@@ -426,11 +426,11 @@ impl<'a, S: Real> Walker<'a, S> {
         let plant = &self.lp.plant;
         let tf = secs(&self.t);
         let mut fits = Vec::new();
-        let mut tried = 0;
+        let mut tried = Vec::new();
         for cand in
             contact::candidate_supports(plant, &sole, &self.support, &self.x.y, &self.x.yd, true)
         {
-            tried += 1;
+            tried.push(cand.clone());
             if let Ok(now) = self.lp.evaluate(&self.tab, &cand, &self.x, &self.inputs) {
                 if contact::admissible(
                     plant,
@@ -449,9 +449,11 @@ impl<'a, S: Real> Walker<'a, S> {
         let best = contact::one_outcome(fits.iter().map(|f| &f.0), &accelerations);
         let Some(best) = best else {
             let why = format!(
-                "{} of {tried} candidate modes satisfy the complementarity conditions{}",
+                "{} of {} candidate modes satisfy the complementarity conditions{}; the candidates{}",
                 fits.len(),
-                contact::describe_fits(fits.iter().map(|f| &f.0))
+                tried.len(),
+                contact::describe_fits(fits.iter().map(|f| &f.0)),
+                contact::describe_fits(tried.iter())
             );
             return Err(computation(self.plan, p, tf, WalkErrorCause::Contact(why)));
         };

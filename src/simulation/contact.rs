@@ -578,13 +578,14 @@ pub(crate) fn violated<S: Real>(
     None
 }
 
-/// The candidate modes of a foot whose points `near` (heel, toe) are on the ground, with the
-/// slip velocities `v` (ankle, heel, toe) deciding the slide direction once the foot moves.
-fn candidates<S: Real>(k: &FootKin<S>, near: [bool; 2], out: &mut Vec<FootMode<S>>) {
+/// The candidate modes of a foot whose points `near` (heel, toe) are on the ground; in a
+/// continuous mode (`resting`) the slip velocity decides the slide direction once the foot
+/// moves (and excludes sticking), in an impact every direction is a candidate.
+fn candidates<S: Real>(k: &FootKin<S>, near: [bool; 2], resting: bool, out: &mut Vec<FootMode<S>>) {
     let vt = vel_tol::<S>();
     let dirs = |v: &S| -> Vec<(bool, i8)> {
-        // (stick allowed, slide direction) pairs.
-        if v.abs() <= vt {
+        // (stick allowed, slide direction) pairs; an impact may stop a slip, so every pair.
+        if !resting || v.abs() <= vt {
             vec![(true, 0), (false, 1), (false, -1)]
         } else if *v > S::zero() {
             vec![(false, 1)]
@@ -658,7 +659,7 @@ pub(crate) fn candidate_supports<S: Real>(
                 && (!resting || held[p.index()] || pk.vgap.abs() <= vt)
         });
         let mut c = Vec::new();
-        candidates(k, near, &mut c);
+        candidates(k, near, resting, &mut c);
         // Keep the anchor of the mode in force.
         for m in &mut c {
             let cur = &support.modes[i];
