@@ -1050,3 +1050,90 @@ pub(crate) fn one_outcome<'a, S: Real + 'a>(
     }
     (0..fits.len()).max_by_key(|&i| closure(fits[i]))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::feedback::Controller;
+    use crate::reference::{with_precision, Mp};
+    use crate::simulation::setup::{plant_model, Setup};
+    use crate::walk::WalkPlan;
+
+    /// Every impact of a sticking mode loses energy, and exactly the kinetic energy of the
+    /// velocity it removes: T⁻ − T⁺ = ½ Δẏᵀ M Δẏ (Carnot; ẏ⁺ᵀ M Δẏ = (J ẏ⁺)ᵀ Λ = 0), for the
+    /// flat foot (the bilateral impact) and a foot on its toe or heel, standing alone and with
+    /// the other foot flat.
+    fn carnot<S: Real>(tol: f64) {
+        let setup = Setup::default();
+        let plan = WalkPlan::<S>::new(&setup.model, &setup.gait).unwrap();
+        let model = plant_model(&setup).to_model::<S>();
+        let tab = (Controller::new(&plan).tables(0, &(S::from_int(3) / S::from_int(10)))).unwrap();
+        let y = tab.motion.y.clone();
+        // A velocity with every component (the landing foot moving into the ground).
+        let yd = Coords::<S>::from_fn(|i, _| S::from_int(i as i32 - 4) / S::from_int(7));
+        let sole = Sole {
+            heel: S::from_int(1) / S::from_int(20),
+            toe: S::from_int(3) / S::from_int(20),
+            mu: S::from_int(4) / S::from_int(5),
+        };
+        let standing = plan.programs[0].standing;
+        let fp = plan.programs[0].ankles[standing.index()].clone();
+        let modes = [
+            FootMode::Flat,
+            FootMode::Pivot {
+                point: Point::Toe,
+                x: S::zero(),
+            },
+            FootMode::Pivot {
+                point: Point::Heel,
+                x: S::zero(),
+            },
+        ];
+        for both in [false, true] {
+            for m in &modes {
+                let mut support = Support::single(standing, fp.clone());
+                support.modes[standing.index()] = m.clone();
+                if both {
+                    let o = standing.other().index();
+                    support.feet[o] = Some(S::zero());
+                }
+                let (yd_plus, _) = impact(&model, &sole, &support, &y, &yd).unwrap();
+                let lost = kinetic_energy(&model, &y, &yd) - kinetic_energy(&model, &y, &yd_plus);
+                let dv = yd.clone() - yd_plus.clone();
+                let carnot = kinetic_energy(&model, &y, &dv);
+                let before = kinetic_energy(&model, &y, &yd).to_f64();
+                assert!(lost.to_f64() > 0.0, "{} gains energy", m.describe());
+                let err = (lost - carnot).abs().to_f64() / before;
+                assert!(err < tol, "{}: {err:e}", m.describe());
+            }
+        }
+    }
+
+    /// 10⁻¹⁰ of T⁻ in f64: the 15×15 impact solve's κ ≤ 10⁴ times ε with margin.
+    #[test]
+    fn impacts_lose_the_energy_of_the_velocity_they_remove_f64() {
+        carnot::<f64>(1e-10);
+    }
+
+    /// 10⁻⁶⁰ at 256 bits: the same bound with ε = 10⁻⁷⁷.
+    #[test]
+    fn impacts_lose_the_energy_of_the_velocity_they_remove_256_bits() {
+        with_precision(256, || carnot::<Mp>(1e-60));
+    }
+
+    /// The flat foot's normal forces are the unique split of F_y and M: F_heel + F_toe = F_y
+    /// and toe·F_toe − heel·F_heel = M (the moment about the ankle), exactly for these
+    /// binary fractions.
+    #[test]
+    fn the_flat_split_reproduces_the_wrench() {
+        let sole = Sole {
+            heel: 0.25,
+            toe: 0.5,
+            mu: 1.0,
+        };
+        let w = Reaction::<f64>::new(3.0, 12.0, 1.5);
+        let [h, t] = sole.split(&w);
+        assert_eq!(h + t, 12.0);
+        assert_eq!(0.5 * t - 0.25 * h, 1.5);
+    }
+}
