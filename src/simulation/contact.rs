@@ -463,9 +463,9 @@ pub fn respond_contact<S: Real>(
             let (x, w) = solve_any(&mass, &top, &rows, n, &kin, Some(alpha))?;
             out.ydd = x.fixed_view::<N, 1>(0, 0).into_owned();
             out.ydd_dirs = x.fixed_view::<N, 3>(0, 1).into_owned();
-            for i in 0..2 {
-                out.lambda[i] = w[i].fixed_view::<3, 1>(0, 0).into_owned();
-                out.lambda_dirs[i] = w[i].fixed_view::<3, 3>(0, 1).into_owned();
+            for (i, wi) in w.iter().enumerate() {
+                out.lambda[i] = wi.fixed_view::<3, 1>(0, 0).into_owned();
+                out.lambda_dirs[i] = wi.fixed_view::<3, 3>(0, 1).into_owned();
             }
         }
         None => {
