@@ -4,7 +4,6 @@
 //! with Baumgarte stabilisation of the material constraints; the plastic impact of a
 //! landing foot (§6.10). Generic over [`Real`].
 
-use super::contact::FootMode;
 use crate::linalg::{Lu, Singular};
 use crate::model::{forces_from, mass_matrix_from, Trig};
 use crate::model::{
@@ -46,6 +45,107 @@ impl<S: Real> Support<S> {
     /// Whether `leg` is fixed.
     pub fn holds(&self, leg: Leg) -> bool {
         self.feet[leg.index()].is_some()
+    }
+}
+
+/// A contact point of the sole.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Point {
+    /// `heel` behind the ankle.
+    Heel,
+    /// `toe` ahead of the ankle.
+    Toe,
+}
+
+impl Point {
+    /// Heel, toe.
+    pub const BOTH: [Point; 2] = [Point::Heel, Point::Toe];
+    /// `heel` or `toe`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Point::Heel => "heel",
+            Point::Toe => "toe",
+        }
+    }
+    /// The other end of the sole.
+    pub fn other(self) -> Point {
+        match self {
+            Point::Heel => Point::Toe,
+            Point::Toe => Point::Heel,
+        }
+    }
+    pub(crate) fn index(self) -> usize {
+        match self {
+            Point::Heel => 0,
+            Point::Toe => 1,
+        }
+    }
+}
+
+/// How a standing foot meets the ground (spec/06 §6.14). σ = ±1 is the direction of the slip
+/// velocity (+x forward); the friction force is −σ μ F_n.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FootMode<S: Real> {
+    /// Heel and toe closed and sticking: φ = [A_x − x_fp, A_y, θ_3 − π/2] (§6.7).
+    Flat,
+    /// Heel and toe closed, the foot sliding flat; `from`: the ankle x where the slide began.
+    FlatSlide {
+        /// Slip direction.
+        sigma: i8,
+        /// Ankle x at the slide's start, m.
+        from: S,
+    },
+    /// Only `point` closed, sticking at ground x = `x`: the foot rotates about it.
+    Pivot {
+        /// The closed point.
+        point: Point,
+        /// Where it sticks, m.
+        x: S,
+    },
+    /// Only `point` closed, sliding; `from`: its x where the slide began.
+    PivotSlide {
+        /// The closed point.
+        point: Point,
+        /// Slip direction.
+        sigma: i8,
+        /// The point's x at the slide's start, m.
+        from: S,
+    },
+    /// No point closed.
+    Open,
+}
+
+impl<S: Real> FootMode<S> {
+    /// A short description: `flat`, `on its toe`, `sliding flat (+x)`, `open`, …
+    pub fn describe(&self) -> String {
+        let dir = |s: &i8| if *s > 0 { "+x" } else { "−x" };
+        match self {
+            FootMode::Flat => "flat".into(),
+            FootMode::FlatSlide { sigma, .. } => format!("sliding flat ({})", dir(sigma)),
+            FootMode::Pivot { point, .. } => format!("on its {}", point.name()),
+            FootMode::PivotSlide { point, sigma, .. } => {
+                format!("sliding on its {} ({})", point.name(), dir(sigma))
+            }
+            FootMode::Open => "open".into(),
+        }
+    }
+    /// Which points (heel, toe) are closed.
+    pub fn closed(&self) -> [bool; 2] {
+        match self {
+            FootMode::Flat | FootMode::FlatSlide { .. } => [true, true],
+            FootMode::Pivot { point, .. } | FootMode::PivotSlide { point, .. } => {
+                let mut c = [false, false];
+                c[point.index()] = true;
+                c
+            }
+            FootMode::Open => [false, false],
+        }
+    }
+    pub(crate) fn sigma(&self) -> Option<i8> {
+        match self {
+            FootMode::FlatSlide { sigma, .. } | FootMode::PivotSlide { sigma, .. } => Some(*sigma),
+            _ => None,
+        }
     }
 }
 
