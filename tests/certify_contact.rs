@@ -123,3 +123,56 @@ fn a_sole_too_short_is_bad_input() {
     assert!(err.contains("contact.toml:2"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The toe lifts when the bilateral plant's CoP crosses the heel: a sole (heel 0.08 m, toe
+/// 0.2 m) that the start's CoP (−0.056 m) fits and SS0's (down to −0.108 m at 0.1 s) leaves.
+/// The unilateral event time must lie in the bilateral run's integrator step where
+/// F_toe = (M + heel·F_y)/(heel + toe) changes sign, and agree with the linear
+/// interpolation there.
+#[test]
+fn the_toe_lifts_when_the_bilateral_cop_crosses_the_heel() {
+    use impactless::simulation::{observe, Observer, StepSample};
+    struct Toe(Vec<(f64, f64)>, f64, f64);
+    impl Observer<f64> for Toe {
+        fn step(&mut self, s: &StepSample<'_, f64>) {
+            let r = &s.reactions()[s.standing.index()];
+            let (heel, toe) = (self.1, self.2);
+            self.0.push((s.t, (r[2] + heel * r[1]) / (heel + toe)));
+        }
+    }
+    let mut glued = Setup::default();
+    glued.gait.steps = 2;
+    let sole = FootSpec {
+        heel: Some("0.08".parse().unwrap()),
+        toe: Some("0.2".parse().unwrap()),
+    };
+    let real = Setup {
+        contact: ContactLaw::Unilateral,
+        foot: sole,
+        ..glued.clone()
+    };
+    let mut toe = Toe(Vec::new(), 0.08, 0.2);
+    observe::<f64>(&glued, &mut toe).unwrap();
+    let k = toe
+        .0
+        .windows(2)
+        .position(|w| w[0].1 > 0.0 && w[1].1 <= 0.0)
+        .unwrap();
+    let ((ta, fa), (tb, fb)) = (toe.0[k], toe.0[k + 1]);
+    let t_lin = ta + (tb - ta) * fa / (fa - fb);
+    let outcome = impactless::simulation::simulate::<f64>(&real, &mut |_| {}).unwrap();
+    let events = outcome.contact.expect("unilateral").events;
+    let lift = events
+        .iter()
+        .find(|e| e.event == "toe lifts")
+        .expect("the toe lifts");
+    eprintln!(
+        "bilateral crossing in [{ta}, {tb}] s, linear {t_lin}; event at {}",
+        lift.t
+    );
+    // Inside the bracket of one integrator step (3.3 ms), on both sides.
+    assert!(lift.t > ta && lift.t < tb, "{} not in [{ta}, {tb}]", lift.t);
+    // Linear interpolation over one step of a smooth force errs by h²/8·|F''/F'| ≈ 1.4·10⁻⁶ s
+    // per 1/s of |F''/F'|: 10⁻⁴ s admits |F''/F'| up to 70 /s.
+    assert!((lift.t - t_lin).abs() < 1e-4, "{} vs {t_lin}", lift.t);
+}
