@@ -73,7 +73,7 @@ impl Section {
                 "foot extent: the feasibility diagnostics and the unilateral plant's sole"
             }
             Section::Ground => "the ground the feet stand on",
-            Section::Plant => "the simulated plant's feet, for `impactless simulate` and `report`",
+            Section::Plant => "the simulated plant's feet, for `impactless simulate`",
             Section::Feedback => "the feedback gains of Eq. (11), for `impactless simulate`",
             Section::Perturbation => {
                 "the simulated plant's perturbation, for `impactless simulate` (none by default)"

@@ -8,11 +8,10 @@
 //! admissibility is checked by `guards` and the complementarity conditions of
 //! `admissible`; the impact law is `impact`. Generic over [`Real`].
 
-use super::plant::{plastic_impact, respond, Response, Support};
+use super::plant::{foot_constraints_from, plastic_impact, respond, Response, Support};
 use crate::linalg::{Lu, Singular};
 use crate::model::{forces_from, input_matrix, mass_matrix, mass_matrix_from, Trig};
-use crate::model::{Coords, Leg, Model, Reaction, Torques, N, X_H, Y_H};
-use crate::program::{constraint_jacobian_from, leg_rows, velocity_products_from, ROWS_A};
+use crate::model::{Coords, Leg, Model, Reaction, Torques, N};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, Vector3};
 use serde::Serialize;
@@ -109,19 +108,15 @@ pub(crate) fn kinematics<S: Real>(
     y: &Coords<S>,
     yd: &Coords<S>,
 ) -> [Option<FootKin<S>>; 2] {
-    let cj = constraint_jacobian_from(model, trig);
-    let vp = velocity_products_from(model, trig, yd);
-    let half_pi = S::pi() / S::from_int(2);
+    let fixed = foot_constraints_from(model, support, trig, y, yd);
     Leg::BOTH.map(|leg| {
-        support.feet[leg.index()].as_ref()?;
-        let (s1, c1) = trig.angle(leg, 0).clone();
-        let (s2, c2) = trig.angle(leg, 1).clone();
+        let fc = fixed[leg.index()].as_ref()?;
+        let fp = support.feet[leg.index()].as_ref()?;
         let (s3, c3) = trig.angle(leg, 2).clone();
-        let ax = y[X_H].clone() + model.l1.clone() * s1 + model.l2.clone() * s2;
-        let ay = y[Y_H].clone() - model.l1.clone() * c1 - model.l2.clone() * c2;
-        let c = leg_rows(&cj, leg);
-        let r = ROWS_A + 3 * leg.index();
-        let c0: Vector3<S> = vp.fixed_rows::<3>(r).into_owned();
+        // The ankle from §6.7's residuals φ = [A_x − x_fp, A_y, θ_3 − π/2].
+        let ax = fc.phi[0].clone() + fp.clone();
+        let ay = fc.phi[1].clone();
+        let (c, c0) = (fc.c.clone(), fc.c0.clone());
         let v = c.clone() * yd.clone();
         let w2 = yd[leg.angles()[2]].sq();
         let points = Point::BOTH.map(|p| {
@@ -145,7 +140,7 @@ pub(crate) fn kinematics<S: Real>(
             c0,
             ankle_x: ax,
             ankle_y: ay,
-            tilt: y[leg.angles()[2]].clone() - half_pi.clone(),
+            tilt: fc.phi[2].clone(),
             points,
         })
     })

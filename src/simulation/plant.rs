@@ -175,7 +175,7 @@ pub fn foot_constraints<S: Real>(
 }
 
 /// [`foot_constraints`] with the configuration's trigonometry given.
-fn foot_constraints_from<S: Real>(
+pub(crate) fn foot_constraints_from<S: Real>(
     model: &Model<S>,
     support: &Support<S>,
     trig: &Trig<S>,
