@@ -13,24 +13,139 @@ use crate::program::{constraint_jacobian_from, leg_rows, velocity_products_from,
 use crate::scalar::Real;
 use nalgebra::{SMatrix, SVector};
 
-/// Which feet are fixed to the ground, and where (the ground is y = 0; a fixed foot is flat,
-/// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle.
+/// Which feet are standing, and where (the ground is y = 0; a fixed foot is flat,
+/// θ_i3 = π/2): `feet[leg.index()]` is the footprint x of the ankle. In the bilateral plant
+/// every standing foot is fixed there (§6.7); in the unilateral plant `modes` says how each
+/// standing foot meets the ground (§6.14; [`FootMode::Flat`], today's fixed foot, at the
+/// footprint).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Support<S: Real> {
-    /// Footprint x of each fixed ankle, m (`None` for a free foot).
+    /// Footprint x of each standing ankle, m (`None` for a free, swinging foot).
     pub feet: [Option<S>; 2],
+    /// The contact mode of each standing foot (always [`FootMode::Flat`] when bilateral).
+    pub modes: [FootMode<S>; 2],
 }
 
 impl<S: Real> Support<S> {
-    /// Only `leg` on the ground at `x`.
+    /// Only `leg` on the ground at `x`, flat.
     pub fn single(leg: Leg, x: S) -> Self {
         let mut feet = [None, None];
         feet[leg.index()] = Some(x);
-        Support { feet }
+        Support {
+            feet,
+            modes: [FootMode::Flat, FootMode::Flat],
+        }
+    }
+    /// Whether every standing foot is flat and sticking (the bilateral plant's constraints).
+    pub fn all_flat(&self) -> bool {
+        Leg::BOTH
+            .iter()
+            .all(|l| self.feet[l.index()].is_none() || self.modes[l.index()] == FootMode::Flat)
     }
     /// Whether `leg` is fixed.
     pub fn holds(&self, leg: Leg) -> bool {
         self.feet[leg.index()].is_some()
+    }
+}
+
+/// A contact point of the sole.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Point {
+    /// `heel` behind the ankle.
+    Heel,
+    /// `toe` ahead of the ankle.
+    Toe,
+}
+
+impl Point {
+    /// Heel, toe.
+    pub const BOTH: [Point; 2] = [Point::Heel, Point::Toe];
+    /// `heel` or `toe`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Point::Heel => "heel",
+            Point::Toe => "toe",
+        }
+    }
+    /// The other end of the sole.
+    pub fn other(self) -> Point {
+        match self {
+            Point::Heel => Point::Toe,
+            Point::Toe => Point::Heel,
+        }
+    }
+    pub(crate) fn index(self) -> usize {
+        match self {
+            Point::Heel => 0,
+            Point::Toe => 1,
+        }
+    }
+}
+
+/// How a standing foot meets the ground (spec/06 §6.14). σ = ±1 is the direction of the slip
+/// velocity (+x forward); the friction force is −σ μ F_n.
+#[derive(Clone, Debug, PartialEq)]
+pub enum FootMode<S: Real> {
+    /// Heel and toe closed and sticking: φ = [A_x − x_fp, A_y, θ_3 − π/2] (§6.7).
+    Flat,
+    /// Heel and toe closed, the foot sliding flat; `from`: the ankle x where the slide began.
+    FlatSlide {
+        /// Slip direction.
+        sigma: i8,
+        /// Ankle x at the slide's start, m.
+        from: S,
+    },
+    /// Only `point` closed, sticking at ground x = `x`: the foot rotates about it.
+    Pivot {
+        /// The closed point.
+        point: Point,
+        /// Where it sticks, m.
+        x: S,
+    },
+    /// Only `point` closed, sliding; `from`: its x where the slide began.
+    PivotSlide {
+        /// The closed point.
+        point: Point,
+        /// Slip direction.
+        sigma: i8,
+        /// The point's x at the slide's start, m.
+        from: S,
+    },
+    /// No point closed.
+    Open,
+}
+
+impl<S: Real> FootMode<S> {
+    /// A short description: `flat`, `on its toe`, `sliding flat (+x)`, `open`, …
+    pub fn describe(&self) -> String {
+        let dir = |s: &i8| if *s > 0 { "+x" } else { "−x" };
+        match self {
+            FootMode::Flat => "flat".into(),
+            FootMode::FlatSlide { sigma, .. } => format!("sliding flat ({})", dir(sigma)),
+            FootMode::Pivot { point, .. } => format!("on its {}", point.name()),
+            FootMode::PivotSlide { point, sigma, .. } => {
+                format!("sliding on its {} ({})", point.name(), dir(sigma))
+            }
+            FootMode::Open => "open".into(),
+        }
+    }
+    /// Which points (heel, toe) are closed.
+    pub fn closed(&self) -> [bool; 2] {
+        match self {
+            FootMode::Flat | FootMode::FlatSlide { .. } => [true, true],
+            FootMode::Pivot { point, .. } | FootMode::PivotSlide { point, .. } => {
+                let mut c = [false, false];
+                c[point.index()] = true;
+                c
+            }
+            FootMode::Open => [false, false],
+        }
+    }
+    pub(crate) fn sigma(&self) -> Option<i8> {
+        match self {
+            FootMode::FlatSlide { sigma, .. } | FootMode::PivotSlide { sigma, .. } => Some(*sigma),
+            _ => None,
+        }
     }
 }
 
@@ -60,7 +175,7 @@ pub fn foot_constraints<S: Real>(
 }
 
 /// [`foot_constraints`] with the configuration's trigonometry given.
-fn foot_constraints_from<S: Real>(
+pub(crate) fn foot_constraints_from<S: Real>(
     model: &Model<S>,
     support: &Support<S>,
     trig: &Trig<S>,
@@ -121,7 +236,7 @@ impl<S: Real, const D: usize> Response<S, D> {
         (ydd, [lam(0), lam(1)])
     }
 
-    fn zeros() -> Self {
+    pub(crate) fn zeros() -> Self {
         let z3 = SVector::<S, 3>::zeros();
         Response {
             ydd: Coords::<S>::zeros(),

@@ -1,0 +1,178 @@
+//! The unilateral plant (spec/06-feedback-and-simulation.md §6.14): while every contact force
+//! is admissible it is the bilateral plant (the same rows, to the bit, in f64 and at 256
+//! bits); a sole it cannot use is bad input (exit 2, with the file's lines).
+
+use impactless::model::{ContactLaw, FootSpec, GroundSpec};
+use impactless::reference::{with_precision, Mp};
+use impactless::simulation::{simulate, Row, Setup};
+use impactless::Real;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_impactless");
+
+fn rows<S: Real>(s: &Setup) -> Vec<Row<S>> {
+    let mut rows = Vec::new();
+    simulate::<S>(s, &mut |r| rows.push(r.clone())).unwrap();
+    rows
+}
+
+/// The default walk, K = 2, on the glued plant and on a unilateral plant whose sole (100 m
+/// each side) and friction (μ = 100) admit every force the walk asks: the CoP stays within
+/// ±17 m and |F_x|/F_y ≤ 0.46 (spec/05's feasibility report), F_y ≥ 0 on every loaded foot.
+fn pair(step: &str) -> (Setup, Setup) {
+    let mut glued = Setup::default();
+    glued.gait.steps = 2;
+    glued.step = step.parse().unwrap();
+    let real = Setup {
+        contact: ContactLaw::Unilateral,
+        foot: FootSpec {
+            heel: Some("100".parse().unwrap()),
+            toe: Some("100".parse().unwrap()),
+        },
+        ground: GroundSpec {
+            mu: "100".parse().unwrap(),
+        },
+        ..glued.clone()
+    };
+    (glued, real)
+}
+
+fn assert_same<S: Real>(a: &[Row<S>], b: &[Row<S>]) {
+    assert_eq!(a.len(), b.len());
+    for (r, q) in a.iter().zip(b) {
+        // Tolerance 0: with both feet flat and sticking the unilateral plant solves the very
+        // system of the bilateral one (spec/06 §6.14), so every bit agrees.
+        assert_eq!(r.t.to_text(), q.t.to_text());
+        for (u, v) in
+            r.y.iter()
+                .chain(r.yd.iter())
+                .chain(r.tau.iter())
+                .zip(q.y.iter().chain(q.yd.iter()).chain(q.tau.iter()))
+        {
+            assert_eq!(u.to_text(), v.to_text(), "t = {}", r.t.to_f64());
+        }
+        for i in 0..2 {
+            for (u, v) in r.reactions[i].iter().zip(q.reactions[i].iter()) {
+                assert_eq!(u.to_text(), v.to_text());
+            }
+        }
+    }
+}
+
+#[test]
+fn unilateral_is_bilateral_while_forces_are_admissible_f64() {
+    let (glued, real) = pair("0.004");
+    assert_same(&rows::<f64>(&glued), &rows::<f64>(&real));
+}
+
+#[test]
+fn unilateral_is_bilateral_while_forces_are_admissible_256_bits() {
+    // A coarser step (10 ms) keeps the 256-bit pair to a few seconds.
+    let (glued, real) = pair("0.01");
+    with_precision(256, || assert_same(&rows::<Mp>(&glued), &rows::<Mp>(&real)));
+}
+
+/// A sole the unilateral plant cannot stand on: `impactless simulate` exits 2 and names the
+/// lines of `heel` and `toe`; the same sole with the bilateral plant is no problem (the
+/// bilateral plant has no sole), nor one at the bound.
+#[test]
+fn a_sole_too_short_is_bad_input() {
+    let dir = std::env::temp_dir().join(format!("impactless-contact-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let out = Command::new(BIN)
+            .args(["simulate", "--steps", "2", "--config"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    let sole = |contact: &str, heel: &str, toe: &str| {
+        format!("[plant]\ncontact = \"{contact}\"\n[foot]\nheel = {heel}\ntoe = {toe}\n")
+    };
+    let (code, err) = run("zero.toml", &sole("unilateral", "0", "0"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("zero.toml:4") && err.contains("zero.toml:5"),
+        "{err}"
+    );
+    assert!(err.contains("heel + toe > 0"), "{err}");
+    let (code, err) = run("short.toml", &sole("unilateral", "0.0004", "0.0005"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("at least 0.001 m"), "{err}");
+    // The other side of the bound: 0.001 m is accepted as a sole (whatever the walk then does
+    // on it, it is no bad input).
+    let (code, err) = run("bound.toml", &sole("unilateral", "0.0005", "0.0005"));
+    assert_ne!(code, Some(2), "{err}");
+    let (code, err) = run("glued.toml", &sole("bilateral", "0", "0"));
+    assert_eq!(code, Some(0), "{err}");
+    // μ ≤ 0 is refused by the parameter table (its line named).
+    let (code, err) = run(
+        "mu.toml",
+        "[plant]\ncontact = \"unilateral\"\n[ground]\nmu = 0\n",
+    );
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("mu.toml:4"), "{err}");
+    let (code, err) = run("contact.toml", "[plant]\ncontact = \"sticky\"\n");
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("contact.toml:2"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The toe lifts when the bilateral plant's CoP crosses the heel: a sole (heel 0.08 m, toe
+/// 0.2 m) that the start's CoP (−0.056 m) fits and SS0's (down to −0.108 m at 0.1 s) leaves.
+/// The unilateral event time must lie in the bilateral run's integrator step where
+/// F_toe = (M + heel·F_y)/(heel + toe) changes sign, and agree with the linear
+/// interpolation there.
+#[test]
+fn the_toe_lifts_when_the_bilateral_cop_crosses_the_heel() {
+    use impactless::simulation::{observe, Observer, StepSample};
+    struct Toe(Vec<(f64, f64)>, f64, f64);
+    impl Observer<f64> for Toe {
+        fn step(&mut self, s: &StepSample<'_, f64>) {
+            let r = &s.reactions()[s.standing.index()];
+            let (heel, toe) = (self.1, self.2);
+            self.0.push((s.t, (r[2] + heel * r[1]) / (heel + toe)));
+        }
+    }
+    let mut glued = Setup::default();
+    glued.gait.steps = 2;
+    let sole = FootSpec {
+        heel: Some("0.08".parse().unwrap()),
+        toe: Some("0.2".parse().unwrap()),
+    };
+    let real = Setup {
+        contact: ContactLaw::Unilateral,
+        foot: sole,
+        ..glued.clone()
+    };
+    let mut toe = Toe(Vec::new(), 0.08, 0.2);
+    observe::<f64>(&glued, &mut toe).unwrap();
+    let k = toe
+        .0
+        .windows(2)
+        .position(|w| w[0].1 > 0.0 && w[1].1 <= 0.0)
+        .unwrap();
+    let ((ta, fa), (tb, fb)) = (toe.0[k], toe.0[k + 1]);
+    let t_lin = ta + (tb - ta) * fa / (fa - fb);
+    let outcome = impactless::simulation::simulate::<f64>(&real, &mut |_| {}).unwrap();
+    let events = outcome.contact.expect("unilateral").events;
+    let lift = events
+        .iter()
+        .find(|e| e.event == "toe lifts")
+        .expect("the toe lifts");
+    eprintln!(
+        "bilateral crossing in [{ta}, {tb}] s, linear {t_lin}; event at {}",
+        lift.t
+    );
+    // Inside the bracket of one integrator step (3.3 ms), on both sides.
+    assert!(lift.t > ta && lift.t < tb, "{} not in [{ta}, {tb}]", lift.t);
+    // Linear interpolation over one step of a smooth force errs by h²/8·|F''/F'| ≈ 1.4·10⁻⁶ s
+    // per 1/s of |F''/F'|: 10⁻⁴ s admits |F''/F'| up to 70 /s.
+    assert!((lift.t - t_lin).abs() < 1e-4, "{} vs {t_lin}", lift.t);
+}
