@@ -666,3 +666,52 @@ fn a_scenario_run_carries_the_trace_of_its_rows() {
     let phi: Vec<(f64, f64)> = rows.iter().map(|r| (r.t, r.phi_star)).collect();
     assert_eq!(run_of.phi_trace, phi);
 }
+
+/// A glued foot holds any load, so "did not fall" on the bilateral plant is no walk when the
+/// ground pulled or friction exceeded μ (spec/06 §6.12). Both sides of each bound: the
+/// nominal run's smallest F_y is just above 0 (+2.5e-7 N) and the offset run's just below
+/// (−0.0039 N); its largest friction ratio 0.461 lies between μ = 0.45 and μ = 0.47.
+#[test]
+fn glued_feet_that_pull_do_not_walk() {
+    use impactless::simulation::summary::write_markdown;
+    let verdict = |o: &Outcome| {
+        let mut text = Vec::new();
+        write_markdown(&mut text, "t", o).unwrap();
+        String::from_utf8(text).unwrap()
+    };
+    let (nominal, _) = run::<f64>(&setup(Scenario::Nominal, true));
+    let g = nominal.glued_feet.as_ref().unwrap();
+    assert!(
+        nominal.min_fy > 0.0 && !g.pulled && !g.beyond_friction,
+        "{g:?}"
+    );
+    assert!(verdict(&nominal).contains("did not fall on glued feet; the ground never pulled"));
+    for (sc, pull) in [(Scenario::Offset, -1e-3), (Scenario::Push, -1e-2)] {
+        let (o, _) = run::<f64>(&setup(sc, true));
+        let g = o.glued_feet.as_ref().unwrap();
+        assert!(
+            o.fell.is_none() && g.pulled && o.min_fy < pull,
+            "{}: {}",
+            sc.name(),
+            o.min_fy
+        );
+        let text = verdict(&o);
+        assert!(
+            text.contains("does not walk on real ground: the ground pulled a foot"),
+            "{text}"
+        );
+        assert!(!text.contains("walks:"));
+    }
+    for (mu, beyond) in [("0.45", true), ("0.47", false)] {
+        let mut s = setup(Scenario::Nominal, true);
+        s.ground.mu = mu.parse().unwrap();
+        let (o, _) = run::<f64>(&s);
+        let g = o.glued_feet.as_ref().unwrap();
+        assert_eq!(
+            g.beyond_friction, beyond,
+            "mu {mu}: ratio {}",
+            o.max_friction
+        );
+        assert_eq!(verdict(&o).contains("a foot needed a friction ratio"), beyond);
+    }
+}

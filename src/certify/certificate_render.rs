@@ -356,6 +356,7 @@ impl Certificate {
             "scenario",
             "feedback",
             "fell",
+            "on real ground",
             "max touchdown impulse N·s",
             "decay to 1 % s",
             "min F_y N",
@@ -370,6 +371,7 @@ impl Certificate {
                 o.fell
                     .as_ref()
                     .map_or("no".to_string(), |f| format!("yes, t = {:.3} s", f.t)),
+                real_ground(o),
                 sci(o.max_impulse),
                 o.decay_time.map_or("—".to_string(), |d| format!("{d:.3}")),
                 format!("{:.3}", o.min_fy),
@@ -407,5 +409,25 @@ fn figure_caption(file: &str) -> &'static str {
         "drift.svg" => "f64 drift against the MPFR reference",
         "closed_loop.svg" => "The closed loop, scenario offset, with and without feedback",
         _ => "Figure",
+    }
+}
+
+/// Whether a closed-loop run that did not fall walks on a real ground (spec/06 §6.12): the
+/// glued plant's pulls and friction against μ, the unilateral plant's unplanned events.
+fn real_ground(o: &crate::simulation::summary::Outcome) -> String {
+    if o.fell.is_some() {
+        return "—".to_string();
+    }
+    if let Some(c) = &o.contact {
+        return if c.walks {
+            "walks".to_string()
+        } else {
+            format!("{} unplanned contact events", c.unplanned)
+        };
+    }
+    match &o.glued_feet {
+        Some(g) if g.pulled => format!("no: a glued foot pulled (min F_y {:.3} N)", o.min_fy),
+        Some(g) if g.beyond_friction => format!("no: friction ratio above mu = {}", g.mu),
+        _ => "loads admissible on glued feet (CoP not checked)".to_string(),
     }
 }

@@ -7,7 +7,7 @@ use super::contact::ContactEvent;
 use super::events::{Fall, Liftoff, TouchdownRecord};
 use super::observer::{Observer, StepSample, WalkEnd};
 use super::setup::{sole, Setup};
-use crate::markdown::{fixed, scientific, Table, MISSING};
+use crate::markdown::{fixed, scientific, sig4, Table, MISSING};
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::Real;
 use serde::Serialize;
@@ -96,6 +96,36 @@ pub struct Outcome {
     /// JSON is as before).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact: Option<ContactReport>,
+    /// The glued plant's loads against a real ground (spec/06 §6.12); absent for the
+    /// unilateral plant, whose feet are real.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub glued_feet: Option<GluedFeet>,
+}
+
+/// What the bilateral (glued) plant's feet were given, against what a real ground can give
+/// (spec/06 §6.12): a glued foot holds any load, so a run that did not fall walks on real
+/// ground only if no foot was pulled and no friction ratio exceeded μ; even then the centre
+/// of pressure is not checked (the unilateral plant, `[plant] contact`, checks it).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GluedFeet {
+    /// Coulomb μ of `[ground]`.
+    pub mu: f64,
+    /// Some loaded foot had F_y < 0: the ground pulled it.
+    pub pulled: bool,
+    /// Some loaded foot needed |F_x|/F_y > μ: a real foot would slip.
+    pub beyond_friction: bool,
+}
+
+impl Outcome {
+    /// The glued plant's verdict with the run's extremes (`None` for the unilateral plant).
+    fn glued_verdict(&self) -> Option<GluedFeet> {
+        let g = self.glued_feet.as_ref()?;
+        Some(GluedFeet {
+            mu: g.mu,
+            pulled: self.min_fy < 0.0,
+            beyond_friction: self.max_friction > g.mu,
+        })
+    }
 }
 
 /// What the unilateral plant's feet did (spec/06 §6.14).
@@ -190,6 +220,11 @@ impl Recorder {
                 drift_position: 0.0,
                 drift_velocity: 0.0,
                 end: None,
+                glued_feet: sole::<f64>(setup).is_none().then(|| GluedFeet {
+                    mu: <f64 as Real>::from_decimal(&setup.ground.mu),
+                    pulled: false,
+                    beyond_friction: false,
+                }),
                 contact: sole::<f64>(setup).map(|s| ContactReport {
                     law: "unilateral",
                     heel: s.heel,
@@ -227,6 +262,7 @@ impl Recorder {
                 o.max_friction = o.max_friction.max(r);
             }
         }
+        o.glued_feet = o.glued_verdict();
         self.out
     }
 }
@@ -417,7 +453,30 @@ pub fn write_markdown(out: &mut dyn Write, title: &str, o: &Outcome) -> io::Resu
     writeln!(out)?;
     match (&o.fell, &o.contact) {
         (Some(f), _) => writeln!(out, "FELL at t = {} s: {}", f.t, f.reason)?,
-        (None, None) => writeln!(out, "did not fall")?,
+        (None, None) => match o.glued_feet.as_ref() {
+            Some(g) if g.pulled || g.beyond_friction => {
+                let mut why = Vec::new();
+                if g.pulled {
+                    why.push(format!("the ground pulled a foot (min F_y {} N)", sig4(o.min_fy)));
+                }
+                if g.beyond_friction {
+                    why.push(format!(
+                        "a foot needed a friction ratio {} above mu = {}",
+                        fixed(o.max_friction, 4),
+                        g.mu
+                    ));
+                }
+                writeln!(
+                    out,
+                    "did not fall on glued feet, but does not walk on real ground: {}",
+                    why.join("; ")
+                )?
+            }
+            _ => writeln!(
+                out,
+                "did not fall on glued feet; the ground never pulled and friction stayed within mu (the centre of pressure is not checked: [plant] contact = \"unilateral\" checks it)"
+            )?,
+        },
         (None, Some(c)) if c.walks => writeln!(
             out,
             "walks: did not fall, no foot pulled, no unplanned contact event"
