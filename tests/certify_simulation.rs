@@ -712,6 +712,9 @@ fn glued_feet_that_pull_do_not_walk() {
             "mu {mu}: ratio {}",
             o.max_friction
         );
-        assert_eq!(verdict(&o).contains("a foot needed a friction ratio"), beyond);
+        assert_eq!(
+            verdict(&o).contains("a foot needed a friction ratio"),
+            beyond
+        );
     }
 }
