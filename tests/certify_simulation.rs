@@ -254,7 +254,7 @@ fn delayed_force_measurement_is_stable_too() {
 }
 
 #[test]
-fn every_scenario_walks_with_feedback() {
+fn every_scenario_stays_up_on_glued_feet_with_feedback() {
     for sc in Scenario::ALL {
         let (o, _) = run::<f64>(&setup(sc, true));
         eprintln!(
