@@ -8,9 +8,11 @@
 //! admissibility is checked by `guards` and the complementarity conditions of
 //! `admissible`; the impact law is `impact`. Generic over [`Real`].
 
-use super::plant::{foot_constraints_from, plastic_impact, respond, Response, Support};
+use super::plant::{
+    applied_force, foot_constraints_from, plastic_impact, respond, Response, Support,
+};
 use crate::linalg::{Lu, Singular};
-use crate::model::{forces_from, input_matrix, mass_matrix, mass_matrix_from, Trig};
+use crate::model::{mass_matrix, mass_matrix_from, Trig};
 use crate::model::{Coords, Leg, Model, Reaction, Torques, N};
 use crate::scalar::Real;
 use nalgebra::{SMatrix, Vector3};
@@ -344,8 +346,7 @@ pub fn respond_contact<S: Real>(
         return respond(model, support, y, yd, f_ext, alpha, tau, dirs);
     }
     let trig = Trig::new(y);
-    let b_t = input_matrix::<S>().transpose();
-    let force = forces_from(model, &trig, yd) + f_ext.clone() + b_t.clone() * tau.clone();
+    let (force, b_t) = applied_force(model, &trig, yd, f_ext, tau);
     let mass = mass_matrix_from(model, &trig);
     let kin = kinematics(model, sole, support, &trig, y, yd);
     let (rows, n) = all_rows(sole, support, &kin);
@@ -374,15 +375,12 @@ pub fn respond_contact<S: Real>(
         let d = &mut out.drift[r.leg];
         let k = kin[r.leg].as_ref().expect("a standing foot's kinematics");
         // The residuals of the rows, in their own slots (flat: x, y, θ; pivot: x, y).
-        let slot = if r.a[1] != S::zero() && r.a[0] == S::zero() {
+        let slot = if r.a == Vector3::new(S::zero(), S::zero(), S::one()) {
+            2
+        } else if r.a[1] != S::zero() && r.a[0] == S::zero() {
             1
         } else {
             0
-        };
-        let slot = if r.a == Vector3::new(S::zero(), S::zero(), S::one()) {
-            2
-        } else {
-            slot
         };
         d.0[slot] = r.phi.clone();
         d.1[slot] = r.a.dot(&k.vel);

@@ -310,10 +310,23 @@ pub fn respond<S: Real>(
     dirs: Option<&SMatrix<S, K, 3>>,
 ) -> Result<Response<S, 3>, Singular> {
     let trig = Trig::new(y);
-    let b_t = input_matrix::<S>().transpose();
-    let force = forces_from(model, &trig, yd) + f_ext.clone() + b_t.clone() * tau.clone();
+    let (force, b_t) = applied_force(model, &trig, yd, f_ext, tau);
     let dirs = dirs.map(|g| b_t * g.clone());
     solve_response::<S, 3, 4>(model, support, &trig, (y, yd), force, dirs, alpha)
+}
+
+/// Everything but the constraint forces on the right of Eq. (1), h + f_ext + Bᵀτ (spec/06
+/// §6.7), and Bᵀ (for the force loop's directions): the one assembly of both plants.
+pub(crate) fn applied_force<S: Real>(
+    model: &Model<S>,
+    trig: &Trig<S>,
+    yd: &Coords<S>,
+    f_ext: &Coords<S>,
+    tau: &Torques<S>,
+) -> (Coords<S>, SMatrix<S, N, K>) {
+    let b_t = input_matrix::<S>().transpose();
+    let force = forces_from(model, trig, yd) + f_ext.clone() + b_t.clone() * tau.clone();
+    (force, b_t)
 }
 
 /// The saddle-point solve behind [`Response`]: the generalized force `force` (everything but

@@ -116,18 +116,6 @@ pub struct GluedFeet {
     pub beyond_friction: bool,
 }
 
-impl Outcome {
-    /// The glued plant's verdict with the run's extremes (`None` for the unilateral plant).
-    fn glued_verdict(&self) -> Option<GluedFeet> {
-        let g = self.glued_feet.as_ref()?;
-        Some(GluedFeet {
-            mu: g.mu,
-            pulled: self.min_fy < 0.0,
-            beyond_friction: self.max_friction > g.mu,
-        })
-    }
-}
-
 /// What the unilateral plant's feet did (spec/06 §6.14).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactReport {
@@ -262,7 +250,10 @@ impl Recorder {
                 o.max_friction = o.max_friction.max(r);
             }
         }
-        o.glued_feet = o.glued_verdict();
+        if let Some(g) = &mut o.glued_feet {
+            g.pulled = o.min_fy < 0.0;
+            g.beyond_friction = o.max_friction > g.mu;
+        }
         self.out
     }
 }
