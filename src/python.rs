@@ -49,7 +49,7 @@ fn interruptible<T: Send>(
             })
             .map_err(|e| PyRuntimeError::new_err(format!("cannot start the computation: {e}")))?;
         loop {
-            let finished = py.allow_threads(|| {
+            let finished = py.detach(|| {
                 !matches!(
                     done_rx
                         .lock()
@@ -63,7 +63,7 @@ fn interruptible<T: Send>(
             }
             if let Err(interrupt) = py.check_signals() {
                 cancel.cancel();
-                let _ = py.allow_threads(|| worker.join());
+                let _ = py.detach(|| worker.join());
                 return Err(interrupt);
             }
         }
@@ -331,7 +331,7 @@ fn read_values(v: &Bound<'_, PyAny>, out: &mut [f64], name: &str, what: &str) ->
             out.len()
         ))
     };
-    if let Ok(a) = v.downcast::<PyArray1<f64>>() {
+    if let Ok(a) = v.cast::<PyArray1<f64>>() {
         let ro = a.readonly();
         let values = ro.as_slice()?;
         if values.len() != out.len() {
