@@ -13,6 +13,7 @@
 pub mod closed_loop;
 pub mod contact;
 pub(crate) mod controller;
+pub mod drive;
 pub mod events;
 pub mod integrator;
 pub mod observer;
