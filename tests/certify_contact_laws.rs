@@ -16,7 +16,7 @@
 
 mod common;
 
-use common::{bodies, energies, leg_point, lift};
+use common::{bodies, energies, leg_point, lift, mass_matrix_from_bodies};
 use impactless::model::{input_matrix, Coords, Leg, ModelSpec, Torques};
 use impactless::reference::{with_precision, Mp};
 use impactless::simulation::contact::{event_tolerance, FootMode, Guard, Point, Sole};
@@ -153,10 +153,13 @@ fn pendulum_step(k: f64, r0: Vector2<f64>, (a, w): (f64, f64), h: f64) -> (f64, 
 }
 
 /// The rocking biped (item 1): joints locked in [`POSE`] on a sole heel 0.1, toe 0.15 m, μ = 1,
-/// tipped about its toe with ω₀ = −0.4 rad/s (the heel rising). The result: the run (to 0.6 s,
+/// tipped about its toe with ω₀ (< 0: the heel rising). The result: the run (to `t_end`,
 /// h = 1 ms), its (t, tilt, F_n, F_t) samples, the pivot, and the locked body's m, c, I_P.
 #[allow(clippy::type_complexity)]
-fn rocking() -> (
+fn rocking(
+    w0: f64,
+    t_end: &str,
+) -> (
     drive::Run<f64>,
     Vec<(f64, f64, f64, f64)>,
     Vector2<f64>,
@@ -167,7 +170,7 @@ fn rocking() -> (
     let toe = Vector2::new(0.15, 0.0);
     let body = rigid(&p, &y0, &toe);
     let x0 = State {
-        yd: rigid_rotation(&y0, &toe, &-0.4),
+        yd: rigid_rotation(&y0, &toe, &w0),
         y: y0,
     };
     let q0 = input_matrix::<f64>() * y0;
@@ -182,7 +185,7 @@ fn rocking() -> (
         &mut law,
         x0,
         support,
-        &q("0.6"),
+        &q(t_end),
         &q("0.001"),
         true,
         &mut |t, x, _, now| {
@@ -199,36 +202,18 @@ fn rocking() -> (
 /// crate's M, h and contact rows play no part), integrated by this file's RK4 at h = 10⁻⁴ s.
 /// The plant's foot tilt θ_R3 − π/2 follows it until the heel lands, which it does at the
 /// pendulum's time of L sin α = ε_g (the heel's gap guard at −ε_g, L = heel + toe).
-#[test]
-fn the_locked_biped_on_its_toe_is_the_rigid_pendulum() {
-    let (run, samples, toe, (m, c, i_p)) = rocking();
-    let g = 9.81;
-    let r0 = c - toe;
-    // The CoM 0.6 m up, behind the toe: the pendulum falls back onto the heel.
-    assert!(r0.x < 0.0 && r0.y > 0.5, "{r0:?}");
-    let k = m * g / i_p;
-    let lands = run
-        .events
-        .iter()
-        .find_map(|e| match e {
-            Event::Impact { t, before, .. } if before.modes[0] != FootMode::Flat => {
-                Some(t.to_f64())
-            }
-            _ => None,
-        })
-        .expect("the heel lands");
-    // No other event before the landing: the toe sticks and pushes all along.
-    assert!(run.events.iter().all(|e| e.t().to_f64() >= lands));
-    // The reference on a 10⁻⁴ s grid, from (0, ω₀) until L sin α passes ε_g upward after
-    // α < 0 (the heel's gap guard), that step bisected to 10⁻¹⁴ s; α kept every 1 ms.
+/// The pendulum about the toe from (0, ω₀) on a 10⁻⁴ s grid, α kept every 1 ms, until `t_end`
+/// or the landing: L sin α passing ε_g upward, α > 0 (the heel's gap guard at −ε_g,
+/// L = heel + toe = 0.25 m), that step bisected to 10⁻¹⁴ s. Returns (the 1 ms grid of α, the
+/// landing time).
+fn pendulum(k: f64, r0: Vector2<f64>, w0: f64, t_end: f64) -> (Vec<f64>, Option<f64>) {
     let len = 0.25;
-    let (mut s, mut amin, mut grid) = ((0.0, -0.4), 0.0f64, vec![0.0]);
+    let (mut s, mut grid) = ((0.0, w0), vec![0.0]);
     let mut n = 0u32;
-    let t_ref = loop {
+    while f64::from(n) * 1e-4 < t_end {
         let prev = s;
         s = pendulum_step(k, r0, s, 1e-4);
-        amin = amin.min(s.0);
-        if amin < 0.0 && len * s.0.sin() > 1e-6 {
+        if s.0 > 0.0 && len * s.0.sin() > 1e-6 {
             let (mut lo, mut hi) = (0.0, 1e-4);
             while hi - lo > 1e-14 {
                 let mid = 0.5 * (lo + hi);
@@ -238,14 +223,43 @@ fn the_locked_biped_on_its_toe_is_the_rigid_pendulum() {
                     lo = mid;
                 }
             }
-            break f64::from(n) * 1e-4 + hi;
+            return (grid, Some(f64::from(n) * 1e-4 + hi));
         }
         n += 1;
         if n % 10 == 0 {
             grid.push(s.0);
         }
-        assert!(n < 100_000, "the reference does not land");
-    };
+    }
+    (grid, None)
+}
+
+/// The first impact of a run whose foot was not flat before it (the heel landing).
+fn heel_lands(run: &drive::Run<f64>) -> Option<f64> {
+    run.events.iter().find_map(|e| match e {
+        Event::Impact { t, before, .. } if before.modes[0] != FootMode::Flat => Some(t.to_f64()),
+        _ => None,
+    })
+}
+
+/// Item 1. The locked biped on its toe is the rigid pendulum I_P α̈ = −m g (R(α) r₀)_x about the
+/// toe (r₀ = c − P), with m, c and I_P summed from Table 1 here (tests/common's bodies: the
+/// crate's M, h and contact rows play no part), integrated by this file's RK4 at h = 10⁻⁴ s.
+/// The plant's foot tilt θ_R3 − π/2 follows it until the heel lands, which it does at the
+/// pendulum's time of L sin α = ε_g (the heel's gap guard at −ε_g, L = heel + toe).
+#[test]
+fn the_locked_biped_on_its_toe_is_the_rigid_pendulum() {
+    let (run, samples, toe, (m, c, i_p)) = rocking(-0.4, "0.6");
+    let g = 9.81;
+    let r0 = c - toe;
+    // The CoM 0.6 m up, behind the toe: the pendulum falls back onto the heel.
+    assert!(r0.x < 0.0 && r0.y > 0.5, "{r0:?}");
+    let k = m * g / i_p;
+    let lands = heel_lands(&run).expect("the heel lands");
+    // No other event before the landing: the toe sticks and pushes all along.
+    assert!(run.events.iter().all(|e| e.t().to_f64() >= lands));
+    let (grid, t_ref) = pendulum(k, r0, -0.4, 0.6);
+    let t_ref = t_ref.expect("the reference lands");
+    let amin = grid.iter().copied().fold(0.0, f64::min);
     let mut worst = 0.0f64;
     for (j, (t, tilt, f_n, f_t)) in samples.iter().enumerate() {
         if *t >= lands {
@@ -270,6 +284,57 @@ fn the_locked_biped_on_its_toe_is_the_rigid_pendulum() {
     // The other side: an amplitude that matters — the pendulum's own nonlinearity (the sin/cos
     // of 0.04 rad) is 10⁴ times the tolerance, so the test compares more than a parabola.
     assert!(amin < -0.03, "{amin}");
+}
+
+/// Item 1, both sides of the pendulum's threshold: the locked biped tipped about its toe falls
+/// back onto its heel when ½ I_P ω₀² < m g (|r₀| − r₀,y) (the energy to lift the CoM over the
+/// toe, all from Table 1 here) and goes over otherwise. ω₀ = 0.9 ω_c: the heel lands, at the
+/// pendulum's time; ω₀ = 1.1 ω_c: no landing, and the tilt follows the pendulum past the
+/// vertical through the toe to −0.3 rad (−0.22 rad is over it).
+#[test]
+fn the_locked_biped_falls_back_below_the_tipping_energy_and_over_above() {
+    let p = plant::<f64>("0.1", "0.15", "1");
+    let toe = Vector2::new(0.15, 0.0);
+    let (m, c, i_p) = rigid(&p, &pose(&p), &toe);
+    let r0 = c - toe;
+    let k = m * 9.81 / i_p;
+    let w_c = (2.0 * k * (r0.norm() - r0.y)).sqrt();
+    let over = (r0.x / r0.y).atan();
+    for f in [0.9, 1.1] {
+        let w0 = -f * w_c;
+        // To the landing or to −0.3 rad, by the reference.
+        let (grid, t_ref) = pendulum(k, r0, w0, 3.0);
+        let t_end = match t_ref {
+            Some(t) => t + 0.01,
+            None => grid.iter().position(|a| *a < -0.3).expect("it goes over") as f64 * 1e-3,
+        };
+        let (run, samples, _, _) = rocking(w0, &format!("{t_end:.3}"));
+        let lands = heel_lands(&run);
+        let mut worst = 0.0f64;
+        for (j, (t, tilt, _, _)) in samples.iter().enumerate() {
+            if lands.is_some_and(|l| *t >= l) || j >= grid.len() {
+                break;
+            }
+            worst = worst.max((tilt - grid[j]).abs());
+        }
+        let last = samples.last().unwrap().1;
+        eprintln!(
+            "ω₀ = {f} ω_c = {w0} rad/s (ω_c {w_c}, over at {over} rad): lands {lands:?}, pendulum {t_ref:?}; max |tilt − pendulum| {worst:e} rad, last tilt {last}"
+        );
+        // 10⁻¹⁰ rad, the rocking test's bound: the inverted pendulum's growth e^{λt},
+        // λ = √(m g |r₀|/I_P) = 3.6 /s, takes its 3·10⁻¹³ to ~10⁻¹¹ over these 0.8 s
+        // (measured 9·10⁻¹³ and 1.5·10⁻¹² rad).
+        assert!(worst < 1e-10, "{worst:e}");
+        if f < 1.0 {
+            let (l, t) = (lands.expect("it falls back"), t_ref.unwrap());
+            // 10⁻⁹ s: the angle bound over the landing rate 0.7 rad/s, ×7 (measured
+            // 1.3·10⁻¹¹ s).
+            assert!((l - t).abs() < 1e-9, "{l} vs {t}");
+        } else {
+            assert!(lands.is_none() && t_ref.is_none(), "{lands:?}");
+            assert!(last < over && last < -0.29, "{last}");
+        }
+    }
 }
 
 /// Item 2. A block: the locked biped on a flat sole (heel = toe = 1 m: the CoP stays inside
@@ -542,6 +607,50 @@ fn impact_balance(p: &Plant<f64>, e: &Event<f64>) -> (f64, f64, f64) {
     (lost, carnot, friction)
 }
 
+/// The kinetic energy of the relative velocity a sticking impact removes (spec/06 §6.14):
+/// ½ v⁻ᵀ G⁻¹ v⁻ with v⁻ = J ẏ⁻ the pre-impact velocity of the rows it closes (flat: ankle x,
+/// y and θ_3; on a point: that point's x, y) and G = J M⁻¹ Jᵀ (the effective inverse mass),
+/// J and M from tests/common (Table 1 only). `None` for a sliding impact.
+fn relative_energy(p: &Plant<f64>, e: &Event<f64>) -> Option<f64> {
+    let Event::Impact {
+        y, yd_minus, after, ..
+    } = e
+    else {
+        panic!("not an impact")
+    };
+    let m = &p.model;
+    let mass = mass_matrix_from_bodies(&bodies(m, y, yd_minus));
+    let inv = mass.try_inverse().expect("M > 0");
+    let rows = |d: f64| leg_point(y, yd_minus, &[(2, m.l1), (3, m.l2), (4, d)]).1;
+    let half = |j: &nalgebra::DMatrix<f64>| {
+        let v = j * nalgebra::DVector::from_column_slice(yd_minus.as_slice());
+        let g = j * nalgebra::DMatrix::from_column_slice(9, 9, inv.as_slice()) * j.transpose();
+        0.5 * (v.transpose() * g.try_inverse().expect("G > 0") * &v)[(0, 0)]
+    };
+    match &after.modes[0] {
+        FootMode::Flat => {
+            let a = rows(0.0);
+            let mut j = nalgebra::DMatrix::<f64>::zeros(3, 9);
+            for c in 0..9 {
+                j[(0, c)] = a[(0, c)];
+                j[(1, c)] = a[(1, c)];
+            }
+            // θ_3 itself: the foot link's angle, column 4 of the right leg.
+            j[(2, 4)] = 1.0;
+            Some(half(&j))
+        }
+        FootMode::Pivot { point, .. } => {
+            let d = match point {
+                Point::Heel => -p.sole.heel,
+                Point::Toe => p.sole.toe,
+            };
+            let a = rows(d);
+            Some(half(&nalgebra::DMatrix::from_fn(2, 9, |r, c| a[(r, c)])))
+        }
+        _ => None,
+    }
+}
+
 /// A drop: the locked biped 2 mm up, its right foot tilted by `tilt` (toe down), with velocity
 /// (vx, −0.5) m/s, its foot open; μ given; to 0.1 s. Returns the plant, the events and, when
 /// the run stopped early, why.
@@ -587,7 +696,7 @@ fn drop(tilt: f64, vx: f64, mu: &str) -> (Plant<f64>, Vec<Event<f64>>, Option<St
 /// μ = 0.02 (sliding: |Λ_t|/Λ_n of the sticking impact would be 0.06).
 #[test]
 fn every_impact_loses_its_carnot_energy() {
-    let (run, _, _, _) = rocking();
+    let (run, _, _, _) = rocking(-0.4, "0.6");
     let rp = plant::<f64>("0.1", "0.15", "1");
     let mut cases: Vec<(String, Plant<f64>, Event<f64>)> = Vec::new();
     for e in &run.events {
@@ -597,8 +706,8 @@ fn every_impact_loses_its_carnot_energy() {
     }
     for (name, tilt, vx, mu) in [
         ("flat drop", 0.0, 0.0, "1"),
-        ("toe drop, sticking", -0.1, 0.0, "1"),
-        ("toe drop forward, μ 0.2", -0.1, 1.0, "0.2"),
+        ("toe drop (taken flat: the finding below)", -0.1, 0.0, "1"),
+        ("toe drop forward, μ 0.2 (taken flat)", -0.1, 1.0, "0.2"),
         ("flat drop forward, μ 0.02 (sliding)", 0.0, 1.0, "0.02"),
     ] {
         let (p, events, _) = drop(tilt, vx, mu);
@@ -613,6 +722,15 @@ fn every_impact_loses_its_carnot_energy() {
     for (name, p, e) in &cases {
         let (lost, carnot, friction) = impact_balance(p, e);
         let expected = carnot + friction;
+        if let Some(rel) = relative_energy(p, e) {
+            // Sticking: the loss is the kinetic energy of the relative velocity removed, in the
+            // contact's own effective mass (10⁻¹⁰ of T⁻: two solves of κ ≤ 10⁴).
+            eprintln!("{name}: ½ v⁻ᵀ G⁻¹ v⁻ = {rel:.6e} J");
+            assert!(
+                (lost - rel).abs() < 1e-10 * lost.max(1.0),
+                "{name}: {lost} vs {rel}"
+            );
+        }
         if name.contains("sliding") {
             // The sliding impact's friction work is part of the balance, not roundoff.
             assert!(friction > 1e-3 * lost, "{name}: friction work {friction}");
@@ -629,8 +747,8 @@ fn every_impact_loses_its_carnot_energy() {
         };
         let before = energies(&p.model, &bodies(&p.model, y, yd_minus), yd_minus).0;
         eprintln!(
-            "{name}: into {}, T⁻ {before:.6} J, lost {lost:.6e} J, Carnot {carnot:.6e} + friction {friction:.3e} J, impulse {:?}",
-            after.modes[0].describe(), impulse[0]
+            "{name}: into {}, T⁻ {before:.6} J, lost {lost:.6e} J, Carnot {carnot:.6e} + friction {friction:.3e} J (off by {:.1e} of T⁻), impulse {:?}",
+            after.modes[0].describe(), (lost - expected).abs() / before, impulse[0]
         );
         // Never a gain.
         assert!(lost > 0.0, "{name}: {lost}");
@@ -781,6 +899,12 @@ fn the_rocking_run_agrees_in_f64_and_at_256_bits() {
         a.iter().filter(|e| e.1.starts_with("impact")).count() >= 2,
         "{a:?}"
     );
+    let worst = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| Rational::from(&x.0 - &y.0).abs().to_f64())
+        .fold(0.0, f64::max);
+    eprintln!("{} events, max |Δt| {worst:e} s", a.len());
     for (x, y) in a.iter().zip(&b) {
         let d = Rational::from(&x.0 - &y.0).abs().to_f64();
         assert!(
@@ -791,4 +915,134 @@ fn the_rocking_run_agrees_in_f64_and_at_256_bits() {
             y.0.to_f64()
         );
     }
+}
+
+/// The walk (K = 6, feedback) on the bilateral plant: at every integrator step the friction
+/// ratio |F_x|/F_y of each loaded foot (F_y > 1 N), as (t, leg, ratio).
+fn walk_ratios() -> Vec<(f64, usize, f64)> {
+    use impactless::simulation::{observe, Observer, StepSample};
+    struct Ratio(Vec<(f64, usize, f64)>);
+    impl Observer<f64> for Ratio {
+        fn step(&mut self, s: &StepSample<'_, f64>) {
+            for (i, r) in s.reactions().iter().enumerate() {
+                if r[1] > 1.0 {
+                    self.0.push((s.t, i, r[0].abs() / r[1]));
+                }
+            }
+        }
+    }
+    let mut ratio = Ratio(Vec::new());
+    observe::<f64>(&impactless::simulation::Setup::default(), &mut ratio).unwrap();
+    ratio.0
+}
+
+/// How a walk on the unilateral plant ended: its contact events, or the time and message of
+/// a failed mode selection (the closed loop located the event there and found no mode).
+type WalkEnd = Result<Vec<impactless::simulation::contact::ContactEvent>, (f64, String)>;
+
+/// The walk on a unilateral plant with a 100 m sole each side (the CoP never leaves it) and
+/// friction μ.
+fn walk_on(mu: &str) -> WalkEnd {
+    use impactless::model::{ContactLaw, FootSpec, GroundSpec};
+    use impactless::simulation::SimError;
+    use impactless::walk::WalkErrorCause;
+    let setup = impactless::simulation::Setup {
+        contact: ContactLaw::Unilateral,
+        foot: FootSpec {
+            heel: Some("100".parse().unwrap()),
+            toe: Some("100".parse().unwrap()),
+        },
+        ground: GroundSpec {
+            mu: mu.parse().unwrap(),
+        },
+        ..Default::default()
+    };
+    match impactless::simulation::simulate::<f64>(&setup, &mut |_| {}) {
+        Ok(o) => Ok(o.contact.expect("unilateral").events),
+        Err(SimError::Computation(e)) if matches!(e.cause, WalkErrorCause::Contact(_)) => {
+            Err((e.t, e.to_string()))
+        }
+        Err(e) => panic!("{e}"),
+    }
+}
+
+/// Item 3, on the walk (like the toe-lift test of tests/certify_contact.rs): the closed loop's
+/// foot slips when the bilateral plant's friction ratio crosses μ. μ = 0.4: the first crossing
+/// of the bilateral run (a loaded foot, between two integrator steps) brackets the unilateral
+/// plant's slip event, which agrees with the linear interpolation there; likewise μ 0.002
+/// below the ratio's peak in SS1. The event's time is
+/// the `slips` event's, or — the mode selection there fails, see the next test — the time of
+/// that failure, which is where the locator put the event (closed_loop.rs: the state moves to
+/// the bracket's end, then the modes are selected). The other side: μ 0.002 above the peak
+/// (0.461), no slip.
+#[test]
+fn the_walking_foot_slips_when_the_bilateral_ratio_crosses_mu() {
+    let ratios = walk_ratios();
+    // The ratio's peak before the touchdown at 1.1 s, where the unilateral walk stops on any μ
+    // (spec/06 §6.14, status; "6 of 100 candidate impacts are admissible").
+    let peak = ratios
+        .iter()
+        .filter(|r| r.0 < 1.1)
+        .map(|r| r.2)
+        .fold(0.0, f64::max);
+    let below = (peak * 1000.0).floor() / 1000.0 - 0.002;
+    for mu in [0.4, below] {
+        let k = ratios
+            .iter()
+            .position(|r| r.2 > mu)
+            .expect("the ratio crosses μ");
+        // The same foot's sample one step before.
+        let (tb, leg, fb) = ratios[k];
+        let &(ta, _, fa) = ratios[..k].iter().rev().find(|r| r.1 == leg).unwrap();
+        let t_lin = ta + (tb - ta) * (mu - fa) / (fb - fa);
+        let end = walk_on(&format!("{mu:.3}"));
+        let t = match &end {
+            Ok(events) => {
+                let slip = events
+                    .iter()
+                    .find(|e| e.event.contains("slips"))
+                    .expect("a slip");
+                assert!(
+                    events.iter().filter(|e| e.t < slip.t).all(|e| e.planned),
+                    "{events:?}"
+                );
+                slip.t
+            }
+            Err((t, _)) => *t,
+        };
+        eprintln!(
+            "μ {mu:.3}: bilateral crossing in [{ta}, {tb}] s (leg {leg}), linear {t_lin}; the event at {t} s ({})",
+            if end.is_ok() { "slips" } else { "mode selection failed" }
+        );
+        assert!(t > ta && t <= tb, "{t} not in [{ta}, {tb}]");
+        // Linear interpolation over one step of a smooth ratio errs by h²/8·|r''/r'|: 10⁻⁴ s
+        // admits |r''/r'| up to 70 /s (as the toe-lift test).
+        assert!((t - t_lin).abs() < 1e-4, "{t} vs {t_lin}");
+    }
+    // The other side: μ 0.002 above the peak, no slip and no failure before the touchdown.
+    let mu_above = format!("{:.3}", (peak * 1000.0).ceil() / 1000.0 + 0.002);
+    let above = walk_on(&mu_above);
+    eprintln!("peak {peak}, μ {mu_above}: {above:?}");
+    match &above {
+        Ok(events) => assert!(
+            events.iter().all(|e| !e.event.contains("slips")),
+            "{events:?}"
+        ),
+        Err((t, why)) => assert!(*t >= 1.1 && why.contains("touchdown"), "{t}: {why}"),
+    }
+}
+
+/// Item 3, the slip itself: after the located slip onset of the walk on μ = 0.4 the closed loop
+/// goes on (a mode is admissible: the foot slides, or sticks on its cone's edge).
+///
+/// FAILS (finding): at t = 0.959007 s (SS1; the bilateral ratio crosses 0.4 in [0.95667, 0.96]
+/// s, linearly at 0.959058 s) "0 of 10 candidate modes satisfy the complementarity
+/// conditions" (likewise μ = 0.459 at 0.973307 s): no mode fits the closed loop there (its
+/// exact force loop, spec/06 §6.5, makes plant + controller non-monotone) — the walk cannot
+/// slip. μ = 0.464 (no slip) runs on to the touchdown at 1.1 s.
+#[test]
+#[ignore = "finding: the closed loop has no admissible mode at the walk's slip onset (mu = 0.4)"]
+fn the_walking_foot_can_slide() {
+    let end = walk_on("0.4");
+    assert!(end.is_ok(), "{end:?}");
 }

@@ -2,9 +2,9 @@
 //! §6.15): a state (y, ẏ), a support with its contact modes, a law giving the torques τ and an
 //! external generalized force at each instant, and the plant of §6.14 integrated by RK4 with
 //! its events — a guard's sign change located by bisection of the step in exact rationals to
-//! [`contact::event_tolerance`], an impact by [`contact::select_impact`], the modes
-//! re-selected by exact enumeration ([`contact::candidate_supports`],
-//! [`contact::admissible`], [`contact::one_outcome`]). It reuses the contact law's own
+//! [`contact::event_tolerance`], an impact by `contact::select_impact`, the modes
+//! re-selected by exact enumeration (`contact::candidate_supports`,
+//! `contact::admissible`, `contact::one_outcome`). It reuses the contact law's own
 //! functions and adds none: the tests of the contact laws (`tests/certify_contact_laws.rs`)
 //! drive the plant with their own torques and initial states through it. Generic over
 //! [`Real`].
@@ -377,7 +377,7 @@ fn go<S: Real>(
     Ok(())
 }
 
-/// The first negative guard of the run's support at its state ([`contact::violated`]).
+/// The first negative guard of the run's support at its state (`contact::violated`).
 fn violated<S: Real>(plant: &Plant<S>, r: &Run<S>) -> Option<Guard> {
     let (m, s, x) = (&plant.model, &plant.sole, &r.x);
     contact::violated(m, s, &r.support, &x.y, &x.yd, &r.now.reactions).map(|(_, g)| g)

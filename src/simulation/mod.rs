@@ -8,7 +8,7 @@
 //! response and the force loop at one instant), [`events`] (start pose, touchdown, lift-off,
 //! fall), [`observer`] (what a run tells its recorders), [`closed_loop`] (the stepping),
 //! [`summary`] (the per-step summary, an observer) and [`output`] (the CSV and the scenario
-//! table).
+//! table); [`drive`] runs the unilateral plant without the walk (its tests, §6.15).
 
 pub mod closed_loop;
 pub mod contact;
