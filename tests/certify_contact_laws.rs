@@ -819,11 +819,12 @@ fn after_a_landing_a_mode_is_admissible() {
     assert!(stop.is_none(), "{stop:?}");
 }
 
-/// The rocking run of item 5 in the scalar: the locked biped on a flat sole (heel 0.05, toe
-/// 0.15, μ = 1) pushed at the hip by 130 sin(2π t) N for 2 s: it tips onto its toe, lands
-/// back, tips onto its heel, lands again. Every event's (time, description).
-fn rocked<S: Real>() -> Vec<(Rational, String)> {
-    let p = plant::<S>("0.1", "0.15", "1");
+/// The rocking run of item 5 in the scalar: the locked biped on a flat sole (heel 0.1, toe
+/// 0.15 m, friction μ) pushed at the hip by 80 sin(2.5π t) N for 0.4 s (the positive half-wave),
+/// to 1 s, h = 5 ms. μ = 1: it tips onto its toe, lands back, rocks onto its heel, lands, …;
+/// μ = 0.22: it slips first. Every event's (time, description).
+fn rocked<S: Real>(mu: &str) -> Vec<(Rational, String)> {
+    let p = plant::<S>("0.1", "0.15", mu);
     let y0 = pose(&p);
     let q0 = input_matrix::<S>() * y0.clone();
     let two_pi = S::pi() * S::from_int(5) / S::from_int(2);
@@ -871,49 +872,60 @@ fn rocked<S: Real>() -> Vec<(Rational, String)> {
         .collect()
 }
 
-/// Item 5. The rocking run in f64 and at 256 bits: the same events in the same order, at
-/// times within 10⁻⁹ s (the bound: f64's roundoff, 10⁻¹⁶ of the state, amplified by
+/// Item 5. The rocking run in f64 and at 256 bits, on μ = 1 (toe, landing, heel, landing, …:
+/// 8 events) and μ = 0.22 (slips flat, tips onto its sliding toe, sticks, lands: 4 events):
+/// the same events in the same order, at times within 10⁻⁹ s (the bound: f64's roundoff, 10⁻¹⁶ of the state, amplified by
 /// the events' sensitivity; the locators' own tolerances are 9·10⁻¹³ and 9·10⁻¹⁶ s).
 #[test]
 fn the_rocking_run_agrees_in_f64_and_at_256_bits() {
-    let a = rocked::<f64>();
-    let b = with_precision(256, rocked::<Mp>);
-    for (x, y) in a.iter().zip(&b) {
-        eprintln!(
-            "{:.12} {} | {:.12} {}",
-            x.0.to_f64(),
-            x.1,
-            y.0.to_f64(),
-            y.1
+    for mu in ["1", "0.22"] {
+        let a = rocked::<f64>(mu);
+        let b = with_precision(256, || rocked::<Mp>(mu));
+        for (x, y) in a.iter().zip(&b) {
+            eprintln!(
+                "{:.12} {} | {:.12} {}",
+                x.0.to_f64(),
+                x.1,
+                y.0.to_f64(),
+                y.1
+            );
+        }
+        assert_eq!(
+            a.iter().map(|e| &e.1).collect::<Vec<_>>(),
+            b.iter().map(|e| &e.1).collect::<Vec<_>>()
         );
-    }
-    assert_eq!(
-        a.iter().map(|e| &e.1).collect::<Vec<_>>(),
-        b.iter().map(|e| &e.1).collect::<Vec<_>>()
-    );
-    // Several mode changes, both ways, with impacts.
-    assert!(a.len() >= 4, "{a:?}");
-    assert!(a.iter().any(|e| e.1.contains("on its toe")));
-    assert!(a.iter().any(|e| e.1.contains("on its heel")));
-    assert!(
-        a.iter().filter(|e| e.1.starts_with("impact")).count() >= 2,
-        "{a:?}"
-    );
-    let worst = a
-        .iter()
-        .zip(&b)
-        .map(|(x, y)| Rational::from(&x.0 - &y.0).abs().to_f64())
-        .fold(0.0, f64::max);
-    eprintln!("{} events, max |Δt| {worst:e} s", a.len());
-    for (x, y) in a.iter().zip(&b) {
-        let d = Rational::from(&x.0 - &y.0).abs().to_f64();
-        assert!(
-            d < 1e-9,
-            "{}: {} vs {} ({d:e})",
-            x.1,
-            x.0.to_f64(),
-            y.0.to_f64()
-        );
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| Rational::from(&x.0 - &y.0).abs().to_f64())
+            .fold(0.0, f64::max);
+        eprintln!("μ {mu}: {} events, max |Δt| {worst:e} s", a.len());
+        // Several mode changes, with an impact.
+        assert!(a.len() >= 4, "{a:?}");
+        assert!(a.iter().any(|e| e.1.starts_with("impact")), "{a:?}");
+        if mu == "1" {
+            // Both ways: onto the toe and onto the heel, each landing again.
+            assert!(a.iter().any(|e| e.1.contains("→ on its toe")));
+            assert!(a.iter().any(|e| e.1.contains("→ on its heel")));
+            assert!(
+                a.iter().filter(|e| e.1.starts_with("impact")).count() >= 4,
+                "{a:?}"
+            );
+        } else {
+            // Slips flat, tips onto its toe still sliding, sticks there, lands.
+            assert!(a.iter().any(|e| e.1 == "flat → sliding flat (+x)"), "{a:?}");
+            assert!(a.iter().any(|e| e.1.ends_with("→ on its toe")), "{a:?}");
+        }
+        for (x, y) in a.iter().zip(&b) {
+            let d = Rational::from(&x.0 - &y.0).abs().to_f64();
+            assert!(
+                d < 1e-9,
+                "{}: {} vs {} ({d:e})",
+                x.1,
+                x.0.to_f64(),
+                y.0.to_f64()
+            );
+        }
     }
 }
 
