@@ -240,7 +240,8 @@ pub struct Stop<S: Real> {
     pub events: Vec<Event<S>>,
 }
 
-/// At most this many events in a run: more is a Zeno-like chatter, reported, not followed.
+/// At most this many located events in a run: more is a Zeno-like chatter, reported, not
+/// followed.
 const MAX_EVENTS: usize = 1000;
 
 /// Runs the plant from (0, `x0`) with `support0` to `t_end` in steps of at most `h_max`
@@ -248,7 +249,8 @@ const MAX_EVENTS: usize = 1000;
 /// support's rows are kept whatever their forces (the bilateral plant, when every foot is
 /// flat); `true`: the unilateral plant of §6.14. `on_step` sees the state after every step
 /// (and at the start and after each event). A [`Stop`] with the events so far: a singular
-/// solve, no or several admissible modes (the contact law's message), more than 1000 events.
+/// solve, no or several admissible modes (the contact law's message), more than 1000 located
+/// events.
 #[allow(clippy::too_many_arguments)]
 pub fn run<S: Real>(
     plant: &Plant<S>,
@@ -303,6 +305,7 @@ fn go<S: Real>(
     }
     on_step(&r.t, &r.x, &r.support, &r.now);
     let tol = contact::event_tolerance(S::bits());
+    let mut located = 0usize;
     while r.t < *t_end {
         let rest = Rational::from(t_end - &r.t);
         let h = if rest < *h_max { rest } else { h_max.clone() };
@@ -366,10 +369,13 @@ fn go<S: Real>(
         } else {
             select(plant, law, r, Some(guard))?;
         }
-        if r.events.len() > MAX_EVENTS {
+        // Counted per located event, changed mode or not: a selection that keeps a mode whose
+        // guard stays negative would otherwise restart the step 2⁻⁴⁰ s later forever.
+        located += 1;
+        if located > MAX_EVENTS {
             return Err(format!(
-                "more than {MAX_EVENTS} contact events by t = {}",
-                r.t
+                "more than {MAX_EVENTS} located contact events by t = {}",
+                r.t.to_f64()
             ));
         }
         on_step(&r.t, &r.x, &r.support, &r.now);
