@@ -7,6 +7,7 @@ use crate::program::Timeline;
 use crate::walk::{SampleTime, SampleTimes};
 use rug::Rational;
 use std::iter::Peekable;
+use std::sync::Arc;
 
 /// An upper bound on the instants [`feasibility`](super::feasibility) evaluates before bisection, for a walk of
 /// `rows` output rows and `phases` phases: the rows plus, per phase, the two zoom windows
@@ -26,20 +27,40 @@ pub(super) struct EvaluationInstants<'a> {
     /// The phase being generated.
     phase: usize,
     grid: Peekable<SampleTimes<'a>>,
-    /// The zoom and probe instants of the phase, increasing, without duplicates.
-    extra: Peekable<std::vec::IntoIter<Rational>>,
+    /// The zoom and probe instants of the phase, increasing, without duplicates, and the
+    /// next one's index.
+    extra: (Arc<Vec<Rational>>, usize),
+    /// The zoom instants by phase duration (they depend on nothing else): the steady phases
+    /// of a walk share a few durations.
+    by_duration: Vec<(Rational, Arc<Vec<Rational>>)>,
 }
 
 impl<'a> EvaluationInstants<'a> {
     /// The instants of the walk `timeline` sampled at `dt`.
     pub(super) fn new(timeline: &'a Timeline, dt: &Rational) -> Self {
-        EvaluationInstants {
+        let mut me = EvaluationInstants {
             timeline,
             dt: dt.clone(),
             phase: 0,
             grid: SampleTimes::phase(timeline, dt, 0).peekable(),
-            extra: zoom_locals(timeline, 0).into_iter().peekable(),
+            extra: (Arc::new(Vec::new()), 0),
+            by_duration: Vec::new(),
+        };
+        me.extra = (me.zoom_of(0), 0);
+        me
+    }
+
+    /// [`zoom_locals`] of phase `p`, computed once per duration.
+    fn zoom_of(&mut self, p: usize) -> Arc<Vec<Rational>> {
+        let Some(phase) = self.timeline.phases.get(p) else {
+            return Arc::new(Vec::new());
+        };
+        if let Some((_, z)) = self.by_duration.iter().find(|(d, _)| *d == phase.duration) {
+            return z.clone();
         }
+        let z = Arc::new(zoom_locals(self.timeline, p));
+        self.by_duration.push((phase.duration.clone(), z.clone()));
+        z
     }
 }
 
@@ -56,21 +77,26 @@ pub(super) fn zoom_locals(timeline: &Timeline, p: usize) -> Vec<Rational> {
     } else {
         Rational::from(dur / 2u32)
     };
-    let mut locals = Vec::new();
+    // Four increasing runs — the grid after the start, the grid before the end, the probes
+    // after the start, the probes before the end — sorted by one stable sort, which merges
+    // runs (a few comparisons per instant, not log n: this runs once per phase of every walk).
+    let mut grid = Vec::new();
     let mut k = Rational::from(&step);
     while k <= w {
-        locals.push(k.clone());
-        locals.push(Rational::from(dur - &k));
+        grid.push(k.clone());
         k += &step;
     }
-    for probe in TOUCHDOWN_PROBES {
-        let q = Rational::from_f64(probe).expect("finite");
-        if q < *dur {
-            locals.push(Rational::from(dur - &q));
-            locals.push(q);
-        }
-    }
-    locals.sort_unstable();
+    let probes: Vec<Rational> = TOUCHDOWN_PROBES
+        .iter()
+        .map(|&probe| Rational::from_f64(probe).expect("finite"))
+        .filter(|q| q < dur)
+        .collect();
+    let mut locals = Vec::with_capacity(2 * (grid.len() + probes.len()));
+    locals.extend(grid.iter().rev().map(|k| Rational::from(dur - k)));
+    locals.extend(probes.iter().rev().map(|q| Rational::from(dur - q)));
+    locals.extend(grid);
+    locals.extend(probes);
+    locals.sort();
     locals.dedup();
     locals
 }
@@ -82,13 +108,12 @@ impl Iterator for EvaluationInstants<'_> {
     fn next(&mut self) -> Option<(SampleTime, bool)> {
         loop {
             let phase = self.timeline.phases.get(self.phase)?;
-            let take_grid = match (self.grid.peek(), self.extra.peek()) {
+            let extra = self.extra.0.get(self.extra.1);
+            let take_grid = match (self.grid.peek(), extra) {
                 (None, None) => {
                     self.phase += 1;
                     self.grid = SampleTimes::phase(self.timeline, &self.dt, self.phase).peekable();
-                    self.extra = zoom_locals(self.timeline, self.phase)
-                        .into_iter()
-                        .peekable();
+                    self.extra = (self.zoom_of(self.phase), 0);
                     continue;
                 }
                 (Some(_), None) => true,
@@ -98,7 +123,7 @@ impl Iterator for EvaluationInstants<'_> {
                     std::cmp::Ordering::Greater => false,
                     std::cmp::Ordering::Equal => {
                         // The same instant: once.
-                        self.extra.next();
+                        self.extra.1 += 1;
                         true
                     }
                 },
@@ -106,7 +131,8 @@ impl Iterator for EvaluationInstants<'_> {
             if take_grid {
                 return self.grid.next().map(|st| (st, true));
             }
-            let local = self.extra.next().expect("peeked");
+            let local = self.extra.0[self.extra.1].clone();
+            self.extra.1 += 1;
             let t = Rational::from(&phase.start + &local);
             return Some((
                 SampleTime {

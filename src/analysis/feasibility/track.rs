@@ -176,6 +176,8 @@ impl<'a, S: Real> Accumulator<'a, S> {
         self.instants += 1;
         let (plan, foot, threshold) = (self.plan, self.foot, self.threshold);
         let track = self.current.as_mut().expect("opened");
+        // The instant's times in f64, once (each foot's point and the carried time take them).
+        let (local, t) = (f64::from_rational(&st.local), f64::from_rational(&st.t));
         if foot.is_given() {
             // (F_y, M) of the loaded feet, without allocating per instant.
             let mut loads = [(0.0, 0.0); 2];
@@ -190,21 +192,27 @@ impl<'a, S: Real> Accumulator<'a, S> {
                 n += 1;
             }
             if foot.carries(&loads[..n]) {
-                track.last_carried = Some(f64::from_rational(&st.t));
+                track.last_carried = Some(t);
             }
         }
         for (li, slot) in track.feet.iter_mut().enumerate() {
             let Some(ft) = slot else { continue };
             let r = &reactions[li];
             let pt = Point {
-                local: f64::from_rational(&st.local),
-                t: f64::from_rational(&st.t),
+                local,
+                t,
                 fx: r[0].to_f64(),
                 fy: r[1].to_f64(),
                 m: r[2].to_f64(),
             };
             if ft.leg == plan.timeline.phases[track.p].standing {
-                if let Some(probe) = track.probes.iter_mut().find(|(_, q, _)| *q == st.local) {
+                // A probe's exact time q is its f64 `after` exactly, so only an instant that
+                // rounds to `after` can be it (the rational comparison only then).
+                if let Some(probe) = track
+                    .probes
+                    .iter_mut()
+                    .find(|(after, q, _)| *after == local && *q == st.local)
+                {
                     probe.2 = Some(pt);
                 }
             }
