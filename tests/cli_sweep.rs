@@ -74,7 +74,10 @@ fn a_point_is_the_single_walk_of_the_same_config() {
         "gait.s=0.3",
     ]);
     let (h, rows) = csv(&sweep);
-    assert_eq!(rows.len(), 1);
+    // Neither varied nor set in the file: both force programs, the configured one first.
+    assert_eq!(rows.len(), 2);
+    let fp = col(&h, "gait.force_program");
+    assert_eq!((&*rows[0][fp], &*rows[1][fp]), ("paper", "zmp-blend"));
     let row = &rows[0];
     let get = |name: &str| -> f64 { row[col(&h, name)].parse().unwrap() };
     assert_eq!(row[col(&h, "valid")], "true");
@@ -276,7 +279,7 @@ fn sigint_leaves_complete_rows_that_resume_continues() {
     let text = fs::read_to_string(&out).unwrap();
     assert!(text.ends_with('\n'), "a cut row");
     let (h, rows) = csv(&text);
-    assert!(rows.len() < 201, "stopped before the end: {}", rows.len());
+    assert!(rows.len() < 402, "stopped before the end: {}", rows.len());
     for (i, r) in rows.iter().enumerate() {
         assert_eq!(r.len(), h.len());
         assert_eq!(r[0], i.to_string());
@@ -357,6 +360,11 @@ fn plot_draws_a_set_of_maps_per_force_program() {
             "min_fy",
             "friction",
             "cop_off",
+            "cop_off_steady",
+            "heel_needed",
+            "toe_needed",
+            "heel_needed_steady",
+            "toe_needed_steady",
             "kappa",
         ] {
             let path = maps.join(format!("{program}_{figure}.svg"));
@@ -386,5 +394,92 @@ fn plot_draws_a_set_of_maps_per_force_program() {
     ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--plot needs two varied numeric keys"));
+    let _ = fs::remove_dir_all(d);
+}
+
+#[test]
+fn the_issues_command_maps_both_programs_on_the_default_sole() {
+    // The done-when command of issue 22 (on a smaller grid, two steps): no --out, no config,
+    // no force program named. The rows go to DIR/sweep.csv, both programs are swept and
+    // mapped, and the CoP is judged on the default sole (heel 0.05, toe 0.15).
+    let d = dir("issue");
+    let maps = d.join("maps");
+    let vary = [
+        "sweep",
+        "--vary",
+        "gait.v0=0.4:0.5:2",
+        "--vary",
+        "gait.s=0.24:0.26:2",
+        "--steps",
+        "2",
+    ];
+    let o = run(&[&vary[..], &["--plot", maps.to_str().unwrap()]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = fs::read_to_string(maps.join("sweep.csv")).unwrap();
+    let (h, rows) = csv(&text);
+    assert_eq!(rows.len(), 8);
+    let fp = col(&h, "gait.force_program");
+    for (i, r) in rows.iter().enumerate() {
+        assert_eq!(r[fp], ["paper", "zmp-blend"][i % 2]);
+        assert!(!r[col(&h, "feasible")].is_empty(), "judged on a sole");
+    }
+    for program in ["paper", "zmp-blend"] {
+        assert!(maps.join(format!("{program}_cop_off_steady.svg")).exists());
+    }
+    // The same rows as with the default sole and both programs written out.
+    let foot = d.join("foot.toml");
+    fs::write(&foot, "[foot]\nheel = 0.05\ntoe = 0.15\n").unwrap();
+    let explicit = ok(&[
+        &vary[..],
+        &[
+            "--config",
+            foot.to_str().unwrap(),
+            "--vary",
+            "gait.force_program=paper,zmp-blend",
+        ],
+    ]
+    .concat());
+    assert_eq!(explicit, text);
+    // A program set in the file is the one swept: no program column.
+    let fixed = d.join("fixed.toml");
+    fs::write(&fixed, "[gait]\nforce_program = \"zmp-blend\"\n").unwrap();
+    let one = ok(&[&vary[..], &["--config", fixed.to_str().unwrap()]].concat());
+    let (h1, rows1) = csv(&one);
+    assert_eq!(rows1.len(), 4);
+    assert!(!h1.iter().any(|c| c == "gait.force_program"));
+    let _ = fs::remove_dir_all(d);
+}
+
+#[test]
+fn the_sole_needed_is_where_the_cop_condition_changes() {
+    // The ZMP blend at the default gait needs heel 0.1322 m and toe 0.1772 m (its CoP range,
+    // spec/05 §5.3): on a 0.18 m toe the whole walk is feasible with a 0.14 m heel and not
+    // with 0.13 m, on both sides of heel_needed.
+    let d = dir("sole");
+    let base = d.join("base.toml");
+    fs::write(
+        &base,
+        "[gait]\nforce_program = \"zmp-blend\"\n[foot]\ntoe = 0.18\n",
+    )
+    .unwrap();
+    let out = ok(&[
+        "sweep",
+        "--config",
+        base.to_str().unwrap(),
+        "--vary",
+        "foot.heel=0.13,0.14",
+    ]);
+    let (h, rows) = csv(&out);
+    let get = |r: &Vec<String>, c: &str| r[col(&h, c)].clone();
+    let needed: f64 = get(&rows[0], "heel_needed").parse().unwrap();
+    let toe: f64 = get(&rows[0], "toe_needed").parse().unwrap();
+    assert!(0.13 < needed && needed < 0.14, "{needed}");
+    assert!(toe < 0.18, "{toe}");
+    assert_eq!(get(&rows[0], "feasible_ground"), "true");
+    assert_eq!(get(&rows[0], "feasible"), "false");
+    assert_eq!(get(&rows[1], "feasible"), "true");
+    // The CoP condition and the sole agree: feasible iff heel and toe cover what is needed.
+    assert!(get(&rows[0], "cop_off_total").parse::<f64>().unwrap() > 0.0);
+    assert_eq!(get(&rows[1], "cop_off_total"), "0");
     let _ = fs::remove_dir_all(d);
 }

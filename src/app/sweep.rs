@@ -71,6 +71,40 @@ pub fn grid_of(vary: &[String]) -> Result<Grid, BadInput> {
     Grid::new(axes).map_err(|e| BadInput(format!("--vary: {e}")))
 }
 
+/// The grid of a sweep over `vary` on `base` (README "impactless sweep", spec/05 §5.3): the
+/// `--vary` axes and, when `gait.force_program` is neither varied nor set in the `--config`
+/// file, every force program as a last axis — a sweep compares the programs unless told
+/// which one to use.
+pub fn sweep_grid(vary: &[String], base: &crate::config::Config) -> Result<Grid, BadInput> {
+    let mut grid = grid_of(vary)?;
+    let program = crate::config::param("force_program").expect("a key of the table");
+    let varied = grid.axes.iter().any(|a| a.param.key == program.key);
+    if !varied && *base.sources.get(program.key) == Source::Default {
+        let crate::config::Slot::Choice(c) = program.slot else {
+            unreachable!("force_program is a choice")
+        };
+        let all = c.names().collect::<Vec<_>>().join(",");
+        let axis = parse_axis(&format!("{}.{}={all}", program.section, program.key))
+            .expect("the table's own spellings");
+        let mut axes = grid.axes;
+        axes.push(axis);
+        grid = Grid::new(axes).map_err(|e| BadInput(format!("--vary: {e}")))?;
+    }
+    Ok(grid)
+}
+
+/// Where the rows go: `--out FILE`; with `--plot DIR` and no `--out`, `DIR/sweep.csv` (the
+/// maps are drawn from the file); standard output otherwise.
+fn rows_file(request: &SweepRequest) -> Option<PathBuf> {
+    request
+        .out
+        .clone()
+        .or_else(|| request.plot.as_ref().map(|d| d.join(SWEEP_CSV)))
+}
+
+/// The rows' file in the `--plot` directory when no `--out` is given.
+pub const SWEEP_CSV: &str = "sweep.csv";
+
 /// The options of every point of `request`.
 fn point_options(request: &SweepRequest) -> PointOptions {
     PointOptions {
@@ -83,12 +117,21 @@ fn point_options(request: &SweepRequest) -> PointOptions {
 /// Runs `impactless sweep`.
 pub fn sweep(request: &SweepRequest) -> Result<ExitCode, Failure> {
     let base = load_config(&request.input)?;
-    let grid = grid_of(&request.vary)?;
+    let grid = sweep_grid(&request.vary, &base)?;
     if request.plot.is_some() {
         map_axes(&grid)?;
     }
     let header = csv_header(&grid);
-    let (mut out, name, start) = open_output(request, &grid, &header)?;
+    let file = rows_file(request);
+    if let (None, Some(dir)) = (&request.out, &request.plot) {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            BadInput(format!(
+                "cannot create the directory `{}`: {e}",
+                dir.display()
+            ))
+        })?;
+    }
+    let (mut out, name, start) = open_output(request, file.as_deref(), &grid, &header)?;
     let keys: Vec<String> = grid.axes.iter().map(|a| a.name.clone()).collect();
     let names = columns(&keys);
     if !request.resume && !request.json {
@@ -124,7 +167,7 @@ pub fn sweep(request: &SweepRequest) -> Result<ExitCode, Failure> {
         // Stopped without a signal (cannot happen from the command line): say so.
         return Err(BadInput("the sweep was stopped; --resume continues it".into()).into());
     }
-    if let (Some(dir), Some(file)) = (&request.plot, &request.out) {
+    if let (Some(dir), Some(file)) = (&request.plot, &file) {
         sweep_maps(file, dir, &grid, &base)?;
     }
     Ok(ExitCode::SUCCESS)
@@ -149,10 +192,11 @@ fn write_line(out: &mut Out, name: &str, line: &str) -> Result<(), Failure> {
 /// the first point to compute.
 fn open_output(
     request: &SweepRequest,
+    file: Option<&Path>,
     grid: &Grid,
     header: &str,
 ) -> Result<(Out, String, u64), Failure> {
-    let Some(path) = &request.out else {
+    let Some(path) = file else {
         return Ok((Out::Stdout(std::io::stdout()), "standard output".into(), 0));
     };
     let name = format!("`{}`", path.display());
@@ -327,7 +371,7 @@ pub fn point_of(
 
 /// The figures mapped by `--plot`: file stem, column (`max_abs_tau`: the largest of the six
 /// joints' columns), title.
-const MAPPED: [(&str, &str, &str); 7] = [
+const MAPPED: [(&str, &str, &str); 12] = [
     (
         "max_abs_tau",
         "max_abs_tau",
@@ -349,6 +393,31 @@ const MAPPED: [(&str, &str, &str); 7] = [
         "cop_off",
         "cop_off_total",
         "time with a CoP off its foot, s",
+    ),
+    (
+        "cop_off_steady",
+        "cop_off_steady",
+        "time with a CoP off its foot in the steady steps, s",
+    ),
+    (
+        "heel_needed",
+        "heel_needed",
+        "heel the whole walk's CoPs need, m",
+    ),
+    (
+        "toe_needed",
+        "toe_needed",
+        "toe the whole walk's CoPs need, m",
+    ),
+    (
+        "heel_needed_steady",
+        "heel_needed_steady",
+        "heel the steady steps' CoPs need, m",
+    ),
+    (
+        "toe_needed_steady",
+        "toe_needed_steady",
+        "toe the steady steps' CoPs need, m",
     ),
     (
         "kappa",
@@ -429,15 +498,24 @@ pub fn sweep_maps(
         .into());
     }
     let feasible_col = at("feasible").expect("a sweep column");
-    let judged = rows.iter().any(|r| !r[feasible_col].is_empty());
-    let region = if judged {
-        "feasible: F_y >= 0, friction <= mu,\n|tau| <= --tau-max and\nthe CoP on the foot"
-            .to_string()
-    } else {
-        "none drawn: no [foot] extent,\nthe CoP is not judged".to_string()
-    };
-    let region2 = "F_y >= 0, friction <= mu,\n|tau| <= --tau-max\n(the CoP not judged)".to_string();
+    let steady_col = at("feasible_steady").expect("a sweep column");
     let ground_col = at("feasible_ground").expect("a sweep column");
+    let sole = |side: &Option<crate::scalar::Decimal>, default: &str| {
+        side.as_ref()
+            .map_or_else(|| default.to_string(), |d| d.text().to_string())
+    };
+    let foot = format!(
+        "the CoP on the foot (heel {}, toe {} m)",
+        sole(&base.foot.heel, crate::model::DEFAULT_SOLE.0),
+        sole(&base.foot.toe, crate::model::DEFAULT_SOLE.1)
+    );
+    let limits = "F_y >= 0, friction <= mu,\n|tau| <= --tau-max";
+    let regions = [
+        format!("the whole walk feasible:\n{limits},\n{foot}"),
+        "the steady steps feasible (all\nbut the start from rest and\nthe stop step): the same"
+            .to_string(),
+        format!("the whole walk: {limits}\n(the CoP not judged)"),
+    ];
     let value_of = |r: &Vec<String>, col: &str| -> Option<f64> {
         if col == "max_abs_tau" {
             let js = ["R1", "R2", "R3", "L1", "L2", "L3"];
@@ -448,7 +526,6 @@ pub fn sweep_maps(
             at(col).and_then(|c| num(&r[c]))
         }
     };
-    let valid_col = at("valid").expect("a sweep column");
     let mut names = Vec::new();
     let mut svgs = Vec::new();
     let marker = [kx, ky].map(|k| grid.axes[k].param.effective(base).map(|d| d.to_f64()));
@@ -474,7 +551,7 @@ pub fn sweep_maps(
             .map(|t| format!("{t}_"))
             .collect();
         for (file_stem, col, title) in MAPPED {
-            let mut cells = vec![(None, false, false); xs.len() * ys.len()];
+            let mut cells = vec![(None, [false; 3]); xs.len() * ys.len()];
             for r in &in_set {
                 let point: u64 = r[0].parse().unwrap_or(0);
                 let values = grid.point(point);
@@ -484,9 +561,8 @@ pub fn sweep_maps(
                         .unwrap_or(0)
                 };
                 let (i, j) = (index(kx), index(ky));
-                let inside = r[feasible_col] == "true";
-                let ground = r[valid_col] == "true" && r[ground_col] == "true";
-                cells[j * xs.len() + i] = (value_of(r, col), inside, ground);
+                let flags = [feasible_col, steady_col, ground_col].map(|c| r[c] == "true");
+                cells[j * xs.len() + i] = (value_of(r, col), flags);
             }
             let map = SweepMap {
                 title: if prefix.is_empty() {
@@ -499,8 +575,7 @@ pub fn sweep_maps(
                 y_name: grid.axes[ky].name.clone(),
                 ys: ys.clone(),
                 cells,
-                region: region.clone(),
-                region2: region2.clone(),
+                regions: regions.clone(),
                 marker: match marker {
                     [Some(x), Some(y)] => Some((x, y)),
                     _ => None,

@@ -13,7 +13,8 @@ use std::process::ExitCode;
 pub struct SweepArgs {
     /// A varied key: `section.key=START:STOP:COUNT` (COUNT equally spaced exact values) or
     /// `section.key=A,B,…` (e.g. gait.v0=0.3:0.8:11, gait.force_program=paper,zmp-blend);
-    /// repeat for more keys (the first varies slowest).
+    /// repeat for more keys (the first varies slowest). Unless gait.force_program is varied
+    /// or set in --config, every force program is a last axis.
     #[arg(
         long,
         value_name = "KEY=START:STOP:COUNT",
@@ -47,9 +48,10 @@ pub struct SweepArgs {
     #[arg(long, value_name = "NM", allow_negative_numbers = true, value_parser = tau_max)]
     pub tau_max: Option<f64>,
     /// Draw heat maps of the figures over the first two varied numeric keys into DIR (SVG),
-    /// the feasible region outlined, the configured gait marked; one set per value of the
-    /// other keys (e.g. per force program).
-    #[arg(long, value_name = "DIR", requires = "out", conflicts_with = "json")]
+    /// the feasible regions outlined (the whole walk, the steady steps), the configured gait
+    /// marked; one set per value of the other keys (e.g. per force program). Without --out
+    /// the rows go to DIR/sweep.csv.
+    #[arg(long, value_name = "DIR", conflicts_with = "json")]
     pub plot: Option<PathBuf>,
 }
 

@@ -19,15 +19,21 @@ pub struct SweepMap {
     /// The y values (increasing).
     pub ys: Vec<f64>,
     /// Per cell (index y·nx + x): the value (`None`: refused by validation, or no value), and
-    /// whether the point is in the region outlined white and in the one outlined black.
-    pub cells: Vec<(Option<f64>, bool, bool)>,
-    /// What the white outline encloses, for the legend ("feasible: …").
-    pub region: String,
-    /// What the black outline encloses.
-    pub region2: String,
+    /// whether the point is in each of the [`REGIONS`] (white, magenta, black outline).
+    pub cells: Vec<(Option<f64>, [bool; 3])>,
+    /// What each outline encloses, for the legend, in the order of [`REGIONS`].
+    pub regions: [String; 3],
     /// The configured gait (x, y), marked when inside the map.
     pub marker: Option<(f64, f64)>,
 }
+
+/// The outlines, drawn in this order (the widest first, so that coinciding borders all
+/// show): their legend name, colour and width.
+pub const REGIONS: [(&str, RGBColor, u32); 3] = [
+    ("white border:", WHITE, 7),
+    ("magenta border:", RGBColor(230, 0, 200), 4),
+    ("black border:", BLACK, 2),
+];
 
 /// A colour of the viridis-like scale for u in [0, 1].
 fn scale(u: f64) -> RGBColor {
@@ -96,7 +102,7 @@ pub fn sweep_map(map: &SweepMap) -> Result<String, FigureError> {
     let (y0, y1) = (bounds(&map.ys, 0).0, bounds(&map.ys, ny - 1).1);
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (920, 700)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (920, 800)).into_drawing_area();
         let e = |e: DrawingAreaErrorKind<_>| FigureError(format!("{e:?}"));
         root.fill(&WHITE).map_err(e)?;
         let (plot, bar) = root.split_horizontally(680);
@@ -136,17 +142,9 @@ pub fn sweep_map(map: &SweepMap) -> Result<String, FigureError> {
             )
             .map_err(e)?;
         // The regions' borders: every cell edge between a cell inside and one outside (or
-        // the map's edge); the black one drawn first, thinner, so that both show where they
-        // coincide.
-        for (which, color, width) in [(2usize, BLACK, 2u32), (1, WHITE, 5)] {
-            let flag = |i: usize, j: usize| {
-                let c = cell(i, j);
-                if which == 1 {
-                    c.1
-                } else {
-                    c.2
-                }
-            };
+        // the map's edge), the widest first so that all show where they coincide.
+        for (which, (_, colour, width)) in REGIONS.iter().enumerate() {
+            let flag = |i: usize, j: usize| cell(i, j).1[which];
             let inside = |i: isize, j: isize| -> bool {
                 i >= 0
                     && j >= 0
@@ -176,14 +174,9 @@ pub fn sweep_map(map: &SweepMap) -> Result<String, FigureError> {
                     }
                 }
             }
-            let (w, colour) = if which == 1 {
-                (width, WHITE)
-            } else {
-                (width, color)
-            };
             for edge in edges {
                 chart
-                    .draw_series(LineSeries::new(edge, colour.stroke_width(w)))
+                    .draw_series(LineSeries::new(edge, colour.stroke_width(*width)))
                     .map_err(e)?;
             }
         }
@@ -226,11 +219,8 @@ pub fn sweep_map(map: &SweepMap) -> Result<String, FigureError> {
         bar.draw(&Text::new("refused", (45, 502), style.clone()))
             .map_err(e)?;
         let mut y = 530;
-        let any = |k: usize| map.cells.iter().any(|c| if k == 1 { c.1 } else { c.2 });
-        for (k, head, text) in [
-            (1, "white border:", &map.region),
-            (2, "black border:", &map.region2),
-        ] {
+        let any = |k: usize| map.cells.iter().any(|c| c.1[k]);
+        for (k, ((head, _, _), text)) in REGIONS.iter().zip(&map.regions).enumerate() {
             let head = if any(k) {
                 head.to_string()
             } else {

@@ -44,7 +44,8 @@ fn num(x: f64) -> Cell {
 /// The columns after `point`, the varied keys and `valid`, in order (`message` is last).
 #[rustfmt::skip]
 pub const FIXED: &[Fixed] = &[
-    ("feasible", "", "in the feasible region: F_y >= 0, friction <= mu, CoP on the foot, |tau| <= the torque limit; empty without a foot extent", |f| f.feasible().map_or(Cell::Empty, Cell::Bool)),
+    ("feasible", "", "the whole walk is in the feasible region: F_y >= 0, friction <= mu, CoP on the foot ([foot], each side left out the default sole's: heel 0.05, toe 0.15 m), |tau| <= the torque limit", |f| f.feasible().map_or(Cell::Empty, Cell::Bool)),
+    ("feasible_steady", "", "the steady steps (every phase but the first, the start from rest, and the last, the stop step) meet the four conditions of feasible", |f| f.feasible_steady().map_or(Cell::Empty, Cell::Bool)),
     ("feasible_ground", "", "F_y >= 0, friction <= mu and |tau| <= the torque limit (feasible but for the CoP; judged without a foot extent too)", |f| Cell::Bool(f.ground_and_torque())),
     ("duration", "s", "t_end of the walk", |f| num(f.duration)),
     ("max_abs_tau_R1", "N m", "max |tau_R1| over the rows (the summary's peak)", |f| num(f.max_tau[0])),
@@ -70,6 +71,11 @@ pub const FIXED: &[Fixed] = &[
     ("cop_off_liftoff", "s", "time in double support before lift-off where no sharing helps (the lift-off ZMP's)", |f| cop(f, 1)),
     ("cop_off_motion", "s", "time in single support (the CoP is the ZMP: the motion's)", |f| cop(f, 2)),
     ("cop_off_total", "s", "the sum of the three", |f| if f.foot_given { num(f.cop_off.iter().sum()) } else { Cell::Empty }),
+    ("cop_off_steady", "s", "time with a CoP off its foot in the steady steps (every phase but the first and the last)", |f| if f.foot_given { num(f.steady.cop_off) } else { Cell::Empty }),
+    ("heel_needed", "m", "the heel every loaded CoP of the walk is on: max(0, -min CoP); the walk keeps its CoPs on a foot iff its heel and toe are at least heel_needed and toe_needed", |f| num(f.sole_needed.0)),
+    ("toe_needed", "m", "the toe every loaded CoP of the walk is on: max(0, max CoP)", |f| num(f.sole_needed.1)),
+    ("heel_needed_steady", "m", "heel_needed over the steady steps", |f| num(f.steady.sole_needed.0)),
+    ("toe_needed_steady", "m", "toe_needed over the steady steps", |f| num(f.steady.sole_needed.1)),
     ("kappa_C", "", "worst kappa_1 of C (Eq. 8) along the walk (validation's)", |f| num(f.kappa[0])),
     ("kappa_DcBT", "", "worst kappa_1 of D_c B^T (Eq. 9)", |f| num(f.kappa[1])),
     ("kappa_M", "", "worst kappa_1 of M (Eq. 1)", |f| num(f.kappa[2])),

@@ -21,6 +21,6 @@ pub use columns::{cells, columns, csv_header, csv_line, json_line, Cell, Column}
 pub use grid::{
     parse_axis, parse_value, value_text, Axis, AxisError, Grid, Value, MAX_COUNT, MAX_POINTS,
 };
-pub use point::{sweep_point, Figures, Outcome, PointOptions, SweepRow};
+pub use point::{sweep_point, Figures, Outcome, PointOptions, Steady, SweepRow};
 pub use run::{run_sweep, Stopped};
 pub use work::PositiveWork;

@@ -5,8 +5,11 @@
 use super::grid::{assign, Value};
 use super::work::PositiveWork;
 use crate::analysis::drift::drift_report;
+use crate::analysis::feasibility::FeasibilityReport;
 use crate::config::{Config, Param, Precision, RowLimit, Source, WalkInput};
 use crate::failure::Failure;
+use crate::model::DEFAULT_SOLE;
+use crate::report::PhaseSummary;
 use crate::report::{summarize, WalkJob, WalkOutput};
 use crate::validation::{validate_scope, Scope};
 use crate::walk::WalkPlan;
@@ -56,6 +59,32 @@ pub struct Figures {
     pub drift: Option<(f64, String)>,
     /// The torque limit the point was judged against.
     pub tau_max: Option<f64>,
+    /// The same conditions over the steady steps alone (see [`Steady`]).
+    pub steady: Steady,
+    /// The sole every loaded CoP of the walk is on: (heel, toe) = (max(0, −min CoP),
+    /// max(0, max CoP)) over the report's loaded instants, m. The CoP never leaves a foot
+    /// [−heel′, toe′] iff heel′ ≥ heel and toe′ ≥ toe (the excursions are found at the same
+    /// instants): the foot that makes the walk feasible (spec/05 §5.3).
+    pub sole_needed: (f64, f64),
+}
+
+/// The figures of the feasible region over the **steady steps**: every phase of the walk but
+/// the first (SS0, the start from rest) and the last (the stop step), whose CoP the motion
+/// alone puts off a short foot whatever the force program (spec/05 §5.3). Reduced from the
+/// same per-phase figures as the whole walk's (the summary's phase peaks, the feasibility
+/// report's feet and excursions).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Steady {
+    /// max |τ_j| over the steady phases' rows, N·m.
+    pub max_tau: [f64; 6],
+    /// Whether no loaded foot of a steady phase pulls.
+    pub fy_ok: bool,
+    /// The largest friction ratio of a steady phase (`None`: never loaded).
+    pub max_friction: Option<f64>,
+    /// Time with a CoP off its foot in the steady phases, s.
+    pub cop_off: f64,
+    /// The sole the steady phases' CoPs need (see [`Figures::sole_needed`]).
+    pub sole_needed: (f64, f64),
 }
 
 impl Figures {
@@ -74,10 +103,23 @@ impl Figures {
     /// ≤ μ, |τ| ≤ τ_max (judged with or without a foot extent).
     pub fn ground_and_torque(&self) -> bool {
         let friction = self.max_friction.is_none_or(|(f, _)| f <= self.mu);
-        let tau = self
-            .tau_max
-            .is_none_or(|lim| self.max_tau.iter().all(|t| *t <= lim));
-        self.fy_ok && friction && tau
+        self.fy_ok && friction && self.torque_within(&self.max_tau)
+    }
+
+    /// Whether the steady steps alone are in the feasible region (the four conditions of
+    /// [`Figures::feasible`] over [`Steady`]'s phases).
+    pub fn feasible_steady(&self) -> Option<bool> {
+        if !self.foot_given {
+            return None;
+        }
+        let s = &self.steady;
+        let friction = s.max_friction.is_none_or(|f| f <= self.mu);
+        Some(s.fy_ok && friction && s.cop_off == 0.0 && self.torque_within(&s.max_tau))
+    }
+
+    fn torque_within(&self, max_tau: &[f64; 6]) -> bool {
+        self.tau_max
+            .is_none_or(|lim| max_tau.iter().all(|t| *t <= lim))
     }
 }
 
@@ -135,7 +177,7 @@ fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<
     let checks = validate_scope(config, options.limit, Scope::Walk)
         .map_err(|problems| crate::failure::BadInput(problems.join("\n")))?
         .expect("a walk scope measures the walk");
-    let input = WalkInput::of(config);
+    let input = WalkInput::of(&with_sole(config));
     let kappa = std::array::from_fn(|i| checks.conditioning.iter().nth(i).map_or(0.0, |c| c.max));
     // The summary's own refusal of too many diagnostic instants.
     WalkJob::prepare(
@@ -161,6 +203,7 @@ fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<
         }
         max_fy = max_fy.max(ph.peak_fy[0]).max(ph.peak_fy[1]);
     }
+    let steady = steady_figures(&phases, &report);
     let min_fy = report
         .feet
         .iter()
@@ -191,5 +234,62 @@ fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<
         kappa,
         drift,
         tau_max: options.tau_max,
+        steady,
+        sole_needed: sole_needed(report.feet.iter()),
     })
+}
+
+/// (max(0, −min CoP), max(0, max CoP)) over `feet`' loaded instants, m.
+fn sole_needed<'a>(
+    feet: impl Iterator<Item = &'a crate::analysis::feasibility::FootPhase>,
+) -> (f64, f64) {
+    feet.fold((0.0f64, 0.0f64), |(heel, toe), f| {
+        (
+            f.cop_min.map_or(heel, |e| heel.max(-e.value)),
+            f.cop_max.map_or(toe, |e| toe.max(e.value)),
+        )
+    })
+}
+
+/// `config` with the sole [`DEFAULT_SOLE`] on each side `[foot]` leaves out — the sole the
+/// unilateral plant stands on (spec/06 §6.14) — so that every point's CoP is judged against
+/// a foot (spec/05 §5.3).
+fn with_sole(config: &Config) -> Config {
+    let mut c = config.clone();
+    let side = |d: &str| Some(d.parse().expect("a literal decimal"));
+    if c.foot.heel.is_none() {
+        c.foot.heel = side(DEFAULT_SOLE.0);
+    }
+    if c.foot.toe.is_none() {
+        c.foot.toe = side(DEFAULT_SOLE.1);
+    }
+    c
+}
+
+/// The steady steps' figures ([`Steady`]) from the walk's phase peaks and report.
+fn steady_figures(phases: &[PhaseSummary<f64>], report: &FeasibilityReport) -> Steady {
+    let last = phases.len().saturating_sub(1);
+    let steady = |p: usize| p > 0 && p < last;
+    let mut max_tau = [0.0f64; 6];
+    for (_, ph) in phases.iter().enumerate().filter(|(k, _)| steady(*k)) {
+        for (m, t) in max_tau.iter_mut().zip(&ph.peak_tau) {
+            *m = m.max(*t);
+        }
+    }
+    let feet = || report.feet.iter().filter(|f| steady(f.phase_index));
+    let (first, stop) = (&phases[0].name, &phases[last].name);
+    Steady {
+        max_tau,
+        fy_ok: feet().all(|f| f.min_fy.value >= -report.load_threshold),
+        max_friction: feet()
+            .filter_map(|f| f.max_friction.map(|e| e.value))
+            .reduce(f64::max),
+        cop_off: report
+            .excursions
+            .iter()
+            .filter(|e| e.phase != *first && e.phase != *stop)
+            .map(|e| e.duration())
+            .sum(),
+        sole_needed: sole_needed(feet()),
+    }
 }

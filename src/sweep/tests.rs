@@ -70,12 +70,17 @@ fn every_row_has_the_headers_columns() {
     for r in &rows {
         assert_eq!(cells(r).len(), n);
     }
-    // No foot extent: the CoP is not judged, so neither is feasibility.
+    // No [foot]: the CoP is judged on the default sole (heel 0.05, toe 0.15), which the
+    // default walk's start from rest leaves (spec/05 §5.3), steady steps included.
     let Outcome::Walk(f) = &rows[0].outcome else {
         unreachable!()
     };
-    assert_eq!(f.feasible(), None);
+    assert!(f.foot_given);
+    assert_eq!(f.feasible(), Some(false));
+    assert_eq!(f.feasible_steady(), Some(false));
     assert!(f.ground_and_torque());
+    // The sole it would need covers the default one's heel it leaves (0.1322 m > 0.05 m).
+    assert!(f.sole_needed.0 > 0.05 && f.steady.sole_needed.0 <= f.sole_needed.0);
 }
 
 #[test]
