@@ -14,7 +14,7 @@ use std::sync::OnceLock;
 
 /// The figures `plot` writes, which the report writes too.
 const FIGURES: [&str; 7] = impactless::figures::FILES;
-const CERTIFICATE_FIGURES: [&str; 1] = impactless::certify::certificate::CERTIFICATE_FIGURES;
+const CERTIFICATE_FIGURES: [&str; 3] = impactless::certify::certificate::CERTIFICATE_FIGURES;
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("impactless-report-{name}-{}", std::process::id()));
@@ -420,4 +420,66 @@ fn gains_the_closed_loop_cannot_run_are_bad_input_on_both_sides() {
         assert!(!out_dir.exists(), "{command} wrote {}", out_dir.display());
     }
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_gait_map_is_the_sweep_of_the_gaits_around_the_configured_one() {
+    // The certificate's 5 x 5 map around v0 = 0.5, s = 0.25 (v0 (1 + k/10), s (1 + k/25)),
+    // both programs: its counts are those of `impactless sweep` over the same grid (the same
+    // walk options; the default sole), and its maps are inline in the HTML.
+    let [(d, _), _] = made();
+    let md = std::fs::read_to_string(d.join("certificate.md")).unwrap();
+    let section = md
+        .split("## Gaits around this one")
+        .nth(1)
+        .expect("the section")
+        .split("\n## ")
+        .next()
+        .unwrap();
+    assert!(
+        section.contains("v0 (0.4:0.6:5) and s (0.23:0.27:5)"),
+        "{section}"
+    );
+    let sweep = Command::new(env!("CARGO_BIN_EXE_impactless"))
+        .args(["sweep", "--steps", "2", "--dt", "0.05"])
+        .args([
+            "--vary",
+            "gait.v0=0.4:0.6:5",
+            "--vary",
+            "gait.s=0.23:0.27:5",
+        ])
+        .output()
+        .unwrap();
+    assert!(sweep.status.success());
+    let text = String::from_utf8(sweep.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let at = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 50);
+    for program in ["paper", "zmp-blend"] {
+        let mine: Vec<&Vec<&str>> = rows
+            .iter()
+            .filter(|r| r[at("gait.force_program")] == program)
+            .collect();
+        let count = |c: &str| mine.iter().filter(|r| r[at(c)] == "true").count();
+        let row = format!(
+            "| {program} | {} of 25 | {} | {} | {} |",
+            count("valid"),
+            count("feasible"),
+            count("feasible_steady"),
+            count("feasible_ground")
+        );
+        assert!(section.contains(&row), "{row} not in\n{section}");
+        // A map of something: valid points, and on this walk some that the ground carries.
+        assert!(
+            count("valid") > 0 && count("feasible_ground") > 0,
+            "{program}"
+        );
+    }
+    let html = std::fs::read_to_string(d.join("certificate.html")).unwrap();
+    assert!(
+        html.matches("gait.force_program=").count() >= 2,
+        "both maps inline"
+    );
 }

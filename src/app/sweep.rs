@@ -505,7 +505,7 @@ pub fn sweep_maps(
             .map_or_else(|| default.to_string(), |d| d.text().to_string())
     };
     let foot = format!(
-        "the CoP on the foot (heel {}, toe {} m)",
+        "the CoP on the foot\n(heel {}, toe {} m)",
         sole(&base.foot.heel, crate::model::DEFAULT_SOLE.0),
         sole(&base.foot.toe, crate::model::DEFAULT_SOLE.1)
     );
@@ -514,7 +514,7 @@ pub fn sweep_maps(
         format!("the whole walk feasible:\n{limits},\n{foot}"),
         "the steady steps feasible (all\nbut the start from rest and\nthe stop step): the same"
             .to_string(),
-        format!("the whole walk: {limits}\n(the CoP not judged)"),
+        format!("the whole walk:\n{limits}\n(the CoP not judged)"),
     ];
     let value_of = |r: &Vec<String>, col: &str| -> Option<f64> {
         if col == "max_abs_tau" {

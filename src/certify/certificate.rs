@@ -72,6 +72,8 @@ pub struct Certificate {
     pub feasibility: String,
     /// Both force programs side by side on this walk (Markdown table; spec/03 §3.13).
     pub force_programs: String,
+    /// The gaits around this one, both force programs (Markdown; spec/05 §5.3).
+    pub gait_map: String,
     /// Every named scenario of the closed loop with and without feedback (README "Closed
     /// loop", spec/06-feedback-and-simulation.md): measured results, not certified properties.
     pub closed_loop: Vec<crate::simulation::output::ScenarioRun>,
@@ -203,6 +205,9 @@ pub fn certificate(
         &commands.every_excursion,
     )?;
     figures.push(programs.figure);
+    progress.stage("the gaits around this one", None, "");
+    let gait_map = super::gait_map::gait_map(input)?;
+    figures.extend(gait_map.figures);
     progress.stage("errata", None, "");
     let errata_h = render(Golden::Errata, &input.model, &input.gait)?;
     progress.finish();
@@ -219,6 +224,7 @@ pub fn certificate(
         drift: drift_report,
         feasibility: feasibility_text,
         force_programs: programs.markdown,
+        gait_map: gait_map.markdown,
         closed_loop: closed_loop.table,
         build: build(),
         figures,

@@ -347,6 +347,10 @@ impl Certificate {
         writeln!(w, "## Force programs\n").unwrap();
         w.push_str(&self.force_programs);
         writeln!(w).unwrap();
+
+        writeln!(w, "## Gaits around this one\n").unwrap();
+        w.push_str(&self.gait_map);
+        writeln!(w).unwrap();
     }
 
     fn write_closed_loop(&self, w: &mut String) {
@@ -408,6 +412,8 @@ fn figure_caption(file: &str) -> &'static str {
         "cop.svg" => "Centre of pressure",
         "drift.svg" => "f64 drift against the MPFR reference",
         "closed_loop.svg" => "The closed loop, scenario offset, with and without feedback",
+        "gait_map_paper.svg" => "The gaits around this one, Eq. (19)",
+        "gait_map_zmp-blend.svg" => "The gaits around this one, the ZMP blend",
         _ => "Figure",
     }
 }

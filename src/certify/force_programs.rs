@@ -11,7 +11,11 @@ use crate::markdown::Table;
 use crate::walk::{Sample, WalkPlan};
 
 /// The figures of the certificate beyond `impactless plot`'s ([`crate::figures::FILES`]).
-pub const CERTIFICATE_FIGURES: [&str; 1] = ["cop_programs.svg"];
+pub const CERTIFICATE_FIGURES: [&str; 3] = [
+    "cop_programs.svg",
+    super::gait_map::GAIT_MAP_FIGURES[0],
+    super::gait_map::GAIT_MAP_FIGURES[1],
+];
 
 /// The example foot of the force-program comparison when the input gives none, m (README
 /// "Ground feasibility").

@@ -13,6 +13,7 @@ pub mod closed_loop;
 pub mod energy;
 pub mod force_law;
 pub mod force_programs;
+pub mod gait_map;
 pub mod program;
 pub mod properties;
 pub mod property;
