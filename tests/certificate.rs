@@ -164,8 +164,8 @@ fn both_renderings_hold_every_section_and_figure_and_the_html_loads_nothing() {
             .collect();
         assert_eq!(
             svgs.len(),
-            8,
-            "eight inline figures (Figs. 2, 4, 5, swing, CoP, drift, closed loop, CoP of both force programs)"
+            10,
+            "ten inline figures (Figs. 2, 4, 5, swing, CoP, drift, closed loop, CoP of both force programs, the gait map of each program)"
         );
         for svg in &svgs {
             // Each figure is a real plot: many drawn elements.

@@ -8,7 +8,7 @@ use crate::program::PhaseKind;
 use std::fmt::Write as _;
 
 /// The section headings of the certificate, in order (both renderings).
-pub const SECTIONS: [&str; 12] = [
+pub const SECTIONS: [&str; 13] = [
     "Verdict",
     "Parameters",
     "Program of motion",
@@ -18,6 +18,7 @@ pub const SECTIONS: [&str; 12] = [
     "Conditioning",
     "Feasibility",
     "Force programs",
+    "Gaits around this one",
     "Closed loop",
     "Build",
     "Figures",
