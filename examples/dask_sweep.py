@@ -35,8 +35,9 @@ def sweep_lines(
     in_flight: int = 256,
 ) -> Iterator[str]:
     """The header and every point's line, in point order, computed on `client`'s workers."""
-    yield impactless.sweep_header(vary) + "\n"
-    points = impactless.sweep_grid(vary)
+    # The grid as the CLI makes it on the same file (both force programs unless varied or set).
+    yield impactless.sweep_header(vary, config=config) + "\n"
+    points = impactless.sweep_grid(vary, config=config)
     pending: dict[int, str] = {}
     futures: dict[Any, int] = {}
 

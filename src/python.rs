@@ -605,11 +605,18 @@ fn scenario<'py>(
 }
 
 /// The points of a sweep over ``vary`` (``impactless sweep --vary`` texts, e.g.
-/// ``"gait.v0=0.3:0.8:11"``), in the CLI's point order: a list of dicts {``section.key``:
-/// value text}, each the ``config_overrides`` of :func:`sweep_point`.
+/// ``"gait.v0=0.3:0.8:11"``) on the ``config`` file, in the CLI's point order (both force
+/// programs unless ``gait.force_program`` is varied or set in the file, as the CLI): a list
+/// of dicts {``section.key``: value text}, each the ``config_overrides`` of :func:`sweep_point`.
 #[pyfunction]
-fn sweep_grid<'py>(py: Python<'py>, vary: Vec<String>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    let points = crate::app::sweep::grid_points(&vary).map_err(bad)?;
+#[pyo3(signature = (vary, config=None))]
+fn sweep_grid<'py>(
+    py: Python<'py>,
+    vary: Vec<String>,
+    config: Option<PathBuf>,
+) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    let opts = options(config, None, None)?;
+    let points = crate::app::sweep::grid_points(&vary, &opts).map_err(py_err)?;
     points
         .into_iter()
         .map(|pairs| {
@@ -622,10 +629,13 @@ fn sweep_grid<'py>(py: Python<'py>, vary: Vec<String>) -> PyResult<Vec<Bound<'py
         .collect()
 }
 
-/// The CSV header line of ``impactless sweep`` over ``vary`` (without newline).
+/// The CSV header line of ``impactless sweep`` over ``vary`` on the ``config`` file (without
+/// newline).
 #[pyfunction]
-fn sweep_header(vary: Vec<String>) -> PyResult<String> {
-    crate::app::sweep::header_of(&vary).map_err(bad)
+#[pyo3(signature = (vary, config=None))]
+fn sweep_header(vary: Vec<String>, config: Option<PathBuf>) -> PyResult<String> {
+    let opts = options(config, None, None)?;
+    crate::app::sweep::header_of(&vary, &opts).map_err(py_err)
 }
 
 /// One point of a sweep: ``config_overrides`` {``"gait.v0"``: 0.5, ...} (values as decimals,

@@ -309,10 +309,14 @@ pub fn read_rows(file: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), BadInpu
     Ok((header, rows))
 }
 
-/// The points of the `--vary` texts, each as its (`section.key`, value text) pairs: what the
-/// Python package maps over a cluster ([`point_of`] computes one).
-pub fn grid_points(vary: &[String]) -> Result<Vec<Vec<(String, String)>>, BadInput> {
-    let grid = grid_of(vary)?;
+/// The points of a sweep over the `--vary` texts on `input` ([`sweep_grid`]: both force
+/// programs unless varied or set in the file), each as its (`section.key`, value text) pairs:
+/// what the Python package maps over a cluster ([`point_of`] computes one).
+pub fn grid_points(
+    vary: &[String],
+    input: &InputOptions,
+) -> Result<Vec<Vec<(String, String)>>, Failure> {
+    let grid = sweep_grid(vary, &load_config(input)?)?;
     Ok((0..grid.len())
         .map(|i| {
             grid.axes
@@ -324,9 +328,9 @@ pub fn grid_points(vary: &[String]) -> Result<Vec<Vec<(String, String)>>, BadInp
         .collect())
 }
 
-/// The CSV header of a sweep over `vary` (without newline).
-pub fn header_of(vary: &[String]) -> Result<String, BadInput> {
-    Ok(csv_header(&grid_of(vary)?))
+/// The CSV header of a sweep over `vary` on `input` (without newline).
+pub fn header_of(vary: &[String], input: &InputOptions) -> Result<String, Failure> {
+    Ok(csv_header(&sweep_grid(vary, &load_config(input)?)?))
 }
 
 /// The row of one point, `overrides` ((`section.key`, value text) in column order) on the

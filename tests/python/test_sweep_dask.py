@@ -34,3 +34,17 @@ def test_a_dask_sweep_is_the_clis_bytes(run, tmp_path):
     assert text == cli.read_text()
     # Not a sweep of nothing: valid and refused points both, the figures filled.
     assert ",true," in text and ",false," in text
+
+
+def test_the_grid_covers_both_programs_unless_the_file_sets_one(tmp_path):
+    # The CLI's rule (README "impactless sweep"): gait.force_program neither varied nor set in
+    # the file is a last axis with both programs; set in the file, it is the file's alone.
+    import impactless
+
+    points = impactless.sweep_grid(["gait.v0=0.4,0.5"])
+    assert [p["gait.force_program"] for p in points] == ["paper", "zmp-blend"] * 2
+    assert impactless.sweep_header(["gait.v0=0.4,0.5"]).startswith("point,gait.v0,gait.force_program,")
+    fixed = tmp_path / "fixed.toml"
+    fixed.write_text('[gait]\nforce_program = "zmp-blend"\n')
+    points = impactless.sweep_grid(["gait.v0=0.4,0.5"], config=str(fixed))
+    assert points == [{"gait.v0": "0.4"}, {"gait.v0": "0.5"}]
