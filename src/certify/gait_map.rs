@@ -2,8 +2,8 @@
 //! over `gait.v0` and `gait.s`, v0 (1 + k/10) and s (1 + k/25) for k = −2 … 2, for both force
 //! programs, each point computed as `impactless sweep` computes it ([`crate::sweep`]) and
 //! drawn by the sweep's own map ([`crate::figures::sweep_map`]), the feasible regions outlined.
-//! Its cost is bounded: 50 walks with the diagnostics, ≈ 0.7 s of CPU for the default walk
-//! (a walk the report accepts has at most its row limit of rows).
+//! Its cost is bounded: 50 walks with the diagnostics, 0.7 s of CPU for the default walk and
+//! 0.2 s for K = 2 (measured; a walk the report accepts has at most its row limit of rows).
 
 use crate::config::{Config, RowLimit, Source, WalkInput};
 use crate::failure::Failure;
