@@ -108,7 +108,7 @@ fn algebraic_trig<S: Real>() -> bool {
 /// sin θ2 = (d_x Q + d_y Δ_s)/(2 l2 r²), cos θ2 = (d_x Δ_s − d_y Q)/(2 l2 r²),
 /// sin(θ2 − θ1) = −Δ_s/(2 l1 l2), cos(θ2 − θ1) = (r² − l1² − l2²)/(2 l1 l2), and the foot's
 /// differences by the angle-difference formulas from (sin, cos) of θ3; θ_T = 0. The angles of
-/// y_n are atan2(sin θ, cos θ), on the branch of spec/02 §2.5's α ± β, α ∓ γ (chosen by the
+/// y_n are atan2(sin θ, cos θ) ([`Real::atan2_fast`]), on the branch of spec/02 §2.5's α ± β, α ∓ γ (chosen by the
 /// f64 value of that formula: the two differ by 2π or not at all). One square root and two
 /// atan2 per leg (the foot angle's `sin_cos` is the phase's, [`ProgramTargets::foot_sin_cos`]),
 /// instead of 2 `acos`, an atan2 and 13 `sin_cos`.
@@ -198,7 +198,7 @@ pub fn configuration_algebraic<S: Real>(
             KneeBranch::Backward => (alpha - beta, alpha + gamma),
         };
         let on_branch = |s: &S, c: &S, approx: f64| {
-            let phi = s.atan2(c);
+            let phi = s.atan2_fast(c);
             let turns = ((approx - phi.to_f64()) / std::f64::consts::TAU).round();
             if turns == 0.0 {
                 phi

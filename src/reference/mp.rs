@@ -120,6 +120,80 @@ fn with_product<R>(bits: u32, f: impl FnOnce(&mut Float) -> R) -> R {
     })
 }
 
+/// The table of [`atan2_reduced`] has angles j·2^-ARG_TABLE_BITS (j an integer).
+const ARG_TABLE_BITS: i32 = 6;
+
+thread_local! {
+    /// (sin, cos) of j·2^-ARG_TABLE_BITS at precision p, keyed by (p, j), each computed (one
+    /// correctly rounded `sin_cos`) the first time this thread needs it: a walk's angles stay
+    /// in a few radians, so a few hundred entries at most.
+    static ARG_TABLE: std::cell::RefCell<std::collections::HashMap<(u32, i32), (Float, Float)>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
+/// atan2(s, c) at the precision p of `s`, within a few ulps (spec/04-numerics.md §4.6):
+/// j = round(2^6 · atan2 in f64) names the table angle φ_j = j/64 (exact) nearest the
+/// result; the point is rotated by −φ_j, s' = s cos φ_j − c sin φ_j, c' = c cos φ_j + s sin φ_j
+/// (so c' > 0 and x = s'/c' = tan(φ − φ_j), |x| ≤ tan(2^-7 + 2^-50)), and
+/// φ = φ_j + x − x³/3 + x⁵/5 − …, summed until a term is below 2^-(p+2) of the sum (19 terms
+/// at 256 bits). Points f64 cannot place (a zero or non-finite coordinate in f64) take MPFR's
+/// `atan2`.
+fn atan2_reduced(s: &Float, c: &Float) -> Float {
+    let p = s.prec();
+    let (fs, fc) = (s.to_f64(), c.to_f64());
+    if !(fs.is_finite() && fc.is_finite()) || fs == 0.0 || fc == 0.0 {
+        return s.clone().atan2(c);
+    }
+    let j = (fs.atan2(fc) * f64::from(1 << ARG_TABLE_BITS)).round() as i32;
+    let (mut x, mut den) = ARG_TABLE.with(|cell| {
+        let mut table = cell.borrow_mut();
+        let (sj, cj) = table.entry((p, j)).or_insert_with(|| {
+            let mut sin = Float::with_val(p, j);
+            sin >>= ARG_TABLE_BITS;
+            let mut cos = Float::new(p);
+            sin.sin_cos_mut(&mut cos);
+            (sin, cos)
+        });
+        let mut x = Float::with_val(p, s * &*cj);
+        with_product(p, |t| {
+            t.assign(c * &*sj);
+            x -= &*t;
+        });
+        let mut den = Float::with_val(p, c * &*cj);
+        with_product(p, |t| {
+            t.assign(s * &*sj);
+            den += &*t;
+        });
+        (x, den)
+    });
+    x /= &den;
+    // den becomes x², `power` the odd powers of x, `sum` the series.
+    den.assign(x.square_ref());
+    let mut power = x.clone();
+    let mut sum = x;
+    if let Some(top) = sum.get_exp() {
+        let floor = top - p as i32 - 2;
+        let mut term = Float::new(p);
+        for k in 1u32.. {
+            power *= &den;
+            term.assign(&power / (2 * k + 1));
+            match term.get_exp() {
+                Some(e) if e >= floor => {}
+                _ => break,
+            }
+            if k % 2 == 1 {
+                sum -= &term;
+            } else {
+                sum += &term;
+            }
+        }
+    }
+    power.assign(j);
+    power >>= ARG_TABLE_BITS;
+    sum += &power;
+    sum
+}
+
 impl Real for Mp {
     const IN_PLACE: bool = true;
     fn mul_ref(&self, rhs: &Mp) -> Mp {
@@ -191,6 +265,10 @@ impl Real for Mp {
     }
     fn atan2(&self, x: &Mp) -> Mp {
         Mp(self.0.clone().atan2(&x.0))
+    }
+    fn atan2_fast(&self, x: &Mp) -> Mp {
+        debug_assert_eq!(self.0.prec(), x.0.prec(), "MPFR precisions mixed");
+        Mp(atan2_reduced(&self.0, &x.0))
     }
     fn abs(&self) -> Mp {
         self.unary(Float::abs)
@@ -267,6 +345,75 @@ mod tests {
             assert_eq!(precision(), 512);
         });
         assert_eq!(precision(), DEFAULT_PRECISION);
+    }
+
+    /// The table-reduced atan2 against MPFR's correctly rounded one, at 256 and 1024 bits, on
+    /// points all around the circle (every table angle, the branch cut at ±π, the axes, radii
+    /// from 1e-3 to 1e3) and between table angles (the largest |x|, the most terms). Within
+    /// 32 units of 2^-p of max(|φ|, 2^-6): the series' and the rotation's roundings (a few
+    /// dozen, each ≤ half an ulp of a quantity ≤ 1, the rotation's cancellation costing up to
+    /// 2^7 ulps of x but about an ulp of φ) stay well inside it (measured: 2.7 at 256 bits, 4 at
+    /// 1024); a missing or wrong series term is 2^-40 or more off. At 256 bits the bound is
+    /// 2^-251 ≈ 2.8e-76 of |φ|, below the 1e-70 the outputs may move.
+    #[test]
+    fn reduced_atan2_is_mpfrs_within_a_few_ulps() {
+        for bits in [256u32, 1024] {
+            with_precision(bits, || {
+                // The error in units of 2^-p of max(|φ|, 2^-6).
+                let mut worst = 0f64;
+                let mut check = |phi: Float, radius: Float| {
+                    let (mut s, mut c) = (phi.clone(), Float::new(bits));
+                    s.sin_cos_mut(&mut c);
+                    s *= &radius;
+                    c *= &radius;
+                    let fast = atan2_reduced(&s, &c);
+                    let exact = s.clone().atan2(&c);
+                    let scale = Float::with_val(bits, exact.abs_ref())
+                        .max(&Float::with_val(bits, 1.0 / 64.0));
+                    let err = Float::with_val(bits, &fast - &exact).abs() / scale;
+                    let ulps = (err << bits).to_f64();
+                    worst = worst.max(ulps);
+                    assert!(
+                        ulps <= 32.0,
+                        "{bits} bits, φ = {}: {ulps} ulps, {} vs {}",
+                        phi.to_f64(),
+                        fast.to_f64(),
+                        exact.to_f64()
+                    );
+                };
+                let pi = Float::with_val(bits, Constant::Pi);
+                for k in -210..=210 {
+                    for off in [0, 1, -1, 2] {
+                        // j/64 and half-way to the next table angle (± a little).
+                        let mut phi = Float::with_val(bits, 2 * k + i32::from(off != 0));
+                        phi >>= 7;
+                        if off == 2 {
+                            phi -= Float::with_val(bits, Float::i_exp(1, -40));
+                        } else if off == -1 {
+                            phi += Float::with_val(bits, Float::i_exp(1, -40));
+                        }
+                        if phi.clone().abs() >= pi {
+                            continue;
+                        }
+                        for r in [1e-3, 1.0, 7.0, 1e3] {
+                            check(phi.clone(), Float::with_val(bits, r));
+                        }
+                    }
+                }
+                // The axes, and just inside the branch cut at ±π.
+                for q in 0..4 {
+                    check(
+                        Float::with_val(bits, &pi * q) / 2 - &pi,
+                        Float::with_val(bits, 1),
+                    );
+                }
+                let below_pi =
+                    Float::with_val(bits, &pi - Float::with_val(bits, Float::i_exp(1, -100)));
+                check(below_pi.clone(), Float::with_val(bits, 1));
+                check(-below_pi, Float::with_val(bits, 1));
+                eprintln!("{bits} bits: worst {worst} ulps");
+            });
+        }
     }
 
     #[test]

@@ -59,6 +59,12 @@ pub trait Real:
     fn acos(&self) -> Self;
     /// `self.atan2(x)`: the angle of the point (x, self).
     fn atan2(&self, x: &Self) -> Self;
+    /// `self.atan2(x)` within a few units in the last place, not necessarily correctly
+    /// rounded: the angles of y_n at the reference precisions (spec/04-numerics.md §4.6),
+    /// where MPFR's correctly rounded `atan2` is a third of a sample. By default `atan2`.
+    fn atan2_fast(&self, x: &Self) -> Self {
+        self.atan2(x)
+    }
     /// Absolute value.
     fn abs(&self) -> Self;
     /// Machine epsilon of the working precision, 2^(1−p).
