@@ -5,9 +5,9 @@
 //! (Eqs. 8 → 19 → 9 → 6).
 
 use crate::force_program::ManagedProgram;
-use crate::linalg::{mul, tr_mul, Lu, Singular};
+use crate::linalg::{mul, product, tr_mul, tr_mul_in_place, Lu, Singular};
 use crate::model::{
-    forces_from, input_matrix, mass_matrix_from, Leg, Model, Reaction, Torques, K, N,
+    forces_from, input_entry, input_matrix, mass_matrix_from, Leg, Model, Reaction, Torques, K, N,
 };
 use crate::program::{
     complement_from, leg_rows, nominal_motion, program_targets, KinematicsError, NominalMotion,
@@ -85,7 +85,15 @@ pub fn evaluate<S: Real>(
         factored = Some(lu);
         w
     })?;
-    let managed_force: SVector<S, 9> = tr_mul(&leg_rows(&motion.c, managed), &lambda_b);
+    // C_bᵀλ_b: from C's rows in place at the reference precision (no copy of C_b).
+    let managed_force: SVector<S, 9> = if S::IN_PLACE {
+        tr_mul_in_place(
+            &motion.c.fixed_rows::<3>(3 + 3 * managed.index()),
+            &lambda_b,
+        )
+    } else {
+        tr_mul(&leg_rows(&motion.c, managed), &lambda_b)
+    };
     let tau = nominal_torques(standing, &d_c, &mass, &h, &motion.ydd, &managed_force);
     let applied = applied_forces(h, &tau, &managed_force);
     let mass_lu = match factored {
@@ -169,11 +177,16 @@ fn applied_forces<S: Real>(
     if !S::IN_PLACE {
         return h + input_matrix::<S>().transpose() * tau + managed_force;
     }
+    // Bᵀτ as `tr_mul(&input_matrix(), tau)` computes it, reading B's integer entries.
+    let (zero, one, minus_one) = (S::zero(), S::one(), -S::one());
+    let b = |k: usize, i: usize| match input_entry(k, i) {
+        0 => &zero,
+        1 => &one,
+        _ => &minus_one,
+    };
+    let torque = product::<S, N, K, 1>(|i, k| b(k, i), |k, _| &tau[k]);
     let mut applied = h;
-    for (a, v) in applied
-        .iter_mut()
-        .zip(tr_mul(&input_matrix::<S>(), tau).iter())
-    {
+    for (a, v) in applied.iter_mut().zip(torque.iter()) {
         a.add_assign_ref(v);
     }
     for (a, v) in applied.iter_mut().zip(managed_force.iter()) {
@@ -211,11 +224,14 @@ pub fn reaction_standing_leg<S: Real>(
     c_c0: &SVector<S, 3>,
     applied: &SVector<S, N>,
 ) -> Result<Reaction<S>, Singular> {
-    // One solve for M⁻¹ [C_cᵀ | applied].
-    let mut rhs = SMatrix::<S, N, 4>::zeros();
-    rhs.fixed_columns_mut::<3>(0).copy_from(&c_c.transpose());
-    rhs.set_column(3, applied);
-    let x = mass_lu.solve(&rhs);
+    // One solve for M⁻¹ [C_cᵀ | applied] (the right-hand side read from C_c and `applied`).
+    let x = mass_lu.solve_from::<4>(|i, j| {
+        if j < 3 {
+            c_c[(j, i)].clone()
+        } else {
+            applied[i].clone()
+        }
+    });
     let g = mul(c_c, &x.fixed_columns::<3>(0));
     // c_c0 + C_c M⁻¹ applied (the sum commutes exactly).
     let mut b = mul(c_c, &x.column(3));

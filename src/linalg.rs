@@ -99,9 +99,28 @@ impl<S: Real, const N: usize> Lu<S, N> {
         Ok(Lu { lu: a, perm })
     }
 
+    /// Solves A X = B for the B whose entry (i, j) is `b(i, j)`, without forming B (the
+    /// permuted right-hand side is built from it directly): [`Lu::solve`] of that B, to the
+    /// bit, in the scalar's fastest form.
+    pub fn solve_from<const K: usize>(&self, b: impl Fn(usize, usize) -> S) -> SMatrix<S, N, K> {
+        let x = SMatrix::<S, N, K>::from_fn(|i, j| b(self.perm[i], j));
+        if S::IN_PLACE {
+            self.substitute_in_place(x)
+        } else {
+            self.substitute_by_value(x)
+        }
+    }
+
     /// [`Lu::solve`] with in-place arithmetic.
     pub fn solve_in_place<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
-        let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
+        self.substitute_in_place(SMatrix::<S, N, K>::from_fn(|i, j| {
+            b[(self.perm[i], j)].clone()
+        }))
+    }
+
+    /// The forward and back substitutions of [`Lu::solve_in_place`] on the permuted
+    /// right-hand side `x`.
+    fn substitute_in_place<const K: usize>(&self, mut x: SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         let lu = &self.lu;
         let v = x.as_mut_slice();
         for c in 0..K {
@@ -164,7 +183,13 @@ impl<S: Real, const N: usize> Lu<S, N> {
 
     /// [`Lu::solve`] with by-value arithmetic (the form for f64).
     pub fn solve_by_value<const K: usize>(&self, b: &SMatrix<S, N, K>) -> SMatrix<S, N, K> {
-        let mut x = SMatrix::<S, N, K>::from_fn(|i, j| b[(self.perm[i], j)].clone());
+        self.substitute_by_value(SMatrix::<S, N, K>::from_fn(|i, j| {
+            b[(self.perm[i], j)].clone()
+        }))
+    }
+
+    /// The substitutions of [`Lu::solve_by_value`] on the permuted right-hand side `x`.
+    fn substitute_by_value<const K: usize>(&self, mut x: SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         for c in 0..K {
             for i in 0..N {
                 for k in 0..i {
@@ -279,8 +304,8 @@ where
 }
 
 /// The R×C product of the R×K `a` and the K×C `b`, given by their entries, in nalgebra's
-/// order of roundings (see [`mul_in_place`]).
-fn product<'m, S: Real + 'm, const R: usize, const K: usize, const C: usize>(
+/// order of roundings (see [`mul_in_place`]): a matrix need not exist to be multiplied.
+pub fn product<'m, S: Real + 'm, const R: usize, const K: usize, const C: usize>(
     a: impl Fn(usize, usize) -> &'m S,
     b: impl Fn(usize, usize) -> &'m S,
 ) -> SMatrix<S, R, C> {

@@ -18,36 +18,48 @@ pub fn forces<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coords<S>) -> SVect
 }
 
 /// h from the configuration's trigonometry (shared with M, C and D_c in the sample path;
-/// spec/04-numerics.md §4.6).
+/// spec/04-numerics.md §4.6). Every product and sum is rounded as the formula above is
+/// written, left to right; the by-reference operations (spec/04 §4.1) only spare the copies.
 pub fn forces_from<S: Real>(model: &Model<S>, trig: &Trig<S>, yd: &Coords<S>) -> SVector<S, N> {
     let mut h = SVector::<S, N>::zeros();
     let g = &model.g;
     let mu = [&model.mu1, &model.mu2, &model.mu3];
     let (l1, l2) = (&model.l1, &model.l2);
-    let (st, ct) = trig.trunk.clone();
+    let product3 = |a: &S, b: &S, c: &S| {
+        let mut v = a.mul_ref(b);
+        v.mul_assign_ref(c);
+        v
+    };
+    let (st, ct) = &trig.trunk;
     let wt2 = yd[TH_T].sq();
-    h[X_H] = model.mu_t.clone() * wt2.clone() * st.clone();
-    h[Y_H] = model.mu_t.clone() * wt2 * ct - model.mass.clone() * g.clone();
+    h[X_H] = product3(&model.mu_t, &wt2, st);
+    h[Y_H] = product3(&model.mu_t, &wt2, ct);
+    h[Y_H].sub_assign_ref(&model.mass.mul_ref(g));
+    let k12 = model.mu2.mul_ref(l1);
+    let k13 = model.mu3.mul_ref(l1);
+    let k23 = model.mu3.mul_ref(l2);
     for leg in Leg::BOTH {
         let idx = leg.angles();
         let w2: [S; 3] = std::array::from_fn(|j| yd[idx[j]].sq());
         for j in 0..3 {
-            let (s, c) = trig.angle(leg, j).clone();
-            h[X_H] += mu[j].clone() * w2[j].clone() * s.clone();
-            h[Y_H] -= mu[j].clone() * w2[j].clone() * c;
+            let (s, c) = trig.angle(leg, j);
+            h[X_H].add_assign_ref(&product3(mu[j], &w2[j], s));
+            h[Y_H].sub_assign_ref(&product3(mu[j], &w2[j], c));
             // Gravity −∂V/∂θ_ij = −g μ_j sin θ_ij.
-            h[idx[j]] = -(g.clone() * mu[j].clone() * s);
+            h[idx[j]] = -product3(g, mu[j], s);
         }
-        let [(s21, _), (s31, _), (s32, _)] = trig.diff[leg.index()].clone();
-        let k12 = model.mu2.clone() * l1.clone();
-        let k13 = model.mu3.clone() * l1.clone();
-        let k23 = model.mu3.clone() * l2.clone();
-        h[idx[0]] +=
-            k12.clone() * w2[1].clone() * s21.clone() + k13.clone() * w2[2].clone() * s31.clone();
-        h[idx[1]] += k23.clone() * w2[2].clone() * s32.clone() - k12 * w2[0].clone() * s21;
-        h[idx[2]] -= k13 * w2[0].clone() * s31 + k23 * w2[1].clone() * s32;
+        let [(s21, _), (s31, _), (s32, _)] = &trig.diff[leg.index()];
+        let mut t = product3(&k12, &w2[1], s21);
+        t.add_assign_ref(&product3(&k13, &w2[2], s31));
+        h[idx[0]].add_assign_ref(&t);
+        let mut t = product3(&k23, &w2[2], s32);
+        t.sub_assign_ref(&product3(&k12, &w2[0], s21));
+        h[idx[1]].add_assign_ref(&t);
+        let mut t = product3(&k13, &w2[0], s31);
+        t.add_assign_ref(&product3(&k23, &w2[1], s32));
+        h[idx[2]].sub_assign_ref(&t);
     }
-    h[TH_T] = g.clone() * model.mu_t.clone() * st;
+    h[TH_T] = product3(g, &model.mu_t, st);
     h
 }
 

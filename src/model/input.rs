@@ -8,17 +8,26 @@ use nalgebra::{SMatrix, SVector};
 /// torque on the trunk enters with +1), τ_i2 (knee) = e_{θi2} − e_{θi1}, τ_i3 (ankle) =
 /// e_{θi3} − e_{θi2}. The generalized force of the torques is Bᵀτ.
 pub fn input_matrix<S: Real>() -> SMatrix<S, K, N> {
-    let mut b = SMatrix::<S, K, N>::zeros();
-    for (leg, first) in [(0usize, 2usize), (1, 5)] {
-        let r = 3 * leg;
-        b[(r, first)] = S::one();
-        b[(r, 8)] = S::one();
-        b[(r + 1, first)] = -S::one();
-        b[(r + 1, first + 1)] = S::one();
-        b[(r + 2, first + 1)] = -S::one();
-        b[(r + 2, first + 2)] = S::one();
+    SMatrix::<S, K, N>::from_fn(|r, c| match input_entry(r, c) {
+        0 => S::zero(),
+        1 => S::one(),
+        _ => -S::one(),
+    })
+}
+
+/// The entry (r, c) of B, an integer (0, 1 or −1): [`input_matrix`]'s entries, and the
+/// sample path's Bᵀτ without forming B (`inverse_dynamics`, spec/04-numerics.md §4.6).
+pub fn input_entry(r: usize, c: usize) -> i8 {
+    let (leg, joint) = (r / 3, r % 3);
+    let first = 2 + 3 * leg;
+    match (joint, c) {
+        (0, c) if c == first || c == TH_T => 1,
+        (1, c) if c == first => -1,
+        (1, c) if c == first + 1 => 1,
+        (2, c) if c == first + 1 => -1,
+        (2, c) if c == first + 2 => 1,
+        _ => 0,
     }
-    b
 }
 
 /// B ẏ: the relative joint rates conjugate to τ (power of the torques is τ·(B ẏ)).

@@ -15,35 +15,52 @@ pub fn mass_matrix<S: Real>(model: &Model<S>, y: &Coords<S>) -> SMatrix<S, N, N>
 }
 
 /// M from the configuration's trigonometry (the sample path shares `trig` with h, C and D_c;
-/// spec/04-numerics.md §4.6).
+/// spec/04-numerics.md §4.6). Each entry is the product or sum written above, rounded as
+/// written, formed by the by-reference operations (spec/04 §4.1: no operand copies at the
+/// reference precision); the lower triangle is copied into its entries in place.
 pub fn mass_matrix_from<S: Real>(model: &Model<S>, trig: &Trig<S>) -> SMatrix<S, N, N> {
     let mut m = SMatrix::<S, N, N>::zeros();
-    m[(X_H, X_H)] = model.mass.clone();
-    m[(Y_H, Y_H)] = model.mass.clone();
+    m[(X_H, X_H)].clone_from(&model.mass);
+    m[(Y_H, Y_H)].clone_from(&model.mass);
     let mu = [&model.mu1, &model.mu2, &model.mu3];
+    let (l1, l2) = (&model.l1, &model.l2);
+    // J1 + (m2 + m3) l1² and J2 + m3 l2² (the sums commute exactly).
+    let mut d1 = model.m2.clone();
+    d1.add_assign_ref(&model.m3);
+    d1.mul_assign_ref(&l1.sq());
+    d1.add_assign_ref(&model.j1);
+    let mut d2 = model.m3.mul_ref(&l2.sq());
+    d2.add_assign_ref(&model.j2);
+    let product3 = |a: &S, b: &S, c: &S| {
+        let mut v = a.mul_ref(b);
+        v.mul_assign_ref(c);
+        v
+    };
     for leg in Leg::BOTH {
         let idx = leg.angles();
         for j in 0..3 {
             let (s, c) = trig.angle(leg, j);
-            m[(X_H, idx[j])] = mu[j].clone() * c.clone();
-            m[(Y_H, idx[j])] = mu[j].clone() * s.clone();
+            m[(X_H, idx[j])] = mu[j].mul_ref(c);
+            m[(Y_H, idx[j])] = mu[j].mul_ref(s);
         }
         let [(_, c21), (_, c31), (_, c32)] = &trig.diff[leg.index()];
-        let (l1, l2) = (&model.l1, &model.l2);
-        m[(idx[0], idx[0])] = model.j1.clone() + (model.m2.clone() + model.m3.clone()) * l1.sq();
-        m[(idx[1], idx[1])] = model.j2.clone() + model.m3.clone() * l2.sq();
-        m[(idx[2], idx[2])] = model.j3.clone();
-        m[(idx[0], idx[1])] = model.mu2.clone() * l1.clone() * c21.clone();
-        m[(idx[0], idx[2])] = model.mu3.clone() * l1.clone() * c31.clone();
-        m[(idx[1], idx[2])] = model.mu3.clone() * l2.clone() * c32.clone();
+        m[(idx[0], idx[0])].clone_from(&d1);
+        m[(idx[1], idx[1])].clone_from(&d2);
+        m[(idx[2], idx[2])].clone_from(&model.j3);
+        m[(idx[0], idx[1])] = product3(&model.mu2, l1, c21);
+        m[(idx[0], idx[2])] = product3(&model.mu3, l1, c31);
+        m[(idx[1], idx[2])] = product3(&model.mu3, l2, c32);
     }
     let (s, c) = &trig.trunk;
-    m[(X_H, TH_T)] = model.mu_t.clone() * c.clone();
-    m[(Y_H, TH_T)] = -(model.mu_t.clone() * s.clone());
-    m[(TH_T, TH_T)] = model.j_t.clone();
+    m[(X_H, TH_T)] = model.mu_t.mul_ref(c);
+    m[(Y_H, TH_T)] = -model.mu_t.mul_ref(s);
+    m[(TH_T, TH_T)].clone_from(&model.j_t);
+    // m_ij = m_ji below the diagonal: column-major, (i, j) is entry j·N + i, before (j, i).
+    let v = m.as_mut_slice();
     for i in 0..N {
         for j in 0..i {
-            m[(i, j)] = m[(j, i)].clone();
+            let (lower, upper) = v.split_at_mut(i * N + j);
+            lower[j * N + i].clone_from(&upper[0]);
         }
     }
     m

@@ -12,7 +12,7 @@ mod trig;
 
 pub use foot::{ContactLaw, FootSpec, GroundSpec, PlantSpec, DEFAULT_SOLE};
 pub use forces::{forces, forces_from, forces_printed_appendix, potential_gradient};
-pub use input::{input_matrix, joint_rates, projected_input};
+pub use input::{input_entry, input_matrix, joint_rates, projected_input};
 pub use kinematics::{ankle, knee, leg_angles, Leg, LEG_ANGLES, TH_T, X_H, Y_H};
 pub use mass_matrix::{mass_matrix, mass_matrix_from};
 pub use params::{KneeBranch, Model, ModelSpec};

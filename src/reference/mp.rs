@@ -43,8 +43,18 @@ pub fn with_precision<R>(bits: u32, f: impl FnOnce() -> R) -> R {
 }
 
 /// An MPFR number at the working precision of the thread that made it.
-#[derive(Clone, Debug, PartialEq, PartialOrd)]
+#[derive(Debug, PartialEq, PartialOrd)]
 pub struct Mp(pub Float);
+
+impl Clone for Mp {
+    fn clone(&self) -> Mp {
+        Mp(self.0.clone())
+    }
+    /// Into the existing number's limbs (no allocation at the same precision).
+    fn clone_from(&mut self, source: &Mp) {
+        self.0.clone_from(&source.0);
+    }
+}
 
 impl Mp {
     /// The value in `Float`'s own representation.
@@ -194,8 +204,25 @@ fn atan2_reduced(s: &Float, c: &Float) -> Float {
     sum
 }
 
+/// Whether `acc ± a·b` is `acc` itself, bit for bit, without computing it: a·b is an exact
+/// (signed) zero (one factor zero, the other finite) and `acc` is a non-zero finite number,
+/// which adding or subtracting a zero leaves as it is. (A zero `acc` would take the product's
+/// sign by the rules of signed zeros, so it is computed.) The sample path's matrices (M's
+/// uncoupled legs, C_c, D_c, B) make many of the products zero.
+fn zero_product_keeps(acc: &Float, a: &Float, b: &Float) -> bool {
+    acc.is_normal() && ((a.is_zero() && b.is_finite()) || (b.is_zero() && a.is_finite()))
+}
+
 impl Real for Mp {
     const IN_PLACE: bool = true;
+    fn sq(&self) -> Mp {
+        // MPFR's correctly rounded square: the bits of `self * self`, without the two copies.
+        Mp(Float::with_val(self.0.prec(), self.0.square_ref()))
+    }
+    fn mul_assign_ref(&mut self, rhs: &Mp) {
+        debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
+        self.0 *= &rhs.0;
+    }
     fn mul_ref(&self, rhs: &Mp) -> Mp {
         debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");
         Mp(Float::with_val(self.0.prec(), &self.0 * &rhs.0))
@@ -205,6 +232,9 @@ impl Real for Mp {
             a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(),
             "MPFR precisions mixed"
         );
+        if zero_product_keeps(&self.0, &a.0, &b.0) {
+            return;
+        }
         // Two roundings, as `self + a * b` by value (rug's `+= &a * &b` would fuse them).
         with_product(a.0.prec(), |p| {
             p.assign(&a.0 * &b.0);
@@ -216,6 +246,9 @@ impl Real for Mp {
             a.0.prec() == b.0.prec() && a.0.prec() == self.0.prec(),
             "MPFR precisions mixed"
         );
+        if zero_product_keeps(&self.0, &a.0, &b.0) {
+            return;
+        }
         with_product(a.0.prec(), |p| {
             p.assign(&a.0 * &b.0);
             self.0 -= &*p;

@@ -116,6 +116,10 @@ pub trait Real:
     fn sub_mul(&mut self, a: &Self, b: &Self) {
         *self -= a.clone() * b.clone();
     }
+    /// `self ·= rhs`.
+    fn mul_assign_ref(&mut self, rhs: &Self) {
+        *self *= rhs.clone();
+    }
     /// `self += rhs`.
     fn add_assign_ref(&mut self, rhs: &Self) {
         *self += rhs.clone();
