@@ -1,6 +1,7 @@
 //! Reference precision: the MPFR scalar [`Mp`] (correctly rounded, precision chosen at run time)
 //! that instantiates the same generic model, program and inverse dynamics as `f64`.
 
+mod blocks;
 mod mp;
 
 /// The digits an MPFR float prints without loss (a fact of printing: [`crate::scalar::printing`]).

@@ -29,7 +29,8 @@ pub fn precision() -> u32 {
 }
 
 /// Runs `f` with the current thread's working precision set to `bits`, restoring it after
-/// (also on unwind).
+/// (also on unwind). The first call installs the per-thread block cache
+/// (`reference::blocks`) as GMP's memory functions.
 pub fn with_precision<R>(bits: u32, f: impl FnOnce() -> R) -> R {
     struct Restore(u32);
     impl Drop for Restore {
@@ -37,6 +38,7 @@ pub fn with_precision<R>(bits: u32, f: impl FnOnce() -> R) -> R {
             PRECISION.with(|p| p.set(self.0));
         }
     }
+    super::blocks::install();
     let bits = bits.clamp(MIN_PRECISION, MAX_PRECISION);
     let _restore = Restore(PRECISION.with(|p| p.replace(bits)));
     f()
