@@ -2,7 +2,7 @@
 //! rational time.
 
 use super::gait::GaitSpec;
-use super::trajectories::{HipMotion, PhaseProgram};
+use super::trajectories::{GaitConstants, HipMotion, PhaseProgram};
 use crate::model::Leg;
 use crate::scalar::Real;
 use rug::Rational;
@@ -90,9 +90,10 @@ impl Timeline {
 
     /// Each phase's program constants in the scalar type, in timeline order.
     pub fn programs<S: Real>(&self, gait: &GaitSpec) -> Vec<PhaseProgram<S>> {
+        let constants = GaitConstants::new(gait);
         self.phases
             .iter()
-            .map(|p| PhaseProgram::new(p, gait))
+            .map(|p| PhaseProgram::with_gait(p, &constants))
             .collect()
     }
 

@@ -166,9 +166,13 @@ pub fn program_targets<S: Real>(p: &PhaseProgram<S>, t: &S) -> ProgramTargets<S>
 impl<S: Real> PhaseProgram<S> {
     /// The scalar constants of `phase` for `gait` (each exact rational rounded once).
     pub fn new(phase: &super::Phase, gait: &super::GaitSpec) -> Self {
-        let periods = gait.periods();
+        Self::with_gait(phase, &GaitConstants::new(gait))
+    }
+
+    /// As [`PhaseProgram::new`], with the gait's constants converted once for all phases
+    /// ([`super::Timeline::programs`]: a 20 000-step walk has 39 999 phases).
+    pub(super) fn with_gait(phase: &super::Phase, g: &GaitConstants<S>) -> Self {
         let q = |r: &rug::Rational| S::from_rational(r);
-        let half_pi = S::pi() / S::from_int(2);
         PhaseProgram {
             kind: phase.kind,
             standing: phase.standing,
@@ -177,12 +181,41 @@ impl<S: Real> PhaseProgram<S> {
             hip_start: q(&phase.hip_start),
             swing: phase.swing(),
             ankles: [q(&phase.ankles[0]), q(&phase.ankles[1])],
+            s0: g.s0.clone(),
+            v0: g.v0.clone(),
+            t0: g.t0.clone(),
+            h0: g.h0.clone(),
+            h_a: g.h_a.clone(),
+            stride: g.stride.clone(),
+            half_pi_sin_cos: g.half_pi_sin_cos.clone(),
+            half_pi: g.half_pi.clone(),
+        }
+    }
+}
+
+/// The constants every phase's program shares, in the scalar type (each exact rational or
+/// decimal rounded once, as [`PhaseProgram::new`] rounds them).
+pub(super) struct GaitConstants<S: Real> {
+    s0: S,
+    v0: S,
+    t0: S,
+    h0: S,
+    h_a: S,
+    stride: S,
+    half_pi: S,
+    half_pi_sin_cos: (S, S),
+}
+
+impl<S: Real> GaitConstants<S> {
+    pub(super) fn new(gait: &super::GaitSpec) -> Self {
+        let half_pi = S::pi() / S::from_int(2);
+        GaitConstants {
             s0: S::from_decimal(&gait.s0),
             v0: S::from_decimal(&gait.v0),
-            t0: q(&periods.t0),
+            t0: S::from_rational(&gait.periods().t0),
             h0: S::from_decimal(&gait.h0),
             h_a: S::from_decimal(&gait.h_a),
-            stride: q(&rug::Rational::from(2 * gait.s.rational())),
+            stride: S::from_rational(&rug::Rational::from(2 * gait.s.rational())),
             half_pi_sin_cos: half_pi.sin_cos(),
             half_pi,
         }
