@@ -51,6 +51,7 @@ impl<S: Real, const N: usize> Lu<S, N> {
 
     /// [`Lu::new`] with in-place arithmetic (the form for MPFR: no operand copies).
     pub fn new_in_place(mut a: SMatrix<S, N, N>) -> Result<Self, Singular> {
+        let mut scratch = S::zero();
         let mut perm = [0usize; N];
         for (i, p) in perm.iter_mut().enumerate() {
             *p = i;
@@ -91,7 +92,7 @@ impl<S: Real, const N: usize> Lu<S, N> {
                 let akj = &upper[k];
                 for i in k + 1..N {
                     if active[i] {
-                        lower[i - k - 1].sub_mul(&multipliers[i], akj);
+                        lower[i - k - 1].sub_mul_with(&multipliers[i], akj, &mut scratch);
                     }
                 }
             }
@@ -122,19 +123,20 @@ impl<S: Real, const N: usize> Lu<S, N> {
     /// right-hand side `x`.
     fn substitute_in_place<const K: usize>(&self, mut x: SMatrix<S, N, K>) -> SMatrix<S, N, K> {
         let lu = &self.lu;
+        let mut scratch = S::zero();
         let v = x.as_mut_slice();
         for c in 0..K {
             let col = &mut v[c * N..(c + 1) * N];
             for i in 0..N {
                 let (done, rest) = col.split_at_mut(i);
                 for (k, xk) in done.iter().enumerate() {
-                    rest[0].sub_mul(&lu[(i, k)], xk);
+                    rest[0].sub_mul_with(&lu[(i, k)], xk, &mut scratch);
                 }
             }
             for i in (0..N).rev() {
                 let (head, tail) = col.split_at_mut(i + 1);
                 for (k, xk) in tail.iter().enumerate() {
-                    head[i].sub_mul(&lu[(i, i + 1 + k)], xk);
+                    head[i].sub_mul_with(&lu[(i, i + 1 + k)], xk, &mut scratch);
                 }
                 head[i].div_assign_ref(&lu[(i, i)]);
             }
@@ -309,13 +311,14 @@ pub fn product<'m, S: Real + 'm, const R: usize, const K: usize, const C: usize>
     a: impl Fn(usize, usize) -> &'m S,
     b: impl Fn(usize, usize) -> &'m S,
 ) -> SMatrix<S, R, C> {
+    let mut scratch = S::zero();
     SMatrix::from_fn(|i, j| {
         if K == 0 {
             return S::zero();
         }
         let mut acc = a(i, 0).mul_ref(b(0, j));
         for k in 1..K {
-            acc.add_mul(a(i, k), b(k, j));
+            acc.add_mul_with(a(i, k), b(k, j), &mut scratch);
         }
         acc
     })

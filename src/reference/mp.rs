@@ -215,6 +215,14 @@ fn zero_product_keeps(acc: &Float, a: &Float, b: &Float) -> bool {
     acc.is_normal() && ((a.is_zero() && b.is_finite()) || (b.is_zero() && a.is_finite()))
 }
 
+/// `scratch`'s number at precision `bits` (the product's: set once if it differs).
+fn scratch_at(scratch: &mut Mp, bits: u32) -> &mut Float {
+    if scratch.0.prec() != bits {
+        scratch.0.set_prec(bits);
+    }
+    &mut scratch.0
+}
+
 impl Real for Mp {
     const IN_PLACE: bool = true;
     fn sq(&self) -> Mp {
@@ -255,6 +263,22 @@ impl Real for Mp {
             p.assign(&a.0 * &b.0);
             self.0 -= &*p;
         });
+    }
+    fn add_mul_with(&mut self, a: &Mp, b: &Mp, scratch: &mut Mp) {
+        if zero_product_keeps(&self.0, &a.0, &b.0) {
+            return;
+        }
+        let p = scratch_at(scratch, a.0.prec());
+        p.assign(&a.0 * &b.0);
+        self.0 += &*p;
+    }
+    fn sub_mul_with(&mut self, a: &Mp, b: &Mp, scratch: &mut Mp) {
+        if zero_product_keeps(&self.0, &a.0, &b.0) {
+            return;
+        }
+        let p = scratch_at(scratch, a.0.prec());
+        p.assign(&a.0 * &b.0);
+        self.0 -= &*p;
     }
     fn add_assign_ref(&mut self, rhs: &Mp) {
         debug_assert_eq!(self.0.prec(), rhs.0.prec(), "MPFR precisions mixed");

@@ -120,6 +120,17 @@ pub trait Real:
     fn mul_assign_ref(&mut self, rhs: &Self) {
         *self *= rhs.clone();
     }
+    /// [`Real::add_mul`], the product rounded into `scratch` (any number; a kernel keeps one
+    /// across its calls, so that the reference path reaches no per-thread state per product).
+    fn add_mul_with(&mut self, a: &Self, b: &Self, scratch: &mut Self) {
+        let _ = scratch;
+        self.add_mul(a, b);
+    }
+    /// [`Real::sub_mul`] with a kept `scratch`, as [`Real::add_mul_with`].
+    fn sub_mul_with(&mut self, a: &Self, b: &Self, scratch: &mut Self) {
+        let _ = scratch;
+        self.sub_mul(a, b);
+    }
     /// `self += rhs`.
     fn add_assign_ref(&mut self, rhs: &Self) {
         *self += rhs.clone();
