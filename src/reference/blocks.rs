@@ -10,8 +10,9 @@
 //! `malloc` block, so blocks allocated before the installation, or freed on another thread,
 //! are all handled alike; the numbers computed are the same bits.
 
-use std::cell::RefCell;
+use std::cell::UnsafeCell;
 use std::os::raw::c_void;
+use std::ptr::null_mut;
 use std::sync::Once;
 
 /// The largest block size cached, bytes (a 1024-bit number's limbs and header: 136).
@@ -20,25 +21,35 @@ const LARGEST: usize = 512;
 const CLASSES: usize = LARGEST / 8;
 /// Freed blocks kept per size class and thread (a sample's zeros and temporaries of one
 /// size are about a thousand).
-const CAPACITY: usize = 4096;
+const CAPACITY: u32 = 4096;
 
+/// Per size class, a list of freed blocks linked through their first word (every block is
+/// at least 8 bytes), and its length.
 struct Cache {
-    free: Vec<Vec<*mut c_void>>,
+    head: [*mut c_void; CLASSES],
+    len: [u32; CLASSES],
 }
 
 impl Drop for Cache {
     fn drop(&mut self) {
-        for class in &mut self.free {
-            for p in class.drain(..) {
-                // SAFETY: every cached pointer is a live `malloc` block no one else holds.
-                unsafe { libc::free(p) };
+        for head in &mut self.head {
+            while !head.is_null() {
+                let p = *head;
+                // SAFETY: a cached block is a live `malloc` block no one else holds, whose
+                // first word links the next.
+                unsafe {
+                    *head = *(p as *mut *mut c_void);
+                    libc::free(p);
+                }
             }
         }
     }
 }
 
 thread_local! {
-    static CACHE: RefCell<Cache> = const { RefCell::new(Cache { free: Vec::new() }) };
+    static CACHE: UnsafeCell<Cache> = const {
+        UnsafeCell::new(Cache { head: [null_mut(); CLASSES], len: [0; CLASSES] })
+    };
 }
 
 /// The size class of a block of `size` bytes, if cached.
@@ -46,12 +57,26 @@ fn class(size: usize) -> Option<usize> {
     (size > 0 && size <= LARGEST && size % 8 == 0).then(|| size / 8 - 1)
 }
 
+/// Runs `f` on this thread's cache; `None` once the thread's cache is gone (at its exit).
+/// The functions below call nothing that allocates through GMP while they hold it, so the
+/// access is never re-entered.
+fn with_cache<R>(f: impl FnOnce(&mut Cache) -> R) -> Option<R> {
+    // SAFETY: the cache is this thread's, and `f` is the only reference to it (see above).
+    CACHE.try_with(|c| f(unsafe { &mut *c.get() })).ok()
+}
+
 extern "C" fn allocate(size: usize) -> *mut c_void {
     let cached = class(size).and_then(|k| {
-        CACHE
-            .try_with(|c| c.try_borrow_mut().ok()?.free.get_mut(k)?.pop())
-            .ok()
-            .flatten()
+        with_cache(|cache| {
+            let p = cache.head[k];
+            if !p.is_null() {
+                // SAFETY: a cached block's first word links the next.
+                cache.head[k] = unsafe { *(p as *mut *mut c_void) };
+                cache.len[k] -= 1;
+            }
+            p
+        })
+        .filter(|p| !p.is_null())
     });
     // SAFETY: malloc of any size; null is handled below.
     let p = cached.unwrap_or_else(|| unsafe { libc::malloc(size) });
@@ -73,22 +98,17 @@ extern "C" fn reallocate(ptr: *mut c_void, _old: usize, new: usize) -> *mut c_vo
 
 extern "C" fn free(ptr: *mut c_void, size: usize) {
     let kept = class(size).is_some_and(|k| {
-        CACHE
-            .try_with(|c| {
-                let Ok(mut cache) = c.try_borrow_mut() else {
-                    return false;
-                };
-                if cache.free.is_empty() {
-                    cache.free = (0..CLASSES).map(|_| Vec::new()).collect();
-                }
-                let list = &mut cache.free[k];
-                if list.len() >= CAPACITY {
-                    return false;
-                }
-                list.push(ptr);
-                true
-            })
-            .unwrap_or(false)
+        with_cache(|cache| {
+            if cache.len[k] >= CAPACITY {
+                return false;
+            }
+            // SAFETY: GMP gives the block up; it is at least 8 bytes (a size class).
+            unsafe { *(ptr as *mut *mut c_void) = cache.head[k] };
+            cache.head[k] = ptr;
+            cache.len[k] += 1;
+            true
+        })
+        .unwrap_or(false)
     });
     if !kept {
         // SAFETY: GMP gives the block up, and every block is a `malloc` block.
