@@ -214,6 +214,91 @@ pub struct SampleTimes<'a> {
     end: Rational,
     /// Only this phase (for [`SampleTimes::phase`]).
     only: Option<usize>,
+    /// The current phase's grid in machine integers, when its fractions fit (grid stage).
+    small: Option<SmallGrid>,
+}
+
+/// One phase's grid in machine integers: dt = dn/dd, the phase's start sn/sd and end en/ed
+/// (each in lowest terms, as the `Rational`s they come from), and the next grid index k.
+/// The grid instant t = k·dn/dd and its local time t − sn/sd are then formed exactly in
+/// u64/u128 and reduced by their gcd — the same canonical fractions [`SampleTimes`]' rational
+/// arithmetic gives, at a fraction of its cost (no GMP temporaries; a 34 000-row walk spent
+/// a sixth of its instructions here).
+#[derive(Clone, Copy, Debug)]
+struct SmallGrid {
+    dn: u64,
+    dd: u64,
+    sn: u64,
+    sd: u64,
+    en: u64,
+    ed: u64,
+    k: u64,
+}
+
+/// gcd(a, b) by Stein's algorithm (gcd(0, b) = b).
+fn gcd(mut a: u128, mut b: u128) -> u128 {
+    if a == 0 || b == 0 {
+        return a | b;
+    }
+    let shift = (a | b).trailing_zeros();
+    a >>= a.trailing_zeros();
+    loop {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+        if b == 0 {
+            return a << shift;
+        }
+    }
+}
+
+/// n/d for coprime n ≥ 0 and d > 0.
+fn canonical(n: u128, d: u128) -> Rational {
+    debug_assert!(d > 0 && gcd(n, d) == 1);
+    // SAFETY: the caller reduced n/d to lowest terms with a positive denominator, which is
+    // what `from_canonical` requires.
+    unsafe { Rational::from_canonical(n, d) }
+}
+
+impl SmallGrid {
+    /// The grid of a phase from `start` to `end` with step `dt` (> 0), first index `k`;
+    /// `None` unless every fraction and `k` fit in u64.
+    fn new(dt: &Rational, start: &Rational, end: &Rational, k: &Integer) -> Option<Self> {
+        let parts = |q: &Rational| Some((q.numer().to_u64()?, q.denom().to_u64()?));
+        let ((dn, dd), (sn, sd), (en, ed)) = (parts(dt)?, parts(start)?, parts(end)?);
+        Some(SmallGrid {
+            dn,
+            dd,
+            sn,
+            sd,
+            en,
+            ed,
+            k: k.to_u64()?,
+        })
+    }
+
+    /// The next grid instant (t, t − start) if it lies before the end (`Some(None)` when it
+    /// does not); `None` if a product leaves u64 (the caller goes on in rationals).
+    fn next(&mut self) -> Option<Option<(Rational, Rational)>> {
+        let num = u128::from(self.k.checked_mul(self.dn)?);
+        let (dd, sd) = (u128::from(self.dd), u128::from(self.sd));
+        // t ≥ end ⇔ num·ed ≥ en·dd (both products exact in u128: num < 2^64).
+        if num.checked_mul(u128::from(self.ed))? >= u128::from(self.en) * dd {
+            return Some(None);
+        }
+        // t − start = (num·sd − sn·dd)/(dd·sd) > 0 (the grid starts strictly after start).
+        let (a, b) = (num.checked_mul(sd)?, u128::from(self.sn) * dd);
+        let (n, d) = (a.checked_sub(b)?, dd.checked_mul(sd)?);
+        // Advanced only once nothing can fail: a `None` leaves k at the instant not given.
+        self.k = self.k.checked_add(1)?;
+        // gcd(k·dn, dd) = gcd(num, dd): dn/dd is in lowest terms.
+        let g = gcd(num, dd);
+        let t = canonical(num / g, dd / g);
+        let g = gcd(n, d);
+        Some(Some((t, canonical(n / g, d / g))))
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -234,6 +319,7 @@ impl<'a> SampleTimes<'a> {
             next: Integer::new(),
             end: Rational::new(),
             only: None,
+            small: None,
         }
     }
 
@@ -263,6 +349,7 @@ impl Iterator for SampleTimes<'_> {
                 // First grid index strictly after the start.
                 self.next =
                     Integer::from(Rational::from(&phase.start / &self.dt).floor_ref()) + 1u32;
+                self.small = SmallGrid::new(&self.dt, &phase.start, &self.end, &self.next);
                 Some(SampleTime {
                     phase: p,
                     t: phase.start.clone(),
@@ -270,6 +357,20 @@ impl Iterator for SampleTimes<'_> {
                 })
             }
             Stage::Grid => {
+                if let Some(grid) = &mut self.small {
+                    match grid.next() {
+                        Some(Some((t, local))) => return Some(SampleTime { phase: p, t, local }),
+                        Some(None) => {
+                            self.stage = Stage::End;
+                            return self.next();
+                        }
+                        // Out of u64: on in rationals from the same index.
+                        None => {
+                            self.next = Integer::from(grid.k);
+                            self.small = None;
+                        }
+                    }
+                }
                 let t = Rational::from(&self.dt * &self.next);
                 if t >= self.end {
                     self.stage = Stage::End;
@@ -551,6 +652,68 @@ fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S
 
 #[cfg(test)]
 mod tests {
+    /// The grid instants in machine integers are those of the rational arithmetic: for grids
+    /// that divide the phases, that do not, with large denominators and with a dt whose
+    /// products leave u64 (the rational fallback), every grid row is dt·k for consecutive k,
+    /// its local time is t − start, both in lowest terms, and the grid rows of each phase are
+    /// exactly the k with start < k·dt < end.
+    #[test]
+    fn machine_integer_grid_is_the_rational_grid() {
+        use crate::program::{GaitSpec, Timeline};
+        use rug::{Integer, Rational};
+        let gait = GaitSpec::default();
+        let timeline = Timeline::new(&gait);
+        let lowest =
+            |q: &Rational| Integer::from(q.numer().gcd_ref(q.denom())) == 1 && *q.denom() > 0;
+        // ≈ 0.5 s in fractions beyond u64: the rational path throughout.
+        let big = Rational::from((
+            Integer::from(Integer::u_pow_u(2, 65)) + 1u32,
+            Integer::from(Integer::u_pow_u(2, 66)) + 3u32,
+        ));
+        for dt in [
+            Rational::from((1, 100)),
+            Rational::from((7, 10000)),
+            Rational::from((1, 3)),
+            Rational::from((1, 10000)),
+            Rational::from((13, 997)),
+            big,
+        ] {
+            let mut grid_rows = vec![0usize; timeline.phases.len()];
+            let mut last: Option<(usize, Integer)> = None;
+            for st in super::SampleTimes::new(&timeline, &dt) {
+                let phase = &timeline.phases[st.phase];
+                if st.t == phase.start || st.t == phase.end() {
+                    continue;
+                }
+                grid_rows[st.phase] += 1;
+                let k = Integer::from((Rational::from(&st.t / &dt)).numer());
+                assert_eq!(Rational::from(&dt * &k), st.t, "dt {dt}: a grid instant");
+                if let Some((p, prev)) = &last {
+                    if *p == st.phase {
+                        assert_eq!(Integer::from(prev + 1u32), k, "dt {dt}: consecutive");
+                    }
+                }
+                last = Some((st.phase, k));
+                assert_eq!(st.local, Rational::from(&st.t - &phase.start), "dt {dt}");
+                assert!(lowest(&st.t) && lowest(&st.local), "dt {dt}: lowest terms");
+            }
+            for (p, phase) in timeline.phases.iter().enumerate() {
+                let first = Integer::from(Rational::from(&phase.start / &dt).floor_ref()) + 1u32;
+                let end = phase.end();
+                let mut k = first;
+                let mut expected = 0;
+                while Rational::from(&dt * &k) < end {
+                    expected += 1;
+                    k += 1u32;
+                    if expected > 100_000 {
+                        break;
+                    }
+                }
+                assert_eq!(grid_rows[p], expected, "dt {dt}, phase {p}");
+            }
+        }
+    }
+
     use super::*;
     use crate::program::KinematicsError;
 
