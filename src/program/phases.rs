@@ -135,7 +135,8 @@ pub struct Layout {
     /// The DS phase of step k is next (before SS_k).
     double_next: bool,
     stride: Rational,
-    v0: Rational,
+    /// The hip's advance v0·T in a steady phase of each kind (DS, SS): exact, formed once.
+    steady: [Rational; 2],
     s0: Rational,
     ankles: [Rational; 2],
     t: Rational,
@@ -152,13 +153,18 @@ impl Layout {
     /// The layout of `gait` (K < 2 is laid out as K = 2).
     pub fn new(gait: &GaitSpec) -> Layout {
         let pose = gait.pose();
+        let periods = gait.periods();
+        let v0 = gait.v0.rational();
         Layout {
-            periods: gait.periods(),
+            steady: [
+                Rational::from(v0 * &periods.t_d),
+                Rational::from(v0 * &periods.t_s),
+            ],
+            periods,
             k: 0,
             k_last: gait.steps.max(2) - 1,
             double_next: false,
             stride: Rational::from(2 * gait.s.rational()),
-            v0: gait.v0.rational().clone(),
             s0: gait.s0.rational().clone(),
             ankles: [
                 pose.swing.rational().clone(),
@@ -209,10 +215,11 @@ impl Iterator for Layout {
             ankles: self.ankles.clone(),
         };
         self.t += &phase.duration;
-        self.hip += match hip {
-            HipMotion::First | HipMotion::Stop => self.s0.clone(),
-            HipMotion::Steady => Rational::from(&self.v0 * &phase.duration),
-        };
+        match hip {
+            HipMotion::First | HipMotion::Stop => self.hip += &self.s0,
+            // A steady phase is a DS (T_d) or an inner SS (T_s).
+            HipMotion::Steady => self.hip += &self.steady[usize::from(kind == PhaseKind::Single)],
+        }
         if kind == PhaseKind::Single {
             self.ankles[standing.other().index()] += &self.stride;
             self.k += 1;
