@@ -59,6 +59,12 @@ pub trait Real:
     fn acos(&self) -> Self;
     /// `self.atan2(x)`: the angle of the point (x, self).
     fn atan2(&self, x: &Self) -> Self;
+    /// `self.atan2(x)` within a few units in the last place, not necessarily correctly
+    /// rounded: the angles of y_n at the reference precisions (spec/04-numerics.md §4.6),
+    /// where MPFR's correctly rounded `atan2` is a third of a sample. By default `atan2`.
+    fn atan2_fast(&self, x: &Self) -> Self {
+        self.atan2(x)
+    }
     /// Absolute value.
     fn abs(&self) -> Self;
     /// Machine epsilon of the working precision, 2^(1−p).
@@ -109,6 +115,21 @@ pub trait Real:
     /// `self −= a · b`: the product rounded, then the difference (as `*self -= a * b`).
     fn sub_mul(&mut self, a: &Self, b: &Self) {
         *self -= a.clone() * b.clone();
+    }
+    /// `self ·= rhs`.
+    fn mul_assign_ref(&mut self, rhs: &Self) {
+        *self *= rhs.clone();
+    }
+    /// [`Real::add_mul`], the product rounded into `scratch` (any number; a kernel keeps one
+    /// across its calls, so that the reference path reaches no per-thread state per product).
+    fn add_mul_with(&mut self, a: &Self, b: &Self, scratch: &mut Self) {
+        let _ = scratch;
+        self.add_mul(a, b);
+    }
+    /// [`Real::sub_mul`] with a kept `scratch`, as [`Real::add_mul_with`].
+    fn sub_mul_with(&mut self, a: &Self, b: &Self, scratch: &mut Self) {
+        let _ = scratch;
+        self.sub_mul(a, b);
     }
     /// `self += rhs`.
     fn add_assign_ref(&mut self, rhs: &Self) {
