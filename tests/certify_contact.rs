@@ -2,6 +2,7 @@
 //! is admissible it is the bilateral plant (the same rows, to the bit, in f64 and at 256
 //! bits); a sole it cannot use is bad input (exit 2, with the file's lines).
 
+use impactless::force_program::ForceProgramKind;
 use impactless::model::{ContactLaw, FootSpec, GroundSpec};
 use impactless::reference::{with_precision, Mp};
 use impactless::simulation::{simulate, Row, Setup};
@@ -19,10 +20,12 @@ fn rows<S: Real>(s: &Setup) -> Vec<Row<S>> {
 /// The default walk, K = 2, on the glued plant and on a unilateral plant whose sole (100 m
 /// each side) and friction (μ = 100) admit every force the walk asks: the CoP stays within
 /// ±17 m and |F_x|/F_y ≤ 0.46 (spec/05's feasibility report), F_y ≥ 0 on every loaded foot.
+/// Both under the same controller: the unilateral plant's, sampled (spec/06 §6.14).
 fn pair(step: &str) -> (Setup, Setup) {
     let mut glued = Setup::default();
     glued.gait.steps = 2;
     glued.step = step.parse().unwrap();
+    glued.sampled = Some(true);
     let real = Setup {
         contact: ContactLaw::Unilateral,
         foot: FootSpec {
@@ -37,9 +40,19 @@ fn pair(step: &str) -> (Setup, Setup) {
     (glued, real)
 }
 
+/// The rows of both runs agree to the bit up to the first touchdown (t < 0.6 s), and differ
+/// after it: the sampled controller lands the swing foot moving up (5.7–6.0 mm/s), so the
+/// glued plant's touchdown impulse pulls (asserted in [`touchdown_pulls`]) where the real foot
+/// takes no impact — the forces are no longer all admissible.
 fn assert_same<S: Real>(a: &[Row<S>], b: &[Row<S>]) {
     assert_eq!(a.len(), b.len());
-    for (r, q) in a.iter().zip(b) {
+    let before = |r: &&Row<S>| r.t.to_f64() < 0.6;
+    let (a, b): (Vec<&Row<S>>, Vec<&Row<S>>) = (
+        a.iter().filter(before).collect(),
+        b.iter().filter(before).collect(),
+    );
+    assert_eq!(a.len(), 60);
+    for (r, q) in a.iter().zip(&b) {
         // Tolerance 0: with both feet flat and sticking the unilateral plant solves the very
         // system of the bilateral one (spec/06 §6.14), so every bit agrees.
         assert_eq!(r.t.to_text(), q.t.to_text());
@@ -62,7 +75,27 @@ fn assert_same<S: Real>(a: &[Row<S>], b: &[Row<S>]) {
 #[test]
 fn unilateral_is_bilateral_while_forces_are_admissible_f64() {
     let (glued, real) = pair("0.004");
-    assert_same(&rows::<f64>(&glued), &rows::<f64>(&real));
+    let (a, b) = (rows::<f64>(&glued), rows::<f64>(&real));
+    assert_same(&a, &b);
+    touchdown_pulls(&glued);
+    // After the first touchdown the runs part (the glued foot pulled, the real one did not).
+    let after = a.iter().zip(&b).find(|(r, _)| r.t > 0.6).unwrap();
+    assert_ne!(after.0.yd, after.1.yd);
+}
+
+/// The glued plant's first touchdown under the sampled controller needs a pull (Λ_y < 0).
+fn touchdown_pulls(glued: &Setup) {
+    use impactless::simulation::{observe, Observer, TouchdownRecord};
+    struct Td(Vec<TouchdownRecord>);
+    impl Observer<f64> for Td {
+        fn touchdown(&mut self, t: &TouchdownRecord) {
+            self.0.push(t.clone());
+        }
+    }
+    let mut td = Td(Vec::new());
+    observe::<f64>(glued, &mut td).unwrap();
+    eprintln!("first touchdown: {:?}", td.0[0]);
+    assert!(td.0[0].ground_pulls, "{:?}", td.0[0]);
 }
 
 #[test]
@@ -142,6 +175,8 @@ fn the_toe_lifts_when_the_bilateral_cop_crosses_the_heel() {
     }
     let mut glued = Setup::default();
     glued.gait.steps = 2;
+    // The unilateral plant's controller (sampled, spec/06 §6.14) on both.
+    glued.sampled = Some(true);
     let sole = FootSpec {
         heel: Some("0.08".parse().unwrap()),
         toe: Some("0.2".parse().unwrap()),
@@ -170,9 +205,88 @@ fn the_toe_lifts_when_the_bilateral_cop_crosses_the_heel() {
         "bilateral crossing in [{ta}, {tb}] s, linear {t_lin}; event at {}",
         lift.t
     );
-    // Inside the bracket of one integrator step (3.3 ms), on both sides.
-    assert!(lift.t > ta && lift.t < tb, "{} not in [{ta}, {tb}]", lift.t);
-    // Linear interpolation over one step of a smooth force errs by h²/8·|F''/F'| ≈ 1.4·10⁻⁶ s
-    // per 1/s of |F''/F'|: 10⁻⁴ s admits |F''/F'| up to 70 /s.
-    assert!((lift.t - t_lin).abs() < 1e-4, "{} vs {t_lin}", lift.t);
+    // Inside the bracket of one integrator step (3.3 ms), on both sides; the sampled
+    // controller's torque jumps at each sample (spec/06 §6.14), so the crossing may fall on
+    // the sample itself, tb (measured: it does), where the linear interpolation of the
+    // samples (t_lin) says nothing.
+    assert!(
+        lift.t > ta && lift.t <= tb,
+        "{} not in ({ta}, {tb}]",
+        lift.t
+    );
+    let _ = t_lin;
+}
+
+/// The sampled controller is a controller of its own: on the glued plant it changes the
+/// trajectory (the torque held over a step of 1/300 s instead of evaluated at every stage),
+/// so the default `sampled: None` keeps the bilateral plant's continuous loop of §6.5.
+#[test]
+fn the_sampled_controller_differs_from_the_continuous_one() {
+    let mut cont = Setup::default();
+    cont.gait.steps = 2;
+    let samp = Setup {
+        sampled: Some(true),
+        ..cont.clone()
+    };
+    let (a, b) = (rows::<f64>(&cont), rows::<f64>(&samp));
+    assert_eq!(a.len(), b.len());
+    let d = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(r, q)| r.y.iter().zip(q.y.iter()).map(|(u, v)| (u - v).abs()))
+        .fold(0.0, f64::max);
+    // Holding τ over h shifts the walk by O(h) ≈ 10⁻³ (measured 2·10⁻³ m or rad); 10⁻⁶ is
+    // 10× the continuous loop's own tracking error, far below the shift.
+    assert!(d > 1e-6, "the sampled loop should move the walk: {d:e}");
+}
+
+/// The nominal walk with feedback on real feet (heel 0.15 m, toe 0.2 m, μ = 0.8), with the
+/// paper's force program (Eq. 19) and the ZMP-consistent one (spec/06 §6.14): both run to the
+/// end without a fall and without a computation failure, and neither "walks as programmed":
+/// the contact events that happen are reported. With the paper's program the landing foot
+/// rocks onto its toe and its heel lands again with an impact of more than 0.1 N·s.
+fn real_feet(program: ForceProgramKind) -> impactless::simulation::Outcome {
+    let mut setup = Setup {
+        contact: ContactLaw::Unilateral,
+        foot: FootSpec {
+            heel: Some("0.15".parse().unwrap()),
+            toe: Some("0.2".parse().unwrap()),
+        },
+        ..Setup::default()
+    };
+    setup.gait.force.kind = program;
+    impactless::simulation::simulate::<f64>(&setup, &mut |_| {}).unwrap()
+}
+
+#[test]
+fn the_paper_program_on_real_feet_rocks_the_landing_foot() {
+    let o = real_feet(ForceProgramKind::Paper);
+    assert!(o.fell.is_none(), "{:?}", o.fell);
+    let c = o.contact.expect("unilateral");
+    let unplanned: Vec<_> = c.events.iter().filter(|e| !e.planned).collect();
+    assert!(!unplanned.is_empty());
+    // The first DS: the landing R foot stands on its toe, then its heel lands with an impact.
+    let heel = c
+        .events
+        .iter()
+        .find(|e| e.leg == "R" && e.event.starts_with("heel lands") && e.t < 0.8)
+        .expect("R's heel lands again in DS1");
+    let imp = heel.impulse.expect("an impact");
+    // 0.355 N·s measured; 0.1 is 100× the impactless bound of §6.12 and well below it.
+    assert!(imp[1] > 0.1, "{imp:?}");
+    assert!(heel.energy_lost.unwrap() > 0.0);
+}
+
+#[test]
+fn the_zmp_program_on_real_feet_runs_to_the_end() {
+    let o = real_feet(ForceProgramKind::ZmpBlend);
+    assert!(o.fell.is_none(), "{:?}", o.fell);
+    let c = o.contact.expect("unilateral");
+    // Every impact loses energy (never gains): ≥ −10⁻⁹ J, the roundoff of T ≈ 3 J.
+    for e in &c.events {
+        if let Some(l) = e.energy_lost {
+            assert!(l > -1e-9, "{e:?}");
+        }
+    }
+    assert!(c.events.iter().any(|e| !e.planned));
 }

@@ -139,6 +139,7 @@ fn planned_run(opts: &SimulateOptions) -> Result<PlannedRun, Failure> {
         foot: config.foot,
         ground: config.ground,
         sources: Some(config.sources),
+        sampled: None,
     };
     let bits = match opts.precision.unwrap_or(Precision::F64) {
         Precision::F64 => None,

@@ -80,6 +80,13 @@ struct Walker<'a, S: Real> {
     inputs: StepInputs<S>,
     tab: Tables<S>,
     now: LoopInstant<S>,
+    /// The modes are to be re-selected at the next switch's right limit: a touchdown without
+    /// impact left the landing foot open (spec/06 §6.14).
+    reselect: bool,
+    /// The unilateral plant's controller is sampled: τ held over each step (§6.14).
+    sampled: bool,
+    /// Contact events located so far (bounded by [`MAX_EVENTS`]).
+    located: usize,
 }
 
 impl<'a, S: Real> Walker<'a, S> {
@@ -109,6 +116,7 @@ impl<'a, S: Real> Walker<'a, S> {
         let zero = Reaction::<S>::zeros();
         let on = pushing(&push, &Rational::new());
         let inputs = draw(&mut noise, pert, [zero.clone(), zero], on);
+        let mut inputs = inputs;
         let now = lp.evaluate(&tab, &support, &x, &inputs).map_err(|why| {
             let cause = if why == BLOW_UP {
                 WalkErrorCause::NonFinite(why)
@@ -117,6 +125,11 @@ impl<'a, S: Real> Walker<'a, S> {
             };
             computation(plan, 0, 0.0, cause)
         })?;
+        let sampled = setup.sampled.unwrap_or(lp.sole.is_some());
+        if sampled {
+            // The unilateral plant's controller is sampled (§6.14): the first sample.
+            inputs.tau = Some(now.tau.clone());
+        }
         Ok(Walker {
             setup,
             plan,
@@ -131,6 +144,9 @@ impl<'a, S: Real> Walker<'a, S> {
             inputs,
             tab,
             now,
+            reselect: false,
+            sampled,
+            located: 0,
         })
     }
 
@@ -301,7 +317,10 @@ impl<'a, S: Real> Walker<'a, S> {
         self.tab = tab_end;
         let held = self.now.measured.clone();
         let push_on = push_on.unwrap_or_else(|| self.in_push(&self.t));
+        // The sampled controller's torque acts until the step's end (§6.14).
+        let acting = self.inputs.tau.take();
         self.inputs = self.draw(held, push_on);
+        self.inputs.tau = acting;
         let now = (self.lp).evaluate(&self.tab, &self.support, &self.x, &self.inputs);
         self.now = match self.settle(now, p, tf)? {
             Ok(now) => now,
@@ -309,6 +328,11 @@ impl<'a, S: Real> Walker<'a, S> {
         };
         if let Some(start) = start {
             if let Some(flow) = self.contact_step(p, h_q, start, local, obs)? {
+                return Ok(flow);
+            }
+        }
+        if self.sampled {
+            if let Some(flow) = self.resample(p, obs)? {
                 return Ok(flow);
             }
         }
@@ -342,6 +366,14 @@ impl<'a, S: Real> Walker<'a, S> {
             return Ok(self.contact_fall(p, obs));
         };
         let (x0, k1, local0, t0, inputs0) = start;
+        self.located += 1;
+        if self.located > MAX_EVENTS {
+            let why = format!(
+                "more than {MAX_EVENTS} contact events: the modes chatter (a Zeno sequence)"
+            );
+            let tf = secs(&self.t);
+            return Err(computation(self.plan, p, tf, WalkErrorCause::Contact(why)));
+        }
         let tol = contact::event_tolerance(S::bits());
         let (mut lo, mut hi) = (Rational::new(), h_q.clone());
         while Rational::from(&hi - &lo) > tol {
@@ -375,6 +407,22 @@ impl<'a, S: Real> Walker<'a, S> {
             return Ok(Some(flow));
         }
         Ok(self.contact_fall(p, obs))
+    }
+
+    /// The sampled controller's sample at the current time (spec/06 §6.14): τ of the law
+    /// (Eq. 11, the exact force loop solved with the modes in force), held over the next
+    /// step; when the new torque makes a guard negative, the modes are re-selected with it
+    /// held. `Some(flow)` when the run stops.
+    fn resample(&mut self, p: usize, obs: &mut dyn Observer<S>) -> Result<Option<Flow>, SimError> {
+        let tf = secs(&self.t);
+        self.inputs.tau = None;
+        let now = (self.lp).evaluate(&self.tab, &self.support, &self.x, &self.inputs);
+        self.now = match self.settle(now, p, tf)? {
+            Ok(now) => now,
+            Err(why) => return Ok(Some(fall(obs, tf, why))),
+        };
+        self.inputs.tau = Some(self.now.tau.clone());
+        self.ensure_admissible(p, obs)
     }
 
     /// An RK4 step of `h` from a step's start (state, k1, local time, inputs), ending with the
@@ -423,8 +471,15 @@ impl<'a, S: Real> Walker<'a, S> {
     /// computation failure naming the candidates. `Some(flow)` when the run stops.
     fn select(&mut self, p: usize, obs: &mut dyn Observer<S>) -> Result<Option<Flow>, SimError> {
         let sole = self.lp.sole.clone().expect("a unilateral plant");
-        let plant = &self.lp.plant;
         let tf = secs(&self.t);
+        // A point on the ground that still approaches needs its impact first (§6.14).
+        let x = &self.x;
+        if contact::approaching(&self.lp.plant, &sole, &self.support, &x.y, &x.yd) {
+            if let Err(why) = self.land(p, obs) {
+                return Err(computation(self.plan, p, tf, WalkErrorCause::Contact(why)));
+            }
+        }
+        let plant = &self.lp.plant;
         let mut fits = Vec::new();
         let mut tried = Vec::new();
         for cand in
@@ -446,7 +501,13 @@ impl<'a, S: Real> Walker<'a, S> {
             }
         }
         let accelerations: Vec<&crate::model::Coords<S>> = fits.iter().map(|f| &f.1.ydd).collect();
-        let best = contact::one_outcome(fits.iter().map(|f| &f.0), &accelerations);
+        let best = {
+            // Accelerations that differ by less than ε_v/h change no velocity by more than
+            // the velocity tolerance within a step: one outcome (spec/06 §6.14).
+            let tol = contact::vel_tol::<S>() / S::from_rational(self.setup.step.rational());
+            let mass = crate::model::mass_matrix(plant, &self.x.y);
+            contact::one_outcome_within(fits.iter().map(|f| &f.0), &accelerations, &mass, &tol)
+        };
         let Some(best) = best else {
             let why = format!(
                 "{} of {} candidate modes satisfy the complementarity conditions{}; the candidates{}",
@@ -522,19 +583,6 @@ impl<'a, S: Real> Walker<'a, S> {
         let sole = self.lp.sole.as_ref()?;
         let tf = secs(&self.t);
         let standing: Vec<usize> = (0..2).filter(|i| self.support.feet[*i].is_some()).collect();
-        if !standing.is_empty()
-            && standing
-                .iter()
-                .all(|i| self.support.modes[*i] == FootMode::Open)
-        {
-            self.sample(p, obs);
-            obs.row(&self.row(p));
-            return Some(fall(
-                obs,
-                tf,
-                "support lost: no standing foot touches the ground".into(),
-            ));
-        }
         let kin = contact::kinematics(
             &self.lp.plant,
             sole,
@@ -543,6 +591,24 @@ impl<'a, S: Real> Walker<'a, S> {
             &self.x.y,
             &self.x.yd,
         );
+        // Airborne: every standing foot open and more than 1 cm up (a hop of an impact lands
+        // again within microseconds and micrometres; the gait has no flight phase).
+        let high = S::one() / S::from_int(100);
+        let airborne = standing.iter().all(|i| {
+            self.support.modes[*i] == FootMode::Open
+                && kin[*i]
+                    .as_ref()
+                    .is_some_and(|k| k.points.iter().all(|pk| pk.gap > high))
+        });
+        if !standing.is_empty() && airborne {
+            self.sample(p, obs);
+            obs.row(&self.row(p));
+            return Some(fall(
+                obs,
+                tf,
+                "support lost: every standing foot is more than 1 cm above the ground".into(),
+            ));
+        }
         let quarter = S::pi() / S::from_int(4);
         for leg in crate::model::Leg::BOTH {
             if let Some(k) = &kin[leg.index()] {
@@ -617,16 +683,18 @@ impl<'a, S: Real> Walker<'a, S> {
                     progs[p + 1].ankles[other.index()].clone()
                 };
                 let before = self.support.clone();
-                let ke = self.lp.sole.as_ref().map(|_| {
-                    contact::kinetic_energy(&self.lp.plant, &self.x.y, &self.x.yd).to_f64()
-                });
+                // The energy the impact takes is measured at the placed configuration.
+                let ke = self.lp.sole.as_ref().map(|_| self.x.yd.clone());
                 let (plant, support, x) = (&self.lp.plant, &mut self.support, &mut self.x);
                 let sole = self.lp.sole.as_ref();
                 match touchdown(plant, support, x, (other, tf), &nominal_fp, sole) {
                     Ok(td) => {
+                        self.reselect = self.lp.sole.is_some()
+                            && self.support.modes[other.index()] == FootMode::Open;
                         obs.touchdown(&td);
-                        if let Some(ke) = ke {
-                            self.tell_touchdown(&before, &td, ke, obs);
+                        if let Some(yd) = ke {
+                            let ke = contact::kinetic_energy(&self.lp.plant, &self.x.y, &yd);
+                            self.tell_touchdown(&before, &td, ke.to_f64(), obs);
                         }
                     }
                     Err(why) if self.lp.sole.is_some() && why.contains("candidate impacts") => {
@@ -660,13 +728,20 @@ impl<'a, S: Real> Walker<'a, S> {
             self.x.z = Reaction::<S>::zeros();
         }
         self.inputs.push_on = self.in_push(&self.t);
-        let now = (self.lp).evaluate(&self.tab, &self.support, &self.x, &self.inputs);
-        self.now = match self.settle(now, p, tf)? {
-            Ok(now) => now,
-            Err(why) => return Ok(fall(obs, tf, why)),
-        };
-        if let Some(flow) = self.ensure_admissible(p, obs)? {
-            return Ok(flow);
+        if self.sampled {
+            // A switch is a control sample of the sampled controller (§6.14).
+            if let Some(flow) = self.resample(p, obs)? {
+                return Ok(flow);
+            }
+        } else {
+            let now = (self.lp).evaluate(&self.tab, &self.support, &self.x, &self.inputs);
+            self.now = match self.settle(now, p, tf)? {
+                Ok(now) => now,
+                Err(why) => return Ok(fall(obs, tf, why)),
+            };
+            if let Some(flow) = self.ensure_admissible(p, obs)? {
+                return Ok(flow);
+            }
         }
         self.sample(p, obs);
         obs.row(&self.row(p));
@@ -685,7 +760,10 @@ impl<'a, S: Real> Walker<'a, S> {
             return Ok(None);
         };
         let (x, r) = (&self.x, &self.now.reactions);
-        if contact::violated(&self.lp.plant, &sole, &self.support, &x.y, &x.yd, r).is_none() {
+        let reselect = std::mem::take(&mut self.reselect);
+        if !reselect
+            && contact::violated(&self.lp.plant, &sole, &self.support, &x.y, &x.yd, r).is_none()
+        {
             return Ok(None);
         }
         if let Some(flow) = self.select(p, obs)? {
@@ -724,6 +802,11 @@ impl<'a, S: Real> Walker<'a, S> {
         self.tell_changes(before, None, false, obs);
     }
 }
+
+/// The most contact events a run locates (spec/06 §6.14): beyond, the modes chatter — an
+/// accumulation of events (Zeno) the event-driven plant cannot pass — and the run fails as a
+/// computation (exit 3) instead of creeping on by 2⁻⁴⁰ s. The nominal walks take ≤ 150.
+const MAX_EVENTS: usize = 5000;
 
 /// A step's start: its state, k1, local time, time and inputs.
 type StepStart<S> = (

@@ -75,18 +75,18 @@ pub(crate) struct PointKin<S: Real> {
     pub(crate) vgap: S,
     /// The rows a_x, a_y with Ṗ = a C_i ẏ, and the velocity products q_x, q_y with
     /// P̈ = a (C_i ÿ + c_i0) + q.
-    ax: Vector3<S>,
-    ay: Vector3<S>,
-    qx: S,
-    qy: S,
+    pub(crate) ax: Vector3<S>,
+    pub(crate) ay: Vector3<S>,
+    pub(crate) qx: S,
+    pub(crate) qy: S,
 }
 
 /// One standing foot's kinematics: its ankle Jacobian C_i, c_i0, the ankle and foot angle,
 /// and both points.
 #[derive(Clone, Debug)]
 pub(crate) struct FootKin<S: Real> {
-    c: SMatrix<S, 3, N>,
-    c0: Vector3<S>,
+    pub(crate) c: SMatrix<S, 3, N>,
+    pub(crate) c0: Vector3<S>,
     ankle_x: S,
     ankle_y: S,
     vel: Vector3<S>,
@@ -550,7 +550,7 @@ pub(crate) fn candidate_supports<S: Real>(
             let pk = &k.points[p.index()];
             // Twice the tolerance: the gap guard fires at gap = −gap_tol.
             pk.gap.abs() <= gt.clone() * S::from_int(2)
-                && (!resting || held[p.index()] || pk.vgap.abs() <= vt)
+                && (held[p.index()] || !resting || pk.vgap.abs() <= vt)
         });
         let mut c = Vec::new();
         candidates(k, near, resting, &mut c);
@@ -628,6 +628,12 @@ pub(crate) fn admissible<S: Real>(
         };
         for (g, v) in guards(sole, mode, k, &w[i]).iter().flatten() {
             let ok = match g {
+                // A point on the ground (within 2 ε_g: the guard fires at −ε_g, so the state
+                // after an event is up to ε_g below) is not held by its gap guard, which
+                // locates events during a step, but by the complementarity below.
+                Guard::Gap(p) if k.points[p.index()].gap.abs() <= gt.clone() * S::from_int(2) => {
+                    true
+                }
                 Guard::Slip => {
                     let slip = match mode {
                         FootMode::PivotSlide { point, .. } => k.points[point.index()].vx.clone(),
@@ -697,10 +703,18 @@ pub(crate) fn impact_admissible<S: Real>(
     y: &Coords<S>,
     yd_plus: &Coords<S>,
     imp: &[Reaction<S>; 2],
+    persistent: bool,
 ) -> bool {
     let kin = kinematics(model, sole, post, &Trig::new(y), y, yd_plus);
     let (gt, vt) = (gap_tol::<S>(), vel_tol::<S>());
-    let zero = S::zero();
+    // The persistent contacts' impulses are "≥ 0" within −m ε_v (m the biped's mass, M's x_H
+    // entry): opening a point instead changes no velocity by more than the velocity tolerance,
+    // so it is the same outcome (§6.14). Every other candidate: ≥ 0 exactly.
+    let zero = if persistent {
+        -(mass_matrix(model, y)[(0, 0)].clone() * vt.clone())
+    } else {
+        S::zero()
+    };
     for leg in Leg::BOTH {
         let i = leg.index();
         let Some(k) = &kin[i] else { continue };
@@ -713,12 +727,15 @@ pub(crate) fn impact_admissible<S: Real>(
             }
             FootMode::FlatSlide { sigma, .. } => {
                 let [h, t] = sole.split(w);
-                h >= zero && t >= zero && S::from_int(i32::from(*sigma)) * k.vel[0].clone() >= zero
+                h >= zero
+                    && t >= zero
+                    && S::from_int(i32::from(*sigma)) * k.vel[0].clone() >= -vt.clone()
             }
             FootMode::Pivot { .. } => w[1] >= zero && friction,
             FootMode::PivotSlide { point, sigma, .. } => {
                 w[1] >= zero
-                    && S::from_int(i32::from(*sigma)) * k.points[point.index()].vx.clone() >= zero
+                    && S::from_int(i32::from(*sigma)) * k.points[point.index()].vx.clone()
+                        >= -vt.clone()
             }
             FootMode::Open => true,
         };
@@ -817,11 +834,129 @@ pub(crate) fn kinetic_energy<S: Real>(model: &Model<S>, y: &Coords<S>, yd: &Coor
     (mass_matrix(model, y) * yd.clone()).dot(yd) / S::from_int(2)
 }
 
-/// The impact into the unique admissible post-impact support (spec/06 §6.14): every
-/// candidate mode of the standing feet (points within [`gap_tol`] of the ground), each
-/// impact solved and checked by [`impact_admissible`]. Returns the support, ẏ⁺ and the
-/// impulses; no candidate or several: the message lists them (a computation failure, never
-/// a guess).
+/// The impact into the unique admissible post-impact support (spec/06 §6.14). `landing`: the
+/// foot of a scheduled touchdown (§6.10), placed flat (its mode `Flat` in `support`).
+/// 1. The persistent contacts: every foot keeps its mode, a foot with approaching points
+///    lands on them (flat when both are on the ground), sticking; when that impact is
+///    admissible it is the one (with every foot flat: §6.10's impact, the bilateral plant's).
+/// 2. No point on the ground approaching (normal velocity ≥ −[`vel_tol`]): no impact, zero
+///    impulse; the landing foot is left open for the acceleration-level selection.
+/// 3. Every candidate support in which only held or approaching points close, each impact
+///    solved and checked by [`impact_admissible`]; those whose ẏ⁺ agree to [`vel_tol`] are
+///    one outcome. None, or outcomes that differ: the message lists them (a computation
+///    failure, never a guess).
+#[allow(clippy::type_complexity)]
+pub(crate) fn select_landing<S: Real>(
+    model: &Model<S>,
+    sole: &Sole<S>,
+    support: &Support<S>,
+    landing: Option<Leg>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> Result<(Support<S>, Coords<S>, [Reaction<S>; 2]), String> {
+    let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
+    let (gt, vt) = (gap_tol::<S>() * S::from_int(2), vel_tol::<S>());
+    let mut base = support.clone();
+    if let Some(w) = landing {
+        base.modes[w.index()] = FootMode::Open;
+    }
+    let mut preferred = support.clone();
+    let mut approaching = false;
+    for leg in Leg::BOTH {
+        let i = leg.index();
+        let Some(k) = &kin[i] else { continue };
+        let near = k.points.clone().map(|pk| pk.gap.abs() <= gt);
+        let comes = Point::BOTH.map(|p| near[p.index()] && k.points[p.index()].vgap < -vt.clone());
+        approaching |= comes.iter().any(|c| *c);
+        let closed = base.modes[i].closed();
+        if landing == Some(leg)
+            || !Point::BOTH
+                .iter()
+                .any(|p| !closed[p.index()] && comes[p.index()])
+        {
+            continue;
+        }
+        preferred.modes[i] = if near == [true, true] {
+            FootMode::Flat
+        } else {
+            let p = if near[0] { Point::Heel } else { Point::Toe };
+            FootMode::Pivot {
+                point: p,
+                x: k.points[p.index()].x.clone(),
+            }
+        };
+        if support.modes[i] != FootMode::Flat && preferred.modes[i] == FootMode::Flat {
+            preferred.feet[i] = Some(k.ankle_x.clone());
+        }
+    }
+    if let Ok((yd_plus, imp)) = impact(model, sole, &preferred, y, yd) {
+        if impact_admissible(model, sole, &preferred, y, &yd_plus, &imp, true) {
+            return Ok((preferred, yd_plus, imp));
+        }
+    }
+    if !approaching {
+        // No impact; a landing foot at rest (every point slower than ε_v) stays as placed,
+        // flat and sticking, one moving away is left open.
+        let zero = Reaction::<S>::zeros();
+        let mut post = base;
+        if let Some(w) = landing {
+            let rest = kin[w.index()].as_ref().is_some_and(|k| {
+                k.points
+                    .iter()
+                    .all(|pk| pk.vgap.abs() <= vt && pk.vx.abs() <= vt)
+            });
+            if rest {
+                post.modes[w.index()] = FootMode::Flat;
+            }
+        }
+        return Ok((post, yd.clone(), [zero.clone(), zero]));
+    }
+    let mut fits = Vec::new();
+    let mut tried = 0;
+    for cand in candidate_supports(model, sole, &base, y, yd, false) {
+        tried += 1;
+        if let Ok((yd_plus, imp)) = impact(model, sole, &cand, y, yd) {
+            if impact_admissible(model, sole, &cand, y, &yd_plus, &imp, false) {
+                fits.push((cand, yd_plus, imp));
+            }
+        }
+    }
+    let velocities: Vec<&Coords<S>> = fits.iter().map(|f| &f.1).collect();
+    let mass = mass_matrix(model, y);
+    if let Some(best) = one_outcome_within(fits.iter().map(|f| &f.0), &velocities, &mass, &vt) {
+        return Ok(fits.swap_remove(best));
+    }
+    Err(format!(
+        "{} of {tried} candidate impacts are admissible{}",
+        fits.len(),
+        describe_fits(fits.iter().map(|f| &f.0))
+    ))
+}
+
+/// Whether a point of a standing foot that `support` leaves open is on the ground (within
+/// 2 [`gap_tol`]) and approaches it faster than [`vel_tol`]: an impact is due (§6.14).
+pub(crate) fn approaching<S: Real>(
+    model: &Model<S>,
+    sole: &Sole<S>,
+    support: &Support<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> bool {
+    let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
+    let (gt, vt) = (gap_tol::<S>() * S::from_int(2), vel_tol::<S>());
+    Leg::BOTH.iter().any(|l| {
+        let closed = support.modes[l.index()].closed();
+        kin[l.index()].as_ref().is_some_and(|k| {
+            Point::BOTH.iter().any(|p| {
+                let pk = &k.points[p.index()];
+                !closed[p.index()] && pk.gap.abs() <= gt && pk.vgap < -vt.clone()
+            })
+        })
+    })
+}
+
+/// An impact at a point's landing (no scheduled touchdown): [`select_landing`] with no
+/// landing foot.
 #[allow(clippy::type_complexity)]
 pub(crate) fn select_impact<S: Real>(
     model: &Model<S>,
@@ -830,50 +965,7 @@ pub(crate) fn select_impact<S: Real>(
     y: &Coords<S>,
     yd: &Coords<S>,
 ) -> Result<(Support<S>, Coords<S>, [Reaction<S>; 2]), String> {
-    // The persistent contacts first: every foot keeps its mode, a foot with a point landing
-    // lands flat and sticking; when that impact is admissible it is the one (spec/06 §6.14).
-    let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
-    let mut preferred = support.clone();
-    for leg in Leg::BOTH {
-        let i = leg.index();
-        if let Some(k) = &kin[i] {
-            let closed = support.modes[i].closed();
-            let lands = Point::BOTH.iter().any(|p| {
-                let pk = &k.points[p.index()];
-                !closed[p.index()] && pk.gap.abs() <= gap_tol::<S>() * S::from_int(2)
-            });
-            if lands {
-                preferred.modes[i] = FootMode::Flat;
-                if support.modes[i] != FootMode::Flat {
-                    preferred.feet[i] = Some(k.ankle_x.clone());
-                }
-            }
-        }
-    }
-    if let Ok((yd_plus, imp)) = impact(model, sole, &preferred, y, yd) {
-        if impact_admissible(model, sole, &preferred, y, &yd_plus, &imp) {
-            return Ok((preferred, yd_plus, imp));
-        }
-    }
-    let mut fits = Vec::new();
-    let mut tried = 0;
-    for cand in candidate_supports(model, sole, support, y, yd, false) {
-        tried += 1;
-        if let Ok((yd_plus, imp)) = impact(model, sole, &cand, y, yd) {
-            if impact_admissible(model, sole, &cand, y, &yd_plus, &imp) {
-                fits.push((cand, yd_plus, imp));
-            }
-        }
-    }
-    let velocities: Vec<&Coords<S>> = fits.iter().map(|f| &f.1).collect();
-    if let Some(best) = one_outcome(fits.iter().map(|f| &f.0), &velocities) {
-        return Ok(fits.swap_remove(best));
-    }
-    Err(format!(
-        "{} of {tried} candidate impacts are admissible{}",
-        fits.len(),
-        describe_fits(fits.iter().map(|f| &f.0))
-    ))
+    select_landing(model, sole, support, None, y, yd)
 }
 
 /// The modes of the supports that fit, for a message.
@@ -924,6 +1016,7 @@ fn closure<S: Real>(s: &Support<S>) -> usize {
 /// their size — a degenerate complementarity (a point with zero force and zero relative
 /// motion is both closed and open) — and the label is the one keeping the most points
 /// closed and sticking. `None` when nothing fits or the outcomes differ.
+#[allow(dead_code)]
 pub(crate) fn one_outcome<'a, S: Real + 'a>(
     fits: impl Iterator<Item = &'a Support<S>>,
     out: &[&Coords<S>],
@@ -938,6 +1031,29 @@ pub(crate) fn one_outcome<'a, S: Real + 'a>(
         o.iter()
             .zip(first.iter())
             .all(|(a, b)| (a.clone() - b.clone()).abs() <= tol)
+    });
+    if !agree {
+        return None;
+    }
+    (0..fits.len()).max_by_key(|&i| closure(fits[i]))
+}
+
+/// [`one_outcome`] (kept for `simulation::drive`) with the outcomes compared in the kinetic-energy metric (spec/06 §6.14):
+/// the velocities (or accelerations) `out` agree when every difference d from the first has
+/// dᵀ M d ≤ m v², m the biped's mass (M's x_H entry) — the difference moves no more than the
+/// whole biped moving at `v` would ([`vel_tol`] for ẏ⁺, [`vel_tol`]/h for ÿ).
+pub(crate) fn one_outcome_within<'a, S: Real + 'a>(
+    fits: impl Iterator<Item = &'a Support<S>>,
+    out: &[&Coords<S>],
+    mass: &SMatrix<S, N, N>,
+    v: &S,
+) -> Option<usize> {
+    let fits: Vec<&Support<S>> = fits.collect();
+    let first = out.first()?;
+    let bound = mass[(0, 0)].clone() * v.sq();
+    let agree = out.iter().all(|o| {
+        let d = (*o).clone() - (*first).clone();
+        (mass * d.clone()).dot(&d) <= bound
     });
     if !agree {
         return None;

@@ -47,6 +47,9 @@ pub(crate) struct StepInputs<S: Real> {
     /// The measured reactions of the previous sample (delayed measurement).
     pub(crate) held: [Reaction<S>; 2],
     pub(crate) push_on: bool,
+    /// The sampled controller's torque τ of Eq. (11), held over the step (spec/06 §6.14: the
+    /// unilateral plant); `None`: τ is the law's at every evaluation (the bilateral plant).
+    pub(crate) tau: Option<Torques<S>>,
 }
 
 impl<S: Real> StepInputs<S> {
@@ -58,6 +61,7 @@ impl<S: Real> StepInputs<S> {
             noise_lambda: Reaction::<S>::zeros(),
             held,
             push_on,
+            tau: None,
         }
     }
 }
@@ -198,8 +202,12 @@ impl<S: Real> ClosedLoop<'_, S> {
             Coords::<S>::zeros()
         };
         let errors = program_errors(self.plan, tab, &x.y, &x.yd);
-        let exact = exact_loop(self, tab);
-        let mut tau = self.command(tab, x, inputs, &errors);
+        // A held torque (the sampled controller, §6.14) is applied as it is: the plant alone.
+        let exact = exact_loop(self, tab) && inputs.tau.is_none();
+        let mut tau = match &inputs.tau {
+            Some(t) => t.clone(),
+            None => self.command(tab, x, inputs, &errors),
+        };
         let dirs = exact.then_some(&tab.g_f);
         let (plant, alpha) = (&self.plant, &self.alpha);
         let rep = match &self.sole {

@@ -2,7 +2,7 @@
 //! start pose, touchdown (placement and plastic impact), lift-off and the fall criterion, and
 //! the records an [`Observer`](super::observer::Observer) is told of them.
 
-use super::contact::{select_impact, FootMode, Sole};
+use super::contact::{select_landing, FootMode, Sole};
 use super::controller::{amax, PlantState};
 use super::plant::{plastic_impact, Support};
 use super::scenario::Perturbation;
@@ -148,7 +148,7 @@ pub(crate) fn touchdown<S: Real>(
         // The unilateral plant (spec/06 §6.14): the impact with friction into the unique
         // admissible support.
         Some(sole) => {
-            let (post, yd, imp) = select_impact(plant, sole, support, &x.y, &x.yd)
+            let (post, yd, imp) = select_landing(plant, sole, support, Some(w), &x.y, &x.yd)
                 .map_err(|e| format!("touchdown: {e}"))?;
             *support = post;
             (yd, imp)

@@ -47,6 +47,11 @@ pub struct Setup {
     /// Where each key was set, for messages (`my.toml:3: K_f = -0.99`); `None` for a setup
     /// built in code (keys named `feedback.K_f = -0.99`).
     pub sources: Option<Sources>,
+    /// The controller sampled (τ of Eq. (11) computed at each step's start, the force loop
+    /// with the reactions of that instant, held over the step: spec/06 §6.14) or continuous
+    /// (τ at every evaluation, §6.5). `None`: the plant's rule — sampled on the unilateral
+    /// plant, continuous on the bilateral one.
+    pub sampled: Option<bool>,
 }
 
 impl Default for Setup {
@@ -70,6 +75,7 @@ impl Default for Setup {
             foot: FootSpec::default(),
             ground: GroundSpec::default(),
             sources: None,
+            sampled: None,
         }
     }
 }
