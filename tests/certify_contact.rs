@@ -290,3 +290,52 @@ fn the_zmp_program_on_real_feet_runs_to_the_end() {
     }
     assert!(c.events.iter().any(|e| !e.planned));
 }
+
+/// The perturbed walks on real feet (heel 0.15 m, toe 0.2 m): the push, the noise (ZMP
+/// program), the trunk 50 % lighter (whose glued run pulled a foot with 81 N, spec/06 §6.12)
+/// and 10 % heavier. None "walks": each reports the contact events that really happen
+/// (or the fall), and no standing foot's reaction ever pulls (F_y ≥ −10⁻⁶ N: the event
+/// locator stops within 2⁻⁴⁰ s of a force's zero, where it moves by less than that).
+#[test]
+fn perturbed_walks_on_real_feet_report_their_contact_events() {
+    use impactless::simulation::{Perturbation, Scenario};
+    let base = Setup {
+        contact: ContactLaw::Unilateral,
+        foot: FootSpec {
+            heel: Some("0.15".parse().unwrap()),
+            toe: Some("0.2".parse().unwrap()),
+        },
+        ..Setup::default()
+    };
+    let light = Perturbation {
+        trunk_mass_scale: "0.5".parse().unwrap(),
+        ..Perturbation::default()
+    };
+    let cases = [
+        (ForceProgramKind::Paper, Scenario::Push.perturbation()),
+        (ForceProgramKind::ZmpBlend, Scenario::Noise.perturbation()),
+        (ForceProgramKind::Paper, light),
+        (ForceProgramKind::Paper, Scenario::Mass.perturbation()),
+    ];
+    for (program, perturbation) in cases {
+        let mut setup = Setup {
+            perturbation: perturbation.clone(),
+            ..base.clone()
+        };
+        setup.gait.force.kind = program;
+        let mut min_fy = f64::INFINITY;
+        let o = impactless::simulation::simulate::<f64>(&setup, &mut |r: &Row<f64>| {
+            for leg in 0..2 {
+                min_fy = min_fy.min(r.reactions[leg][1]);
+            }
+        })
+        .unwrap();
+        let c = o.contact.expect("unilateral");
+        assert!(!c.walks, "{program:?} {perturbation:?}");
+        assert!(
+            o.fell.is_some() || c.events.iter().any(|e| !e.planned),
+            "{program:?} {perturbation:?}"
+        );
+        assert!(min_fy >= -1e-6, "{program:?} {perturbation:?}: {min_fy}");
+    }
+}
