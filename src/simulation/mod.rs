@@ -8,11 +8,12 @@
 //! response and the force loop at one instant), [`events`] (start pose, touchdown, lift-off,
 //! fall), [`observer`] (what a run tells its recorders), [`closed_loop`] (the stepping),
 //! [`summary`] (the per-step summary, an observer) and [`output`] (the CSV and the scenario
-//! table).
+//! table); [`drive`] runs the unilateral plant without the walk (its tests, §6.15).
 
 pub mod closed_loop;
 pub mod contact;
 pub(crate) mod controller;
+pub mod drive;
 pub mod events;
 pub mod integrator;
 pub mod observer;
