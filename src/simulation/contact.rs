@@ -1016,7 +1016,6 @@ fn closure<S: Real>(s: &Support<S>) -> usize {
 /// their size — a degenerate complementarity (a point with zero force and zero relative
 /// motion is both closed and open) — and the label is the one keeping the most points
 /// closed and sticking. `None` when nothing fits or the outcomes differ.
-#[allow(dead_code)]
 pub(crate) fn one_outcome<'a, S: Real + 'a>(
     fits: impl Iterator<Item = &'a Support<S>>,
     out: &[&Coords<S>],
@@ -1038,7 +1037,7 @@ pub(crate) fn one_outcome<'a, S: Real + 'a>(
     (0..fits.len()).max_by_key(|&i| closure(fits[i]))
 }
 
-/// [`one_outcome`] (kept for `simulation::drive`) with the outcomes compared in the kinetic-energy metric (spec/06 §6.14):
+/// [`one_outcome`] with the outcomes compared in the kinetic-energy metric (spec/06 §6.14):
 /// the velocities (or accelerations) `out` agree when every difference d from the first has
 /// dᵀ M d ≤ m v², m the biped's mass (M's x_H entry) — the difference moves no more than the
 /// whole biped moving at `v` would ([`vel_tol`] for ẏ⁺, [`vel_tol`]/h for ÿ).
