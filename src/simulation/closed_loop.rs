@@ -583,6 +583,10 @@ impl<'a, S: Real> Walker<'a, S> {
         let sole = self.lp.sole.as_ref()?;
         let tf = secs(&self.t);
         let standing: Vec<usize> = (0..2).filter(|i| self.support.feet[*i].is_some()).collect();
+        // Every standing foot flat and sticking: held flat on the ground, neither fall can be.
+        if self.support.all_flat() {
+            return None;
+        }
         let kin = contact::kinematics(
             &self.lp.plant,
             sole,
