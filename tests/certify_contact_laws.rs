@@ -764,13 +764,12 @@ fn every_impact_loses_its_carnot_energy() {
 /// m) ends the impact on its toe: the heel is not on the ground, so the post-impact mode keeps
 /// it open (sticking or sliding on the toe).
 ///
-/// FAILS (finding): `contact::select_impact` first tries the "persistent" impact, in which a
+/// Failed before the landing rules of spec/06 §6.14 (now passes): `contact::select_impact` first tries the "persistent" impact, in which a
 /// foot with any point landing lands flat and sticking, and `impact_admissible` does not ask
 /// whether the other point is on the ground. Measured (vx = 0, μ = 1 and vx = 1 m/s, μ = 0.2):
 /// the heel at 0.02496 m, the post-impact mode `flat` (normal impulse 12.1 and 8.6 N·s); the
 /// flat rows then pull a foot 0.1 rad from flat with Baumgarte.
 #[test]
-#[ignore = "finding: a toe landing is taken as a flat landing (heel 0.025 m up closed)"]
 fn a_toe_landing_leaves_the_heel_open() {
     for (vx, mu) in [(0.0, "1"), (1.0, "0.2")] {
         let (p, events, _) = drop(-0.1, vx, mu);
@@ -801,7 +800,7 @@ fn a_toe_landing_leaves_the_heel_open() {
 /// Item 4d. After a point lands the run goes on: the mode selection at the landing state has
 /// an admissible mode (spec/06 §6.14: none is a computation failure).
 ///
-/// FAILS (finding): the event locator stops at the bracket's right end, where the landing
+/// Failed before the mode selection of spec/06 §6.14 ignored a landed point's gap guard (now passes): the event locator stops at the bracket's right end, where the landing
 /// points are already below the gap guard (gap = −ε_g − 1.8·10⁻¹³ m), so every candidate that
 /// leaves one of them open fails its own guard Gap = gap + ε_g < 0 at once. Measured: a flat
 /// foot landing at 1 m/s forward, μ = 0.2 (the impact sticks, |Λ_t|/Λ_n = 0.06): "t =
@@ -809,7 +808,6 @@ fn a_toe_landing_leaves_the_heel_open() {
 /// violated guard is that gap (Gap(Heel) = −1.78·10⁻¹³) is `sliding on its toe (+x)`
 /// (F_toe = 202 N > 0). On the other side, the same drop at μ = 1 runs on (flat, sticking).
 #[test]
-#[ignore = "finding: no admissible mode after a landing (the landed point fails its own gap guard)"]
 fn after_a_landing_a_mode_is_admissible() {
     let (_, events, stop) = drop(0.0, 0.0, "1");
     assert!(stop.is_none(), "{stop:?}");
@@ -1064,13 +1062,12 @@ fn the_walking_foot_slips_when_the_bilateral_ratio_crosses_mu() {
 /// Item 3, the slip itself: after the located slip onset of the walk on μ = 0.4 the closed loop
 /// goes on (a mode is admissible: the foot slides, or sticks on its cone's edge).
 ///
-/// FAILS (finding): at t = 0.959007 s (SS1; the bilateral ratio crosses 0.4 in [0.95667, 0.96]
+/// Failed before the sampled controller and the landing rules of spec/06 §6.14 (now passes): at t = 0.959007 s (SS1; the bilateral ratio crosses 0.4 in [0.95667, 0.96]
 /// s, linearly at 0.959058 s) "0 of 10 candidate modes satisfy the complementarity
 /// conditions" (likewise μ = 0.459 at 0.973307 s): no mode fits the closed loop there (its
 /// exact force loop, spec/06 §6.5, makes plant + controller non-monotone) — the walk cannot
 /// slip. μ = 0.464 (no slip) runs on to the touchdown at 1.1 s.
 #[test]
-#[ignore = "finding: the closed loop has no admissible mode at the walk's slip onset (mu = 0.4)"]
 fn the_walking_foot_can_slide() {
     let end = walk_on("0.4");
     assert!(end.is_ok(), "{end:?}");
