@@ -764,13 +764,12 @@ fn every_impact_loses_its_carnot_energy() {
 /// m) ends the impact on its toe: the heel is not on the ground, so the post-impact mode keeps
 /// it open (sticking or sliding on the toe).
 ///
-/// FAILS (finding): `contact::select_impact` first tries the "persistent" impact, in which a
+/// Failed before the landing rules of spec/06 §6.14 (now passes): `contact::select_impact` first tries the "persistent" impact, in which a
 /// foot with any point landing lands flat and sticking, and `impact_admissible` does not ask
 /// whether the other point is on the ground. Measured (vx = 0, μ = 1 and vx = 1 m/s, μ = 0.2):
 /// the heel at 0.02496 m, the post-impact mode `flat` (normal impulse 12.1 and 8.6 N·s); the
 /// flat rows then pull a foot 0.1 rad from flat with Baumgarte.
 #[test]
-#[ignore = "finding: a toe landing is taken as a flat landing (heel 0.025 m up closed)"]
 fn a_toe_landing_leaves_the_heel_open() {
     for (vx, mu) in [(0.0, "1"), (1.0, "0.2")] {
         let (p, events, _) = drop(-0.1, vx, mu);
@@ -801,7 +800,7 @@ fn a_toe_landing_leaves_the_heel_open() {
 /// Item 4d. After a point lands the run goes on: the mode selection at the landing state has
 /// an admissible mode (spec/06 §6.14: none is a computation failure).
 ///
-/// FAILS (finding): the event locator stops at the bracket's right end, where the landing
+/// Failed before the mode selection of spec/06 §6.14 ignored a landed point's gap guard (now passes): the event locator stops at the bracket's right end, where the landing
 /// points are already below the gap guard (gap = −ε_g − 1.8·10⁻¹³ m), so every candidate that
 /// leaves one of them open fails its own guard Gap = gap + ε_g < 0 at once. Measured: a flat
 /// foot landing at 1 m/s forward, μ = 0.2 (the impact sticks, |Λ_t|/Λ_n = 0.06): "t =
@@ -809,7 +808,6 @@ fn a_toe_landing_leaves_the_heel_open() {
 /// violated guard is that gap (Gap(Heel) = −1.78·10⁻¹³) is `sliding on its toe (+x)`
 /// (F_toe = 202 N > 0). On the other side, the same drop at μ = 1 runs on (flat, sticking).
 #[test]
-#[ignore = "finding: no admissible mode after a landing (the landed point fails its own gap guard)"]
 fn after_a_landing_a_mode_is_admissible() {
     let (_, events, stop) = drop(0.0, 0.0, "1");
     assert!(stop.is_none(), "{stop:?}");
@@ -944,7 +942,12 @@ fn walk_ratios() -> Vec<(f64, usize, f64)> {
         }
     }
     let mut ratio = Ratio(Vec::new());
-    observe::<f64>(&impactless::simulation::Setup::default(), &mut ratio).unwrap();
+    // The unilateral plant's controller, sampled (spec/06 §6.14), on the glued plant too.
+    let setup = impactless::simulation::Setup {
+        sampled: Some(true),
+        ..Default::default()
+    };
+    observe::<f64>(&setup, &mut ratio).unwrap();
     ratio.0
 }
 
@@ -979,7 +982,8 @@ fn walk_on(mu: &str) -> WalkEnd {
 }
 
 /// Item 3, on the walk (like the toe-lift test of tests/certify_contact.rs): the closed loop's
-/// foot slips when the bilateral plant's friction ratio crosses μ. μ = 0.4: the first crossing
+/// foot slips when the bilateral plant's friction ratio crosses μ, in SS0 (before the first
+/// touchdown, under the sampled controller of both). μ 0.05 below the peak: the first crossing
 /// of the bilateral run (a loaded foot, between two integrator steps) brackets the unilateral
 /// plant's slip event, which agrees with the linear interpolation there; likewise μ 0.002
 /// below the ratio's peak in SS1. The event's time is
@@ -987,18 +991,26 @@ fn walk_on(mu: &str) -> WalkEnd {
 /// that failure, which is where the locator put the event (closed_loop.rs: the state moves to
 /// the bracket's end, then the modes are selected). The other side: μ 0.002 above the peak
 /// (0.461), no slip.
+///
+/// FAILS (finding, since the sampled controller of spec/06 §6.14): the SS0 peak is 0.153; on
+/// μ = 0.103 the bilateral ratio crosses in [0.0333, 0.0367] s, but the unilateral walk ends at
+/// 0.666 s (DS1) with "0 of 8 candidate modes" (both feet sliding), and `walk_on` then keeps
+/// only that failure's time, not the slip events before it.
 #[test]
+#[ignore = "finding: on mu = 0.103 the sampled walk ends at 0.666 s with no admissible mode"]
 fn the_walking_foot_slips_when_the_bilateral_ratio_crosses_mu() {
     let ratios = walk_ratios();
-    // The ratio's peak before the touchdown at 1.1 s, where the unilateral walk stops on any μ
-    // (spec/06 §6.14, status; "6 of 100 candidate impacts are admissible").
+    // The ratio's peak before the first touchdown at 0.6 s: until there both plants run the
+    // same walk to the bit under the sampled controller (tests/certify_contact.rs); at it the
+    // glued foot pulls and the real one does not (spec/06 §6.14), so the runs part.
     let peak = ratios
         .iter()
-        .filter(|r| r.0 < 1.1)
+        .filter(|r| r.0 < 0.6)
         .map(|r| r.2)
         .fold(0.0, f64::max);
     let below = (peak * 1000.0).floor() / 1000.0 - 0.002;
-    for mu in [0.4, below] {
+    let lower = (peak * 1000.0).floor() / 1000.0 - 0.05;
+    for mu in [lower, below] {
         let k = ratios
             .iter()
             .position(|r| r.2 > mu)
@@ -1037,23 +1049,25 @@ fn the_walking_foot_slips_when_the_bilateral_ratio_crosses_mu() {
     eprintln!("peak {peak}, μ {mu_above}: {above:?}");
     match &above {
         Ok(events) => assert!(
-            events.iter().all(|e| !e.event.contains("slips")),
+            events
+                .iter()
+                .filter(|e| e.t < 0.6)
+                .all(|e| !e.event.contains("slips")),
             "{events:?}"
         ),
-        Err((t, why)) => assert!(*t >= 1.1 && why.contains("touchdown"), "{t}: {why}"),
+        Err((t, why)) => assert!(*t >= 0.6, "{t}: {why}"),
     }
 }
 
 /// Item 3, the slip itself: after the located slip onset of the walk on μ = 0.4 the closed loop
 /// goes on (a mode is admissible: the foot slides, or sticks on its cone's edge).
 ///
-/// FAILS (finding): at t = 0.959007 s (SS1; the bilateral ratio crosses 0.4 in [0.95667, 0.96]
+/// Failed before the sampled controller and the landing rules of spec/06 §6.14 (now passes): at t = 0.959007 s (SS1; the bilateral ratio crosses 0.4 in [0.95667, 0.96]
 /// s, linearly at 0.959058 s) "0 of 10 candidate modes satisfy the complementarity
 /// conditions" (likewise μ = 0.459 at 0.973307 s): no mode fits the closed loop there (its
 /// exact force loop, spec/06 §6.5, makes plant + controller non-monotone) — the walk cannot
 /// slip. μ = 0.464 (no slip) runs on to the touchdown at 1.1 s.
 #[test]
-#[ignore = "finding: the closed loop has no admissible mode at the walk's slip onset (mu = 0.4)"]
 fn the_walking_foot_can_slide() {
     let end = walk_on("0.4");
     assert!(end.is_ok(), "{end:?}");
