@@ -41,7 +41,7 @@ fn pair(step: &str) -> (Setup, Setup) {
 }
 
 /// The rows of both runs agree to the bit up to the first touchdown (t < 0.6 s), and differ
-/// after it: the sampled controller lands the swing foot moving up (5.7–6.0 mm/s), so the
+/// after it: the sampled controller lands the swing foot moving up (7–17 µm/s), so the
 /// glued plant's touchdown impulse pulls (asserted in [`touchdown_pulls`]) where the real foot
 /// takes no impact — the forces are no longer all admissible.
 fn assert_same<S: Real>(a: &[Row<S>], b: &[Row<S>]) {
@@ -272,7 +272,7 @@ fn the_paper_program_on_real_feet_rocks_the_landing_foot() {
         .find(|e| e.leg == "R" && e.event.starts_with("heel lands") && e.t < 0.8)
         .expect("R's heel lands again in DS1");
     let imp = heel.impulse.expect("an impact");
-    // 0.355 N·s measured; 0.1 is 100× the impactless bound of §6.12 and well below it.
+    // 0.155 N·s measured (0.355 before the midpoint rule); 0.1 is 100× the impactless bound of §6.12 and well below it.
     assert!(imp[1] > 0.1, "{imp:?}");
     assert!(heel.energy_lost.unwrap() > 0.0);
 }
@@ -337,5 +337,100 @@ fn perturbed_walks_on_real_feet_report_their_contact_events() {
             "{program:?} {perturbation:?}"
         );
         assert!(min_fy >= -1e-6, "{program:?} {perturbation:?}: {min_fy}");
+    }
+}
+
+/// The vertical velocities (m/s) of the landing foot's heel and toe just before each
+/// touchdown (the switch's left-limit row): Ṗ_y = Ȧ_y + d sin θ₃ θ̇₃ (spec/06 §6.14), Ȧ_y by a
+/// central difference of [`impactless::model::ankle`] along ẏ (step 10⁻⁶ s: truncation
+/// 10⁻¹² m/s, roundoff 10⁻¹⁰ m/s, far below the 10⁻⁵ m/s resolved).
+fn touchdown_velocities(setup: &Setup) -> Vec<(f64, [f64; 2])> {
+    use impactless::model::{ankle, Leg};
+    use impactless::simulation::{observe, plant_model, Observer, TouchdownRecord};
+    struct Obs {
+        last: Option<Row<f64>>,
+        seen: Vec<(f64, &'static str, Row<f64>)>,
+    }
+    impl Observer<f64> for Obs {
+        fn row(&mut self, r: &Row<f64>) {
+            self.last = Some(r.clone());
+        }
+        fn touchdown(&mut self, t: &TouchdownRecord) {
+            let r = self.last.clone().expect("a row before the touchdown");
+            assert_eq!(r.t, t.t);
+            self.seen.push((t.t, t.leg, r));
+        }
+    }
+    let mut obs = Obs {
+        last: None,
+        seen: Vec::new(),
+    };
+    observe::<f64>(setup, &mut obs).unwrap();
+    let model = plant_model(setup).to_model::<f64>();
+    let heel = setup
+        .foot
+        .heel
+        .as_ref()
+        .unwrap()
+        .to_string()
+        .parse::<f64>()
+        .unwrap();
+    let toe = setup
+        .foot
+        .toe
+        .as_ref()
+        .unwrap()
+        .to_string()
+        .parse::<f64>()
+        .unwrap();
+    obs.seen
+        .into_iter()
+        .map(|(t, name, r)| {
+            let leg = if name == Leg::R.name() {
+                Leg::R
+            } else {
+                Leg::L
+            };
+            let d = 1e-6;
+            let (yp, ym) = (r.y + r.yd * d, r.y - r.yd * d);
+            let ay = (ankle(&model, &yp, leg).y - ankle(&model, &ym, leg).y) / (2.0 * d);
+            let th = leg.angles()[2];
+            let rot = r.y[th].sin() * r.yd[th];
+            (t, [ay - heel * rot, ay + toe * rot])
+        })
+        .collect()
+}
+
+/// The midpoint rule of the sampled controller (spec/06 §6.14: τ_n of t + h/2 held over the
+/// step) removes the zero-order hold's O(h) lag: the swing foot no longer lands moving up at
+/// 5.7–6.0 mm/s (first touchdown) and 29–32 mm/s (later ones), as measured with τ_n of t.
+#[test]
+fn the_midpoint_rule_lands_the_swing_foot_slowly() {
+    for program in [ForceProgramKind::Paper, ForceProgramKind::ZmpBlend] {
+        let mut setup = Setup {
+            contact: ContactLaw::Unilateral,
+            foot: FootSpec {
+                heel: Some("0.15".parse().unwrap()),
+                toe: Some("0.2".parse().unwrap()),
+            },
+            ..Setup::default()
+        };
+        setup.gait.force.kind = program;
+        let v = touchdown_velocities(&setup);
+        assert_eq!(v.len(), 6, "{program:?}");
+        for (i, (t, [heel, toe])) in v.into_iter().enumerate() {
+            // The first and the last touchdown follow an undisturbed single support: measured
+            // 6.6·10⁻⁶ (heel) to 1.8·10⁻⁵ m/s (toe), 1.0·10⁻⁴ is 6× that and 57× below the zero-order
+            // hold's 5.7·10⁻³. The others follow a double support with rocking events: measured
+            // 1.8–1.9·10⁻⁴ m/s, 10⁻³ is 5× that and 29× below the zero-order hold's 2.9·10⁻².
+            let bound = if i == 0 || i == 5 { 1e-4 } else { 1e-3 };
+            assert!(
+                heel.abs() < bound && toe.abs() < bound,
+                "{program:?} t = {t}: {heel:e} {toe:e}"
+            );
+            // Not yet below ε_v = 10⁻⁵ m/s (spec/06 §6.14) on the toe: the landing is still an
+            // unplanned event (the foot rocks), as the other tests assert.
+            assert!(toe.abs() > 1e-5, "{program:?} t = {t}: {toe:e}");
+        }
     }
 }

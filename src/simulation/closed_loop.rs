@@ -87,6 +87,9 @@ struct Walker<'a, S: Real> {
     sampled: bool,
     /// Contact events located so far (bounded by [`MAX_EVENTS`]).
     located: usize,
+    /// The current phase's breakpoints ([`Walker::marks`]): the sampled controller's next
+    /// step length is read from them (§6.14, the midpoint rule).
+    upcoming: Vec<Rational>,
 }
 
 impl<'a, S: Real> Walker<'a, S> {
@@ -147,6 +150,7 @@ impl<'a, S: Real> Walker<'a, S> {
             reselect: false,
             sampled,
             located: 0,
+            upcoming: Vec::new(),
         })
     }
 
@@ -195,7 +199,14 @@ impl<'a, S: Real> Walker<'a, S> {
 
     /// The whole walk, phase by phase, until its end or a fall.
     fn walk(mut self, obs: &mut dyn Observer<S>) -> Result<(), SimError> {
-        if self.ensure_admissible(0, obs)?.is_some() {
+        self.upcoming = self.marks(0);
+        let start = if self.sampled {
+            // The first sample, under the midpoint rule (§6.14).
+            self.resample(0, obs)?
+        } else {
+            self.ensure_admissible(0, obs)?
+        };
+        if start.is_some() {
             return Ok(());
         }
         self.sample(0, obs);
@@ -233,7 +244,7 @@ impl<'a, S: Real> Walker<'a, S> {
 
     /// Phase `p`: the segments between its breakpoints, then the switch at its end.
     fn phase(&mut self, p: usize, obs: &mut dyn Observer<S>) -> Result<Flow, SimError> {
-        for b in self.marks(p) {
+        for b in self.upcoming.clone() {
             if self.segment(p, &b, obs)? == Flow::Stop {
                 return Ok(Flow::Stop);
             }
@@ -416,13 +427,39 @@ impl<'a, S: Real> Walker<'a, S> {
     fn resample(&mut self, p: usize, obs: &mut dyn Observer<S>) -> Result<Option<Flow>, SimError> {
         let tf = secs(&self.t);
         self.inputs.tau = None;
+        // The midpoint rule (§6.14): the feedforward τ_n of the step's midpoint t + h/2, the
+        // feedback of the state measured at t against the program at t.
+        let h = self.next_step();
+        let local = Rational::from(&self.t - &self.plan.timeline.phases[p].start);
+        let mid = S::from_rational(&(local + Rational::from(&h / 2u32)));
+        let tau_mid = (self.controller.tables(p, &mid))
+            .map_err(|e| computation(self.plan, p, tf, e))?
+            .tau_n;
+        let tau_now = std::mem::replace(&mut self.tab.tau_n, tau_mid);
         let now = (self.lp).evaluate(&self.tab, &self.support, &self.x, &self.inputs);
+        self.tab.tau_n = tau_now;
         self.now = match self.settle(now, p, tf)? {
             Ok(now) => now,
             Err(why) => return Ok(Some(fall(obs, tf, why))),
         };
+        self.now.delta_tau = self.now.tau.clone() - self.tab.tau_n.clone();
         self.inputs.tau = Some(self.now.tau.clone());
         self.ensure_admissible(p, obs)
+    }
+
+    /// The length of the step that starts now: [`Walker::segment`]'s equal split of what is
+    /// left to the next breakpoint (at the phase's end, the bound h: the switch samples again).
+    fn next_step(&self) -> Rational {
+        let h_max = self.setup.step.rational();
+        match self.upcoming.iter().find(|b| **b > self.t) {
+            Some(b) => {
+                let len = Rational::from(b - &self.t);
+                let n =
+                    Integer::from(Rational::from(&len / h_max).ceil_ref()).max(Integer::from(1));
+                len / n
+            }
+            None => h_max.clone(),
+        }
     }
 
     /// An RK4 step of `h` from a step's start (state, k1, local time, inputs), ending with the
@@ -732,6 +769,7 @@ impl<'a, S: Real> Walker<'a, S> {
             self.x.z = Reaction::<S>::zeros();
         }
         self.inputs.push_on = self.in_push(&self.t);
+        self.upcoming = self.marks(p);
         if self.sampled {
             // A switch is a control sample of the sampled controller (§6.14).
             if let Some(flow) = self.resample(p, obs)? {
