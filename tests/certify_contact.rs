@@ -246,6 +246,11 @@ fn the_sampled_controller_differs_from_the_continuous_one() {
 /// the contact events that happen are reported. With the paper's program the landing foot
 /// rocks onto its toe and its heel lands again with an impact of more than 0.1 N·s.
 fn real_feet(program: ForceProgramKind) -> impactless::simulation::Outcome {
+    impactless::simulation::simulate::<f64>(&real_setup(program), &mut |_| {}).unwrap()
+}
+
+/// The default walk on real feet (heel 0.15 m, toe 0.2 m, μ = 0.8) with `program`.
+fn real_setup(program: ForceProgramKind) -> Setup {
     let mut setup = Setup {
         contact: ContactLaw::Unilateral,
         foot: FootSpec {
@@ -255,7 +260,7 @@ fn real_feet(program: ForceProgramKind) -> impactless::simulation::Outcome {
         ..Setup::default()
     };
     setup.gait.force.kind = program;
-    impactless::simulation::simulate::<f64>(&setup, &mut |_| {}).unwrap()
+    setup
 }
 
 #[test]
@@ -407,16 +412,7 @@ fn touchdown_velocities(setup: &Setup) -> Vec<(f64, [f64; 2])> {
 #[test]
 fn the_midpoint_rule_lands_the_swing_foot_slowly() {
     for program in [ForceProgramKind::Paper, ForceProgramKind::ZmpBlend] {
-        let mut setup = Setup {
-            contact: ContactLaw::Unilateral,
-            foot: FootSpec {
-                heel: Some("0.15".parse().unwrap()),
-                toe: Some("0.2".parse().unwrap()),
-            },
-            ..Setup::default()
-        };
-        setup.gait.force.kind = program;
-        let v = touchdown_velocities(&setup);
+        let v = touchdown_velocities(&real_setup(program));
         assert_eq!(v.len(), 6, "{program:?}");
         for (i, (t, [heel, toe])) in v.into_iter().enumerate() {
             // The first and the last touchdown follow an undisturbed single support: measured
