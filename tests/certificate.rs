@@ -342,3 +342,55 @@ fn the_command_texts_and_the_parameters_come_from_the_caller() {
         .markdown()
         .contains("(`--forces printed-appendix`)"));
 }
+
+/// The certificate judges friction against the input's `[ground] mu`, not a default one: the
+/// gait map names it and its "F_y >= 0, friction <= mu" counts follow it, and the closed-loop
+/// table's runs carry it into their "on real ground" verdict. Both sides of the default walk's
+/// largest friction ratio (0.461, spec/06 §6.12): μ = 0.8 (the default) carries it, μ = 0.05
+/// carries no gait of the map and no run of the table.
+#[test]
+fn the_certificate_judges_friction_against_the_inputs_ground() {
+    use impactless::certify::gait_map::gait_map;
+    use impactless::config::WalkInput;
+    use impactless::model::GroundSpec;
+    use impactless::simulation::output::scenario_run;
+    use impactless::simulation::scenario::Scenario;
+    let input = |mu: &str| {
+        let mut w = WalkInput {
+            ground: GroundSpec {
+                mu: mu.parse().unwrap(),
+            },
+            dt: "0.05".parse().unwrap(),
+            ..WalkInput::default()
+        };
+        w.gait.steps = 2;
+        w
+    };
+    // The count of gaits the ground carries (the table's last column) for `program`.
+    let carried = |markdown: &str, program: &str| -> usize {
+        let row = markdown
+            .lines()
+            .find(|l| l.starts_with(&format!("| {program} |")))
+            .unwrap_or_else(|| panic!("no row for {program}:\n{markdown}"));
+        row.split('|').nth(5).unwrap().trim().parse().unwrap()
+    };
+    let high = gait_map(&input("0.8")).unwrap().markdown;
+    let low = gait_map(&input("0.05")).unwrap().markdown;
+    assert!(high.contains("mu = 0.8 (`[ground] mu`)"), "{high}");
+    assert!(low.contains("mu = 0.05 (`[ground] mu`)"), "{low}");
+    for program in ["paper", "zmp-blend"] {
+        assert!(carried(&high, program) > 0, "{high}");
+        assert_eq!(carried(&low, program), 0, "{low}");
+    }
+    let w = WalkInput::default();
+    let gains = Default::default();
+    for (mu, beyond) in [("0.8", false), ("0.05", true)] {
+        let ground = GroundSpec {
+            mu: mu.parse().unwrap(),
+        };
+        let run =
+            scenario_run(&w.model, &w.gait, &gains, &ground, Scenario::Nominal, true).unwrap();
+        let glued = run.outcome.glued_feet.expect("the bilateral plant");
+        assert_eq!(glued.beyond_friction, beyond, "mu = {mu}");
+    }
+}

@@ -660,7 +660,15 @@ fn an_observer_is_told_every_row_and_every_event_once() {
 fn a_scenario_run_carries_the_trace_of_its_rows() {
     use impactless::simulation::output::scenario_run;
     let s = Setup::default();
-    let run_of = scenario_run(&s.model, &s.gait, &s.gains, Scenario::Offset, true).unwrap();
+    let run_of = scenario_run(
+        &s.model,
+        &s.gait,
+        &s.gains,
+        &s.ground,
+        Scenario::Offset,
+        true,
+    )
+    .unwrap();
     let (o, rows) = run::<f64>(&setup(Scenario::Offset, true));
     assert_eq!(run_of.outcome, o);
     let phi: Vec<(f64, f64)> = rows.iter().map(|r| (r.t, r.phi_star)).collect();

@@ -687,6 +687,7 @@ fn the_six_digits_are_those_of_each_solved_system_as_a_whole() {
             gait: c.gait,
             dt: c.dt,
             foot: c.foot,
+            ground: c.ground,
         };
         let report = drift_report(&input, 256, &impactless::progress::Quiet).unwrap();
         let lambda: Vec<_> = report

@@ -49,6 +49,7 @@ pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), Ba
         gait,
         dt,
         foot,
+        ground,
         ..
     } = config;
     Ok((
@@ -57,6 +58,7 @@ pub fn walk_input_checked(opts: &InputOptions) -> Result<(WalkInput, Checks), Ba
             gait,
             dt,
             foot,
+            ground,
         },
         checks,
     ))

@@ -57,6 +57,7 @@ pub fn prepare(opts: &InputOptions) -> Result<Prepared, BadInput> {
         gait: config.gait,
         dt: config.dt,
         foot: config.foot,
+        ground: config.ground,
     };
     check_size(&walk)?;
     let prepared = Prepared {

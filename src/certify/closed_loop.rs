@@ -23,7 +23,7 @@ pub struct ClosedLoop {
 pub fn closed_loop(input: &WalkInput, gains: &GainSpec) -> Result<ClosedLoop, Failure> {
     // A setup it could not run was refused before (`app::report`): what fails here is the
     // computation.
-    let table = scenario_table(&input.model, &input.gait, gains)
+    let table = scenario_table(&input.model, &input.gait, gains, &input.ground)
         .map_err(|e| e.into_failure(&|p| p.key().to_string()))?;
     let figure = ClosedLoopRuns::of(&table).expect("the table runs the figure's scenario");
     Ok(ClosedLoop { table, figure })

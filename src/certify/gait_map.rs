@@ -50,6 +50,7 @@ pub fn gait_map(input: &WalkInput) -> Result<GaitMap, Failure> {
         gait: input.gait.clone(),
         dt: input.dt.clone(),
         foot: input.foot.clone(),
+        ground: input.ground.clone(),
         ..Config::default()
     };
     let axes = [
@@ -155,7 +156,7 @@ pub fn gait_map(input: &WalkInput) -> Result<GaitMap, Failure> {
         "The gaits around this one: a 5 × 5 sweep of v0 ({}) and s ({}), both force programs, \
          each point as `impactless sweep` computes it (measured results, not certified \
          properties; spec/05-validation-and-feasibility.md §5.3). The CoP is judged on {} and \
-         friction against mu = {} (the default ground); no torque limit.\n\n{}\n\
+         friction against mu = {} (`[ground] mu`); no torque limit.\n\n{}\n\
          The maps (gait_map_*.svg) colour each point by its time with a CoP off the foot and \
          outline the regions counted here; the red x is this gait.\n",
         axes[0].trim_start_matches("gait.v0="),

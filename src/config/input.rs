@@ -2,8 +2,8 @@
 //! and the row limit; the front end resolves them (`src/app/input.rs`).
 
 use super::Config;
-use crate::model::FootSpec;
 use crate::model::ModelSpec;
+use crate::model::{FootSpec, GroundSpec};
 use crate::program::GaitSpec;
 use crate::scalar::Decimal;
 use std::fmt;
@@ -94,6 +94,9 @@ pub struct WalkInput {
     pub dt: Decimal,
     /// The foot's extent (feasibility diagnostics).
     pub foot: FootSpec,
+    /// The ground's friction (`[ground] mu`): what the certificate's gait map and closed-loop
+    /// table judge friction against.
+    pub ground: GroundSpec,
 }
 
 impl Default for WalkInput {
@@ -104,6 +107,7 @@ impl Default for WalkInput {
             gait,
             dt,
             foot,
+            ground,
             ..
         } = Config::default();
         WalkInput {
@@ -111,6 +115,7 @@ impl Default for WalkInput {
             gait,
             dt,
             foot,
+            ground,
         }
     }
 }
@@ -123,6 +128,7 @@ impl WalkInput {
             gait: config.gait.clone(),
             dt: config.dt.clone(),
             foot: config.foot.clone(),
+            ground: config.ground.clone(),
         }
     }
 }

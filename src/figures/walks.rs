@@ -11,7 +11,7 @@ use super::{
 use crate::analysis::feasibility::FootExtent;
 use crate::config::WalkInput;
 use crate::feedback::GainSpec;
-use crate::model::ModelSpec;
+use crate::model::{GroundSpec, ModelSpec};
 use crate::program::GaitSpec;
 use crate::simulation::output::{scenario_run, ScenarioRun};
 use crate::simulation::{PhiTrace, Setup, SimError};
@@ -149,8 +149,17 @@ pub fn closed_loop_runs(
     gait: &GaitSpec,
     gains: &GainSpec,
 ) -> Result<ClosedLoopRuns, SimError> {
-    let runs = [true, false]
-        .map(|feedback| scenario_run(model, gait, gains, CLOSED_LOOP_SCENARIO, feedback));
+    let runs = [true, false].map(|feedback| {
+        // The figure draws φ* and the reactions, which μ does not change: the default ground.
+        scenario_run(
+            model,
+            gait,
+            gains,
+            &GroundSpec::default(),
+            CLOSED_LOOP_SCENARIO,
+            feedback,
+        )
+    });
     let [with, without] = runs;
     Ok(ClosedLoopRuns::of(&[with?, without?]).expect("both runs of the figure's scenario"))
 }

@@ -12,7 +12,7 @@ use super::summary::{write_markdown, Outcome};
 use super::validate::validate_setup;
 use crate::failure::Failure;
 use crate::feedback::GainSpec;
-use crate::model::ModelSpec;
+use crate::model::{GroundSpec, ModelSpec};
 use crate::program::{GaitSpec, Timeline};
 use crate::progress::Progress;
 use crate::reference::{with_precision, Mp};
@@ -229,6 +229,7 @@ fn scenario_setup(
     model: &ModelSpec,
     gait: &GaitSpec,
     gains: &GainSpec,
+    ground: &GroundSpec,
     scenario: Scenario,
     feedback: bool,
 ) -> Setup {
@@ -236,6 +237,7 @@ fn scenario_setup(
         model: model.clone(),
         gait: gait.clone(),
         gains: gains.clone(),
+        ground: ground.clone(),
         feedback,
         perturbation: scenario.perturbation(),
         ..Setup::default()
@@ -256,7 +258,7 @@ pub fn check_scenarios(
     for scenario in scenarios {
         validate_setup(&Setup {
             sources: sources.cloned(),
-            ..scenario_setup(model, gait, gains, *scenario, true)
+            ..scenario_setup(model, gait, gains, &GroundSpec::default(), *scenario, true)
         })?;
     }
     Ok(())
@@ -268,10 +270,11 @@ pub fn scenario_run(
     model: &ModelSpec,
     gait: &GaitSpec,
     gains: &GainSpec,
+    ground: &GroundSpec,
     scenario: Scenario,
     feedback: bool,
 ) -> Result<ScenarioRun, SimError> {
-    let setup = scenario_setup(model, gait, gains, scenario, feedback);
+    let setup = scenario_setup(model, gait, gains, ground, scenario, feedback);
     let mut trace = PhiTrace::default();
     let outcome = observe::<f64>(&setup, &mut trace)?;
     Ok(ScenarioRun {
@@ -287,6 +290,7 @@ pub fn scenario_table(
     model: &ModelSpec,
     gait: &GaitSpec,
     gains: &GainSpec,
+    ground: &GroundSpec,
 ) -> Result<Vec<ScenarioRun>, SimError> {
     use rayon::prelude::*;
     let runs: Vec<(Scenario, bool)> = Scenario::ALL
@@ -295,7 +299,7 @@ pub fn scenario_table(
         .collect();
     // The runs are independent: both cores, in table order.
     runs.into_par_iter()
-        .map(|(scenario, feedback)| scenario_run(model, gait, gains, scenario, feedback))
+        .map(|(scenario, feedback)| scenario_run(model, gait, gains, ground, scenario, feedback))
         .collect()
 }
 
