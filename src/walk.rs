@@ -589,26 +589,35 @@ where
     };
     let mut next = take_chunk();
     let mut pending: Option<Chunk<T, R>> = None;
+    // The results' buffer emptied by the last hand-over, reused by the next computation: two
+    // buffers take turns, so a walk allocates (and the kernel zero-fills) two chunks of
+    // results, not one per chunk (a 1024-sample f64 chunk is ≈ 1 MB, past malloc's mmap
+    // threshold; its page faults and copies were a fifth of a short walk's CPU).
+    let mut spare: Vec<R> = Vec::new();
     loop {
         let done = pending.take();
+        let mut out = std::mem::take(&mut spare);
         // While the workers compute `next`, one thread hands the previous chunk to `sink`
         // and then gathers the chunk after `next` (the instants' rationals, a CSV's rows).
-        let ((sunk, following), computed) = rayon::join(
+        let ((sunk, following, emptied), computed) = rayon::join(
             || {
                 S::in_context(ctx, || {
-                    let sunk = match done {
-                        Some((items, results)) => items
-                            .into_iter()
-                            .zip(results)
-                            .try_for_each(|((st, tag), r)| sink(st, tag, r)),
-                        None => Ok(()),
+                    let (sunk, emptied) = match done {
+                        Some((items, mut results)) => {
+                            let sunk = items
+                                .into_iter()
+                                .zip(results.drain(..))
+                                .try_for_each(|((st, tag), r)| sink(st, tag, r));
+                            (sunk, results)
+                        }
+                        None => (Ok(()), Vec::new()),
                     };
                     let following = if sunk.is_ok() {
                         take_chunk()
                     } else {
                         Vec::new()
                     };
-                    (sunk, following)
+                    (sunk, following, emptied)
                 })
             },
             || {
@@ -618,15 +627,16 @@ where
                     }
                     // Each worker computes in the caller's context (MPFR precision). An
                     // indexed collect writes each result once, in place (collecting into a
-                    // `Result<Vec>` would go through linked lists and copy every sample).
-                    Some(
-                        next.par_iter()
-                            .map(|(st, _)| S::in_context(ctx, || work(st)))
-                            .collect::<Vec<_>>(),
-                    )
+                    // `Result<Vec>` would go through linked lists and copy every sample),
+                    // into the reused buffer.
+                    next.par_iter()
+                        .map(|(st, _)| S::in_context(ctx, || work(st)))
+                        .collect_into_vec(&mut out);
+                    Some(out)
                 })
             },
         );
+        spare = emptied;
         sunk?;
         if crate::progress::is_cancelled(&cancel) {
             return Err(E::from(WalkError::interrupted()));
