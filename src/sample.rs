@@ -113,13 +113,16 @@ pub fn feedback_column_names() -> Vec<String> {
 
 /// The 39 values of the inverse dynamics at one instant, in column order.
 pub fn values<S: Real>(st: &InverseDynamics<S>) -> impl Iterator<Item = &S> {
+    // Slice iterators (the vectors are contiguous): nalgebra's strided iterators cost ≈ 20
+    // instructions a value, a slice's one or two (every row of every output reads these).
     let m = &st.motion;
-    m.y.iter()
-        .chain(m.yd.iter())
-        .chain(m.ydd.iter())
-        .chain(st.tau.iter())
-        .chain(st.reactions[0].iter())
-        .chain(st.reactions[1].iter())
+    m.y.as_slice()
+        .iter()
+        .chain(m.yd.as_slice())
+        .chain(m.ydd.as_slice())
+        .chain(st.tau.as_slice())
+        .chain(st.reactions[0].as_slice())
+        .chain(st.reactions[1].as_slice())
 }
 
 /// The values of the groups `groups`, each in column order, groups in the order given.

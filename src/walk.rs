@@ -235,24 +235,40 @@ struct SmallGrid {
     k: u64,
 }
 
-/// gcd(a, b) by Stein's algorithm (gcd(0, b) = b).
-fn gcd(mut a: u128, mut b: u128) -> u128 {
-    if a == 0 || b == 0 {
-        return a | b;
-    }
-    let shift = (a | b).trailing_zeros();
-    a >>= a.trailing_zeros();
-    loop {
-        b >>= b.trailing_zeros();
-        if a > b {
-            std::mem::swap(&mut a, &mut b);
-        }
-        b -= a;
-        if b == 0 {
-            return a << shift;
-        }
+/// gcd(a, b) by Stein's algorithm (gcd(0, b) = b), in u64 when both fit (the usual case:
+/// its shifts and subtractions are one instruction each, u128's two or more).
+fn gcd(a: u128, b: u128) -> u128 {
+    match (u64::try_from(a), u64::try_from(b)) {
+        (Ok(a), Ok(b)) => u128::from(gcd64(a, b)),
+        _ => gcd128(a, b),
     }
 }
+
+/// Stein's algorithm in one unsigned type (gcd(0, b) = b).
+macro_rules! stein {
+    ($name:ident, $t:ty) => {
+        #[doc = concat!("[`gcd`] in ", stringify!($t), ".")]
+        fn $name(mut a: $t, mut b: $t) -> $t {
+            if a == 0 || b == 0 {
+                return a | b;
+            }
+            let shift = (a | b).trailing_zeros();
+            a >>= a.trailing_zeros();
+            loop {
+                b >>= b.trailing_zeros();
+                if a > b {
+                    std::mem::swap(&mut a, &mut b);
+                }
+                b -= a;
+                if b == 0 {
+                    return a << shift;
+                }
+            }
+        }
+    };
+}
+stein!(gcd64, u64);
+stein!(gcd128, u128);
 
 /// n/d for coprime n ≥ 0 and d > 0.
 fn canonical(n: u128, d: u128) -> Rational {
@@ -577,8 +593,10 @@ where
     let ctx = S::context();
     let cancel = crate::progress::current();
     let mut items = items.fuse();
-    let mut take_chunk = move || {
-        let mut chunk: Vec<(SampleTime, T)> = Vec::with_capacity(n);
+    // Fills `chunk` (emptied, its allocation reused) with the next items.
+    let mut take_chunk = move |mut chunk: Vec<(SampleTime, T)>| {
+        chunk.clear();
+        chunk.reserve(n);
         let mut bytes = 0;
         while chunk.len() < n && bytes < CHUNK_BYTES {
             let Some(item) = items.next() else { break };
@@ -587,12 +605,13 @@ where
         }
         chunk
     };
-    let mut next = take_chunk();
+    let mut next = take_chunk(Vec::new());
     let mut pending: Option<Chunk<T, R>> = None;
     // The results' buffer emptied by the last hand-over, reused by the next computation: two
     // buffers take turns, so a walk allocates (and the kernel zero-fills) two chunks of
     // results, not one per chunk (a 1024-sample f64 chunk is ≈ 1 MB, past malloc's mmap
     // threshold; its page faults and copies were a fifth of a short walk's CPU).
+    // (The instants' buffer handed over is likewise refilled with the chunk after next.)
     let mut spare: Vec<R> = Vec::new();
     loop {
         let done = pending.take();
@@ -602,18 +621,18 @@ where
         let ((sunk, following, emptied), computed) = rayon::join(
             || {
                 S::in_context(ctx, || {
-                    let (sunk, emptied) = match done {
-                        Some((items, mut results)) => {
+                    let (sunk, emptied, emptied_items) = match done {
+                        Some((mut items, mut results)) => {
                             let sunk = items
-                                .into_iter()
+                                .drain(..)
                                 .zip(results.drain(..))
                                 .try_for_each(|((st, tag), r)| sink(st, tag, r));
-                            (sunk, results)
+                            (sunk, results, items)
                         }
-                        None => (Ok(()), Vec::new()),
+                        None => (Ok(()), Vec::new(), Vec::new()),
                     };
                     let following = if sunk.is_ok() {
-                        take_chunk()
+                        take_chunk(emptied_items)
                     } else {
                         Vec::new()
                     };

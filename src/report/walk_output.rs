@@ -137,7 +137,10 @@ const LINE: usize = 1024;
 /// Refuses a sample with a value f64 (or the MPFR exponent range) cannot represent: no NaN
 /// or infinity ever reaches the output.
 pub(super) fn check_finite<S: Real>(plan: &WalkPlan<S>, s: &Sample<S>) -> Result<(), BadInput> {
-    if values(&s.state).all(|v| v.to_f64().is_finite()) {
+    // A fold, not `all`: no early exit in the hot loop (the 39 values of every row are
+    // finite but the last few rows of a failing walk), so the chained iterators fold as
+    // plain loops (`all` went through `Chain::try_fold`: 5 % of a 34 000-row summary).
+    if values(&s.state).fold(true, |ok, v| ok & v.to_f64().is_finite()) {
         return Ok(());
     }
     Err(BadInput(format!(

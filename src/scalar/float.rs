@@ -10,7 +10,14 @@ impl Real for f64 {
         // denominator are exact in f64 (|n|, d ≤ 2^53), the IEEE quotient n/d is that
         // rounding (the sample times at a decimal dt: no MPFR on the f64 path); otherwise
         // round through a 53-bit MPFR float (rug's `Rational::to_f64` truncates).
-        if let (Some(n), Some(d)) = (q.numer().to_i128(), q.denom().to_i128()) {
+        // Fractions in i64 first: their conversion to f64 is one instruction, an i128's a
+        // library call (the same values: both are exact below 2^53).
+        if let (Some(n), Some(d)) = (q.numer().to_i64(), q.denom().to_i64()) {
+            const EXACT: u64 = 1 << f64::MANTISSA_DIGITS;
+            if d > 0 && n.unsigned_abs() <= EXACT && d.unsigned_abs() <= EXACT {
+                return n as f64 / d as f64;
+            }
+        } else if let (Some(n), Some(d)) = (q.numer().to_i128(), q.denom().to_i128()) {
             if let Some(x) = f64_of_fraction(n, d) {
                 return x;
             }
