@@ -172,6 +172,68 @@ fn links_of_zero_drawn_length_are_balls_not_degenerate_capsules() {
     }
 }
 
+/// Each link is drawn along its length from its joint (spec/07 §7.1): thigh l1, shank l2,
+/// trunk and foot twice their centre-of-mass distance (c_T, c3), so a drawn foot ends as far
+/// beyond its centre of mass as the ankle is before it. Read back from both files for a model
+/// whose six lengths all differ (the reference is the spec's rule applied to these decimals).
+#[test]
+fn every_link_is_drawn_to_the_length_spec_07_gives_it() {
+    let spec = ModelSpec {
+        l1: "0.31".parse().unwrap(),
+        l2: "0.34".parse().unwrap(),
+        c3: "0.06".parse().unwrap(),
+        c_t: "0.21".parse().unwrap(),
+        ..ModelSpec::default()
+    };
+    let expect = [
+        ("trunk", "0.42"),
+        ("R_thigh", "0.31"),
+        ("R_shank", "0.34"),
+        ("R_foot", "0.12"),
+        ("L_thigh", "0.31"),
+        ("L_shank", "0.34"),
+        ("L_foot", "0.12"),
+    ];
+    let u = urdf(&spec);
+    let doc = roxmltree::Document::parse(&u).unwrap();
+    let m = mjcf(&spec).unwrap();
+    let mdoc = roxmltree::Document::parse(&m).unwrap();
+    for (link, length) in expect {
+        let node = doc
+            .descendants()
+            .find(|n| n.has_tag_name("link") && n.attribute("name") == Some(link))
+            .unwrap_or_else(|| panic!("no link {link}"));
+        let cylinder = node
+            .descendants()
+            .find(|n| n.has_tag_name("cylinder"))
+            .unwrap_or_else(|| panic!("{link} has no cylinder"));
+        assert_eq!(cylinder.attribute("length"), Some(length), "URDF {link}");
+        let body = mdoc
+            .descendants()
+            .find(|n| n.has_tag_name("body") && n.attribute("name") == Some(link))
+            .unwrap_or_else(|| panic!("no body {link}"));
+        let capsule = body
+            .children()
+            .find(|n| n.has_tag_name("geom") && n.attribute("type") == Some("capsule"))
+            .unwrap_or_else(|| panic!("{link} has no capsule"));
+        let fromto = capsule.attribute("fromto").unwrap();
+        let end = fromto.split(' ').nth(5).unwrap().trim_start_matches('-');
+        assert_eq!(end, length, "MJCF {link}: {fromto}");
+    }
+}
+
+/// A format's name is the `--format` value that names it: Display and FromStr are inverses
+/// (the Python package and a script building the flag both rely on it).
+#[test]
+fn a_formats_name_parses_back_to_it() {
+    use impactless::export::Format;
+    for (format, name) in [(Format::Urdf, "urdf"), (Format::Mjcf, "mjcf")] {
+        assert_eq!(format.to_string(), name);
+        assert!(name.parse::<Format>().unwrap() == format, "{name}");
+    }
+    assert!("URDF".parse::<Format>().is_err());
+}
+
 #[test]
 fn mjcf_refuses_a_zero_inertia_about_the_centre_of_mass() {
     let spec = ModelSpec {
