@@ -169,6 +169,8 @@ fn links_of_zero_drawn_length_are_balls_not_degenerate_capsules() {
         let u = urdf(&spec);
         assert_eq!(u.matches("<sphere ").count(), balls);
         assert!(!u.contains(r#"length="0""#));
+        // A ball sits at its joint: no negative zero in its visual origin.
+        assert!(!u.contains(r#"xyz="0 0 -0""#), "{u}");
     }
 }
 
@@ -208,6 +210,19 @@ fn every_link_is_drawn_to_the_length_spec_07_gives_it() {
             .find(|n| n.has_tag_name("cylinder"))
             .unwrap_or_else(|| panic!("{link} has no cylinder"));
         assert_eq!(cylinder.attribute("length"), Some(length), "URDF {link}");
+        // The cylinder's centre halfway along it: up from the hip for the trunk, down the leg
+        // for the others.
+        let origin = node
+            .descendants()
+            .find(|n| n.has_tag_name("visual"))
+            .and_then(|v| v.children().find(|n| n.has_tag_name("origin")))
+            .and_then(|o| o.attribute("xyz"))
+            .unwrap_or_else(|| panic!("{link} has no visual origin"));
+        let z: f64 = origin.split(' ').nth(2).unwrap().parse().unwrap();
+        let half = length.parse::<f64>().unwrap() / 2.0;
+        let want = if link == "trunk" { half } else { -half };
+        // The file's decimal of l/2 against the f64 of l, halved: one rounding apart.
+        assert!((z - want).abs() <= 1e-15, "URDF {link} visual at {origin}");
         let body = mdoc
             .descendants()
             .find(|n| n.has_tag_name("body") && n.attribute("name") == Some(link))
