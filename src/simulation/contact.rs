@@ -81,6 +81,15 @@ pub(crate) struct PointKin<S: Real> {
     pub(crate) qy: S,
 }
 
+impl<S: Real> PointKin<S> {
+    /// Whether the point is on the ground (spec/06 §6.14): within 2 ε_g of it, twice the
+    /// tolerance because the gap guard fires at gap = −ε_g, so the state after an event is up
+    /// to ε_g below.
+    pub(crate) fn on_ground(&self) -> bool {
+        self.gap.abs() <= gap_tol::<S>() * S::from_int(2)
+    }
+}
+
 /// One standing foot's kinematics: its ankle Jacobian C_i, c_i0, the ankle and foot angle,
 /// and both points.
 #[derive(Clone, Debug)]
@@ -535,7 +544,7 @@ pub(crate) fn candidate_supports<S: Real>(
     resting: bool,
 ) -> Vec<Support<S>> {
     let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
-    let (gt, vt) = (gap_tol::<S>(), vel_tol::<S>());
+    let vt = vel_tol::<S>();
     let mut per_leg: [Vec<FootMode<S>>; 2] = [Vec::new(), Vec::new()];
     for leg in Leg::BOTH {
         let i = leg.index();
@@ -548,9 +557,7 @@ pub(crate) fn candidate_supports<S: Real>(
         let held = support.modes[i].closed();
         let near = Point::BOTH.map(|p| {
             let pk = &k.points[p.index()];
-            // Twice the tolerance: the gap guard fires at gap = −gap_tol.
-            pk.gap.abs() <= gt.clone() * S::from_int(2)
-                && (held[p.index()] || !resting || pk.vgap.abs() <= vt)
+            pk.on_ground() && (held[p.index()] || !resting || pk.vgap.abs() <= vt)
         });
         let mut c = Vec::new();
         candidates(k, near, resting, &mut c);
@@ -613,7 +620,7 @@ pub(crate) fn admissible<S: Real>(
     w: &[Reaction<S>; 2],
 ) -> bool {
     let kin = kinematics(model, sole, cand, &Trig::new(y), y, yd);
-    let (gt, vt) = (gap_tol::<S>(), vel_tol::<S>());
+    let vt = vel_tol::<S>();
     for leg in Leg::BOTH {
         let i = leg.index();
         let Some(k) = &kin[i] else { continue };
@@ -628,12 +635,9 @@ pub(crate) fn admissible<S: Real>(
         };
         for (g, v) in guards(sole, mode, k, &w[i]).iter().flatten() {
             let ok = match g {
-                // A point on the ground (within 2 ε_g: the guard fires at −ε_g, so the state
-                // after an event is up to ε_g below) is not held by its gap guard, which
-                // locates events during a step, but by the complementarity below.
-                Guard::Gap(p) if k.points[p.index()].gap.abs() <= gt.clone() * S::from_int(2) => {
-                    true
-                }
+                // A point on the ground is not held by its gap guard, which locates events
+                // during a step, but by the complementarity below.
+                Guard::Gap(p) if k.points[p.index()].on_ground() => true,
                 Guard::Slip => {
                     let slip = match mode {
                         FootMode::PivotSlide { point, .. } => k.points[point.index()].vx.clone(),
@@ -658,7 +662,7 @@ pub(crate) fn admissible<S: Real>(
         let closed = mode.closed();
         for p in Point::BOTH {
             let pk = &k.points[p.index()];
-            if closed[p.index()] || pk.gap.abs() > gt.clone() * S::from_int(2) || pk.vgap > vt {
+            if closed[p.index()] || !pk.on_ground() || pk.vgap > vt {
                 continue;
             }
             if pk.vgap < -vt.clone() || point_acc(p).1 < S::zero() {
@@ -706,7 +710,7 @@ pub(crate) fn impact_admissible<S: Real>(
     persistent: bool,
 ) -> bool {
     let kin = kinematics(model, sole, post, &Trig::new(y), y, yd_plus);
-    let (gt, vt) = (gap_tol::<S>(), vel_tol::<S>());
+    let vt = vel_tol::<S>();
     // The persistent contacts' impulses are "≥ 0" within −m ε_v (m the biped's mass, M's x_H
     // entry): opening a point instead changes no velocity by more than the velocity tolerance,
     // so it is the same outcome (§6.14). Every other candidate: ≥ 0 exactly.
@@ -745,10 +749,7 @@ pub(crate) fn impact_admissible<S: Real>(
         let closed = post.modes[i].closed();
         for p in Point::BOTH {
             let pk = &k.points[p.index()];
-            if !closed[p.index()]
-                && pk.gap.abs() <= gt.clone() * S::from_int(2)
-                && pk.vgap < -vt.clone()
-            {
+            if !closed[p.index()] && pk.on_ground() && pk.vgap < -vt.clone() {
                 return false;
             }
         }
@@ -855,7 +856,7 @@ pub(crate) fn select_landing<S: Real>(
     yd: &Coords<S>,
 ) -> Result<(Support<S>, Coords<S>, [Reaction<S>; 2]), String> {
     let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
-    let (gt, vt) = (gap_tol::<S>() * S::from_int(2), vel_tol::<S>());
+    let vt = vel_tol::<S>();
     let mut base = support.clone();
     if let Some(w) = landing {
         base.modes[w.index()] = FootMode::Open;
@@ -865,7 +866,7 @@ pub(crate) fn select_landing<S: Real>(
     for leg in Leg::BOTH {
         let i = leg.index();
         let Some(k) = &kin[i] else { continue };
-        let near = k.points.clone().map(|pk| pk.gap.abs() <= gt);
+        let near = k.points.clone().map(|pk| pk.on_ground());
         let comes = Point::BOTH.map(|p| near[p.index()] && k.points[p.index()].vgap < -vt.clone());
         approaching |= comes.iter().any(|c| *c);
         let closed = base.modes[i].closed();
@@ -943,13 +944,13 @@ pub(crate) fn approaching<S: Real>(
     yd: &Coords<S>,
 ) -> bool {
     let kin = kinematics(model, sole, support, &Trig::new(y), y, yd);
-    let (gt, vt) = (gap_tol::<S>() * S::from_int(2), vel_tol::<S>());
+    let vt = vel_tol::<S>();
     Leg::BOTH.iter().any(|l| {
         let closed = support.modes[l.index()].closed();
         kin[l.index()].as_ref().is_some_and(|k| {
             Point::BOTH.iter().any(|p| {
                 let pk = &k.points[p.index()];
-                !closed[p.index()] && pk.gap.abs() <= gt && pk.vgap < -vt.clone()
+                !closed[p.index()] && pk.on_ground() && pk.vgap < -vt.clone()
             })
         })
     })
