@@ -277,9 +277,7 @@ impl<'a, S: Real> Walker<'a, S> {
             if crate::progress::is_cancelled(&self.cancel) {
                 return Err(SimError::Computation(WalkError::interrupted()));
             }
-            let len = Rational::from(b - &self.t);
-            let n = Integer::from(Rational::from(&len / &h_max).ceil_ref()).max(Integer::from(1));
-            let h_q = Rational::from(&len / &n);
+            let (n, h_q) = equal_steps(&Rational::from(b - &self.t), &h_max);
             let last = n == 1;
             let push_on = if last && *b != end { None } else { Some(on) };
             if self.step(p, &h_q, &mut local, push_on, obs)? == Flow::Stop {
@@ -452,12 +450,7 @@ impl<'a, S: Real> Walker<'a, S> {
     fn next_step(&self) -> Rational {
         let h_max = self.setup.step.rational();
         match self.upcoming.iter().find(|b| **b > self.t) {
-            Some(b) => {
-                let len = Rational::from(b - &self.t);
-                let n =
-                    Integer::from(Rational::from(&len / h_max).ceil_ref()).max(Integer::from(1));
-                len / n
-            }
+            Some(b) => equal_steps(&Rational::from(b - &self.t), h_max).1,
             None => h_max.clone(),
         }
     }
@@ -914,4 +907,13 @@ fn draw<S: Real>(
 /// Lifts an f64 sample exactly into the scalar.
 fn lift<S: Real>(x: f64) -> S {
     S::from_rational(&Rational::from_f64(x).unwrap_or_default())
+}
+
+/// The split of an interval of `len` into n = max(1, ⌈len/h_max⌉) equal steps, and their
+/// length (spec/06 §6.8): the steps `Walker::segment` takes, and the step the sampled
+/// controller's midpoint rule looks ahead by (§6.14).
+fn equal_steps(len: &Rational, h_max: &Rational) -> (Integer, Rational) {
+    let n = Integer::from(Rational::from(len / h_max).ceil_ref()).max(Integer::from(1));
+    let h = Rational::from(len / &n);
+    (n, h)
 }
