@@ -8,6 +8,7 @@ import pytest
 
 from numpy_reference import COORDS, REACTIONS, TAUS, Gait, Model, Walk
 from peers import read_csv
+from test_peers import crate_dynamics, random_states
 
 EPS = np.finfo(float).eps
 COLUMNS = COORDS + ["d_" + c for c in COORDS] + ["dd_" + c for c in COORDS] + TAUS + REACTIONS
@@ -48,6 +49,7 @@ def compare(text, walk):
 
 
 def assert_agrees(worst, tol):
+    print(f"\nNumPy reference: worst {max(worst.values()):.2e} of a column's peak (tolerance {tol:.2e})")
     bad = {n: e for n, e in worst.items() if not e <= tol}
     assert not bad, f"columns beyond {tol:.2e} of their peak: {bad}"
 
@@ -82,6 +84,23 @@ def test_a_wrong_parameter_is_seen_beyond_the_tolerance(run):
     assert max(worst[n] for n in TAUS + REACTIONS) > 100 * tol
     with pytest.raises(AssertionError):
         assert_agrees(worst, tol)
+
+
+# Both sides round a few dozen products of O(1) values per entry: 1e-12 relative is ~1000 ulps and
+# fails on any term or sign error (≥ 1e-4 relative at these states, as in test_peers.py).
+TOL_MATRICES = 1e-12
+
+
+def test_mass_matrix_and_bias_at_random_states(run, tmp_path):
+    """M and h anywhere, not only on the walk: there θ_T = 0, θ̇_i3 = θ̈_i3 = 0 hide the terms they
+    multiply (M's sin θ_T, h's θ̇_i3², the M_ii entries of column θ_i3) from the comparison above."""
+    y, yd = random_states(np.random.default_rng(29), 64)
+    ms, hs = crate_dynamics(run, tmp_path, y, yd)
+    walk = Walk()
+    worst_m = max(np.abs(walk.mass_matrix(a) - m).max() / np.abs(m).max() for a, m in zip(y, ms))
+    worst_h = max(np.abs(walk.bias(a, b) - h).max() / np.abs(h).max() for a, b, h in zip(y, yd, hs))
+    print(f"\nNumPy reference: M relative {worst_m:.2e}, h relative {worst_h:.2e} (64 states)")
+    assert worst_m <= TOL_MATRICES and worst_h <= TOL_MATRICES, (worst_m, worst_h)
 
 
 # spec/03 §3.12 prints 10–13 significant digits of an independent 40–50-digit implementation:
