@@ -52,6 +52,11 @@ class Model:
     cT: float = 0.2
     g: float = 9.81
 
+    def derived(self):
+        """μ1, μ2, μ3, μT and the total mass m (spec/01 §1.2)."""
+        return (self.m1 * self.c1 + (self.m2 + self.m3) * self.l1, self.m2 * self.c2 + self.m3 * self.l2,
+                self.m3 * self.c3, self.mT * self.cT, 2 * (self.m1 + self.m2 + self.m3) + self.mT)
+
 
 @dataclass
 class Gait:
@@ -196,11 +201,7 @@ class Walk:
     def mass_matrix(self, y):
         """M(y) of Eq. (1), spec/01 §1.4."""
         mo = self.model
-        mu1 = mo.m1 * mo.c1 + (mo.m2 + mo.m3) * mo.l1
-        mu2 = mo.m2 * mo.c2 + mo.m3 * mo.l2
-        mu3 = mo.m3 * mo.c3
-        muT = mo.mT * mo.cT
-        m = 2 * (mo.m1 + mo.m2 + mo.m3) + mo.mT
+        mu1, mu2, mu3, muT, m = mo.derived()
         M = np.zeros((9, 9))
         M[0, 0] = M[1, 1] = m
         thT = y[8]
@@ -222,11 +223,7 @@ class Walk:
     def bias(self, y, yd):
         """h(ẏ, y) of Eq. (1), spec/01 §1.5 (the derived h, errata E1/E2)."""
         mo = self.model
-        mu1 = mo.m1 * mo.c1 + (mo.m2 + mo.m3) * mo.l1
-        mu2 = mo.m2 * mo.c2 + mo.m3 * mo.l2
-        mu3 = mo.m3 * mo.c3
-        muT = mo.mT * mo.cT
-        m = 2 * (mo.m1 + mo.m2 + mo.m3) + mo.mT
+        mu1, mu2, mu3, muT, m = mo.derived()
         g, l1, l2 = mo.g, mo.l1, mo.l2
         thT, wT = y[8], yd[8]
         h = np.zeros(9)
