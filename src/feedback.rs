@@ -5,14 +5,17 @@
 //! Everything is generic over [`Real`]; the tables are evaluated with the *controller's*
 //! model (the [`WalkPlan`]'s), which may differ from the plant's.
 
+use crate::force_program::zmp_blend;
 use crate::inverse_dynamics::{nominal_torques, whole_body_wrench, WalkErrorCause};
 use crate::linalg::{Lu, Singular};
 use crate::model::{
-    forces_from, input_matrix, mass_matrix_from, Coords, Leg, Reaction, Torques, K, N,
+    ankle, forces, forces_from, input_matrix, mass_matrix, mass_matrix_from, Coords, Leg, Model,
+    Reaction, Torques, K, N, TH_T, X_H, Y_H,
 };
 use crate::program::{
     complement, complement_from, constraint_jacobian, constraint_residual, leg_rows,
-    nominal_motion, program_targets, NominalMotion, PhaseKind, ProgramTargets, ROWS_A,
+    nominal_motion, program_targets, velocity_products, NominalMotion, PhaseKind, ProgramTargets,
+    ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
 use crate::walk::WalkPlan;
@@ -49,6 +52,32 @@ impl Measurement {
     }
 }
 
+/// What the force loop of Eq. (11) holds the managed (trailing) foot's reaction λ_b at in
+/// double support (`[feedback] force_target`, spec/06 §6.16).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum ForceTarget {
+    /// λ_bn(t) of the force program (Eq. 11 as printed). The default.
+    #[default]
+    Program,
+    /// The ZMP distributor: the blend's share of the whole-body wrench that the commanded
+    /// motion ÿ* of Eq. (10) needs at the measured state, λ_b* = (1 − α) W_b(y_s, ẏ_s, ÿ*) +
+    /// α(1 − α) δ F_y* e_M (only with `force_program = "zmp-blend"`).
+    Wrench,
+}
+
+impl ForceTarget {
+    /// Every target, in the order of its spellings.
+    pub const ALL: [ForceTarget; 2] = [ForceTarget::Program, ForceTarget::Wrench];
+
+    /// The spelling in the file.
+    pub fn name(self) -> &'static str {
+        match self {
+            ForceTarget::Program => "program",
+            ForceTarget::Wrench => "wrench",
+        }
+    }
+}
+
 /// The feedback gains as exact decimals (spec/06 §6.6): one ω with K_p = ω², K_c = 2ω
 /// (critically damped program errors), the force gains K_f, K_f0 of Eq. (11) (scalar
 /// multiples of I₃), and the force measurement's delay in control samples (0: exact, the
@@ -63,6 +92,8 @@ pub struct GainSpec {
     pub k_f0: Decimal,
     /// 0 ([`Measurement::Exact`]) or 1 ([`Measurement::Delayed`]).
     pub force_delay: Decimal,
+    /// What the force loop holds λ_b at (spec/06 §6.16).
+    pub force_target: ForceTarget,
 }
 
 impl Default for GainSpec {
@@ -73,6 +104,7 @@ impl Default for GainSpec {
             k_f: dec("0.5"),
             k_f0: dec("30"),
             force_delay: dec("0"),
+            force_target: ForceTarget::Program,
         }
     }
 }
@@ -196,6 +228,7 @@ impl GainSpec {
             k_f: S::from_decimal(&self.k_f),
             k_f0: S::from_decimal(&self.k_f0),
             measurement: self.measurement(),
+            force_target: self.force_target,
         }
     }
 
@@ -234,6 +267,8 @@ pub struct Gains<S: Real> {
     pub k_f0: S,
     /// How λ_b is measured (exact loop or delayed).
     pub measurement: Measurement,
+    /// What the force loop holds λ_b at (spec/06 §6.16).
+    pub force_target: ForceTarget,
 }
 
 /// What the controller stores for one instant of the nominal walk (spec/06 §6.2): the
@@ -256,6 +291,9 @@ pub struct Tables<S: Real> {
     pub g_p: SMatrix<S, K, N>,
     /// G_f = (D_c Bᵀ)⁻¹ D_c C_bᵀ (Eq. 13), k×m in every phase (erratum N2).
     pub g_f: SMatrix<S, K, 3>,
+    /// The ZMP blend's α(s) and δ(s) at this instant (spec/03 §3.13): in double support under
+    /// `force_program = "zmp-blend"`, else `None`.
+    pub blend: Option<(S, S)>,
 }
 
 /// The controller's nominal walk with the constant (D_c Bᵀ)⁻¹ of each standing leg
@@ -323,6 +361,9 @@ impl<'a, S: Real> Controller<'a, S> {
             .solve(&dm.transpose());
         let g_p = inv.clone() * x.transpose();
         let g_f = inv.clone() * (d_c * c_b.transpose());
+        let blend = plan.blend[phase]
+            .as_ref()
+            .map(|b| b.at(t_local, &prog.duration));
         Ok(Tables {
             kind: prog.kind,
             standing,
@@ -332,6 +373,7 @@ impl<'a, S: Real> Controller<'a, S> {
             lambda_bn,
             g_p,
             g_f,
+            blend,
         })
     }
 }
@@ -438,4 +480,76 @@ pub fn correction<S: Real>(
 ) -> Torques<S> {
     motion_correction(tables, gains, phi, dphi)
         + force_correction(tables, gains, delta_lambda, integral)
+}
+
+/// ÿ* of Eq. (10) at a measured state (spec/06 §6.3, §6.16): C(y_s) ÿ* = −(c0(y_s, ẏ_s) + K_c φ̇* +
+/// K_p φ*), c0 = Ċẏ + ∂²φ/∂t² with ∂²φ/∂t² = −(the program's accelerations) in the rows (a)
+/// and the ankle rows; the rows that are not program rows hold φ̈ = 0. The controller's model.
+pub fn target_acceleration<S: Real>(
+    model: &Model<S>,
+    tables: &Tables<S>,
+    gains: &Gains<S>,
+    (y, yd): (&Coords<S>, &Coords<S>),
+    (phi, dphi): (&SVector<S, N>, &SVector<S, N>),
+) -> Result<Coords<S>, Singular> {
+    let p = &tables.targets;
+    let mut rhs = -(velocity_products(model, y, yd)
+        + dphi.clone() * gains.k_c.clone()
+        + phi.clone() * gains.k_p.clone());
+    rhs[0] += p.hip_x.acc.clone();
+    for leg in Leg::BOTH {
+        let r = ROWS_A + 3 * leg.index();
+        let a = &p.ankle[leg.index()];
+        rhs[r] += a.acc.x.clone();
+        rhs[r + 1] += a.acc.y.clone();
+    }
+    Ok(Lu::new(constraint_jacobian(model, y))?.solve(&rhs))
+}
+
+/// The whole-body ground wrench [F_x, F_y, M] at the ankle of `leg` that the motion (y, ẏ, ÿ)
+/// needs (spec/03 §3.13): with r = M ÿ − h (= Cᵀλ, the joint torques do no work on a rigid
+/// displacement), F_x = e_xᵀr, F_y = e_yᵀr and the moment about the origin Q = e_ωᵀr
+/// (e_ω: δx_H = −y_H, δy_H = x_H, every leg angle +1, θ_T −1), moved to the ankle A:
+/// M = Q − (A_x F_y − A_y F_x). Independent of τ and of how the feet share the load.
+pub fn whole_body_wrench_at<S: Real>(
+    model: &Model<S>,
+    (y, yd, ydd): (&Coords<S>, &Coords<S>, &Coords<S>),
+    leg: Leg,
+) -> Reaction<S> {
+    let r = mass_matrix(model, y) * ydd.clone() - forces(model, y, yd);
+    let (fx, fy) = (r[X_H].clone(), r[Y_H].clone());
+    let mut q = y[X_H].clone() * fy.clone() - y[Y_H].clone() * fx.clone() - r[TH_T].clone();
+    for l in Leg::BOTH {
+        for i in l.angles() {
+            q += r[i].clone();
+        }
+    }
+    let a = ankle(model, y, leg);
+    let m = q - (a.x.clone() * fy.clone() - a.y.clone() * fx.clone());
+    Reaction::<S>::new(fx, fy, m)
+}
+
+/// The force loop's target for λ_b at a measured state (spec/06 §6.16): λ_bn(t) (`program`),
+/// or with `wrench` in double support under the ZMP blend λ_b* = (1 − α) W_b(y_s, ẏ_s, ÿ*) +
+/// α(1 − α) δ F_y* e_M — W_b the whole-body wrench at the managed ankle that Eq. (10)'s
+/// target acceleration ÿ* needs ([`target_acceleration`], [`whole_body_wrench_at`]), α, δ the
+/// blend's (spec/03 §3.13). It depends on the state and the program, never on τ.
+pub fn force_target<S: Real>(
+    plan: &WalkPlan<S>,
+    tables: &Tables<S>,
+    gains: &Gains<S>,
+    y: &Coords<S>,
+    yd: &Coords<S>,
+) -> Result<Reaction<S>, Singular> {
+    let Some((alpha, delta)) = &tables.blend else {
+        return Ok(tables.lambda_bn.clone());
+    };
+    if gains.force_target != ForceTarget::Wrench || tables.kind != PhaseKind::Double {
+        return Ok(tables.lambda_bn.clone());
+    }
+    let model = &plan.model;
+    let (phi, dphi) = program_errors(plan, tables, y, yd);
+    let ydd = target_acceleration(model, tables, gains, (y, yd), (&phi, &dphi))?;
+    let w_b = whole_body_wrench_at(model, (y, yd, &ydd), tables.standing.other());
+    Ok(zmp_blend(&w_b, alpha, delta))
 }

@@ -4,6 +4,7 @@
 //! relations between keys are the named rules of `crate::validation::parameters`.
 
 use super::Config;
+use crate::feedback::ForceTarget;
 use crate::force_program::{BlendShape, ForceProgramKind};
 use crate::model::{ContactLaw, KneeBranch, ModelSpec};
 use crate::program::GaitSpec;
@@ -464,6 +465,9 @@ pub const PARAMS: &[Param] = &[
     number!(Feedback, "force_delay", "", "lambda_b measured 0 (exact) or 1 control sample late", feedback.force_delay)
         .non_negative("the force-measurement delay")
         .bound(Bound::OneOf { values: &["0", "1"], message: "must be 0 (exact) or 1 (one sample delayed)" }),
+    Param::new(Section::Feedback, "force_target", "",
+        "double support: lambda_b held at \"program\" (Eq. 11) or \"wrench\" (zmp-blend's share of the commanded motion's wrench; spec/06 6.16)",
+        Slot::Choice(&FORCE_TARGET)),
     // The offsets small enough that the start pose exists (spec/06 §6.11).
     number!(Perturbation, "hip_offset", "m", "hip x offset at t = 0", perturbation.hip_offset)
         .bound(Bound::AbsAtMost { limit: "0.1", what: "offset" }),
@@ -512,6 +516,18 @@ static FORCE_PROGRAM: Choice = Choice {
             .unwrap_or(0)
     },
     set: |c, i| c.gait.force.kind = ForceProgramKind::ALL[i],
+};
+
+/// `[feedback] force_target`.
+static FORCE_TARGET: Choice = Choice {
+    name: |i| ForceTarget::ALL.get(i).map(|k| k.name()),
+    get: |c| {
+        ForceTarget::ALL
+            .iter()
+            .position(|k| *k == c.feedback.force_target)
+            .unwrap_or(0)
+    },
+    set: |c, i| c.feedback.force_target = ForceTarget::ALL[i],
 };
 
 /// `[plant] contact`.

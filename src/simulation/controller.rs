@@ -9,7 +9,8 @@ use super::contact::{respond_contact, Sole};
 use super::integrator::OdeState;
 use super::plant::{respond, trunk_force, Response, Support};
 use crate::feedback::{
-    force_correction, motion_correction, program_errors, Gains, Measurement, Tables,
+    force_correction, force_target, motion_correction, program_errors, Gains, Measurement,
+    Tables,
 };
 use crate::linalg::Lu;
 use crate::model::{Coords, Leg, Model, Reaction, Torques};
@@ -134,6 +135,7 @@ impl<S: Real> ClosedLoop<'_, S> {
         x: &PlantState<S>,
         inputs: &StepInputs<S>,
         errors: &(Coords<S>, Coords<S>),
+        target: &Reaction<S>,
     ) -> Torques<S> {
         let mut tau = tab.tau_n.clone();
         if !self.feedback {
@@ -152,8 +154,8 @@ impl<S: Real> ClosedLoop<'_, S> {
             let managed = tab.standing.other().index();
             let measured_part = match g.measurement {
                 // λ_meas = λ_b(τ) + n: here the n − λ_bn part, λ_b(τ) in the force loop.
-                Measurement::Exact => inputs.noise_lambda.clone() - tab.lambda_bn.clone(),
-                Measurement::Delayed => inputs.held[managed].clone() - tab.lambda_bn.clone(),
+                Measurement::Exact => inputs.noise_lambda.clone() - target.clone(),
+                Measurement::Delayed => inputs.held[managed].clone() - target.clone(),
             };
             tau += force_correction(tab, g, &measured_part, &x.z);
         }
@@ -202,11 +204,12 @@ impl<S: Real> ClosedLoop<'_, S> {
             Coords::<S>::zeros()
         };
         let errors = program_errors(self.plan, tab, &x.y, &x.yd);
+        let target = self.target(tab, x, inputs)?;
         // A held torque (the sampled controller, §6.14) is applied as it is: the plant alone.
         let exact = exact_loop(self, tab) && inputs.tau.is_none();
         let mut tau = match &inputs.tau {
             Some(t) => t.clone(),
-            None => self.command(tab, x, inputs, &errors),
+            None => self.command(tab, x, inputs, &errors, &target),
         };
         let dirs = exact.then_some(&tab.g_f);
         let (plant, alpha) = (&self.plant, &self.alpha);
@@ -220,7 +223,25 @@ impl<S: Real> ClosedLoop<'_, S> {
         if exact {
             self.close_force_loop(tab, &mut rep, &mut tau)?;
         }
-        self.signals(tab, x, inputs, (rep, tau), &errors.0)
+        self.signals(tab, x, inputs, (rep, tau), &errors.0, &target)
+    }
+
+    /// The force loop's target for λ_b (spec/06 §6.16, `feedback::force_target`), from the
+    /// measured state (the true one plus the noise).
+    fn target(
+        &self,
+        tab: &Tables<S>,
+        x: &PlantState<S>,
+        inputs: &StepInputs<S>,
+    ) -> Result<Reaction<S>, &'static str> {
+        let singular = |_| "C is singular at the measured state (the force target's ÿ*)";
+        if self.noisy {
+            let ym = x.y.clone() + inputs.noise_y.clone();
+            let ydm = x.yd.clone() + inputs.noise_yd.clone();
+            force_target(self.plan, tab, &self.gains, &ym, &ydm).map_err(singular)
+        } else {
+            force_target(self.plan, tab, &self.gains, &x.y, &x.yd).map_err(singular)
+        }
     }
 
     /// What the instant shows, from the plant's response `rep` to the torques `tau` applied:
@@ -233,6 +254,7 @@ impl<S: Real> ClosedLoop<'_, S> {
         inputs: &StepInputs<S>,
         (rep, tau): (Response<S, 3>, Torques<S>),
         phi: &Coords<S>,
+        target: &Reaction<S>,
     ) -> Result<LoopInstant<S>, &'static str> {
         let managed = tab.standing.other().index();
         let ds = tab.kind == PhaseKind::Double;
@@ -240,14 +262,14 @@ impl<S: Real> ClosedLoop<'_, S> {
         measured[managed] += inputs.noise_lambda.clone();
         let dz = if ds && self.feedback {
             match self.gains.measurement {
-                Measurement::Exact => measured[managed].clone() - tab.lambda_bn.clone(),
-                Measurement::Delayed => inputs.held[managed].clone() - tab.lambda_bn.clone(),
+                Measurement::Exact => measured[managed].clone() - target.clone(),
+                Measurement::Delayed => inputs.held[managed].clone() - target.clone(),
             }
         } else {
             Reaction::<S>::zeros()
         };
         let delta_lambda = if ds {
-            rep.lambda[managed].clone() - tab.lambda_bn.clone()
+            rep.lambda[managed].clone() - target.clone()
         } else {
             Reaction::<S>::zeros()
         };

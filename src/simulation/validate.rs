@@ -7,6 +7,8 @@
 use super::contact::MIN_SOLE;
 use super::setup::{plant_model, Part, Problem, RunParam, Setup, SimError};
 use crate::config::{Config, Section};
+use crate::feedback::ForceTarget;
+use crate::force_program::ForceProgramKind;
 use crate::model::{ContactLaw, DEFAULT_SOLE};
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::{Decimal, Real};
@@ -298,6 +300,16 @@ pub fn validate_setup(setup: &Setup) -> Result<(), SimError> {
             }
         }
         problems.extend(own.into_iter().map(Problem::text));
+        if setup.gains.force_target == ForceTarget::Wrench
+            && setup.gait.force.kind != ForceProgramKind::ZmpBlend
+        {
+            problems.push(Problem::text(format!(
+                "{}: the wrench target is the ZMP blend's share of the whole-body wrench, it needs \
+                 [gait] force_program = \"zmp-blend\", not {} (spec/06 6.16)",
+                describe("force_target", &"\"wrench\""),
+                describe("force_program", &format!("\"{}\"", setup.gait.force.kind.name())),
+            )));
+        }
     }
     let perturbation = section_problems(&values, Section::Perturbation, &describe);
     problems.extend(perturbation.into_iter().map(Problem::text));
