@@ -139,11 +139,11 @@ fn at_touchdown_the_landing_load_is_the_sampled_holds_wrench_error() {
         (norm(&(w_star.clone() - w_n)), norm(&(w_act - w_star)))
     };
     let (commanded, held) = gap(true);
-    // Measured: 1.4·10⁻³ N and 0.42 N.
+    // Measured: 1.0·10⁻³ N and 0.42 N.
     assert!(commanded < 0.01, "{commanded:e}");
     assert!(held > 0.1, "{held:e}");
     let (commanded, continuous) = gap(false);
-    // Measured: ≈ 10⁻⁶ and 10⁻⁵ N (ÿ − ÿ* ≈ 4·10⁻⁷).
+    // Measured: 1.1·10⁻⁵ and 4.9·10⁻⁷ N.
     assert!(commanded < 0.01 && continuous < 1e-3, "{commanded:e} {continuous:e}");
 }
 
@@ -216,4 +216,68 @@ fn the_wrench_target_needs_the_zmp_blend() {
     let (code, err) = run("typo.toml", "[feedback]\nforce_target = \"wrenches\"\n");
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("typo.toml:2"), "{err}");
+}
+
+/// The landing foot's CoP on the ground during every double support, read from the `simulate
+/// --out` CSV at every row where it carries more than 1 mN: the point of y = 0 where the ankle
+/// wrench [F_x, F_y, M] has no moment, x − A_x = (M − A_y F_x)/F_y, with the ankle height
+/// A_y = y_H − l1 cos θ1 − l2 cos θ2 (Table 1: l1 = 0.3, l2 = 0.35 m) from the row's own
+/// columns. `(min, max)` over the walk, m ahead of the ankle.
+fn landing_cops(config: &str) -> (f64, f64) {
+    let dir = std::env::temp_dir().join(format!("impactless-cop-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("c.toml"), config).unwrap();
+    let out = Command::new(BIN)
+        .current_dir(&dir)
+        .args(["simulate", "--config", "c.toml", "--out", "walk.csv"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("walk.csv")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (phase, leg) = (col("phase"), col("standing_leg"));
+    let (mut lo, mut hi, mut n) = (f64::INFINITY, f64::NEG_INFINITY, 0);
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        if !f[phase].starts_with("DS") {
+            continue;
+        }
+        let v = |name: String| -> f64 { f[col(&name)].parse().unwrap() };
+        let l = f[leg];
+        let (fx, fy, m) = (v(format!("F_{l}x")), v(format!("F_{l}y")), v(format!("M_{l}")));
+        let a_y = v("y_H".into())
+            - 0.3 * v(format!("th_{l}1")).cos()
+            - 0.35 * v(format!("th_{l}2")).cos();
+        if fy > 1e-3 {
+            let cop = (m - a_y * fx) / fy;
+            lo = lo.min(cop);
+            hi = hi.max(cop);
+            n += 1;
+        }
+    }
+    assert!(n > 50, "{n} loaded DS rows");
+    (lo, hi)
+}
+
+/// On real feet (heel 0.15, toe 0.2 m) the landing foot's CoP stays on its sole in every double
+/// support, with either target (the unilateral plant's modes admit nothing else); the same
+/// config on the glued plant with the paper's program (Eq. 19) puts it far ahead of the toe.
+#[test]
+fn the_landing_cop_stays_on_the_sole_in_double_support() {
+    let feet = "[foot]\nheel = 0.15\ntoe = 0.2\n";
+    for target in ["program", "wrench"] {
+        let (lo, hi) = landing_cops(&format!(
+            "[plant]\ncontact = \"unilateral\"\n{feet}[gait]\nforce_program = \"zmp-blend\"\n\
+             [feedback]\nforce_target = \"{target}\"\n"
+        ));
+        // ε_g = 10⁻⁶ m, the contact's gap tolerance (spec/06 §6.14: a closed point may sit that
+        // far off where its rows put it); measured: at most 3.4·10⁻⁷ m past the toe.
+        assert!(lo >= -0.15 - 1e-6 && hi <= 0.2 + 1e-6, "{target}: {lo} … {hi}");
+    }
+    let (_, hi) = landing_cops(&format!("[plant]\ncontact = \"bilateral\"\n{feet}"));
+    // Measured 0.52 m at the rows (1.7 m between them): 0.3 m is well past the 0.2 m toe.
+    assert!(hi > 0.3, "the glued paper program: {hi}");
 }

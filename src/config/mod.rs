@@ -17,7 +17,7 @@
 //! | `[foot]` | `heel toe` (optional; feasibility diagnostics and the unilateral plant's sole) |
 //! | `[ground]` | `mu` (Coulomb friction of sole on ground) |
 //! | `[plant]` | `contact` (`unilateral` or `bilateral`; `impactless simulate`, `report`) |
-//! | `[feedback]` | `omega K_f K_f0 force_delay` (the gains of Eq. (11), `impactless simulate`) |
+//! | `[feedback]` | `omega K_f K_f0 force_delay force_target` (the gains of Eq. (11) and the force loop's target, `impactless simulate`) |
 //! | `[perturbation]` | `hip_offset trunk_offset trunk_mass_scale push_force push_start push_duration noise_y noise_yd noise_lambda` (`impactless simulate`) |
 //!
 //! Every key is declared once, in the parameter table ([`PARAMS`]): the parser, the
