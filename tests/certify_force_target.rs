@@ -49,7 +49,10 @@ fn target_is_the_program_on_the_nominal<S: Real>(tol: f64) {
             let target = force_target(&plan, &tab, &gains, y, yd).unwrap();
             let d = norm(&(target - tab.lambda_bn.clone()));
             assert!(d < tol * norm(&tab.lambda_bn), "phase {p} k {k}: {d:e}");
-            let (dy, dyd) = (S::from_int(1) / S::from_int(1000), S::from_int(1) / S::from_int(100));
+            let (dy, dyd) = (
+                S::from_int(1) / S::from_int(1000),
+                S::from_int(1) / S::from_int(100),
+            );
             let y2 = y.map(|v| v + dy.clone());
             let yd2 = yd.map(|v| v - dyd.clone());
             let moved = force_target(&plan, &tab, &gains, &y2, &yd2).unwrap();
@@ -96,11 +99,21 @@ fn the_rigid_mode_wrench_is_the_sum_of_the_plant_reactions() {
         let w = whole_body_wrench_at(&plan.model, (&r.y, &r.yd, &r.ydd), b);
         let (xb, xc) = (ankle(&plan.model, &r.y, b).x, ankle(&plan.model, &r.y, c).x);
         let (lc, lb) = (&r.reactions[c.index()], &r.reactions[b.index()]);
-        let sum = [lc[0] + lb[0], lc[1] + lb[1], lb[2] + lc[2] + (xc - xb) * lc[1]];
+        let sum = [
+            lc[0] + lb[0],
+            lc[1] + lb[1],
+            lb[2] + lc[2] + (xc - xb) * lc[1],
+        ];
         for i in 0..3 {
             // |W| ≈ 300 N and 40 N·m; M ÿ − h and the saddle-point solve each lose κ·ε ≈ 10⁻¹²
             // relative: 10⁻⁸ is 10⁴ above that and 10⁷ below the effects measured below.
-            assert!((w[i] - sum[i]).abs() < 1e-8, "t {} i {i}: {} {}", r.t, w[i], sum[i]);
+            assert!(
+                (w[i] - sum[i]).abs() < 1e-8,
+                "t {} i {i}: {} {}",
+                r.t,
+                w[i],
+                sum[i]
+            );
         }
         n += 1;
     }
@@ -136,7 +149,7 @@ fn at_touchdown_the_landing_load_is_the_sampled_holds_wrench_error() {
         let w_act = whole_body_wrench_at(&plan.model, (&r.y, &r.yd, &r.ydd), b);
         let m = &tab.motion;
         let w_n = whole_body_wrench_at(&plan.model, (&m.y, &m.yd, &m.ydd), b);
-        (norm(&(w_star.clone() - w_n)), norm(&(w_act - w_star)))
+        (norm(&(w_star - w_n)), norm(&(w_act - w_star)))
     };
     let (commanded, held) = gap(true);
     // Measured: 1.0·10⁻³ N and 0.42 N.
@@ -144,7 +157,10 @@ fn at_touchdown_the_landing_load_is_the_sampled_holds_wrench_error() {
     assert!(held > 0.1, "{held:e}");
     let (commanded, continuous) = gap(false);
     // Measured: 1.1·10⁻⁵ and 4.9·10⁻⁷ N.
-    assert!(commanded < 0.01 && continuous < 1e-3, "{commanded:e} {continuous:e}");
+    assert!(
+        commanded < 0.01 && continuous < 1e-3,
+        "{commanded:e} {continuous:e}"
+    );
 }
 
 fn real_feet(target: ForceTarget, scenario: &str) -> Outcome {
@@ -156,7 +172,9 @@ fn real_feet(target: ForceTarget, scenario: &str) -> Outcome {
         },
         ..zmp_setup()
     };
-    s.perturbation = impactless::simulation::Scenario::parse(scenario).unwrap().perturbation();
+    s.perturbation = impactless::simulation::Scenario::parse(scenario)
+        .unwrap()
+        .perturbation();
     s.gains.force_target = target;
     simulate::<f64>(&s, &mut |_| {}).unwrap()
 }
@@ -181,7 +199,11 @@ fn the_wrench_target_keeps_the_pushed_walk_on_its_feet() {
 fn with_either_target_the_landing_heel_lifts_at_touchdown() {
     for target in ForceTarget::ALL {
         let c = real_feet(target, "nominal").contact.unwrap();
-        let first = c.events.iter().find(|e| !e.planned).expect("an unplanned event");
+        let first = c
+            .events
+            .iter()
+            .find(|e| !e.planned)
+            .expect("an unplanned event");
         assert_eq!((first.t, first.leg), (0.6, "R"), "{target:?}");
         assert_eq!(first.event, "heel lifts", "{target:?}");
     }
@@ -198,7 +220,10 @@ fn run(name: &str, text: &str) -> (i32, String) {
         .output()
         .unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
-    (out.status.code().unwrap(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 /// `force_target = "wrench"` needs the ZMP blend: with the paper's program a clear error naming
@@ -207,7 +232,10 @@ fn run(name: &str, text: &str) -> (i32, String) {
 fn the_wrench_target_needs_the_zmp_blend() {
     let (code, err) = run("paper.toml", "[feedback]\nforce_target = \"wrench\"\n");
     assert_eq!(code, 2, "{err}");
-    assert!(err.contains("paper.toml:2") && err.contains("zmp-blend"), "{err}");
+    assert!(
+        err.contains("paper.toml:2") && err.contains("zmp-blend"),
+        "{err}"
+    );
     let (code, err) = run(
         "blend.toml",
         "[gait]\nforce_program = \"zmp-blend\"\n[feedback]\nforce_target = \"wrench\"\n",
@@ -232,7 +260,11 @@ fn landing_cops(config: &str) -> (f64, f64) {
         .args(["simulate", "--config", "c.toml", "--out", "walk.csv"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let csv = std::fs::read_to_string(dir.join("walk.csv")).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     let mut lines = csv.lines();
@@ -247,7 +279,11 @@ fn landing_cops(config: &str) -> (f64, f64) {
         }
         let v = |name: String| -> f64 { f[col(&name)].parse().unwrap() };
         let l = f[leg];
-        let (fx, fy, m) = (v(format!("F_{l}x")), v(format!("F_{l}y")), v(format!("M_{l}")));
+        let (fx, fy, m) = (
+            v(format!("F_{l}x")),
+            v(format!("F_{l}y")),
+            v(format!("M_{l}")),
+        );
         let a_y = v("y_H".into())
             - 0.3 * v(format!("th_{l}1")).cos()
             - 0.35 * v(format!("th_{l}2")).cos();
@@ -275,7 +311,10 @@ fn the_landing_cop_stays_on_the_sole_in_double_support() {
         ));
         // ε_g = 10⁻⁶ m, the contact's gap tolerance (spec/06 §6.14: a closed point may sit that
         // far off where its rows put it); measured: at most 3.4·10⁻⁷ m past the toe.
-        assert!(lo >= -0.15 - 1e-6 && hi <= 0.2 + 1e-6, "{target}: {lo} … {hi}");
+        assert!(
+            lo >= -0.15 - 1e-6 && hi <= 0.2 + 1e-6,
+            "{target}: {lo} … {hi}"
+        );
     }
     let (_, hi) = landing_cops(&format!("[plant]\ncontact = \"bilateral\"\n{feet}"));
     // Measured 0.52 m at the rows (1.7 m between them): 0.3 m is well past the 0.2 m toe.

@@ -9,8 +9,7 @@ use super::contact::{respond_contact, Sole};
 use super::integrator::OdeState;
 use super::plant::{respond, trunk_force, Response, Support};
 use crate::feedback::{
-    force_correction, force_target, motion_correction, program_errors, Gains, Measurement,
-    Tables,
+    force_correction, force_target, motion_correction, program_errors, Gains, Measurement, Tables,
 };
 use crate::linalg::Lu;
 use crate::model::{Coords, Leg, Model, Reaction, Torques};
