@@ -237,7 +237,7 @@ struct SmallGrid {
 
 /// gcd(a, b) by Stein's algorithm (gcd(0, b) = b), in u64 when both fit (the usual case:
 /// its shifts and subtractions are one instruction each, u128's two or more).
-fn gcd(a: u128, b: u128) -> u128 {
+pub(crate) fn gcd(a: u128, b: u128) -> u128 {
     match (u64::try_from(a), u64::try_from(b)) {
         (Ok(a), Ok(b)) => u128::from(gcd64(a, b)),
         _ => gcd128(a, b),
@@ -271,7 +271,7 @@ stein!(gcd64, u64);
 stein!(gcd128, u128);
 
 /// n/d for coprime n ≥ 0 and d > 0.
-fn canonical(n: u128, d: u128) -> Rational {
+pub(crate) fn canonical(n: u128, d: u128) -> Rational {
     debug_assert!(d > 0 && gcd(n, d) == 1);
     // SAFETY: the caller reduced n/d to lowest terms with a positive denominator, which is
     // what `from_canonical` requires.

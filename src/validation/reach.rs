@@ -212,6 +212,9 @@ pub fn check_reach(model: &ModelSpec, gait: &GaitSpec, timeline: &Timeline) -> R
             (a.x - targets.hip_x.pos).hypot(a.y - targets.hip_y)
         })
     };
+    // Where the extremes are so far: the instants are named (their exact walk time formed)
+    // once, at the end, not at every new extreme of a rising or falling run.
+    let (mut max_at, mut min_at): (Option<At>, Option<At>) = (None, None);
     let mut reduce = |chunk: &[At]| {
         let rs: Vec<[f64; 2]> = chunk.par_iter().map(distance).collect();
         for (at, r) in chunk.iter().zip(rs) {
@@ -222,12 +225,12 @@ pub fn check_reach(model: &ModelSpec, gait: &GaitSpec, timeline: &Timeline) -> R
                 if r.is_nan() || r > reach.max {
                     reach.max = r;
                     reach.max_leg = leg;
-                    reach.max_at = instants.instant(at);
+                    max_at = Some(*at);
                 }
                 if r.is_nan() || r < reach.min {
                     reach.min = r;
                     reach.min_leg = leg;
-                    reach.min_at = instants.instant(at);
+                    min_at = Some(*at);
                 }
             }
         }
@@ -241,6 +244,12 @@ pub fn check_reach(model: &ModelSpec, gait: &GaitSpec, timeline: &Timeline) -> R
         }
     }
     reduce(&chunk);
+    if let Some(at) = max_at {
+        reach.max_at = instants.instant(&at);
+    }
+    if let Some(at) = min_at {
+        reach.min_at = instants.instant(&at);
+    }
     reach
 }
 

@@ -40,12 +40,14 @@ pub(super) fn point_at<S: Real>(
     leg: Leg,
     local: f64,
 ) -> Result<Point, WalkError> {
-    let q = Rational::from_f64(local).unwrap_or_default();
-    let state = plan.state(p, &S::from_rational(&q))?;
+    // `local` in S once (a probe's binary fraction has a denominator past 2^63, whose
+    // correct rounding goes through MPFR: the state and the walk time share it).
+    let x = S::from_rational(&Rational::from_f64(local).unwrap_or_default());
+    let state = plan.state(p, &x)?;
     let r = &state.reactions[leg.index()];
     Ok(Point {
         local,
-        t: (S::from_rational(&plan.timeline.phases[p].start) + S::from_rational(&q)).to_f64(),
+        t: (S::from_rational(&plan.timeline.phases[p].start) + x).to_f64(),
         fx: r[0].to_f64(),
         fy: r[1].to_f64(),
         m: r[2].to_f64(),

@@ -4,10 +4,46 @@
 
 use super::{TOUCHDOWN_PROBES, ZOOM_STEP, ZOOM_WINDOW};
 use crate::program::Timeline;
-use crate::walk::{SampleTime, SampleTimes};
+use crate::walk::{canonical, gcd, SampleTime, SampleTimes};
 use rug::Rational;
+use std::cmp::Ordering;
 use std::iter::Peekable;
 use std::sync::Arc;
+
+/// A fraction n/d in lowest terms in machine integers (d > 0).
+type Small = (u64, u64);
+
+/// `q` as a [`Small`] when its numerator and denominator fit (`q` ≥ 0).
+fn small(q: &Rational) -> Option<Small> {
+    Some((q.numer().to_u64()?, q.denom().to_u64()?))
+}
+
+/// A zoom or probe instant of a phase: its exact local time, and the same fraction in
+/// machine integers when it fits (the grid's k/10000 s and their distances from the phase
+/// end; the probes, binary fractions of 2^-50 s and finer, do not).
+type Local = (Rational, Option<Small>);
+
+/// a/b + c/d, exact, in lowest terms, formed in u128 (`None` if a sum leaves u128): the
+/// canonical fraction `Rational` addition gives, without its GMP temporaries (they were a
+/// twentieth of a sweep point's instructions).
+fn add_small((a, b): Small, (c, d): Small) -> Option<Rational> {
+    let (a, b, c, d) = (u128::from(a), u128::from(b), u128::from(c), u128::from(d));
+    let n = (a * d).checked_add(c * b)?;
+    let m = b * d;
+    let g = gcd(n, m);
+    Some(canonical(n / g, m / g))
+}
+
+/// a/b against `x`, by cross-multiplication in u128 when `a/b` and `x` are small (the
+/// products of two u64 are exact in u128), otherwise as rationals.
+fn cmp_local(a: &Rational, x: &Local) -> Ordering {
+    match (small(a), x.1) {
+        (Some((an, ad)), Some((xn, xd))) => {
+            (u128::from(an) * u128::from(xd)).cmp(&(u128::from(xn) * u128::from(ad)))
+        }
+        _ => a.cmp(&x.0),
+    }
+}
 
 /// An upper bound on the instants [`feasibility`](super::feasibility) evaluates before bisection, for a walk of
 /// `rows` output rows and `phases` phases: the rows plus, per phase, the two zoom windows
@@ -29,10 +65,12 @@ pub(super) struct EvaluationInstants<'a> {
     grid: Peekable<SampleTimes<'a>>,
     /// The zoom and probe instants of the phase, increasing, without duplicates, and the
     /// next one's index.
-    extra: (Arc<Vec<Rational>>, usize),
+    extra: (Arc<Vec<Local>>, usize),
+    /// The phase's start as a small fraction, when it is one.
+    start: Option<Small>,
     /// The zoom instants by phase duration (they depend on nothing else): the steady phases
     /// of a walk share a few durations.
-    by_duration: Vec<(Rational, Arc<Vec<Rational>>)>,
+    by_duration: Vec<(Rational, Arc<Vec<Local>>)>,
 }
 
 impl<'a> EvaluationInstants<'a> {
@@ -44,21 +82,35 @@ impl<'a> EvaluationInstants<'a> {
             phase: 0,
             grid: SampleTimes::phase(timeline, dt, 0).peekable(),
             extra: (Arc::new(Vec::new()), 0),
+            start: None,
             by_duration: Vec::new(),
         };
-        me.extra = (me.zoom_of(0), 0);
+        me.enter(0);
         me
     }
 
+    /// Starts the zoom instants of phase `p`.
+    fn enter(&mut self, p: usize) {
+        self.extra = (self.zoom_of(p), 0);
+        self.start = self.timeline.phases.get(p).and_then(|ph| small(&ph.start));
+    }
+
     /// [`zoom_locals`] of phase `p`, computed once per duration.
-    fn zoom_of(&mut self, p: usize) -> Arc<Vec<Rational>> {
+    fn zoom_of(&mut self, p: usize) -> Arc<Vec<Local>> {
         let Some(phase) = self.timeline.phases.get(p) else {
             return Arc::new(Vec::new());
         };
         if let Some((_, z)) = self.by_duration.iter().find(|(d, _)| *d == phase.duration) {
             return z.clone();
         }
-        let z = Arc::new(zoom_locals(self.timeline, p));
+        let z: Vec<Local> = zoom_locals(self.timeline, p)
+            .into_iter()
+            .map(|q| {
+                let s = small(&q);
+                (q, s)
+            })
+            .collect();
+        let z = Arc::new(z);
         self.by_duration.push((phase.duration.clone(), z.clone()));
         z
     }
@@ -113,15 +165,15 @@ impl Iterator for EvaluationInstants<'_> {
                 (None, None) => {
                     self.phase += 1;
                     self.grid = SampleTimes::phase(self.timeline, &self.dt, self.phase).peekable();
-                    self.extra = (self.zoom_of(self.phase), 0);
+                    self.enter(self.phase);
                     continue;
                 }
                 (Some(_), None) => true,
                 (None, Some(_)) => false,
-                (Some(g), Some(x)) => match g.local.cmp(x) {
-                    std::cmp::Ordering::Less => true,
-                    std::cmp::Ordering::Greater => false,
-                    std::cmp::Ordering::Equal => {
+                (Some(g), Some(x)) => match cmp_local(&g.local, x) {
+                    Ordering::Less => true,
+                    Ordering::Greater => false,
+                    Ordering::Equal => {
                         // The same instant: once.
                         self.extra.1 += 1;
                         true
@@ -131,9 +183,14 @@ impl Iterator for EvaluationInstants<'_> {
             if take_grid {
                 return self.grid.next().map(|st| (st, true));
             }
-            let local = self.extra.0[self.extra.1].clone();
+            let x = &self.extra.0[self.extra.1];
             self.extra.1 += 1;
-            let t = Rational::from(&phase.start + &local);
+            let t = match (self.start, x.1) {
+                (Some(s), Some(l)) => add_small(s, l),
+                _ => None,
+            }
+            .unwrap_or_else(|| Rational::from(&phase.start + &x.0));
+            let local = x.0.clone();
             return Some((
                 SampleTime {
                     phase: self.phase,

@@ -369,3 +369,37 @@ fn the_reports_rows_are_the_walks_sample_times() {
         assert!(extra.iter().all(|(st, _)| !rows.contains(st)), "dt = {dt}");
     }
 }
+
+#[test]
+fn the_instants_in_machine_integers_are_the_rational_instants() {
+    // The streamed instants (their local times compared and their walk times formed in
+    // u128 where the fractions fit) are exactly the rational construction's, in order, for
+    // decimal gaits whose phase durations are small fractions, and for a v0 whose durations
+    // leave u64 (the rational fallback throughout), at dts on and off the zoom grid.
+    let gait = |v0: &str| crate::program::GaitSpec {
+        steps: 3,
+        v0: v0.parse().unwrap(),
+        ..Default::default()
+    };
+    for v0 in ["0.5", "0.37", "0.333333333333333333333333333"] {
+        let g = gait(v0);
+        let plan = WalkPlan::<f64>::new(&crate::model::ModelSpec::default(), &g).unwrap();
+        let durations_fit = plan
+            .timeline
+            .phases
+            .iter()
+            .all(|p| p.duration.denom().to_u64().is_some());
+        assert_eq!(
+            durations_fit,
+            v0 != "0.333333333333333333333333333",
+            "v0 = {v0}"
+        );
+        for dt in ["0.01", "0.0037", "0.0005"] {
+            let dt: Rational = dt.parse::<Decimal>().unwrap().rational().clone();
+            let streamed: Vec<SampleTime> = EvaluationInstants::new(&plan.timeline, &dt)
+                .map(|(st, _)| st)
+                .collect();
+            assert_eq!(streamed, batch_instants(&plan, &dt), "v0 = {v0}, dt = {dt}");
+        }
+    }
+}
