@@ -668,7 +668,10 @@ where
 }
 
 /// The sample at one instant (in the calling thread's arithmetic context).
-fn evaluate_one<S: Real>(plan: &WalkPlan<S>, st: &SampleTime) -> Result<Sample<S>, WalkError> {
+pub(crate) fn evaluate_one<S: Real>(
+    plan: &WalkPlan<S>,
+    st: &SampleTime,
+) -> Result<Sample<S>, WalkError> {
     let t_local = S::from_rational(&st.local);
     let state = plan.state(st.phase, &t_local)?;
     Ok(Sample {

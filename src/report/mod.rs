@@ -13,5 +13,6 @@ pub use columns::{walk_columns, WalkColumns};
 pub use csv::{csv_header, csv_row, write_csv, write_csv_with};
 pub use summary::{phase_summaries, write_summary, PhaseSummaries, PhaseSummary};
 pub use walk_output::{
-    precision_label, render_walk, summarize, TooManyInstants, WalkJob, WalkOutput,
+    precision_label, render_walk, summarize, summarize_programs, TooManyInstants, WalkJob,
+    WalkOutput,
 };

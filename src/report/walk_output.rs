@@ -3,8 +3,8 @@
 
 use super::{csv_header, csv_row, write_summary, PhaseSummaries, PhaseSummary};
 use crate::analysis::feasibility::{
-    feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts,
-    FeasibilityReport, FootExtent,
+    feasibility_of_programs, feasibility_with_rows, instant_bound, write_report, write_table,
+    write_verdicts, FeasibilityReport, FootExtent,
 };
 use crate::config::{Precision, WalkInput};
 use crate::failure::{BadInput, Failure};
@@ -217,6 +217,37 @@ pub fn summarize<S: Real>(
         },
     )?;
     Ok((peaks.finish(), report))
+}
+
+/// [`summarize`] of several walks of one gait under different force programs (inputs that
+/// differ from `input` in `gait.force` alone, laid out as `plans`; a sweep varying
+/// `gait.force_program`), in one pass in the calling thread ([`feasibility_of_programs`]: a
+/// single-support sample is evaluated once for all of them). Walk k's result, and the rows
+/// handed to `row(k, …)`, are `summarize(plans[k], …)`'s.
+pub fn summarize_programs<S: Real>(
+    plans: &[&WalkPlan<S>],
+    input: &WalkInput,
+    mut row: impl FnMut(usize, &Sample<S>),
+) -> Vec<Result<(Vec<PhaseSummary<S>>, FeasibilityReport), Failure>> {
+    let mut peaks: Vec<PhaseSummaries<S>> =
+        plans.iter().map(|plan| PhaseSummaries::new(plan)).collect();
+    let foot = FootExtent::of(&input.foot);
+    let reports = feasibility_of_programs(
+        plans,
+        input.dt.rational(),
+        foot,
+        |k, _, s| -> Result<(), Failure> {
+            row(k, s);
+            check_finite(plans[k], s)?;
+            peaks[k].add(s);
+            Ok(())
+        },
+    );
+    reports
+        .into_iter()
+        .zip(peaks)
+        .map(|(report, peaks)| Ok((peaks.finish(), report?)))
+        .collect()
 }
 
 fn render<S: Real>(

@@ -10,8 +10,8 @@ use crate::config::{Config, Param, Precision, RowLimit, Source, WalkInput};
 use crate::failure::Failure;
 use crate::model::DEFAULT_SOLE;
 use crate::report::PhaseSummary;
-use crate::report::{summarize, WalkJob, WalkOutput};
-use crate::validation::{validate_scope, Scope};
+use crate::report::{summarize_programs, WalkJob, WalkOutput};
+use crate::validation::{check_parameters_of, measure_walk, Checks, Scope};
 use crate::walk::WalkPlan;
 
 /// What every point of a sweep is computed with beyond its configuration.
@@ -156,27 +156,152 @@ pub fn sweep_point(
     options: &PointOptions,
     with_drift: bool,
 ) -> SweepRow {
-    let mut config = base.clone();
-    for (p, v, _) in assignments {
-        assign(&mut config, p, v, &source(p));
-    }
-    let values = assignments.iter().map(|(_, _, t)| t.clone()).collect();
-    let outcome = match figures(&config, options, with_drift) {
-        Ok(f) => Outcome::Walk(Box::new(f)),
-        Err(Failure::BadInput(b)) => Outcome::Invalid(b.0.lines().map(str::to_string).collect()),
-        Err(e) => Outcome::Failed(format!("computation failed: {e}")),
-    };
-    SweepRow {
+    let member = Member {
+        assignments,
         point,
-        values,
-        outcome,
-    }
+        with_drift,
+    };
+    let mut rows = sweep_points(base, &[member], source, options);
+    rows.pop().expect("one row per member")
 }
 
-fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<Figures, Failure> {
-    let checks = validate_scope(config, options.limit, Scope::Walk)
-        .map_err(|problems| crate::failure::BadInput(problems.join("\n")))?
-        .expect("a walk scope measures the walk");
+/// One point of a group ([`sweep_points`]): its assignments (as [`sweep_point`]'s), index
+/// and whether it gets the drift.
+#[derive(Clone, Copy)]
+pub struct Member<'a> {
+    /// Each varied key's value and its text.
+    pub assignments: &'a [(&'static Param, Value, String)],
+    /// The point's index in the grid.
+    pub point: u64,
+    /// Whether the drift report is computed.
+    pub with_drift: bool,
+}
+
+/// The rows of `members`, each [`sweep_point`]'s row, computed together: points whose
+/// configurations differ in `gait.force` alone (a sweep's `gait.force_program` axis) share
+/// what does not depend on the force program — validation's reach and conditioning
+/// (`validation::measure_walk`) and every single-support sample of the walk
+/// (`report::summarize_programs`) — and the rest is computed for each.
+pub fn sweep_points(
+    base: &Config,
+    members: &[Member],
+    source: &dyn Fn(&'static Param) -> Source,
+    options: &PointOptions,
+) -> Vec<SweepRow> {
+    let configs: Vec<Config> = members
+        .iter()
+        .map(|m| {
+            let mut config = base.clone();
+            for (p, v, _) in m.assignments {
+                assign(&mut config, p, v, &source(p));
+            }
+            config
+        })
+        .collect();
+    // The last stage 2–3 measurement, and the configuration it was made for.
+    let mut measured: Option<(&Config, Result<Checks, Vec<String>>)> = None;
+    let prepared: Vec<Result<Prepared, Failure>> = configs
+        .iter()
+        .map(|c| prepare(c, options, &mut measured))
+        .collect();
+    // The walks streamed together: those that differ in `gait.force` alone from the first
+    // that could be laid out (any other alone).
+    let ready: Vec<usize> = (0..members.len())
+        .filter(|&k| prepared[k].is_ok())
+        .collect();
+    let mut streamed: Vec<Option<Result<Streamed, Failure>>> =
+        (0..members.len()).map(|_| None).collect();
+    let mut left = ready;
+    while let Some(&lead) = left.first() {
+        let (together, rest): (Vec<usize>, Vec<usize>) = left
+            .iter()
+            .partition(|&&k| same_but_force(&configs[lead], &configs[k]));
+        let ps: Vec<&Prepared> = together
+            .iter()
+            .map(|&k| prepared[k].as_ref().expect("ready"))
+            .collect();
+        let plans: Vec<&WalkPlan<f64>> = ps.iter().map(|p| &p.plan).collect();
+        let mut works = vec![PositiveWork::default(); together.len()];
+        let results = summarize_programs(&plans, &ps[0].input, |k, s| works[k].add(s));
+        for ((k, r), work) in together.iter().zip(results).zip(works) {
+            streamed[*k] = Some(r.map(|(phases, report)| Streamed {
+                phases,
+                report,
+                work,
+            }));
+        }
+        left = rest;
+    }
+    members
+        .iter()
+        .zip(&configs)
+        .zip(prepared.into_iter().zip(streamed))
+        .map(|((m, config), (prepared, streamed))| {
+            let figures = prepared.and_then(|p| {
+                let s = streamed.expect("every walk laid out is streamed")?;
+                finish(config, &p, s, options, m.with_drift)
+            });
+            let outcome = match figures {
+                Ok(f) => Outcome::Walk(Box::new(f)),
+                Err(Failure::BadInput(b)) => {
+                    Outcome::Invalid(b.0.lines().map(str::to_string).collect())
+                }
+                Err(e) => Outcome::Failed(format!("computation failed: {e}")),
+            };
+            SweepRow {
+                point: m.point,
+                values: m.assignments.iter().map(|(_, _, t)| t.clone()).collect(),
+                outcome,
+            }
+        })
+        .collect()
+}
+
+/// Whether `a` and `b` differ in `gait.force` alone (then their validations' stages 2–3
+/// and their single-support samples are the same).
+fn same_but_force(a: &Config, b: &Config) -> bool {
+    let mut b = b.clone();
+    b.gait.force.clone_from(&a.gait.force);
+    *a == b
+}
+
+/// A point validated and laid out.
+struct Prepared {
+    input: WalkInput,
+    kappa: [f64; 4],
+    plan: WalkPlan<f64>,
+}
+
+/// What the stream gives a walk.
+struct Streamed {
+    phases: Vec<PhaseSummary<f64>>,
+    report: FeasibilityReport,
+    work: PositiveWork,
+}
+
+/// `config` validated as `walk` validates it (`validate_scope` with the walk's scope: stage
+/// 1, then stages 2–3, taken from `measured` when it was made for a configuration that
+/// differs in `gait.force` alone), with the summary's refusal of too many instants, and its
+/// walk laid out.
+fn prepare<'c>(
+    config: &'c Config,
+    options: &PointOptions,
+    measured: &mut Option<(&'c Config, Result<Checks, Vec<String>>)>,
+) -> Result<Prepared, Failure> {
+    let bad = |problems: Vec<String>| crate::failure::BadInput(problems.join("\n"));
+    let problems = check_parameters_of(config, Scope::Walk);
+    if !problems.is_empty() {
+        return Err(bad(problems).into());
+    }
+    let checks = match measured {
+        Some((c, r)) if same_but_force(c, config) => r.clone(),
+        _ => {
+            let r = measure_walk(config, options.limit);
+            *measured = Some((config, r.clone()));
+            r
+        }
+    }
+    .map_err(bad)?;
     let input = WalkInput::of(&with_sole(config));
     let kappa = std::array::from_fn(|i| checks.conditioning.iter().nth(i).map_or(0.0, |c| c.max));
     // The summary's own refusal of too many diagnostic instants.
@@ -189,8 +314,23 @@ fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<
     )
     .map_err(|e| crate::failure::BadInput(e.to_string()))?;
     let plan = WalkPlan::<f64>::new(&input.model, &input.gait)?;
-    let mut work = PositiveWork::default();
-    let (phases, report) = summarize(&plan, &input, |s| work.add(s))?;
+    Ok(Prepared { input, kappa, plan })
+}
+
+/// The figures of a prepared point from its stream.
+fn finish(
+    config: &Config,
+    prepared: &Prepared,
+    streamed: Streamed,
+    options: &PointOptions,
+    with_drift: bool,
+) -> Result<Figures, Failure> {
+    let Prepared { input, kappa, plan } = prepared;
+    let Streamed {
+        phases,
+        report,
+        work,
+    } = streamed;
     let mut max_tau = [0.0; 6];
     let mut max_tau_t = [0.0; 6];
     let mut max_fy = 0.0f64;
@@ -211,7 +351,7 @@ fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<
         .fold(f64::INFINITY, f64::min);
     let drift = match (options.drift_bits, with_drift) {
         (Some(bits), true) => {
-            let r = drift_report(&input, bits, &crate::progress::Quiet)?;
+            let r = drift_report(input, bits, &crate::progress::Quiet)?;
             r.worst.map(|w| (w.max_rel, w.column))
         }
         _ => None,
@@ -231,7 +371,7 @@ fn figures(config: &Config, options: &PointOptions, with_drift: bool) -> Result<
         mu: config.ground.mu.to_f64(),
         cop_off: report.time_outside_by_cause(),
         foot_given: report.foot.is_given(),
-        kappa,
+        kappa: *kappa,
         drift,
         tau_max: options.tau_max,
         steady,

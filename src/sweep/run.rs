@@ -3,12 +3,12 @@
 //! is held (memory bounded whatever the number of points); the stop flag is checked between
 //! chunks, so a stop leaves the rows before it complete.
 
-use super::grid::Grid;
-use super::point::{sweep_point, PointOptions, SweepRow};
-use crate::config::{Config, Param, Source};
+use super::grid::{Grid, Value};
+use super::point::{sweep_points, Member, PointOptions, SweepRow};
+use crate::config::{Config, Param, Section, Source};
 use crate::progress::{current, is_cancelled, Progress};
 use std::ops::Range;
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 /// Points per chunk per core: ≈ 14 ms of CPU each with the diagnostics (notes/README-sweep.md),
@@ -46,6 +46,7 @@ pub fn run_sweep<E>(
     progress.stage("sweep", Some(n.saturating_sub(start)), "points");
     let threads = rayon::current_num_threads();
     let chunk = CHUNK_PER_CORE * threads as u64;
+    let group = group_len(grid);
     let mut next = start;
     while next < n {
         if stop() || is_cancelled(&cancel) {
@@ -53,8 +54,8 @@ pub fn run_sweep<E>(
             return Ok(Err(Stopped { next }));
         }
         let end = (next + chunk).min(n);
-        let rows = each_on_its_own_core(next..end, threads, &|i| {
-            point_row(base, grid, i, options, every, source)
+        let rows = each_on_its_own_core(&groups(next..end, group), threads, &|r| {
+            group_rows(base, grid, r, options, every, source)
         });
         for r in &rows {
             sink(r)?;
@@ -66,19 +67,41 @@ pub fn run_sweep<E>(
     Ok(Ok(()))
 }
 
-/// `f(i)` for every `i` of `range`, in order, computed on `threads` threads, each point on
-/// one thread alone: each thread is the only worker of its own rayon pool, so the parallel
-/// loops inside a point (the walk's stream, validation's grids) run inline on it instead of
-/// splitting a point's instants across the cores that are busy with other points (the
-/// points are the parallelism; nested work stealing only adds its overhead).
+/// Points computed together ([`sweep_points`]): the values of a last axis
+/// `gait.force_program` (the one the sweep adds unless told which program), whose points
+/// share validation's reach and conditioning and every single-support sample; 1 otherwise.
+fn group_len(grid: &Grid) -> u64 {
+    grid.axes
+        .last()
+        .filter(|a| a.param.section == Section::Gait && a.param.key == "force_program")
+        .map_or(1, |a| a.count().max(1))
+}
+
+/// `range` cut into runs of consecutive points of the same group (index / `len`), in order.
+fn groups(range: Range<u64>, len: u64) -> Vec<Range<u64>> {
+    let mut out = Vec::new();
+    let mut a = range.start;
+    while a < range.end {
+        let b = ((a / len + 1) * len).min(range.end);
+        out.push(a..b);
+        a = b;
+    }
+    out
+}
+
+/// `f(r)` for every run `r` of `runs`, each giving one result per point of `r`, all in
+/// order, computed on `threads` threads, each run on one thread alone: each thread is the
+/// only worker of its own rayon pool, so the parallel loops inside a point (validation's
+/// grids) run inline on it instead of splitting a point's instants across the cores that
+/// are busy with other points (the points are the parallelism; nested work stealing only
+/// adds its overhead).
 fn each_on_its_own_core<R: Send>(
-    range: Range<u64>,
+    runs: &[Range<u64>],
     threads: usize,
-    f: &(dyn Fn(u64) -> R + Sync),
+    f: &(dyn Fn(Range<u64>) -> Vec<R> + Sync),
 ) -> Vec<R> {
-    let (start, end) = (range.start, range.end);
-    let next = AtomicU64::new(start);
-    let slots: Vec<Mutex<Option<R>>> = range.map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    let slots: Vec<Mutex<Option<Vec<R>>>> = runs.iter().map(|_| Mutex::new(None)).collect();
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
             scope.spawn(|| {
@@ -88,13 +111,9 @@ fn each_on_its_own_core<R: Send>(
                     .build();
                 let work = || loop {
                     let i = next.fetch_add(1, Ordering::Relaxed);
-                    if i >= end {
-                        break;
-                    }
-                    let r = f(i);
-                    *slots[(i - start) as usize]
-                        .lock()
-                        .expect("no panic holds it") = Some(r);
+                    let Some(run) = runs.get(i) else { break };
+                    let r = f(run.clone());
+                    *slots[i].lock().expect("no panic holds it") = Some(r);
                 };
                 match pool {
                     Ok(pool) => pool.install(work),
@@ -107,33 +126,48 @@ fn each_on_its_own_core<R: Send>(
     });
     slots
         .into_iter()
-        .map(|s| {
+        .flat_map(|s| {
             s.into_inner()
                 .expect("no panic holds it")
-                .expect("every point computed")
+                .expect("every run computed")
         })
         .collect()
 }
 
-/// The row of point `i` of `grid`.
-pub(super) fn point_row(
+/// The rows of the points `range` of `grid`, computed together ([`sweep_points`]).
+fn group_rows(
     base: &Config,
     grid: &Grid,
-    i: u64,
+    range: Range<u64>,
     options: &PointOptions,
     every: Option<u64>,
     source: &dyn Fn(&'static Param) -> Source,
-) -> SweepRow {
-    let values = grid.point(i);
-    let assignments: Vec<_> = grid
-        .axes
+) -> Vec<SweepRow> {
+    let assignments: Vec<Vec<_>> = range.clone().map(|i| assignments(grid, i)).collect();
+    let members: Vec<Member> = range
+        .zip(&assignments)
+        .map(|(i, a)| Member {
+            assignments: a,
+            point: i,
+            with_drift: with_drift(every, i),
+        })
+        .collect();
+    sweep_points(base, &members, source, options)
+}
+
+/// Whether point `i` gets the drift (every `every`-th).
+fn with_drift(every: Option<u64>, i: u64) -> bool {
+    every.is_some_and(|e| e > 0 && i % e == 0)
+}
+
+/// Each varied key of point `i` of `grid`, its value and the value's text.
+fn assignments(grid: &Grid, i: u64) -> Vec<(&'static Param, Value, String)> {
+    grid.axes
         .iter()
-        .zip(values)
+        .zip(grid.point(i))
         .map(|(a, v)| {
             let text = a.text(&v);
             (a.param, v, text)
         })
-        .collect();
-    let with_drift = every.is_some_and(|e| e > 0 && i % e == 0);
-    sweep_point(base, &assignments, source, i, options, with_drift)
+        .collect()
 }

@@ -90,3 +90,63 @@ fn a_stop_leaves_the_rows_before_it() {
     assert_eq!(end, Err(Stopped { next: 1 }));
     assert!(rows.is_empty());
 }
+
+#[test]
+fn the_force_programs_computed_together_are_each_computed_alone() {
+    // Along a last axis gait.force_program the points of one gait are computed together
+    // (validation's stages 2-3 once, single-support samples once for both programs): every
+    // row is, to the last printed digit, the row of the same point computed alone — valid
+    // gaits, a gait refused at stage 2 (h_A = 0.4936: the knee folds), with a foot and
+    // without, with the drift at some points.
+    let g = grid(&[
+        "gait.v0=0.35,0.6",
+        "gait.h_A=0.45,0.4936",
+        "gait.force_program=paper,zmp-blend",
+    ]);
+    let mut base = Config::default();
+    base.foot.toe = Some("0.12".parse().unwrap());
+    let options = PointOptions {
+        limit: RowLimit::default(),
+        tau_max: Some(80.0),
+        drift_bits: Some(64),
+    };
+    let mut together = Vec::new();
+    run_sweep::<()>(
+        &base,
+        &g,
+        1,
+        &options,
+        Some(3),
+        &|_| Source::Default,
+        &crate::progress::Quiet,
+        &|| false,
+        |r| {
+            together.push(csv_line(&cells(r)));
+            Ok(())
+        },
+    )
+    .unwrap()
+    .unwrap();
+    assert_eq!(together.len(), 7);
+    let mut invalid = 0;
+    for (i, line) in (1..g.len()).zip(&together) {
+        let assignments: Vec<_> = g
+            .axes
+            .iter()
+            .zip(g.point(i))
+            .map(|(a, v)| (a.param, v.clone(), a.text(&v)))
+            .collect();
+        let alone = sweep_point(
+            &base,
+            &assignments,
+            &|_| Source::Default,
+            i,
+            &options,
+            i % 3 == 0,
+        );
+        invalid += usize::from(matches!(alone.outcome, Outcome::Invalid(_)));
+        assert_eq!(*line, csv_line(&cells(&alone)), "point {i}");
+    }
+    // Both sides of the sharing: valid points and refused ones.
+    assert_eq!(invalid, 4);
+}

@@ -121,6 +121,15 @@ pub fn validate_scope(
     if scope == Scope::Model {
         return Ok(None);
     }
+    measure_walk(config, limit).map(Some)
+}
+
+/// Stages 2 and 3 of a walk's validation (the rows against `limit`, the reach, the
+/// conditioning), for a `config` that passed stage 1. They read `[model]`, `[gait]` but its
+/// force program (`gait.force`: the program of motion, the timeline and the four matrices do
+/// not depend on it), dt and the sources: configurations that differ in `gait.force` alone
+/// have the same result (a sweep over `gait.force_program` measures each gait once).
+pub fn measure_walk(config: &Config, limit: RowLimit) -> Result<Checks, Vec<String>> {
     let (model, gait, dt) = (&config.model, &config.gait, &config.dt);
     let rows = reach::check_rows(gait, dt, limit, &config.sources)?;
     let timeline = Timeline::new(gait);
@@ -134,12 +143,12 @@ pub fn validate_scope(
     if !problems.is_empty() {
         return Err(problems);
     }
-    Ok(Some(Checks {
+    Ok(Checks {
         rows,
         reach,
         conditioning,
         conditioning_instants: instants,
-    }))
+    })
 }
 
 /// As [`validate`], for a model, gait and sampling interval given directly (no foot extent).

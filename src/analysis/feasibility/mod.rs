@@ -52,8 +52,9 @@ pub use report::{
 };
 pub use schedule::instant_bound;
 
+use crate::force_program::ManagedProgram;
 use crate::scalar::Real;
-use crate::walk::{stream_tagged, Sample, SampleTime, WalkError, WalkPlan};
+use crate::walk::{evaluate_one, stream_tagged, Sample, SampleTime, WalkError, WalkPlan};
 use rug::Rational;
 use schedule::EvaluationInstants;
 use track::Accumulator;
@@ -117,4 +118,74 @@ where
         },
     )?;
     Ok(acc.finish()?)
+}
+
+/// [`feasibility_with_rows`] of several walks that differ only in their force programs (the
+/// same model, program of motion and timeline: the points of a sweep that vary
+/// `gait.force_program` alone, spec/05 §5.3), in one pass over the instants, in the calling
+/// thread: at an instant of a phase where no walk manages a leg (single support, where a
+/// force program does nothing) the sample is evaluated once and handed to every walk — it
+/// is the same sample, to the bit — and elsewhere once per walk.
+///
+/// Walk k's result, and the rows handed to `row(k, …)`, are those of
+/// `feasibility_with_rows(plans[k], dt, foot, …)`: the instants in the same order, the first
+/// error of walk k (of its evaluation or of its `row`) ending walk k alone.
+pub fn feasibility_of_programs<S, E>(
+    plans: &[&WalkPlan<S>],
+    dt: &Rational,
+    foot: FootExtent,
+    mut row: impl FnMut(usize, &SampleTime, &Sample<S>) -> Result<(), E>,
+) -> Vec<Result<FeasibilityReport, E>>
+where
+    S: Real,
+    E: From<WalkError>,
+{
+    let Some(first) = plans.first() else {
+        return Vec::new();
+    };
+    let cancel = crate::progress::current();
+    let mut accs: Vec<Result<Accumulator<S>, E>> = plans
+        .iter()
+        .map(|plan| Ok(Accumulator::new(plan, foot)))
+        .collect();
+    // The phase of the last instant, and whether its samples are shared.
+    let mut phase: Option<(usize, bool)> = None;
+    for (st, is_row) in EvaluationInstants::new(&first.timeline, dt) {
+        if crate::progress::is_cancelled(&cancel) {
+            for acc in accs.iter_mut().filter(|a| a.is_ok()) {
+                *acc = Err(E::from(WalkError::interrupted()));
+            }
+            break;
+        }
+        let shared = match phase {
+            Some((p, shared)) if p == st.phase => shared,
+            _ => {
+                let shared = plans
+                    .iter()
+                    .all(|plan| matches!(plan.managed(st.phase), ManagedProgram::None));
+                phase = Some((st.phase, shared));
+                shared
+            }
+        };
+        let mut sample: Option<Result<Sample<S>, WalkError>> = None;
+        for (k, (plan, slot)) in plans.iter().zip(accs.iter_mut()).enumerate() {
+            let Ok(acc) = slot else { continue };
+            let own;
+            let s = if shared {
+                sample.get_or_insert_with(|| evaluate_one(first, &st))
+            } else {
+                own = evaluate_one(plan, &st);
+                &own
+            };
+            let step = match s {
+                Ok(s) => (if is_row { row(k, &st, s) } else { Ok(()) })
+                    .and_then(|()| Ok(acc.add(&st, &s.state.reactions)?)),
+                Err(e) => Err(E::from(e.clone())),
+            };
+            if let Err(e) = step {
+                *slot = Err(e);
+            }
+        }
+    }
+    accs.into_iter().map(|acc| Ok(acc?.finish()?)).collect()
 }
