@@ -114,7 +114,7 @@ where
             if is_row {
                 row(st, s)?;
             }
-            Ok(acc.add(st, &s.state.reactions)?)
+            Ok(acc.add(st, s)?)
         },
     )?;
     Ok(acc.finish()?)
@@ -179,7 +179,7 @@ where
             };
             let step = match s {
                 Ok(s) => (if is_row { row(k, &st, s) } else { Ok(()) })
-                    .and_then(|()| Ok(acc.add(&st, &s.state.reactions)?)),
+                    .and_then(|()| Ok(acc.add(&st, s)?)),
                 Err(e) => Err(E::from(e.clone())),
             };
             if let Err(e) = step {

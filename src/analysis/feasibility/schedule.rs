@@ -21,7 +21,7 @@ fn small(q: &Rational) -> Option<Small> {
 /// A zoom or probe instant of a phase: its exact local time, and the same fraction in
 /// machine integers when it fits (the grid's k/10000 s and their distances from the phase
 /// end; the probes, binary fractions of 2^-50 s and finer, do not).
-type Local = (Rational, Option<Small>);
+pub(super) type Local = (Rational, Option<Small>);
 
 /// a/b + c/d, exact, in lowest terms, formed in u128 (`None` if a sum leaves u128): the
 /// canonical fraction `Rational` addition gives, without its GMP temporaries (they were a
@@ -103,54 +103,86 @@ impl<'a> EvaluationInstants<'a> {
         if let Some((_, z)) = self.by_duration.iter().find(|(d, _)| *d == phase.duration) {
             return z.clone();
         }
-        let z: Vec<Local> = zoom_locals(self.timeline, p)
-            .into_iter()
-            .map(|q| {
-                let s = small(&q);
-                (q, s)
-            })
-            .collect();
-        let z = Arc::new(z);
+        let z = Arc::new(zoom_instants(self.timeline, p));
         self.by_duration.push((phase.duration.clone(), z.clone()));
         z
     }
 }
 
-/// The zoom grids and probes of phase `p` (local times), increasing, without duplicates.
-pub(super) fn zoom_locals(timeline: &Timeline, p: usize) -> Vec<Rational> {
+/// The zoom grids and probes of phase `p` (local times, each with its small fraction where
+/// it has one), increasing, without duplicates: the grid k·[`ZOOM_STEP`] ≤ w after the start
+/// and the same distances before the end, w = min([`ZOOM_WINDOW`], duration / 2), and the
+/// [`TOUCHDOWN_PROBES`] inside the phase after the start and before the end (the tests
+/// compare them with their construction in rationals). The grid's fractions are formed in
+/// u128 when the duration's fit in u64 (in rationals they were a twentieth of a point).
+pub(super) fn zoom_instants(timeline: &Timeline, p: usize) -> Vec<Local> {
     let Some(phase) = timeline.phases.get(p) else {
         return Vec::new();
+    };
+    let local = |q: Rational| {
+        let s = small(&q);
+        (q, s)
     };
     let step = Rational::from(ZOOM_STEP);
     let window = Rational::from_f64(ZOOM_WINDOW).expect("finite");
     let dur = &phase.duration;
     let w = if Rational::from(&window * 2u32) < *dur {
-        window.clone()
+        window
     } else {
         Rational::from(dur / 2u32)
     };
-    // Four increasing runs — the grid after the start, the grid before the end, the probes
-    // after the start, the probes before the end — sorted by one stable sort, which merges
-    // runs (a few comparisons per instant, not log n: this runs once per phase of every walk).
-    let mut grid = Vec::new();
-    let mut k = Rational::from(&step);
-    while k <= w {
-        grid.push(k.clone());
-        k += &step;
-    }
+    // The grid's last index, ⌊w / step⌋.
+    let last = rug::Integer::from(Rational::from(&w / &step).floor_ref());
+    let (sn, sd) = (ZOOM_STEP.0 as u64, ZOOM_STEP.1 as u64);
+    // k·step and duration − k·step, each in lowest terms (the u128 path when they fit).
+    let grid_at = |k: u64| -> (Local, Local) {
+        let fast = small(dur).zip(k.checked_mul(sn)).map(|((a, b), n)| {
+            let (a, b, n, d) = (u128::from(a), u128::from(b), u128::from(n), u128::from(sd));
+            let g = gcd(n, d);
+            let after = canonical(n / g, d / g);
+            // a/b − n/d = (a d − n b)/(b d) > 0: k·step ≤ w < duration.
+            let (m, e) = (a * d - n * b, b * d);
+            let g = gcd(m, e);
+            let before = canonical(m / g, e / g);
+            (after, before)
+        });
+        let (after, before) = fast.unwrap_or_else(|| {
+            let after = Rational::from(&step * k);
+            let before = Rational::from(dur - &after);
+            (after, before)
+        });
+        (local(after), local(before))
+    };
+    let count = last.to_u64().expect("at most w / step: a few hundred");
+    let (mut grid, mut before_end): (Vec<Local>, Vec<Local>) = (1..=count).map(grid_at).unzip();
     let probes: Vec<Rational> = TOUCHDOWN_PROBES
         .iter()
         .map(|&probe| Rational::from_f64(probe).expect("finite"))
         .filter(|q| q < dur)
         .collect();
+    // Four increasing runs — the grid before the end, the probes before the end, the grid
+    // after the start, the probes after the start — sorted by one stable sort, which merges
+    // runs (a few comparisons per instant, not log n).
     let mut locals = Vec::with_capacity(2 * (grid.len() + probes.len()));
-    locals.extend(grid.iter().rev().map(|k| Rational::from(dur - k)));
-    locals.extend(probes.iter().rev().map(|q| Rational::from(dur - q)));
-    locals.extend(grid);
-    locals.extend(probes);
-    locals.sort();
-    locals.dedup();
+    before_end.reverse();
+    locals.append(&mut before_end);
+    locals.extend(probes.iter().rev().map(|q| local(Rational::from(dur - q))));
+    locals.append(&mut grid);
+    locals.extend(probes.into_iter().map(local));
+    locals.sort_by(cmp_locals);
+    locals.dedup_by(|a, b| cmp_locals(a, b) == Ordering::Equal);
     locals
+}
+
+/// Two local times in order: by cross-multiplication in u128 when both are small, otherwise
+/// as rationals.
+fn cmp_locals(x: &Local, y: &Local) -> Ordering {
+    match (x.1, y.1) {
+        (Some((xn, xd)), Some((yn, yd))) => {
+            (u128::from(xn) * u128::from(yd)).cmp(&(u128::from(yn) * u128::from(xd)))
+        }
+        _ => x.0.cmp(&y.0),
+    }
 }
 
 impl Iterator for EvaluationInstants<'_> {

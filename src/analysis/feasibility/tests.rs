@@ -3,13 +3,52 @@
 //! field; and the report's rows are the walk's own (one sample schedule).
 
 use super::bisect::{bisect, point_at, Point};
-use super::schedule::{zoom_locals, EvaluationInstants};
+use super::schedule::{zoom_instants, EvaluationInstants};
 use super::*;
+use super::{TOUCHDOWN_PROBES, ZOOM_STEP, ZOOM_WINDOW};
 use crate::model::Leg;
-use crate::program::PhaseKind;
+use crate::program::{PhaseKind, Timeline};
 use crate::scalar::Decimal;
 use crate::walk::{evaluate_all, sample_times};
 use std::collections::BTreeMap;
+
+/// The zoom grids and probes of phase `p` (local times), increasing, without duplicates, in
+/// rationals throughout: the reference for `schedule::zoom_instants`.
+fn zoom_locals(timeline: &Timeline, p: usize) -> Vec<Rational> {
+    let Some(phase) = timeline.phases.get(p) else {
+        return Vec::new();
+    };
+    let step = Rational::from(ZOOM_STEP);
+    let window = Rational::from_f64(ZOOM_WINDOW).expect("finite");
+    let dur = &phase.duration;
+    let w = if Rational::from(&window * 2u32) < *dur {
+        window.clone()
+    } else {
+        Rational::from(dur / 2u32)
+    };
+    // Four increasing runs — the grid after the start, the grid before the end, the probes
+    // after the start, the probes before the end — sorted by one stable sort, which merges
+    // runs (a few comparisons per instant, not log n: this runs once per phase of every walk).
+    let mut grid = Vec::new();
+    let mut k = Rational::from(&step);
+    while k <= w {
+        grid.push(k.clone());
+        k += &step;
+    }
+    let probes: Vec<Rational> = TOUCHDOWN_PROBES
+        .iter()
+        .map(|&probe| Rational::from_f64(probe).expect("finite"))
+        .filter(|q| q < dur)
+        .collect();
+    let mut locals = Vec::with_capacity(2 * (grid.len() + probes.len()));
+    locals.extend(grid.iter().rev().map(|k| Rational::from(dur - k)));
+    locals.extend(probes.iter().rev().map(|q| Rational::from(dur - q)));
+    locals.extend(grid);
+    locals.extend(probes);
+    locals.sort();
+    locals.dedup();
+    locals
+}
 
 /// The evaluation instants: the walk's sample times at `dt` plus the zoom grids and probes,
 /// per phase in increasing local time, without duplicates.
@@ -400,6 +439,38 @@ fn the_instants_in_machine_integers_are_the_rational_instants() {
                 .map(|(st, _)| st)
                 .collect();
             assert_eq!(streamed, batch_instants(&plan, &dt), "v0 = {v0}, dt = {dt}");
+        }
+    }
+}
+
+#[test]
+fn the_zoom_instants_in_machine_integers_are_the_rational_construction() {
+    // Every phase's zoom instants (formed in u128 where the duration fits u64) are the
+    // rational construction's, in order, each with its own small fraction: phases longer
+    // than two windows, shorter (w = duration / 2: a 0.03 s double support), shorter than
+    // the last probes (0.05 s, 0.1 s), and durations past u64 (the rational path).
+    for (v0, s_d) in [
+        ("0.5", "0.05"),
+        ("0.37", "0.011"),
+        ("0.8", "0.024"),
+        ("0.333333333333333333333333333", "0.05"),
+    ] {
+        let gait = crate::program::GaitSpec {
+            steps: 3,
+            v0: v0.parse().unwrap(),
+            s_d: s_d.parse().unwrap(),
+            ..Default::default()
+        };
+        let timeline = Timeline::new(&gait);
+        for p in 0..timeline.phases.len() {
+            let fast = zoom_instants(&timeline, p);
+            let exact = zoom_locals(&timeline, p);
+            let locals: Vec<Rational> = fast.iter().map(|(q, _)| q.clone()).collect();
+            assert_eq!(locals, exact, "v0 = {v0}, s_d = {s_d}, phase {p}");
+            for (q, small) in &fast {
+                let parts = q.numer().to_u64().zip(q.denom().to_u64());
+                assert_eq!(*small, parts, "{q}");
+            }
         }
     }
 }

@@ -7,10 +7,10 @@ use super::{
     Cause, Excursion, Extreme, FeasibilityReport, FootExtent, FootPhase, LandingFoot, Probe, Role,
     Side, LOAD_FRACTION, TOUCHDOWN_PROBES, WITHIN,
 };
-use crate::model::{Leg, Reaction};
+use crate::model::Leg;
 use crate::program::PhaseKind;
 use crate::scalar::Real;
-use crate::walk::{SampleTime, WalkError, WalkPlan};
+use crate::walk::{Sample, SampleTime, WalkError, WalkPlan};
 use rug::Rational;
 
 /// The report under construction: the closed phases, and the phase being streamed.
@@ -161,12 +161,9 @@ impl<'a, S: Real> Accumulator<'a, S> {
         })
     }
 
-    /// Takes the reactions at one instant.
-    pub(super) fn add(
-        &mut self,
-        st: &SampleTime,
-        reactions: &[Reaction<S>; 2],
-    ) -> Result<(), WalkError> {
+    /// Takes the reactions of the sample `s` at the instant `st`.
+    pub(super) fn add(&mut self, st: &SampleTime, s: &Sample<S>) -> Result<(), WalkError> {
+        let reactions = &s.state.reactions;
         if self.current.as_ref().is_some_and(|c| c.p != st.phase) {
             self.close_phase()?;
         }
@@ -176,8 +173,15 @@ impl<'a, S: Real> Accumulator<'a, S> {
         self.instants += 1;
         let (plan, foot, threshold) = (self.plan, self.foot, self.threshold);
         let track = self.current.as_mut().expect("opened");
-        // The instant's times in f64, once (each foot's point and the carried time take them).
-        let (local, t) = (f64::from_rational(&st.local), f64::from_rational(&st.t));
+        // The instant's times in f64, once (each foot's point and the carried time take them):
+        // the correct roundings of the exact times, which a 53-bit sample already holds (the
+        // correct rounding to 53 bits is one number: f64's own, a 53-bit MPFR's), otherwise
+        // rounded from the rationals.
+        let (local, t) = if S::bits() == f64::MANTISSA_DIGITS {
+            (s.t_local.to_f64(), s.t.to_f64())
+        } else {
+            (f64::from_rational(&st.local), f64::from_rational(&st.t))
+        };
         if foot.is_given() {
             // (F_y, M) of the loaded feet, without allocating per instant.
             let mut loads = [(0.0, 0.0); 2];
