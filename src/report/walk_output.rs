@@ -219,6 +219,9 @@ pub fn summarize<S: Real>(
     Ok((peaks.finish(), report))
 }
 
+/// What [`summarize`] gives a walk: its per-phase summary and its feasibility report.
+pub type Summarized<S> = (Vec<PhaseSummary<S>>, FeasibilityReport);
+
 /// [`summarize`] of several walks of one gait under different force programs (inputs that
 /// differ from `input` in `gait.force` alone, laid out as `plans`; a sweep varying
 /// `gait.force_program`), in one pass in the calling thread ([`feasibility_of_programs`]: a
@@ -228,7 +231,7 @@ pub fn summarize_programs<S: Real>(
     plans: &[&WalkPlan<S>],
     input: &WalkInput,
     mut row: impl FnMut(usize, &Sample<S>),
-) -> Vec<Result<(Vec<PhaseSummary<S>>, FeasibilityReport), Failure>> {
+) -> Vec<Result<Summarized<S>, Failure>> {
     let mut peaks: Vec<PhaseSummaries<S>> =
         plans.iter().map(|plan| PhaseSummaries::new(plan)).collect();
     let foot = FootExtent::of(&input.foot);

@@ -155,11 +155,7 @@ pub(super) fn zoom_instants(timeline: &Timeline, p: usize) -> Vec<Local> {
     };
     let count = last.to_u64().expect("at most w / step: a few hundred");
     let (mut grid, mut before_end): (Vec<Local>, Vec<Local>) = (1..=count).map(grid_at).unzip();
-    let probes: Vec<Rational> = TOUCHDOWN_PROBES
-        .iter()
-        .map(|&probe| Rational::from_f64(probe).expect("finite"))
-        .filter(|q| q < dur)
-        .collect();
+    let probes = probes_inside(dur);
     // Four increasing runs — the grid before the end, the probes before the end, the grid
     // after the start, the probes after the start — sorted by one stable sort, which merges
     // runs (a few comparisons per instant, not log n).
@@ -172,6 +168,15 @@ pub(super) fn zoom_instants(timeline: &Timeline, p: usize) -> Vec<Local> {
     locals.sort_by(cmp_locals);
     locals.dedup_by(|a, b| cmp_locals(a, b) == Ordering::Equal);
     locals
+}
+
+/// The [`TOUCHDOWN_PROBES`] shorter than `duration`, exact, increasing.
+pub(super) fn probes_inside(duration: &Rational) -> Vec<Rational> {
+    TOUCHDOWN_PROBES
+        .iter()
+        .map(|&probe| Rational::from_f64(probe).expect("finite"))
+        .filter(|q| q < duration)
+        .collect()
 }
 
 /// Two local times in order: by cross-multiplication in u128 when both are small, otherwise

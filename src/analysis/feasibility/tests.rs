@@ -3,9 +3,9 @@
 //! field; and the report's rows are the walk's own (one sample schedule).
 
 use super::bisect::{bisect, point_at, Point};
-use super::schedule::{zoom_instants, EvaluationInstants};
+use super::schedule::{probes_inside, zoom_instants, EvaluationInstants};
 use super::*;
-use super::{TOUCHDOWN_PROBES, ZOOM_STEP, ZOOM_WINDOW};
+use super::{ZOOM_STEP, ZOOM_WINDOW};
 use crate::model::Leg;
 use crate::program::{PhaseKind, Timeline};
 use crate::scalar::Decimal;
@@ -35,11 +35,7 @@ fn zoom_locals(timeline: &Timeline, p: usize) -> Vec<Rational> {
         grid.push(k.clone());
         k += &step;
     }
-    let probes: Vec<Rational> = TOUCHDOWN_PROBES
-        .iter()
-        .map(|&probe| Rational::from_f64(probe).expect("finite"))
-        .filter(|q| q < dur)
-        .collect();
+    let probes = probes_inside(dur);
     let mut locals = Vec::with_capacity(2 * (grid.len() + probes.len()));
     locals.extend(grid.iter().rev().map(|k| Rational::from(dur - k)));
     locals.extend(probes.iter().rev().map(|q| Rational::from(dur - q)));
