@@ -11,7 +11,7 @@ use std::fmt;
 pub const MAX_COUNT: u64 = 1_000_000;
 
 /// The most points a sweep may have (the product of its axes' counts): 10⁷ points at the
-/// measured ≈ 14 ms of CPU each (notes/README-sweep.md) are about 19 hours on two cores, a
+/// measured 6.4–9 ms of CPU each (notes/README-sweep.md) are 9–13 hours on two cores, a
 /// cluster's job.
 pub const MAX_POINTS: u64 = 10_000_000;
 

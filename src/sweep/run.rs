@@ -11,9 +11,10 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-/// Points per chunk per core: ≈ 14 ms of CPU each with the diagnostics (notes/README-sweep.md),
-/// so a chunk is about 0.7 s of work, the most a stop waits; the last point of a chunk leaves
-/// the other core idle for at most one point (≈ 2 % of the chunk).
+/// Points per chunk per core: 6.4–9 ms of CPU each with the diagnostics (notes/README-sweep.md),
+/// so a chunk is about 0.3–0.45 s of work, the most a stop waits; the last group of a chunk
+/// (two points of one gait along the force-program axis) leaves the other core idle for at
+/// most one group (≈ 4 % of the chunk).
 const CHUNK_PER_CORE: u64 = 48;
 
 /// The run was stopped (the stop flag) before its last point; the rows before `next` were
