@@ -95,7 +95,7 @@ impl<'a> EvaluationInstants<'a> {
         self.start = self.timeline.phases.get(p).and_then(|ph| small(&ph.start));
     }
 
-    /// [`zoom_locals`] of phase `p`, computed once per duration.
+    /// [`zoom_instants`] of phase `p`, computed once per duration.
     fn zoom_of(&mut self, p: usize) -> Arc<Vec<Local>> {
         let Some(phase) = self.timeline.phases.get(p) else {
             return Arc::new(Vec::new());
