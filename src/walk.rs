@@ -237,7 +237,7 @@ struct SmallGrid {
 
 /// gcd(a, b) by Stein's algorithm (gcd(0, b) = b), in u64 when both fit (the usual case:
 /// its shifts and subtractions are one instruction each, u128's two or more).
-fn gcd(a: u128, b: u128) -> u128 {
+pub(crate) fn gcd(a: u128, b: u128) -> u128 {
     match (u64::try_from(a), u64::try_from(b)) {
         (Ok(a), Ok(b)) => u128::from(gcd64(a, b)),
         _ => gcd128(a, b),

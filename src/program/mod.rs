@@ -20,5 +20,5 @@ pub use nominal::{
 };
 #[cfg(test)]
 pub(crate) use phases::LAID_OUT;
-pub use phases::{Instant, Layout, Phase, PhaseKind, Timeline};
+pub use phases::{Instant, Layout, Phase, PhaseKind, Phases, Timeline};
 pub use trajectories::{program_targets, HipMotion, PhaseProgram, ProgramTargets, Target};

@@ -6,7 +6,9 @@ use super::trajectories::{GaitConstants, HipMotion, PhaseProgram};
 use crate::model::Leg;
 use crate::scalar::Real;
 use rug::Rational;
+use std::cell::RefCell;
 use std::fmt;
+use std::sync::Arc;
 
 /// Single support (constraints (a), (b1), (c)) or double support ((a), (b2), (c)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -70,17 +72,53 @@ impl fmt::Display for Phase {
 /// The phases of a walk, in time order: SS0, DS1, SS1, …, DS<K−1>, SS<K−1>.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timeline {
-    /// Every phase, in order.
-    pub phases: Vec<Phase>,
+    /// Every phase, in order (shared: a clone of the timeline copies no phase).
+    pub phases: Phases,
+}
+
+/// A timeline's phases, shared and immutable (a slice of [`Phase`]s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phases(Arc<[Phase]>);
+
+impl std::ops::Deref for Phases {
+    type Target = [Phase];
+    fn deref(&self) -> &[Phase] {
+        &self.0
+    }
+}
+
+impl<'a> IntoIterator for &'a Phases {
+    type Item = &'a Phase;
+    type IntoIter = std::slice::Iter<'a, Phase>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
+thread_local! {
+    /// The last timeline this thread laid out, with its gait: validation and the walk lay
+    /// out the same gait one after the other, and the second takes the first's phases.
+    static LAST: RefCell<Option<(GaitSpec, Phases)>> = const { RefCell::new(None) };
 }
 
 impl Timeline {
-    /// Lays out a walk of `gait.steps` steps (K ≥ 2; validated by the caller): the phases of
-    /// [`Layout`], collected.
+    /// The timeline of a walk of `gait.steps` steps (K ≥ 2; validated by the caller): the
+    /// phases of [`Layout`], collected — laid out once per gait and thread: the thread's
+    /// last layout is kept and shared when the same gait is laid out again (validation's
+    /// timeline is the walk's; a 20 000-step walk has 39 999 phases).
     pub fn new(gait: &GaitSpec) -> Timeline {
-        Timeline {
-            phases: Layout::new(gait).collect(),
-        }
+        let cached = LAST.with(|last| {
+            last.borrow()
+                .as_ref()
+                .filter(|(g, _)| g == gait)
+                .map(|(_, phases)| phases.clone())
+        });
+        let phases = cached.unwrap_or_else(|| {
+            let phases = Phases(Layout::new(gait).collect());
+            LAST.with(|last| *last.borrow_mut() = Some((gait.clone(), phases.clone())));
+            phases
+        });
+        Timeline { phases }
     }
 
     /// End of the walk (exact), 2 T0 + (K − 1) T_d + (K − 2) T_s (spec/02 §2.6).

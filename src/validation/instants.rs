@@ -17,24 +17,77 @@
 use crate::model::Leg;
 use crate::program::{GaitSpec, HipMotion, Instant, PhaseKind, PhaseProgram, Timeline};
 use crate::scalar::{f64_of_fraction, Real};
+use crate::walk::gcd;
 use rug::Rational;
-use std::collections::HashSet;
 
 /// The first phase of each congruence class of the timeline (see the module), in time order.
+///
+/// A phase's key is its kind, standing leg, hip motion, duration and hip–ankle vectors at its
+/// start; the vectors a − x_H are formed in machine integers (numerator and denominator in
+/// i128, reduced to lowest terms) when they fit, else as rationals, so that equal values
+/// always get the same key (a vector that fits is never keyed as a rational). The classes
+/// are few (at most six), so a phase is compared with each key seen, in order: linear in
+/// the phases, with no rational arithmetic on the usual walk.
 pub fn representatives(timeline: &Timeline) -> Vec<usize> {
-    type Key = (PhaseKind, Leg, HipMotion, Rational, [Rational; 2]);
-    let mut seen: HashSet<Key> = HashSet::new();
+    let mut seen: Vec<Key> = Vec::new();
     let mut reps = Vec::new();
     for (p, ph) in timeline.phases.iter().enumerate() {
-        let relative = ph
-            .ankles
-            .clone()
-            .map(|a| Rational::from(&a - &ph.hip_start));
-        if seen.insert((ph.kind, ph.standing, ph.hip, ph.duration.clone(), relative)) {
+        let key = Key {
+            kind: ph.kind,
+            standing: ph.standing,
+            hip: ph.hip,
+            duration: Exact::of(&ph.duration),
+            relative: ph
+                .ankles
+                .each_ref()
+                .map(|a| Exact::difference(a, &ph.hip_start)),
+        };
+        if !seen.contains(&key) {
+            seen.push(key);
             reps.push(p);
         }
     }
     reps
+}
+
+/// What makes two phases congruent (see [`representatives`]).
+#[derive(PartialEq)]
+struct Key {
+    kind: PhaseKind,
+    standing: Leg,
+    hip: HipMotion,
+    duration: Exact,
+    relative: [Exact; 2],
+}
+
+/// An exact rational in lowest terms: in i128 when numerator and denominator fit, else a
+/// [`Rational`] (never one that fits: equal values compare equal).
+#[derive(PartialEq)]
+enum Exact {
+    Small(i128, i128),
+    Big(Rational),
+}
+
+impl Exact {
+    fn of(q: &Rational) -> Exact {
+        match small(q) {
+            Some((n, d)) => Exact::Small(n, d),
+            None => Exact::Big(q.clone()),
+        }
+    }
+
+    /// a − b, exactly.
+    fn difference(a: &Rational, b: &Rational) -> Exact {
+        let fits = || {
+            let ((an, ad), (bn, bd)) = (small(a)?, small(b)?);
+            let n = an.checked_mul(bd)?.checked_sub(bn.checked_mul(ad)?)?;
+            let d = ad.checked_mul(bd)?;
+            // d > 0 (both denominators are); gcd(0, d) = d gives 0/1.
+            let g = i128::try_from(gcd(n.unsigned_abs(), d.unsigned_abs())).ok()?;
+            Some(Exact::Small(n / g, d / g))
+        };
+        fits().unwrap_or_else(|| Exact::of(&Rational::from(a - b)))
+    }
 }
 
 /// A grid of `intervals` equal intervals per phase, with its first and last interval each
