@@ -530,12 +530,12 @@ where
     T: Send + Sync,
     E: From<WalkError> + Send,
 {
-    pipeline::<S, T, _, E>(
+    pipeline::<S, _, _, E>(
         items,
-        weight,
+        move |(_, tag): &(SampleTime, T)| weight(tag),
         chunk_len::<S>(),
-        |st| evaluate_one(plan, st),
-        |st, tag, s| match s {
+        |(st, _)| evaluate_one(plan, st),
+        |(st, tag), s| match s {
             Ok(s) => sink(&st, tag, &s),
             Err(e) => Err(E::from(e)),
         },
@@ -556,8 +556,8 @@ where
     U: Send,
     E: From<WalkError> + Send,
 {
-    pipeline::<S, (), _, E>(
-        times.map(|t| (t, ())),
+    pipeline::<S, _, _, E>(
+        times,
         |_| 0,
         chunk_len::<S>(),
         |st| {
@@ -565,28 +565,80 @@ where
                 .map_err(E::from)
                 .and_then(|s| render(&s))
         },
-        |_, _, r| sink(r?),
+        |_, r| sink(r?),
     )
 }
 
-/// A chunk of instants (with their tags) and their results.
-type Chunk<T, R> = (Vec<(SampleTime, T)>, Vec<R>);
+/// Most samples in one block of [`stream_blocks`].
+pub const BLOCK: usize = 64;
 
-/// The streaming pipeline: chunks of up to `n` items (fewer when the `weight`s of their
-/// tags reach [`CHUNK_BYTES`]) are worked on in parallel by `work`, in the caller's
-/// arithmetic context, and their results handed to `sink` in order; while `sink` takes one
-/// chunk and the chunk after next is gathered, the next is computed (at most two chunks of
-/// results and three of items are alive).
-fn pipeline<S, T, R, E>(
-    items: impl Iterator<Item = (SampleTime, T)> + Send,
-    weight: impl Fn(&T) -> usize + Send,
-    n: usize,
-    work: impl Fn(&SampleTime) -> R + Sync,
-    mut sink: impl FnMut(SampleTime, T, R) -> Result<(), E> + Send,
+/// As [`stream_rendered`], with runs of consecutive samples (up to [`BLOCK`], fewer when a
+/// chunk is short of them: at least four blocks a worker thread) rendered into one `U` by
+/// the worker that computes them — a block of CSV lines, written at once. `start` makes a
+/// block's `U`, `render` adds a sample to it, and `sink` gets each block in order with the
+/// number of samples it holds. An error, of an evaluation or of `render`, ends its block:
+/// `sink` gets the samples before it, then the stream stops with the error (what
+/// [`stream_rendered`] writes before an error).
+pub fn stream_blocks<S, U, E>(
+    plan: &WalkPlan<S>,
+    times: impl Iterator<Item = SampleTime> + Send,
+    start: impl Fn() -> U + Sync,
+    render: impl Fn(&mut U, &Sample<S>) -> Result<(), E> + Sync,
+    mut sink: impl FnMut(U, usize) -> Result<(), E> + Send,
 ) -> Result<(), E>
 where
     S: Real,
-    T: Send + Sync,
+    U: Send,
+    E: From<WalkError> + Send,
+{
+    let chunk = chunk_len::<S>();
+    let block = (chunk / (4 * rayon::current_num_threads())).clamp(1, BLOCK);
+    let mut times = times.fuse();
+    let blocks = std::iter::from_fn(move || {
+        let b: Vec<SampleTime> = times.by_ref().take(block).collect();
+        (!b.is_empty()).then_some(b)
+    });
+    pipeline::<S, _, _, E>(
+        blocks,
+        |_| 0,
+        chunk.div_ceil(block),
+        |b: &Vec<SampleTime>| {
+            let mut u = start();
+            for (i, st) in b.iter().enumerate() {
+                let done = evaluate_one(plan, st)
+                    .map_err(E::from)
+                    .and_then(|s| render(&mut u, &s));
+                if let Err(e) = done {
+                    return (u, i, Some(e));
+                }
+            }
+            (u, b.len(), None)
+        },
+        |_, (u, n, error)| {
+            sink(u, n)?;
+            error.map_or(Ok(()), Err)
+        },
+    )
+}
+
+/// A chunk of items (instants with their tags, or blocks of instants) and their results.
+type Chunk<I, R> = (Vec<I>, Vec<R>);
+
+/// The streaming pipeline: chunks of up to `n` items (fewer when their `weight`s reach
+/// [`CHUNK_BYTES`]) are worked on in parallel by `work`, in the caller's arithmetic
+/// context, and their results handed to `sink` in order; while `sink` takes one chunk and
+/// the chunk after next is gathered, the next is computed (at most two chunks of results
+/// and three of items are alive).
+fn pipeline<S, I, R, E>(
+    items: impl Iterator<Item = I> + Send,
+    weight: impl Fn(&I) -> usize + Send,
+    n: usize,
+    work: impl Fn(&I) -> R + Sync,
+    mut sink: impl FnMut(I, R) -> Result<(), E> + Send,
+) -> Result<(), E>
+where
+    S: Real,
+    I: Send + Sync,
     R: Send,
     E: From<WalkError> + Send,
 {
@@ -594,19 +646,19 @@ where
     let cancel = crate::progress::current();
     let mut items = items.fuse();
     // Fills `chunk` (emptied, its allocation reused) with the next items.
-    let mut take_chunk = move |mut chunk: Vec<(SampleTime, T)>| {
+    let mut take_chunk = move |mut chunk: Vec<I>| {
         chunk.clear();
         chunk.reserve(n);
         let mut bytes = 0;
         while chunk.len() < n && bytes < CHUNK_BYTES {
             let Some(item) = items.next() else { break };
-            bytes += weight(&item.1);
+            bytes += weight(&item);
             chunk.push(item);
         }
         chunk
     };
     let mut next = take_chunk(Vec::new());
-    let mut pending: Option<Chunk<T, R>> = None;
+    let mut pending: Option<Chunk<I, R>> = None;
     // The results' buffer emptied by the last hand-over, reused by the next computation: two
     // buffers take turns, so a walk allocates (and the kernel zero-fills) two chunks of
     // results, not one per chunk (a 1024-sample f64 chunk is ≈ 1 MB, past malloc's mmap
@@ -626,7 +678,7 @@ where
                             let sunk = items
                                 .drain(..)
                                 .zip(results.drain(..))
-                                .try_for_each(|((st, tag), r)| sink(st, tag, r));
+                                .try_for_each(|(item, r)| sink(item, r));
                             (sunk, results, items)
                         }
                         None => (Ok(()), Vec::new(), Vec::new()),
@@ -649,7 +701,7 @@ where
                     // `Result<Vec>` would go through linked lists and copy every sample),
                     // into the reused buffer.
                     next.par_iter()
-                        .map(|(st, _)| S::in_context(ctx, || work(st)))
+                        .map(|item| S::in_context(ctx, || work(item)))
                         .collect_into_vec(&mut out);
                     Some(out)
                 })

@@ -59,13 +59,25 @@ impl Phase {
     }
 }
 
-impl fmt::Display for Phase {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let tag = match self.kind {
+impl Phase {
+    /// `SS` or `DS`.
+    fn tag(&self) -> &'static str {
+        match self.kind {
             PhaseKind::Single => "SS",
             PhaseKind::Double => "DS",
-        };
-        write!(f, "{tag}{}", self.index)
+        }
+    }
+
+    /// Appends the name ([`Phase::name`]) to `out` (the CSV's rows: no formatter).
+    pub fn push_name(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(self.tag().as_bytes());
+        out.extend_from_slice(itoa::Buffer::new().format(self.index).as_bytes());
+    }
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}{}", self.tag(), self.index)
     }
 }
 

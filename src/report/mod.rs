@@ -10,7 +10,7 @@ mod walk_output;
 #[cfg(test)]
 pub(crate) use columns::split_csv;
 pub use columns::{walk_columns, WalkColumns};
-pub use csv::{csv_header, csv_row, write_csv, write_csv_with};
+pub use csv::{csv_header, write_csv, write_csv_with, CsvBlock};
 pub use summary::{phase_summaries, write_summary, PhaseSummaries, PhaseSummary};
 pub use walk_output::{
     precision_label, render_walk, summarize, TooManyInstants, WalkJob, WalkOutput,

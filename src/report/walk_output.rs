@@ -1,7 +1,7 @@
 //! What `impactless walk` prints (README "impactless walk"): the CSV, the per-phase summary
 //! with the validation measurements and the feasibility verdicts, or the feasibility report.
 
-use super::{csv_header, csv_row, write_summary, PhaseSummaries, PhaseSummary};
+use super::{csv_header, write_summary, CsvBlock, PhaseSummaries, PhaseSummary};
 use crate::analysis::feasibility::{
     feasibility_with_rows, instant_bound, write_report, write_table, write_verdicts,
     FeasibilityReport, FootExtent,
@@ -13,7 +13,7 @@ use crate::reference::{with_precision, Mp};
 use crate::sample::values;
 use crate::scalar::Real;
 use crate::validation::{Checks, REACH_MARGIN};
-use crate::walk::{stream_rendered, Sample, SampleTimes, WalkPlan};
+use crate::walk::{stream_blocks, stream_rendered, Sample, SampleTimes, WalkPlan, BLOCK};
 use std::fmt;
 use std::io::Write;
 
@@ -231,28 +231,33 @@ fn render<S: Real>(
     let times = SampleTimes::new(&plan.timeline, dt);
     let foot = FootExtent::of(&input.foot);
     match what {
-        WalkOutput::Csv | WalkOutput::JointCsv => {
-            let joint = what == WalkOutput::JointCsv;
-            let header = if joint {
-                crate::export::joint_csv_header()
-            } else {
-                csv_header()
-            };
-            writeln!(out, "{header}")?;
+        WalkOutput::JointCsv => {
+            writeln!(out, "{}", crate::export::joint_csv_header())?;
             // Lines are formatted where their samples are computed (every core).
             let render = |s: &Sample<S>| -> Result<String, Failure> {
                 check_finite(&plan, s)?;
                 let mut line = String::with_capacity(LINE);
-                if joint {
-                    crate::export::joint_csv_row(&mut line, &plan, s);
-                } else {
-                    csv_row(&mut line, &plan, s, &S::push_text);
-                }
+                crate::export::joint_csv_row(&mut line, &plan, s);
                 Ok(line)
             };
             stream_rendered(&plan, times, render, |line| -> Result<(), Failure> {
                 progress.advance(1);
                 Ok(out.write_all(line.as_bytes())?)
+            })?;
+        }
+        WalkOutput::Csv => {
+            writeln!(out, "{}", csv_header())?;
+            // Blocks of consecutive lines are formatted where their samples are computed
+            // (every core), each written at once.
+            let block = || CsvBlock::with_capacity(BLOCK, LINE);
+            let render = |block: &mut CsvBlock, s: &Sample<S>| -> Result<(), Failure> {
+                check_finite(&plan, s)?;
+                block.row(&plan, s, &S::push_text_bytes);
+                Ok(())
+            };
+            stream_blocks(&plan, times, block, render, |block, rows| {
+                progress.advance(rows as u64);
+                Ok::<(), Failure>(out.write_all(block.bytes())?)
             })?;
         }
         WalkOutput::Summary => {

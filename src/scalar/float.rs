@@ -1,7 +1,7 @@
 //! [`Real`] for `f64`: the fast path, every parameter rounded once from its exact rational
 //! (spec/04-numerics.md §4.2).
 
-use super::{push_shortest, Real};
+use super::{push_shortest, push_shortest_bytes, Real};
 use rug::Rational;
 
 impl Real for f64 {
@@ -72,6 +72,13 @@ impl Real for f64 {
     }
     fn push_text(&self, out: &mut String) {
         push_shortest(out, *self);
+    }
+    fn push_text_bytes(&self, out: &mut Vec<u8>) {
+        push_shortest_bytes(out, *self);
+    }
+    fn text_key(&self) -> Option<u64> {
+        // `{}`'s text is a function of the bits (−0 and 0 differ in both).
+        Some(self.to_bits())
     }
 }
 

@@ -14,7 +14,7 @@ pub mod printing;
 pub(crate) use decimal::dec;
 pub use decimal::{quote_number, Decimal, DecimalError, DecimalLimits};
 pub use float::f64_of_fraction;
-pub use printing::{push_shortest, significant_digits};
+pub use printing::{push_shortest, push_shortest_bytes, significant_digits};
 
 use nalgebra::Scalar;
 use num_traits::{One, Zero};
@@ -78,6 +78,16 @@ pub trait Real:
     /// Appends [`Real::to_text`] to `out` (f64 formats in place, without a new string).
     fn push_text(&self, out: &mut String) {
         out.push_str(&self.to_text());
+    }
+    /// Appends [`Real::to_text`] to a byte buffer (the CSV's lines; f64 formats in place).
+    fn push_text_bytes(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(self.to_text().as_bytes());
+    }
+    /// A word that determines [`Real::to_text`]: two values with the same key print the same
+    /// text (f64: its bits; `None` where no word does, as for MPFR values), so a writer may
+    /// copy a repeated value's text instead of printing it again.
+    fn text_key(&self) -> Option<u64> {
+        None
     }
 
     /// What a new thread must be told to compute in the same arithmetic (the working

@@ -3,32 +3,67 @@
 
 /// Appends `x` exactly as `format!("{x}")` prints it (the shortest text that round-trips,
 /// without an exponent: `0.0000001`, `1000000000000000000000`, `-0`), from ryu's shortest
-/// digits (tests compare the two on millions of values).
+/// digits (tests compare the two on millions of values): [`push_shortest_bytes`] into a
+/// string.
+pub fn push_shortest(out: &mut String, x: f64) {
+    // SAFETY: `push_shortest_bytes` appends ASCII only, so the string stays UTF-8.
+    push_shortest_bytes(unsafe { out.as_mut_vec() }, x);
+}
+
+/// Appends `x` exactly as `format!("{x}")` prints it, as bytes (the CSV's lines are bytes).
 ///
 /// Both pick the shortest digits that read back as `x` and, of those, the closest to `x`;
 /// they differ only when two such candidates are equally close (`{}` rounds the tie up, ryu
 /// to even: 1394865425023536.25 prints as …536.3 and …536.2). Such an `x` is the midpoint
 /// of two n-digit decimals with n ≥ 16 (their spacing must fit in one ulp, 2⁻⁵²|x|), so its
 /// exact decimal expansion has at most 18 significant digits: those `x` (see
-/// `short_exact_decimal`), and non-finite values, go to `{}` itself.
-pub fn push_shortest(out: &mut String, x: f64) {
+/// `short_exact_decimal`), and non-finite values, go to `{}` itself. Zeros are `0` and `-0`
+/// (`{}`'s text, written directly); every other `x` is ryu's text written in place at the
+/// end of `out`, then laid out as `{}` (a fifth of the CSV's numbers are exact zeros).
+pub fn push_shortest_bytes(out: &mut Vec<u8>, x: f64) {
+    if x == 0.0 {
+        out.extend_from_slice(if x.is_sign_negative() { b"-0" } else { b"0" });
+        return;
+    }
     if !x.is_finite() || short_exact_decimal(x) {
-        use std::fmt::Write;
-        write!(out, "{x}").expect("writing to a String");
+        use std::io::Write;
+        write!(out, "{x}").expect("writing to memory");
         return;
     }
-    let mut buf = ryu::Buffer::new();
-    let text = buf.format_finite(x);
-    // ryu writes `d.ddd`, `0.000ddd` or `d.ddde±x`. Without an exponent its text is that of
-    // `{}` but for the `.0` it puts after an integer.
-    if !text.as_bytes().contains(&b'e') {
-        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+    let start = out.len();
+    out.reserve(RYU_MAX);
+    // SAFETY: RYU_MAX bytes past `start` are allocated, the most `format64` writes (x is
+    // finite, as it requires); the `len` bytes it reports written are initialised.
+    let len = unsafe {
+        let len = ryu::raw::format64(x, out.as_mut_ptr().add(start));
+        out.set_len(start + len);
+        len
+    };
+    // ryu writes `d.ddd`, `0.000ddd` or `d.ddde±x` (the exponent is at most `e-324`: an `e`
+    // is in the last five bytes or nowhere). Without an exponent its text is that of `{}`
+    // but for the `.0` it puts after an integer.
+    let text = &out[start..];
+    if !text[len.saturating_sub(5)..].contains(&b'e') {
+        if text.ends_with(b".0") {
+            out.truncate(start + len - 2);
+        }
         return;
     }
-    // With one, collect the digits and where the decimal point falls among them.
-    let text = text.as_bytes();
+    let mut sci = [0u8; RYU_MAX];
+    sci[..len].copy_from_slice(text);
+    out.truncate(start);
+    push_positional(out, &sci[..len], x.is_sign_negative());
+}
+
+/// The most bytes ryu's `format64` writes.
+const RYU_MAX: usize = 24;
+
+/// Appends ryu's scientific text `text` (`-d.ddde±x`) laid out as `{}` does, without an
+/// exponent: at most 309 integer digits or 324 leading zeros.
+fn push_positional(out: &mut Vec<u8>, text: &[u8], negative: bool) {
+    // Collect the digits and where the decimal point falls among them.
     let mut i = usize::from(text[0] == b'-');
-    let mut digits = [0u8; 24];
+    let mut digits = [0u8; RYU_MAX];
     let (mut n, mut int_len, mut in_fraction) = (0usize, 0i32, false);
     while i < text.len() && text[i] != b'e' {
         if text[i] == b'.' {
@@ -58,36 +93,25 @@ pub fn push_shortest(out: &mut String, x: f64) {
         .count();
     let digits = &digits[lead..n - trail];
     let point = int_len + exponent - lead as i32;
-    // Laid out as `{}` does: at most 309 integer digits or 324 leading zeros.
-    let mut line = [0u8; 352];
-    let mut len = 0;
-    let mut put = |bytes: &[u8]| {
-        line[len..len + bytes.len()].copy_from_slice(bytes);
-        len += bytes.len();
-    };
-    if x.is_sign_negative() {
-        put(b"-");
+    let zeros = |out: &mut Vec<u8>, k: i32| out.resize(out.len() + k.max(0) as usize, b'0');
+    if negative {
+        out.push(b'-');
     }
     let count = digits.len() as i32;
     if digits.is_empty() {
-        put(b"0");
+        out.push(b'0');
     } else if point <= 0 {
-        put(b"0.");
-        for _ in 0..-point {
-            put(b"0");
-        }
-        put(digits);
+        out.extend_from_slice(b"0.");
+        zeros(out, -point);
+        out.extend_from_slice(digits);
     } else if point >= count {
-        put(digits);
-        for _ in 0..point - count {
-            put(b"0");
-        }
+        out.extend_from_slice(digits);
+        zeros(out, point - count);
     } else {
-        put(&digits[..point as usize]);
-        put(b".");
-        put(&digits[point as usize..]);
+        out.extend_from_slice(&digits[..point as usize]);
+        out.push(b'.');
+        out.extend_from_slice(&digits[point as usize..]);
     }
-    out.push_str(std::str::from_utf8(&line[..len]).expect("ASCII"));
 }
 
 /// Whether the exact decimal expansion of `x` may have at most 18 significant digits, the
@@ -136,9 +160,13 @@ mod tests {
     /// `push_shortest` against `{}` (the standard library's shortest round-trip formatting,
     /// Grisu with Dragon4 fallback: an independent implementation of the same contract).
     fn assert_prints_as_display(x: f64) {
-        let mut got = String::new();
+        let mut got = String::from("a,");
         push_shortest(&mut got, x);
-        assert_eq!(got, format!("{x}"), "bits {:#018x}", x.to_bits());
+        assert_eq!(got, format!("a,{x}"), "bits {:#018x}", x.to_bits());
+        // Appended after what `out` holds (here a prefix of ryu's maximal length).
+        let mut bytes = b"-1.2345678901234567e-308,".to_vec();
+        push_shortest_bytes(&mut bytes, x);
+        assert_eq!(bytes, format!("-1.2345678901234567e-308,{x}").as_bytes());
     }
 
     #[test]
