@@ -92,19 +92,41 @@ impl<S: Real> WalkPlan<S> {
             lambda_b0: vec![None; n],
             blend: vec![None; n],
         };
-        for i in 0..n {
-            if plan.timeline.phases[i].kind != PhaseKind::Double {
-                continue;
-            }
-            let prev = &plan.programs[i - 1];
-            let end = plan.state(i - 1, &prev.duration)?;
-            let lambda_b0 = end.reactions[prev.standing.index()].clone();
-            if gait.force.kind == ForceProgramKind::ZmpBlend {
-                plan.blend[i] = Some(plan.blend_phase(i, &gait.force, &lambda_b0)?);
-            }
+        // Each DS phase's constants depend on the preceding SS phase alone: computed in
+        // parallel (in the caller's arithmetic context), filed in order, the first error in
+        // time order reported (a 20 000-step walk has 19 999 DS phases).
+        let double: Vec<usize> = (0..n)
+            .filter(|&i| plan.timeline.phases[i].kind == PhaseKind::Double)
+            .collect();
+        let ctx = S::context();
+        let constants: Vec<_> = double
+            .par_iter()
+            .map(|&i| S::in_context(ctx, || plan.double_support(i, gait)))
+            .collect();
+        for (i, c) in double.into_iter().zip(constants) {
+            let (lambda_b0, blend) = c?;
             plan.lambda_b0[i] = Some(lambda_b0);
+            plan.blend[i] = blend;
         }
         Ok(plan)
+    }
+
+    /// λ_b0 of DS phase `i` (Eq. 6 at the end of SS phase i − 1) and, for the ZMP blend, the
+    /// phase's constants.
+    fn double_support(
+        &self,
+        i: usize,
+        gait: &GaitSpec,
+    ) -> Result<(Reaction<S>, Option<BlendPhase<S>>), WalkError> {
+        let prev = &self.programs[i - 1];
+        let end = self.state(i - 1, &prev.duration)?;
+        let lambda_b0 = end.reactions[prev.standing.index()].clone();
+        let blend = if gait.force.kind == ForceProgramKind::ZmpBlend {
+            Some(self.blend_phase(i, &gait.force, &lambda_b0)?)
+        } else {
+            None
+        };
+        Ok((lambda_b0, blend))
     }
 
     /// The ZMP blend's constants of DS phase `i`: the whole-body wrench at touchdown is λ_b0
@@ -237,7 +259,7 @@ struct SmallGrid {
 
 /// gcd(a, b) by Stein's algorithm (gcd(0, b) = b), in u64 when both fit (the usual case:
 /// its shifts and subtractions are one instruction each, u128's two or more).
-pub(crate) fn gcd(a: u128, b: u128) -> u128 {
+fn gcd(a: u128, b: u128) -> u128 {
     match (u64::try_from(a), u64::try_from(b)) {
         (Ok(a), Ok(b)) => u128::from(gcd64(a, b)),
         _ => gcd128(a, b),
@@ -279,11 +301,14 @@ fn canonical(n: u128, d: u128) -> Rational {
 }
 
 impl SmallGrid {
-    /// The grid of a phase from `start` to `end` with step `dt` (> 0), first index `k`;
-    /// `None` unless every fraction and `k` fit in u64.
-    fn new(dt: &Rational, start: &Rational, end: &Rational, k: &Integer) -> Option<Self> {
+    /// The grid of a phase from `start` to `end` with step `dt` (> 0), from its first index
+    /// strictly after the start, k = ⌊start/dt⌋ + 1 = ⌊sn·dd / (sd·dn)⌋ + 1; `None` unless
+    /// every fraction and k fit in u64.
+    fn new(dt: &Rational, start: &Rational, end: &Rational) -> Option<Self> {
         let parts = |q: &Rational| Some((q.numer().to_u64()?, q.denom().to_u64()?));
         let ((dn, dd), (sn, sd), (en, ed)) = (parts(dt)?, parts(start)?, parts(end)?);
+        let wide = u128::from;
+        let k = u64::try_from(wide(sn) * wide(dd) / (wide(sd) * wide(dn))).ok()?;
         Some(SmallGrid {
             dn,
             dd,
@@ -291,7 +316,7 @@ impl SmallGrid {
             sd,
             en,
             ed,
-            k: k.to_u64()?,
+            k: k.checked_add(1)?,
         })
     }
 
@@ -361,11 +386,17 @@ impl Iterator for SampleTimes<'_> {
         match self.stage {
             Stage::Start => {
                 self.stage = Stage::Grid;
-                self.end = phase.end();
-                // First grid index strictly after the start.
-                self.next =
-                    Integer::from(Rational::from(&phase.start / &self.dt).floor_ref()) + 1u32;
-                self.small = SmallGrid::new(&self.dt, &phase.start, &self.end, &self.next);
+                // The phases are contiguous (spec/02 §2.6): a phase ends where the next starts.
+                self.end = match self.timeline.phases.get(p + 1) {
+                    Some(next) => next.start.clone(),
+                    None => phase.end(),
+                };
+                self.small = SmallGrid::new(&self.dt, &phase.start, &self.end);
+                if self.small.is_none() {
+                    // First grid index strictly after the start.
+                    self.next =
+                        Integer::from(Rational::from(&phase.start / &self.dt).floor_ref()) + 1u32;
+                }
                 Some(SampleTime {
                     phase: p,
                     t: phase.start.clone(),

@@ -17,17 +17,15 @@
 use crate::model::Leg;
 use crate::program::{GaitSpec, HipMotion, Instant, PhaseKind, PhaseProgram, Timeline};
 use crate::scalar::{f64_of_fraction, Real};
-use crate::walk::gcd;
 use rug::Rational;
 
 /// The first phase of each congruence class of the timeline (see the module), in time order.
 ///
 /// A phase's key is its kind, standing leg, hip motion, duration and hip–ankle vectors at its
-/// start; the vectors a − x_H are formed in machine integers (numerator and denominator in
-/// i128, reduced to lowest terms) when they fit, else as rationals, so that equal values
-/// always get the same key (a vector that fits is never keyed as a rational). The classes
-/// are few (at most six), so a phase is compared with each key seen, in order: linear in
-/// the phases, with no rational arithmetic on the usual walk.
+/// start. The classes are few (at most six), so each phase is compared with the keys seen, in
+/// order — linear in the phases — and the vectors a − x_H are compared exactly as fractions
+/// in machine integers (i128, by cross-multiplication) where they fit, else as rationals: no
+/// rational arithmetic on the usual walk.
 pub fn representatives(timeline: &Timeline) -> Vec<usize> {
     let mut seen: Vec<Key> = Vec::new();
     let mut reps = Vec::new();
@@ -36,13 +34,13 @@ pub fn representatives(timeline: &Timeline) -> Vec<usize> {
             kind: ph.kind,
             standing: ph.standing,
             hip: ph.hip,
-            duration: Exact::of(&ph.duration),
+            duration: &ph.duration,
             relative: ph
                 .ankles
                 .each_ref()
                 .map(|a| Exact::difference(a, &ph.hip_start)),
         };
-        if !seen.contains(&key) {
+        if !seen.iter().any(|k| k.same(&key)) {
             seen.push(key);
             reps.push(p);
         }
@@ -51,42 +49,57 @@ pub fn representatives(timeline: &Timeline) -> Vec<usize> {
 }
 
 /// What makes two phases congruent (see [`representatives`]).
-#[derive(PartialEq)]
-struct Key {
+struct Key<'a> {
     kind: PhaseKind,
     standing: Leg,
     hip: HipMotion,
-    duration: Exact,
+    duration: &'a Rational,
     relative: [Exact; 2],
 }
 
-/// An exact rational in lowest terms: in i128 when numerator and denominator fit, else a
-/// [`Rational`] (never one that fits: equal values compare equal).
-#[derive(PartialEq)]
+impl Key<'_> {
+    fn same(&self, other: &Key<'_>) -> bool {
+        (self.kind, self.standing, self.hip) == (other.kind, other.standing, other.hip)
+            && self.duration == other.duration
+            && self.relative[0].same(&other.relative[0])
+            && self.relative[1].same(&other.relative[1])
+    }
+}
+
+/// An exact rational: n/d in i128 (d > 0, not necessarily in lowest terms) when the
+/// operands fit, else a [`Rational`].
 enum Exact {
     Small(i128, i128),
     Big(Rational),
 }
 
 impl Exact {
-    fn of(q: &Rational) -> Exact {
-        match small(q) {
-            Some((n, d)) => Exact::Small(n, d),
-            None => Exact::Big(q.clone()),
-        }
-    }
-
     /// a − b, exactly.
     fn difference(a: &Rational, b: &Rational) -> Exact {
         let fits = || {
             let ((an, ad), (bn, bd)) = (small(a)?, small(b)?);
             let n = an.checked_mul(bd)?.checked_sub(bn.checked_mul(ad)?)?;
-            let d = ad.checked_mul(bd)?;
-            // d > 0 (both denominators are); gcd(0, d) = d gives 0/1.
-            let g = i128::try_from(gcd(n.unsigned_abs(), d.unsigned_abs())).ok()?;
-            Some(Exact::Small(n / g, d / g))
+            Some(Exact::Small(n, ad.checked_mul(bd)?))
         };
-        fits().unwrap_or_else(|| Exact::of(&Rational::from(a - b)))
+        fits().unwrap_or_else(|| Exact::Big(Rational::from(a - b)))
+    }
+
+    /// The same value: n/d = m/e ⇔ n·e = m·d (d, e > 0), in i128 when the products fit,
+    /// else as rationals.
+    fn same(&self, other: &Exact) -> bool {
+        if let (Exact::Small(n, d), Exact::Small(m, e)) = (self, other) {
+            if let (Some(ne), Some(md)) = (n.checked_mul(*e), m.checked_mul(*d)) {
+                return ne == md;
+            }
+        }
+        self.rational() == other.rational()
+    }
+
+    fn rational(&self) -> Rational {
+        match self {
+            Exact::Small(n, d) => Rational::from((*n, *d)),
+            Exact::Big(q) => q.clone(),
+        }
     }
 }
 
@@ -262,6 +275,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn hip_ankle_differences_compare_by_value() {
+        use rug::Integer;
+        let q = |n: i128, d: i128| Rational::from((n, d));
+        let diff = |a: &Rational, b: &Rational| Exact::difference(a, b);
+        // Unreduced fractions of the same value: 3/4 − 1/4 = 1/2 − 0 = 7/6 − 2/3.
+        let half = diff(&q(3, 4), &q(1, 4));
+        assert!(half.same(&diff(&q(1, 2), &q(0, 1))));
+        assert!(half.same(&diff(&q(7, 6), &q(2, 3))));
+        assert!(!half.same(&diff(&q(1, 2), &q(1, 1_000_000_007))));
+        assert!(!half.same(&diff(&q(-1, 2), &q(0, 1))), "the sign counts");
+        // Beyond i128: an operand that does not fit, and cross-products that overflow.
+        let huge = Rational::from((Integer::from(1) << 130u32, 3));
+        let third = diff(&Rational::from(&huge + q(1, 3)), &huge);
+        assert!(matches!(third, Exact::Big(_)));
+        assert!(third.same(&diff(&q(1, 3), &q(0, 1))));
+        assert!(diff(&q(1, 3), &q(0, 1)).same(&third));
+        let p = (1i128 << 100) + 1;
+        let (a, b) = (
+            diff(&q(p, 1 << 100), &q(0, 1)),
+            diff(&q(p, 1 << 100), &q(0, 1)),
+        );
+        assert!(matches!(a, Exact::Small(..)) && a.same(&b));
+        assert!(!a.same(&diff(&q(p - 2, 1 << 100), &q(0, 1))));
     }
 
     #[test]
