@@ -38,7 +38,7 @@ fn write_rows<S: Real>(
     out: &mut dyn Write,
     plan: &WalkPlan<S>,
     samples: &[Sample<S>],
-    text: &dyn Fn(&S, &mut Vec<u8>),
+    text: &impl Fn(&S, &mut Vec<u8>),
 ) -> io::Result<()> {
     writeln!(out, "{}", csv_header())?;
     let mut block = CsvBlock::default();
@@ -98,39 +98,54 @@ impl CsvBlock {
         &mut self,
         plan: &WalkPlan<S>,
         s: &Sample<S>,
-        text: &dyn Fn(&S, &mut Vec<u8>),
+        text: &impl Fn(&S, &mut Vec<u8>),
     ) {
         let phase = &plan.timeline.phases[s.phase];
         let previous = self.keyed;
-        let mut keyed = true;
-        let CsvBlock { bytes, last, .. } = self;
-        // Column i's text: copied from the last row when its key is the same, else printed;
-        // then recorded (the last row's entry i is read before it is overwritten).
-        let mut number = |i: usize, v: &S, bytes: &mut Vec<u8>| {
-            let start = bytes.len();
-            let key = v.text_key();
-            match key {
-                Some(k) if previous && last[i].0 == k => {
-                    bytes.extend_from_within(last[i].1 as usize..last[i].2 as usize);
-                }
-                _ => text(v, bytes),
-            }
-            match (key, u32::try_from(start), u32::try_from(bytes.len())) {
-                (Some(k), Ok(a), Ok(b)) => last[i] = (k, a, b),
-                _ => keyed = false,
-            }
-        };
-        number(0, &s.t, bytes);
-        bytes.push(b',');
-        phase.push_name(bytes);
-        bytes.push(b',');
-        bytes.extend_from_slice(phase.standing.name().as_bytes());
-        for (i, v) in values(&s.state).enumerate() {
-            bytes.push(b',');
-            number(1 + i, v, bytes);
-        }
-        bytes.push(b'\n');
+        let mut keyed = self.number(0, &s.t, previous, text);
+        self.bytes.push(b',');
+        phase.push_name(&mut self.bytes);
+        self.bytes.push(b',');
+        self.bytes
+            .extend_from_slice(phase.standing.name().as_bytes());
+        // `for_each`, not a `for` loop: the chained slices fold as plain loops.
+        values(&s.state).enumerate().for_each(|(i, v)| {
+            self.bytes.push(b',');
+            keyed &= self.number(1 + i, v, previous, text);
+        });
+        self.bytes.push(b'\n');
         self.keyed = keyed;
+    }
+
+    /// Number `i` of the row: its text copied from the last row when that row had keys and
+    /// its key is the same, else printed; then recorded for the next row (entry i of the
+    /// last row is read before it is overwritten). Whether it has a key.
+    #[inline]
+    fn number<S: Real>(
+        &mut self,
+        i: usize,
+        v: &S,
+        previous: bool,
+        text: &impl Fn(&S, &mut Vec<u8>),
+    ) -> bool {
+        let start = self.bytes.len();
+        let Some(key) = v.text_key() else {
+            text(v, &mut self.bytes);
+            return false;
+        };
+        let (last_key, a, b) = self.last[i];
+        if previous && last_key == key {
+            self.bytes.extend_from_within(a as usize..b as usize);
+        } else {
+            text(v, &mut self.bytes);
+        }
+        match (u32::try_from(start), u32::try_from(self.bytes.len())) {
+            (Ok(a), Ok(b)) => {
+                self.last[i] = (key, a, b);
+                true
+            }
+            _ => false,
+        }
     }
 }
 
