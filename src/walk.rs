@@ -7,6 +7,7 @@ pub use crate::inverse_dynamics::WalkErrorCause;
 use crate::inverse_dynamics::{evaluate, InverseDynamics};
 use crate::model::{Leg, Model, ModelSpec, Reaction};
 use crate::program::{GaitSpec, PhaseKind, PhaseProgram, Timeline};
+use crate::scalar::lowest_terms;
 use crate::scalar::Real;
 use rayon::prelude::*;
 use rug::{Integer, Rational};
@@ -257,49 +258,6 @@ struct SmallGrid {
     k: u64,
 }
 
-/// gcd(a, b) by Stein's algorithm (gcd(0, b) = b), in u64 when both fit (the usual case:
-/// its shifts and subtractions are one instruction each, u128's two or more).
-fn gcd(a: u128, b: u128) -> u128 {
-    match (u64::try_from(a), u64::try_from(b)) {
-        (Ok(a), Ok(b)) => u128::from(gcd64(a, b)),
-        _ => gcd128(a, b),
-    }
-}
-
-/// Stein's algorithm in one unsigned type (gcd(0, b) = b).
-macro_rules! stein {
-    ($name:ident, $t:ty) => {
-        #[doc = concat!("[`gcd`] in ", stringify!($t), ".")]
-        fn $name(mut a: $t, mut b: $t) -> $t {
-            if a == 0 || b == 0 {
-                return a | b;
-            }
-            let shift = (a | b).trailing_zeros();
-            a >>= a.trailing_zeros();
-            loop {
-                b >>= b.trailing_zeros();
-                if a > b {
-                    std::mem::swap(&mut a, &mut b);
-                }
-                b -= a;
-                if b == 0 {
-                    return a << shift;
-                }
-            }
-        }
-    };
-}
-stein!(gcd64, u64);
-stein!(gcd128, u128);
-
-/// n/d for coprime n ≥ 0 and d > 0.
-fn canonical(n: u128, d: u128) -> Rational {
-    debug_assert!(d > 0 && gcd(n, d) == 1);
-    // SAFETY: the caller reduced n/d to lowest terms with a positive denominator, which is
-    // what `from_canonical` requires.
-    unsafe { Rational::from_canonical(n, d) }
-}
-
 impl SmallGrid {
     /// The grid of a phase from `start` to `end` with step `dt` (> 0), from its first index
     /// strictly after the start, k = ⌊start/dt⌋ + 1 = ⌊sn·dd / (sd·dn)⌋ + 1; `None` unless
@@ -334,11 +292,7 @@ impl SmallGrid {
         let (n, d) = (a.checked_sub(b)?, dd.checked_mul(sd)?);
         // Advanced only once nothing can fail: a `None` leaves k at the instant not given.
         self.k = self.k.checked_add(1)?;
-        // gcd(k·dn, dd) = gcd(num, dd): dn/dd is in lowest terms.
-        let g = gcd(num, dd);
-        let t = canonical(num / g, dd / g);
-        let g = gcd(n, d);
-        Some(Some((t, canonical(n / g, d / g))))
+        Some(Some((lowest_terms(num, dd), lowest_terms(n, d))))
     }
 }
 

@@ -4,7 +4,7 @@
 use super::gait::GaitSpec;
 use super::trajectories::{GaitConstants, HipMotion, PhaseProgram};
 use crate::model::Leg;
-use crate::scalar::Real;
+use crate::scalar::{lowest, Real};
 use rug::Rational;
 use std::cell::RefCell;
 use std::fmt;
@@ -191,6 +191,118 @@ pub struct Layout {
     ankles: [Rational; 2],
     t: Rational,
     hip: Rational,
+    /// The same sums in machine integers while they fit (then `t`, `hip` and `ankles` are
+    /// unused).
+    small: Option<Sums>,
+}
+
+/// The layout's running sums (time, hip, ankles) as integer numerators over denominators
+/// fixed for the walk (the lcm of their steps'), so that laying out a phase adds integers
+/// and forms its rationals by one gcd each — the same canonical values the rational sums
+/// give, without GMP arithmetic.
+#[derive(Clone, Debug)]
+struct Sums {
+    /// Time t·td, and the periods T0, T_d, T_s over td.
+    t: i128,
+    td: u128,
+    periods: [i128; 3],
+    /// Hip x·hd, and its advances s0, v0·T_d, v0·T_s over hd.
+    hip: i128,
+    hd: u128,
+    advances: [i128; 3],
+    /// Ankle x (R, L)·ad, and the stride 2s over ad.
+    ankles: [i128; 2],
+    ad: u128,
+    stride: i128,
+}
+
+/// A period or advance: first (T0, s0), steady double (T_d, v0·T_d), steady single.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    End,
+    Double,
+    Single,
+}
+
+impl Sums {
+    /// The sums from zero time and hip and the start pose; `None` unless every value, its
+    /// common denominator and the sums of a walk of `phases` phases fit in i128.
+    fn new(
+        periods: [&Rational; 3],
+        advances: [&Rational; 3],
+        ankles: [&Rational; 2],
+        stride: &Rational,
+        phases: u64,
+    ) -> Option<Sums> {
+        fn den(q: &Rational) -> Option<u128> {
+            q.denom().to_u128()
+        }
+        fn lcm(qs: &[&Rational]) -> Option<u128> {
+            qs.iter().try_fold(1u128, |l, q| {
+                let d = den(q)?;
+                (l / crate::scalar::gcd(l, d)).checked_mul(d)
+            })
+        }
+        // q·d for a d that q's denominator divides.
+        fn over(q: &Rational, d: u128) -> Option<i128> {
+            let scale = i128::try_from(d / den(q)?).ok()?;
+            q.numer().to_i128()?.checked_mul(scale)
+        }
+        let td = lcm(&periods)?;
+        let hd = lcm(&advances)?;
+        let ad = lcm(&[ankles[0], ankles[1], stride])?;
+        let sums = Sums {
+            t: 0,
+            td,
+            periods: [
+                over(periods[0], td)?,
+                over(periods[1], td)?,
+                over(periods[2], td)?,
+            ],
+            hip: 0,
+            hd,
+            advances: [
+                over(advances[0], hd)?,
+                over(advances[1], hd)?,
+                over(advances[2], hd)?,
+            ],
+            ankles: [over(ankles[0], ad)?, over(ankles[1], ad)?],
+            ad,
+            stride: over(stride, ad)?,
+        };
+        // Every sum of the walk is bounded by its start and its phases times the largest
+        // step: checked once, so that no addition below can overflow.
+        let n = u128::from(phases) + 1;
+        let bound = |steps: &[i128], start: u128| -> Option<()> {
+            let big = steps.iter().map(|s| s.unsigned_abs()).max()?;
+            let total = n.checked_mul(big)?.checked_add(start)?;
+            (total <= i128::MAX.unsigned_abs()).then_some(())
+        };
+        bound(&sums.periods, 0)?;
+        bound(&sums.advances, 0)?;
+        let start = sums.ankles.map(i128::unsigned_abs);
+        bound(&[sums.stride], start[0].max(start[1]))?;
+        Some(sums)
+    }
+
+    /// Start, hip and ankles of the phase about to be laid out.
+    fn values(&self) -> (Rational, Rational, [Rational; 2]) {
+        (
+            lowest(self.t, self.td),
+            lowest(self.hip, self.hd),
+            self.ankles.map(|a| lowest(a, self.ad)),
+        )
+    }
+
+    /// Past a phase of period and hip advance `step`, whose swing leg (if any) is `swing`.
+    fn advance(&mut self, step: Step, swing: Option<Leg>) {
+        let i = step as usize;
+        self.t += self.periods[i];
+        self.hip += self.advances[i];
+        if let Some(leg) = swing {
+            self.ankles[leg.index()] += self.stride;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -205,7 +317,7 @@ impl Layout {
         let pose = gait.pose();
         let periods = gait.periods();
         let v0 = gait.v0.rational();
-        Layout {
+        let mut layout = Layout {
             steady: [
                 Rational::from(v0 * &periods.t_d),
                 Rational::from(v0 * &periods.t_s),
@@ -222,7 +334,17 @@ impl Layout {
             ],
             t: Rational::new(),
             hip: Rational::new(),
-        }
+            small: None,
+        };
+        let p = &layout.periods;
+        layout.small = Sums::new(
+            [&p.t0, &p.t_d, &p.t_s],
+            [&layout.s0, &layout.steady[0], &layout.steady[1]],
+            [&layout.ankles[0], &layout.ankles[1]],
+            &layout.stride,
+            2 * u64::from(layout.k_last) + 1,
+        );
+        layout
     }
 }
 
@@ -254,29 +376,97 @@ impl Iterator for Layout {
                 HipMotion::Steady,
             )
         };
+        let (start, hip_start, ankles) = match &self.small {
+            Some(sums) => sums.values(),
+            None => (self.t.clone(), self.hip.clone(), self.ankles.clone()),
+        };
         let phase = Phase {
             kind,
             index: k,
             standing,
-            start: self.t.clone(),
+            start,
             duration,
             hip,
-            hip_start: self.hip.clone(),
-            ankles: self.ankles.clone(),
+            hip_start,
+            ankles,
         };
-        self.t += &phase.duration;
-        match hip {
-            HipMotion::First | HipMotion::Stop => self.hip += &self.s0,
+        let swing = phase.swing();
+        if let Some(sums) = &mut self.small {
             // A steady phase is a DS (T_d) or an inner SS (T_s).
-            HipMotion::Steady => self.hip += &self.steady[usize::from(kind == PhaseKind::Single)],
+            let step = match (hip, kind) {
+                (HipMotion::First | HipMotion::Stop, _) => Step::End,
+                (HipMotion::Steady, PhaseKind::Double) => Step::Double,
+                (HipMotion::Steady, PhaseKind::Single) => Step::Single,
+            };
+            sums.advance(step, swing);
+        } else {
+            self.t += &phase.duration;
+            match hip {
+                HipMotion::First | HipMotion::Stop => self.hip += &self.s0,
+                HipMotion::Steady => {
+                    self.hip += &self.steady[usize::from(kind == PhaseKind::Single)]
+                }
+            }
+            if let Some(leg) = swing {
+                self.ankles[leg.index()] += &self.stride;
+            }
         }
         if kind == PhaseKind::Single {
-            self.ankles[standing.other().index()] += &self.stride;
             self.k += 1;
             self.double_next = true;
         } else {
             self.double_next = false;
         }
         Some(phase)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scalar::dec;
+
+    /// The phases laid out in machine integers are those of the rational sums, for the
+    /// default gait, a long walk, decimals with awkward denominators, a negative pose, and a
+    /// gait whose sums do not fit (the rational path from the start).
+    #[test]
+    fn machine_integer_layout_is_the_rational_layout() {
+        let base = GaitSpec::default();
+        let gaits = [
+            base.clone(),
+            GaitSpec {
+                steps: 501,
+                ..base.clone()
+            },
+            GaitSpec {
+                v0: dec("0.37"),
+                s: dec("0.3131"),
+                s_d: dec("0.0707"),
+                s0: dec("0.173"),
+                steps: 9,
+                ..base.clone()
+            },
+            GaitSpec {
+                x_swing0: Some(dec("-0.4321")),
+                steps: 5,
+                ..base.clone()
+            },
+            GaitSpec {
+                v0: dec("0.0000000000000000000000000000000000000007"),
+                s: dec("0.2500000000000000000000000000000000000001"),
+                steps: 4,
+                ..base
+            },
+        ];
+        for (i, gait) in gaits.iter().enumerate() {
+            let machine: Vec<Phase> = Layout::new(gait).collect();
+            let mut rational = Layout::new(gait);
+            assert_eq!(rational.small.is_some(), i < 4, "gait {i}: which path");
+            rational.small = None;
+            let rational: Vec<Phase> = rational.collect();
+            assert_eq!(machine, rational, "gait {i}");
+            assert_eq!(machine.len() as u64, gait.phase_count());
+            assert_eq!(machine.last().unwrap().end(), gait.end(), "gait {i}");
+        }
     }
 }

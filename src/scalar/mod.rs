@@ -9,11 +9,13 @@
 
 pub mod decimal;
 pub mod float;
+pub mod fraction;
 pub mod printing;
 
 pub(crate) use decimal::dec;
 pub use decimal::{quote_number, Decimal, DecimalError, DecimalLimits};
 pub use float::f64_of_fraction;
+pub use fraction::{gcd, lowest, lowest_terms};
 pub use printing::{push_shortest, push_shortest_bytes, significant_digits};
 
 use nalgebra::Scalar;
