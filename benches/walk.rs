@@ -1,14 +1,16 @@
 //! Criterion benchmarks (issues 3, 11 and 23): one sample and the full default walk in f64 (at
-//! 100 Hz and 1 kHz), at 256 and 1024 bits, the drift report, and validation (default, fine dt,
-//! 20 000 steps, a refusal). `cargo bench --bench walk`.
+//! 100 Hz and 1 kHz), at 256 and 1024 bits, the drift report, validation (default, fine dt,
+//! 20 000 steps, a refusal), and the 20 000-step walk: its layout, its samples, its CSV rows.
+//! `cargo bench --bench walk`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use impactless::analysis::drift_report;
 use impactless::config::{Config, WalkInput, MAX_ROWS};
 use impactless::inverse_dynamics::evaluate;
 use impactless::model::ModelSpec;
-use impactless::program::GaitSpec;
+use impactless::program::{GaitSpec, Layout};
 use impactless::reference::{with_precision, Mp};
+use impactless::report::{render_walk, WalkOutput};
 use impactless::scalar::Real;
 use impactless::validation::validate;
 use impactless::walk::{nominal_walk, WalkPlan};
@@ -103,6 +105,22 @@ fn validation_benches(c: &mut Criterion) {
     };
     g.bench_function("walk_20000_steps_dt1_f64", |b| {
         b.iter(|| nominal_walk::<f64>(&ModelSpec::default(), &long, &Rational::from(1)).unwrap())
+    });
+    // Laying out its 39 999 phases (what `Timeline::new` does once per gait and thread: the
+    // validation above reuses the first iteration's layout).
+    g.bench_function("layout_20000_steps", |b| {
+        b.iter(|| Layout::new(black_box(&long)).count())
+    });
+    // Its CSV (90 000 rows, 47 MB) streamed to nowhere: what `walk --steps 20000 --dt 1`
+    // does after validation (plan, evaluations, rows formatted in blocks, written).
+    let mut input = WalkInput::default();
+    input.gait.steps = 20_000;
+    input.dt = "1".parse().unwrap();
+    let checks = validate(&config(20_000, "1"), u64::MAX).unwrap();
+    g.bench_function("csv_rows_20000_steps_dt1_f64", |b| {
+        b.iter(|| {
+            render_walk::<f64>(&input, &checks, WalkOutput::Csv, &mut std::io::sink()).unwrap()
+        })
     });
     g.finish();
 }

@@ -248,24 +248,19 @@ impl Sums {
             let scale = i128::try_from(d / den(q)?).ok()?;
             q.numer().to_i128()?.checked_mul(scale)
         }
+        fn all_over(qs: [&Rational; 3], d: u128) -> Option<[i128; 3]> {
+            Some([over(qs[0], d)?, over(qs[1], d)?, over(qs[2], d)?])
+        }
         let td = lcm(&periods)?;
         let hd = lcm(&advances)?;
         let ad = lcm(&[ankles[0], ankles[1], stride])?;
         let sums = Sums {
             t: 0,
             td,
-            periods: [
-                over(periods[0], td)?,
-                over(periods[1], td)?,
-                over(periods[2], td)?,
-            ],
+            periods: all_over(periods, td)?,
             hip: 0,
             hd,
-            advances: [
-                over(advances[0], hd)?,
-                over(advances[1], hd)?,
-                over(advances[2], hd)?,
-            ],
+            advances: all_over(advances, hd)?,
             ankles: [over(ankles[0], ad)?, over(ankles[1], ad)?],
             ad,
             stride: over(stride, ad)?,

@@ -290,7 +290,7 @@ mod tests {
         assert!(!half.same(&diff(&q(-1, 2), &q(0, 1))), "the sign counts");
         // Beyond i128: an operand that does not fit, and cross-products that overflow.
         let huge = Rational::from((Integer::from(1) << 130u32, 3));
-        let third = diff(&Rational::from(&huge + q(1, 3)), &huge);
+        let third = diff(&(&huge + q(1, 3)), &huge);
         assert!(matches!(third, Exact::Big(_)));
         assert!(third.same(&diff(&q(1, 3), &q(0, 1))));
         assert!(diff(&q(1, 3), &q(0, 1)).same(&third));
