@@ -7,6 +7,7 @@ pub use crate::inverse_dynamics::WalkErrorCause;
 use crate::inverse_dynamics::{evaluate, InverseDynamics};
 use crate::model::{Leg, Model, ModelSpec, Reaction};
 use crate::program::{GaitSpec, PhaseKind, PhaseProgram, Timeline};
+use crate::scalar::lowest_terms;
 use crate::scalar::Real;
 use rayon::prelude::*;
 use rug::{Integer, Rational};
@@ -92,19 +93,41 @@ impl<S: Real> WalkPlan<S> {
             lambda_b0: vec![None; n],
             blend: vec![None; n],
         };
-        for i in 0..n {
-            if plan.timeline.phases[i].kind != PhaseKind::Double {
-                continue;
-            }
-            let prev = &plan.programs[i - 1];
-            let end = plan.state(i - 1, &prev.duration)?;
-            let lambda_b0 = end.reactions[prev.standing.index()].clone();
-            if gait.force.kind == ForceProgramKind::ZmpBlend {
-                plan.blend[i] = Some(plan.blend_phase(i, &gait.force, &lambda_b0)?);
-            }
+        // Each DS phase's constants depend on the preceding SS phase alone: computed in
+        // parallel (in the caller's arithmetic context), filed in order, the first error in
+        // time order reported (a 20 000-step walk has 19 999 DS phases).
+        let double: Vec<usize> = (0..n)
+            .filter(|&i| plan.timeline.phases[i].kind == PhaseKind::Double)
+            .collect();
+        let ctx = S::context();
+        let constants: Vec<_> = double
+            .par_iter()
+            .map(|&i| S::in_context(ctx, || plan.double_support(i, gait)))
+            .collect();
+        for (i, c) in double.into_iter().zip(constants) {
+            let (lambda_b0, blend) = c?;
             plan.lambda_b0[i] = Some(lambda_b0);
+            plan.blend[i] = blend;
         }
         Ok(plan)
+    }
+
+    /// λ_b0 of DS phase `i` (Eq. 6 at the end of SS phase i − 1) and, for the ZMP blend, the
+    /// phase's constants.
+    fn double_support(
+        &self,
+        i: usize,
+        gait: &GaitSpec,
+    ) -> Result<(Reaction<S>, Option<BlendPhase<S>>), WalkError> {
+        let prev = &self.programs[i - 1];
+        let end = self.state(i - 1, &prev.duration)?;
+        let lambda_b0 = end.reactions[prev.standing.index()].clone();
+        let blend = if gait.force.kind == ForceProgramKind::ZmpBlend {
+            Some(self.blend_phase(i, &gait.force, &lambda_b0)?)
+        } else {
+            None
+        };
+        Ok((lambda_b0, blend))
     }
 
     /// The ZMP blend's constants of DS phase `i`: the whole-body wrench at touchdown is λ_b0
@@ -235,55 +258,15 @@ struct SmallGrid {
     k: u64,
 }
 
-/// gcd(a, b) by Stein's algorithm (gcd(0, b) = b), in u64 when both fit (the usual case:
-/// its shifts and subtractions are one instruction each, u128's two or more).
-pub(crate) fn gcd(a: u128, b: u128) -> u128 {
-    match (u64::try_from(a), u64::try_from(b)) {
-        (Ok(a), Ok(b)) => u128::from(gcd64(a, b)),
-        _ => gcd128(a, b),
-    }
-}
-
-/// Stein's algorithm in one unsigned type (gcd(0, b) = b).
-macro_rules! stein {
-    ($name:ident, $t:ty) => {
-        #[doc = concat!("[`gcd`] in ", stringify!($t), ".")]
-        fn $name(mut a: $t, mut b: $t) -> $t {
-            if a == 0 || b == 0 {
-                return a | b;
-            }
-            let shift = (a | b).trailing_zeros();
-            a >>= a.trailing_zeros();
-            loop {
-                b >>= b.trailing_zeros();
-                if a > b {
-                    std::mem::swap(&mut a, &mut b);
-                }
-                b -= a;
-                if b == 0 {
-                    return a << shift;
-                }
-            }
-        }
-    };
-}
-stein!(gcd64, u64);
-stein!(gcd128, u128);
-
-/// n/d for coprime n ≥ 0 and d > 0.
-pub(crate) fn canonical(n: u128, d: u128) -> Rational {
-    debug_assert!(d > 0 && gcd(n, d) == 1);
-    // SAFETY: the caller reduced n/d to lowest terms with a positive denominator, which is
-    // what `from_canonical` requires.
-    unsafe { Rational::from_canonical(n, d) }
-}
-
 impl SmallGrid {
-    /// The grid of a phase from `start` to `end` with step `dt` (> 0), first index `k`;
-    /// `None` unless every fraction and `k` fit in u64.
-    fn new(dt: &Rational, start: &Rational, end: &Rational, k: &Integer) -> Option<Self> {
+    /// The grid of a phase from `start` to `end` with step `dt` (> 0), from its first index
+    /// strictly after the start, k = ⌊start/dt⌋ + 1 = ⌊sn·dd / (sd·dn)⌋ + 1; `None` unless
+    /// every fraction and k fit in u64.
+    fn new(dt: &Rational, start: &Rational, end: &Rational) -> Option<Self> {
         let parts = |q: &Rational| Some((q.numer().to_u64()?, q.denom().to_u64()?));
         let ((dn, dd), (sn, sd), (en, ed)) = (parts(dt)?, parts(start)?, parts(end)?);
+        let wide = u128::from;
+        let k = u64::try_from(wide(sn) * wide(dd) / (wide(sd) * wide(dn))).ok()?;
         Some(SmallGrid {
             dn,
             dd,
@@ -291,7 +274,7 @@ impl SmallGrid {
             sd,
             en,
             ed,
-            k: k.to_u64()?,
+            k: k.checked_add(1)?,
         })
     }
 
@@ -309,11 +292,7 @@ impl SmallGrid {
         let (n, d) = (a.checked_sub(b)?, dd.checked_mul(sd)?);
         // Advanced only once nothing can fail: a `None` leaves k at the instant not given.
         self.k = self.k.checked_add(1)?;
-        // gcd(k·dn, dd) = gcd(num, dd): dn/dd is in lowest terms.
-        let g = gcd(num, dd);
-        let t = canonical(num / g, dd / g);
-        let g = gcd(n, d);
-        Some(Some((t, canonical(n / g, d / g))))
+        Some(Some((lowest_terms(num, dd), lowest_terms(n, d))))
     }
 }
 
@@ -361,11 +340,17 @@ impl Iterator for SampleTimes<'_> {
         match self.stage {
             Stage::Start => {
                 self.stage = Stage::Grid;
-                self.end = phase.end();
-                // First grid index strictly after the start.
-                self.next =
-                    Integer::from(Rational::from(&phase.start / &self.dt).floor_ref()) + 1u32;
-                self.small = SmallGrid::new(&self.dt, &phase.start, &self.end, &self.next);
+                // The phases are contiguous (spec/02 §2.6): a phase ends where the next starts.
+                self.end = match self.timeline.phases.get(p + 1) {
+                    Some(next) => next.start.clone(),
+                    None => phase.end(),
+                };
+                self.small = SmallGrid::new(&self.dt, &phase.start, &self.end);
+                if self.small.is_none() {
+                    // First grid index strictly after the start.
+                    self.next =
+                        Integer::from(Rational::from(&phase.start / &self.dt).floor_ref()) + 1u32;
+                }
                 Some(SampleTime {
                     phase: p,
                     t: phase.start.clone(),
@@ -530,12 +515,12 @@ where
     T: Send + Sync,
     E: From<WalkError> + Send,
 {
-    pipeline::<S, T, _, E>(
+    pipeline::<S, _, _, E>(
         items,
-        weight,
+        move |(_, tag): &(SampleTime, T)| weight(tag),
         chunk_len::<S>(),
-        |st| evaluate_one(plan, st),
-        |st, tag, s| match s {
+        |(st, _)| evaluate_one(plan, st),
+        |(st, tag), s| match s {
             Ok(s) => sink(&st, tag, &s),
             Err(e) => Err(E::from(e)),
         },
@@ -556,8 +541,8 @@ where
     U: Send,
     E: From<WalkError> + Send,
 {
-    pipeline::<S, (), _, E>(
-        times.map(|t| (t, ())),
+    pipeline::<S, _, _, E>(
+        times,
         |_| 0,
         chunk_len::<S>(),
         |st| {
@@ -565,28 +550,80 @@ where
                 .map_err(E::from)
                 .and_then(|s| render(&s))
         },
-        |_, _, r| sink(r?),
+        |_, r| sink(r?),
     )
 }
 
-/// A chunk of instants (with their tags) and their results.
-type Chunk<T, R> = (Vec<(SampleTime, T)>, Vec<R>);
+/// Most samples in one block of [`stream_blocks`].
+pub const BLOCK: usize = 64;
 
-/// The streaming pipeline: chunks of up to `n` items (fewer when the `weight`s of their
-/// tags reach [`CHUNK_BYTES`]) are worked on in parallel by `work`, in the caller's
-/// arithmetic context, and their results handed to `sink` in order; while `sink` takes one
-/// chunk and the chunk after next is gathered, the next is computed (at most two chunks of
-/// results and three of items are alive).
-fn pipeline<S, T, R, E>(
-    items: impl Iterator<Item = (SampleTime, T)> + Send,
-    weight: impl Fn(&T) -> usize + Send,
-    n: usize,
-    work: impl Fn(&SampleTime) -> R + Sync,
-    mut sink: impl FnMut(SampleTime, T, R) -> Result<(), E> + Send,
+/// As [`stream_rendered`], with runs of consecutive samples (up to [`BLOCK`], fewer when a
+/// chunk is short of them: at least four blocks a worker thread) rendered into one `U` by
+/// the worker that computes them — a block of CSV lines, written at once. `start` makes a
+/// block's `U`, `render` adds a sample to it, and `sink` gets each block in order with the
+/// number of samples it holds. An error, of an evaluation or of `render`, ends its block:
+/// `sink` gets the samples before it, then the stream stops with the error (what
+/// [`stream_rendered`] writes before an error).
+pub fn stream_blocks<S, U, E>(
+    plan: &WalkPlan<S>,
+    times: impl Iterator<Item = SampleTime> + Send,
+    start: impl Fn() -> U + Sync,
+    render: impl Fn(&mut U, &Sample<S>) -> Result<(), E> + Sync,
+    mut sink: impl FnMut(U, usize) -> Result<(), E> + Send,
 ) -> Result<(), E>
 where
     S: Real,
-    T: Send + Sync,
+    U: Send,
+    E: From<WalkError> + Send,
+{
+    let chunk = chunk_len::<S>();
+    let block = (chunk / (4 * rayon::current_num_threads())).clamp(1, BLOCK);
+    let mut times = times.fuse();
+    let blocks = std::iter::from_fn(move || {
+        let b: Vec<SampleTime> = times.by_ref().take(block).collect();
+        (!b.is_empty()).then_some(b)
+    });
+    pipeline::<S, _, _, E>(
+        blocks,
+        |_| 0,
+        chunk.div_ceil(block),
+        |b: &Vec<SampleTime>| {
+            let mut u = start();
+            for (i, st) in b.iter().enumerate() {
+                let done = evaluate_one(plan, st)
+                    .map_err(E::from)
+                    .and_then(|s| render(&mut u, &s));
+                if let Err(e) = done {
+                    return (u, i, Some(e));
+                }
+            }
+            (u, b.len(), None)
+        },
+        |_, (u, n, error)| {
+            sink(u, n)?;
+            error.map_or(Ok(()), Err)
+        },
+    )
+}
+
+/// A chunk of items (instants with their tags, or blocks of instants) and their results.
+type Chunk<I, R> = (Vec<I>, Vec<R>);
+
+/// The streaming pipeline: chunks of up to `n` items (fewer when their `weight`s reach
+/// [`CHUNK_BYTES`]) are worked on in parallel by `work`, in the caller's arithmetic
+/// context, and their results handed to `sink` in order; while `sink` takes one chunk and
+/// the chunk after next is gathered, the next is computed (at most two chunks of results
+/// and three of items are alive).
+fn pipeline<S, I, R, E>(
+    items: impl Iterator<Item = I> + Send,
+    weight: impl Fn(&I) -> usize + Send,
+    n: usize,
+    work: impl Fn(&I) -> R + Sync,
+    mut sink: impl FnMut(I, R) -> Result<(), E> + Send,
+) -> Result<(), E>
+where
+    S: Real,
+    I: Send + Sync,
     R: Send,
     E: From<WalkError> + Send,
 {
@@ -594,19 +631,19 @@ where
     let cancel = crate::progress::current();
     let mut items = items.fuse();
     // Fills `chunk` (emptied, its allocation reused) with the next items.
-    let mut take_chunk = move |mut chunk: Vec<(SampleTime, T)>| {
+    let mut take_chunk = move |mut chunk: Vec<I>| {
         chunk.clear();
         chunk.reserve(n);
         let mut bytes = 0;
         while chunk.len() < n && bytes < CHUNK_BYTES {
             let Some(item) = items.next() else { break };
-            bytes += weight(&item.1);
+            bytes += weight(&item);
             chunk.push(item);
         }
         chunk
     };
     let mut next = take_chunk(Vec::new());
-    let mut pending: Option<Chunk<T, R>> = None;
+    let mut pending: Option<Chunk<I, R>> = None;
     // The results' buffer emptied by the last hand-over, reused by the next computation: two
     // buffers take turns, so a walk allocates (and the kernel zero-fills) two chunks of
     // results, not one per chunk (a 1024-sample f64 chunk is ≈ 1 MB, past malloc's mmap
@@ -626,7 +663,7 @@ where
                             let sunk = items
                                 .drain(..)
                                 .zip(results.drain(..))
-                                .try_for_each(|((st, tag), r)| sink(st, tag, r));
+                                .try_for_each(|(item, r)| sink(item, r));
                             (sunk, results, items)
                         }
                         None => (Ok(()), Vec::new(), Vec::new()),
@@ -649,7 +686,7 @@ where
                     // `Result<Vec>` would go through linked lists and copy every sample),
                     // into the reused buffer.
                     next.par_iter()
-                        .map(|(st, _)| S::in_context(ctx, || work(st)))
+                        .map(|item| S::in_context(ctx, || work(item)))
                         .collect_into_vec(&mut out);
                     Some(out)
                 })

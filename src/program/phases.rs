@@ -4,9 +4,11 @@
 use super::gait::GaitSpec;
 use super::trajectories::{GaitConstants, HipMotion, PhaseProgram};
 use crate::model::Leg;
-use crate::scalar::Real;
+use crate::scalar::{lowest, Real};
 use rug::Rational;
+use std::cell::RefCell;
 use std::fmt;
+use std::sync::Arc;
 
 /// Single support (constraints (a), (b1), (c)) or double support ((a), (b2), (c)).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -57,30 +59,78 @@ impl Phase {
     }
 }
 
-impl fmt::Display for Phase {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let tag = match self.kind {
+impl Phase {
+    /// `SS` or `DS`.
+    fn tag(&self) -> &'static str {
+        match self.kind {
             PhaseKind::Single => "SS",
             PhaseKind::Double => "DS",
-        };
-        write!(f, "{tag}{}", self.index)
+        }
+    }
+
+    /// Appends the name ([`Phase::name`]) to `out` (the CSV's rows: no formatter).
+    pub fn push_name(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(self.tag().as_bytes());
+        out.extend_from_slice(itoa::Buffer::new().format(self.index).as_bytes());
+    }
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}{}", self.tag(), self.index)
     }
 }
 
 /// The phases of a walk, in time order: SS0, DS1, SS1, …, DS<K−1>, SS<K−1>.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Timeline {
-    /// Every phase, in order.
-    pub phases: Vec<Phase>,
+    /// Every phase, in order (shared: a clone of the timeline copies no phase).
+    pub phases: Phases,
+}
+
+/// A timeline's phases, shared and immutable (a slice of [`Phase`]s).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Phases(Arc<[Phase]>);
+
+impl std::ops::Deref for Phases {
+    type Target = [Phase];
+    fn deref(&self) -> &[Phase] {
+        &self.0
+    }
+}
+
+impl<'a> IntoIterator for &'a Phases {
+    type Item = &'a Phase;
+    type IntoIter = std::slice::Iter<'a, Phase>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.0.iter()
+    }
+}
+
+thread_local! {
+    /// The last timeline this thread laid out, with its gait: validation and the walk lay
+    /// out the same gait one after the other, and the second takes the first's phases.
+    static LAST: RefCell<Option<(GaitSpec, Phases)>> = const { RefCell::new(None) };
 }
 
 impl Timeline {
-    /// Lays out a walk of `gait.steps` steps (K ≥ 2; validated by the caller): the phases of
-    /// [`Layout`], collected.
+    /// The timeline of a walk of `gait.steps` steps (K ≥ 2; validated by the caller): the
+    /// phases of [`Layout`], collected — laid out once per gait and thread: the thread's
+    /// last layout is kept and shared when the same gait is laid out again (validation's
+    /// timeline is the walk's; a 20 000-step walk has 39 999 phases).
     pub fn new(gait: &GaitSpec) -> Timeline {
-        Timeline {
-            phases: Layout::new(gait).collect(),
-        }
+        let cached = LAST.with(|last| {
+            last.borrow()
+                .as_ref()
+                .filter(|(g, _)| g == gait)
+                .map(|(_, phases)| phases.clone())
+        });
+        let phases = cached.unwrap_or_else(|| {
+            let phases = Phases(Layout::new(gait).collect());
+            LAST.with(|last| *last.borrow_mut() = Some((gait.clone(), phases.clone())));
+            phases
+        });
+        Timeline { phases }
     }
 
     /// End of the walk (exact), 2 T0 + (K − 1) T_d + (K − 2) T_s (spec/02 §2.6).
@@ -141,6 +191,113 @@ pub struct Layout {
     ankles: [Rational; 2],
     t: Rational,
     hip: Rational,
+    /// The same sums in machine integers while they fit (then `t`, `hip` and `ankles` are
+    /// unused).
+    small: Option<Sums>,
+}
+
+/// The layout's running sums (time, hip, ankles) as integer numerators over denominators
+/// fixed for the walk (the lcm of their steps'), so that laying out a phase adds integers
+/// and forms its rationals by one gcd each — the same canonical values the rational sums
+/// give, without GMP arithmetic.
+#[derive(Clone, Debug)]
+struct Sums {
+    /// Time t·td, and the periods T0, T_d, T_s over td.
+    t: i128,
+    td: u128,
+    periods: [i128; 3],
+    /// Hip x·hd, and its advances s0, v0·T_d, v0·T_s over hd.
+    hip: i128,
+    hd: u128,
+    advances: [i128; 3],
+    /// Ankle x (R, L)·ad, and the stride 2s over ad.
+    ankles: [i128; 2],
+    ad: u128,
+    stride: i128,
+}
+
+/// A period or advance: first (T0, s0), steady double (T_d, v0·T_d), steady single.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Step {
+    End,
+    Double,
+    Single,
+}
+
+impl Sums {
+    /// The sums from zero time and hip and the start pose; `None` unless every value, its
+    /// common denominator and the sums of a walk of `phases` phases fit in i128.
+    fn new(
+        periods: [&Rational; 3],
+        advances: [&Rational; 3],
+        ankles: [&Rational; 2],
+        stride: &Rational,
+        phases: u64,
+    ) -> Option<Sums> {
+        fn den(q: &Rational) -> Option<u128> {
+            q.denom().to_u128()
+        }
+        fn lcm(qs: &[&Rational]) -> Option<u128> {
+            qs.iter().try_fold(1u128, |l, q| {
+                let d = den(q)?;
+                (l / crate::scalar::gcd(l, d)).checked_mul(d)
+            })
+        }
+        // q·d for a d that q's denominator divides.
+        fn over(q: &Rational, d: u128) -> Option<i128> {
+            let scale = i128::try_from(d / den(q)?).ok()?;
+            q.numer().to_i128()?.checked_mul(scale)
+        }
+        fn all_over(qs: [&Rational; 3], d: u128) -> Option<[i128; 3]> {
+            Some([over(qs[0], d)?, over(qs[1], d)?, over(qs[2], d)?])
+        }
+        let td = lcm(&periods)?;
+        let hd = lcm(&advances)?;
+        let ad = lcm(&[ankles[0], ankles[1], stride])?;
+        let sums = Sums {
+            t: 0,
+            td,
+            periods: all_over(periods, td)?,
+            hip: 0,
+            hd,
+            advances: all_over(advances, hd)?,
+            ankles: [over(ankles[0], ad)?, over(ankles[1], ad)?],
+            ad,
+            stride: over(stride, ad)?,
+        };
+        // Every sum of the walk is bounded by its start and its phases times the largest
+        // step: checked once, so that no addition below can overflow.
+        let n = u128::from(phases) + 1;
+        let bound = |steps: &[i128], start: u128| -> Option<()> {
+            let big = steps.iter().map(|s| s.unsigned_abs()).max()?;
+            let total = n.checked_mul(big)?.checked_add(start)?;
+            (total <= i128::MAX.unsigned_abs()).then_some(())
+        };
+        bound(&sums.periods, 0)?;
+        bound(&sums.advances, 0)?;
+        let start = sums.ankles.map(i128::unsigned_abs);
+        bound(&[sums.stride], start[0].max(start[1]))?;
+        Some(sums)
+    }
+
+    /// Start, hip and ankles of the phase about to be laid out.
+    fn values(&self) -> (Rational, Rational, [Rational; 2]) {
+        (
+            lowest(self.t, self.td),
+            lowest(self.hip, self.hd),
+            self.ankles.map(|a| lowest(a, self.ad)),
+        )
+    }
+
+    /// Past a phase of period and hip advance `step`, whose swing leg (if any) is `swing`.
+    fn advance(&mut self, step: Step, swing: Option<Leg>) {
+        let i = step as usize;
+        self.t += self.periods[i];
+        self.hip += self.advances[i];
+        if let Some(leg) = swing {
+            self.ankles[leg.index()] += self.stride;
+        }
+    }
 }
 
 #[cfg(test)]
@@ -155,7 +312,7 @@ impl Layout {
         let pose = gait.pose();
         let periods = gait.periods();
         let v0 = gait.v0.rational();
-        Layout {
+        let mut layout = Layout {
             steady: [
                 Rational::from(v0 * &periods.t_d),
                 Rational::from(v0 * &periods.t_s),
@@ -172,7 +329,17 @@ impl Layout {
             ],
             t: Rational::new(),
             hip: Rational::new(),
-        }
+            small: None,
+        };
+        let p = &layout.periods;
+        layout.small = Sums::new(
+            [&p.t0, &p.t_d, &p.t_s],
+            [&layout.s0, &layout.steady[0], &layout.steady[1]],
+            [&layout.ankles[0], &layout.ankles[1]],
+            &layout.stride,
+            2 * u64::from(layout.k_last) + 1,
+        );
+        layout
     }
 }
 
@@ -204,29 +371,97 @@ impl Iterator for Layout {
                 HipMotion::Steady,
             )
         };
+        let (start, hip_start, ankles) = match &self.small {
+            Some(sums) => sums.values(),
+            None => (self.t.clone(), self.hip.clone(), self.ankles.clone()),
+        };
         let phase = Phase {
             kind,
             index: k,
             standing,
-            start: self.t.clone(),
+            start,
             duration,
             hip,
-            hip_start: self.hip.clone(),
-            ankles: self.ankles.clone(),
+            hip_start,
+            ankles,
         };
-        self.t += &phase.duration;
-        match hip {
-            HipMotion::First | HipMotion::Stop => self.hip += &self.s0,
+        let swing = phase.swing();
+        if let Some(sums) = &mut self.small {
             // A steady phase is a DS (T_d) or an inner SS (T_s).
-            HipMotion::Steady => self.hip += &self.steady[usize::from(kind == PhaseKind::Single)],
+            let step = match (hip, kind) {
+                (HipMotion::First | HipMotion::Stop, _) => Step::End,
+                (HipMotion::Steady, PhaseKind::Double) => Step::Double,
+                (HipMotion::Steady, PhaseKind::Single) => Step::Single,
+            };
+            sums.advance(step, swing);
+        } else {
+            self.t += &phase.duration;
+            match hip {
+                HipMotion::First | HipMotion::Stop => self.hip += &self.s0,
+                HipMotion::Steady => {
+                    self.hip += &self.steady[usize::from(kind == PhaseKind::Single)]
+                }
+            }
+            if let Some(leg) = swing {
+                self.ankles[leg.index()] += &self.stride;
+            }
         }
         if kind == PhaseKind::Single {
-            self.ankles[standing.other().index()] += &self.stride;
             self.k += 1;
             self.double_next = true;
         } else {
             self.double_next = false;
         }
         Some(phase)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scalar::dec;
+
+    /// The phases laid out in machine integers are those of the rational sums, for the
+    /// default gait, a long walk, decimals with awkward denominators, a negative pose, and a
+    /// gait whose sums do not fit (the rational path from the start).
+    #[test]
+    fn machine_integer_layout_is_the_rational_layout() {
+        let base = GaitSpec::default();
+        let gaits = [
+            base.clone(),
+            GaitSpec {
+                steps: 501,
+                ..base.clone()
+            },
+            GaitSpec {
+                v0: dec("0.37"),
+                s: dec("0.3131"),
+                s_d: dec("0.0707"),
+                s0: dec("0.173"),
+                steps: 9,
+                ..base.clone()
+            },
+            GaitSpec {
+                x_swing0: Some(dec("-0.4321")),
+                steps: 5,
+                ..base.clone()
+            },
+            GaitSpec {
+                v0: dec("0.0000000000000000000000000000000000000007"),
+                s: dec("0.2500000000000000000000000000000000000001"),
+                steps: 4,
+                ..base
+            },
+        ];
+        for (i, gait) in gaits.iter().enumerate() {
+            let machine: Vec<Phase> = Layout::new(gait).collect();
+            let mut rational = Layout::new(gait);
+            assert_eq!(rational.small.is_some(), i < 4, "gait {i}: which path");
+            rational.small = None;
+            let rational: Vec<Phase> = rational.collect();
+            assert_eq!(machine, rational, "gait {i}");
+            assert_eq!(machine.len() as u64, gait.phase_count());
+            assert_eq!(machine.last().unwrap().end(), gait.end(), "gait {i}");
+        }
     }
 }

@@ -18,23 +18,89 @@ use crate::model::Leg;
 use crate::program::{GaitSpec, HipMotion, Instant, PhaseKind, PhaseProgram, Timeline};
 use crate::scalar::{f64_of_fraction, Real};
 use rug::Rational;
-use std::collections::HashSet;
 
 /// The first phase of each congruence class of the timeline (see the module), in time order.
+///
+/// A phase's key is its kind, standing leg, hip motion, duration and hip–ankle vectors at its
+/// start. The classes are few (at most six), so each phase is compared with the keys seen, in
+/// order — linear in the phases — and the vectors a − x_H are compared exactly as fractions
+/// in machine integers (i128, by cross-multiplication) where they fit, else as rationals: no
+/// rational arithmetic on the usual walk.
 pub fn representatives(timeline: &Timeline) -> Vec<usize> {
-    type Key = (PhaseKind, Leg, HipMotion, Rational, [Rational; 2]);
-    let mut seen: HashSet<Key> = HashSet::new();
+    let mut seen: Vec<Key> = Vec::new();
     let mut reps = Vec::new();
     for (p, ph) in timeline.phases.iter().enumerate() {
-        let relative = ph
-            .ankles
-            .clone()
-            .map(|a| Rational::from(&a - &ph.hip_start));
-        if seen.insert((ph.kind, ph.standing, ph.hip, ph.duration.clone(), relative)) {
+        let key = Key {
+            kind: ph.kind,
+            standing: ph.standing,
+            hip: ph.hip,
+            duration: &ph.duration,
+            relative: ph
+                .ankles
+                .each_ref()
+                .map(|a| Exact::difference(a, &ph.hip_start)),
+        };
+        if !seen.iter().any(|k| k.same(&key)) {
+            seen.push(key);
             reps.push(p);
         }
     }
     reps
+}
+
+/// What makes two phases congruent (see [`representatives`]).
+struct Key<'a> {
+    kind: PhaseKind,
+    standing: Leg,
+    hip: HipMotion,
+    duration: &'a Rational,
+    relative: [Exact; 2],
+}
+
+impl Key<'_> {
+    fn same(&self, other: &Key<'_>) -> bool {
+        (self.kind, self.standing, self.hip) == (other.kind, other.standing, other.hip)
+            && self.duration == other.duration
+            && self.relative[0].same(&other.relative[0])
+            && self.relative[1].same(&other.relative[1])
+    }
+}
+
+/// An exact rational: n/d in i128 (d > 0, not necessarily in lowest terms) when the
+/// operands fit, else a [`Rational`].
+enum Exact {
+    Small(i128, i128),
+    Big(Rational),
+}
+
+impl Exact {
+    /// a − b, exactly.
+    fn difference(a: &Rational, b: &Rational) -> Exact {
+        let fits = || {
+            let ((an, ad), (bn, bd)) = (small(a)?, small(b)?);
+            let n = an.checked_mul(bd)?.checked_sub(bn.checked_mul(ad)?)?;
+            Some(Exact::Small(n, ad.checked_mul(bd)?))
+        };
+        fits().unwrap_or_else(|| Exact::Big(Rational::from(a - b)))
+    }
+
+    /// The same value: n/d = m/e ⇔ n·e = m·d (d, e > 0), in i128 when the products fit,
+    /// else as rationals.
+    fn same(&self, other: &Exact) -> bool {
+        if let (Exact::Small(n, d), Exact::Small(m, e)) = (self, other) {
+            if let (Some(ne), Some(md)) = (n.checked_mul(*e), m.checked_mul(*d)) {
+                return ne == md;
+            }
+        }
+        self.rational() == other.rational()
+    }
+
+    fn rational(&self) -> Rational {
+        match self {
+            Exact::Small(n, d) => Rational::from((*n, *d)),
+            Exact::Big(q) => q.clone(),
+        }
+    }
 }
 
 /// A grid of `intervals` equal intervals per phase, with its first and last interval each
@@ -209,6 +275,32 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn hip_ankle_differences_compare_by_value() {
+        use rug::Integer;
+        let q = |n: i128, d: i128| Rational::from((n, d));
+        let diff = |a: &Rational, b: &Rational| Exact::difference(a, b);
+        // Unreduced fractions of the same value: 3/4 − 1/4 = 1/2 − 0 = 7/6 − 2/3.
+        let half = diff(&q(3, 4), &q(1, 4));
+        assert!(half.same(&diff(&q(1, 2), &q(0, 1))));
+        assert!(half.same(&diff(&q(7, 6), &q(2, 3))));
+        assert!(!half.same(&diff(&q(1, 2), &q(1, 1_000_000_007))));
+        assert!(!half.same(&diff(&q(-1, 2), &q(0, 1))), "the sign counts");
+        // Beyond i128: an operand that does not fit, and cross-products that overflow.
+        let huge = Rational::from((Integer::from(1) << 130u32, 3));
+        let third = diff(&(&huge + q(1, 3)), &huge);
+        assert!(matches!(third, Exact::Big(_)));
+        assert!(third.same(&diff(&q(1, 3), &q(0, 1))));
+        assert!(diff(&q(1, 3), &q(0, 1)).same(&third));
+        let p = (1i128 << 100) + 1;
+        let (a, b) = (
+            diff(&q(p, 1 << 100), &q(0, 1)),
+            diff(&q(p, 1 << 100), &q(0, 1)),
+        );
+        assert!(matches!(a, Exact::Small(..)) && a.same(&b));
+        assert!(!a.same(&diff(&q(p - 2, 1 << 100), &q(0, 1))));
     }
 
     #[test]

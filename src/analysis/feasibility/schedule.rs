@@ -4,7 +4,8 @@
 
 use super::{TOUCHDOWN_PROBES, ZOOM_STEP, ZOOM_WINDOW};
 use crate::program::Timeline;
-use crate::walk::{canonical, gcd, SampleTime, SampleTimes};
+use crate::scalar::fraction::{canonical, gcd};
+use crate::walk::{SampleTime, SampleTimes};
 use rug::Rational;
 use std::cmp::Ordering;
 use std::iter::Peekable;
