@@ -5,7 +5,8 @@
 //! `impactless walk --precision 256` (79 significant digits), read here with rug and
 //! differenced at 320 bits, without the crate's drift tables. spec/04 §4.4 and README "drift
 //! JSON" say what each field is: `max_abs` = max over rows of |f64 − reference|, `peak` = max
-//! |reference|, `max_rel` = max_abs / peak, `t` and `phase` the row of the largest difference,
+//! |reference|, `max_rel` = max_abs / peak, `digits` = −log10(max_rel), `t` and `phase` the first
+//! row of the largest difference,
 //! `groups` the worst column of each group, `worst` the worst of all, `growth` the same over
 //! the rows of the first and the last step.
 
@@ -191,25 +192,41 @@ fn check_column_as(
         "{context} {name}: max_rel {max_rel:e}, independently {:e}",
         rel(&x)
     );
-    if x.max_abs > 0 {
-        // The row named is one where the largest difference occurs, with its phase.
-        let t = c["t"].as_f64().unwrap();
-        let phase = c["phase"].as_str().unwrap();
-        let at = x
-            .worst_rows
-            .iter()
-            .find(|&&r| s.f64_rows[r][0].parse::<f64>().unwrap() == t);
-        let r = at.unwrap_or_else(|| {
-            panic!(
-                "{context} {name}: t = {t} is not a row of the largest difference (rows {:?})",
-                x.worst_rows
-            )
-        });
-        assert_eq!(
-            s.f64_rows[*r][1], phase,
-            "{context} {name}: phase at t = {t}"
-        );
-    }
+    // The digits of agreement: −log10(max_rel), at most the reference's own 256·log10 2 ≈ 77.1
+    // digits (reported for an exact agreement). Both sides round the same exact logarithm to f64
+    // (the crate's at 512 bits, this one at 320): `close` (4 ulp) covers it.
+    let cap = 256.0 * std::f64::consts::LOG10_2;
+    let digits = if x.max_abs == 0 {
+        cap
+    } else {
+        (-Float::with_val(BITS, &x.max_abs / &x.peak).log10())
+            .to_f64()
+            .min(cap)
+    };
+    let reported = c["digits"].as_f64().unwrap();
+    assert!(
+        close(reported, digits),
+        "{context} {name}: digits {reported}, independently {digits}"
+    );
+    // The row named is the first of the rows where the largest difference occurs (the first
+    // row of all when the column agrees exactly), with its phase.
+    let t = c["t"].as_f64().unwrap();
+    let phase = c["phase"].as_str().unwrap();
+    let first = if x.max_abs > 0 {
+        x.worst_rows[0]
+    } else {
+        rows[0]
+    };
+    assert_eq!(
+        (
+            s.f64_rows[first][0].parse::<f64>().unwrap(),
+            s.f64_rows[first][1].as_str()
+        ),
+        (t, phase),
+        "{context} {name}: not the first row of the largest difference {:e} (rows {:?})",
+        x.max_abs.to_f64(),
+        x.worst_rows
+    );
     x
 }
 
@@ -447,4 +464,322 @@ fn compare_measures_the_file_against_the_reference_and_its_peak() {
         s.f64_rows[peak_row][0].parse::<f64>().unwrap()
     );
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The tables of a Markdown report: each `## ` heading's rows of cells (its header row first).
+fn markdown_tables(md: &str) -> Vec<(String, Vec<Vec<String>>)> {
+    let mut tables: Vec<(String, Vec<Vec<String>>)> = vec![(String::new(), Vec::new())];
+    for line in md.lines() {
+        if let Some(h) = line.strip_prefix("## ") {
+            tables.push((h.to_string(), Vec::new()));
+        } else if line.starts_with('|') && !line.starts_with("|---") {
+            let cells = line
+                .trim_matches('|')
+                .split(" | ")
+                .map(|c| c.trim().to_string())
+                .collect();
+            tables.last_mut().unwrap().1.push(cells);
+        }
+    }
+    tables
+}
+
+/// A worst-column entry as the Markdown words it, from its JSON fields.
+fn worst_text(w: &Value) -> String {
+    if w.is_null() {
+        return "—".into();
+    }
+    format!(
+        "{:.3e} ({:.1} digits) in {} at t = {} s ({})",
+        w["max_rel"].as_f64().unwrap(),
+        w["digits"].as_f64().unwrap(),
+        w["column"].as_str().unwrap(),
+        w["t"].as_f64().unwrap(),
+        w["phase"].as_str().unwrap()
+    )
+}
+
+/// The Markdown `impactless drift` prints reports what `--json` does (whose every field is
+/// pinned above): the walk line, each column's row, each group's worst, each rung, each
+/// matrix's κ₁ and each growth step, cell by cell, in the forms README "impactless drift"
+/// shows (`{:.3e}`, the peak `{:.6e}`, digits `{:.1}`; t as the JSON's shortest f64 text).
+#[test]
+fn the_markdown_report_prints_what_the_json_reports() {
+    let s = setup();
+    let d = &s.drift;
+    let md = run(&["drift", ARGS[0], ARGS[1], ARGS[2], ARGS[3]]);
+    let mut lines = md.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        format!(
+            "# Precision drift: f64 against the {}-bit MPFR reference",
+            d["reference_bits"]
+        )
+    );
+    assert_eq!(lines.next().unwrap(), "");
+    assert_eq!(
+        lines.next().unwrap(),
+        format!(
+            "Walk: {} steps, dt = {} s, {} rows.",
+            d["steps"],
+            d["dt"].as_str().unwrap(),
+            d["rows"]
+        )
+    );
+    let tables = markdown_tables(&md);
+    let headings: Vec<&str> = tables[1..].iter().map(|(h, _)| h.as_str()).collect();
+    assert_eq!(
+        headings,
+        [
+            "f64 against the reference, per column",
+            "Worst column per group",
+            "The reference's own convergence",
+            "Conditioning along the walk (κ₁)",
+            "Growth over the walk: first and last step",
+        ]
+    );
+    let e3 = |v: &Value| format!("{:.3e}", v.as_f64().unwrap());
+    let text = |v: &Value| v.as_str().unwrap().to_string();
+    let num = |v: &Value| v.as_f64().unwrap().to_string();
+    // Each table: its header, then one row per JSON entry, in order.
+    let check =
+        |i: usize, header: &[&str], entries: &Value, row: &dyn Fn(&Value) -> Vec<String>| {
+            let (name, rows) = &tables[i];
+            assert_eq!(rows[0], header, "{name}");
+            let entries = entries.as_array().unwrap();
+            assert!(!entries.is_empty(), "{name}");
+            assert_eq!(rows.len() - 1, entries.len(), "{name}");
+            for (cells, e) in rows[1..].iter().zip(entries) {
+                assert_eq!(*cells, row(e), "{name}");
+            }
+        };
+    check(
+        1,
+        &[
+            "column",
+            "max abs diff",
+            "peak",
+            "max rel diff",
+            "digits",
+            "at t s",
+            "phase",
+        ],
+        &d["columns"],
+        &|c| {
+            vec![
+                text(&c["column"]),
+                e3(&c["max_abs"]),
+                format!("{:.6e}", c["peak"].as_f64().unwrap()),
+                e3(&c["max_rel"]),
+                format!("{:.1}", c["digits"].as_f64().unwrap()),
+                num(&c["t"]),
+                text(&c["phase"]),
+            ]
+        },
+    );
+    check(2, &["group", "worst"], &d["groups"], &|g| {
+        vec![text(&g["group"]), worst_text(g)]
+    });
+    check(
+        3,
+        &["bits", "against", "worst relative difference"],
+        &d["ladder"],
+        &|r| {
+            vec![
+                r["bits_low"].to_string(),
+                r["bits_high"].to_string(),
+                worst_text(&r["worst"]),
+            ]
+        },
+    );
+    check(
+        4,
+        &[
+            "matrix",
+            "min κ₁",
+            "max κ₁",
+            "at t s",
+            "phase",
+            "f64 digits at risk",
+        ],
+        &d["conditioning"],
+        &|c| {
+            vec![
+                text(&c["matrix"]),
+                e3(&c["min"]),
+                e3(&c["max"]),
+                num(&c["t"]),
+                text(&c["phase"]),
+                format!("{:.1}", c["max"].as_f64().unwrap().log10()),
+            ]
+        },
+    );
+    check(
+        5,
+        &[
+            "step",
+            "starts s",
+            "worst f64 relative difference",
+            "|x_H error| at end m",
+            "|t error| at end s",
+        ],
+        &d["growth"],
+        &|g| {
+            vec![
+                text(&g["phase"]),
+                num(&g["start"]),
+                worst_text(&g["worst"]),
+                e3(&g["hip_x_abs_error_at_end"]),
+                e3(&g["time_abs_error_at_end"]),
+            ]
+        },
+    );
+    // A column that agrees exactly prints its zero difference as `{:.3e}` does (0.000e0), so
+    // the check above saw that form too.
+    assert!(d["columns"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c["max_abs"].as_f64() == Some(0.0)));
+}
+
+/// A column's drift with only what [`worst`] ranks by set: `max_rel` as the report's f64 and
+/// its exact value `exact` at 4096 bits.
+fn ranked(column: &str, exact: &Float) -> impactless::analysis::ColumnDrift {
+    impactless::analysis::ColumnDrift {
+        column: column.into(),
+        group: impactless::sample::Group::Y,
+        max_abs: exact.to_f64(),
+        max_rel: exact.to_f64(),
+        peak: 1.0,
+        t: 0.0,
+        phase: "SS0".into(),
+        digits: 0.0,
+        exact_abs: exact.clone(),
+        exact_rel: exact.clone(),
+    }
+}
+
+/// Which column is named the worst (spec/04 §4.4, `analysis::worst`): the largest relative
+/// drift; of columns equal in f64 (the walk's mirror-image columns, equal to 16 digits) the
+/// last, whatever their exact values; of columns whose f64 drift underflows (0 or subnormal,
+/// relative drifts below 1e−308 at 2048 bits and more) the exact values decide, the last of
+/// exactly equal ones. Each case is decided here from the values themselves.
+#[test]
+fn of_columns_equal_in_f64_the_last_is_named_and_below_f64_the_exact_decides() {
+    use impactless::analysis::worst;
+    const P: u32 = 4096;
+    let f = |x: f64| Float::with_val(P, x);
+    // 2e−14 and 2e−14·(1 + 1e−30): one f64, two exact values.
+    let two = f(2e-14);
+    let two_more = Float::with_val(P, &two + Float::with_val(P, &two * f(1e-30)));
+    assert_eq!(two.to_f64(), two_more.to_f64());
+    assert!(two_more > two);
+    let name = |cols: &[impactless::analysis::ColumnDrift]| worst(cols).unwrap().column.clone();
+    // Larger in f64 wins wherever it stands.
+    assert_eq!(name(&[ranked("a", &f(1e-14)), ranked("b", &two)]), "b");
+    assert_eq!(name(&[ranked("b", &two), ranked("a", &f(1e-14))]), "b");
+    // Equal in f64 (normal): the last, even when an earlier one is larger exactly.
+    assert_eq!(
+        name(&[
+            ranked("a", &f(1e-14)),
+            ranked("b", &two_more),
+            ranked("c", &two)
+        ]),
+        "c"
+    );
+    assert_eq!(name(&[ranked("b", &two), ranked("c", &two_more)]), "c");
+    // Below f64's range (both f64 values 0): the exact values decide, in either order.
+    let tiny = Float::with_val(P, Float::i_exp(1, -2400));
+    let tinier = Float::with_val(P, Float::i_exp(1, -2500));
+    assert_eq!(tiny.to_f64(), 0.0);
+    assert_eq!(tinier.to_f64(), 0.0);
+    assert_eq!(name(&[ranked("a", &tiny), ranked("b", &tinier)]), "a");
+    assert_eq!(name(&[ranked("b", &tinier), ranked("a", &tiny)]), "a");
+    // Exactly equal there: the last.
+    assert_eq!(name(&[ranked("a", &tiny), ranked("b", &tiny)]), "b");
+    // An underflowing drift is below every normal one.
+    assert_eq!(name(&[ranked("a", &f(1e-300)), ranked("b", &tiny)]), "a");
+}
+
+/// One stage as a listener saw it: label, announced length, unit, units advanced.
+type Stage = (String, Option<u64>, &'static str, u64);
+
+/// Progress of `drift_report` as a listener records it: each stage's label and length, and
+/// the units advanced in it.
+#[derive(Default)]
+struct Recorder(std::sync::Mutex<Vec<Stage>>);
+
+impl impactless::progress::Progress for Recorder {
+    fn stage(&self, label: &str, len: Option<u64>, unit: &'static str) {
+        self.0
+            .lock()
+            .unwrap()
+            .push((label.to_string(), len, unit, 0));
+    }
+    fn advance(&self, n: u64) {
+        self.0.lock().unwrap().last_mut().unwrap().3 += n;
+    }
+    fn finish(&self) {}
+}
+
+/// `drift` computes the walk once in f64 and once at each precision of the ladder (64, 113,
+/// 256, 512 bits), every sample of the walk each time, and names each run's bar with the top
+/// precision (its values are lifted to it: "512-bit walk"), counting samples.
+#[test]
+fn every_run_is_announced_with_the_top_precision_and_counts_every_sample() {
+    use impactless::app::input::{walk_input, InputOptions};
+    let input = walk_input(&InputOptions {
+        steps: Some(3),
+        dt: Some("0.05".parse().unwrap()),
+        ..InputOptions::default()
+    })
+    .unwrap();
+    let progress = Recorder::default();
+    let report = impactless::analysis::drift_report(&input, 256, &progress).unwrap();
+    let rows = report.rows as u64;
+    let stages = progress.0.into_inner().unwrap();
+    let ladder = impactless::analysis::drift::ladder(256);
+    assert_eq!(ladder, [64, 113, 256, 512]);
+    assert_eq!(stages.len(), 1 + ladder.len());
+    for stage in &stages {
+        assert_eq!(
+            *stage,
+            ("512-bit walk".to_string(), Some(rows), "samples", rows)
+        );
+    }
+}
+
+/// The precision `drift --precision` takes, on both sides of its lower bound, and the rule an
+/// out-of-range value is refused with: it names the bounds the command accepts (53 bits, f64's
+/// own, is the least; 65536 the most, MPFR's limit here).
+#[test]
+fn the_precision_rule_names_the_bounds_drift_accepts() {
+    use impactless::reference::{MAX_PRECISION, MIN_PRECISION};
+    let bounds = format!("from {MIN_PRECISION} to {MAX_PRECISION}");
+    for bad in [MIN_PRECISION - 1, MAX_PRECISION + 1] {
+        let out = Command::new(env!("CARGO_BIN_EXE_impactless"))
+            .args(["drift", "--precision", &bad.to_string(), "--json"])
+            .args(ARGS)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "--precision {bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("--precision") && err.contains(&bounds) && err.contains("bits"),
+            "--precision {bad}: {err}"
+        );
+    }
+    let ok: Value = serde_json::from_str(&run(&[
+        "drift",
+        "--precision",
+        &MIN_PRECISION.to_string(),
+        "--json",
+        ARGS[0],
+        ARGS[1],
+        ARGS[2],
+        ARGS[3],
+    ]))
+    .unwrap();
+    assert_eq!(ok["reference_bits"], MIN_PRECISION);
 }
