@@ -466,19 +466,37 @@ fn compare_measures_the_file_against_the_reference_and_its_peak() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// The tables of a Markdown report: each `## ` heading's rows of cells (its header row first).
+/// The tables of a Markdown report as a CommonMark + GFM reader (pulldown-cmark, GitHub's
+/// table rules) sees them: each `## ` heading's rows of cells, its header row first. A cell
+/// with an unescaped `|` splits there, and a header whose cell count differs from its
+/// delimiter row is no table at all, so a report that GitHub would render broken fails here.
 fn markdown_tables(md: &str) -> Vec<(String, Vec<Vec<String>>)> {
+    use pulldown_cmark::{Event, HeadingLevel, Options, Parser, Tag, TagEnd};
     let mut tables: Vec<(String, Vec<Vec<String>>)> = vec![(String::new(), Vec::new())];
-    for line in md.lines() {
-        if let Some(h) = line.strip_prefix("## ") {
-            tables.push((h.to_string(), Vec::new()));
-        } else if line.starts_with('|') && !line.starts_with("|---") {
-            let cells = line
-                .trim_matches('|')
-                .split(" | ")
-                .map(|c| c.trim().to_string())
-                .collect();
-            tables.last_mut().unwrap().1.push(cells);
+    let (mut heading, mut in_heading, mut cell) = (String::new(), false, None::<String>);
+    for event in Parser::new_ext(md, Options::ENABLE_TABLES) {
+        match event {
+            Event::Start(Tag::Heading { level, .. }) => {
+                (in_heading, heading) = (level == HeadingLevel::H2, String::new())
+            }
+            Event::End(TagEnd::Heading(_)) if in_heading => {
+                in_heading = false;
+                tables.push((std::mem::take(&mut heading), Vec::new()));
+            }
+            Event::Start(Tag::TableHead | Tag::TableRow) => {
+                tables.last_mut().unwrap().1.push(Vec::new())
+            }
+            Event::Start(Tag::TableCell) => cell = Some(String::new()),
+            Event::End(TagEnd::TableCell) => {
+                let text = cell.take().unwrap().trim().to_string();
+                tables.last_mut().unwrap().1.last_mut().unwrap().push(text);
+            }
+            Event::Text(t) | Event::Code(t) => match (&mut cell, in_heading) {
+                (Some(c), _) => c.push_str(&t),
+                (None, true) => heading.push_str(&t),
+                _ => {}
+            },
+            _ => {}
         }
     }
     tables
@@ -545,6 +563,7 @@ fn the_markdown_report_prints_what_the_json_reports() {
     let check =
         |i: usize, header: &[&str], entries: &Value, row: &dyn Fn(&Value) -> Vec<String>| {
             let (name, rows) = &tables[i];
+            assert!(!rows.is_empty(), "{name}: no table that a GFM reader sees");
             assert_eq!(rows[0], header, "{name}");
             let entries = entries.as_array().unwrap();
             assert!(!entries.is_empty(), "{name}");

@@ -314,8 +314,8 @@ impl DriftReport {
             "step",
             "starts s",
             "worst f64 relative difference",
-            "|x_H error| at end m",
-            "|t error| at end s",
+            "\\|x_H error\\| at end m",
+            "\\|t error\\| at end s",
         ]);
         for g in &r.growth {
             growth.row([

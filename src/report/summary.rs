@@ -94,7 +94,8 @@ pub fn write_summary<S: Real>(
     let mut header: Vec<String> = ["phase", "start s", "end s", "standing"]
         .map(String::from)
         .to_vec();
-    header.extend(TORQUE_NAMES.iter().map(|n| format!("max|{n}| N·m")));
+    // The pipes escaped: the header is a GFM table cell (an unescaped `|` splits it).
+    header.extend(TORQUE_NAMES.iter().map(|n| format!("max \\|{n}\\| N·m")));
     header.extend(["max F_Ry N".to_string(), "max F_Ly N".to_string()]);
     let mut table = Table::new(header);
     for s in summaries {
