@@ -87,3 +87,43 @@ fn every_table_of_drift_and_simulate_is_a_gfm_table() {
     check("drift", &run(&["drift", "--steps", "2", "--dt", "0.05"]));
     check("simulate", &run(&["simulate", "--scenario", "push"]));
 }
+
+#[test]
+fn every_table_of_compare_and_of_the_real_feet_simulation_is_a_gfm_table() {
+    let dir = std::env::temp_dir().join(format!("impactless-md-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let walk = dir.join("w.csv");
+    run(&["walk", "--steps", "2", "--out", walk.to_str().unwrap()]);
+    check(
+        "compare",
+        &run(&[
+            "compare",
+            walk.to_str().unwrap(),
+            "--against",
+            "f64",
+            "--steps",
+            "2",
+        ]),
+    );
+    // The unilateral plant adds the contact-event table (modes, impulses with commas and signs).
+    let config = dir.join("real.toml");
+    std::fs::write(
+        &config,
+        "[plant]\ncontact = \"unilateral\"\n[foot]\nheel = 0.15\ntoe = 0.2\n\
+         [gait]\nforce_program = \"zmp-blend\"\n",
+    )
+    .unwrap();
+    let md = run(&[
+        "simulate",
+        "--steps",
+        "2",
+        "--config",
+        config.to_str().unwrap(),
+    ]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert!(
+        md.contains("| t s | leg | event |"),
+        "the contact-event table is printed"
+    );
+    check("simulate, unilateral", &md);
+}
