@@ -14,8 +14,8 @@ use crate::model::{
 };
 use crate::program::{
     complement, complement_from, constraint_jacobian, constraint_residual, leg_rows,
-    nominal_motion, program_targets, velocity_products, NominalMotion, PhaseKind, ProgramTargets,
-    ROWS_A,
+    nominal_motion, program_accelerations, program_targets, program_velocities, velocity_products,
+    NominalMotion, PhaseKind, ProgramTargets, ROWS_A,
 };
 use crate::scalar::{dec, Decimal, Real};
 use crate::walk::WalkPlan;
@@ -427,15 +427,8 @@ pub fn program_errors<S: Real>(
     let model = &plan.model;
     let p = &tables.targets;
     let phi = constraint_residual(model, y, p);
-    // ∂φ/∂t = −(program velocities): ẋ_Hn in row 0, the ankle velocities in the leg rows.
-    let mut dphi = constraint_jacobian(model, y) * yd.clone();
-    dphi[0] -= p.hip_x.vel.clone();
-    for leg in Leg::BOTH {
-        let r = ROWS_A + 3 * leg.index();
-        let a = &p.ankle[leg.index()];
-        dphi[r] -= a.vel.x.clone();
-        dphi[r + 1] -= a.vel.y.clone();
-    }
+    // ∂φ/∂t = −(program velocities); subtracting their exact zeros leaves the other rows as they are.
+    let dphi = constraint_jacobian(model, y) * yd.clone() - program_velocities(p);
     let rows = program_rows(tables.kind, tables.standing);
     let mask = |v: SVector<S, N>| {
         SVector::<S, N>::from_fn(|i, _| if rows[i] { v[i].clone() } else { S::zero() })
@@ -492,17 +485,10 @@ pub fn target_acceleration<S: Real>(
     (y, yd): (&Coords<S>, &Coords<S>),
     (phi, dphi): (&SVector<S, N>, &SVector<S, N>),
 ) -> Result<Coords<S>, Singular> {
-    let p = &tables.targets;
-    let mut rhs = -(velocity_products(model, y, yd)
+    let rhs = -(velocity_products(model, y, yd)
         + dphi.clone() * gains.k_c.clone()
-        + phi.clone() * gains.k_p.clone());
-    rhs[0] += p.hip_x.acc.clone();
-    for leg in Leg::BOTH {
-        let r = ROWS_A + 3 * leg.index();
-        let a = &p.ankle[leg.index()];
-        rhs[r] += a.acc.x.clone();
-        rhs[r + 1] += a.acc.y.clone();
-    }
+        + phi.clone() * gains.k_p.clone())
+        + program_accelerations(&tables.targets);
     Ok(Lu::new(constraint_jacobian(model, y))?.solve(&rhs))
 }
 

@@ -16,7 +16,8 @@ pub use constraints::{
 pub use gait::{GaitSpec, Periods, Pose};
 pub use nominal::{
     configuration, configuration_algebraic, configuration_transcendental, inverse_kinematics,
-    nominal_motion, nominal_motion_dense, KinematicsError, NominalMotion,
+    nominal_motion, nominal_motion_dense, program_accelerations, program_velocities,
+    KinematicsError, NominalMotion,
 };
 #[cfg(test)]
 pub(crate) use phases::LAID_OUT;

@@ -265,19 +265,35 @@ fn nominal_configuration<S: Real>(
 /// −∂φ/∂t and −∂²φ/∂t²: the program velocities and accelerations (rows a: ẋ_Hn, 0, 0;
 /// legs: ankle velocity, 0), in constraint-row order.
 fn program_rates<S: Real>(p: &ProgramTargets<S>) -> (SVector<S, N>, SVector<S, N>) {
+    (program_velocities(p), program_accelerations(p))
+}
+
+/// −∂φ/∂t of Eqs. (14), (15): ẋ_Hn in row 0, each ankle's velocity in its leg's rows (b1),
+/// zero elsewhere (spec/02 §2.4).
+pub fn program_velocities<S: Real>(p: &ProgramTargets<S>) -> SVector<S, N> {
     let mut rates = SVector::<S, N>::zeros();
     rates[0] = p.hip_x.vel.clone();
-    let mut accels = SVector::<S, N>::zeros();
-    accels[0] = p.hip_x.acc.clone();
     for leg in Leg::BOTH {
         let r = 3 + 3 * leg.index();
         let a = &p.ankle[leg.index()];
         rates[r] = a.vel.x.clone();
         rates[r + 1] = a.vel.y.clone();
+    }
+    rates
+}
+
+/// −∂²φ/∂t² of Eqs. (14), (15): ẍ_Hn in row 0, each ankle's acceleration in its leg's rows
+/// (b1), zero elsewhere (spec/02 §2.4).
+pub fn program_accelerations<S: Real>(p: &ProgramTargets<S>) -> SVector<S, N> {
+    let mut accels = SVector::<S, N>::zeros();
+    accels[0] = p.hip_x.acc.clone();
+    for leg in Leg::BOTH {
+        let r = 3 + 3 * leg.index();
+        let a = &p.ankle[leg.index()];
         accels[r] = a.acc.x.clone();
         accels[r + 1] = a.acc.y.clone();
     }
-    (rates, accels)
+    accels
 }
 
 /// One leg's 2×2 block G = [[l1 cos θ1, l2 cos θ2], [l1 sin θ1, l2 sin θ2]] of C (spec §2.4),
